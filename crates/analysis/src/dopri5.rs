@@ -1,0 +1,370 @@
+//! Adaptive Dormand–Prince 5(4) with error control and dense output: the
+//! accuracy cross-check for the fixed-step integrator.
+//!
+//! # Method
+//! The embedded Runge–Kutta pair of Dormand & Prince (1980), "A family of
+//! embedded Runge–Kutta formulae", J. Comp. Appl. Math. 6, 19–26, in the
+//! form of Hairer's `DOPRI5` (Hairer, Nørsett & Wanner, *Solving ODEs I*,
+//! §II.4–II.6): 7 stages with first-same-as-last, local extrapolation (the
+//! 5th-order solution is propagated), the error estimate
+//! `err = sqrt(mean_i (e_i / (atol + rtol max(|x_i|, |x_new_i|)))²)`, step
+//! factor `0.9 err^(-1/5)` clamped to `[0.2, 10]`, and the 4th-order
+//! continuous extension of Shampine (1986) for output at fixed sample times.
+//!
+//! Escapes are located inside the step by bisection on the dense output, so
+//! the reported escape time is not quantised to the step size.
+
+use crate::error::{require_finite, require_positive, AnalysisError};
+use crate::escape::{Escape, EscapeBound, EscapeReason, Outcome};
+use crate::system::OdeSystem;
+use crate::trajectory::Trajectory;
+use crate::vector::norm_sq;
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// e = b(5th) - b(4th)
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// dense output (Shampine)
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Options of [`dopri5`].
+///
+/// # Options
+/// * `rtol`, `atol` — relative and absolute local error tolerances.
+///   Defaults `1e-10`, `1e-12`.
+/// * `h_initial` — first step; `None` (default) chooses it by Hairer's
+///   `hinit` heuristic.
+/// * `h_max` — largest step. Default `f64::INFINITY`.
+/// * `max_steps` — step budget (accepted + rejected). Default `10⁸`.
+/// * `sample_dt` — output spacing: samples at `t0 + k sample_dt` and at the
+///   end time, from the dense output. Default `0.01`.
+/// * `escape` — the escape bound. Default [`EscapeBound::default`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dopri5Options {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// First step, or automatic.
+    pub h_initial: Option<f64>,
+    /// Largest step.
+    pub h_max: f64,
+    /// Step budget.
+    pub max_steps: u64,
+    /// Output spacing.
+    pub sample_dt: f64,
+    /// When the run counts as escaped.
+    pub escape: EscapeBound,
+}
+
+impl Default for Dopri5Options {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+            h_initial: None,
+            h_max: f64::INFINITY,
+            max_steps: 100_000_000,
+            sample_dt: 0.01,
+            escape: EscapeBound::default(),
+        }
+    }
+}
+
+/// Dense-output polynomial of one accepted step on `[t, t + h]`.
+struct Dense<const N: usize> {
+    t: f64,
+    h: f64,
+    r: [[f64; N]; 5],
+}
+
+impl<const N: usize> Dense<N> {
+    fn at(&self, s: f64) -> [f64; N] {
+        let th = (s - self.t) / self.h;
+        let th1 = 1.0 - th;
+        let r = &self.r;
+        std::array::from_fn(|i| {
+            r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])))
+        })
+    }
+}
+
+fn rms_scaled<const N: usize>(v: &[f64; N], sc: &[f64; N]) -> f64 {
+    let s: f64 = (0..N).map(|i| (v[i] / sc[i]).powi(2)).sum();
+    (s / N as f64).sqrt()
+}
+
+/// Integrate from `(t0, x0)` to `t_end` with adaptive Dormand–Prince 5(4).
+///
+/// # Errors
+/// [`AnalysisError::InvalidOption`] for non-positive tolerances,
+/// `sample_dt`, `h_max` or escape bound, non-finite times or `t_end < t0`;
+/// [`AnalysisError::TooManySteps`] when the step budget runs out.
+/// An escape is not an error (see [`Trajectory::outcome`]).
+pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    t_end: f64,
+    opts: &Dopri5Options,
+) -> Result<Trajectory<N>, AnalysisError> {
+    require_positive("rtol", opts.rtol)?;
+    require_positive("atol", opts.atol)?;
+    require_positive("sample_dt", opts.sample_dt)?;
+    require_positive("escape.max_norm", opts.escape.max_norm)?;
+    if !(opts.h_max > 0.0) {
+        return Err(AnalysisError::InvalidOption {
+            option: "h_max",
+            value: opts.h_max,
+            requirement: "> 0",
+        });
+    }
+    if let Some(h) = opts.h_initial {
+        require_positive("h_initial", h)?;
+    }
+    require_finite("t0", t0)?;
+    require_finite("t_end", t_end)?;
+    if t_end < t0 {
+        return Err(AnalysisError::InvalidOption {
+            option: "t_end",
+            value: t_end,
+            requirement: ">= t0",
+        });
+    }
+
+    let n_samples = ((t_end - t0) / opts.sample_dt).floor() as u64;
+    let mut out = Trajectory::with_capacity(n_samples as usize + 2);
+    if let Some(reason) = opts.escape.check(&x0) {
+        out.outcome = Outcome::Escaped(Escape {
+            t: t0,
+            last_t: t0,
+            last_state: x0,
+            reason,
+        });
+        return Ok(out);
+    }
+    out.push(t0, x0);
+    let mut next_k: u64 = 1; // index of the next sample time t0 + k sample_dt
+    let sample_time = |k: u64| t0 + k as f64 * opts.sample_dt;
+
+    let (rtol, atol) = (opts.rtol, opts.atol);
+    let scale = |a: &[f64; N], b: &[f64; N]| -> [f64; N] {
+        std::array::from_fn(|i| atol + rtol * a[i].abs().max(b[i].abs()))
+    };
+
+    let mut t = t0;
+    let mut x = x0;
+    let mut k1 = sys.rhs(t, &x);
+    let mut h = match opts.h_initial {
+        Some(h) => h,
+        None => initial_step(sys, t, &x, &k1, rtol, atol),
+    }
+    .min(opts.h_max);
+    let mut steps: u64 = 0;
+    let mut last_rejected = false;
+
+    while t < t_end {
+        if steps >= opts.max_steps {
+            return Err(AnalysisError::TooManySteps {
+                max_steps: opts.max_steps,
+                t,
+            });
+        }
+        steps += 1;
+        let remaining = t_end - t;
+        // avoid a sliver of a last step
+        if h >= remaining || remaining - h < 1e-12 * remaining.max(1.0) {
+            h = remaining;
+        }
+        if h <= 1e-14 * t.abs().max(1.0) {
+            out.outcome = Outcome::Escaped(Escape {
+                t,
+                last_t: t,
+                last_state: x,
+                reason: EscapeReason::StepUnderflow,
+            });
+            return Ok(out);
+        }
+        let st = |a: &[f64], ks: &[&[f64; N]]| -> [f64; N] {
+            std::array::from_fn(|i| x[i] + h * a.iter().zip(ks).map(|(c, k)| c * k[i]).sum::<f64>())
+        };
+        let k2 = sys.rhs(t + C2 * h, &st(&[A21], &[&k1]));
+        let k3 = sys.rhs(t + C3 * h, &st(&[A31, A32], &[&k1, &k2]));
+        let k4 = sys.rhs(t + C4 * h, &st(&[A41, A42, A43], &[&k1, &k2, &k3]));
+        let k5 = sys.rhs(
+            t + C5 * h,
+            &st(&[A51, A52, A53, A54], &[&k1, &k2, &k3, &k4]),
+        );
+        let k6 = sys.rhs(
+            t + h,
+            &st(&[A61, A62, A63, A64, A65], &[&k1, &k2, &k3, &k4, &k5]),
+        );
+        let xn = st(
+            &[A71, 0.0, A73, A74, A75, A76],
+            &[&k1, &k2, &k3, &k4, &k5, &k6],
+        );
+        let k7 = sys.rhs(t + h, &xn);
+        let e: [f64; N] = std::array::from_fn(|i| {
+            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+        });
+        let err = rms_scaled(&e, &scale(&x, &xn));
+
+        if err.is_finite() && err <= 1.0 {
+            let dense = Dense {
+                t,
+                h,
+                r: {
+                    let diff: [f64; N] = std::array::from_fn(|i| xn[i] - x[i]);
+                    let bspl: [f64; N] = std::array::from_fn(|i| h * k1[i] - diff[i]);
+                    [
+                        x,
+                        diff,
+                        bspl,
+                        std::array::from_fn(|i| diff[i] - h * k7[i] - bspl[i]),
+                        std::array::from_fn(|i| {
+                            h * (D1 * k1[i]
+                                + D3 * k3[i]
+                                + D4 * k4[i]
+                                + D5 * k5[i]
+                                + D6 * k6[i]
+                                + D7 * k7[i])
+                        }),
+                    ]
+                },
+            };
+            let t_new = if h == remaining { t_end } else { t + h };
+            if let Some(reason) = opts.escape.check(&xn) {
+                let t_cross = locate_crossing(&dense, t, t_new, opts.escape.max_norm);
+                while next_k <= n_samples && sample_time(next_k) < t_cross {
+                    out.push(sample_time(next_k), dense.at(sample_time(next_k)));
+                    next_k += 1;
+                }
+                let at_cross = dense.at(t_cross);
+                let (last_t, last_state) = if crate::vector::all_finite(&at_cross) {
+                    (t_cross, at_cross)
+                } else {
+                    (t, x)
+                };
+                out.push(last_t, last_state);
+                out.outcome = Outcome::Escaped(Escape {
+                    t: t_cross,
+                    last_t,
+                    last_state,
+                    reason,
+                });
+                return Ok(out);
+            }
+            while next_k <= n_samples && sample_time(next_k) <= t_new {
+                out.push(sample_time(next_k), dense.at(sample_time(next_k)));
+                next_k += 1;
+            }
+            t = t_new;
+            x = xn;
+            k1 = k7;
+            let mut fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
+            if last_rejected {
+                fac = fac.min(1.0);
+            }
+            last_rejected = false;
+            h = (h * fac).min(opts.h_max);
+        } else {
+            let fac = if err.is_finite() {
+                (0.9 * err.powf(-0.2)).max(0.2)
+            } else {
+                0.2
+            };
+            h *= fac;
+            last_rejected = true;
+        }
+    }
+    if out.t.last() != Some(&t_end) {
+        out.push(t_end, x);
+    }
+    Ok(out)
+}
+
+/// Bisection on the dense output for the time `|x(s)| = bound` in `(a, b]`.
+fn locate_crossing<const N: usize>(dense: &Dense<N>, a: f64, b: f64, bound: f64) -> f64 {
+    let outside = |s: f64| !(norm_sq(&dense.at(s)) <= bound * bound);
+    let (mut lo, mut hi) = (a, b);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if outside(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// Hairer's `hinit`: a first step for which an explicit Euler step changes
+/// the solution by about 1 % of its scale.
+fn initial_step<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t: f64,
+    x: &[f64; N],
+    f0: &[f64; N],
+    rtol: f64,
+    atol: f64,
+) -> f64 {
+    let sc: [f64; N] = std::array::from_fn(|i| atol + rtol * x[i].abs());
+    let d0 = rms_scaled(x, &sc);
+    let d1 = rms_scaled(f0, &sc);
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let x1: [f64; N] = std::array::from_fn(|i| x[i] + h0 * f0[i]);
+    let f1 = sys.rhs(t + h0, &x1);
+    let df: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+    let d2 = rms_scaled(&df, &sc) / h0;
+    let m = d1.max(d2);
+    let h1 = if m <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / m).powf(0.2)
+    };
+    let h = (100.0 * h0).min(h1);
+    if h.is_finite() && h > 0.0 {
+        h
+    } else {
+        1e-6
+    }
+}

@@ -1,0 +1,298 @@
+//! Classical fixed-step fourth-order Runge–Kutta on stack arrays: the
+//! workhorse for Lyapunov spectra and parameter sweeps.
+//!
+//! # Method
+//! The classical RK4 scheme (Kutta 1901; Hairer, Nørsett & Wanner,
+//! *Solving ODEs I*, §II.1):
+//!
+//! ```text
+//! k1 = f(t, x)
+//! k2 = f(t + h/2, x + h/2 k1)
+//! k3 = f(t + h/2, x + h/2 k2)
+//! k4 = f(t + h, x + h k3)
+//! x(t + h) = x + h/6 (k1 + 2 k2 + 2 k3 + k4)
+//! ```
+//!
+//! Global error O(h⁴). Times are computed as `t0 + n h` (no accumulated
+//! rounding in `t`). For systems that declare
+//! [`harmonic_forcing`](crate::OdeSystem::harmonic_forcing) the pair
+//! `(sin ωt, cos ωt)` at the stage times is advanced by a rotation through
+//! `ωh/2` and re-synchronised with `f64::sin_cos` every
+//! [`PHASE_RESYNC_STEPS`] steps, which removes three `sin` calls per step.
+
+use crate::error::{require_finite, require_positive, AnalysisError};
+use crate::escape::{Escape, EscapeBound, Outcome};
+use crate::system::OdeSystem;
+use crate::trajectory::Trajectory;
+use crate::vector::axpy;
+
+/// How often the rotation recurrence for `(sin ωt, cos ωt)` is replaced by
+/// an exact `sin_cos` evaluation. Between re-synchronisations the relative
+/// error grows by about one ulp per step, so it stays below ~1e-13.
+pub const PHASE_RESYNC_STEPS: u64 = 256;
+
+/// One classical RK4 step from `(t, x)` with step `h`, calling only
+/// [`OdeSystem::rhs`]. For long runs prefer [`Rk4Stepper`], which also uses
+/// the harmonic-forcing fast path.
+#[inline]
+pub fn rk4_step<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t: f64,
+    x: &[f64; N],
+    h: f64,
+) -> [f64; N] {
+    let k1 = sys.rhs(t, x);
+    let k2 = sys.rhs(t + 0.5 * h, &axpy(x, 0.5 * h, &k1));
+    let k3 = sys.rhs(t + 0.5 * h, &axpy(x, 0.5 * h, &k2));
+    let k4 = sys.rhs(t + h, &axpy(x, h, &k3));
+    combine(x, h, &k1, &k2, &k3, &k4)
+}
+
+#[inline(always)]
+pub(crate) fn combine<const N: usize>(
+    x: &[f64; N],
+    h: f64,
+    k1: &[f64; N],
+    k2: &[f64; N],
+    k3: &[f64; N],
+    k4: &[f64; N],
+) -> [f64; N] {
+    let h6 = h / 6.0;
+    std::array::from_fn(|i| x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+}
+
+/// `(sin ωt, cos ωt)` at `t_n`, `t_n + h/2` and `t_n + h` for the step
+/// starting at `t_n = t0 + n h`, advanced by exact rotations.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PhaseClock {
+    omega: f64,
+    /// `(cos ωh/2, sin ωh/2)`.
+    half: (f64, f64),
+    /// `(sin ωt_n, cos ωt_n)`.
+    now: (f64, f64),
+}
+
+impl PhaseClock {
+    pub(crate) fn new(omega: f64, t: f64, h: f64) -> Self {
+        let (s, c) = (0.5 * omega * h).sin_cos();
+        Self {
+            omega,
+            half: (c, s),
+            now: (omega * t).sin_cos(),
+        }
+    }
+
+    #[inline(always)]
+    fn rotate(sc: (f64, f64), half: (f64, f64)) -> (f64, f64) {
+        let (s, c) = sc;
+        let (ch, sh) = half;
+        (s * ch + c * sh, c * ch - s * sh)
+    }
+
+    /// Phases at the start, middle and end of the current step.
+    #[inline(always)]
+    pub(crate) fn stages(&self) -> [(f64, f64); 3] {
+        let mid = Self::rotate(self.now, self.half);
+        [self.now, mid, Self::rotate(mid, self.half)]
+    }
+
+    /// Move to the next step, whose start is `t_next = t0 + n_next h`.
+    #[inline(always)]
+    pub(crate) fn advance(&mut self, end: (f64, f64), n_next: u64, t_next: f64) {
+        self.now = if n_next % PHASE_RESYNC_STEPS == 0 {
+            (self.omega * t_next).sin_cos()
+        } else {
+            end
+        };
+    }
+}
+
+/// A fixed-step RK4 integrator positioned at `(t0 + n h, x)`.
+///
+/// Owns its system by value; pass `&system` to borrow (the trait is
+/// implemented for references).
+#[derive(Debug, Clone)]
+pub struct Rk4Stepper<S, const N: usize> {
+    sys: S,
+    t0: f64,
+    h: f64,
+    n: u64,
+    x: [f64; N],
+    clock: Option<PhaseClock>,
+}
+
+impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
+    /// Start at `(t0, x0)` with step `h` (not validated here: see [`rk4`]).
+    pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64) -> Self {
+        let clock = sys.harmonic_forcing().map(|w| PhaseClock::new(w, t0, h));
+        Self {
+            sys,
+            t0,
+            h,
+            n: 0,
+            x: x0,
+            clock,
+        }
+    }
+
+    /// Current time `t0 + n h`.
+    #[inline]
+    pub fn t(&self) -> f64 {
+        self.t0 + self.n as f64 * self.h
+    }
+
+    /// Current state.
+    #[inline]
+    pub fn state(&self) -> &[f64; N] {
+        &self.x
+    }
+
+    /// Number of steps taken.
+    #[inline]
+    pub fn steps(&self) -> u64 {
+        self.n
+    }
+
+    /// Step size.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+
+    /// The system.
+    pub fn system(&self) -> &S {
+        &self.sys
+    }
+
+    /// Take one step.
+    #[inline]
+    pub fn step(&mut self) {
+        let t = self.t();
+        let h = self.h;
+        let x = &self.x;
+        match self.clock {
+            Some(ref mut clock) => {
+                let [p0, p1, p2] = clock.stages();
+                let s = &self.sys;
+                let k1 = s.rhs_at_phase(t, p0, x);
+                let k2 = s.rhs_at_phase(t + 0.5 * h, p1, &axpy(x, 0.5 * h, &k1));
+                let k3 = s.rhs_at_phase(t + 0.5 * h, p1, &axpy(x, 0.5 * h, &k2));
+                let k4 = s.rhs_at_phase(t + h, p2, &axpy(x, h, &k3));
+                self.x = combine(x, h, &k1, &k2, &k3, &k4);
+                self.n += 1;
+                clock.advance(p2, self.n, self.t0 + self.n as f64 * h);
+            }
+            None => {
+                self.x = rk4_step(&self.sys, t, x, h);
+                self.n += 1;
+            }
+        }
+    }
+}
+
+/// Options of [`rk4`].
+///
+/// # Options
+/// * `dt` — step size. Default `0.01`.
+/// * `sample_every` — keep every k-th step in the returned trajectory
+///   (the initial state is always kept). Default `1`.
+/// * `escape` — the escape bound. Default [`EscapeBound::default`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rk4Options {
+    /// Step size.
+    pub dt: f64,
+    /// Keep every k-th step.
+    pub sample_every: usize,
+    /// When the run counts as escaped.
+    pub escape: EscapeBound,
+}
+
+impl Default for Rk4Options {
+    fn default() -> Self {
+        Self {
+            dt: 0.01,
+            sample_every: 1,
+            escape: EscapeBound::default(),
+        }
+    }
+}
+
+/// Integrate from `(t0, x0)` to `t_end` with fixed-step RK4.
+///
+/// The number of steps is `round((t_end - t0) / dt)`, so the run ends at
+/// the multiple of `dt` nearest `t_end`.
+///
+/// # Errors
+/// [`AnalysisError::InvalidOption`] if `dt` is not finite and positive,
+/// `sample_every` is 0, `t0`/`t_end` are not finite or `t_end < t0`, or the
+/// escape bound is not positive.
+///
+/// An escape is not an error: it is reported in
+/// [`Trajectory::outcome`], and the samples stop at the last finite state.
+pub fn rk4<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    t_end: f64,
+    opts: &Rk4Options,
+) -> Result<Trajectory<N>, AnalysisError> {
+    require_positive("dt", opts.dt)?;
+    require_positive("escape.max_norm", opts.escape.max_norm)?;
+    require_finite("t0", t0)?;
+    require_finite("t_end", t_end)?;
+    if t_end < t0 {
+        return Err(AnalysisError::InvalidOption {
+            option: "t_end",
+            value: t_end,
+            requirement: ">= t0",
+        });
+    }
+    if opts.sample_every == 0 {
+        return Err(AnalysisError::InvalidOption {
+            option: "sample_every",
+            value: 0.0,
+            requirement: ">= 1",
+        });
+    }
+    let n_steps = ((t_end - t0) / opts.dt).round() as u64;
+    let every = opts.sample_every as u64;
+    let mut out = Trajectory::with_capacity((n_steps / every) as usize + 2);
+    if let Some(reason) = opts.escape.check(&x0) {
+        out.outcome = Outcome::Escaped(Escape {
+            t: t0,
+            last_t: t0,
+            last_state: x0,
+            reason,
+        });
+        if reason != crate::EscapeReason::NonFinite {
+            out.push(t0, x0);
+        }
+        return Ok(out);
+    }
+    out.push(t0, x0);
+    let mut st = Rk4Stepper::new(sys, t0, x0, opts.dt);
+    while st.steps() < n_steps {
+        let (t_prev, x_prev) = (st.t(), *st.state());
+        st.step();
+        let x = *st.state();
+        if let Some(reason) = opts.escape.check(&x) {
+            let (last_t, last_state) = match reason {
+                crate::EscapeReason::NonFinite => (t_prev, x_prev),
+                _ => (st.t(), x),
+            };
+            if out.t.last() != Some(&last_t) {
+                out.push(last_t, last_state);
+            }
+            out.outcome = Outcome::Escaped(Escape {
+                t: st.t(),
+                last_t,
+                last_state,
+                reason,
+            });
+            return Ok(out);
+        }
+        if st.steps() % every == 0 || st.steps() == n_steps {
+            out.push(st.t(), x);
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,382 @@
+//! The model's parameters (Table 1 of the paper) and initial condition,
+//! with JSON parsing that names every problem it finds.
+//!
+//! Reading files is not this crate's job: [`Params::from_json`] takes text.
+
+use serde::Serialize;
+
+/// Parameters of Eq. (1) and the initial condition. Defaults are Table 1
+/// and the initial condition stated after it (θ0 = 0.05, q0 = 0,
+/// φ0 = 0.02, ψ0 = 0).
+///
+/// JSON keys are the field names below; a partial JSON object overrides
+/// only the fields it names (see [`Params::from_json`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Params {
+    /// ωn, aircraft pitch natural frequency (rad/s). Table 1: 1.0.
+    pub omega_n: f64,
+    /// ζ, aerodynamic damping ratio. Table 1: 0.02.
+    pub zeta: f64,
+    /// α, nonlinear (cubic) pitch stiffness coefficient. Table 1: 1.0.
+    pub alpha: f64,
+    /// ωs, slosh natural frequency (rad/s). Table 1: 1.8.
+    pub omega_s: f64,
+    /// cs, slosh damping coefficient (1/s). Table 1: 0.05.
+    pub c_s: f64,
+    /// β, pitch-to-slosh coupling coefficient. Table 1: 1.2.
+    pub beta: f64,
+    /// Kc, slosh-to-pitch coupling coefficient (1/s²). Table 1: 0.6.
+    pub k_c: f64,
+    /// F, forcing amplitude (rad/s²). Table 1: 0.4.
+    pub f: f64,
+    /// ω, forcing frequency (rad/s). Table 1: 1.1.
+    pub omega: f64,
+    /// θ(0), pitch angle (rad). Paper: 0.05.
+    pub theta0: f64,
+    /// q(0), pitch rate (rad/s). Paper: 0.
+    pub q0: f64,
+    /// φ(0), slosh angle (rad). Paper: 0.02 (Fig. 6 uses 0.2).
+    pub phi0: f64,
+    /// ψ(0), slosh rate (rad/s). Paper: 0.
+    pub psi0: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self::TABLE_1
+    }
+}
+
+/// What values a field accepts (besides being finite, which all must be).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Constraint {
+    /// Any finite value.
+    Any,
+    /// A damping: finite and ≥ 0.
+    NonNegative,
+    /// A frequency: finite and > 0.
+    Positive,
+}
+
+/// One parameter: its JSON key, the paper's symbol, meaning, unit,
+/// constraint and accessors. [`FIELDS`] lists them all; parsing, validation
+/// and parameter sweeps by name all go through it.
+#[derive(Clone, Copy)]
+pub struct Field {
+    /// JSON key and CLI spelling, e.g. `"k_c"`.
+    pub name: &'static str,
+    /// The paper's symbol, e.g. `"Kc"`.
+    pub symbol: &'static str,
+    /// Meaning (Table 1 wording).
+    pub meaning: &'static str,
+    /// Unit, e.g. `"rad/s"`, or `"1"` for dimensionless.
+    pub unit: &'static str,
+    /// Accepted values.
+    pub constraint: Constraint,
+    /// Read the field.
+    pub get: fn(&Params) -> f64,
+    /// Write the field.
+    pub set: fn(&mut Params, f64),
+}
+
+impl std::fmt::Debug for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Field").field("name", &self.name).finish()
+    }
+}
+
+macro_rules! field {
+    ($name:ident, $sym:expr, $meaning:expr, $unit:expr, $c:ident) => {
+        Field {
+            name: stringify!($name),
+            symbol: $sym,
+            meaning: $meaning,
+            unit: $unit,
+            constraint: Constraint::$c,
+            get: |p| p.$name,
+            set: |p, v| p.$name = v,
+        }
+    };
+}
+
+/// Every field of [`Params`], in Table 1 order, then the initial condition.
+pub const FIELDS: &[Field] = &[
+    field!(
+        omega_n,
+        "ωn",
+        "aircraft pitch natural frequency",
+        "rad/s",
+        Positive
+    ),
+    field!(zeta, "ζ", "aerodynamic damping ratio", "1", NonNegative),
+    field!(
+        alpha,
+        "α",
+        "nonlinear pitch stiffness coefficient",
+        "1/(rad² s²)",
+        Any
+    ),
+    field!(omega_s, "ωs", "slosh natural frequency", "rad/s", Positive),
+    field!(c_s, "cs", "slosh damping coefficient", "1/s", NonNegative),
+    field!(beta, "β", "pitch-to-slosh coupling coefficient", "1", Any),
+    field!(
+        k_c,
+        "Kc",
+        "slosh-to-pitch coupling coefficient",
+        "1/s²",
+        Any
+    ),
+    field!(f, "F", "forcing amplitude", "rad/s²", Any),
+    field!(omega, "ω", "forcing frequency", "rad/s", Positive),
+    field!(theta0, "θ0", "initial pitch angle", "rad", Any),
+    field!(q0, "q0", "initial pitch rate", "rad/s", Any),
+    field!(phi0, "φ0", "initial slosh angle", "rad", Any),
+    field!(psi0, "ψ0", "initial slosh rate", "rad/s", Any),
+];
+
+/// Look a field up by its JSON name.
+pub fn field(name: &str) -> Option<&'static Field> {
+    FIELDS.iter().find(|f| f.name == name)
+}
+
+/// What is wrong with a parameter set. Every variant names the field (or
+/// the position in the text) and the value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamsError {
+    /// The text is not valid JSON.
+    Syntax {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// serde_json's description.
+        message: String,
+    },
+    /// The JSON is valid but not an object.
+    NotAnObject {
+        /// What it is instead (`"array"`, `"number"`, …).
+        found: &'static str,
+    },
+    /// A key that is not a parameter.
+    UnknownField {
+        /// The key.
+        field: String,
+    },
+    /// A parameter whose value is not a number.
+    NotANumber {
+        /// The key.
+        field: String,
+        /// The JSON value given, as text.
+        found: String,
+    },
+    /// A parameter that is NaN or infinite.
+    NonFinite {
+        /// The key.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A damping (ζ, cs) below zero.
+    NegativeDamping {
+        /// The key.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A frequency (ωn, ωs, ω) that is zero or negative.
+    NonPositiveFrequency {
+        /// The key.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+impl ParamsError {
+    /// The field the error is about, if it is about one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            ParamsError::Syntax { .. } | ParamsError::NotAnObject { .. } => None,
+            ParamsError::UnknownField { field } | ParamsError::NotANumber { field, .. } => {
+                Some(field)
+            }
+            ParamsError::NonFinite { field, .. }
+            | ParamsError::NegativeDamping { field, .. }
+            | ParamsError::NonPositiveFrequency { field, .. } => Some(field),
+        }
+    }
+}
+
+impl std::fmt::Display for ParamsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParamsError::Syntax {
+                line,
+                column,
+                message,
+            } => {
+                write!(
+                    f,
+                    "malformed JSON at line {line}, column {column}: {message}"
+                )
+            }
+            ParamsError::NotAnObject { found } => {
+                write!(f, "expected a JSON object of parameters, found {found}")
+            }
+            ParamsError::UnknownField { field } => {
+                let known: Vec<&str> = FIELDS.iter().map(|f| f.name).collect();
+                write!(
+                    f,
+                    "unknown field `{field}`; known fields: {}",
+                    known.join(", ")
+                )
+            }
+            ParamsError::NotANumber { field, found } => {
+                write!(f, "field `{field}`: expected a number, found {found}")
+            }
+            ParamsError::NonFinite { field, value } => {
+                write!(f, "field `{field}`: value {value} is not finite")
+            }
+            ParamsError::NegativeDamping { field, value } => {
+                write!(f, "field `{field}`: damping must be >= 0, got {value}")
+            }
+            ParamsError::NonPositiveFrequency { field, value } => {
+                write!(f, "field `{field}`: frequency must be > 0, got {value}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ParamsError {}
+
+fn json_kind(v: &serde_json::Value) -> &'static str {
+    match v {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "an object",
+    }
+}
+
+impl Params {
+    /// Table 1 of the paper and the initial condition stated after it.
+    pub const TABLE_1: Params = Params {
+        omega_n: 1.0,
+        zeta: 0.02,
+        alpha: 1.0,
+        omega_s: 1.8,
+        c_s: 0.05,
+        beta: 1.2,
+        k_c: 0.6,
+        f: 0.4,
+        omega: 1.1,
+        theta0: 0.05,
+        q0: 0.0,
+        phi0: 0.02,
+        psi0: 0.0,
+    };
+
+    /// Parse a JSON object whose keys override the fields of `self`, then
+    /// [`validate`](Params::validate). Keys not named keep their values, so
+    /// `Params::default().override_json(r#"{"beta": 0.8}"#)` is Table 1 with
+    /// β = 0.8.
+    ///
+    /// # Errors
+    /// [`ParamsError`]: malformed JSON (line and column), not an object, an
+    /// unknown key, a value that is not a number, or a value rejected by
+    /// [`validate`](Params::validate).
+    pub fn override_json(&self, text: &str) -> Result<Params, ParamsError> {
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| ParamsError::Syntax {
+                line: e.line(),
+                column: e.column(),
+                message: e.to_string(),
+            })?;
+        let serde_json::Value::Object(map) = value else {
+            return Err(ParamsError::NotAnObject {
+                found: json_kind(&value),
+            });
+        };
+        let mut p = *self;
+        for (key, v) in &map {
+            let fld = field(key).ok_or_else(|| ParamsError::UnknownField { field: key.clone() })?;
+            let x = v.as_f64().ok_or_else(|| ParamsError::NotANumber {
+                field: key.clone(),
+                found: v.to_string(),
+            })?;
+            (fld.set)(&mut p, x);
+        }
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// [`override_json`](Params::override_json) on top of Table 1.
+    ///
+    /// # Errors
+    /// As [`override_json`](Params::override_json).
+    pub fn from_json(text: &str) -> Result<Params, ParamsError> {
+        Params::TABLE_1.override_json(text)
+    }
+
+    /// All fields as a pretty-printed JSON object (round-trips through
+    /// [`from_json`](Params::from_json)).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a struct of f64 always serialises")
+    }
+
+    /// Check every field: finite; dampings ζ, cs ≥ 0; frequencies ωn, ωs,
+    /// ω > 0. The first problem found (in [`FIELDS`] order) is returned.
+    ///
+    /// # Errors
+    /// [`ParamsError::NonFinite`], [`ParamsError::NegativeDamping`] or
+    /// [`ParamsError::NonPositiveFrequency`], naming the field and value.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        for fld in FIELDS {
+            let value = (fld.get)(self);
+            let field = fld.name;
+            if !value.is_finite() {
+                return Err(ParamsError::NonFinite { field, value });
+            }
+            match fld.constraint {
+                Constraint::Any => {}
+                Constraint::NonNegative if value < 0.0 => {
+                    return Err(ParamsError::NegativeDamping { field, value })
+                }
+                Constraint::Positive if value <= 0.0 => {
+                    return Err(ParamsError::NonPositiveFrequency { field, value })
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// A copy with the field `name` set to `value` (for parameter sweeps),
+    /// validated.
+    ///
+    /// # Errors
+    /// [`ParamsError::UnknownField`] for an unknown name; validation errors
+    /// as [`validate`](Params::validate).
+    pub fn with(&self, name: &str, value: f64) -> Result<Params, ParamsError> {
+        let fld = field(name).ok_or_else(|| ParamsError::UnknownField {
+            field: name.to_string(),
+        })?;
+        let mut p = *self;
+        (fld.set)(&mut p, value);
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The initial condition `[θ0, q0, φ0, ψ0]`.
+    pub fn initial_state(&self) -> [f64; 4] {
+        [self.theta0, self.q0, self.phi0, self.psi0]
+    }
+
+    /// A copy with the forcing removed (F = 0): the autonomous system the
+    /// paper's equilibrium analysis uses.
+    pub fn unforced(&self) -> Params {
+        Params { f: 0.0, ..*self }
+    }
+}

@@ -1,0 +1,153 @@
+//! Parameter parsing and validation: every bad input names what is wrong.
+
+use model::{Params, ParamsError};
+
+fn err(json: &str) -> ParamsError {
+    Params::from_json(json).expect_err(json)
+}
+
+#[test]
+fn defaults_are_table_1_and_the_stated_initial_condition() {
+    let p = Params::default();
+    let table = [
+        p.omega_n, p.zeta, p.alpha, p.omega_s, p.c_s, p.beta, p.k_c, p.f, p.omega,
+    ];
+    assert_eq!(table, [1.0, 0.02, 1.0, 1.8, 0.05, 1.2, 0.6, 0.4, 1.1]);
+    assert_eq!(p.initial_state(), [0.05, 0.0, 0.02, 0.0]);
+}
+
+#[test]
+fn a_partial_file_overrides_only_what_it_names() {
+    let p = Params::from_json(r#"{ "beta": 0.8, "phi0": 0.2 }"#).unwrap();
+    assert_eq!(
+        p,
+        Params {
+            beta: 0.8,
+            phi0: 0.2,
+            ..Params::default()
+        }
+    );
+    assert_eq!(Params::from_json("{}").unwrap(), Params::default());
+}
+
+#[test]
+fn json_round_trips() {
+    let p = Params {
+        zeta: 0.1,
+        k_c: -0.25,
+        ..Params::default()
+    };
+    assert_eq!(Params::from_json(&p.to_json()).unwrap(), p);
+}
+
+#[test]
+fn malformed_json_reports_line_and_column() {
+    match err("{\n  \"beta\": 1.2,\n  \"zeta\" 0.1\n}") {
+        ParamsError::Syntax { line, column, .. } => assert_eq!((line, column), (3, 10)),
+        e => panic!("wrong error {e:?}"),
+    }
+    // out-of-range numbers are a syntax error in JSON (there is no inf)
+    assert!(matches!(
+        err(r#"{"beta": 1e400}"#),
+        ParamsError::Syntax { line: 1, .. }
+    ));
+}
+
+#[test]
+fn unknown_field_is_named_with_the_known_ones() {
+    let e = err(r#"{"gamma": 1.0}"#);
+    assert_eq!(
+        e,
+        ParamsError::UnknownField {
+            field: "gamma".into()
+        }
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("`gamma`") && text.contains("omega_n") && text.contains("psi0"),
+        "{text}"
+    );
+}
+
+#[test]
+fn non_numbers_are_named() {
+    assert_eq!(
+        err(r#"{"zeta": "0.1"}"#),
+        ParamsError::NotANumber {
+            field: "zeta".into(),
+            found: "\"0.1\"".into()
+        }
+    );
+    assert_eq!(err(r#"{"f": null}"#).field(), Some("f"));
+    assert!(matches!(
+        err("[1, 2]"),
+        ParamsError::NotAnObject { found: "an array" }
+    ));
+}
+
+#[test]
+fn negative_damping_is_rejected() {
+    for name in ["zeta", "c_s"] {
+        let e = err(&format!(r#"{{"{name}": -0.01}}"#));
+        assert_eq!(
+            e,
+            ParamsError::NegativeDamping {
+                field: name,
+                value: -0.01
+            },
+            "{name}"
+        );
+        assert!(e.to_string().contains(name) && e.to_string().contains("-0.01"));
+    }
+    // zero damping is allowed (Fig. 7 sweeps ζ from 0)
+    assert!(Params::from_json(r#"{"zeta": 0, "c_s": 0}"#).is_ok());
+}
+
+#[test]
+fn non_positive_frequency_is_rejected() {
+    for name in ["omega_n", "omega_s", "omega"] {
+        for v in ["0", "-1.5"] {
+            let e = err(&format!(r#"{{"{name}": {v}}}"#));
+            assert!(
+                matches!(e, ParamsError::NonPositiveFrequency { field, .. } if field == name),
+                "{name}={v}: {e:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn non_finite_values_are_rejected_by_validation() {
+    let p = Params {
+        k_c: f64::NAN,
+        ..Params::default()
+    };
+    assert!(matches!(
+        p.validate(),
+        Err(ParamsError::NonFinite { field: "k_c", .. })
+    ));
+    let p = Params {
+        theta0: f64::INFINITY,
+        ..Params::default()
+    };
+    assert!(matches!(
+        p.validate(),
+        Err(ParamsError::NonFinite {
+            field: "theta0",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn set_by_name_validates() {
+    assert_eq!(Params::default().with("k_c", 1.5).unwrap().k_c, 1.5);
+    assert!(matches!(
+        Params::default().with("omega_s", 0.0),
+        Err(ParamsError::NonPositiveFrequency { .. })
+    ));
+    assert!(matches!(
+        Params::default().with("nope", 0.0),
+        Err(ParamsError::UnknownField { .. })
+    ));
+}
