@@ -38,3 +38,4 @@ pub use finite_difference::{jacobian_error, jacobian_fd};
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
 pub use system::OdeSystem;
 pub use trajectory::Trajectory;
+pub use vector::mul_add;

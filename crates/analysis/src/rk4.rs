@@ -24,7 +24,7 @@ use crate::error::{require_finite, require_positive, AnalysisError};
 use crate::escape::{Escape, EscapeBound, Outcome};
 use crate::system::OdeSystem;
 use crate::trajectory::Trajectory;
-use crate::vector::axpy;
+use crate::vector::{axpy, mul_add};
 
 /// How often the rotation recurrence for `(sin ωt, cos ωt)` is replaced by
 /// an exact `sin_cos` evaluation. Between re-synchronisations the relative
@@ -45,20 +45,25 @@ pub fn rk4_step<S: OdeSystem<N> + ?Sized, const N: usize>(
     let k2 = sys.rhs(t + 0.5 * h, &axpy(x, 0.5 * h, &k1));
     let k3 = sys.rhs(t + 0.5 * h, &axpy(x, 0.5 * h, &k2));
     let k4 = sys.rhs(t + h, &axpy(x, h, &k3));
-    combine(x, h, &k1, &k2, &k3, &k4)
+    combine(x, h / 6.0, &k1, &k2, &k3, &k4)
 }
 
+/// `x + h6 (k1 + 2 k2 + 2 k3 + k4)` with `h6 = h / 6`.
 #[inline(always)]
 pub(crate) fn combine<const N: usize>(
     x: &[f64; N],
-    h: f64,
+    h6: f64,
     k1: &[f64; N],
     k2: &[f64; N],
     k3: &[f64; N],
     k4: &[f64; N],
 ) -> [f64; N] {
-    let h6 = h / 6.0;
-    std::array::from_fn(|i| x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+    // k4 arrives last: keep it to a single fused operation at the end of the
+    // dependency chain.
+    std::array::from_fn(|i| {
+        let early = mul_add(2.0, k2[i] + k3[i], k1[i]);
+        mul_add(h6, k4[i], mul_add(h6, early, x[i]))
+    })
 }
 
 /// `(sin ωt, cos ωt)` at `t_n`, `t_n + h/2` and `t_n + h` for the step
@@ -116,6 +121,10 @@ pub struct Rk4Stepper<S, const N: usize> {
     sys: S,
     t0: f64,
     h: f64,
+    /// `h / 2`
+    h2: f64,
+    /// `h / 6`
+    h6: f64,
     n: u64,
     x: [f64; N],
     clock: Option<PhaseClock>,
@@ -129,6 +138,8 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
             sys,
             t0,
             h,
+            h2: 0.5 * h,
+            h6: h / 6.0,
             n: 0,
             x: x0,
             clock,
@@ -164,20 +175,21 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
     }
 
     /// Take one step.
-    #[inline]
+    #[inline(always)]
     pub fn step(&mut self) {
         let t = self.t();
         let h = self.h;
+        let (h2, h6) = (self.h2, self.h6);
         let x = &self.x;
         match self.clock {
             Some(ref mut clock) => {
                 let [p0, p1, p2] = clock.stages();
                 let s = &self.sys;
                 let k1 = s.rhs_at_phase(t, p0, x);
-                let k2 = s.rhs_at_phase(t + 0.5 * h, p1, &axpy(x, 0.5 * h, &k1));
-                let k3 = s.rhs_at_phase(t + 0.5 * h, p1, &axpy(x, 0.5 * h, &k2));
+                let k2 = s.rhs_at_phase(t + h2, p1, &axpy(x, h2, &k1));
+                let k3 = s.rhs_at_phase(t + h2, p1, &axpy(x, h2, &k2));
                 let k4 = s.rhs_at_phase(t + h, p2, &axpy(x, h, &k3));
-                self.x = combine(x, h, &k1, &k2, &k3, &k4);
+                self.x = combine(x, h6, &k1, &k2, &k3, &k4);
                 self.n += 1;
                 clock.advance(p2, self.n, self.t0 + self.n as f64 * h);
             }
