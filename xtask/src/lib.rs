@@ -1,1 +1,59 @@
+//! Workspace automation, invoked as `cargo xtask <command>` (an alias in
+//! `.cargo/config.toml`).
+//!
+//! * `cargo xtask figures [--quick] [--only ids] [--variant names] [--out dir]
+//!   [--threads N] [--params file.json]` — regenerate figures, data, tables
+//!   and `manifest.json`.
+//!
+//! Only this crate decides where files go ([`paths`]).
 
+pub mod error;
+pub mod figures_cmd;
+pub mod manifest;
+pub mod paths;
+
+use clap::{Parser, Subcommand};
+
+pub use error::XtaskError;
+pub use figures_cmd::{FiguresArgs, FiguresReport};
+
+/// `cargo xtask`.
+#[derive(Debug, Parser)]
+#[command(
+    name = "cargo xtask",
+    about = "Regenerate the reproduction's figures, tables and audit"
+)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Regenerate every figure, its data and the tables.
+    Figures(FiguresArgs),
+}
+
+/// What a command did.
+#[derive(Debug)]
+pub enum Report {
+    /// `figures`.
+    Figures(FiguresReport),
+}
+
+/// Parse `args` (including the program name) and run the command.
+///
+/// # Errors
+/// [`XtaskError`], naming what is wrong.
+pub fn run<I, T>(args: I) -> Result<Report, XtaskError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(XtaskError::Usage)?;
+    match cli.command {
+        Command::Figures(a) => figures_cmd::run(&a).map(Report::Figures),
+    }
+}

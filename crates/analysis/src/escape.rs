@@ -66,7 +66,7 @@ pub enum EscapeReason {
 impl std::fmt::Display for EscapeReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            EscapeReason::NormExceeded { bound, .. } => write!(f, "|x| exceeded {bound:e}"),
+            EscapeReason::NormExceeded { bound, .. } => write!(f, "|x| exceeded {bound}"),
             EscapeReason::NonFinite => write!(f, "state became non-finite"),
             EscapeReason::StepUnderflow => {
                 write!(f, "step size underflow (finite-time singularity)")

@@ -114,7 +114,7 @@ impl std::str::FromStr for Variant {
 
 const PRINTED: VariantSpec = VariantSpec {
     name: "printed",
-    summary: "Eq. (1) exactly as printed: softening cubic +αθ³, slosh driven by pitch acceleration −βq̇ (q̇ substituted).",
+    summary: "Eq. (1) exactly as printed: softening cubic +αθ³, slosh driven by pitch acceleration −β·dq/dt (substituted).",
     motivation: "Eq. (1) and the Jacobian printed in the equilibrium section.",
     linear_sign: -1.0,
     cubic_sign: 1.0,
@@ -124,7 +124,7 @@ const PRINTED: VariantSpec = VariantSpec {
 
 const HARDENING: VariantSpec = VariantSpec {
     name: "hardening",
-    summary: "Cubic term sign reversed (q̇ = −ωn²θ − αθ³ − …): hardening Duffing stiffness.",
+    summary: "Cubic term sign reversed (dq/dt = −ωn²θ − αθ³ − …): hardening Duffing stiffness.",
     motivation: "\"modeled as a Duffing-type oscillator\" (Aircraft Control and Pitch Dynamics; Fuel Slosh Model).",
     linear_sign: -1.0,
     cubic_sign: -1.0,
@@ -134,7 +134,7 @@ const HARDENING: VariantSpec = VariantSpec {
 
 const DOUBLE_WELL: VariantSpec = VariantSpec {
     name: "double-well",
-    summary: "Linear stiffness sign reversed (q̇ = +ωn²θ − αθ³ − …): a two-well (bistable) Duffing pitch.",
+    summary: "Linear stiffness sign reversed (dq/dt = +ωn²θ − αθ³ − …): a two-well (bistable) Duffing pitch.",
     motivation: "\"the trajectory orbits the two stable foci E± before intermittently crossing the saddle region near the origin\" (Fig. 5 discussion).",
     linear_sign: 1.0,
     cubic_sign: -1.0,
@@ -144,7 +144,7 @@ const DOUBLE_WELL: VariantSpec = VariantSpec {
 
 const DOUBLE_WELL_EQ2: VariantSpec = VariantSpec {
     name: "double-well-eq2",
-    summary: "Two-well pitch, and the slosh pendulum driven by pitch displacement (ψ̇ = −ωs²φ − cs ψ − βθ).",
+    summary: "Two-well pitch, and the slosh pendulum driven by pitch displacement (dψ/dt = −ωs²φ − cs ψ − βθ).",
     motivation: "Eq. (2), whose second line −ωs²φ* − βθ* = 0 and printed E± = (±0.8819, 0, ∓0.3266, 0) follow from this form.",
     linear_sign: 1.0,
     cubic_sign: -1.0,

@@ -1,0 +1,66 @@
+//! Errors of figure generation: each names the file or input it is about.
+
+use std::path::PathBuf;
+
+/// Why a figure or table could not be produced.
+#[derive(Debug)]
+pub enum FigureError {
+    /// Reading or writing a file failed.
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The plotting backend failed.
+    Plot {
+        /// The file being drawn.
+        path: PathBuf,
+        /// plotters' message.
+        message: String,
+    },
+    /// An analysis routine rejected its options (a bug in a figure module's
+    /// settings, reported rather than panicking).
+    Analysis(analysis::AnalysisError),
+    /// A parameter value derived by a figure (e.g. a sweep point) is invalid.
+    Params(model::ParamsError),
+    /// The run was cancelled (Ctrl-C); nothing partial was written.
+    Cancelled,
+}
+
+impl std::fmt::Display for FigureError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FigureError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            FigureError::Plot { path, message } => {
+                write!(f, "{}: drawing failed: {message}", path.display())
+            }
+            FigureError::Analysis(e) => write!(f, "analysis: {e}"),
+            FigureError::Params(e) => write!(f, "parameters: {e}"),
+            FigureError::Cancelled => write!(f, "cancelled"),
+        }
+    }
+}
+
+impl std::error::Error for FigureError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            FigureError::Io { source, .. } => Some(source),
+            FigureError::Analysis(e) => Some(e),
+            FigureError::Params(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<analysis::AnalysisError> for FigureError {
+    fn from(e: analysis::AnalysisError) -> Self {
+        FigureError::Analysis(e)
+    }
+}
+
+impl From<model::ParamsError> for FigureError {
+    fn from(e: model::ParamsError) -> Self {
+        FigureError::Params(e)
+    }
+}

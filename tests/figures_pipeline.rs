@@ -1,0 +1,207 @@
+//! `cargo xtask figures --quick` end to end: files, manifest, atomicity and
+//! input errors, as a user would meet them.
+
+use end_to_end::{scratch_dir, xtask};
+use xtask::{Report, XtaskError};
+
+fn run_quick(out: &std::path::Path, extra: &[&str]) -> Result<xtask::FiguresReport, XtaskError> {
+    let mut args = vec![
+        "figures",
+        "--quick",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    xtask(&args).map(|r| match r {
+        Report::Figures(f) => f,
+    })
+}
+
+#[test]
+fn quick_run_writes_every_file_and_a_manifest() {
+    let out = scratch_dir("quick");
+    let report = run_quick(&out, &[]).expect("quick run succeeds");
+
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let artifacts = manifest["artifacts"].as_array().unwrap();
+    // fig4 for the two default variants
+    let ids: Vec<(String, String)> = artifacts
+        .iter()
+        .map(|a| {
+            (
+                a["id"].as_str().unwrap().to_string(),
+                a["variant"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    assert!(ids.contains(&("fig4".into(), "printed".into())), "{ids:?}");
+    assert!(
+        ids.contains(&("fig4".into(), "double-well".into())),
+        "{ids:?}"
+    );
+    assert_eq!(report.produced.len(), artifacts.len());
+
+    for a in artifacts {
+        for key in [
+            "id",
+            "variant",
+            "files",
+            "parameters",
+            "seconds",
+            "git_revision",
+            "quality",
+        ] {
+            assert!(a.get(key).is_some(), "manifest entry lacks `{key}`: {a}");
+        }
+        assert_eq!(a["quality"], "quick");
+        assert_eq!(a["parameters"]["beta"], 1.2);
+        for f in a["files"].as_array().unwrap() {
+            let path = out.join(f.as_str().unwrap());
+            let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            assert!(len > 100, "{} missing or tiny", path.display());
+        }
+    }
+
+    // fig4 data: header row, finite numbers, and the printed model's escape
+    for variant in ["printed", "double-well"] {
+        let csv = std::fs::read_to_string(out.join(variant).join("fig4.csv")).unwrap();
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some("t,theta,q,phi,psi"));
+        for l in lines {
+            assert!(
+                l.split(',')
+                    .all(|c| c.parse::<f64>().is_ok_and(f64::is_finite)),
+                "{variant}: bad row {l}"
+            );
+        }
+    }
+    let printed = artifacts
+        .iter()
+        .find(|a| a["id"] == "fig4" && a["variant"] == "printed")
+        .unwrap();
+    assert_eq!(printed["summary"]["outcome"], "escaped");
+    let t_esc = printed["summary"]["escape_time"].as_f64().unwrap();
+    assert!((8.0..9.0).contains(&t_esc), "escape time {t_esc}");
+    let dw = artifacts
+        .iter()
+        .find(|a| a["id"] == "fig4" && a["variant"] == "double-well")
+        .unwrap();
+    assert_eq!(dw["summary"]["outcome"], "completed");
+
+    // no temporaries left behind
+    for v in ["printed", "double-well"] {
+        for e in std::fs::read_dir(out.join(v)).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.starts_with(".tmp-"), "temporary left: {name}");
+        }
+    }
+}
+
+#[test]
+fn only_and_variant_select_and_the_manifest_keeps_other_entries() {
+    let out = scratch_dir("select");
+    run_quick(&out, &["--variant", "hardening"]).unwrap();
+    run_quick(&out, &["--only", "fig4", "--variant", "double-well-eq2"]).unwrap();
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let variants: Vec<&str> = manifest["artifacts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a["variant"].as_str().unwrap())
+        .collect();
+    assert!(
+        variants.contains(&"hardening") && variants.contains(&"double-well-eq2"),
+        "{variants:?}"
+    );
+    assert!(out.join("double-well-eq2/fig4.png").exists());
+}
+
+#[test]
+fn a_partial_params_file_overrides_table_1() {
+    let out = scratch_dir("params-ok");
+    let file = out.join("p.json");
+    std::fs::write(&file, r#"{"f": 0.0}"#).unwrap();
+    let r = run_quick(
+        &out,
+        &["--variant", "printed", "--params", file.to_str().unwrap()],
+    )
+    .unwrap();
+    let e = &r.produced[0];
+    assert_eq!(e.parameters["f"], 0.0);
+    assert_eq!(e.parameters["zeta"], 0.02);
+    // unforced, the printed model decays to its stable origin instead of escaping
+    assert_eq!(e.summary["outcome"], "completed");
+}
+
+#[test]
+fn bad_params_fail_before_anything_is_written() {
+    let out = scratch_dir("params-bad");
+    let sentinel = out.join("manifest.json");
+    std::fs::write(&sentinel, "previous").unwrap();
+    let file = out.join("bad.json");
+
+    std::fs::write(&file, r#"{"zeta": -0.5}"#).unwrap();
+    let e = run_quick(&out, &["--params", file.to_str().unwrap()]).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("bad.json") && msg.contains("zeta") && msg.contains("-0.5"),
+        "{msg}"
+    );
+    assert_eq!(e.exit_code(), 1);
+
+    std::fs::write(&file, "{\"beta\": 1.2,,}").unwrap();
+    let msg = run_quick(&out, &["--params", file.to_str().unwrap()])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("bad.json") && msg.contains("line 1"), "{msg}");
+
+    std::fs::write(&file, r#"{"betta": 1.0}"#).unwrap();
+    let msg = run_quick(&out, &["--params", file.to_str().unwrap()])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("unknown field `betta`"), "{msg}");
+
+    let missing = out.join("nope.json");
+    let msg = run_quick(&out, &["--params", missing.to_str().unwrap()])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("nope.json"), "{msg}");
+
+    assert_eq!(
+        std::fs::read_to_string(&sentinel).unwrap(),
+        "previous",
+        "existing output was touched"
+    );
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        2,
+        "nothing new may be written"
+    );
+}
+
+#[test]
+fn bad_selections_are_named() {
+    let out = scratch_dir("bad-select");
+    let msg = run_quick(&out, &["--only", "fig99"])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("fig99") && msg.contains("fig4"), "{msg}");
+    let msg = run_quick(&out, &["--variant", "doublewell"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("doublewell") && msg.contains("double-well"),
+        "{msg}"
+    );
+    let msg = run_quick(&out, &["--threads", "0"])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("--threads"), "{msg}");
+    let e = xtask(&["figures", "--frobnicate"]).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
+}

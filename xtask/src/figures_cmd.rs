@@ -1,0 +1,194 @@
+//! `cargo xtask figures`: regenerate every figure and table.
+
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use figures::{Job, Output, Progress, Quality, Scope, FIGURES};
+use model::{Params, Variant};
+
+use crate::error::XtaskError;
+use crate::manifest::{git_revision, Entry, Manifest};
+use crate::paths;
+
+/// Options of `cargo xtask figures`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FiguresArgs {
+    /// Low resolution (seconds in total); what the tests run.
+    #[arg(long)]
+    pub quick: bool,
+    /// Only these ids (comma-separated), e.g. `fig4,tables`.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Model variants (comma-separated): printed, hardening, double-well, double-well-eq2.
+    #[arg(
+        long = "variant",
+        value_delimiter = ',',
+        default_value = "printed,double-well"
+    )]
+    pub variants: Vec<String>,
+    /// Output directory [default: <workspace>/figures].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1 (partial: only the keys it names).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+/// What a run did.
+#[derive(Debug, Clone)]
+pub struct FiguresReport {
+    /// The output directory.
+    pub out: PathBuf,
+    /// The manifest as written.
+    pub manifest: Manifest,
+    /// Entries produced by this run (a subset of the manifest's).
+    pub produced: Vec<Entry>,
+}
+
+/// Load a partial parameter file on top of Table 1.
+///
+/// # Errors
+/// [`XtaskError::ParamsFile`] if it cannot be read, [`XtaskError::Params`]
+/// (naming the file and the field) if it is invalid.
+pub fn load_params(path: Option<&std::path::Path>) -> Result<Params, XtaskError> {
+    let Some(path) = path else {
+        return Ok(Params::default());
+    };
+    let path = paths::from_cli(path);
+    let text = std::fs::read_to_string(&path).map_err(|source| XtaskError::ParamsFile {
+        path: path.clone(),
+        source,
+    })?;
+    Params::from_json(&text).map_err(|error| XtaskError::Params { path, error })
+}
+
+/// Run `figures`.
+///
+/// All inputs (parameter file, ids, variants, threads) are validated before
+/// anything is computed or written.
+///
+/// # Errors
+/// Input errors as above; the first figure that fails, naming it.
+pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
+    let params = load_params(args.params.as_deref())?;
+    let variants: Vec<Variant> = args
+        .variants
+        .iter()
+        .map(|v| Variant::from_name(v.trim()))
+        .collect::<Result<_, _>>()
+        .map_err(XtaskError::UnknownVariant)?;
+    for id in &args.only {
+        if figures::figure(id).is_none() {
+            return Err(XtaskError::UnknownFigure { id: id.clone() });
+        }
+    }
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        if n == 0 {
+            return Err(XtaskError::Threads("must be at least 1".into()));
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| XtaskError::Threads(e.to_string()))?;
+
+    let out_dir = args
+        .out
+        .as_deref()
+        .map(paths::from_cli)
+        .unwrap_or_else(paths::figures_dir);
+    let out = Output::new(&out_dir);
+    out.remove_stale_temporaries();
+    let quality = if args.quick {
+        Quality::Quick
+    } else {
+        Quality::Publication
+    };
+    let revision = git_revision(&paths::workspace_root());
+    let progress = Progress::stderr();
+    let cancel = AtomicBool::new(false);
+    let parameters = serde_json::to_value(params).expect("params serialise");
+
+    let manifest_path = paths::manifest(&out_dir);
+    let mut manifest = std::fs::read_to_string(&manifest_path)
+        .ok()
+        .and_then(|t| Manifest::parse(&t))
+        .unwrap_or_default();
+    manifest.generated_by = "cargo xtask figures".into();
+
+    let selected: Vec<_> = FIGURES
+        .iter()
+        .filter(|f| args.only.is_empty() || args.only.iter().any(|id| id == f.id))
+        .collect();
+    let mut tasks: Vec<(&figures::FigureSpec, Option<Variant>)> = Vec::new();
+    for spec in &selected {
+        match spec.scope {
+            Scope::PerVariant => tasks.extend(variants.iter().map(|v| (*spec, Some(*v)))),
+            Scope::AllVariants => tasks.push((*spec, None)),
+        }
+    }
+    let overall = progress.bar(tasks.len() as u64, "figures");
+    let mut produced = Vec::new();
+    let result = pool.install(|| -> Result<(), XtaskError> {
+        for (spec, variant) in &tasks {
+            let variant_name = variant.map_or("all".to_string(), |v| v.name().to_string());
+            overall.set_message(format!("{} {variant_name}", spec.id));
+            let job = Job {
+                params,
+                variant: variant.unwrap_or_default(),
+                variants: &variants,
+                quality,
+                out: &out,
+                progress: &progress,
+                cancel: &cancel,
+            };
+            let start = Instant::now();
+            let made = (spec.run)(&job).map_err(|error| XtaskError::Figure {
+                id: spec.id.into(),
+                variant: variant_name.clone(),
+                error,
+            })?;
+            let seconds = start.elapsed().as_secs_f64();
+            progress.println(&format!(
+                "{:>8} {:<16} {} files, {seconds:.2} s",
+                spec.id,
+                variant_name,
+                made.files.len()
+            ));
+            let entry = Entry {
+                id: spec.id.into(),
+                variant: variant_name,
+                reproduces: spec.reproduces.into(),
+                files: made.files,
+                parameters: parameters.clone(),
+                quality: match quality {
+                    Quality::Quick => "quick".into(),
+                    Quality::Publication => "publication".into(),
+                },
+                seconds: (seconds * 1000.0).round() / 1000.0,
+                git_revision: revision.clone(),
+                summary: made.summary,
+            };
+            manifest.upsert(entry.clone());
+            produced.push(entry);
+            overall.inc(1);
+        }
+        Ok(())
+    });
+    overall.finish_and_clear();
+    // The manifest records whatever was produced, even if a later figure failed.
+    manifest.sort();
+    out.write("manifest.json", manifest.to_json().as_bytes())
+        .map_err(XtaskError::Manifest)?;
+    result?;
+    Ok(FiguresReport {
+        out: out_dir,
+        manifest,
+        produced,
+    })
+}

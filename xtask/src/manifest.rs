@@ -1,0 +1,100 @@
+//! `manifest.json`: one entry per artifact, tracing every file to the
+//! code revision, parameters and settings that made it.
+
+use serde::{Deserialize, Serialize};
+
+/// The manifest of an output directory.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
+pub struct Manifest {
+    /// The command that writes it.
+    pub generated_by: String,
+    /// One entry per (id, variant).
+    pub artifacts: Vec<Entry>,
+}
+
+/// One artifact: a figure for one variant, or a table.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Entry {
+    /// Registry id, e.g. `fig4`.
+    pub id: String,
+    /// Variant name, or `"all"` for entries covering every selected variant.
+    pub variant: String,
+    /// What of the paper it reproduces.
+    pub reproduces: String,
+    /// Files, relative to the output directory.
+    pub files: Vec<String>,
+    /// Every parameter, as used.
+    pub parameters: serde_json::Value,
+    /// `quick` or `publication`.
+    pub quality: String,
+    /// Wall time to produce it.
+    pub seconds: f64,
+    /// `git rev-parse HEAD` at the start of the run (`-dirty` if tracked
+    /// files had uncommitted changes), or `unknown`.
+    pub git_revision: String,
+    /// Figure-specific facts (escape time, …).
+    #[serde(default)]
+    pub summary: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Manifest {
+    /// Parse, or `None` if the text is not a manifest (it is then rebuilt).
+    pub fn parse(text: &str) -> Option<Manifest> {
+        serde_json::from_str(text).ok()
+    }
+
+    /// Replace the entry with the same `(id, variant)`, or add it.
+    pub fn upsert(&mut self, entry: Entry) {
+        match self
+            .artifacts
+            .iter_mut()
+            .find(|e| e.id == entry.id && e.variant == entry.variant)
+        {
+            Some(slot) => *slot = entry,
+            None => self.artifacts.push(entry),
+        }
+    }
+
+    /// Order entries by registry position, then variant name.
+    pub fn sort(&mut self) {
+        let pos = |id: &str| {
+            figures::FIGURES
+                .iter()
+                .position(|f| f.id == id)
+                .unwrap_or(usize::MAX)
+        };
+        self.artifacts
+            .sort_by(|a, b| (pos(&a.id), &a.variant).cmp(&(pos(&b.id), &b.variant)));
+    }
+
+    /// Pretty JSON with a trailing newline.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("manifest serialises") + "\n"
+    }
+}
+
+/// The git revision of the workspace, `-dirty` if tracked files changed.
+pub fn git_revision(root: &std::path::Path) -> String {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(root)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match git(&["rev-parse", "HEAD"]) {
+        Some(rev) if !rev.is_empty() => {
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
+            if dirty {
+                format!("{rev}-dirty")
+            } else {
+                rev
+            }
+        }
+        _ => "unknown".into(),
+    }
+}
