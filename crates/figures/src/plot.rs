@@ -194,7 +194,8 @@ pub fn num(v: f64, sig: usize) -> String {
 /// Axis tick label: like [`num`] with 4 significant figures, and never
 /// `-0`.
 pub fn tick(v: f64) -> String {
-    let s = num(v, 4);
+    // tick positions are computed in floating point: 0 may arrive as 1e-17
+    let s = num(if v.abs() < 1e-12 { 0.0 } else { v }, 4);
     if s == "-0" {
         "0".into()
     } else {
@@ -293,5 +294,7 @@ mod tests {
         assert_eq!(num(1e-7, 3), "1.00e-7");
         assert_eq!(padded_range([1.0, 3.0], 0.05), (0.9, 3.1));
         assert_eq!(padded_range([], 0.05), (-1.0, 1.0));
+        assert_eq!(tick(-5.551e-17), "0");
+        assert_eq!(tick(-0.2), "-0.2");
     }
 }
