@@ -111,7 +111,7 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
     };
     let revision = git_revision(&paths::workspace_root());
     let progress = Progress::stderr();
-    let cancel = AtomicBool::new(false);
+    let cancel: &AtomicBool = crate::cancel::flag();
     let parameters = serde_json::to_value(params).expect("params serialise");
 
     let manifest_path = paths::manifest(&out_dir);
@@ -145,7 +145,7 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
                 quality,
                 out: &out,
                 progress: &progress,
-                cancel: &cancel,
+                cancel,
             };
             let start = Instant::now();
             let made = (spec.run)(&job).map_err(|error| XtaskError::Figure {

@@ -7,6 +7,7 @@
 //!
 //! Only this crate decides where files go ([`paths`]).
 
+pub mod cancel;
 pub mod error;
 pub mod figures_cmd;
 pub mod manifest;
