@@ -22,10 +22,12 @@
 //! ```
 #![warn(missing_docs)]
 
+mod equilibria;
 mod params;
 mod system;
 mod variant;
 
+pub use equilibria::{equilibria, Equilibria, Equilibrium};
 pub use params::{field, Constraint, Field, Params, ParamsError, FIELDS};
 pub use system::FuelSlosh;
 pub use variant::{SloshDrive, Variant, VariantSpec};
