@@ -42,6 +42,15 @@ fn quick_run_writes_every_file_and_a_manifest() {
         ids.contains(&("fig4".into(), "double-well".into())),
         "{ids:?}"
     );
+    assert!(ids.contains(&("tables".into(), "all".into())), "{ids:?}");
+    for t in [
+        "equilibria.md",
+        "equilibria.json",
+        "paper_equilibrium_check.md",
+        "paper_equilibrium_check.json",
+    ] {
+        assert!(out.join("tables").join(t).exists(), "tables/{t} missing");
+    }
     assert_eq!(report.produced.len(), artifacts.len());
 
     for a in artifacts {
@@ -130,7 +139,11 @@ fn a_partial_params_file_overrides_table_1() {
         &["--variant", "printed", "--params", file.to_str().unwrap()],
     )
     .unwrap();
-    let e = &r.produced[0];
+    let e = r
+        .produced
+        .iter()
+        .find(|e| e.id == "fig4")
+        .expect("fig4 produced");
     assert_eq!(e.parameters["f"], 0.0);
     assert_eq!(e.parameters["zeta"], 0.02);
     // unforced, the printed model decays to its stable origin instead of escaping

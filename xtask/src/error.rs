@@ -21,6 +21,20 @@ pub enum XtaskError {
         /// What is wrong, naming the field.
         error: model::ParamsError,
     },
+    /// The claims ledger cannot be read.
+    LedgerFile {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The claims ledger is invalid.
+    Ledger {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        error: figures::ledger::LedgerError,
+    },
     /// `--only` named an id that is not in the registry.
     UnknownFigure {
         /// The id.
@@ -52,6 +66,12 @@ impl std::fmt::Display for XtaskError {
             }
             XtaskError::Params { path, error } => {
                 write!(f, "parameter file {}: {error}", path.display())
+            }
+            XtaskError::LedgerFile { path, source } => {
+                write!(f, "claims ledger {}: {source}", path.display())
+            }
+            XtaskError::Ledger { path, error } => {
+                write!(f, "claims ledger {}: {error}", path.display())
             }
             XtaskError::UnknownFigure { id } => {
                 let known: Vec<&str> = figures::FIGURES.iter().map(|f| f.id).collect();

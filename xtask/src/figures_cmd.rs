@@ -66,6 +66,19 @@ pub fn load_params(path: Option<&std::path::Path>) -> Result<Params, XtaskError>
     Params::from_json(&text).map_err(|error| XtaskError::Params { path, error })
 }
 
+/// Load and validate the claims ledger (`paper/claims.json`).
+///
+/// # Errors
+/// [`XtaskError::LedgerFile`] or [`XtaskError::Ledger`], naming the file.
+pub fn load_ledger() -> Result<figures::ledger::Ledger, XtaskError> {
+    let path = paths::claims();
+    let text = std::fs::read_to_string(&path).map_err(|source| XtaskError::LedgerFile {
+        path: path.clone(),
+        source,
+    })?;
+    figures::ledger::Ledger::parse(&text).map_err(|error| XtaskError::Ledger { path, error })
+}
+
 /// Run `figures`.
 ///
 /// All inputs (parameter file, ids, variants, threads) are validated before
@@ -75,6 +88,7 @@ pub fn load_params(path: Option<&std::path::Path>) -> Result<Params, XtaskError>
 /// Input errors as above; the first figure that fails, naming it.
 pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
     let params = load_params(args.params.as_deref())?;
+    let ledger = load_ledger()?;
     let variants: Vec<Variant> = args
         .variants
         .iter()
@@ -145,6 +159,7 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
                 quality,
                 out: &out,
                 progress: &progress,
+                ledger: &ledger,
                 cancel,
             };
             let start = Instant::now();

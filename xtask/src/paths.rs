@@ -19,6 +19,11 @@ pub fn paper_dir() -> PathBuf {
     workspace_root().join("paper")
 }
 
+/// `paper/claims.json`: the claims ledger.
+pub fn claims() -> PathBuf {
+    paper_dir().join("claims.json")
+}
+
 /// The manifest inside an output directory.
 pub fn manifest(out: &Path) -> PathBuf {
     out.join("manifest.json")

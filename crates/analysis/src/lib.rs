@@ -1,7 +1,7 @@
 //! Generic tools for the numerical study of ODE systems: fixed-step and
-//! adaptive integrators with escape detection (and, in later modules,
-//! equilibria, Lyapunov spectra, Kaplan–Yorke dimension, orbit diagrams and
-//! parameter sweeps).
+//! adaptive integrators with escape detection, equilibria (Newton from a
+//! grid) with eigenvalues and stability classification, divergence, and
+//! deterministic parallel parameter sweeps.
 //!
 //! Everything here is generic over [`OdeSystem`]; this crate knows nothing
 //! about any particular model and never touches files.
@@ -22,17 +22,24 @@
 //! ```
 #![warn(missing_docs)]
 
+mod divergence;
 mod dopri5;
+mod eigen;
+mod equilibria;
 mod error;
 mod escape;
 mod finite_difference;
+mod linsolve;
 mod rk4;
 mod sweep;
 mod system;
 mod trajectory;
 mod vector;
 
+pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options};
+pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};
+pub use equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
 pub use error::AnalysisError;
 pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};
 pub use finite_difference::{jacobian_error, jacobian_fd};

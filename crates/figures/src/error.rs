@@ -24,6 +24,8 @@ pub enum FigureError {
     Analysis(analysis::AnalysisError),
     /// A parameter value derived by a figure (e.g. a sweep point) is invalid.
     Params(model::ParamsError),
+    /// The claims ledger lacks or misstates a claim a table needs.
+    Ledger(crate::ledger::LedgerError),
     /// The run was cancelled (Ctrl-C); nothing partial was written.
     Cancelled,
 }
@@ -37,6 +39,7 @@ impl std::fmt::Display for FigureError {
             }
             FigureError::Analysis(e) => write!(f, "analysis: {e}"),
             FigureError::Params(e) => write!(f, "parameters: {e}"),
+            FigureError::Ledger(e) => write!(f, "paper/claims.json: {e}"),
             FigureError::Cancelled => write!(f, "cancelled"),
         }
     }
@@ -48,6 +51,7 @@ impl std::error::Error for FigureError {
             FigureError::Io { source, .. } => Some(source),
             FigureError::Analysis(e) => Some(e),
             FigureError::Params(e) => Some(e),
+            FigureError::Ledger(e) => Some(e),
             _ => None,
         }
     }

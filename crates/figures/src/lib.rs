@@ -8,15 +8,19 @@
 //!
 //! | id | module | reproduces |
 //! |---|---|---|
+//! | `tables` | [`table_equilibria`] | equilibrium section: equilibria, eigenvalues, stability, divergence |
 //! | `fig4` | [`fig4_time_series`] | Figure 4, time series |
 #![warn(missing_docs)]
 
 pub mod csv;
 mod error;
 pub mod fig4_time_series;
+pub mod ledger;
 mod output;
 pub mod plot;
 mod registry;
+pub mod table_equilibria;
+pub mod text;
 
 pub use error::FigureError;
 pub use output::{Output, TEMP_PREFIX};

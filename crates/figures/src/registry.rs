@@ -93,6 +93,9 @@ pub struct Job<'a> {
     pub out: &'a Output,
     /// Progress bars.
     pub progress: &'a Progress,
+    /// The paper's claims (`paper/claims.json`), for tables that put the
+    /// paper's values beside computed ones.
+    pub ledger: &'a crate::ledger::Ledger,
     /// Set by Ctrl-C; long computations poll it and return
     /// [`FigureError::Cancelled`].
     pub cancel: &'a AtomicBool,
@@ -141,12 +144,20 @@ pub struct FigureSpec {
 }
 
 /// Everything `cargo xtask figures` makes, in order.
-pub const FIGURES: &[FigureSpec] = &[FigureSpec {
-    id: "fig4",
-    reproduces: crate::fig4_time_series::REPRODUCES,
-    scope: Scope::PerVariant,
-    run: crate::fig4_time_series::run,
-}];
+pub const FIGURES: &[FigureSpec] = &[
+    FigureSpec {
+        id: "tables",
+        reproduces: crate::table_equilibria::REPRODUCES,
+        scope: Scope::AllVariants,
+        run: crate::table_equilibria::run,
+    },
+    FigureSpec {
+        id: "fig4",
+        reproduces: crate::fig4_time_series::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig4_time_series::run,
+    },
+];
 
 /// Look an entry up by id.
 pub fn figure(id: &str) -> Option<&'static FigureSpec> {
