@@ -22,6 +22,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod bifurcation;
 mod dopri5;
 mod error;
 mod escape;
@@ -32,6 +33,10 @@ mod system;
 mod trajectory;
 mod vector;
 
+pub use bifurcation::{
+    bifurcation, detect_period, label_runs, locate_maximum, orbit, orbit_grid, BifurcationError,
+    BifurcationOptions, LabelRun, Maximum, Orbit, OrbitGrid, OrbitLabel, OrbitOptions, StartPolicy,
+};
 pub use dopri5::{dopri5, Dopri5Options};
 pub use error::AnalysisError;
 pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};

@@ -1,0 +1,500 @@
+//! Orbit diagrams: maxima located between steps, period labels from the
+//! stroboscopic section, start policies, determinism, and a small diagram
+//! of the paper's model summarised by label counts.
+
+use std::collections::BTreeMap;
+use std::f64::consts::{FRAC_PI_2, TAU};
+use std::sync::atomic::AtomicBool;
+
+use analysis::{
+    bifurcation, detect_period, label_runs, linspace, locate_maximum, orbit, BifurcationError,
+    BifurcationOptions, Direction, EscapeBound, OdeSystem, Orbit, OrbitLabel, OrbitOptions,
+    StartPolicy, SweepControl,
+};
+use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+
+/// `x'' + 2ζω0 x' + ω0² x = F1 sin(ωt) + F2 sin(ωt/2)`. With `F2 = 0` it is
+/// forced at `ω`; otherwise its forcing period is `4π/ω`.
+#[derive(Clone, Copy)]
+struct ForcedLinear {
+    zeta: f64,
+    omega0: f64,
+    f1: f64,
+    f2: f64,
+    omega: f64,
+}
+
+impl ForcedLinear {
+    fn new(zeta: f64, f: f64, omega: f64) -> Self {
+        Self {
+            zeta,
+            omega0: 1.0,
+            f1: f,
+            f2: 0.0,
+            omega,
+        }
+    }
+
+    /// Steady-state amplitude of the response to `F1 sin(ωt)` alone.
+    fn amplitude(&self) -> f64 {
+        let (w0, w) = (self.omega0, self.omega);
+        self.f1 / ((w0 * w0 - w * w).powi(2) + (2.0 * self.zeta * w0 * w).powi(2)).sqrt()
+    }
+}
+
+impl OdeSystem<2> for ForcedLinear {
+    fn rhs(&self, t: f64, x: &[f64; 2]) -> [f64; 2] {
+        let forcing = self.f1 * (self.omega * t).sin() + self.f2 * (0.5 * self.omega * t).sin();
+        [
+            x[1],
+            -self.omega0 * self.omega0 * x[0] - 2.0 * self.zeta * self.omega0 * x[1] + forcing,
+        ]
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
+        [
+            [0.0, 1.0],
+            [-self.omega0 * self.omega0, -2.0 * self.zeta * self.omega0],
+        ]
+    }
+    fn harmonic_forcing(&self) -> Option<f64> {
+        Some(if self.f2 == 0.0 {
+            self.omega
+        } else {
+            0.5 * self.omega
+        })
+    }
+}
+
+/// `x'' = −x`: `x(t) = cos(t + φ0)`, maxima 1 at `t = 2πk − φ0`.
+struct Oscillator;
+impl OdeSystem<2> for Oscillator {
+    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
+        [x[1], -x[0]]
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
+        [[0.0, 1.0], [-1.0, 0.0]]
+    }
+}
+
+/// `x' = −x`: no maxima at all.
+struct Decay;
+impl OdeSystem<1> for Decay {
+    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
+        [-x[0]]
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
+        [[-1.0]]
+    }
+}
+
+/// Errors of [`locate_maximum`] on `y = sin t` around its maximum at π/2,
+/// and of the best sample, for a few steps: value and location.
+fn check_maximum_location(steps: &[f64]) -> String {
+    let mut out = String::from("h      value error  time error   best-sample value error\n");
+    for &h in steps {
+        // an off-centre bracket: the maximum sits at 37 % of the step
+        let t0 = FRAC_PI_2 - 0.37 * h;
+        let t1 = t0 + h;
+        let m = locate_maximum(t0, h, t0.sin(), t0.cos(), t1.sin(), t1.cos());
+        let sample = t0.sin().max(t1.sin());
+        out += &format!(
+            "{h:<6} {:<12.1e} {:<12.1e} {:.1e}\n",
+            (m.value - 1.0).abs(),
+            (m.t - FRAC_PI_2).abs(),
+            1.0 - sample
+        );
+    }
+    out
+}
+
+#[test]
+fn maxima_are_located_far_better_than_the_step() {
+    // value error O(h⁴) (bound h⁴/384), time error O(h³); the best sample is
+    // off by O(h²)
+    insta::assert_snapshot!(check_maximum_location(&[0.2, 0.1, 0.05]), @r"
+    h      value error  time error   best-sample value error
+    0.2    3.6e-6       4.0e-5       2.7e-3
+    0.1    2.3e-7       5.1e-6       6.8e-4
+    0.05   1.4e-8       6.3e-7       1.7e-4
+    ");
+}
+
+#[test]
+fn maxima_of_an_integrated_oscillator_are_on_the_exact_solution() {
+    let phi0: f64 = 0.3;
+    let opts = OrbitOptions {
+        dt: 0.05,
+        transient: 0.0,
+        record: 40.0,
+        ..Default::default()
+    };
+    let o = orbit(&Oscillator, [phi0.cos(), -phi0.sin()], &opts).unwrap();
+    // maxima at 2πk − φ0 for k = 1..6 inside (0, 40]
+    assert_eq!(o.maxima.len(), 6, "{:?}", o.maxima);
+    for (k, m) in o.maxima.iter().enumerate() {
+        let t_exact = TAU * (k + 1) as f64 - phi0;
+        assert!((m.t - t_exact).abs() < 1e-5, "t {} vs {t_exact}", m.t);
+        assert!((m.value - 1.0).abs() < 1e-6, "value {}", m.value);
+    }
+    // autonomous: labelled from the maxima sequence
+    assert_eq!(o.label, OrbitLabel::Periodic { period: 1 });
+    assert!(o.section.is_empty());
+}
+
+#[test]
+fn a_forced_linear_oscillator_is_period_one_at_its_analytic_amplitude() {
+    let sys = ForcedLinear::new(0.1, 0.5, 1.3);
+    let opts = OrbitOptions {
+        transient: 250.0,
+        record: 60.0,
+        ..Default::default()
+    };
+    let o = orbit(&sys, [0.3, 0.0], &opts).unwrap();
+    assert_eq!(o.label, OrbitLabel::Periodic { period: 1 });
+    assert!(o.return_distance.unwrap() < 1e-9, "{:?}", o.return_distance);
+    // one maximum per forcing period, all at the steady-state amplitude
+    let periods = (o.grid.record_steps / o.grid.steps_per_period.unwrap()) as usize;
+    assert!(o.maxima.len().abs_diff(periods) <= 1, "{}", o.maxima.len());
+    let a = sys.amplitude();
+    for m in &o.maxima {
+        assert!((m.value - a).abs() < 1e-8, "{} vs {a}", m.value);
+    }
+    // the grid: whole periods, step at most dt, section on the grid
+    let t = TAU / 1.3;
+    assert!((o.grid.period.unwrap() - t).abs() < 1e-15);
+    assert!(o.grid.h <= 0.01 && o.grid.transient_time() >= 250.0 - 1e-9);
+    assert_eq!(o.section.len(), periods + 1);
+}
+
+#[test]
+fn a_subharmonic_response_sampled_at_the_fast_period_is_period_two() {
+    let sys = ForcedLinear {
+        f2: 0.15,
+        ..ForcedLinear::new(0.1, 0.5, 1.3)
+    };
+    let fast = TAU / 1.3;
+    let opts = OrbitOptions {
+        transient: 250.0,
+        record: 80.0,
+        period: Some(fast),
+        ..Default::default()
+    };
+    let o = orbit(&sys, [0.0, 0.0], &opts).unwrap();
+    assert_eq!(o.label, OrbitLabel::Periodic { period: 2 });
+    // the peaks alternate between two heights
+    let mut heights: Vec<f64> = o.maxima.iter().map(|m| m.value).collect();
+    heights.sort_by(f64::total_cmp);
+    heights.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    assert_eq!(heights.len(), 2, "{heights:?}");
+    // sampled at its own (slow) forcing period it is period one
+    let slow = orbit(
+        &sys,
+        [0.0, 0.0],
+        &OrbitOptions {
+            period: None,
+            ..opts
+        },
+    )
+    .unwrap();
+    assert_eq!(slow.label, OrbitLabel::Periodic { period: 1 });
+}
+
+#[test]
+fn period_detection_finds_the_smallest_period_within_tolerance() {
+    let seq = |pattern: &[f64], n: usize, noise: f64| -> Vec<[f64; 1]> {
+        (0..n)
+            .map(|j| [pattern[j % pattern.len()] + noise * ((j * 7919) % 13) as f64 / 13.0])
+            .collect()
+    };
+    assert_eq!(detect_period(&seq(&[0.5], 20, 0.0), 8, 1e-3).0, Some(1));
+    assert_eq!(
+        detect_period(&seq(&[0.5, 0.7], 20, 0.0), 8, 1e-3).0,
+        Some(2)
+    );
+    assert_eq!(
+        detect_period(&seq(&[0.1, 0.9, 0.3, 0.6], 40, 1e-5), 8, 1e-3).0,
+        Some(4)
+    );
+    // noise above the tolerance: no period, and the closest return is given
+    let (p, d) = detect_period(&seq(&[0.5, 0.7], 20, 0.1), 8, 1e-3);
+    assert_eq!(p, None);
+    assert!(d.unwrap() > 1e-3);
+    // too short to confirm period 4 (needs 2n points)
+    let (p, d) = detect_period(&seq(&[0.1, 0.9, 0.3, 0.6], 7, 0.0), 8, 1e-3);
+    assert_eq!(p, None);
+    // closest return: n = 2, max(|0.3 − 0.1|, |0.6 − 0.9|) = 0.3
+    assert!((d.unwrap() - 0.3).abs() < 1e-12, "{d:?}");
+}
+
+#[test]
+fn a_component_without_maxima_is_stationary() {
+    let o = orbit(
+        &Decay,
+        [1.0],
+        &OrbitOptions {
+            transient: 1.0,
+            record: 10.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(o.label, OrbitLabel::Stationary);
+    assert!(o.maxima.is_empty());
+}
+
+fn range(o: &Orbit<2>) -> (f64, f64) {
+    o.maxima_range().expect("maxima")
+}
+
+#[test]
+fn fresh_and_continuation_agree_where_the_attractor_is_unique() {
+    // damped linear forced oscillator: one attractor for every ω
+    let omegas = linspace(0.5, 2.0, 40);
+    let make = |w: f64| ForcedLinear::new(0.2, 0.4, w);
+    let orbit_opts = OrbitOptions {
+        transient: 150.0,
+        record: 40.0,
+        ..Default::default()
+    };
+    let run = |start| {
+        bifurcation(
+            &omegas,
+            make,
+            [1.0, -0.5],
+            &BifurcationOptions {
+                orbit: orbit_opts,
+                start,
+                continued_transient: Some(100.0),
+            },
+            &SweepControl::default(),
+        )
+        .unwrap()
+    };
+    let fresh = run(StartPolicy::Fresh);
+    for direction in [Direction::Forward, Direction::Backward] {
+        let cont = run(StartPolicy::Continuation(direction));
+        for (i, (a, b)) in fresh.iter().zip(&cont).enumerate() {
+            assert_eq!(a.label, OrbitLabel::Periodic { period: 1 }, "ω #{i}");
+            assert_eq!(a.label, b.label, "ω #{i} {direction:?}");
+            let (ra, rb) = (range(a), range(b));
+            assert!(
+                (ra.0 - rb.0).abs() < 1e-7 && (ra.1 - rb.1).abs() < 1e-7,
+                "ω #{i} {direction:?}: {ra:?} vs {rb:?}"
+            );
+            assert!((ra.1 - make(omegas[i]).amplitude()).abs() < 1e-7);
+        }
+        // the first value visited starts from x0 with the full transient; the
+        // others continue with the shorter one
+        let first = match direction {
+            Direction::Forward => 0,
+            Direction::Backward => omegas.len() - 1,
+        };
+        assert!(cont
+            .iter()
+            .enumerate()
+            .all(|(i, o)| o.continued == (i != first)));
+        assert!(cont[first].grid.transient_time() >= 150.0 - 1e-9);
+        let other = if first == 0 { 1 } else { first - 1 };
+        assert!(cont[other].grid.transient_time() < 110.0);
+    }
+}
+
+/// F ∈ [0, 1] in `n` values; record 100; continued values get the same
+/// transient as fresh ones (the parameter step is coarse).
+fn model_sweep(variant: Variant, n: usize, start: StartPolicy, transient: f64) -> Vec<Orbit<4>> {
+    let p = Params::default();
+    let values = linspace(0.0, 1.0, n);
+    bifurcation(
+        &values,
+        |f| FuelSlosh::new(&Params { f, ..p }, variant),
+        p.initial_state(),
+        &BifurcationOptions {
+            orbit: OrbitOptions {
+                transient,
+                record: 100.0,
+                escape: EscapeBound::new(ESCAPE_RADIUS),
+                ..Default::default()
+            },
+            start,
+            continued_transient: None,
+        },
+        &SweepControl::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn results_are_bitwise_identical_for_any_thread_count() {
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let bits = |r: &[Orbit<4>]| -> Vec<u64> {
+        r.iter()
+            .flat_map(|o| {
+                o.maxima
+                    .iter()
+                    .flat_map(|m| [m.t, m.value])
+                    .chain(o.section.iter().flatten().copied())
+                    .chain(o.end)
+                    .map(f64::to_bits)
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    };
+    for start in [
+        StartPolicy::Fresh,
+        StartPolicy::Continuation(Direction::Backward),
+    ] {
+        let one = pool(1).install(|| model_sweep(Variant::DoubleWell, 24, start, 200.0));
+        let three = pool(3).install(|| model_sweep(Variant::DoubleWell, 24, start, 200.0));
+        assert_eq!(bits(&one), bits(&three), "{}", start.name());
+        let labels = |r: &[Orbit<4>]| r.iter().map(|o| o.label).collect::<Vec<_>>();
+        assert_eq!(labels(&one), labels(&three));
+    }
+}
+
+#[test]
+fn escaped_values_carry_no_points_and_break_the_continuation() {
+    let fwd = model_sweep(
+        Variant::Printed,
+        21,
+        StartPolicy::Continuation(Direction::Forward),
+        200.0,
+    );
+    let fresh = model_sweep(Variant::Printed, 21, StartPolicy::Fresh, 200.0);
+    let mut saw_escape = false;
+    for r in [&fwd, &fresh] {
+        for o in r {
+            if let OrbitLabel::Escaped { t } = o.label {
+                saw_escape = true;
+                assert!(o.maxima.is_empty() && o.section.is_empty());
+                assert_eq!(o.outcome.escape().map(|e| e.t), Some(t));
+                assert!(t > 0.0 && o.end.iter().all(|v| v.is_finite()));
+            }
+        }
+    }
+    assert!(saw_escape, "the printed model escapes at some F ≤ 1");
+    // after an escape the branch restarts from the initial state
+    for w in fwd.windows(2) {
+        if w[0].label.is_escaped() {
+            assert!(!w[1].continued);
+        }
+    }
+}
+
+/// Counts of labels per start policy (periods listed as `pN × count`).
+fn check_summary(results: &[(StartPolicy, Vec<Orbit<4>>)]) -> String {
+    let mut out = String::new();
+    for (start, r) in results {
+        let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+        let mut periods: BTreeMap<usize, usize> = BTreeMap::new();
+        for o in r {
+            *kinds.entry(o.label.name()).or_default() += 1;
+            if let Some(p) = o.label.period() {
+                *periods.entry(p).or_default() += 1;
+            }
+        }
+        let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{k} {n}")).collect();
+        let periods: Vec<String> = periods.iter().map(|(p, n)| format!("p{p}×{n}")).collect();
+        out += &format!(
+            "{:<8} {} ({})\n",
+            start.name(),
+            kinds.join(", "),
+            periods.join(" ")
+        );
+    }
+    out
+}
+
+#[test]
+fn quick_diagram_of_the_model_summarised() {
+    // F ∈ [0, 1], 21 values, transient 1000, record 100.
+    // Counts only: the chaotic point clouds themselves are not reproducible
+    // across platforms, but which values are periodic, aperiodic or escape
+    // is robust away from the boundaries between regimes.
+    let mut text = String::new();
+    for variant in [Variant::Printed, Variant::DoubleWell] {
+        let results: Vec<(StartPolicy, Vec<Orbit<4>>)> = StartPolicy::ALL
+            .iter()
+            .map(|&s| (s, model_sweep(variant, 21, s, 1000.0)))
+            .collect();
+        text += &format!("{variant}\n{}", check_summary(&results));
+    }
+    // The printed model escapes from the stated x0 for F ≥ 0.4 but stays
+    // bounded to F = 0.75 when continued from smaller F (hysteresis).
+    insta::assert_snapshot!(text, @r"
+    printed
+    fresh    escaped 13, periodic 8 (p1×8)
+    forward  escaped 5, periodic 16 (p1×16)
+    backward escaped 13, periodic 8 (p1×8)
+    double-well
+    fresh    aperiodic 17, periodic 4 (p1×2 p4×2)
+    forward  aperiodic 18, periodic 3 (p1×2 p4×1)
+    backward aperiodic 17, periodic 4 (p1×1 p3×1 p4×2)
+    ");
+}
+
+#[test]
+fn label_runs_read_off_a_branch() {
+    let r = model_sweep(Variant::DoubleWell, 21, StartPolicy::Fresh, 1000.0);
+    let labels: Vec<OrbitLabel> = r.iter().map(|o| o.label).collect();
+    let runs = label_runs(&labels);
+    assert_eq!(runs.first().map(|r| r.first), Some(0));
+    assert_eq!(runs.last().map(|r| r.last), Some(20));
+    // F = 0: the unforced double well settles at an equilibrium, a fixed
+    // point of the stroboscopic map
+    assert_eq!(labels[0], OrbitLabel::Periodic { period: 1 });
+}
+
+#[test]
+fn cancellation_and_bad_options_are_reported() {
+    let flag = AtomicBool::new(true);
+    let ctl = SweepControl {
+        cancel: Some(&flag),
+        on_progress: None,
+    };
+    let values = [0.5, 1.0];
+    let make = |w: f64| ForcedLinear::new(0.1, 0.5, w);
+    for start in StartPolicy::ALL {
+        let opts = BifurcationOptions {
+            start,
+            ..Default::default()
+        };
+        assert_eq!(
+            bifurcation(&values, make, [0.0, 0.0], &opts, &ctl).unwrap_err(),
+            BifurcationError::Cancelled
+        );
+    }
+    let bad = BifurcationOptions {
+        orbit: OrbitOptions {
+            component: 2,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let e = bifurcation(&values, make, [0.0, 0.0], &bad, &SweepControl::default()).unwrap_err();
+    assert!(e.to_string().contains("component"), "{e}");
+    let bad = BifurcationOptions {
+        continued_transient: Some(f64::NAN),
+        ..Default::default()
+    };
+    let e = bifurcation(&values, make, [0.0, 0.0], &bad, &SweepControl::default()).unwrap_err();
+    assert!(e.to_string().contains("continued_transient"), "{e}");
+    // a system whose forcing frequency is zero has no period
+    let e = bifurcation(
+        &[1.0, 0.0],
+        make,
+        [0.0, 0.0],
+        &BifurcationOptions::default(),
+        &SweepControl::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, BifurcationError::AtValue { index: 1, .. }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("#1 = 0"), "{e}");
+}
