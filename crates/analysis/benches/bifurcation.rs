@@ -1,0 +1,63 @@
+//! The orbit-diagram workload on the paper's 4-D model.
+//!
+//! `cargo bench -p chaos-analysis --bench bifurcation`
+//!
+//! * `orbit_record_step` — cost of one step of the recording loop (RK4 step,
+//!   escape check, maximum detection and refinement, stroboscopic
+//!   sampling), from a run with no transient divided by its step count;
+//!   compare `state_rk4_step` in the `steps` bench.
+//! * `orbit_one_value` — one parameter value of a publication-resolution
+//!   Figure 8 sweep: transient 1000 + recording 300 time units at h ≈ 0.01
+//!   (≈ 1.3·10⁵ steps), maxima and label included.
+//!
+//! The `double-well` variant is used because it stays bounded at Table 1
+//! (chaotic there, so the maxima refinement runs at its usual rate).
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use analysis::{orbit, orbit_grid, EscapeBound, OrbitOptions};
+use criterion::{criterion_group, criterion_main, Criterion};
+use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+
+fn workload() -> (FuelSlosh, [f64; 4]) {
+    let p = Params::default();
+    (FuelSlosh::new(&p, Variant::DoubleWell), p.initial_state())
+}
+
+fn orbit_record_step(c: &mut Criterion) {
+    let (sys, x0) = workload();
+    let opts = OrbitOptions {
+        transient: 0.0,
+        record: 100.0,
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+        ..Default::default()
+    };
+    let steps = orbit_grid(&sys, &opts).unwrap().record_steps;
+    c.bench_function("orbit_record_step", |b| {
+        b.iter_custom(|iters| {
+            let start = Instant::now();
+            for _ in 0..iters {
+                black_box(orbit(&sys, black_box(x0), &opts).unwrap());
+            }
+            Duration::from_secs_f64(start.elapsed().as_secs_f64() / steps as f64)
+        })
+    });
+}
+
+fn orbit_one_value(c: &mut Criterion) {
+    let (sys, x0) = workload();
+    let opts = OrbitOptions {
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+        ..Default::default()
+    };
+    let mut group = c.benchmark_group("orbit");
+    group.sample_size(20);
+    group.bench_function("orbit_one_value", |b| {
+        b.iter(|| black_box(orbit(&sys, black_box(x0), &opts).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, orbit_record_step, orbit_one_value);
+criterion_main!(benches);
