@@ -9,11 +9,15 @@
 //! | id | module | reproduces |
 //! |---|---|---|
 //! | `fig4` | [`fig4_time_series`] | Figure 4, time series |
+//! | `fig5` | [`fig5_phase_portraits`] | Figure 5, the six phase portraits |
+//! | `fig8` | [`fig8_bifurcation`] | Figure 8, bifurcation diagrams |
 #![warn(missing_docs)]
 
 pub mod csv;
 mod error;
 pub mod fig4_time_series;
+pub mod fig5_phase_portraits;
+pub mod fig8_bifurcation;
 mod output;
 pub mod plot;
 mod registry;

@@ -141,12 +141,26 @@ pub struct FigureSpec {
 }
 
 /// Everything `cargo xtask figures` makes, in order.
-pub const FIGURES: &[FigureSpec] = &[FigureSpec {
-    id: "fig4",
-    reproduces: crate::fig4_time_series::REPRODUCES,
-    scope: Scope::PerVariant,
-    run: crate::fig4_time_series::run,
-}];
+pub const FIGURES: &[FigureSpec] = &[
+    FigureSpec {
+        id: "fig4",
+        reproduces: crate::fig4_time_series::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig4_time_series::run,
+    },
+    FigureSpec {
+        id: "fig5",
+        reproduces: crate::fig5_phase_portraits::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig5_phase_portraits::run,
+    },
+    FigureSpec {
+        id: "fig8",
+        reproduces: crate::fig8_bifurcation::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig8_bifurcation::run,
+    },
+];
 
 /// Look an entry up by id.
 pub fn figure(id: &str) -> Option<&'static FigureSpec> {

@@ -1,0 +1,427 @@
+//! Figure 5: the six 2-D projections of the attractor — (a) θ–q, (b) θ–φ,
+//! (c) θ–ψ, (d) q–φ, (e) q–ψ, (f) φ–ψ — at the given parameters from the
+//! stated initial condition, the transient removed, with the variant's
+//! equilibria (of the unforced system, [`model::equilibria`]) overlaid and
+//! labelled.
+//!
+//! The panel letters follow the order of the pairs above (the paper's text
+//! calls θ–φ "Fig. 5c" and q–ψ "Fig. 5f", which no ordering of the six
+//! pairs satisfies together with θ–q as 5a).
+//!
+//! A trajectory that escapes is shown up to its last finite state, with the
+//! escape marked; if it escapes before the transient is over, the whole
+//! trajectory from t = 0 is shown instead, and the caption says so.
+//!
+//! Files: `<variant>/fig5.png`, `fig5.svg`, and the plotted samples as
+//! `fig5.csv` (`t,theta,q,phi,psi`).
+
+use analysis::{rk4, EscapeBound, Outcome, Rk4Options};
+use model::{Equilibrium, FuelSlosh, ESCAPE_RADIUS};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::csv::Csv;
+use crate::error::FigureError;
+use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::registry::{Job, Produced, Quality};
+
+/// Registry description.
+pub const REPRODUCES: &str =
+    "Figure 5: the six 2-D phase portraits (θ–q, θ–φ, θ–ψ, q–φ, q–ψ, φ–ψ), transient removed, equilibria overlaid";
+
+/// Integration step (s).
+pub const DT: f64 = 0.01;
+
+/// Panel ranges are fitted to samples with `|x|` at most this (and to the
+/// equilibria), so an escaping trajectory's blow-up does not flatten the
+/// rest; the clipped part leaves the frame at its edge.
+pub const DISPLAY_NORM: f64 = 10.0;
+
+/// `(transient, recorded time, plot every k-th step)` for a quality.
+pub fn horizon(quality: Quality) -> (f64, f64, usize) {
+    match quality {
+        Quality::Quick => (50.0, 100.0, 5),
+        Quality::Publication => (200.0, 1000.0, 10),
+    }
+}
+
+const STATES: [(&str, &str); 4] = [("θ", "rad"), ("q", "rad/s"), ("φ", "rad"), ("ψ", "rad/s")];
+
+/// The six projections, as state index pairs, in panel order (a)–(f).
+pub const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+
+/// Integrate, write CSV, PNG and SVG.
+///
+/// # Errors
+/// File and plotting errors, naming the file.
+pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let p = job.params;
+    let sys = FuelSlosh::new(&p, job.variant);
+    let (transient, record, every) = horizon(job.quality);
+    let t_end = transient + record;
+    let opts = Rk4Options {
+        dt: DT,
+        sample_every: 1,
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+    };
+    let traj = rk4(&sys, 0.0, p.initial_state(), t_end, &opts)?;
+    job.check_cancelled()?;
+    let escape = traj.outcome.escape().copied();
+    // escaped during the transient: nothing after it to show, so show all
+    let early = escape.is_some_and(|e| e.last_t < transient);
+    let t_from = if early { 0.0 } else { transient };
+    let n = traj.len();
+    let samples: Vec<(f64, [f64; 4])> = (0..n)
+        .filter(|&i| {
+            let t = traj.t[i];
+            // every k-th step of the window; all steps of an early escape
+            // (a few hundred); always the last sample
+            t >= t_from - 1e-9 && (early || i % every == 0 || i == n - 1)
+        })
+        .map(|i| (traj.t[i], traj.x[i]))
+        .collect();
+
+    let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
+    for (t, x) in &samples {
+        csv.row(&[*t, x[0], x[1], x[2], x[3]]);
+    }
+    let mut files = vec![job
+        .out
+        .write(&job.variant_file("fig5.csv"), csv.into_string().as_bytes())?];
+
+    let eq = model::equilibria(&p, job.variant);
+    let spec = job.variant.spec();
+    let eq_text: Vec<String> = eq
+        .points
+        .iter()
+        .map(|e| {
+            let c: Vec<String> = e.x.iter().map(|v| num(*v, 4)).collect();
+            format!("{} = ({})", e.label, c.join(", "))
+        })
+        .collect();
+    let mut caption = vec![
+        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::params_caption(&p),
+        format!(
+            "{};  classical RK4, h = {DT} s, plotted every {} s",
+            plot::initial_caption(&p.initial_state()),
+            num(DT * every as f64, 3)
+        ),
+        format!(
+            "equilibria of the unforced system (F = 0), (θ, q, φ, ψ): {}{}",
+            eq_text.join(";  "),
+            eq.note
+                .as_ref()
+                .map_or(String::new(), |n| format!("  ({n})"))
+        ),
+    ];
+    match escape {
+        None => caption.push(format!(
+            "transient t ∈ [0, {}) s removed; shown t ∈ [{}, {}] s",
+            num(transient, 6),
+            num(transient, 6),
+            num(t_end, 6)
+        )),
+        Some(e) if early => caption.push(format!(
+            "escaped at t = {} s ({}), before the {} s transient ended: the projections show the whole trajectory from t = 0 up to the escape (×), not an attractor",
+            num(e.t, 5),
+            e.reason,
+            num(transient, 6)
+        )),
+        Some(e) => caption.push(format!(
+            "transient t ∈ [0, {}) s removed; escaped at t = {} s ({}): shown up to the escape (×)",
+            num(transient, 6),
+            num(e.t, 5),
+            e.reason
+        )),
+    }
+    let drawing = Portraits {
+        samples: &samples,
+        equilibria: &eq.points,
+        escape: escape.map(|e| (e.t, e.last_state)),
+        caption,
+    };
+    files.push(plot::render_png(
+        job.out,
+        &job.variant_file("fig5.png"),
+        &drawing,
+    )?);
+    files.push(plot::render_svg(
+        job.out,
+        &job.variant_file("fig5.svg"),
+        &drawing,
+    )?);
+
+    let mut summary = serde_json::Map::new();
+    summary.insert("integrator".into(), format!("rk4 h={DT}").into());
+    summary.insert("transient".into(), transient.into());
+    summary.insert("t_end".into(), t_end.into());
+    summary.insert("shown_from".into(), t_from.into());
+    summary.insert("samples".into(), samples.len().into());
+    match traj.outcome {
+        Outcome::Completed => {
+            summary.insert("outcome".into(), "completed".into());
+        }
+        Outcome::Escaped(e) => {
+            summary.insert("outcome".into(), "escaped".into());
+            summary.insert("escape_time".into(), e.t.into());
+            summary.insert("escaped_during_transient".into(), early.into());
+        }
+    }
+    Ok(Produced { files, summary })
+}
+
+/// Split a polyline into the pieces inside the rectangle
+/// `[x0, x1] × [y0, y1]`, cutting each segment at the frame
+/// (Liang–Barsky clipping), so nothing is drawn outside a chart.
+pub fn clip_polyline_2d(
+    points: &[(f64, f64)],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    let mut flush = |cur: &mut Vec<(f64, f64)>| {
+        if cur.len() > 1 {
+            pieces.push(std::mem::take(cur));
+        }
+        cur.clear();
+    };
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        let mut inside = a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite();
+        for (p, q) in [
+            (-dx, a.0 - x0),
+            (dx, x1 - a.0),
+            (-dy, a.1 - y0),
+            (dy, y1 - a.1),
+        ] {
+            if !inside {
+                break;
+            }
+            if p == 0.0 {
+                inside = q >= 0.0;
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+                inside = t0 <= t1;
+            }
+        }
+        if !inside {
+            flush(&mut cur);
+            continue;
+        }
+        let at = |t: f64| {
+            if t == 0.0 {
+                a
+            } else if t == 1.0 {
+                b
+            } else {
+                (a.0 + t * dx, a.1 + t * dy)
+            }
+        };
+        if t0 > 0.0 || cur.is_empty() {
+            flush(&mut cur);
+            cur.push(at(t0));
+        }
+        cur.push(at(t1));
+        if t1 < 1.0 {
+            flush(&mut cur);
+        }
+    }
+    flush(&mut cur);
+    pieces
+}
+
+struct Portraits<'a> {
+    samples: &'a [(f64, [f64; 4])],
+    equilibria: &'a [Equilibrium],
+    /// Escape time and last finite state.
+    escape: Option<(f64, [f64; 4])>,
+    caption: Vec<String>,
+}
+
+impl Drawing for Portraits<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1800, 1400)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let body = plot::draw_caption(
+            root,
+            "Figure 5 — phase portraits: the six 2-D projections",
+            &self.caption,
+        )?;
+        let shown: Vec<&[f64; 4]> = self
+            .samples
+            .iter()
+            .map(|(_, x)| x)
+            .filter(|x| x.iter().map(|v| v * v).sum::<f64>() <= DISPLAY_NORM.powi(2))
+            .collect();
+        let range = |k: usize| {
+            plot::padded_range(
+                shown
+                    .iter()
+                    .map(|x| x[k])
+                    .chain(self.equilibria.iter().map(|e| e.x[k])),
+                0.1,
+            )
+        };
+        let panels = body.split_evenly((2, 3));
+        for (n, (&(i, j), panel)) in PAIRS.iter().zip(panels.iter()).enumerate() {
+            let (rx, ry) = (range(i), range(j));
+            let letter = (b'a' + n as u8) as char;
+            let mut chart = ChartBuilder::on(panel)
+                .margin(10)
+                .margin_right(20)
+                .caption(
+                    format!("({letter}) {}–{}", STATES[i].0, STATES[j].0),
+                    (FONT, 20),
+                )
+                .x_label_area_size(44)
+                .y_label_area_size(64)
+                .build_cartesian_2d(rx.0..rx.1, ry.0..ry.1)?;
+            chart
+                .configure_mesh()
+                .x_label_formatter(&|v| plot::tick(*v))
+                .y_label_formatter(&|v| plot::tick(*v))
+                .light_line_style(RGBColor(238, 238, 238))
+                .x_desc(format!("{} ({})", STATES[i].0, STATES[i].1))
+                .y_desc(format!("{} ({})", STATES[j].0, STATES[j].1))
+                .label_style((FONT, 14))
+                .axis_desc_style((FONT, 16))
+                .draw()?;
+            let pts: Vec<(f64, f64)> = self.samples.iter().map(|(_, x)| (x[i], x[j])).collect();
+            let color = PALETTE[0];
+            for piece in clip_polyline_2d(&pts, rx, ry) {
+                chart.draw_series(LineSeries::new(piece, color.stroke_width(1)))?;
+            }
+            // equilibria that coincide in this projection share one marker
+            let mut marks: Vec<((f64, f64), Vec<String>)> = Vec::new();
+            for e in self.equilibria {
+                let (x, y) = (e.x[i], e.x[j]);
+                let label = e.label.replace('-', "−");
+                match marks
+                    .iter_mut()
+                    .find(|(p, _)| (p.0 - x).abs() < 1e-12 && (p.1 - y).abs() < 1e-12)
+                {
+                    Some((_, labels)) => labels.push(label),
+                    None => marks.push(((x, y), vec![label])),
+                }
+            }
+            for ((x, y), labels) in marks {
+                if !((rx.0..=rx.1).contains(&x) && (ry.0..=ry.1).contains(&y)) {
+                    continue;
+                }
+                chart.draw_series(std::iter::once(Circle::new(
+                    (x, y),
+                    6,
+                    BLACK.stroke_width(2),
+                )))?;
+                chart.draw_series(std::iter::once(Circle::new((x, y), 4, WHITE.filled())))?;
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at((x, y))
+                        + Text::new(
+                            labels.join(", "),
+                            (8, -24),
+                            (FONT, 17).into_font().style(FontStyle::Bold),
+                        ),
+                ))?;
+            }
+            if let Some((_, x)) = self.escape {
+                let (ex, ey) = (x[i].clamp(rx.0, rx.1), x[j].clamp(ry.0, ry.1));
+                chart.draw_series(std::iter::once(Cross::new(
+                    (ex, ey),
+                    8,
+                    ESCAPE_COLOR.stroke_width(3),
+                )))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::Output;
+    use crate::registry::Progress;
+    use model::{Params, Variant};
+    use std::sync::atomic::AtomicBool;
+
+    #[test]
+    fn an_early_escape_is_shown_from_t0_and_a_bounded_run_after_the_transient() {
+        let root = std::env::temp_dir().join(format!("fig5-test-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let out = Output::new(&root);
+        let progress = Progress::hidden();
+        let cancel = AtomicBool::new(false);
+        let (transient, record, _) = horizon(Quality::Quick);
+        for variant in [Variant::Printed, Variant::DoubleWell] {
+            let job = Job {
+                params: Params::default(),
+                variant,
+                variants: &[variant],
+                quality: Quality::Quick,
+                out: &out,
+                progress: &progress,
+                cancel: &cancel,
+            };
+            let made = run(&job).unwrap();
+            assert_eq!(made.files.len(), 3);
+            let csv = std::fs::read_to_string(root.join(variant.name()).join("fig5.csv")).unwrap();
+            let times: Vec<f64> = csv
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').next().unwrap().parse().unwrap())
+                .collect();
+            assert!(!csv.contains("NaN"));
+            match variant {
+                // the printed model escapes at t ≈ 8.5, inside the transient
+                Variant::Printed => {
+                    assert_eq!(made.summary["outcome"], "escaped");
+                    assert_eq!(made.summary["escaped_during_transient"], true);
+                    assert_eq!(times[0], 0.0);
+                    assert!(*times.last().unwrap() < transient);
+                }
+                _ => {
+                    assert_eq!(made.summary["outcome"], "completed");
+                    assert!((times[0] - transient).abs() < 1e-9);
+                    assert!((times.last().unwrap() - (transient + record)).abs() < 1e-9);
+                }
+            }
+        }
+        std::fs::remove_dir_all(root).unwrap();
+    }
+
+    #[test]
+    fn clipping_cuts_at_every_edge() {
+        let pts = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 0.5), (-0.5, -3.0)];
+        let pieces = clip_polyline_2d(&pts, (-1.0, 1.0), (-1.0, 1.0));
+        assert_eq!(pieces.len(), 2, "{pieces:?}");
+        assert_eq!(pieces[0], vec![(0.0, 0.0), (1.0, 0.0)]);
+        // (2, 2) → (0, 0.5) crosses x = 1 at y = 1.25, still outside, and
+        // enters through y = 1 at x = 2/3
+        let p1 = &pieces[1];
+        assert!((p1[0].0 - 2.0 / 3.0).abs() < 1e-12 && (p1[0].1 - 1.0).abs() < 1e-12);
+        assert_eq!(p1[1], (0.0, 0.5));
+        let last = p1[2];
+        // (0, 0.5) → (−0.5, −3) leaves through y = −1 at x = −0.5·1.5/3.5
+        assert!((last.1 + 1.0).abs() < 1e-12 && (last.0 + 0.75 / 3.5).abs() < 1e-12);
+        // non-finite points break the line; a fully outside segment is dropped
+        assert!(clip_polyline_2d(&[(5.0, 5.0), (6.0, 6.0)], (0.0, 1.0), (0.0, 1.0)).is_empty());
+        assert!(
+            clip_polyline_2d(&[(0.0, 0.0), (f64::NAN, 0.5)], (0.0, 1.0), (0.0, 1.0)).is_empty()
+        );
+    }
+}

@@ -1,0 +1,595 @@
+//! Figure 8: bifurcation diagrams — the local maxima of θ versus the
+//! forcing amplitude F ∈ [0, 1], the forcing frequency ω ∈ [0.5, 2], the
+//! slosh-to-pitch coupling Kc ∈ [0, 1.5] and the slosh damping
+//! cs ∈ [0, 0.3], every other parameter as given (Table 1 by default).
+//!
+//! Each panel is computed three times with [`analysis::bifurcation`]:
+//! from the stated initial condition at every value (`fresh`, grey), and by
+//! forward and backward continuation (each value starts from the previous
+//! value's end state; blue and orange), so coexisting attractors and
+//! hysteresis show up as disagreement between the colours instead of
+//! depending on how the sweep happened to be run. Each value is labelled
+//! from its stroboscopic section (periodic with period n, aperiodic) or as
+//! escaped; escaped values have no points and are marked by red ticks in a
+//! strip below the data, one row per sweep kind.
+//!
+//! Files: `<variant>/fig8.png` (PNG only: pixel markers; an SVG of 10⁶
+//! points would be ~90 MB), `fig8.csv` — one row per parameter value and
+//! sweep kind: parameter, value, sweep, start, label, period, escape time,
+//! transient, return distance, number and range of maxima (committed) — and
+//! `fig8_points.csv`, every plotted maximum (parameter, value, sweep,
+//! theta_max; large, regenerated, git-ignored).
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use analysis::{
+    bifurcation, linspace, BifurcationError, BifurcationOptions, EscapeBound, Orbit, OrbitLabel,
+    OrbitOptions, StartPolicy, SweepControl,
+};
+use model::{FuelSlosh, Params, ESCAPE_RADIUS};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rayon::prelude::*;
+
+use crate::csv::Csv;
+use crate::error::FigureError;
+use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::registry::{Job, Produced, Quality};
+
+/// Registry description.
+pub const REPRODUCES: &str = "Figure 8: bifurcation diagrams, maxima of θ versus F, ω, Kc, cs (fresh starts and forward/backward continuation)";
+
+/// The swept parameters: JSON name and range.
+pub const PANELS: [(&str, f64, f64); 4] = [
+    ("f", 0.0, 1.0),
+    ("omega", 0.5, 2.0),
+    ("k_c", 0.0, 1.5),
+    ("c_s", 0.0, 0.3),
+];
+
+/// Largest RK4 step; the step used is `T/⌈T/DT⌉` for the forcing period T.
+pub const DT: f64 = 0.01;
+
+/// Resolution of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Parameter values per panel.
+    pub values: usize,
+    /// Transient of a value started from the initial condition (s).
+    pub transient: f64,
+    /// Transient of a value continued from the previous value's end state.
+    pub continued_transient: f64,
+    /// Recording window (s).
+    pub record: f64,
+}
+
+/// The settings of a quality.
+pub fn settings(quality: Quality) -> Settings {
+    match quality {
+        Quality::Quick => Settings {
+            values: 80,
+            transient: 300.0,
+            continued_transient: 100.0,
+            record: 100.0,
+        },
+        Quality::Publication => Settings {
+            values: 1000,
+            transient: 1000.0,
+            continued_transient: 200.0,
+            record: 300.0,
+        },
+    }
+}
+
+/// One panel's three sweeps, in [`StartPolicy::ALL`] order.
+struct Panel {
+    name: &'static str,
+    values: Vec<f64>,
+    sweeps: Vec<Vec<Orbit<4>>>,
+}
+
+fn sweep_error(e: BifurcationError) -> FigureError {
+    match e {
+        BifurcationError::Cancelled => FigureError::Cancelled,
+        BifurcationError::Options(a) | BifurcationError::AtValue { error: a, .. } => {
+            FigureError::Analysis(a)
+        }
+    }
+}
+
+fn symbol_unit(name: &str) -> (&'static str, &'static str) {
+    model::field(name).map_or(("?", ""), |f| (f.symbol, f.unit))
+}
+
+/// Compute the 12 sweeps, write the CSVs and the PNG.
+///
+/// # Errors
+/// An invalid swept parameter value (e.g. a `--params` file that makes
+/// one invalid), cancellation, file and plotting errors, naming the file.
+pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let p = job.params;
+    let s = settings(job.quality);
+    // validate every swept value before computing anything
+    let mut axes = Vec::new();
+    for (name, a, b) in PANELS {
+        let values = linspace(a, b, s.values);
+        for &v in &values {
+            p.with(name, v)?;
+        }
+        let field = model::field(name).ok_or_else(|| {
+            FigureError::Params(model::ParamsError::UnknownField { field: name.into() })
+        })?;
+        axes.push((name, field, values));
+    }
+    let orbit_defaults = OrbitOptions::default();
+    let opts = |start| BifurcationOptions {
+        orbit: OrbitOptions {
+            component: 0,
+            dt: DT,
+            transient: s.transient,
+            record: s.record,
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+            ..Default::default()
+        },
+        start,
+        continued_transient: Some(s.continued_transient),
+    };
+    let x0 = p.initial_state();
+    let variant = job.variant;
+
+    let bar = job.progress.bar(
+        (PANELS.len() * StartPolicy::ALL.len() * s.values) as u64,
+        &format!("fig8 {}", variant.name()),
+    );
+    let tick = || bar.inc(1);
+    let ctl = SweepControl {
+        cancel: Some(job.cancel),
+        on_progress: Some(&tick),
+    };
+    // 4 panels × 3 policies; fresh sweeps are parallel inside, continuations
+    // sequential, so running all 12 on the pool keeps every core busy.
+    // Results depend only on the inputs, never on the scheduling.
+    let tasks: Vec<(usize, StartPolicy)> = (0..axes.len())
+        .flat_map(|i| StartPolicy::ALL.map(|st| (i, st)))
+        .collect();
+    let results: Vec<Result<Vec<Orbit<4>>, BifurcationError>> = tasks
+        .par_iter()
+        .map(|&(i, start)| {
+            let (_, field, values) = &axes[i];
+            let set = field.set;
+            let make = |v: f64| {
+                let mut q: Params = p;
+                set(&mut q, v);
+                FuelSlosh::new(&q, variant)
+            };
+            bifurcation(values, make, x0, &opts(start), &ctl)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut results = results.into_iter();
+    let mut panels = Vec::new();
+    for (name, _, values) in axes {
+        let sweeps = StartPolicy::ALL
+            .iter()
+            .map(|_| {
+                results
+                    .next()
+                    .unwrap_or(Err(BifurcationError::Cancelled))
+                    .map_err(sweep_error)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        panels.push(Panel {
+            name,
+            values,
+            sweeps,
+        });
+    }
+    job.check_cancelled()?;
+
+    let mut files = vec![job.out.write(
+        &job.variant_file("fig8.csv"),
+        summary_csv(&panels).as_bytes(),
+    )?];
+    files.push(write_points(job, &panels)?);
+
+    let grid_h = panels
+        .first()
+        .and_then(|pn| pn.sweeps.first())
+        .and_then(|sw| sw.first())
+        .map(|o| o.grid.h);
+    let spec = variant.spec();
+    let caption = vec![
+        format!("variant `{}`: {}", spec.name, spec.summary),
+        format!(
+            "{};  each panel sweeps one parameter, the others as listed",
+            plot::params_caption(&p)
+        ),
+        format!(
+            "local maxima of θ in the recording window, located by cubic Hermite interpolation between RK4 steps; h = T/⌈T/{DT}⌉ for the forcing period T = 2π/ω{}; {} values per panel",
+            grid_h.map_or(String::new(), |h| format!(" (h = {} s at ω = {})", num(h, 6), num(p.omega, 6))),
+            s.values
+        ),
+        format!(
+            "grey, fresh: every value from {}, transient {} s, recording {} s (both rounded up to whole forcing periods)",
+            plot::initial_caption(&x0),
+            num(s.transient, 6),
+            num(s.record, 6)
+        ),
+        format!(
+            "blue / orange, forward / backward continuation: each value from the previous value's end state; transient shortened to {} s since it starts on (next to) an attractor — the first value and any value after an escape start from x(0) with the full transient",
+            num(s.continued_transient, 6)
+        ),
+        format!(
+            "label per value from the stroboscopic section (period n ≤ {} if every section point returns within {} relative after n forcing periods, else aperiodic); escaped (|x| > {ESCAPE_RADIUS}): no points, red ticks in a strip below the data (rows: fresh, forward, backward)",
+            orbit_defaults.max_period,
+            num(orbit_defaults.period_tol, 3)
+        ),
+    ];
+    let drawing = Diagram {
+        panels: &panels,
+        caption,
+    };
+    files.push(plot::render_png(
+        job.out,
+        &job.variant_file("fig8.png"),
+        &drawing,
+    )?);
+
+    let mut summary = serde_json::Map::new();
+    summary.insert("integrator".into(), format!("rk4 h<={DT}").into());
+    summary.insert("values_per_panel".into(), s.values.into());
+    summary.insert("transient".into(), s.transient.into());
+    summary.insert("continued_transient".into(), s.continued_transient.into());
+    summary.insert("record".into(), s.record.into());
+    let mut labels = serde_json::Map::new();
+    for pn in &panels {
+        let mut per = serde_json::Map::new();
+        for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
+            per.insert(start.name().into(), counts(sw));
+        }
+        labels.insert(pn.name.into(), per.into());
+    }
+    summary.insert("labels".into(), labels.into());
+    let points: usize = panels
+        .iter()
+        .flat_map(|pn| pn.sweeps.iter().flatten())
+        .map(|o| o.maxima.len())
+        .sum();
+    summary.insert("points".into(), points.into());
+    Ok(Produced { files, summary })
+}
+
+/// `{"periodic": n, "aperiodic": n, "escaped": n, "periods": {"1": n, …}}`.
+fn counts(sweep: &[Orbit<4>]) -> serde_json::Value {
+    let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut periods: BTreeMap<usize, usize> = BTreeMap::new();
+    for o in sweep {
+        *kinds.entry(o.label.name()).or_default() += 1;
+        if let Some(n) = o.label.period() {
+            *periods.entry(n).or_default() += 1;
+        }
+    }
+    let mut m = serde_json::Map::new();
+    for k in ["periodic", "aperiodic", "escaped"] {
+        m.insert(k.into(), kinds.get(k).copied().unwrap_or(0).into());
+    }
+    let periods: serde_json::Map<String, serde_json::Value> = periods
+        .into_iter()
+        .map(|(n, c)| (n.to_string(), c.into()))
+        .collect();
+    m.insert("periods".into(), periods.into());
+    m.into()
+}
+
+fn label_counts_text(sweep: &[Orbit<4>]) -> String {
+    let (mut per, mut ap, mut esc) = (0, 0, 0);
+    for o in sweep {
+        match o.label {
+            OrbitLabel::Periodic { .. } => per += 1,
+            OrbitLabel::Escaped { .. } => esc += 1,
+            _ => ap += 1,
+        }
+    }
+    format!("{per}/{ap}/{esc}")
+}
+
+fn summary_csv(panels: &[Panel]) -> String {
+    let mut csv = Csv::new(&[
+        "parameter",
+        "value",
+        "sweep",
+        "start",
+        "label",
+        "period",
+        "escape_time",
+        "transient",
+        "return_distance",
+        "n_maxima",
+        "maxima_min",
+        "maxima_max",
+    ]);
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    for pn in panels {
+        for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
+            for (v, o) in pn.values.iter().zip(sw) {
+                let range = o.maxima_range();
+                let escape = match o.label {
+                    OrbitLabel::Escaped { t } => Some(t),
+                    _ => None,
+                };
+                csv.row_cells(&[
+                    pn.name.to_string(),
+                    v.to_string(),
+                    start.name().to_string(),
+                    if o.continued { "previous" } else { "x0" }.to_string(),
+                    o.label.name().to_string(),
+                    o.label.period().map_or(String::new(), |n| n.to_string()),
+                    opt(escape),
+                    o.grid.transient_time().to_string(),
+                    o.return_distance
+                        .map_or(String::new(), |d| format!("{d:.3e}")),
+                    o.maxima.len().to_string(),
+                    opt(range.map(|r| r.0)),
+                    opt(range.map(|r| r.1)),
+                ]);
+            }
+        }
+    }
+    csv.into_string()
+}
+
+/// `fig8_points.csv`, streamed (it has ~10⁶ rows at publication resolution).
+fn write_points(job: &Job<'_>, panels: &[Panel]) -> Result<String, FigureError> {
+    let rel = job.variant_file("fig8_points.csv");
+    let dest = job.out.path(&rel);
+    job.out.write_with(&rel, |tmp| {
+        let io = |source| FigureError::Io {
+            path: dest.clone(),
+            source,
+        };
+        let file = std::fs::File::create(tmp).map_err(io)?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        writeln!(w, "parameter,value,sweep,theta_max").map_err(io)?;
+        for pn in panels {
+            for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
+                for (v, o) in pn.values.iter().zip(sw) {
+                    for m in &o.maxima {
+                        writeln!(w, "{},{v},{},{}", pn.name, start.name(), m.value).map_err(io)?;
+                    }
+                }
+            }
+        }
+        w.flush().map_err(io)
+    })
+}
+
+/// Colours of the sweep kinds: fresh, forward, backward.
+const SWEEP_COLORS: [RGBColor; 3] = [RGBColor(90, 90, 90), PALETTE[0], PALETTE[1]];
+
+struct Diagram<'a> {
+    panels: &'a [Panel],
+    caption: Vec<String>,
+}
+
+impl Drawing for Diagram<'_> {
+    fn size(&self) -> (u32, u32) {
+        (2000, 1800)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let body = plot::draw_caption(
+            root,
+            "Figure 8 — bifurcation diagrams: local maxima of θ",
+            &self.caption,
+        )?;
+        let areas = body.split_evenly((2, 2));
+        for (k, (pn, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
+            draw_panel(pn, k, area)?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(pn: &Panel, k: usize, area: &DrawingArea<DB, Shift>) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let (symbol, unit) = symbol_unit(pn.name);
+    let letter = (b'a' + k as u8) as char;
+    let (head, plot_area) = area.split_vertically(50);
+    head.draw(&Text::new(
+        format!("({letter}) maxima of θ versus {symbol}"),
+        (16, 6),
+        (FONT, 20).into_font(),
+    ))?;
+    let counts: Vec<String> = StartPolicy::ALL
+        .iter()
+        .zip(&pn.sweeps)
+        .map(|(st, sw)| format!("{} {}", st.name(), label_counts_text(sw)))
+        .collect();
+    head.draw(&Text::new(
+        format!("periodic/aperiodic/escaped values: {}", counts.join(", ")),
+        (16, 30),
+        (FONT, 15).into_font(),
+    ))?;
+
+    let (x_lo, x_hi) = (
+        pn.values.first().copied().unwrap_or(0.0),
+        pn.values.last().copied().unwrap_or(1.0),
+    );
+    let (lo, hi) = plot::padded_range(
+        pn.sweeps
+            .iter()
+            .flatten()
+            .flat_map(|o| o.maxima.iter().map(|m| m.value)),
+        0.04,
+    );
+    let span = hi - lo;
+    // the escape strip below the data, three rows, if anything escaped
+    let escaped_any = pn.sweeps.iter().flatten().any(|o| o.label.is_escaped());
+    let strip = if escaped_any { 0.14 * span } else { 0.0 };
+    let y_lo = lo - strip;
+    let row_y = |r: usize| lo - strip * (r as f64 + 0.5) / 3.0;
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(10)
+        .margin_right(24)
+        .x_label_area_size(48)
+        .y_label_area_size(72)
+        .build_cartesian_2d(x_lo..x_hi, y_lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_label_formatter(&|v| plot::tick(*v))
+        .y_label_formatter(&|v| {
+            if *v < lo {
+                String::new()
+            } else {
+                plot::tick(*v)
+            }
+        })
+        .light_line_style(RGBColor(240, 240, 240))
+        .x_desc(format!("{symbol} ({unit})"))
+        .y_desc("θ at local maxima (rad)")
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .draw()?;
+
+    let names = [
+        "fresh start",
+        "forward continuation",
+        "backward continuation",
+    ];
+    for (r, (sw, color)) in pn.sweeps.iter().zip(SWEEP_COLORS).enumerate() {
+        let style = if r == 2 {
+            color.mix(0.7)
+        } else {
+            color.mix(1.0)
+        };
+        let pts = pn.values.iter().zip(sw).flat_map(|(&v, o)| {
+            o.maxima
+                .iter()
+                .map(move |m| Pixel::new((v, m.value), style))
+        });
+        chart
+            .draw_series(pts)?
+            .label(names[r])
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], color.filled()));
+    }
+    if escaped_any {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x_lo, lo), (x_hi, lo)],
+            BLACK.mix(0.4).stroke_width(1),
+        )))?;
+        // escape ticks, one row per sweep kind
+        let half_row = strip / 6.0 * 0.8;
+        for (r, sw) in pn.sweeps.iter().enumerate() {
+            let y = row_y(r);
+            let ticks = pn
+                .values
+                .iter()
+                .zip(sw)
+                .filter(|(_, o)| o.label.is_escaped())
+                .map(|(&v, _)| {
+                    PathElement::new(
+                        vec![(v, y - half_row), (v, y + half_row)],
+                        ESCAPE_COLOR.stroke_width(1),
+                    )
+                });
+            chart.draw_series(ticks)?;
+            chart.draw_series(std::iter::once(Text::new(
+                ["fresh", "fwd", "bwd"][r],
+                (x_lo + 0.005 * (x_hi - x_lo), y + half_row),
+                (FONT, 12).into_font().color(&BLACK.mix(0.6)),
+            )))?;
+        }
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label(format!("escaped (|x| > {ESCAPE_RADIUS})"))
+            .legend(|(x, y)| {
+                PathElement::new(
+                    vec![(x + 5, y - 6), (x + 5, y + 6)],
+                    ESCAPE_COLOR.stroke_width(2),
+                )
+            });
+    }
+    if pn.sweeps.iter().flatten().all(|o| o.maxima.is_empty()) {
+        chart.draw_series(std::iter::once(Text::new(
+            "no bounded value: nothing to plot",
+            (x_lo + 0.3 * (x_hi - x_lo), lo + 0.5 * span),
+            (FONT, 18).into_font(),
+        )))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 14))
+        .draw()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::Output;
+    use crate::registry::Progress;
+    use std::sync::atomic::AtomicBool;
+
+    #[test]
+    fn quick_run_writes_summary_points_and_png() {
+        let root = std::env::temp_dir().join(format!("fig8-test-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let out = Output::new(&root);
+        let progress = Progress::hidden();
+        let cancel = AtomicBool::new(false);
+        let job = Job {
+            params: Params::default(),
+            variant: model::Variant::Printed,
+            variants: &[model::Variant::Printed],
+            quality: Quality::Quick,
+            out: &out,
+            progress: &progress,
+            cancel: &cancel,
+        };
+        let made = run(&job).unwrap();
+        assert_eq!(
+            made.files,
+            [
+                "printed/fig8.csv",
+                "printed/fig8_points.csv",
+                "printed/fig8.png"
+            ]
+        );
+        let summary = std::fs::read_to_string(root.join("printed/fig8.csv")).unwrap();
+        let rows: Vec<&str> = summary.lines().collect();
+        assert_eq!(rows.len(), 1 + 4 * 3 * settings(Quality::Quick).values);
+        // escaped rows carry their time and no maxima; nothing is NaN
+        let mut escaped = 0;
+        for r in &rows[1..] {
+            let c: Vec<&str> = r.split(',').collect();
+            assert_eq!(c.len(), 12, "{r}");
+            assert!(!r.contains("NaN") && !r.contains("inf"), "{r}");
+            if c[4] == "escaped" {
+                escaped += 1;
+                assert!(c[6].parse::<f64>().unwrap() > 0.0);
+                assert_eq!(c[9], "0");
+            }
+        }
+        assert!(escaped > 0, "the printed model escapes somewhere");
+        let points = std::fs::read_to_string(root.join("printed/fig8_points.csv")).unwrap();
+        assert_eq!(
+            points.lines().next(),
+            Some("parameter,value,sweep,theta_max")
+        );
+        assert!(points.lines().count() > 100);
+        // cancelled: an error, and no further files
+        cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+        assert!(matches!(run(&job), Err(FigureError::Cancelled)));
+        std::fs::remove_dir_all(root).unwrap();
+    }
+}
