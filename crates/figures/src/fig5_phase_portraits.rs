@@ -41,7 +41,7 @@ pub const DISPLAY_NORM: f64 = 10.0;
 pub fn horizon(quality: Quality) -> (f64, f64, usize) {
     match quality {
         Quality::Quick => (50.0, 100.0, 5),
-        Quality::Publication => (200.0, 1000.0, 10),
+        Quality::Publication => (200.0, 300.0, 5),
     }
 }
 
@@ -329,11 +329,15 @@ impl Drawing for Portraits<'_> {
                     BLACK.stroke_width(2),
                 )))?;
                 chart.draw_series(std::iter::once(Circle::new((x, y), 4, WHITE.filled())))?;
+                let text = labels.join(", ");
+                // a light box keeps the label readable over a dense attractor
+                let width = 11 * text.chars().count() as i32 + 8;
                 chart.draw_series(std::iter::once(
                     EmptyElement::at((x, y))
+                        + Rectangle::new([(6, -27), (6 + width, -5)], WHITE.mix(0.8).filled())
                         + Text::new(
-                            labels.join(", "),
-                            (8, -24),
+                            text,
+                            (10, -25),
                             (FONT, 17).into_font().style(FontStyle::Bold),
                         ),
                 ))?;

@@ -500,11 +500,16 @@ where
                     )
                 });
             chart.draw_series(ticks)?;
-            chart.draw_series(std::iter::once(Text::new(
-                ["fresh", "fwd", "bwd"][r],
-                (x_lo + 0.005 * (x_hi - x_lo), y + half_row),
-                (FONT, 12).into_font().color(&BLACK.mix(0.6)),
-            )))?;
+            // row name on a light box, readable over a solid run of ticks
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((x_lo, y))
+                    + Rectangle::new([(3, -8), (40, 7)], WHITE.mix(0.85).filled())
+                    + Text::new(
+                        ["fresh", "fwd", "bwd"][r],
+                        (6, -7),
+                        (FONT, 12).into_font().color(&BLACK),
+                    ),
+            ))?;
         }
         chart
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
