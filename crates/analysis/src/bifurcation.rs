@@ -196,6 +196,17 @@ pub fn orbit_grid<S: OdeSystem<N> + ?Sized, const N: usize>(
     // whole periods: a relative slack keeps 1000.0000000001 periods from
     // becoming 1001 through rounding in the division
     let whole = |time: f64, unit: f64| -> u64 { (time / unit * (1.0 - 1e-12)).ceil() as u64 };
+    // a window too long to count in steps is a bad option, not an overflow
+    let steps = |option: &'static str, value: f64, periods: u64, m: u64| {
+        periods
+            .checked_mul(m)
+            .filter(|&n| n < 1 << 53)
+            .ok_or(AnalysisError::InvalidOption {
+                option,
+                value,
+                requirement: "at most 2^53 steps",
+            })
+    };
     Ok(match period {
         Some(t) => {
             let m = whole(t, opts.dt).max(1);
@@ -204,16 +215,26 @@ pub fn orbit_grid<S: OdeSystem<N> + ?Sized, const N: usize>(
                 h,
                 period: Some(t),
                 steps_per_period: Some(m),
-                transient_steps: whole(opts.transient, t) * m,
-                record_steps: whole(opts.record, t).max(1) * m,
+                transient_steps: steps("transient", opts.transient, whole(opts.transient, t), m)?,
+                record_steps: steps("record", opts.record, whole(opts.record, t).max(1), m)?,
             }
         }
         None => OrbitGrid {
             h: opts.dt,
             period: None,
             steps_per_period: None,
-            transient_steps: (opts.transient / opts.dt).round() as u64,
-            record_steps: ((opts.record / opts.dt).round() as u64).max(1),
+            transient_steps: steps(
+                "transient",
+                opts.transient,
+                (opts.transient / opts.dt).round() as u64,
+                1,
+            )?,
+            record_steps: steps(
+                "record",
+                opts.record,
+                ((opts.record / opts.dt).round() as u64).max(1),
+                1,
+            )?,
         },
     })
 }
@@ -891,5 +912,21 @@ mod tests {
         .validate(2)
         .unwrap_err();
         assert!(e.to_string().contains("transient"), "{e}");
+        let long = OrbitOptions {
+            record: 1e300,
+            ..Default::default()
+        };
+        let e = orbit_grid(&Oscillator, &long).unwrap_err();
+        assert!(e.to_string().contains("record"), "{e}");
+    }
+
+    struct Oscillator;
+    impl OdeSystem<2> for Oscillator {
+        fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
+            [x[1], -x[0]]
+        }
+        fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
+            [[0.0, 1.0], [-1.0, 0.0]]
+        }
     }
 }
