@@ -22,6 +22,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod bifurcation;
 mod divergence;
 mod dopri5;
 mod eigen;
@@ -36,6 +37,10 @@ mod system;
 mod trajectory;
 mod vector;
 
+pub use bifurcation::{
+    bifurcation, detect_period, label_runs, locate_maximum, orbit, orbit_grid, BifurcationError,
+    BifurcationOptions, LabelRun, Maximum, Orbit, OrbitGrid, OrbitLabel, OrbitOptions, StartPolicy,
+};
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options};
 pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};

@@ -157,6 +157,18 @@ pub const FIGURES: &[FigureSpec] = &[
         scope: Scope::PerVariant,
         run: crate::fig4_time_series::run,
     },
+    FigureSpec {
+        id: "fig5",
+        reproduces: crate::fig5_phase_portraits::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig5_phase_portraits::run,
+    },
+    FigureSpec {
+        id: "fig8",
+        reproduces: crate::fig8_bifurcation::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig8_bifurcation::run,
+    },
 ];
 
 /// Look an entry up by id.
