@@ -26,6 +26,9 @@ mod dopri5;
 mod error;
 mod escape;
 mod finite_difference;
+pub mod kaplan_yorke;
+pub mod lyapunov;
+pub mod qr;
 mod rk4;
 mod sweep;
 mod system;
@@ -36,6 +39,12 @@ pub use dopri5::{dopri5, Dopri5Options};
 pub use error::AnalysisError;
 pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};
 pub use finite_difference::{jacobian_error, jacobian_fd};
+pub use kaplan_yorke::kaplan_yorke_dimension;
+pub use lyapunov::{
+    lyapunov_spectrum, lyapunov_spectrum_extended, HistoryPoint, InitialBasis, LyapunovOptions,
+    LyapunovOutcome, LyapunovSpectrum, TangentStepper,
+};
+pub use qr::qr_mgs;
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
 pub use sweep::{continuation, linspace, sweep, Cancelled, Direction, SweepControl};
 pub use system::OdeSystem;
