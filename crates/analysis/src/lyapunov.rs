@@ -437,13 +437,28 @@ impl<S: OdeSystem<N>, const N: usize, const M: usize> TangentStepper<S, N, M> {
 
     /// Re-orthonormalise the tangent vectors (modified Gram–Schmidt);
     /// returns the diagonal of `R` (growth factors; entries `k..M` are 0).
+    ///
+    /// Components below `1e-150` in magnitude are then set to zero. A unit
+    /// vector carries no information at that level, but such components
+    /// arise — and decay on into subnormal numbers, whose arithmetic is
+    /// ~100× slower — whenever a Gram–Schmidt vector converges into an
+    /// invariant subspace (e.g. the leading vectors of a chaotic autonomous
+    /// extension, whose phase components decay like `exp(−λ2 t)`).
     #[inline(always)]
     pub fn reorthonormalise(&mut self) -> [f64; M] {
-        if self.k == M {
+        let r = if self.k == M {
             orthonormalise_columns(&mut self.v, M)
         } else {
             orthonormalise_columns(&mut self.v, self.k)
+        };
+        for row in self.v.iter_mut() {
+            for c in row.iter_mut() {
+                if c.abs() < 1e-150 {
+                    *c = 0.0;
+                }
+            }
         }
+        r
     }
 
     /// `steps` RK4 steps, checking the escape bound after each, then a

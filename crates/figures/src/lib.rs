@@ -9,14 +9,20 @@
 //! | id | module | reproduces |
 //! |---|---|---|
 //! | `fig4` | [`fig4_time_series`] | Figure 4, time series |
+//! | `fig6` | [`fig6_sensitivity`] | Figure 6, sensitivity to initial conditions |
+//! | `fig7` | [`fig7_lyapunov_sweeps`] | Figure 7, Lyapunov spectrum versus parameters |
+//! | `lyapunov` | [`table_lyapunov`] | Lyapunov spectra and Kaplan–Yorke dimension, every variant |
 #![warn(missing_docs)]
 
 pub mod csv;
 mod error;
 pub mod fig4_time_series;
+pub mod fig6_sensitivity;
+pub mod fig7_lyapunov_sweeps;
 mod output;
 pub mod plot;
 mod registry;
+pub mod table_lyapunov;
 
 pub use error::FigureError;
 pub use output::{Output, TEMP_PREFIX};

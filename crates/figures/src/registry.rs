@@ -141,12 +141,32 @@ pub struct FigureSpec {
 }
 
 /// Everything `cargo xtask figures` makes, in order.
-pub const FIGURES: &[FigureSpec] = &[FigureSpec {
-    id: "fig4",
-    reproduces: crate::fig4_time_series::REPRODUCES,
-    scope: Scope::PerVariant,
-    run: crate::fig4_time_series::run,
-}];
+pub const FIGURES: &[FigureSpec] = &[
+    FigureSpec {
+        id: "fig4",
+        reproduces: crate::fig4_time_series::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig4_time_series::run,
+    },
+    FigureSpec {
+        id: "fig6",
+        reproduces: crate::fig6_sensitivity::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig6_sensitivity::run,
+    },
+    FigureSpec {
+        id: "fig7",
+        reproduces: crate::fig7_lyapunov_sweeps::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig7_lyapunov_sweeps::run,
+    },
+    FigureSpec {
+        id: "lyapunov",
+        reproduces: crate::table_lyapunov::REPRODUCES,
+        scope: Scope::AllVariants,
+        run: crate::table_lyapunov::run,
+    },
+];
 
 /// Look an entry up by id.
 pub fn figure(id: &str) -> Option<&'static FigureSpec> {

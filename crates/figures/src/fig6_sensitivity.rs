@@ -1,0 +1,461 @@
+//! Figure 6: sensitive dependence on initial conditions — two trajectories
+//! from `x1(0) = [0.05, 0, 0.2, 0]` and `x2(0) = x1(0) + [1e-6, 0, 0, 0]`
+//! at the Table 1 parameters.
+//!
+//! **Initial condition.** The paper states `φ0 = 0.02` after Table 1, but
+//! Figure 6 and its caption use `x1(0) = [0.05, 0, 0.2, 0]` (`φ0 = 0.2`).
+//! This figure uses the Fig. 6 condition ([`X1`]) whatever `--params` sets
+//! for the initial condition, and its caption says so.
+//!
+//! Panel (a): `θ(t)` of both trajectories. Panel (b): `log10 d(t)` with
+//! `d = ‖x1 − x2‖` (Euclidean, all four states), the least-squares line of
+//! `ln d` against `t` over the growth phase (from `t = 0` until `d` first
+//! reaches [`D_FIT_END`]), and, beside the fitted rate, the largest
+//! Lyapunov exponent λ1 computed by the Benettin algorithm from `x1(0)`
+//! (settings of [`crate::table_lyapunov::options`]).
+//!
+//! Files: `<variant>/fig6.png`, `fig6.svg`, and `fig6.csv`
+//! (`t, theta1, q1, phi1, psi1, theta2, q2, phi2, psi2, distance,
+//! log10_distance`). If either trajectory escapes (the printed model does,
+//! at t ≈ 8.4), the curves end at the last common finite sample, the
+//! escape is marked, and no growth rate or λ1 is reported: there is no
+//! bounded growth phase to fit.
+
+use analysis::{lyapunov_spectrum, rk4, EscapeBound, LyapunovOptions, LyapunovOutcome};
+use analysis::{Rk4Options, Trajectory};
+use model::{FuelSlosh, ESCAPE_RADIUS};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::csv::Csv;
+use crate::error::FigureError;
+use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::registry::{Job, Produced, Quality};
+use crate::table_lyapunov;
+
+/// Registry description.
+pub const REPRODUCES: &str =
+    "Figure 6: θ(t) of twin trajectories 1e-6 apart, and the growth of their distance";
+
+/// `x1(0)` of Figure 6 (φ0 = 0.2, not the stated 0.02).
+pub const X1: [f64; 4] = [0.05, 0.0, 0.2, 0.0];
+
+/// The perturbation of θ0 that gives `x2(0)`.
+pub const DELTA: f64 = 1e-6;
+
+/// The growth phase ends when the distance first reaches this (four decades
+/// above `d(0)`, still far below the attractor's size of order 1).
+pub const D_FIT_END: f64 = 1e-2;
+
+/// Integration step (s).
+pub const DT: f64 = 0.01;
+
+/// `(t_end, keep every k-th step)` for a quality.
+pub fn horizon(quality: Quality) -> (f64, usize) {
+    match quality {
+        Quality::Quick => (150.0, 10),
+        Quality::Publication => (250.0, 5),
+    }
+}
+
+/// A least-squares exponential growth rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrowthFit {
+    /// Slope of `ln d` against `t` (1/s).
+    pub rate: f64,
+    /// Intercept of `ln d` at `t = 0`.
+    pub intercept: f64,
+    /// Window start.
+    pub t_start: f64,
+    /// Window end (first sample with `d ≥ D_FIT_END`).
+    pub t_end: f64,
+    /// Samples in the window.
+    pub samples: usize,
+}
+
+/// Fit `ln d = a + r t` by least squares over the samples from the first
+/// until (and including) the first with `d ≥ d_end`. `None` if `d` never
+/// reaches `d_end`, or fewer than 3 samples are in the window, or a
+/// distance is not positive and finite.
+pub fn fit_growth(t: &[f64], d: &[f64], d_end: f64) -> Option<GrowthFit> {
+    let end = d.iter().position(|&v| v >= d_end)?;
+    let (t, d) = (&t[..=end], &d[..=end]);
+    if t.len() < 3 || d.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return None;
+    }
+    let n = t.len() as f64;
+    let y: Vec<f64> = d.iter().map(|v| v.ln()).collect();
+    let (mt, my) = (t.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (ti, yi) in t.iter().zip(&y) {
+        sxy += (ti - mt) * (yi - my);
+        sxx += (ti - mt) * (ti - mt);
+    }
+    let rate = sxy / sxx;
+    Some(GrowthFit {
+        rate,
+        intercept: my - rate * mt,
+        t_start: t[0],
+        t_end: t[end],
+        samples: t.len(),
+    })
+}
+
+/// Integrate both trajectories and λ1, write CSV, PNG and SVG.
+///
+/// # Errors
+/// File and plotting errors, naming the file; [`FigureError::Cancelled`].
+pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let p = job.params;
+    let sys = FuelSlosh::new(&p, job.variant);
+    let (t_end, every) = horizon(job.quality);
+    let opts = Rk4Options {
+        dt: DT,
+        sample_every: every,
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+    };
+    let x2 = [X1[0] + DELTA, X1[1], X1[2], X1[3]];
+    let (a, b) = rayon::join(
+        || rk4(&sys, 0.0, X1, t_end, &opts),
+        || rk4(&sys, 0.0, x2, t_end, &opts),
+    );
+    let (a, b) = (a?, b?);
+    job.check_cancelled()?;
+    // the earlier of the two escapes, if any
+    let escaped = match (a.outcome.escape(), b.outcome.escape()) {
+        (Some(ea), Some(eb)) => Some(if eb.t < ea.t { *eb } else { *ea }),
+        (ea, eb) => ea.or(eb).copied(),
+    };
+    // λ1 from x1(0): only the largest exponent is needed (k = 1)
+    let lopts = LyapunovOptions {
+        k: Some(1),
+        ..table_lyapunov::options(job.quality)
+    };
+    let lambda = if escaped.is_none() {
+        Some(lyapunov_spectrum(&sys, 0.0, X1, &lopts)?)
+    } else {
+        None
+    };
+    job.check_cancelled()?;
+
+    // common samples (both integrations use the same time grid)
+    let n = a.len().min(b.len());
+    let t: Vec<f64> = a.t[..n].to_vec();
+    let d: Vec<f64> = (0..n)
+        .map(|i| {
+            (0..4)
+                .map(|k| (a.x[i][k] - b.x[i][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    let fit = if escaped.is_none() {
+        fit_growth(&t, &d, D_FIT_END)
+    } else {
+        None
+    };
+
+    let mut csv = Csv::new(&[
+        "t",
+        "theta1",
+        "q1",
+        "phi1",
+        "psi1",
+        "theta2",
+        "q2",
+        "phi2",
+        "psi2",
+        "distance",
+        "log10_distance",
+    ]);
+    for i in 0..n {
+        let mut cells: Vec<String> = std::iter::once(t[i])
+            .chain(a.x[i])
+            .chain(b.x[i])
+            .chain(std::iter::once(d[i]))
+            .map(|v| v.to_string())
+            .collect();
+        // d = 0 has no logarithm: leave the cell empty rather than write -inf
+        cells.push(if d[i] > 0.0 {
+            d[i].log10().to_string()
+        } else {
+            String::new()
+        });
+        csv.row_cells(&cells);
+    }
+    let mut files = vec![job
+        .out
+        .write(&job.variant_file("fig6.csv"), csv.into_string().as_bytes())?];
+
+    let spec = job.variant.spec();
+    let lambda_text = match &lambda {
+        Some(LyapunovOutcome::Completed(s)) => format!(
+            "λ1 = {} (Benettin, averaged over {} time units)",
+            table_lyapunov::value_pm(s.exponents[0], s.uncertainty[0]),
+            num(s.averaging_time, 6)
+        ),
+        Some(LyapunovOutcome::Escaped(e)) => {
+            format!("λ1: the trajectory escapes at t = {}", num(e.t, 5))
+        }
+        Some(LyapunovOutcome::TangentBreakdown { t }) => {
+            format!("λ1: tangent breakdown at t = {}", num(*t, 5))
+        }
+        None => "λ1: none (the trajectories escape)".to_string(),
+    };
+    let fit_text = match (&fit, &escaped) {
+        (Some(f), _) => format!(
+            "fitted growth rate of d(t): {} 1/s over t ∈ [{}, {}] s (until d first reaches {D_FIT_END:e})",
+            num(f.rate, 3),
+            num(f.t_start, 4),
+            num(f.t_end, 4)
+        ),
+        (None, Some(e)) => format!(
+            "no growth rate: the trajectories escape at t = {} s ({}) before any bounded growth phase",
+            num(e.t, 5),
+            e.reason
+        ),
+        (None, None) => format!("no growth rate: d(t) never reaches {D_FIT_END:e} by t = {t_end} s"),
+    };
+    let mut caption = vec![
+        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::params_caption(&p),
+        format!(
+            "x1(0) = (0.05, 0, 0.2, 0) as in the paper's Fig. 6 (φ0 = 0.2; the paper's stated initial condition has φ0 = 0.02); x2(0) = x1(0) + ({DELTA:e}, 0, 0, 0)"
+        ),
+        format!(
+            "classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s; d = ‖x1 − x2‖ over all four states",
+            num(DT * every as f64, 3)
+        ),
+        format!("{fit_text};  {lambda_text}"),
+    ];
+    if let Some(e) = escaped {
+        caption.push(format!(
+            "escaped at t = {} s ({}): curves end at the last common finite sample; time axis shortened to show it",
+            num(e.t, 5),
+            e.reason
+        ));
+    }
+    let drawing = Sensitivity {
+        a: &a,
+        b: &b,
+        t: &t,
+        d: &d,
+        fit,
+        escape: escaped.map(|e| e.t),
+        caption,
+        t_end,
+    };
+    files.push(plot::render_png(
+        job.out,
+        &job.variant_file("fig6.png"),
+        &drawing,
+    )?);
+    files.push(plot::render_svg(
+        job.out,
+        &job.variant_file("fig6.svg"),
+        &drawing,
+    )?);
+
+    let mut summary = serde_json::Map::new();
+    summary.insert("integrator".into(), format!("rk4 h={DT}").into());
+    summary.insert("x1_0".into(), serde_json::json!(X1));
+    summary.insert("delta_theta0".into(), DELTA.into());
+    summary.insert("t_end".into(), t_end.into());
+    match escaped {
+        None => {
+            summary.insert("outcome".into(), "completed".into());
+        }
+        Some(e) => {
+            summary.insert("outcome".into(), "escaped".into());
+            summary.insert("escape_time".into(), e.t.into());
+            summary.insert("escape_reason".into(), e.reason.to_string().into());
+        }
+    }
+    if let Some(f) = fit {
+        summary.insert("fitted_growth_rate".into(), f.rate.into());
+        summary.insert("fit_window".into(), serde_json::json!([f.t_start, f.t_end]));
+    }
+    if let Some(LyapunovOutcome::Completed(s)) = &lambda {
+        summary.insert("lambda1".into(), s.exponents[0].into());
+        summary.insert("lambda1_uncertainty".into(), s.uncertainty[0].into());
+    }
+    Ok(Produced { files, summary })
+}
+
+struct Sensitivity<'a> {
+    a: &'a Trajectory<4>,
+    b: &'a Trajectory<4>,
+    t: &'a [f64],
+    d: &'a [f64],
+    fit: Option<GrowthFit>,
+    escape: Option<f64>,
+    caption: Vec<String>,
+    t_end: f64,
+}
+
+impl Drawing for Sensitivity<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1400, 1100)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let body = plot::draw_caption(
+            root,
+            "Figure 6 — sensitive dependence on initial conditions",
+            &self.caption,
+        )?;
+        let panels = body.split_evenly((2, 1));
+        let t_max = self
+            .escape
+            .map_or(self.t_end, |te| (1.2 * te).ceil().clamp(1.0, self.t_end));
+
+        // (a) θ(t) of both trajectories
+        let th = |tr: &Trajectory<4>| -> Vec<(f64, f64)> {
+            tr.t.iter().zip(&tr.x).map(|(t, x)| (*t, x[0])).collect()
+        };
+        let (pa, pb) = (th(self.a), th(self.b));
+        let shown = pa
+            .iter()
+            .chain(&pb)
+            .filter(|p| p.1.abs() <= 10.0)
+            .map(|p| p.1);
+        let range = plot::padded_range(shown, 0.05);
+        let mut chart = ChartBuilder::on(&panels[0])
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(80)
+            .caption("(a) pitch angle of both trajectories", (FONT, 18))
+            .build_cartesian_2d(0.0..t_max, range.0..range.1)?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&|v| plot::tick(*v))
+            .y_label_formatter(&|v| plot::tick(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .x_desc("t (s)")
+            .y_desc("θ (rad)")
+            .label_style((FONT, 16))
+            .axis_desc_style((FONT, 18))
+            .draw()?;
+        for (k, (pts, label)) in [(&pa, "θ of x1"), (&pb, "θ of x2 (θ0 + 1e-6)")]
+            .into_iter()
+            .enumerate()
+        {
+            let color = PALETTE[k];
+            let width = if k == 0 { 3 } else { 1 };
+            for (j, piece) in plot::clip_polyline(pts, range).into_iter().enumerate() {
+                let s = chart.draw_series(LineSeries::new(piece, color.stroke_width(width)))?;
+                if j == 0 {
+                    s.label(label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+            }
+        }
+        if let Some(te) = self.escape {
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(te, range.0), (te, range.1)],
+                    ESCAPE_COLOR.stroke_width(2),
+                ))?
+                .label(format!("escape at t = {} s", num(te, 5)))
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], ESCAPE_COLOR.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 16))
+            .draw()?;
+
+        // (b) log10 of the distance, with the fitted growth
+        let pts: Vec<(f64, f64)> = self
+            .t
+            .iter()
+            .zip(self.d)
+            .filter(|(_, d)| **d > 0.0)
+            .map(|(t, d)| (*t, d.log10()))
+            .collect();
+        let range = plot::padded_range(pts.iter().map(|p| p.1), 0.05);
+        let mut chart = ChartBuilder::on(&panels[1])
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(80)
+            .caption("(b) distance between the trajectories", (FONT, 18))
+            .build_cartesian_2d(0.0..t_max, range.0..range.1)?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&|v| plot::tick(*v))
+            .y_label_formatter(&|v| plot::tick(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .x_desc("t (s)")
+            .y_desc("log10 ‖x1 − x2‖")
+            .label_style((FONT, 16))
+            .axis_desc_style((FONT, 18))
+            .draw()?;
+        let color = PALETTE[0];
+        chart
+            .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
+            .label("log10 d(t)")
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        if let Some(f) = self.fit {
+            let line = |t: f64| (f.intercept + f.rate * t) / std::f64::consts::LN_10;
+            let fit_color = PALETTE[1];
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(f.t_start, line(f.t_start)), (f.t_end, line(f.t_end))],
+                    fit_color.stroke_width(3),
+                ))?
+                .label(format!(
+                    "fit over the growth phase: rate {} 1/s",
+                    num(f.rate, 3)
+                ))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], fit_color.stroke_width(3))
+                });
+        }
+        if let Some(te) = self.escape {
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(te, range.0), (te, range.1)],
+                    ESCAPE_COLOR.stroke_width(2),
+                ))?
+                .label(format!("escape at t = {} s", num(te, 5)))
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], ESCAPE_COLOR.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 16))
+            .draw()?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_exact_exponential_is_fitted_exactly() {
+        let t: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
+        let d: Vec<f64> = t.iter().map(|t| 1e-6 * (0.5 * t).exp()).collect();
+        let f = fit_growth(&t, &d, 1e-2).unwrap();
+        assert!((f.rate - 0.5).abs() < 1e-12 && (f.intercept - 1e-6f64.ln()).abs() < 1e-9);
+        // first sample with d ≥ 1e-2: t = ln(1e4)/0.5 = 18.42 → 18.5
+        assert_eq!(f.t_end, t[185]);
+        assert!(fit_growth(&t, &d, 1.0).is_none(), "never reaches 1");
+    }
+}

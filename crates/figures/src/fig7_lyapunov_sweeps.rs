@@ -1,0 +1,502 @@
+//! Figure 7: the Lyapunov spectrum versus four parameters — (a) forcing
+//! amplitude F ∈ [0, 1], (b) damping ratio ζ ∈ [0, 0.2], (c) slosh-to-pitch
+//! coupling Kc ∈ [0, 1.5], (d) slosh frequency ωs ∈ [0.5, 3] — each varied
+//! alone, every other parameter at Table 1 (or `--params`).
+//!
+//! Each panel shows the four exponents of the forced system (Eq. 1) as
+//! lines and marks λ = 0. (The autonomous extension would add an exactly
+//! zero fifth exponent at every parameter value; it carries no information
+//! and is not drawn — see [`analysis::lyapunov`].) Every parameter value
+//! starts afresh from the stated initial condition of `job.params`; a value
+//! whose trajectory escapes has no exponents: it is marked as escaped below
+//! the curves, the lines break there, and its CSV row says `escaped` with
+//! the escape time and empty exponent cells.
+//!
+//! Files: `<variant>/fig7.png`, `fig7.svg`, and one CSV per panel,
+//! `fig7a_f.csv`, `fig7b_zeta.csv`, `fig7c_k_c.csv`, `fig7d_omega_s.csv`
+//! (`<param>, outcome, escape_time, lambda1..4, uncertainty1..4`).
+//!
+//! All 4 × n values run as one parallel [`analysis::sweep`] (results are
+//! bitwise identical for any thread count), cancellable with Ctrl-C before
+//! anything is written, with a progress bar.
+
+use analysis::{
+    linspace, lyapunov_spectrum, sweep, LyapunovOptions, LyapunovOutcome, SweepControl,
+};
+use model::{FuelSlosh, Params};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::csv::Csv;
+use crate::error::FigureError;
+use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::registry::{Job, Produced, Quality};
+use crate::table_lyapunov;
+
+/// Registry description.
+pub const REPRODUCES: &str =
+    "Figure 7: Lyapunov spectrum versus F, ζ, Kc and ωs (others at Table 1)";
+
+/// One panel: parameter (JSON name), symbol, unit, range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Panel {
+    /// Panel letter.
+    pub letter: char,
+    /// JSON name of the parameter (see `model::FIELDS`).
+    pub field: &'static str,
+    /// The paper's symbol.
+    pub symbol: &'static str,
+    /// Unit for the axis label.
+    pub unit: &'static str,
+    /// Swept range, inclusive.
+    pub range: (f64, f64),
+}
+
+/// The four panels of Figure 7.
+pub const PANELS: [Panel; 4] = [
+    Panel {
+        letter: 'a',
+        field: "f",
+        symbol: "F",
+        unit: "rad/s²",
+        range: (0.0, 1.0),
+    },
+    Panel {
+        letter: 'b',
+        field: "zeta",
+        symbol: "ζ",
+        unit: "1",
+        range: (0.0, 0.2),
+    },
+    Panel {
+        letter: 'c',
+        field: "k_c",
+        symbol: "Kc",
+        unit: "1/s²",
+        range: (0.0, 1.5),
+    },
+    Panel {
+        letter: 'd',
+        field: "omega_s",
+        symbol: "ωs",
+        unit: "rad/s",
+        range: (0.5, 3.0),
+    },
+];
+
+/// Values per panel and the Lyapunov options at a quality.
+///
+/// Publication: 201 values per panel, transient 500, averaging 5000 time
+/// units. Quick: 21 values, transient 50, averaging 300. Both: RK4
+/// `h = 0.01`, `Δt = 0.1`, 10 batches, random initial basis (seed 1),
+/// escape at `|x| > ESCAPE_RADIUS`.
+pub fn settings(quality: Quality) -> (usize, LyapunovOptions) {
+    let base = table_lyapunov::options(quality);
+    let (n, transient, averaging) = match quality {
+        Quality::Quick => (21, 50.0, 300.0),
+        Quality::Publication => (201, 500.0, 5000.0),
+    };
+    (
+        n,
+        LyapunovOptions {
+            transient,
+            averaging,
+            history_points: 0,
+            ..base
+        },
+    )
+}
+
+/// The result at one parameter value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Point {
+    /// Exponents and their uncertainties.
+    Spectrum {
+        /// λ1..λ4.
+        exponents: [f64; 4],
+        /// Batch-means standard errors.
+        uncertainty: [f64; 4],
+    },
+    /// The trajectory escaped at this time: no exponents.
+    Escaped {
+        /// Escape time.
+        t: f64,
+    },
+    /// The tangent vectors broke down at this time: no exponents.
+    Breakdown {
+        /// Detection time.
+        t: f64,
+    },
+}
+
+/// One panel's values and results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PanelResult {
+    /// The panel.
+    pub panel: Panel,
+    /// Parameter values.
+    pub values: Vec<f64>,
+    /// Results, in the order of `values`.
+    pub points: Vec<Point>,
+}
+
+/// Compute all four panels for `variant` (one parallel sweep over every
+/// value of every panel).
+///
+/// # Errors
+/// [`FigureError::Params`] if a swept value is invalid for the model,
+/// [`FigureError::Cancelled`], or analysis errors for bad options.
+pub fn compute(
+    params: &Params,
+    variant: model::Variant,
+    n: usize,
+    opts: &LyapunovOptions,
+    ctl: &SweepControl<'_>,
+) -> Result<Vec<PanelResult>, FigureError> {
+    let per_panel: Vec<Vec<f64>> = PANELS
+        .iter()
+        .map(|p| linspace(p.range.0, p.range.1, n))
+        .collect();
+    // validate every point before computing anything
+    let mut systems = Vec::with_capacity(4 * n);
+    for (panel, values) in PANELS.iter().zip(&per_panel) {
+        for &v in values {
+            systems.push(FuelSlosh::new(&params.with(panel.field, v)?, variant));
+        }
+    }
+    let flat: Vec<f64> = per_panel.iter().flatten().copied().collect();
+    let x0 = params.initial_state();
+    let runs = sweep(
+        &flat,
+        |i, _| lyapunov_spectrum(&systems[i], 0.0, x0, opts),
+        ctl,
+    )
+    .map_err(|_| FigureError::Cancelled)?;
+    let mut points = Vec::with_capacity(runs.len());
+    for r in runs {
+        points.push(match r? {
+            LyapunovOutcome::Completed(s) => Point::Spectrum {
+                exponents: std::array::from_fn(|j| s.exponents[j]),
+                uncertainty: std::array::from_fn(|j| s.uncertainty[j]),
+            },
+            LyapunovOutcome::Escaped(e) => Point::Escaped { t: e.t },
+            LyapunovOutcome::TangentBreakdown { t } => Point::Breakdown { t },
+        });
+    }
+    let mut points = points.into_iter();
+    Ok(PANELS
+        .iter()
+        .zip(per_panel)
+        .map(|(panel, values)| PanelResult {
+            panel: *panel,
+            points: points.by_ref().take(values.len()).collect(),
+            values,
+        })
+        .collect())
+}
+
+/// The CSV of one panel.
+pub fn panel_csv(r: &PanelResult) -> String {
+    let mut csv = Csv::new(&[
+        r.panel.field,
+        "outcome",
+        "escape_time",
+        "lambda1",
+        "lambda2",
+        "lambda3",
+        "lambda4",
+        "uncertainty1",
+        "uncertainty2",
+        "uncertainty3",
+        "uncertainty4",
+    ]);
+    for (v, p) in r.values.iter().zip(&r.points) {
+        let mut cells = vec![v.to_string()];
+        match p {
+            Point::Spectrum {
+                exponents,
+                uncertainty,
+            } => {
+                cells.push("completed".into());
+                cells.push(String::new());
+                cells.extend(exponents.iter().chain(uncertainty).map(|x| x.to_string()));
+            }
+            Point::Escaped { t } | Point::Breakdown { t } => {
+                cells.push(
+                    if matches!(p, Point::Escaped { .. }) {
+                        "escaped"
+                    } else {
+                        "tangent_breakdown"
+                    }
+                    .into(),
+                );
+                cells.push(t.to_string());
+                cells.extend(std::iter::repeat_n(String::new(), 8));
+            }
+        }
+        csv.row_cells(&cells);
+    }
+    csv.into_string()
+}
+
+/// Compute, write the CSVs, PNG and SVG.
+///
+/// # Errors
+/// As [`compute`]; file and plotting errors naming the file.
+pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let (n, opts) = settings(job.quality);
+    let bar = job.progress.bar(
+        (PANELS.len() * n) as u64,
+        &format!("fig7 {}", job.variant.name()),
+    );
+    let tick = || bar.inc(1);
+    let ctl = SweepControl {
+        cancel: Some(job.cancel),
+        on_progress: Some(&tick),
+    };
+    let panels = compute(&job.params, job.variant, n, &opts, &ctl)?;
+    bar.finish_and_clear();
+    job.check_cancelled()?;
+
+    let mut files = Vec::new();
+    for r in &panels {
+        let name = format!("fig7{}_{}.csv", r.panel.letter, r.panel.field);
+        files.push(
+            job.out
+                .write(&job.variant_file(&name), panel_csv(r).as_bytes())?,
+        );
+    }
+    let spec = job.variant.spec();
+    let caption = vec![
+        format!("variant `{}`: {}", spec.name, spec.summary),
+        format!(
+            "each panel varies one parameter, all others at: {}",
+            plot::params_caption(&job.params)
+        ),
+        format!(
+            "{} values per panel, each from {} (fresh start); Benettin/QR: RK4 h = {}, re-orthonormalised every {} s, transient {} s, averaged over {} s",
+            n,
+            plot::initial_caption(&job.params.initial_state()),
+            num(opts.dt, 4),
+            num(opts.reorth_interval, 4),
+            num(opts.transient, 6),
+            num(opts.averaging, 6)
+        ),
+        "the four exponents of the forced system (Eq. 1); its autonomous extension adds an exactly zero fifth exponent, not drawn; ✕ below the curves: trajectory escaped (‖x‖ > 100), no exponents".to_string(),
+    ];
+    let drawing = Sweeps {
+        panels: &panels,
+        caption,
+    };
+    files.push(plot::render_png(
+        job.out,
+        &job.variant_file("fig7.png"),
+        &drawing,
+    )?);
+    files.push(plot::render_svg(
+        job.out,
+        &job.variant_file("fig7.svg"),
+        &drawing,
+    )?);
+
+    let mut summary = serde_json::Map::new();
+    summary.insert("values_per_panel".into(), n.into());
+    summary.insert("transient".into(), opts.transient.into());
+    summary.insert("averaging".into(), opts.averaging.into());
+    for r in &panels {
+        let escaped = r
+            .points
+            .iter()
+            .filter(|p| !matches!(p, Point::Spectrum { .. }))
+            .count();
+        let best = r
+            .values
+            .iter()
+            .zip(&r.points)
+            .filter_map(|(v, p)| match p {
+                Point::Spectrum { exponents, .. } => Some((*v, exponents[0])),
+                _ => None,
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let mut s = serde_json::Map::new();
+        s.insert("no_exponents".into(), escaped.into());
+        if let Some((v, l)) = best {
+            s.insert("max_lambda1".into(), l.into());
+            s.insert("at".into(), v.into());
+        }
+        summary.insert(r.panel.field.into(), s.into());
+    }
+    Ok(Produced { files, summary })
+}
+
+struct Sweeps<'a> {
+    panels: &'a [PanelResult],
+    caption: Vec<String>,
+}
+
+/// Maximal runs of consecutive values with exponents, as polylines of
+/// exponent `j`.
+fn segments(r: &PanelResult, j: usize) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![];
+    let mut cur: Vec<(f64, f64)> = vec![];
+    for (v, p) in r.values.iter().zip(&r.points) {
+        match p {
+            Point::Spectrum { exponents, .. } => cur.push((*v, exponents[j])),
+            _ => {
+                if !cur.is_empty() {
+                    out.push(std::mem::take(&mut cur));
+                }
+            }
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+impl Drawing for Sweeps<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1600, 1250)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let body = plot::draw_caption(
+            root,
+            "Figure 7 — Lyapunov spectrum versus parameters",
+            &self.caption,
+        )?;
+        for (r, area) in self.panels.iter().zip(body.split_evenly((2, 2)).iter()) {
+            let finite = r.points.iter().flat_map(|p| match p {
+                Point::Spectrum { exponents, .. } => exponents.to_vec(),
+                _ => vec![],
+            });
+            let (lo, hi) = plot::padded_range(finite.chain([0.0]), 0.08);
+            // room below the curves for the escape markers, above for the legend
+            let span = hi - lo;
+            let (lo, hi) = (lo - 0.06 * span, hi + 0.45 * span);
+            let (x0, x1) = r.panel.range;
+            let mut chart = ChartBuilder::on(area)
+                .margin(14)
+                .x_label_area_size(48)
+                .y_label_area_size(80)
+                .caption(
+                    format!("({}) spectrum versus {}", r.panel.letter, r.panel.symbol),
+                    (FONT, 18),
+                )
+                .build_cartesian_2d(x0..x1, lo..hi)?;
+            chart
+                .configure_mesh()
+                .x_label_formatter(&|v| plot::tick(*v))
+                .y_label_formatter(&|v| plot::tick(*v))
+                .light_line_style(RGBColor(235, 235, 235))
+                .x_desc(format!("{} ({})", r.panel.symbol, r.panel.unit))
+                .y_desc("λ (1/s)")
+                .label_style((FONT, 15))
+                .axis_desc_style((FONT, 17))
+                .draw()?;
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(x0, 0.0), (x1, 0.0)],
+                    BLACK.stroke_width(1),
+                ))?
+                .label("λ = 0")
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1))
+                });
+            for j in 0..4 {
+                let color = PALETTE[j];
+                for (k, seg) in segments(r, j).into_iter().enumerate() {
+                    // dots at quick resolution, and always for a value
+                    // isolated between escapes (a line of one point is
+                    // invisible)
+                    let dots = r.values.len() <= 41 || seg.len() == 1;
+                    chart.draw_series(
+                        seg.iter()
+                            .filter(|_| dots)
+                            .map(|&p| Circle::new(p, 2, color.filled())),
+                    )?;
+                    let s = chart.draw_series(LineSeries::new(seg, color.stroke_width(2)))?;
+                    if k == 0 {
+                        s.label(format!("λ{}", j + 1)).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                        });
+                    }
+                }
+            }
+            let marker_y = lo + 0.03 * (hi - lo);
+            let escaped: Vec<(f64, f64)> = r
+                .values
+                .iter()
+                .zip(&r.points)
+                .filter(|(_, p)| !matches!(p, Point::Spectrum { .. }))
+                .map(|(v, _)| (*v, marker_y))
+                .collect();
+            if !escaped.is_empty() {
+                chart
+                    .draw_series(
+                        escaped
+                            .iter()
+                            .map(|&p| Cross::new(p, 4, ESCAPE_COLOR.stroke_width(2))),
+                    )?
+                    .label(format!(
+                        "escaped: {} of {} values",
+                        escaped.len(),
+                        r.values.len()
+                    ))
+                    .legend(|(x, y)| Cross::new((x + 10, y), 4, ESCAPE_COLOR.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 14))
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_break_at_escaped_values() {
+        let r = PanelResult {
+            panel: PANELS[0],
+            values: vec![0.0, 0.1, 0.2, 0.3, 0.4],
+            points: vec![
+                Point::Spectrum {
+                    exponents: [0.1, 0.0, -0.1, -0.2],
+                    uncertainty: [0.0; 4],
+                },
+                Point::Spectrum {
+                    exponents: [0.2, 0.0, -0.1, -0.2],
+                    uncertainty: [0.0; 4],
+                },
+                Point::Escaped { t: 8.5 },
+                Point::Spectrum {
+                    exponents: [0.3, 0.0, -0.1, -0.2],
+                    uncertainty: [0.0; 4],
+                },
+                Point::Breakdown { t: 3.0 },
+            ],
+        };
+        assert_eq!(
+            segments(&r, 0),
+            vec![vec![(0.0, 0.1), (0.1, 0.2)], vec![(0.3, 0.3)]]
+        );
+        let csv = panel_csv(&r);
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows[0], "f,outcome,escape_time,lambda1,lambda2,lambda3,lambda4,uncertainty1,uncertainty2,uncertainty3,uncertainty4");
+        assert_eq!(rows[3], "0.2,escaped,8.5,,,,,,,,");
+        assert_eq!(rows[5], "0.4,tangent_breakdown,3,,,,,,,,");
+        assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    }
+}

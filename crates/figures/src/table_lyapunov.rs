@@ -1,0 +1,432 @@
+//! Table: the Lyapunov spectrum at the Table 1 parameters for **every**
+//! model variant — exponents with uncertainties, their sum against the
+//! time-averaged divergence, and the Kaplan–Yorke dimension — for the
+//! forced 4-D system and for its autonomous extension (forcing phase as a
+//! fifth state). Reproduces the paper's "Quantifying Chaos" section.
+//!
+//! Files: `tables/lyapunov.md` (the table, with its method, settings and
+//! precision stated) and `tables/lyapunov.json` (the same at full
+//! precision, with batch estimates). A variant whose trajectory escapes
+//! (the printed model, at t ≈ 8.5) is reported as escaped with its escape
+//! time; it has no exponents.
+//!
+//! # Precision
+//! Each exponent is rounded to the decimal place of the first significant
+//! figure of its uncertainty (the batch-means standard error; see
+//! [`analysis::lyapunov`]), never finer than [`MAX_DECIMALS`]; see
+//! [`value_pm`].
+
+use analysis::{
+    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, sweep, EscapeBound,
+    InitialBasis, LyapunovOptions, LyapunovOutcome, LyapunovSpectrum, SweepControl,
+};
+use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use serde_json::{json, Value};
+
+use crate::error::FigureError;
+use crate::plot::{self, num};
+use crate::registry::{Job, Produced, Quality};
+
+/// Registry description.
+pub const REPRODUCES: &str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
+
+/// Values are never shown with more decimals than this (an uncertainty
+/// below `0.5e-6` is shown as `<1e-6`).
+pub const MAX_DECIMALS: usize = 6;
+
+/// The Lyapunov settings of the table (and of Fig. 6's λ1) at a quality.
+///
+/// Both: RK4 `h = 0.01`, re-orthonormalisation every `Δt = 0.1`, 10
+/// batches, random orthonormal initial basis (seed 1), escape at
+/// `|x| > ESCAPE_RADIUS`. Quick: transient 200, averaging 2000 time units.
+/// Publication: transient 1000, averaging 50 000.
+pub fn options(quality: Quality) -> LyapunovOptions {
+    let (transient, averaging) = match quality {
+        Quality::Quick => (200.0, 2000.0),
+        Quality::Publication => (1000.0, 50_000.0),
+    };
+    LyapunovOptions {
+        dt: 0.01,
+        reorth_interval: 0.1,
+        transient,
+        averaging,
+        k: None,
+        basis: InitialBasis::Random { seed: 1 },
+        batches: 10,
+        history_points: 100,
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+    }
+}
+
+/// The two spectra of one variant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariantSpectra {
+    /// The variant.
+    pub variant: Variant,
+    /// The 4 exponents of the forced system, Eq. (1).
+    pub forced: LyapunovOutcome<4>,
+    /// The 5 exponents of its autonomous extension.
+    pub extended: LyapunovOutcome<4>,
+}
+
+/// Compute both spectra of every variant from `params` (its initial
+/// condition included), in parallel on the current rayon pool; results in
+/// [`Variant::ALL`] order, identical for any thread count.
+///
+/// # Errors
+/// [`FigureError::Cancelled`] if `ctl` was cancelled, analysis errors for
+/// invalid options.
+pub fn compute(
+    params: &Params,
+    opts: &LyapunovOptions,
+    ctl: &SweepControl<'_>,
+) -> Result<Vec<VariantSpectra>, FigureError> {
+    let jobs: Vec<f64> = (0..2 * Variant::ALL.len()).map(|i| i as f64).collect();
+    let x0 = params.initial_state();
+    let runs = sweep(
+        &jobs,
+        |i, _| {
+            let sys = FuelSlosh::new(params, Variant::ALL[i / 2]);
+            if i % 2 == 0 {
+                lyapunov_spectrum(&sys, 0.0, x0, opts)
+            } else {
+                lyapunov_spectrum_extended::<_, 4, 5>(&sys, 0.0, x0, opts)
+            }
+        },
+        ctl,
+    )
+    .map_err(|_| FigureError::Cancelled)?;
+    let mut runs = runs.into_iter();
+    Variant::ALL
+        .iter()
+        .map(|&variant| {
+            let forced = runs.next().expect("two runs per variant")?;
+            let extended = runs.next().expect("two runs per variant")?;
+            Ok(VariantSpectra {
+                variant,
+                forced,
+                extended,
+            })
+        })
+        .collect()
+}
+
+/// Decimal places supported by an uncertainty: those of its first
+/// significant figure (after rounding it to one figure), at most
+/// [`MAX_DECIMALS`].
+pub fn decimals_for(uncertainty: f64) -> usize {
+    if !(uncertainty.is_finite() && uncertainty > 0.0) {
+        return MAX_DECIMALS;
+    }
+    let mut e = uncertainty.log10().floor() as i32;
+    if (uncertainty / 10f64.powi(e)).round() >= 10.0 {
+        e += 1;
+    }
+    (-e).clamp(0, MAX_DECIMALS as i32) as usize
+}
+
+/// `value` rounded to `decimals`, with `-0.000…` written `0.000…` (the sign
+/// of a value that rounds to zero is noise).
+pub fn fixed(value: f64, decimals: usize) -> String {
+    let s = format!("{value:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// `value ± uncertainty`, both to the decimal place of the uncertainty's
+/// first significant figure: `value_pm(0.15981, 0.0023) = "0.160 ± 0.002"`.
+/// An uncertainty below half a unit of the last of [`MAX_DECIMALS`]
+/// decimals is written `<1e-6`.
+pub fn value_pm(value: f64, uncertainty: f64) -> String {
+    let d = decimals_for(uncertainty);
+    let u = fixed(uncertainty, d);
+    if u.chars().all(|c| c == '0' || c == '.') {
+        format!("{} ± <1e-{MAX_DECIMALS}", fixed(value, d))
+    } else {
+        format!("{} ± {u}", fixed(value, d))
+    }
+}
+
+/// An order-of-magnitude bound `< 1eN` for a small accuracy check, stable
+/// under rounding noise (`0` only if exactly zero).
+pub fn magnitude_bound(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("< 1e{}", x.abs().log10().ceil() as i32)
+    }
+}
+
+/// Kaplan–Yorke dimension of the mean spectrum, and the standard error of
+/// the dimensions of the batch spectra.
+pub fn kaplan_yorke_with_uncertainty<const N: usize>(s: &LyapunovSpectrum<N>) -> (f64, f64) {
+    let d = kaplan_yorke_dimension(&s.exponents).unwrap_or(0.0);
+    let per: Vec<f64> = s
+        .batch_means
+        .iter()
+        .map(|b| kaplan_yorke_dimension(b).unwrap_or(0.0))
+        .collect();
+    let n = per.len() as f64;
+    let mean = per.iter().sum::<f64>() / n;
+    let var = per.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (d, (var / n).sqrt())
+}
+
+fn outcome_text(o: &LyapunovOutcome<4>) -> String {
+    match o {
+        LyapunovOutcome::Completed(_) => "completed".into(),
+        LyapunovOutcome::Escaped(e) => {
+            format!("escaped at t = {} (‖x‖ > {ESCAPE_RADIUS})", num(e.t, 4))
+        }
+        LyapunovOutcome::TangentBreakdown { t } => {
+            format!("tangent breakdown at t = {}", num(*t, 4))
+        }
+    }
+}
+
+fn spectrum_cells(o: &LyapunovOutcome<4>, n: usize) -> Vec<String> {
+    match o.spectrum() {
+        Some(s) => {
+            let mut cells: Vec<String> = s
+                .exponents
+                .iter()
+                .zip(&s.uncertainty)
+                .map(|(l, u)| value_pm(*l, *u))
+                .collect();
+            let sum: f64 = s.exponents.iter().sum();
+            let smd = s.sum_minus_divergence.unwrap_or(f64::NAN);
+            let (d, du) = kaplan_yorke_with_uncertainty(s);
+            cells.push(fixed(sum, MAX_DECIMALS));
+            cells.push(num(s.divergence, 6));
+            cells.push(magnitude_bound(smd));
+            // every batch gives the same integer (no partial sum near zero):
+            // exact
+            cells.push(if du == 0.0 && d.fract() == 0.0 {
+                format!("{d}")
+            } else {
+                value_pm(d, du)
+            });
+            cells
+        }
+        None => vec!["—".to_string(); n + 4],
+    }
+}
+
+/// The table as Markdown.
+pub fn render_markdown(
+    params: &Params,
+    quality: Quality,
+    opts: &LyapunovOptions,
+    rows: &[VariantSpectra],
+) -> String {
+    let mut md = String::new();
+    let q = match quality {
+        Quality::Quick => "quick",
+        Quality::Publication => "publication",
+    };
+    md.push_str("# Lyapunov spectra at Table 1, every model variant\n\n");
+    md.push_str(&format!(
+        "Generated by `cargo xtask figures` (`figures::table_lyapunov`, {q} settings). \
+         Every number below is computed by the code.\n\n"
+    ));
+    md.push_str(&format!(
+        "* Parameters: {}.\n",
+        plot::params_caption(params)
+    ));
+    md.push_str(&format!(
+        "* Initial condition: {} (the condition stated after Table 1).\n",
+        plot::initial_caption(&params.initial_state())
+    ));
+    md.push_str(&format!(
+        "* Method: Benettin et al. (1980) / Geist et al. (1990): state and tangent vectors by \
+         classical RK4 (h = {}), tangent vectors re-orthonormalised by modified Gram–Schmidt \
+         every Δt = {}, transient {} then averaging over {} time units, random orthonormal \
+         initial basis (seed 1), escape when ‖x‖ > {ESCAPE_RADIUS}.\n",
+        num(opts.dt, 6),
+        num(opts.reorth_interval, 6),
+        num(opts.transient, 6),
+        num(opts.averaging, 6)
+    ));
+    md.push_str(&format!(
+        "* Uncertainty (±): standard error of the mean over {} equal batches of the averaging \
+         window (batch means); for D_KY, the standard error of the batch spectra's dimensions.\n\n",
+        opts.batches
+    ));
+
+    md.push_str("## The forced system, Eq. (1): four exponents\n\n");
+    md.push_str("| variant | outcome | λ1 | λ2 | λ3 | λ4 | Σλ | ⟨∇·f⟩ | Σλ − ⟨∇·f⟩ | D_KY |\n");
+    md.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        let mut cells = vec![format!("`{}`", r.variant.name()), outcome_text(&r.forced)];
+        cells.extend(spectrum_cells(&r.forced, 4));
+        md.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+    md.push_str("\n## Autonomous extension (forcing phase as a fifth state): five exponents\n\n");
+    md.push_str(
+        "| variant | outcome | λ1 | λ2 | λ3 | λ4 | λ5 | Σλ | ⟨∇·f⟩ | Σλ − ⟨∇·f⟩ | D_KY |\n",
+    );
+    md.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        let mut cells = vec![format!("`{}`", r.variant.name()), outcome_text(&r.extended)];
+        cells.extend(spectrum_cells(&r.extended, 5));
+        md.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+
+    md.push_str("\n## Precision\n\n");
+    md.push_str(&format!(
+        "Each exponent and dimension is given to the decimal place of the first significant \
+         figure of its uncertainty (never more than {MAX_DECIMALS} decimals; `<1e-{MAX_DECIMALS}` \
+         marks an uncertainty below that): more digits would be noise of the finite averaging \
+         window. A chaotic trajectory computed on another platform (another libm, no FMA) \
+         departs from this one after a few hundred time units and samples the same attractor \
+         differently, so a rerun there is expected to agree within about twice the stated \
+         uncertainty, not digit for digit. Σλ is shown to {MAX_DECIMALS} decimals because it is \
+         fixed by the volume contraction, not by sampling; Σλ − ⟨∇·f⟩ (the accuracy check: \
+         zero in exact arithmetic) is shown as an order of magnitude; ⟨∇·f⟩ is the divergence \
+         averaged over the window (for this model it is the constant −2ζωn − cs).\n"
+    ));
+
+    md.push_str("\n## Reading\n\n");
+    md.push_str(
+        "* A forced system has no guaranteed zero exponent: its four exponents are those of the \
+         stroboscopic (period-2π/ω) map. Its autonomous extension has five, one of which is \
+         exactly zero (the phase direction); with a random initial basis it appears in its \
+         rank, not last. A statement that \"λ2 ≈ 0 as expected for a forced system, one \
+         exponent corresponding to the phase of the drive\" can only refer to the five-exponent \
+         spectrum; the four exponents of Eq. (1) need no zero. Both spectra have the same sum.\n\
+         * D_KY of the four-exponent spectrum is the dimension of the attractor of the \
+         stroboscopic map; that of the extension is the dimension of the flow's attractor in \
+         (x, phase) space, one more when λ1 > 0. When a partial sum of exponents is zero within \
+         its uncertainty (a periodic or quasi-periodic state, λ1 ≈ 0) D_KY jumps by one across \
+         that zero and is ill-conditioned; its uncertainty then shows it.\n\n",
+    );
+    md.push_str("## Variants\n\n");
+    for r in rows {
+        let spec = r.variant.spec();
+        md.push_str(&format!("* `{}` — {}\n", spec.name, spec.summary));
+    }
+    md
+}
+
+fn spectrum_json(o: &LyapunovOutcome<4>) -> Value {
+    match o {
+        LyapunovOutcome::Completed(s) => {
+            let (d, du) = kaplan_yorke_with_uncertainty(s);
+            json!({
+                "outcome": "completed",
+                "exponents": s.exponents,
+                "uncertainty": s.uncertainty,
+                "batch_means": s.batch_means,
+                "sum": s.exponents.iter().sum::<f64>(),
+                "divergence": s.divergence,
+                "sum_minus_divergence": s.sum_minus_divergence,
+                "kaplan_yorke_dimension": d,
+                "kaplan_yorke_uncertainty": du,
+                "transient_time": s.transient_time,
+                "averaging_time": s.averaging_time,
+            })
+        }
+        LyapunovOutcome::Escaped(e) => json!({
+            "outcome": "escaped",
+            "escape_time": e.t,
+            "escape_reason": e.reason.to_string(),
+            "last_state": e.last_state,
+        }),
+        LyapunovOutcome::TangentBreakdown { t } => json!({
+            "outcome": "tangent_breakdown",
+            "time": t,
+        }),
+    }
+}
+
+/// The table as JSON (full precision).
+pub fn render_json(
+    params: &Params,
+    quality: Quality,
+    opts: &LyapunovOptions,
+    rows: &[VariantSpectra],
+) -> Value {
+    json!({
+        "table": "lyapunov",
+        "quality": quality,
+        "parameters": params,
+        "initial_condition": params.initial_state(),
+        "settings": {
+            "method": "Benettin et al. 1980 / Geist et al. 1990; RK4; modified Gram-Schmidt",
+            "dt": opts.dt,
+            "reorth_interval": opts.reorth_interval,
+            "transient": opts.transient,
+            "averaging": opts.averaging,
+            "batches": opts.batches,
+            "initial_basis": "random orthonormal, seed 1",
+            "escape_radius": ESCAPE_RADIUS,
+            "uncertainty": "standard error of batch means",
+        },
+        "variants": rows.iter().map(|r| json!({
+            "variant": r.variant.name(),
+            "forced": spectrum_json(&r.forced),
+            "autonomous_extension": spectrum_json(&r.extended),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// Compute every variant's spectra and write the table.
+///
+/// # Errors
+/// [`FigureError::Cancelled`] on Ctrl-C (nothing written), file errors
+/// naming the file.
+pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let opts = options(job.quality);
+    let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
+    let tick = || bar.inc(1);
+    let ctl = SweepControl {
+        cancel: Some(job.cancel),
+        on_progress: Some(&tick),
+    };
+    let rows = compute(&job.params, &opts, &ctl)?;
+    bar.finish_and_clear();
+    job.check_cancelled()?;
+    let md = render_markdown(&job.params, job.quality, &opts, &rows);
+    let js = render_json(&job.params, job.quality, &opts, &rows);
+    let files = vec![
+        job.out.write("tables/lyapunov.md", md.as_bytes())?,
+        job.out.write(
+            "tables/lyapunov.json",
+            (serde_json::to_string_pretty(&js).expect("json serialises") + "\n").as_bytes(),
+        )?,
+    ];
+    let mut summary = serde_json::Map::new();
+    for r in &rows {
+        let v = match &r.forced {
+            LyapunovOutcome::Completed(s) => json!({
+                "outcome": "completed",
+                "lambda1": s.exponents[0],
+                "lambda1_uncertainty": s.uncertainty[0],
+            }),
+            other => spectrum_json(other),
+        };
+        summary.insert(r.variant.name().into(), v);
+    }
+    Ok(Produced { files, summary })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_rounded_to_their_uncertainty() {
+        assert_eq!(value_pm(0.15981, 0.0023), "0.160 ± 0.002");
+        assert_eq!(value_pm(0.15981, 0.0096), "0.16 ± 0.01"); // 0.0096 rounds to 0.01
+        assert_eq!(value_pm(-14.5707, 0.48), "-14.6 ± 0.5");
+        assert_eq!(value_pm(123.4, 12.0), "123 ± 12");
+        assert_eq!(value_pm(-0.00002, 0.0004), "0.0000 ± 0.0004");
+        assert_eq!(value_pm(-0.0204, 1e-9), "-0.020400 ± <1e-6");
+        assert_eq!(decimals_for(0.0), MAX_DECIMALS);
+        assert_eq!(magnitude_bound(3.3e-10), "< 1e-9");
+        assert_eq!(magnitude_bound(-2e-4), "< 1e-3");
+    }
+}

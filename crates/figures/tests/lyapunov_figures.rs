@@ -1,0 +1,196 @@
+//! Figures 6 and 7 and the Lyapunov table: what they compute and write,
+//! escapes shown as escapes, cancellation, thread-count independence, and
+//! the table pinned by a snapshot at the precision its uncertainties
+//! support.
+
+use std::sync::atomic::AtomicBool;
+
+use analysis::SweepControl;
+use figures::{
+    fig6_sensitivity, fig7_lyapunov_sweeps as fig7, table_lyapunov, FigureError, Job, Output,
+    Progress, Quality,
+};
+use model::{Params, Variant};
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!(
+        "figures-lyapunov-{name}-{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn job<'a>(
+    variant: Variant,
+    out: &'a Output,
+    progress: &'a Progress,
+    cancel: &'a AtomicBool,
+) -> Job<'a> {
+    Job {
+        params: Params::default(),
+        variant,
+        variants: &[Variant::Printed, Variant::DoubleWell],
+        quality: Quality::Quick,
+        out,
+        progress,
+        cancel,
+    }
+}
+
+/// The table at publication settings (as committed under
+/// `figures/tables/`), rendered and pinned. Values are rounded to their
+/// batch-means uncertainty by the renderer, so the snapshot pins exactly
+/// the digits the computation supports (and, being deterministic, the same
+/// text on every run on this platform).
+#[test]
+fn lyapunov_table_at_publication_settings() {
+    let p = Params::default();
+    let opts = table_lyapunov::options(Quality::Publication);
+    let rows = table_lyapunov::compute(&p, &opts, &SweepControl::default()).unwrap();
+    assert_eq!(rows.len(), Variant::ALL.len(), "every variant, not only the selected");
+    // the printed model escapes, in both spectra, at the same time
+    let esc = rows[0].forced.escape().expect("printed escapes");
+    assert!((8.0..9.0).contains(&esc.t), "{esc:?}");
+    assert_eq!(rows[0].extended.escape().map(|e| e.t), Some(esc.t));
+    // every completed spectrum passes the sum check
+    for r in &rows[1..] {
+        for s in [r.forced.spectrum(), r.extended.spectrum()] {
+            let s = s.expect("bounded variants complete");
+            assert!(s.sum_minus_divergence.unwrap().abs() < 1e-6, "{:?}", r.variant);
+        }
+    }
+    let md = table_lyapunov::render_markdown(&p, Quality::Publication, &opts, &rows);
+    insta::assert_snapshot!("lyapunov_table_publication", md);
+}
+
+#[test]
+fn fig6_fits_the_growth_phase_and_reports_the_printed_escape() {
+    let root = scratch("fig6");
+    let out = Output::new(&root);
+    let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
+
+    let dw = fig6_sensitivity::run(&job(Variant::DoubleWell, &out, &progress, &cancel)).unwrap();
+    let rate = dw.summary["fitted_growth_rate"].as_f64().unwrap();
+    let window = dw.summary["fit_window"].as_array().unwrap();
+    let lambda1 = dw.summary["lambda1"].as_f64().unwrap();
+    // a short horizon of a chaotic pair: pinned at three figures
+    insta::assert_snapshot!(
+        format!(
+            "double-well: fitted rate {} 1/s over t in [{}, {}] s; lambda1 (quick) {:.2}",
+            figures::plot::num(rate, 3),
+            window[0],
+            window[1],
+            lambda1
+        ),
+        @"double-well: fitted rate 0.0761 1/s over t in [0.0, 74.5] s; lambda1 (quick) 0.15"
+    );
+    assert!(rate > 0.0 && lambda1 > 0.0);
+    let csv = std::fs::read_to_string(root.join("double-well/fig6.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,theta1,q1,phi1,psi1,theta2,q2,phi2,psi2,distance,log10_distance")
+    );
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    // x1(0) is the Fig. 6 condition (φ0 = 0.2), x2(0) differs by 1e-6 in θ
+    assert_eq!(&first[1..5], &[0.05, 0.0, 0.2, 0.0]);
+    assert_eq!(first[5], 0.05 + 1e-6);
+    assert!((first[9] - 1e-6).abs() < 1e-15);
+
+    let pr = fig6_sensitivity::run(&job(Variant::Printed, &out, &progress, &cancel)).unwrap();
+    assert_eq!(pr.summary["outcome"], "escaped");
+    let t = pr.summary["escape_time"].as_f64().unwrap();
+    assert!((8.0..9.0).contains(&t), "{t}");
+    assert!(pr.summary.get("fitted_growth_rate").is_none());
+    assert!(pr.summary.get("lambda1").is_none());
+    let csv = std::fs::read_to_string(root.join("printed/fig6.csv")).unwrap();
+    for l in csv.lines().skip(1) {
+        assert!(
+            l.split(',').all(|c| c.parse::<f64>().is_ok_and(f64::is_finite)),
+            "bad row {l}"
+        );
+    }
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+#[test]
+fn fig7_marks_escapes_and_never_writes_them_as_numbers() {
+    let root = scratch("fig7");
+    let out = Output::new(&root);
+    let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
+    let made = fig7::run(&job(Variant::Printed, &out, &progress, &cancel)).unwrap();
+    assert_eq!(made.files.len(), 6);
+    let (n, _) = fig7::settings(Quality::Quick);
+    let mut escaped = 0;
+    for panel in fig7::PANELS {
+        let name = format!("printed/fig7{}_{}.csv", panel.letter, panel.field);
+        let csv = std::fs::read_to_string(root.join(name)).unwrap();
+        let rows: Vec<&str> = csv.lines().skip(1).collect();
+        assert_eq!(rows.len(), n);
+        for r in rows {
+            let cells: Vec<&str> = r.split(',').collect();
+            match cells[1] {
+                "completed" => assert!(cells[3..]
+                    .iter()
+                    .all(|c| c.parse::<f64>().is_ok_and(f64::is_finite))),
+                "escaped" => {
+                    escaped += 1;
+                    assert!(cells[2].parse::<f64>().unwrap() > 0.0);
+                    assert!(cells[3..].iter().all(|c| c.is_empty()), "{r}");
+                }
+                other => panic!("unexpected outcome {other}"),
+            }
+        }
+    }
+    // the printed model escapes at Table 1, so each panel has escapes
+    assert!(escaped >= 4, "{escaped}");
+    std::fs::remove_dir_all(root).unwrap();
+}
+
+#[test]
+fn fig7_sweep_is_bitwise_identical_for_any_thread_count() {
+    let (_, opts) = fig7::settings(Quality::Quick);
+    let opts = analysis::LyapunovOptions {
+        transient: 20.0,
+        averaging: 100.0,
+        ..opts
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                fig7::compute(
+                    &Params::default(),
+                    Variant::DoubleWell,
+                    6,
+                    &opts,
+                    &SweepControl::default(),
+                )
+                .unwrap()
+            })
+    };
+    assert_eq!(run(1), run(3));
+}
+
+#[test]
+fn cancelled_runs_write_nothing() {
+    let root = scratch("cancel");
+    let out = Output::new(&root);
+    let (progress, cancel) = (Progress::hidden(), AtomicBool::new(true));
+    let j = job(Variant::DoubleWell, &out, &progress, &cancel);
+    assert!(matches!(fig7::run(&j), Err(FigureError::Cancelled)));
+    assert!(matches!(table_lyapunov::run(&j), Err(FigureError::Cancelled)));
+    assert!(matches!(
+        fig6_sensitivity::run(&j),
+        Err(FigureError::Cancelled)
+    ));
+    assert!(!root.exists(), "nothing may be written");
+}
