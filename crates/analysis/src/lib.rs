@@ -30,7 +30,10 @@ mod equilibria;
 mod error;
 mod escape;
 mod finite_difference;
+pub mod kaplan_yorke;
 mod linsolve;
+pub mod lyapunov;
+pub mod qr;
 mod rk4;
 mod sweep;
 mod system;
@@ -48,6 +51,12 @@ pub use equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
 pub use error::AnalysisError;
 pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};
 pub use finite_difference::{jacobian_error, jacobian_fd};
+pub use kaplan_yorke::kaplan_yorke_dimension;
+pub use lyapunov::{
+    lyapunov_spectrum, lyapunov_spectrum_extended, HistoryPoint, InitialBasis, LyapunovOptions,
+    LyapunovOutcome, LyapunovSpectrum, TangentStepper,
+};
+pub use qr::qr_mgs;
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
 pub use sweep::{continuation, linspace, sweep, Cancelled, Direction, SweepControl};
 pub use system::OdeSystem;

@@ -152,6 +152,12 @@ pub const FIGURES: &[FigureSpec] = &[
         run: crate::table_equilibria::run,
     },
     FigureSpec {
+        id: "lyapunov",
+        reproduces: crate::table_lyapunov::REPRODUCES,
+        scope: Scope::AllVariants,
+        run: crate::table_lyapunov::run,
+    },
+    FigureSpec {
         id: "fig4",
         reproduces: crate::fig4_time_series::REPRODUCES,
         scope: Scope::PerVariant,
@@ -162,6 +168,18 @@ pub const FIGURES: &[FigureSpec] = &[
         reproduces: crate::fig5_phase_portraits::REPRODUCES,
         scope: Scope::PerVariant,
         run: crate::fig5_phase_portraits::run,
+    },
+    FigureSpec {
+        id: "fig6",
+        reproduces: crate::fig6_sensitivity::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig6_sensitivity::run,
+    },
+    FigureSpec {
+        id: "fig7",
+        reproduces: crate::fig7_lyapunov_sweeps::REPRODUCES,
+        scope: Scope::PerVariant,
+        run: crate::fig7_lyapunov_sweeps::run,
     },
     FigureSpec {
         id: "fig8",
