@@ -16,6 +16,7 @@ fn run_quick(out: &std::path::Path, extra: &[&str]) -> Result<xtask::FiguresRepo
     args.extend_from_slice(extra);
     xtask(&args).map(|r| match r {
         Report::Figures(f) => f,
+        Report::Audit(_) => unreachable!("`figures` reports figures"),
     })
 }
 
@@ -43,11 +44,24 @@ fn quick_run_writes_every_file_and_a_manifest() {
         "{ids:?}"
     );
     assert!(ids.contains(&("tables".into(), "all".into())), "{ids:?}");
+    // every registry entry, and the audit at the end
+    for id in ["fig5", "fig6", "fig7", "fig8"] {
+        for v in ["printed", "double-well"] {
+            assert!(ids.contains(&(id.into(), v.into())), "{id} {v}: {ids:?}");
+        }
+    }
+    assert!(ids.contains(&("lyapunov".into(), "all".into())), "{ids:?}");
+    assert!(ids.iter().any(|(id, _)| id == "audit"), "{ids:?}");
+    let audit =
+        std::fs::read_to_string(out.join("AUDIT.md")).expect("the audit is written to --out");
+    assert!(audit.contains("`lyap.spectrum`") && audit.contains("quick resolution"));
     for t in [
         "equilibria.md",
         "equilibria.json",
         "paper_equilibrium_check.md",
         "paper_equilibrium_check.json",
+        "lyapunov.md",
+        "lyapunov.json",
     ] {
         assert!(out.join("tables").join(t).exists(), "tables/{t} missing");
     }
@@ -217,4 +231,51 @@ fn bad_selections_are_named() {
     let e = xtask(&["figures", "--frobnicate"]).unwrap_err();
     assert_eq!(e.exit_code(), 2);
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
+}
+
+#[test]
+fn audit_command_writes_both_files_and_names_bad_input() {
+    let out = scratch_dir("audit");
+    let r = xtask(&[
+        "audit",
+        "--quick",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .expect("audit runs");
+    let Report::Audit(a) = r else {
+        unreachable!("`audit` reports an audit")
+    };
+    assert_eq!(a.files.len(), 2);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("audit.json")).unwrap()).unwrap();
+    assert!(
+        json.to_string().contains("lyap.spectrum"),
+        "audit.json lacks the claims"
+    );
+    assert!(std::fs::read_to_string(out.join("AUDIT.md"))
+        .unwrap()
+        .contains("## Claims at a glance"));
+
+    let bad = scratch_dir("audit-bad");
+    let file = bad.join("p.json");
+    std::fs::write(&file, r#"{"omega": 0}"#).unwrap();
+    let msg = xtask(&[
+        "audit",
+        "--quick",
+        "--out",
+        bad.to_str().unwrap(),
+        "--params",
+        file.to_str().unwrap(),
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(msg.contains("p.json") && msg.contains("omega"), "{msg}");
+    assert_eq!(
+        std::fs::read_dir(&bad).unwrap().count(),
+        1,
+        "nothing but the parameter file"
+    );
 }

@@ -55,6 +55,8 @@ pub enum XtaskError {
     },
     /// Writing the manifest failed.
     Manifest(figures::FigureError),
+    /// The audit failed.
+    Audit(figures::FigureError),
 }
 
 impl std::fmt::Display for XtaskError {
@@ -74,7 +76,8 @@ impl std::fmt::Display for XtaskError {
                 write!(f, "claims ledger {}: {error}", path.display())
             }
             XtaskError::UnknownFigure { id } => {
-                let known: Vec<&str> = figures::FIGURES.iter().map(|f| f.id).collect();
+                let mut known: Vec<&str> = figures::FIGURES.iter().map(|f| f.id).collect();
+                known.push("audit");
                 write!(
                     f,
                     "--only: unknown id `{id}`; known ids: {}",
@@ -85,6 +88,7 @@ impl std::fmt::Display for XtaskError {
             XtaskError::Threads(msg) => write!(f, "--threads: {msg}"),
             XtaskError::Figure { id, variant, error } => write!(f, "{id} ({variant}): {error}"),
             XtaskError::Manifest(e) => write!(f, "manifest: {e}"),
+            XtaskError::Audit(e) => write!(f, "audit: {e}"),
         }
     }
 }

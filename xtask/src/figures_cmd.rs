@@ -1,6 +1,6 @@
 //! `cargo xtask figures`: regenerate every figure and table.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
@@ -66,6 +66,37 @@ pub fn load_params(path: Option<&std::path::Path>) -> Result<Params, XtaskError>
     Params::from_json(&text).map_err(|error| XtaskError::Params { path, error })
 }
 
+/// The `--only` id of the audit, which `figures` runs after the registry.
+pub const AUDIT_ID: &str = "audit";
+
+/// A rayon pool of `threads` workers (all cores if `None`).
+///
+/// # Errors
+/// [`XtaskError::Threads`] for 0 or a pool that cannot start.
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, XtaskError> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(XtaskError::Threads("must be at least 1".into()));
+        }
+        pool = pool.num_threads(n);
+    }
+    pool.build().map_err(|e| XtaskError::Threads(e.to_string()))
+}
+
+/// `to` relative to the directory `from` (with `..` where needed).
+fn relative(from: &Path, to: &Path) -> String {
+    let (f, t): (Vec<_>, Vec<_>) = (from.components().collect(), to.components().collect());
+    let common = f.iter().zip(&t).take_while(|(a, b)| a == b).count();
+    let mut parts: Vec<String> = vec!["..".to_string(); f.len() - common];
+    parts.extend(
+        t[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    parts.join("/")
+}
+
 /// Load and validate the claims ledger (`paper/claims.json`).
 ///
 /// # Errors
@@ -96,20 +127,11 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
         .collect::<Result<_, _>>()
         .map_err(XtaskError::UnknownVariant)?;
     for id in &args.only {
-        if figures::figure(id).is_none() {
+        if figures::figure(id).is_none() && id != AUDIT_ID {
             return Err(XtaskError::UnknownFigure { id: id.clone() });
         }
     }
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = args.threads {
-        if n == 0 {
-            return Err(XtaskError::Threads("must be at least 1".into()));
-        }
-        pool = pool.num_threads(n);
-    }
-    let pool = pool
-        .build()
-        .map_err(|e| XtaskError::Threads(e.to_string()))?;
+    let pool = thread_pool(args.threads)?;
 
     let out_dir = args
         .out
@@ -192,6 +214,44 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
             manifest.upsert(entry.clone());
             produced.push(entry);
             overall.inc(1);
+        }
+        if args.only.is_empty() || args.only.iter().any(|id| id == AUDIT_ID) {
+            overall.set_message("audit");
+            // the audit goes to paper/ for the committed outputs, beside the
+            // figures for any other --out (so test runs never touch paper/)
+            let audit_dir = if args.out.is_some() {
+                out_dir.clone()
+            } else {
+                paths::paper_dir()
+            };
+            let r = crate::audit_cmd::write_audit(params, &ledger, quality, &audit_dir, &progress)?;
+            progress.println(&format!(
+                "{:>8} {:<16} {} files, {:.2} s",
+                AUDIT_ID,
+                "all",
+                r.files.len(),
+                r.seconds
+            ));
+            let (best, n) = r.audit.most_consistent();
+            let mut summary = serde_json::Map::new();
+            summary.insert("most_consistent_variant".into(), best.name().into());
+            summary.insert("reproduced_by_most_consistent".into(), n.into());
+            let entry = Entry {
+                id: AUDIT_ID.into(),
+                variant: "all".into(),
+                reproduces: "Audit: every claim of paper/claims.json under every variant".into(),
+                files: r.files.iter().map(|f| relative(&out_dir, f)).collect(),
+                parameters: parameters.clone(),
+                quality: match quality {
+                    Quality::Quick => "quick".into(),
+                    Quality::Publication => "publication".into(),
+                },
+                seconds: (r.seconds * 1000.0).round() / 1000.0,
+                git_revision: revision.clone(),
+                summary,
+            };
+            manifest.upsert(entry.clone());
+            produced.push(entry);
         }
         Ok(())
     });

@@ -3,10 +3,14 @@
 //!
 //! * `cargo xtask figures [--quick] [--only ids] [--variant names] [--out dir]
 //!   [--threads N] [--params file.json]` — regenerate figures, data, tables
-//!   and `manifest.json`.
+//!   and `manifest.json`, then the audit.
+//! * `cargo xtask audit [--quick] [--out dir] [--threads N] [--params file.json]`
+//!   — evaluate every claim of `paper/claims.json` under every variant and
+//!   write `AUDIT.md` and `audit.json` (default `paper/`).
 //!
 //! Only this crate decides where files go ([`paths`]).
 
+pub mod audit_cmd;
 pub mod cancel;
 pub mod error;
 pub mod figures_cmd;
@@ -15,6 +19,7 @@ pub mod paths;
 
 use clap::{Parser, Subcommand};
 
+pub use audit_cmd::{AuditArgs, AuditReport};
 pub use error::XtaskError;
 pub use figures_cmd::{FiguresArgs, FiguresReport};
 
@@ -33,8 +38,10 @@ pub struct Cli {
 /// Commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Regenerate every figure, its data and the tables.
+    /// Regenerate every figure, its data and the tables, then the audit.
     Figures(FiguresArgs),
+    /// Evaluate every claim of the paper: paper/AUDIT.md and paper/audit.json.
+    Audit(AuditArgs),
 }
 
 /// What a command did.
@@ -42,6 +49,8 @@ pub enum Command {
 pub enum Report {
     /// `figures`.
     Figures(FiguresReport),
+    /// `audit`.
+    Audit(AuditReport),
 }
 
 /// Parse `args` (including the program name) and run the command.
@@ -56,5 +65,6 @@ where
     let cli = Cli::try_parse_from(args).map_err(XtaskError::Usage)?;
     match cli.command {
         Command::Figures(a) => figures_cmd::run(&a).map(Report::Figures),
+        Command::Audit(a) => audit_cmd::run(&a).map(Report::Audit),
     }
 }

@@ -1,25 +1,38 @@
 //! `cargo xtask` entry point.
 
+use figures::FigureError;
+use xtask::{Report, XtaskError};
+
 fn main() {
     xtask::cancel::install_handler();
     match xtask::run(std::env::args_os()) {
-        Ok(xtask::Report::Figures(r)) => {
+        Ok(Report::Figures(r)) => {
             eprintln!(
                 "wrote {} artifacts under {}",
                 r.produced.len(),
                 r.out.display()
             );
         }
-        Err(xtask::XtaskError::Usage(e)) => {
+        Ok(Report::Audit(r)) => {
+            let (best, n) = r.audit.most_consistent();
+            eprintln!(
+                "audit written: {} (most consistent variant: {best}, {n} claims reproduced)",
+                r.files[0].display()
+            );
+        }
+        Err(XtaskError::Usage(e)) => {
             // help and version are "errors" to clap; print them its way
             let code = e.exit_code();
             let _ = e.print();
             std::process::exit(code);
         }
-        Err(xtask::XtaskError::Figure {
-            error: figures::FigureError::Cancelled,
-            ..
-        }) => {
+        Err(
+            XtaskError::Figure {
+                error: FigureError::Cancelled,
+                ..
+            }
+            | XtaskError::Audit(FigureError::Cancelled),
+        ) => {
             eprintln!("cancelled: finished files were kept; nothing partial was written");
             std::process::exit(130);
         }

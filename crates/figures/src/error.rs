@@ -26,6 +26,13 @@ pub enum FigureError {
     Params(model::ParamsError),
     /// The claims ledger lacks or misstates a claim a table needs.
     Ledger(crate::ledger::LedgerError),
+    /// The audit's evaluators and the ledger's claims do not match.
+    Coverage {
+        /// Claims nothing evaluates.
+        claims_without_evaluator: Vec<String>,
+        /// Evaluators whose claim is missing.
+        evaluators_without_claim: Vec<String>,
+    },
     /// The run was cancelled (Ctrl-C); nothing partial was written.
     Cancelled,
 }
@@ -40,6 +47,15 @@ impl std::fmt::Display for FigureError {
             FigureError::Analysis(e) => write!(f, "analysis: {e}"),
             FigureError::Params(e) => write!(f, "parameters: {e}"),
             FigureError::Ledger(e) => write!(f, "paper/claims.json: {e}"),
+            FigureError::Coverage {
+                claims_without_evaluator,
+                evaluators_without_claim,
+            } => write!(
+                f,
+                "audit coverage: claims without evaluator [{}]; evaluators without claim [{}]",
+                claims_without_evaluator.join(", "),
+                evaluators_without_claim.join(", ")
+            ),
             FigureError::Cancelled => write!(f, "cancelled"),
         }
     }

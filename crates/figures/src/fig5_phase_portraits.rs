@@ -379,6 +379,7 @@ mod tests {
                 quality: Quality::Quick,
                 out: &out,
                 progress: &progress,
+                ledger: &crate::ledger::Ledger::default(),
                 cancel: &cancel,
             };
             let made = run(&job).unwrap();

@@ -83,10 +83,14 @@ pub fn settings(quality: Quality) -> Settings {
 }
 
 /// One panel's three sweeps, in [`StartPolicy::ALL`] order.
-struct Panel {
-    name: &'static str,
-    values: Vec<f64>,
-    sweeps: Vec<Vec<Orbit<4>>>,
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// JSON name of the swept parameter.
+    pub name: &'static str,
+    /// Its values.
+    pub values: Vec<f64>,
+    /// One orbit per value, for each start policy of [`StartPolicy::ALL`].
+    pub sweeps: Vec<Vec<Orbit<4>>>,
 }
 
 fn sweep_error(e: BifurcationError) -> FigureError {
@@ -102,14 +106,20 @@ fn symbol_unit(name: &str) -> (&'static str, &'static str) {
     model::field(name).map_or(("?", ""), |f| (f.symbol, f.unit))
 }
 
-/// Compute the 12 sweeps, write the CSVs and the PNG.
+/// The 12 sweeps of one variant (4 panels × [`StartPolicy::ALL`]) at
+/// resolution `s`, run in parallel on the current rayon pool. The audit
+/// calls this too, at its own resolution.
 ///
 /// # Errors
 /// An invalid swept parameter value (e.g. a `--params` file that makes
-/// one invalid), cancellation, file and plotting errors, naming the file.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let p = job.params;
-    let s = settings(job.quality);
+/// one invalid), or cancellation.
+pub fn compute(
+    p: Params,
+    variant: model::Variant,
+    s: Settings,
+    progress: &crate::registry::Progress,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Vec<Panel>, FigureError> {
     // validate every swept value before computing anything
     let mut axes = Vec::new();
     for (name, a, b) in PANELS {
@@ -122,7 +132,6 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         })?;
         axes.push((name, field, values));
     }
-    let orbit_defaults = OrbitOptions::default();
     let opts = |start| BifurcationOptions {
         orbit: OrbitOptions {
             component: 0,
@@ -136,15 +145,14 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         continued_transient: Some(s.continued_transient),
     };
     let x0 = p.initial_state();
-    let variant = job.variant;
 
-    let bar = job.progress.bar(
+    let bar = progress.bar(
         (PANELS.len() * StartPolicy::ALL.len() * s.values) as u64,
         &format!("fig8 {}", variant.name()),
     );
     let tick = || bar.inc(1);
     let ctl = SweepControl {
-        cancel: Some(job.cancel),
+        cancel: Some(cancel),
         on_progress: Some(&tick),
     };
     // 4 panels × 3 policies; fresh sweeps are parallel inside, continuations
@@ -185,6 +193,20 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
             sweeps,
         });
     }
+    Ok(panels)
+}
+
+/// Compute the 12 sweeps, write the CSVs and the PNG.
+///
+/// # Errors
+/// An invalid swept parameter value (e.g. a `--params` file that makes
+/// one invalid), cancellation, file and plotting errors, naming the file.
+pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let s = settings(job.quality);
+    let panels = compute(job.params, job.variant, s, job.progress, job.cancel)?;
+    let (p, variant) = (job.params, job.variant);
+    let x0 = p.initial_state();
+    let orbit_defaults = OrbitOptions::default();
     job.check_cancelled()?;
 
     let mut files = vec![job.out.write(
@@ -559,6 +581,7 @@ mod tests {
             quality: Quality::Quick,
             out: &out,
             progress: &progress,
+            ledger: &crate::ledger::Ledger::default(),
             cancel: &cancel,
         };
         let made = run(&job).unwrap();

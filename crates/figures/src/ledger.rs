@@ -9,8 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The whole ledger.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The whole ledger (`Default`: empty, for tests of figures that need none).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ledger {
     /// The paper, as cited.
@@ -170,13 +170,15 @@ impl Ledger {
             .ok_or_else(|| LedgerError::Missing(id.to_string()))
     }
 
+    /// The reported value and its tolerance (0 when the claim gives none,
+    /// as for the setup values of qualitative claims).
     fn reported(&self, id: &str) -> Result<(&Reported, f64), LedgerError> {
         let c = self.claim(id)?;
-        match (&c.reported, c.tolerance) {
-            (Some(r), Some(t)) => Ok((r, t)),
-            _ => Err(LedgerError::IncompleteValue {
+        match &c.reported {
+            Some(r) => Ok((r, c.tolerance.unwrap_or(0.0))),
+            None => Err(LedgerError::IncompleteValue {
                 id: id.into(),
-                missing: "`reported` and `tolerance`",
+                missing: "`reported`",
             }),
         }
     }

@@ -17,6 +17,7 @@
 //! | `fig8` | [`fig8_bifurcation`] | Figure 8, bifurcation diagrams |
 #![warn(missing_docs)]
 
+pub mod audit;
 pub mod csv;
 mod error;
 pub mod fig4_time_series;

@@ -13,10 +13,7 @@ use figures::{
 use model::{Params, Variant};
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "figures-lyapunov-{name}-{}",
-        std::process::id()
-    ));
+    let d = std::env::temp_dir().join(format!("figures-lyapunov-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
 }
@@ -55,7 +52,11 @@ fn lyapunov_table_at_publication_settings() {
     let p = Params::default();
     let opts = table_lyapunov::options(Quality::Publication);
     let rows = table_lyapunov::compute(&p, &opts, &SweepControl::default()).unwrap();
-    assert_eq!(rows.len(), Variant::ALL.len(), "every variant, not only the selected");
+    assert_eq!(
+        rows.len(),
+        Variant::ALL.len(),
+        "every variant, not only the selected"
+    );
     // the printed model escapes, in both spectra, at the same time
     let esc = rows[0].forced.escape().expect("printed escapes");
     assert!((8.0..9.0).contains(&esc.t), "{esc:?}");
@@ -64,7 +65,11 @@ fn lyapunov_table_at_publication_settings() {
     for r in &rows[1..] {
         for s in [r.forced.spectrum(), r.extended.spectrum()] {
             let s = s.expect("bounded variants complete");
-            assert!(s.sum_minus_divergence.unwrap().abs() < 1e-6, "{:?}", r.variant);
+            assert!(
+                s.sum_minus_divergence.unwrap().abs() < 1e-6,
+                "{:?}",
+                r.variant
+            );
         }
     }
     let md = table_lyapunov::render_markdown(&p, Quality::Publication, &opts, &rows);
@@ -119,7 +124,8 @@ fn fig6_fits_the_growth_phase_and_reports_the_printed_escape() {
     let csv = std::fs::read_to_string(root.join("printed/fig6.csv")).unwrap();
     for l in csv.lines().skip(1) {
         assert!(
-            l.split(',').all(|c| c.parse::<f64>().is_ok_and(f64::is_finite)),
+            l.split(',')
+                .all(|c| c.parse::<f64>().is_ok_and(f64::is_finite)),
             "bad row {l}"
         );
     }
@@ -194,7 +200,10 @@ fn cancelled_runs_write_nothing() {
     let (progress, cancel) = (Progress::hidden(), AtomicBool::new(true));
     let j = job(Variant::DoubleWell, &out, &progress, &cancel);
     assert!(matches!(fig7::run(&j), Err(FigureError::Cancelled)));
-    assert!(matches!(table_lyapunov::run(&j), Err(FigureError::Cancelled)));
+    assert!(matches!(
+        table_lyapunov::run(&j),
+        Err(FigureError::Cancelled)
+    ));
     assert!(matches!(
         fig6_sensitivity::run(&j),
         Err(FigureError::Cancelled)

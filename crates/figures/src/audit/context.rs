@@ -1,0 +1,318 @@
+//! What evaluators share: inputs, and expensive results computed once.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
+
+use analysis::{
+    orbit, rk4, EscapeBound, LyapunovOptions, Orbit, OrbitOptions, Rk4Options, SweepControl,
+    Trajectory,
+};
+use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+
+use crate::error::FigureError;
+use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
+use crate::fig8_bifurcation::{self as fig8, Panel};
+use crate::ledger::Ledger;
+use crate::registry::{Progress, Quality};
+use crate::table_equilibria::{equilibria_table, VariantEquilibria};
+use crate::table_lyapunov::{self, VariantSpectra};
+
+/// Inputs of an audit, and a cache of results several claims use.
+pub struct Context<'a> {
+    /// Parameters (Table 1 unless overridden).
+    pub params: Params,
+    /// The claims.
+    pub ledger: &'a Ledger,
+    /// Resolution of statistical computations.
+    pub quality: Quality,
+    /// Progress bars.
+    pub progress: &'a Progress,
+    /// Ctrl-C flag.
+    pub cancel: &'a AtomicBool,
+    equilibria: OnceLock<Result<Vec<VariantEquilibria>, String>>,
+    long_runs: [OnceLock<Trajectory<4>>; 4],
+    bifurcations: [OnceLock<Result<Vec<Panel>, String>>; 4],
+    spectra: OnceLock<Result<Vec<VariantSpectra>, String>>,
+    orbits: [OnceLock<Orbit<4>>; 4],
+    lyapunov_sweeps: [OnceLock<Result<Vec<PanelResult>, String>>; 4],
+}
+
+impl std::fmt::Debug for Context<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Context")
+            .field("params", &self.params)
+            .field("quality", &self.quality)
+            .finish()
+    }
+}
+
+/// Step of the audit's own integrations.
+pub const DT: f64 = 0.01;
+
+impl<'a> Context<'a> {
+    /// A context with an empty cache.
+    pub fn new(
+        params: Params,
+        ledger: &'a Ledger,
+        quality: Quality,
+        progress: &'a Progress,
+        cancel: &'a AtomicBool,
+    ) -> Self {
+        Self {
+            params,
+            ledger,
+            quality,
+            progress,
+            cancel,
+            equilibria: OnceLock::new(),
+            long_runs: Default::default(),
+            bifurcations: Default::default(),
+            spectra: OnceLock::new(),
+            orbits: Default::default(),
+            lyapunov_sweeps: Default::default(),
+        }
+    }
+
+    /// [`FigureError::Cancelled`] after Ctrl-C.
+    ///
+    /// # Errors
+    /// As described.
+    pub fn check_cancelled(&self) -> Result<(), FigureError> {
+        if self.cancel.load(Ordering::Relaxed) {
+            Err(FigureError::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The equilibrium table of every variant (as in `tables/`).
+    ///
+    /// # Errors
+    /// As [`equilibria_table`], as text.
+    pub fn equilibria(&self) -> Result<&[VariantEquilibria], FigureError> {
+        self.equilibria
+            .get_or_init(|| equilibria_table(&self.params).map_err(|e| e.to_string()))
+            .as_deref()
+            .map_err(|e| FigureError::Plot {
+                path: "audit".into(),
+                message: e.clone(),
+            })
+    }
+
+    /// The equilibria of one variant.
+    ///
+    /// # Errors
+    /// As [`Context::equilibria`].
+    pub fn equilibria_of(&self, v: Variant) -> Result<&VariantEquilibria, FigureError> {
+        Ok(self
+            .equilibria()?
+            .iter()
+            .find(|e| e.variant == v)
+            .expect("every variant is tabulated"))
+    }
+
+    /// Length of the long run from the stated initial condition.
+    pub fn long_run_time(&self) -> f64 {
+        match self.quality {
+            Quality::Quick => 400.0,
+            Quality::Publication => 3000.0,
+        }
+    }
+
+    /// RK4 from the stated initial condition to [`Context::long_run_time`],
+    /// sampled every 0.05, with the model's escape radius.
+    pub fn long_run(&self, v: Variant) -> &Trajectory<4> {
+        self.long_runs[Self::slot(v)].get_or_init(|| {
+            let sys = FuelSlosh::new(&self.params, v);
+            let opts = Rk4Options {
+                dt: DT,
+                sample_every: 5,
+                escape: EscapeBound::new(ESCAPE_RADIUS),
+            };
+            rk4(
+                &sys,
+                0.0,
+                self.params.initial_state(),
+                self.long_run_time(),
+                &opts,
+            )
+            .expect("valid fixed options")
+        })
+    }
+
+    fn slot(v: Variant) -> usize {
+        Variant::ALL
+            .iter()
+            .position(|&w| w == v)
+            .expect("known variant")
+    }
+
+    /// Resolution of the audit's orbit diagrams: coarser than Figure 8 in
+    /// the number of values, the same transient and recording windows.
+    pub fn bifurcation_settings(&self) -> fig8::Settings {
+        match self.quality {
+            Quality::Quick => fig8::Settings {
+                values: 21,
+                transient: 300.0,
+                continued_transient: 100.0,
+                record: 100.0,
+            },
+            Quality::Publication => fig8::Settings {
+                values: 201,
+                transient: 1000.0,
+                continued_transient: 200.0,
+                record: 300.0,
+            },
+        }
+    }
+
+    /// The Figure 8 sweeps of one variant at [`Context::bifurcation_settings`].
+    ///
+    /// # Errors
+    /// Cancellation, or an invalid swept value (as text).
+    pub fn bifurcation(&self, v: Variant) -> Result<&[Panel], FigureError> {
+        let r = self.bifurcations[Self::slot(v)].get_or_init(|| {
+            fig8::compute(
+                self.params,
+                v,
+                self.bifurcation_settings(),
+                self.progress,
+                self.cancel,
+            )
+            .map_err(|e| e.to_string())
+        });
+        match r {
+            Ok(p) => Ok(p),
+            Err(_) if self.cancel.load(Ordering::Relaxed) => Err(FigureError::Cancelled),
+            Err(e) => Err(FigureError::Plot {
+                path: "audit: Figure 8 sweeps".into(),
+                message: e.clone(),
+            }),
+        }
+    }
+
+    fn cached<'s, T>(
+        &self,
+        cell: &'s OnceLock<Result<T, String>>,
+        what: &str,
+        f: impl FnOnce() -> Result<T, FigureError>,
+    ) -> Result<&'s T, FigureError> {
+        match cell.get_or_init(|| f().map_err(|e| e.to_string())) {
+            Ok(x) => Ok(x),
+            Err(_) if self.cancel.load(Ordering::Relaxed) => Err(FigureError::Cancelled),
+            Err(e) => Err(FigureError::Plot {
+                path: format!("audit: {what}").into(),
+                message: e.clone(),
+            }),
+        }
+    }
+
+    fn control<'s>(&'s self, tick: &'s (dyn Fn() + Sync)) -> SweepControl<'s> {
+        SweepControl {
+            cancel: Some(self.cancel),
+            on_progress: Some(tick),
+        }
+    }
+
+    /// Lyapunov settings of the audit's spectra at Table 1: those of the
+    /// Lyapunov table ([`table_lyapunov::options`]), so the audit's numbers
+    /// are the table's.
+    pub fn spectrum_options(&self) -> LyapunovOptions {
+        table_lyapunov::options(self.quality)
+    }
+
+    /// The forced and extended spectra of every variant at
+    /// [`Context::spectrum_options`] (as in `tables/lyapunov.md`).
+    ///
+    /// # Errors
+    /// Cancellation, or an analysis error (as text).
+    pub fn spectra(&self) -> Result<&[VariantSpectra], FigureError> {
+        self.cached(&self.spectra, "Lyapunov spectra", || {
+            let bar = self
+                .progress
+                .bar(2 * Variant::ALL.len() as u64, "audit: spectra");
+            let tick = || bar.inc(1);
+            let r = table_lyapunov::compute(
+                &self.params,
+                &self.spectrum_options(),
+                &self.control(&tick),
+            );
+            bar.finish_and_clear();
+            r
+        })
+        .map(Vec::as_slice)
+    }
+
+    /// The spectra of one variant.
+    ///
+    /// # Errors
+    /// As [`Context::spectra`].
+    pub fn spectra_of(&self, v: Variant) -> Result<&VariantSpectra, FigureError> {
+        Ok(&self.spectra()?[Self::slot(v)])
+    }
+
+    /// The orbit (stroboscopic section, label) from the stated initial
+    /// condition at the parameters, with the orbit-diagram settings
+    /// ([`Context::bifurcation_settings`] transient and record).
+    pub fn orbit(&self, v: Variant) -> &Orbit<4> {
+        self.orbits[Self::slot(v)].get_or_init(|| {
+            let s = self.bifurcation_settings();
+            let opts = OrbitOptions {
+                dt: fig8::DT,
+                transient: s.transient,
+                record: s.record,
+                escape: EscapeBound::new(ESCAPE_RADIUS),
+                ..Default::default()
+            };
+            orbit(
+                &FuelSlosh::new(&self.params, v),
+                self.params.initial_state(),
+                &opts,
+            )
+            .expect("valid fixed options")
+        })
+    }
+
+    /// Resolution of the audit's Figure 7 sweeps: values per panel and
+    /// Lyapunov options. Quick: as `fig7 --quick` (21 values, transient 50,
+    /// averaging 300). Publication: 51 values, transient 500, averaging
+    /// 2000 (coarser than Figure 7's 201 values and 5000, which are for the
+    /// figure's smooth lines; the claims are about ranges and trends).
+    pub fn sweep_settings(&self) -> (usize, LyapunovOptions) {
+        let (n, opts) = fig7::settings(self.quality);
+        match self.quality {
+            Quality::Quick => (n, opts),
+            Quality::Publication => (
+                51,
+                LyapunovOptions {
+                    transient: 500.0,
+                    averaging: 2000.0,
+                    ..opts
+                },
+            ),
+        }
+    }
+
+    /// The Figure 7 sweeps of one variant at [`Context::sweep_settings`].
+    ///
+    /// # Errors
+    /// Cancellation, or an invalid swept value (as text).
+    pub fn lyapunov_sweeps(&self, v: Variant) -> Result<&[PanelResult], FigureError> {
+        self.cached(
+            &self.lyapunov_sweeps[Self::slot(v)],
+            "Figure 7 sweeps",
+            || {
+                let (n, opts) = self.sweep_settings();
+                let bar = self.progress.bar(
+                    (fig7::PANELS.len() * n) as u64,
+                    &format!("audit: fig7 {}", v.name()),
+                );
+                let tick = || bar.inc(1);
+                let r = fig7::compute(&self.params, v, n, &opts, &self.control(&tick));
+                bar.finish_and_clear();
+                r
+            },
+        )
+        .map(Vec::as_slice)
+    }
+}

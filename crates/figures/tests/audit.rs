@@ -1,0 +1,143 @@
+//! The audit: every claim has an evaluator, every evaluator a claim, and
+//! the audit table (quick resolution) is pinned so that a change in any
+//! verdict or value shows up in review.
+
+use std::sync::atomic::AtomicBool;
+
+use figures::audit::{self, Context, Verdict};
+use figures::ledger::Ledger;
+use figures::{Progress, Quality};
+use model::{Params, Variant};
+
+fn ledger() -> Ledger {
+    Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
+}
+
+#[test]
+fn every_claim_has_an_evaluator_and_every_evaluator_a_claim() {
+    let cov = audit::coverage(&ledger());
+    assert!(cov.is_complete(), "{cov:?}");
+    // one evaluator per id
+    let mut ids: Vec<&str> = audit::EVALUATORS.iter().map(|e| e.claim).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(
+        ids.len(),
+        audit::EVALUATORS.len(),
+        "an id has two evaluators"
+    );
+}
+
+#[test]
+fn an_unevaluated_claim_stops_the_audit_with_its_id() {
+    let text = include_str!("../../../paper/claims.json").replacen(
+        "\"id\": \"eq.origin\"",
+        "\"id\": \"eq.origin_renamed\"",
+        1,
+    );
+    let l = Ledger::parse(&text).unwrap();
+    let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
+    let e = audit::run(&Context::new(
+        Params::default(),
+        &l,
+        Quality::Quick,
+        &p,
+        &cancel,
+    ))
+    .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("eq.origin_renamed") && msg.contains("eq.origin"),
+        "{msg}"
+    );
+}
+
+/// Every variant gets a finding for every claim that is not purely about
+/// the paper itself, and every finding carries a reason.
+#[test]
+fn findings_are_complete_and_explained() {
+    let l = ledger();
+    let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
+    let a = audit::run(&Context::new(
+        Params::default(),
+        &l,
+        Quality::Quick,
+        &p,
+        &cancel,
+    ))
+    .unwrap();
+    for r in &a.results {
+        assert!(!r.findings.is_empty(), "{} has no finding", r.claim.id);
+        let per_variant = r.findings.iter().filter(|f| f.variant.is_some()).count();
+        assert!(
+            per_variant == 0 || per_variant == Variant::ALL.len(),
+            "{}: {per_variant} variant findings",
+            r.claim.id
+        );
+        for f in &r.findings {
+            assert!(
+                !f.reason.is_empty() && !f.reproduced.is_empty(),
+                "{}: empty finding",
+                r.claim.id
+            );
+            assert!(
+                !f.reproduced.contains("NaN") && !f.reason.contains("NaN"),
+                "{}: NaN in {f:?}",
+                r.claim.id
+            );
+        }
+    }
+    // the schematic figures cannot be checked; the divergence identity always holds
+    let verdicts = |id: &str| {
+        a.results
+            .iter()
+            .find(|r| r.claim.id == id)
+            .unwrap()
+            .findings
+            .iter()
+            .map(|f| f.verdict)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(verdicts("model.schematics"), vec![Verdict::NotCheckable]);
+    assert!(verdicts("div.closed_form")
+        .iter()
+        .all(|v| *v == Verdict::Reproduced));
+    // the paper's spectrum is consistent with its divergence and its D_KY
+    assert_eq!(verdicts("lyap.sum_reported"), vec![Verdict::Reproduced]);
+    assert_eq!(verdicts("ky.from_reported"), vec![Verdict::Reproduced]);
+    // the computed spectra pass the sum check wherever they exist; the
+    // printed model has none (it escapes)
+    assert_eq!(
+        verdicts("lyap.sum_computed"),
+        vec![
+            Verdict::NotApplicable,
+            Verdict::Reproduced,
+            Verdict::Reproduced,
+            Verdict::Reproduced
+        ]
+    );
+    assert_eq!(verdicts("lyap.spectrum")[0], Verdict::NotReproduced);
+}
+
+/// The verdict of every claim under every variant at quick resolution,
+/// pinned: a change of any verdict shows in the snapshot diff. Only the
+/// summary and the verdict grid are pinned, not the claim-by-claim
+/// numbers: those include finite-time averages over chaotic trajectories,
+/// pinned at their uncertainty by the Lyapunov table's own snapshot, and
+/// committed at publication resolution in `paper/AUDIT.md`.
+#[test]
+fn audit_table_quick() {
+    let l = ledger();
+    let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
+    let a = audit::run(&Context::new(
+        Params::default(),
+        &l,
+        Quality::Quick,
+        &p,
+        &cancel,
+    ))
+    .unwrap();
+    let md = audit::to_markdown(&a);
+    let verdicts = md.split("## Claim by claim").next().unwrap();
+    insta::assert_snapshot!("audit_quick", verdicts);
+}

@@ -1,0 +1,99 @@
+//! `cargo xtask audit`: evaluate every claim of the paper and write
+//! `paper/AUDIT.md` and `paper/audit.json`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use figures::audit::{self, Audit, Context};
+use figures::ledger::Ledger;
+use figures::{Output, Progress, Quality};
+use model::Params;
+
+use crate::error::XtaskError;
+use crate::figures_cmd::{load_ledger, load_params, thread_pool};
+use crate::paths;
+
+/// Options of `cargo xtask audit`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AuditArgs {
+    /// Low resolution for the statistical claims (seconds); what the tests run.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory [default: <workspace>/paper].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+/// What an audit run did.
+#[derive(Debug, Clone)]
+pub struct AuditReport {
+    /// The audit.
+    pub audit: Audit,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// Wall time.
+    pub seconds: f64,
+}
+
+/// Evaluate and write `AUDIT.md` and `audit.json` into `out`.
+///
+/// # Errors
+/// Evaluation and file errors.
+pub fn write_audit(
+    params: Params,
+    ledger: &Ledger,
+    quality: Quality,
+    out: &Path,
+    progress: &Progress,
+) -> Result<AuditReport, XtaskError> {
+    let start = Instant::now();
+    let ctx = Context::new(params, ledger, quality, progress, crate::cancel::flag());
+    let a = audit::run(&ctx).map_err(XtaskError::Audit)?;
+    let o = Output::new(out);
+    let md = audit::to_markdown(&a);
+    let json = serde_json::to_string_pretty(&audit::to_json(&a)).expect("json") + "\n";
+    let files = vec![
+        o.path(
+            &o.write("AUDIT.md", md.as_bytes())
+                .map_err(XtaskError::Audit)?,
+        ),
+        o.path(
+            &o.write("audit.json", json.as_bytes())
+                .map_err(XtaskError::Audit)?,
+        ),
+    ];
+    Ok(AuditReport {
+        audit: a,
+        files,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Run `audit`.
+///
+/// # Errors
+/// Input errors (parameter file, ledger, threads) before anything is
+/// computed; then evaluation and file errors.
+pub fn run(args: &AuditArgs) -> Result<AuditReport, XtaskError> {
+    let params = load_params(args.params.as_deref())?;
+    let ledger = load_ledger()?;
+    let pool = thread_pool(args.threads)?;
+    let out = args
+        .out
+        .as_deref()
+        .map(paths::from_cli)
+        .unwrap_or_else(paths::paper_dir);
+    let quality = if args.quick {
+        Quality::Quick
+    } else {
+        Quality::Publication
+    };
+    let progress = Progress::stderr();
+    pool.install(|| write_audit(params, &ledger, quality, &out, &progress))
+}
