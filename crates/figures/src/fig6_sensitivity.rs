@@ -345,7 +345,7 @@ impl Drawing for Sensitivity<'_> {
             .enumerate()
         {
             let color = PALETTE[k];
-            let width = if k == 0 { 3 } else { 1 };
+            let width = if k == 0 { 2 } else { 1 };
             for (j, piece) in plot::clip_polyline(pts, range).into_iter().enumerate() {
                 let s = chart.draw_series(LineSeries::new(piece, color.stroke_width(width)))?;
                 if j == 0 {

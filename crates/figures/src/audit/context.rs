@@ -4,8 +4,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 use analysis::{
-    orbit, rk4, EscapeBound, LyapunovOptions, Orbit, OrbitOptions, Rk4Options, SweepControl,
-    Trajectory,
+    lyapunov_spectrum, orbit, rk4, sweep, EscapeBound, LyapunovOptions, LyapunovOutcome, Orbit,
+    OrbitOptions, Rk4Options, SweepControl, Trajectory,
 };
 use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 
@@ -35,6 +35,7 @@ pub struct Context<'a> {
     spectra: OnceLock<Result<Vec<VariantSpectra>, String>>,
     orbits: [OnceLock<Orbit<4>>; 4],
     lyapunov_sweeps: [OnceLock<Result<Vec<PanelResult>, String>>; 4],
+    other_starts: OnceLock<Result<Vec<Vec<LyapunovOutcome<4>>>, String>>,
 }
 
 impl std::fmt::Debug for Context<'_> {
@@ -70,6 +71,7 @@ impl<'a> Context<'a> {
             spectra: OnceLock::new(),
             orbits: Default::default(),
             lyapunov_sweeps: Default::default(),
+            other_starts: OnceLock::new(),
         }
     }
 
@@ -314,5 +316,62 @@ impl<'a> Context<'a> {
             },
         )
         .map(Vec::as_slice)
+    }
+
+    /// Initial conditions besides the stated one, for chaos verdicts that
+    /// must not rest on one start: the Fig. 6 condition (from the ledger),
+    /// the mirror image of the stated one (the model is odd-symmetric),
+    /// and a larger pitch start `(0.5, 0, −0.1, 0)`.
+    ///
+    /// # Errors
+    /// [`FigureError::Ledger`] if the Fig. 6 condition is missing.
+    pub fn other_initial_conditions(&self) -> Result<Vec<[f64; 4]>, FigureError> {
+        let (fig6, _) = self
+            .ledger
+            .vector::<4>("ic.fig6_vs_stated")
+            .map_err(FigureError::Ledger)?;
+        let x0 = self.params.initial_state();
+        Ok(vec![fig6, x0.map(|c| -c), [0.5, 0.0, -0.1, 0.0]])
+    }
+
+    /// The forced spectrum of one variant from each of
+    /// [`Context::other_initial_conditions`], at
+    /// [`Context::spectrum_options`].
+    ///
+    /// # Errors
+    /// Cancellation, a missing ledger entry, or an analysis error.
+    pub fn spectra_from_other_starts(
+        &self,
+        v: Variant,
+    ) -> Result<&[LyapunovOutcome<4>], FigureError> {
+        let starts = self.other_initial_conditions()?;
+        let all = self.cached(
+            &self.other_starts,
+            "spectra from other initial conditions",
+            || {
+                let n = starts.len();
+                let jobs: Vec<f64> = (0..Variant::ALL.len() * n).map(|i| i as f64).collect();
+                let bar = self.progress.bar(jobs.len() as u64, "audit: other starts");
+                let tick = || bar.inc(1);
+                let opts = self.spectrum_options();
+                let runs = sweep(
+                    &jobs,
+                    |i, _| {
+                        lyapunov_spectrum(
+                            &FuelSlosh::new(&self.params, Variant::ALL[i / n]),
+                            0.0,
+                            starts[i % n],
+                            &opts,
+                        )
+                    },
+                    &self.control(&tick),
+                )
+                .map_err(|_| FigureError::Cancelled)?;
+                bar.finish_and_clear();
+                let runs: Vec<LyapunovOutcome<4>> = runs.into_iter().collect::<Result<_, _>>()?;
+                Ok(runs.chunks(n).map(<[_]>::to_vec).collect())
+            },
+        )?;
+        Ok(&all[Self::slot(v)])
     }
 }

@@ -104,19 +104,42 @@ pub fn spectrum(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, Figure
     })
 }
 
-/// `lyap.positive`.
+/// `lyap.positive`: λ1 positive from the stated initial condition and
+/// from at least one of the other starts
+/// ([`Context::other_initial_conditions`]); starts that reach another
+/// attractor or escape are listed (coexisting attractors).
 pub fn positive_exponent(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
     let t = ctx.spectrum_options().averaging;
+    let starts = ctx.other_initial_conditions()?;
     per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
         let (l, u) = (s.exponents[0], s.uncertainty[0]);
+        let others = ctx.spectra_from_other_starts(v)?;
+        let mut confirmed = 0;
+        let parts: Vec<String> = starts
+            .iter()
+            .zip(others)
+            .map(|(x, o)| {
+                let x = format!(
+                    "({})",
+                    x.iter().map(|c| sig(*c, 2)).collect::<Vec<_>>().join(", ")
+                );
+                match o.spectrum() {
+                    Some(r) => {
+                        confirmed += usize::from(positive(r.exponents[0], r.uncertainty[0], t));
+                        format!("{x}: {}", value_pm(r.exponents[0], r.uncertainty[0]))
+                    }
+                    None => format!("{x}: escapes"),
+                }
+            })
+            .collect();
         Ok(Finding::of(
             v,
-            verdict_if(positive(l, u, t)),
-            format!("λ1 = {}", value_pm(l, u)),
+            verdict_if(positive(l, u, t) && confirmed >= 1),
+            format!("λ1 = {}; positive from {confirmed} of {} other starts", value_pm(l, u), starts.len()),
             format!(
-                "positive means λ1 > 3σ = {} and λ1 > 10/T = {}",
-                sig(3.0 * u, 2),
-                sig(10.0 / t, 2)
+                "positive means λ1 > 3σ and > 10/T = {}, from the stated start and at least one other; other starts: {}",
+                sig(10.0 / t, 2),
+                parts.join("; ")
             ),
         ))
     })
