@@ -299,12 +299,20 @@ fn not_regular(ctx: &Context<'_>, test: &str) -> Result<Vec<Finding>, FigureErro
             None => o.label.name().to_string(),
         };
         let (l, u) = (s.exponents[0], s.uncertainty[0]);
-        let ok = matches!(o.label, analysis::OrbitLabel::Aperiodic) && positive(l, u, t);
+        let aperiodic = matches!(o.label, analysis::OrbitLabel::Aperiodic);
+        let ok = aperiodic && positive(l, u, t);
+        let limit = if aperiodic && zero(l, u, t) {
+            "; the section has no short period but λ1 = 0: a torus (quasi-periodic)"
+        } else if aperiodic && l < 0.0 {
+            "; the section has no period ≤ 16 yet λ1 < 0: a slowly attracting or long-period cycle, not chaos (the section test alone cannot tell)"
+        } else {
+            ""
+        };
         Ok(Finding::of(
             v,
             verdict_if(ok),
             format!("section {label}; λ1 = {}", value_pm(l, u)),
-            test,
+            format!("{test}{limit}"),
         ))
     })
 }
