@@ -144,6 +144,7 @@ pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
     require_positive("atol", opts.atol)?;
     require_positive("sample_dt", opts.sample_dt)?;
     require_positive("escape.max_norm", opts.escape.max_norm)?;
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // also rejects NaN
     if !(opts.h_max > 0.0) {
         return Err(AnalysisError::InvalidOption {
             option: "h_max",
@@ -317,6 +318,7 @@ pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
 
 /// Bisection on the dense output for the time `|x(s)| = bound` in `(a, b]`.
 fn locate_crossing<const N: usize>(dense: &Dense<N>, a: f64, b: f64, bound: f64) -> f64 {
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN state counts as outside
     let outside = |s: f64| !(norm_sq(&dense.at(s)) <= bound * bound);
     let (mut lo, mut hi) = (a, b);
     for _ in 0..200 {

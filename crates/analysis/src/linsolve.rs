@@ -17,6 +17,7 @@ pub(crate) fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> Op
         b.swap(col, piv);
         for row in col + 1..N {
             let m = a[row][col] / a[col][col];
+            #[allow(clippy::needless_range_loop)] // two rows indexed in step
             for k in col..N {
                 a[row][k] -= m * a[col][k];
             }

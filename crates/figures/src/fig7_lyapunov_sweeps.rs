@@ -408,8 +408,7 @@ impl Drawing for Sweeps<'_> {
                 .legend(|(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1))
                 });
-            for j in 0..4 {
-                let color = PALETTE[j];
+            for (j, &color) in PALETTE.iter().enumerate().take(4) {
                 for (k, seg) in segments(r, j).into_iter().enumerate() {
                     // dots at quick resolution, and always for a value
                     // isolated between escapes (a line of one point is

@@ -249,7 +249,7 @@ pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, Fi
             .expect("every variant")]
         .extended
         .spectrum()
-        .map(|e| kaplan_yorke_with_uncertainty(e));
+        .map(kaplan_yorke_with_uncertainty);
         Ok(Finding::of(
             v,
             verdict_if((d - reported).abs() <= tol + 2.0 * u),
