@@ -77,7 +77,7 @@ impl std::fmt::Display for XtaskError {
             }
             XtaskError::UnknownFigure { id } => {
                 let mut known: Vec<&str> = figures::FIGURES.iter().map(|f| f.id).collect();
-                known.push("audit");
+                known.push(crate::figures_cmd::AUDIT_ID);
                 write!(
                     f,
                     "--only: unknown id `{id}`; known ids: {}",

@@ -170,6 +170,31 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
     }
     let overall = progress.bar(tasks.len() as u64, "figures");
     let mut produced = Vec::new();
+    // print one artifact's line and enter it in the manifest
+    let mut record = |id: &str,
+                      variant: String,
+                      reproduces: &str,
+                      files: Vec<String>,
+                      seconds: f64,
+                      summary: serde_json::Map<String, serde_json::Value>| {
+        progress.println(&format!(
+            "{id:>8} {variant:<16} {} files, {seconds:.2} s",
+            files.len()
+        ));
+        let entry = Entry {
+            id: id.into(),
+            variant,
+            reproduces: reproduces.into(),
+            files,
+            parameters: parameters.clone(),
+            quality: quality.name().into(),
+            seconds: (seconds * 1000.0).round() / 1000.0,
+            git_revision: revision.clone(),
+            summary,
+        };
+        manifest.upsert(entry.clone());
+        produced.push(entry);
+    };
     let result = pool.install(|| -> Result<(), XtaskError> {
         for (spec, variant) in &tasks {
             let variant_name = variant.map_or("all".to_string(), |v| v.name().to_string());
@@ -191,28 +216,14 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
                 error,
             })?;
             let seconds = start.elapsed().as_secs_f64();
-            progress.println(&format!(
-                "{:>8} {:<16} {} files, {seconds:.2} s",
+            record(
                 spec.id,
                 variant_name,
-                made.files.len()
-            ));
-            let entry = Entry {
-                id: spec.id.into(),
-                variant: variant_name,
-                reproduces: spec.reproduces.into(),
-                files: made.files,
-                parameters: parameters.clone(),
-                quality: match quality {
-                    Quality::Quick => "quick".into(),
-                    Quality::Publication => "publication".into(),
-                },
-                seconds: (seconds * 1000.0).round() / 1000.0,
-                git_revision: revision.clone(),
-                summary: made.summary,
-            };
-            manifest.upsert(entry.clone());
-            produced.push(entry);
+                spec.reproduces,
+                made.files,
+                seconds,
+                made.summary,
+            );
             overall.inc(1);
         }
         if args.only.is_empty() || args.only.iter().any(|id| id == AUDIT_ID) {
@@ -225,33 +236,18 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
                 paths::paper_dir()
             };
             let r = crate::audit_cmd::write_audit(params, &ledger, quality, &audit_dir, &progress)?;
-            progress.println(&format!(
-                "{:>8} {:<16} {} files, {:.2} s",
-                AUDIT_ID,
-                "all",
-                r.files.len(),
-                r.seconds
-            ));
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();
             summary.insert("most_consistent_variant".into(), best.name().into());
             summary.insert("reproduced_by_most_consistent".into(), n.into());
-            let entry = Entry {
-                id: AUDIT_ID.into(),
-                variant: "all".into(),
-                reproduces: "Audit: every claim of paper/claims.json under every variant".into(),
-                files: r.files.iter().map(|f| relative(&out_dir, f)).collect(),
-                parameters: parameters.clone(),
-                quality: match quality {
-                    Quality::Quick => "quick".into(),
-                    Quality::Publication => "publication".into(),
-                },
-                seconds: (r.seconds * 1000.0).round() / 1000.0,
-                git_revision: revision.clone(),
+            record(
+                AUDIT_ID,
+                "all".into(),
+                "Audit: every claim of paper/claims.json under every variant",
+                r.files.iter().map(|f| relative(&out_dir, f)).collect(),
+                r.seconds,
                 summary,
-            };
-            manifest.upsert(entry.clone());
-            produced.push(entry);
+            );
         }
         Ok(())
     });

@@ -33,6 +33,14 @@ pub enum FigureError {
         /// Evaluators whose claim is missing.
         evaluators_without_claim: Vec<String>,
     },
+    /// A computation of the audit failed (an analysis routine rejected its
+    /// input); `what` names the computation.
+    Audit {
+        /// The computation, e.g. `Lyapunov spectra`.
+        what: String,
+        /// Why it failed.
+        message: String,
+    },
     /// The run was cancelled (Ctrl-C); nothing partial was written.
     Cancelled,
 }
@@ -56,6 +64,7 @@ impl std::fmt::Display for FigureError {
                 claims_without_evaluator.join(", "),
                 evaluators_without_claim.join(", ")
             ),
+            FigureError::Audit { what, message } => write!(f, "audit: {what}: {message}"),
             FigureError::Cancelled => write!(f, "cancelled"),
         }
     }

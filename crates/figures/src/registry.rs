@@ -19,6 +19,16 @@ pub enum Quality {
     Publication,
 }
 
+impl Quality {
+    /// Lower-case name, as in captions, tables and the manifest.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Quick => "quick",
+            Quality::Publication => "publication",
+        }
+    }
+}
+
 /// Whether an entry is run once per selected variant or once for all.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scope {

@@ -26,7 +26,8 @@ fn runs(orbits: &[Orbit<4>]) -> Vec<LabelRun> {
     label_runs(orbits.iter().map(|o| &o.label))
 }
 
-fn label_text(l: &OrbitLabel) -> String {
+/// "period n", "escaped" or the label's name.
+pub(super) fn label_text(l: &OrbitLabel) -> String {
     match l {
         OrbitLabel::Periodic { period } => format!("period {period}"),
         OrbitLabel::Escaped { .. } => "escaped".into(),

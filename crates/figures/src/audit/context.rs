@@ -92,13 +92,10 @@ impl<'a> Context<'a> {
     /// # Errors
     /// As [`equilibria_table`], as text.
     pub fn equilibria(&self) -> Result<&[VariantEquilibria], FigureError> {
-        self.equilibria
-            .get_or_init(|| equilibria_table(&self.params).map_err(|e| e.to_string()))
-            .as_deref()
-            .map_err(|e| FigureError::Plot {
-                path: "audit".into(),
-                message: e.clone(),
-            })
+        self.cached(&self.equilibria, "equilibrium table", || {
+            equilibria_table(&self.params)
+        })
+        .map(Vec::as_slice)
     }
 
     /// The equilibria of one variant.
@@ -173,7 +170,7 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an invalid swept value (as text).
     pub fn bifurcation(&self, v: Variant) -> Result<&[Panel], FigureError> {
-        let r = self.bifurcations[Self::slot(v)].get_or_init(|| {
+        self.cached(&self.bifurcations[Self::slot(v)], "Figure 8 sweeps", || {
             fig8::compute(
                 self.params,
                 v,
@@ -181,18 +178,12 @@ impl<'a> Context<'a> {
                 self.progress,
                 self.cancel,
             )
-            .map_err(|e| e.to_string())
-        });
-        match r {
-            Ok(p) => Ok(p),
-            Err(_) if self.cancel.load(Ordering::Relaxed) => Err(FigureError::Cancelled),
-            Err(e) => Err(FigureError::Plot {
-                path: "audit: Figure 8 sweeps".into(),
-                message: e.clone(),
-            }),
-        }
+        })
+        .map(Vec::as_slice)
     }
 
+    /// A result computed once (the error kept as text, so the cache can be
+    /// shared); after Ctrl-C any error reads as [`FigureError::Cancelled`].
     fn cached<'s, T>(
         &self,
         cell: &'s OnceLock<Result<T, String>>,
@@ -202,8 +193,8 @@ impl<'a> Context<'a> {
         match cell.get_or_init(|| f().map_err(|e| e.to_string())) {
             Ok(x) => Ok(x),
             Err(_) if self.cancel.load(Ordering::Relaxed) => Err(FigureError::Cancelled),
-            Err(e) => Err(FigureError::Plot {
-                path: format!("audit: {what}").into(),
+            Err(e) => Err(FigureError::Audit {
+                what: what.into(),
                 message: e.clone(),
             }),
         }
@@ -258,21 +249,25 @@ impl<'a> Context<'a> {
     /// ([`Context::bifurcation_settings`] transient and record).
     pub fn orbit(&self, v: Variant) -> &Orbit<4> {
         self.orbits[Self::slot(v)].get_or_init(|| {
-            let s = self.bifurcation_settings();
-            let opts = OrbitOptions {
-                dt: fig8::DT,
-                transient: s.transient,
-                record: s.record,
-                escape: EscapeBound::new(ESCAPE_RADIUS),
-                ..Default::default()
-            };
             orbit(
                 &FuelSlosh::new(&self.params, v),
                 self.params.initial_state(),
-                &opts,
+                &self.orbit_options(),
             )
             .expect("valid fixed options")
         })
+    }
+
+    /// Options of [`Context::orbit`].
+    pub fn orbit_options(&self) -> OrbitOptions {
+        let s = self.bifurcation_settings();
+        OrbitOptions {
+            dt: fig8::DT,
+            transient: s.transient,
+            record: s.record,
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+            ..Default::default()
+        }
     }
 
     /// Resolution of the audit's Figure 7 sweeps: values per panel and

@@ -440,8 +440,8 @@ pub fn j_vs_eigenvalues(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Fi
         .ledger
         .complex("eq.eigenvalues_E_plus")
         .map_err(ledger_err)?;
-    let ev = eigenvalues(&printed).map_err(|e| FigureError::Plot {
-        path: "audit".into(),
+    let ev = eigenvalues(&printed).map_err(|e| FigureError::Audit {
+        what: "eigenvalues of the printed J(E+)".into(),
         message: e.to_string(),
     })?;
     let kind = analysis::classify(&ev, analysis::ZERO_TOL);

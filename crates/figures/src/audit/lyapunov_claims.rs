@@ -225,10 +225,7 @@ pub fn ky_from_reported(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>
         .vector::<4>("lyap.spectrum")
         .map_err(FigureError::Ledger)?;
     let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
-    let d = kaplan_yorke_dimension(&spectrum).map_err(|e| FigureError::Plot {
-        path: "audit: ky.from_reported".into(),
-        message: e.to_string(),
-    })?;
+    let d = kaplan_yorke_dimension(&spectrum).map_err(FigureError::Analysis)?;
     let ok = (d - reported).abs() <= tol;
     Ok(vec![Finding::paper(
         if ok { Verdict::Reproduced } else { Verdict::Inconsistent },
@@ -240,16 +237,13 @@ pub fn ky_from_reported(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>
 /// `ky.dimension`.
 pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
-    let spectra = ctx.spectra()?;
     per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
-        let ext = spectra[spectra
-            .iter()
-            .position(|r| r.variant == v)
-            .expect("every variant")]
-        .extended
-        .spectrum()
-        .map(kaplan_yorke_with_uncertainty);
+        let ext = ctx
+            .spectra_of(v)?
+            .extended
+            .spectrum()
+            .map(kaplan_yorke_with_uncertainty);
         Ok(Finding::of(
             v,
             verdict_if((d - reported).abs() <= tol + 2.0 * u),
@@ -281,30 +275,30 @@ pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
 /// `fig4.chaotic`: irregular (no period of the stroboscopic section) and
 /// a positive λ1.
 pub fn chaotic_time_series(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    not_regular(ctx, "irregular, non-repeating means: no period ≤ 16 of the stroboscopic section and λ1 positive")
+    not_regular(ctx, "irregular, non-repeating means: no period ≤ {max} of the stroboscopic section and λ1 positive")
 }
 
 /// `fig5.not_periodic`: neither a limit cycle (a period of the section)
 /// nor a torus (λ1 = 0).
 pub fn not_periodic(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    not_regular(ctx, "not a limit cycle: no period ≤ 16 of the stroboscopic section; not a torus: λ1 positive, not zero")
+    not_regular(ctx, "not a limit cycle: no period ≤ {max} of the stroboscopic section; not a torus: λ1 positive, not zero")
 }
 
+/// `test` with `{max}` standing for the longest period looked for.
 fn not_regular(ctx: &Context<'_>, test: &str) -> Result<Vec<Finding>, FigureError> {
     let t = ctx.spectrum_options().averaging;
+    let max = ctx.orbit_options().max_period;
+    let test = test.replace("{max}", &max.to_string());
     per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
         let o = ctx.orbit(v);
-        let label = match o.label.period() {
-            Some(p) => format!("period {p}"),
-            None => o.label.name().to_string(),
-        };
+        let label = super::bifurcation_claims::label_text(&o.label);
         let (l, u) = (s.exponents[0], s.uncertainty[0]);
         let aperiodic = matches!(o.label, analysis::OrbitLabel::Aperiodic);
         let ok = aperiodic && positive(l, u, t);
         let limit = if aperiodic && zero(l, u, t) {
             "; the section has no short period but λ1 = 0: a torus (quasi-periodic)"
         } else if aperiodic && l < 0.0 {
-            "; the section has no period ≤ 16 yet λ1 < 0: a slowly attracting or long-period cycle, not chaos (the section test alone cannot tell)"
+            &format!("; the section has no period ≤ {max} yet λ1 < 0: a slowly attracting or long-period cycle, not chaos (the section test alone cannot tell)")
         } else {
             ""
         };
