@@ -1,9 +1,14 @@
-//! The Lorenz system defined outside the model crate, in a few lines, and
-//! run through this crate's integrators.
+//! The Lorenz system defined outside the workspace's model crate in a few
+//! lines, with only its right-hand side, and run through this crate:
+//! both integrators, then the Lyapunov spectrum through the
+//! finite-difference adapter (no Jacobian written).
 //!
-//! `cargo run -p chaos-analysis --example lorenz`
+//! `cargo run --release -p chaos-analysis --example lorenz`
 
-use analysis::{dopri5, rk4, Dopri5Options, OdeSystem, Rk4Options};
+use analysis::{
+    dopri5, kaplan_yorke_dimension, lyapunov_spectrum, rk4, Dopri5Options, FiniteDifference,
+    LyapunovOptions, OdeSystem, Rk4Options,
+};
 
 struct Lorenz {
     sigma: f64,
@@ -20,14 +25,6 @@ impl OdeSystem<3> for Lorenz {
             x * y - self.beta * z,
         ]
     }
-    fn jacobian(&self, _t: f64, x: &[f64; 3]) -> [[f64; 3]; 3] {
-        let [x, y, z] = *x;
-        [
-            [-self.sigma, self.sigma, 0.0],
-            [self.rho - z, -1.0, -x],
-            [y, x, -self.beta],
-        ]
-    }
 }
 
 fn main() -> Result<(), analysis::AnalysisError> {
@@ -41,10 +38,10 @@ fn main() -> Result<(), analysis::AnalysisError> {
         &lorenz,
         0.0,
         x0,
-        20.0,
         &Rk4Options {
+            duration: 20.0,
             dt: 1e-3,
-            sample_every: 1000,
+            sample_dt: 1.0,
             ..Default::default()
         },
     )?;
@@ -52,8 +49,8 @@ fn main() -> Result<(), analysis::AnalysisError> {
         &lorenz,
         0.0,
         x0,
-        20.0,
         &Dopri5Options {
+            duration: 20.0,
             sample_dt: 1.0,
             ..Default::default()
         },
@@ -62,9 +59,23 @@ fn main() -> Result<(), analysis::AnalysisError> {
     for ((t, a), b) in fixed.t.iter().zip(&fixed.x).zip(&adaptive.x) {
         println!("{t:5.1} {:12.6} {:12.6}", a[0], b[0]);
     }
+
+    let opts = LyapunovOptions {
+        averaging: 5000.0,
+        ..Default::default()
+    };
+    let run = lyapunov_spectrum(&FiniteDifference::new(lorenz), 0.0, x0, &opts)?;
+    let s = run.spectrum().expect("Lorenz stays bounded");
     println!(
-        "max Jacobian error vs finite differences: {:.1e}",
-        analysis::jacobian_error(&lorenz, 0.0, &x0)
+        "Lyapunov spectrum (finite-difference Jacobian, T = {}):",
+        s.averaging_time
+    );
+    for (l, u) in s.exponents.iter().zip(&s.uncertainty) {
+        println!("  {l:9.4} ± {u:.4}");
+    }
+    println!(
+        "Kaplan–Yorke dimension {:.4}",
+        kaplan_yorke_dimension(&s.exponents)?
     );
     Ok(())
 }

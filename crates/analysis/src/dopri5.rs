@@ -11,11 +11,15 @@
 //! factor `0.9 err^(-1/5)` clamped to `[0.2, 10]`, and the 4th-order
 //! continuous extension of Shampine (1986) for output at fixed sample times.
 //!
-//! Escapes are located inside the step by bisection on the dense output, so
-//! the reported escape time is not quantised to the step size.
+//! The method is a [`Stepper`] ([`Dopri5Stepper`], one accepted step per
+//! call) with [`DenseOutput`]; [`dopri5`] drives it to a sampled
+//! trajectory. Escapes are located inside the step by bisection on the
+//! dense output, so the reported escape time is not quantised to the step
+//! size.
 
-use crate::error::{require_finite, require_positive, AnalysisError};
-use crate::escape::{Escape, EscapeBound, EscapeReason, Outcome};
+use crate::error::{require_finite, require_non_negative, require_positive, AnalysisError};
+use crate::escape::{EscapeBound, EscapeReason, Outcome};
+use crate::stepper::{DenseOutput, Stepper};
 use crate::system::OdeSystem;
 use crate::trajectory::Trajectory;
 use crate::vector::norm_sq;
@@ -59,7 +63,7 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Options of [`dopri5`].
+/// Tolerances and step limits of the Dormand–Prince method.
 ///
 /// # Options
 /// * `rtol`, `atol` — relative and absolute local error tolerances.
@@ -67,12 +71,8 @@ const D7: f64 = 69997945.0 / 29380423.0;
 /// * `h_initial` — first step; `None` (default) chooses it by Hairer's
 ///   `hinit` heuristic.
 /// * `h_max` — largest step. Default `f64::INFINITY`.
-/// * `max_steps` — step budget (accepted + rejected). Default `10⁸`.
-/// * `sample_dt` — output spacing: samples at `t0 + k sample_dt` and at the
-///   end time, from the dense output. Default `0.01`.
-/// * `escape` — the escape bound. Default [`EscapeBound::default`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dopri5Options {
+pub struct Dopri5Tolerances {
     /// Relative tolerance.
     pub rtol: f64,
     /// Absolute tolerance.
@@ -81,6 +81,54 @@ pub struct Dopri5Options {
     pub h_initial: Option<f64>,
     /// Largest step.
     pub h_max: f64,
+}
+
+impl Default for Dopri5Tolerances {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+            h_initial: None,
+            h_max: f64::INFINITY,
+        }
+    }
+}
+
+impl Dopri5Tolerances {
+    /// Check every field.
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidOption`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        require_positive("rtol", self.rtol)?;
+        require_positive("atol", self.atol)?;
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // also rejects NaN
+        if !(self.h_max > 0.0) {
+            return Err(AnalysisError::invalid("h_max", self.h_max, "> 0"));
+        }
+        if let Some(h) = self.h_initial {
+            require_positive("h_initial", h)?;
+        }
+        Ok(())
+    }
+}
+
+/// Options of [`dopri5`].
+///
+/// # Options
+/// * `tolerances` — see [`Dopri5Tolerances`] (defaults `rtol = 1e-10`,
+///   `atol = 1e-12`, automatic first step, no step limit).
+/// * `duration` — time integrated from `t0`. Default `100`.
+/// * `max_steps` — step budget (accepted + rejected). Default `10⁸`.
+/// * `sample_dt` — output spacing: samples at `t0 + k sample_dt` and at the
+///   end time, from the dense output. Default `0.01`.
+/// * `escape` — the escape bound. Default [`EscapeBound::default`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dopri5Options {
+    /// Tolerances and step limits.
+    pub tolerances: Dopri5Tolerances,
+    /// Time integrated.
+    pub duration: f64,
     /// Step budget.
     pub max_steps: u64,
     /// Output spacing.
@@ -92,10 +140,8 @@ pub struct Dopri5Options {
 impl Default for Dopri5Options {
     fn default() -> Self {
         Self {
-            rtol: 1e-10,
-            atol: 1e-12,
-            h_initial: None,
-            h_max: f64::INFINITY,
+            tolerances: Dopri5Tolerances::default(),
+            duration: 100.0,
             max_steps: 100_000_000,
             sample_dt: 0.01,
             escape: EscapeBound::default(),
@@ -104,6 +150,7 @@ impl Default for Dopri5Options {
 }
 
 /// Dense-output polynomial of one accepted step on `[t, t + h]`.
+#[derive(Debug, Clone, Copy)]
 struct Dense<const N: usize> {
     t: f64,
     h: f64,
@@ -112,6 +159,9 @@ struct Dense<const N: usize> {
 
 impl<const N: usize> Dense<N> {
     fn at(&self, s: f64) -> [f64; N] {
+        if self.h == 0.0 {
+            return self.r[0];
+        }
         let th = (s - self.t) / self.h;
         let th1 = 1.0 - th;
         let r = &self.r;
@@ -126,130 +176,165 @@ fn rms_scaled<const N: usize>(v: &[f64; N], sc: &[f64; N]) -> f64 {
     (s / N as f64).sqrt()
 }
 
-/// Integrate from `(t0, x0)` to `t_end` with adaptive Dormand–Prince 5(4).
-///
-/// # Errors
-/// [`AnalysisError::InvalidOption`] for non-positive tolerances,
-/// `sample_dt`, `h_max` or escape bound, non-finite times or `t_end < t0`;
-/// [`AnalysisError::TooManySteps`] when the step budget runs out.
-/// An escape is not an error (see [`Trajectory::outcome`]).
-pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
-    sys: &S,
-    t0: f64,
-    x0: [f64; N],
-    t_end: f64,
-    opts: &Dopri5Options,
-) -> Result<Trajectory<N>, AnalysisError> {
-    require_positive("rtol", opts.rtol)?;
-    require_positive("atol", opts.atol)?;
-    require_positive("sample_dt", opts.sample_dt)?;
-    require_positive("escape.max_norm", opts.escape.max_norm)?;
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // also rejects NaN
-    if !(opts.h_max > 0.0) {
-        return Err(AnalysisError::InvalidOption {
-            option: "h_max",
-            value: opts.h_max,
-            requirement: "> 0",
-        });
-    }
-    if let Some(h) = opts.h_initial {
-        require_positive("h_initial", h)?;
-    }
-    require_finite("t0", t0)?;
-    require_finite("t_end", t_end)?;
-    if t_end < t0 {
-        return Err(AnalysisError::InvalidOption {
-            option: "t_end",
-            value: t_end,
-            requirement: ">= t0",
-        });
-    }
+/// Adaptive Dormand–Prince 5(4) positioned at `(t, x)`: each
+/// [`Stepper::step`] takes one accepted step (rejected attempts included),
+/// with [`DenseOutput`] over it.
+#[derive(Debug, Clone)]
+pub struct Dopri5Stepper<S, const N: usize> {
+    sys: S,
+    tol: Dopri5Tolerances,
+    t: f64,
+    x: [f64; N],
+    k1: [f64; N],
+    t_prev: f64,
+    x_prev: [f64; N],
+    k_prev: [f64; N],
+    h: f64,
+    t_stop: f64,
+    dense: Dense<N>,
+    accepted: u64,
+    attempts: u64,
+    last_rejected: bool,
+}
 
-    let n_samples = ((t_end - t0) / opts.sample_dt).floor() as u64;
-    let mut out = Trajectory::with_capacity(n_samples as usize + 2);
-    if let Some(reason) = opts.escape.check(&x0) {
-        out.outcome = Outcome::Escaped(Escape {
+impl<S: OdeSystem<N>, const N: usize> Dopri5Stepper<S, N> {
+    /// Start at `(t0, x0)` (tolerances not validated here: see
+    /// [`Dopri5Tolerances::validate`]).
+    pub fn new(sys: S, t0: f64, x0: [f64; N], tol: Dopri5Tolerances) -> Self {
+        let k1 = sys.rhs(t0, &x0);
+        let mut st = Self {
+            sys,
+            tol,
             t: t0,
-            last_t: t0,
-            last_state: x0,
-            reason,
-        });
-        return Ok(out);
-    }
-    out.push(t0, x0);
-    let mut next_k: u64 = 1; // index of the next sample time t0 + k sample_dt
-    let sample_time = |k: u64| t0 + k as f64 * opts.sample_dt;
-
-    let (rtol, atol) = (opts.rtol, opts.atol);
-    let scale = |a: &[f64; N], b: &[f64; N]| -> [f64; N] {
-        std::array::from_fn(|i| atol + rtol * a[i].abs().max(b[i].abs()))
-    };
-
-    let mut t = t0;
-    let mut x = x0;
-    let mut k1 = sys.rhs(t, &x);
-    let mut h = match opts.h_initial {
-        Some(h) => h,
-        None => initial_step(sys, t, &x, &k1, rtol, atol),
-    }
-    .min(opts.h_max);
-    let mut steps: u64 = 0;
-    let mut last_rejected = false;
-
-    while t < t_end {
-        if steps >= opts.max_steps {
-            return Err(AnalysisError::TooManySteps {
-                max_steps: opts.max_steps,
-                t,
-            });
-        }
-        steps += 1;
-        let remaining = t_end - t;
-        // avoid a sliver of a last step
-        if h >= remaining || remaining - h < 1e-12 * remaining.max(1.0) {
-            h = remaining;
-        }
-        if h <= 1e-14 * t.abs().max(1.0) {
-            out.outcome = Outcome::Escaped(Escape {
-                t,
-                last_t: t,
-                last_state: x,
-                reason: EscapeReason::StepUnderflow,
-            });
-            return Ok(out);
-        }
-        let st = |a: &[f64], ks: &[&[f64; N]]| -> [f64; N] {
-            std::array::from_fn(|i| x[i] + h * a.iter().zip(ks).map(|(c, k)| c * k[i]).sum::<f64>())
+            x: x0,
+            k1,
+            t_prev: t0,
+            x_prev: x0,
+            k_prev: k1,
+            h: 0.0,
+            t_stop: f64::INFINITY,
+            dense: Dense {
+                t: t0,
+                h: 0.0,
+                r: [x0; 5],
+            },
+            accepted: 0,
+            attempts: 0,
+            last_rejected: false,
         };
-        let k2 = sys.rhs(t + C2 * h, &st(&[A21], &[&k1]));
-        let k3 = sys.rhs(t + C3 * h, &st(&[A31, A32], &[&k1, &k2]));
-        let k4 = sys.rhs(t + C4 * h, &st(&[A41, A42, A43], &[&k1, &k2, &k3]));
-        let k5 = sys.rhs(
-            t + C5 * h,
-            &st(&[A51, A52, A53, A54], &[&k1, &k2, &k3, &k4]),
-        );
-        let k6 = sys.rhs(
-            t + h,
-            &st(&[A61, A62, A63, A64, A65], &[&k1, &k2, &k3, &k4, &k5]),
-        );
-        let xn = st(
-            &[A71, 0.0, A73, A74, A75, A76],
-            &[&k1, &k2, &k3, &k4, &k5, &k6],
-        );
-        let k7 = sys.rhs(t + h, &xn);
-        let e: [f64; N] = std::array::from_fn(|i| {
-            h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
-        });
-        let err = rms_scaled(&e, &scale(&x, &xn));
+        st.reset(t0, x0);
+        st
+    }
 
-        if err.is_finite() && err <= 1.0 {
-            let dense = Dense {
-                t,
-                h,
-                r: {
-                    let diff: [f64; N] = std::array::from_fn(|i| xn[i] - x[i]);
-                    let bspl: [f64; N] = std::array::from_fn(|i| h * k1[i] - diff[i]);
-                    [
+    /// Never step past `t_stop`: the step that would is shortened to end
+    /// there exactly.
+    pub fn stop_at(&mut self, t_stop: f64) {
+        self.t_stop = t_stop;
+    }
+
+    /// Attempts so far, accepted and rejected (the budget of [`dopri5`]).
+    pub fn attempts(&self) -> u64 {
+        self.attempts
+    }
+
+    /// The step the next attempt will try.
+    pub fn next_step_size(&self) -> f64 {
+        self.h
+    }
+
+    /// The system.
+    pub fn system(&self) -> &S {
+        &self.sys
+    }
+}
+
+impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn state(&self) -> &[f64; N] {
+        &self.x
+    }
+
+    fn steps(&self) -> u64 {
+        self.accepted
+    }
+
+    fn reset(&mut self, t0: f64, x0: [f64; N]) {
+        let k1 = self.sys.rhs(t0, &x0);
+        let (rtol, atol) = (self.tol.rtol, self.tol.atol);
+        self.h = match self.tol.h_initial {
+            Some(h) => h,
+            None => initial_step(&self.sys, t0, &x0, &k1, rtol, atol),
+        }
+        .min(self.tol.h_max);
+        self.t = t0;
+        self.x = x0;
+        self.k1 = k1;
+        self.t_prev = t0;
+        self.x_prev = x0;
+        self.k_prev = k1;
+        self.dense = Dense {
+            t: t0,
+            h: 0.0,
+            r: [x0; 5],
+        };
+        self.accepted = 0;
+        self.attempts = 0;
+        self.last_rejected = false;
+    }
+
+    fn step(&mut self) -> Result<(), EscapeReason> {
+        let (rtol, atol) = (self.tol.rtol, self.tol.atol);
+        let sys = &self.sys;
+        let (t, x, k1) = (self.t, self.x, self.k1);
+        let mut h = self.h;
+        loop {
+            self.attempts += 1;
+            let remaining = self.t_stop - t;
+            // avoid a sliver of a last step
+            let clipped = h >= remaining || remaining - h < 1e-12 * remaining.max(1.0);
+            if clipped {
+                h = remaining;
+            }
+            if h <= 1e-14 * t.abs().max(1.0) {
+                self.h = h;
+                return Err(EscapeReason::StepUnderflow);
+            }
+            let st = |a: &[f64], ks: &[&[f64; N]]| -> [f64; N] {
+                std::array::from_fn(|i| {
+                    x[i] + h * a.iter().zip(ks).map(|(c, k)| c * k[i]).sum::<f64>()
+                })
+            };
+            let k2 = sys.rhs(t + C2 * h, &st(&[A21], &[&k1]));
+            let k3 = sys.rhs(t + C3 * h, &st(&[A31, A32], &[&k1, &k2]));
+            let k4 = sys.rhs(t + C4 * h, &st(&[A41, A42, A43], &[&k1, &k2, &k3]));
+            let k5 = sys.rhs(
+                t + C5 * h,
+                &st(&[A51, A52, A53, A54], &[&k1, &k2, &k3, &k4]),
+            );
+            let k6 = sys.rhs(
+                t + h,
+                &st(&[A61, A62, A63, A64, A65], &[&k1, &k2, &k3, &k4, &k5]),
+            );
+            let xn = st(
+                &[A71, 0.0, A73, A74, A75, A76],
+                &[&k1, &k2, &k3, &k4, &k5, &k6],
+            );
+            let k7 = sys.rhs(t + h, &xn);
+            let e: [f64; N] = std::array::from_fn(|i| {
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+            });
+            let sc: [f64; N] = std::array::from_fn(|i| atol + rtol * x[i].abs().max(xn[i].abs()));
+            let err = rms_scaled(&e, &sc);
+            if err.is_finite() && err <= 1.0 {
+                let diff: [f64; N] = std::array::from_fn(|i| xn[i] - x[i]);
+                let bspl: [f64; N] = std::array::from_fn(|i| h * k1[i] - diff[i]);
+                self.dense = Dense {
+                    t,
+                    h,
+                    r: [
                         x,
                         diff,
                         bspl,
@@ -262,77 +347,135 @@ pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
                                 + D6 * k6[i]
                                 + D7 * k7[i])
                         }),
-                    ]
-                },
-            };
-            let t_new = if h == remaining { t_end } else { t + h };
-            if let Some(reason) = opts.escape.check(&xn) {
-                let t_cross = locate_crossing(&dense, t, t_new, opts.escape.max_norm);
-                while next_k <= n_samples && sample_time(next_k) < t_cross {
-                    out.push(sample_time(next_k), dense.at(sample_time(next_k)));
-                    next_k += 1;
-                }
-                let at_cross = dense.at(t_cross);
-                let (last_t, last_state) = if crate::vector::all_finite(&at_cross) {
-                    (t_cross, at_cross)
-                } else {
-                    (t, x)
+                    ],
                 };
-                out.push(last_t, last_state);
-                out.outcome = Outcome::Escaped(Escape {
-                    t: t_cross,
-                    last_t,
-                    last_state,
-                    reason,
-                });
-                return Ok(out);
+                self.t_prev = t;
+                self.x_prev = x;
+                self.k_prev = k1;
+                self.t = if clipped { self.t_stop } else { t + h };
+                self.x = xn;
+                self.k1 = k7;
+                self.accepted += 1;
+                let mut fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
+                if self.last_rejected {
+                    fac = fac.min(1.0);
+                }
+                self.last_rejected = false;
+                self.h = (h * fac).min(self.tol.h_max);
+                return Ok(());
             }
-            while next_k <= n_samples && sample_time(next_k) <= t_new {
-                out.push(sample_time(next_k), dense.at(sample_time(next_k)));
-                next_k += 1;
-            }
-            t = t_new;
-            x = xn;
-            k1 = k7;
-            let mut fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
-            if last_rejected {
-                fac = fac.min(1.0);
-            }
-            last_rejected = false;
-            h = (h * fac).min(opts.h_max);
-        } else {
             let fac = if err.is_finite() {
                 (0.9 * err.powf(-0.2)).max(0.2)
             } else {
                 0.2
             };
             h *= fac;
-            last_rejected = true;
+            self.last_rejected = true;
+        }
+    }
+
+    /// Bisection on the dense output for `|x(s)| = bound` in the last step.
+    fn crossing(&self, bound: f64) -> Option<(f64, [f64; N])> {
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN state counts as outside
+        let outside = |s: f64| !(norm_sq(&self.dense.at(s)) <= bound * bound);
+        let (mut lo, mut hi) = (self.t_prev, self.t);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if outside(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some((hi, self.dense.at(hi)))
+    }
+}
+
+impl<S: OdeSystem<N>, const N: usize> DenseOutput<N> for Dopri5Stepper<S, N> {
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    fn interpolate(&self, s: f64) -> [f64; N] {
+        if s == self.t {
+            self.x
+        } else {
+            self.dense.at(s)
+        }
+    }
+
+    fn derivative(&self) -> &[f64; N] {
+        &self.k1
+    }
+
+    fn derivative_prev(&self) -> &[f64; N] {
+        &self.k_prev
+    }
+
+    fn state_prev(&self) -> &[f64; N] {
+        &self.x_prev
+    }
+}
+
+/// Integrate from `(t0, x0)` for `opts.duration` with adaptive
+/// Dormand–Prince 5(4), sampled from the dense output.
+///
+/// # Errors
+/// [`AnalysisError::InvalidOption`] for non-positive tolerances,
+/// `sample_dt`, `h_max` or escape bound, a negative `duration`, a
+/// non-finite `t0`; [`AnalysisError::TooManySteps`] when the step budget
+/// runs out. An escape is not an error (see [`Trajectory::outcome`]).
+pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    opts: &Dopri5Options,
+) -> Result<Trajectory<N>, AnalysisError> {
+    opts.tolerances.validate()?;
+    require_positive("sample_dt", opts.sample_dt)?;
+    require_positive("escape.max_norm", opts.escape.max_norm)?;
+    require_finite("t0", t0)?;
+    require_non_negative("duration", opts.duration)?;
+    let t_end = t0 + opts.duration;
+
+    let n_samples = (opts.duration / opts.sample_dt).floor() as u64;
+    let mut out = Trajectory::with_capacity(n_samples.min(1 << 24) as usize + 2);
+    if let Some(escape) = opts.escape.check_initial(t0, &x0) {
+        out.outcome = Outcome::Escaped(escape);
+        return Ok(out);
+    }
+    out.push(t0, x0);
+    let mut next_k: u64 = 1; // index of the next sample time t0 + k sample_dt
+    let sample_time = |k: u64| t0 + k as f64 * opts.sample_dt;
+    let mut st = Dopri5Stepper::new(sys, t0, x0, opts.tolerances);
+    st.stop_at(t_end);
+    while st.t() < t_end {
+        if st.attempts() >= opts.max_steps {
+            return Err(AnalysisError::TooManySteps {
+                max_steps: opts.max_steps,
+                t: st.t(),
+            });
+        }
+        let step = opts.escape.step(&mut st);
+        let until = step.as_ref().map_or_else(|e| e.t, |()| st.t());
+        let inside = |s: f64| step.is_ok() && s <= until || s < until;
+        while next_k <= n_samples && inside(sample_time(next_k)) {
+            out.push(sample_time(next_k), st.interpolate(sample_time(next_k)));
+            next_k += 1;
+        }
+        if let Err(escape) = step {
+            out.push(escape.last_t, escape.last_state);
+            out.outcome = Outcome::Escaped(escape);
+            return Ok(out);
         }
     }
     if out.t.last() != Some(&t_end) {
-        out.push(t_end, x);
+        out.push(t_end, *st.state());
     }
     Ok(out)
-}
-
-/// Bisection on the dense output for the time `|x(s)| = bound` in `(a, b]`.
-fn locate_crossing<const N: usize>(dense: &Dense<N>, a: f64, b: f64, bound: f64) -> f64 {
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN state counts as outside
-    let outside = |s: f64| !(norm_sq(&dense.at(s)) <= bound * bound);
-    let (mut lo, mut hi) = (a, b);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if outside(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
 }
 
 /// Hairer's `hinit`: a first step for which an explicit Euler step changes

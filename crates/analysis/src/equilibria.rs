@@ -18,7 +18,7 @@
 
 use crate::error::AnalysisError;
 use crate::linsolve::solve;
-use crate::system::OdeSystem;
+use crate::system::Jacobian;
 use crate::vector::norm_sq;
 
 /// Options of [`find_equilibria`]. Build with
@@ -79,7 +79,7 @@ pub struct FoundEquilibrium<const N: usize> {
 }
 
 /// Newton from one start: the converged point, or `None`.
-fn newton<S: OdeSystem<N> + ?Sized, const N: usize>(
+fn newton<S: Jacobian<N> + ?Sized, const N: usize>(
     sys: &S,
     t: f64,
     mut x: [f64; N],
@@ -127,7 +127,7 @@ fn newton<S: OdeSystem<N> + ?Sized, const N: usize>(
 /// [`AnalysisError::InvalidOption`] for a box with `lower > upper` or
 /// non-finite corners, `grid == 0` with no seeds, or non-positive
 /// tolerances.
-pub fn find_equilibria<S: OdeSystem<N> + ?Sized, const N: usize>(
+pub fn find_equilibria<S: Jacobian<N> + ?Sized, const N: usize>(
     sys: &S,
     opts: &EquilibriumOptions<N>,
 ) -> Result<Vec<FoundEquilibrium<N>>, AnalysisError> {
@@ -136,21 +136,21 @@ pub fn find_equilibria<S: OdeSystem<N> + ?Sized, const N: usize>(
             && opts.upper[i].is_finite()
             && opts.lower[i] <= opts.upper[i])
         {
-            return Err(AnalysisError::InvalidOption {
-                option: "lower/upper",
-                value: opts.lower[i],
-                requirement: "finite with lower <= upper in every coordinate",
-            });
+            return Err(AnalysisError::invalid(
+                "lower/upper",
+                format!("[{}, {}] in coordinate {i}", opts.lower[i], opts.upper[i]),
+                "finite with lower <= upper in every coordinate",
+            ));
         }
     }
     crate::error::require_positive("residual_tol", opts.residual_tol)?;
     crate::error::require_positive("merge_tol", opts.merge_tol)?;
     if opts.grid == 0 && opts.seeds.is_empty() {
-        return Err(AnalysisError::InvalidOption {
-            option: "grid",
-            value: 0.0,
-            requirement: ">= 1 when there are no seeds",
-        });
+        return Err(AnalysisError::invalid(
+            "grid",
+            0,
+            ">= 1 when there are no seeds",
+        ));
     }
     let mut starts = opts.seeds.clone();
     // the centre of the box is always tried (an even grid would skip it)

@@ -1,6 +1,7 @@
 //! Escape detection: every integration in this crate ends early, with a typed
 //! outcome, when the state stops being finite or leaves a ball.
 
+use crate::stepper::Stepper;
 use crate::vector::{all_finite, norm_sq};
 
 /// When a trajectory counts as escaped: a non-finite component, or a
@@ -43,6 +44,76 @@ impl EscapeBound {
         } else {
             Some(EscapeReason::NonFinite)
         }
+    }
+}
+
+impl EscapeBound {
+    /// `Some(escape)` if the initial state is already out of bounds.
+    pub fn check_initial<const N: usize>(&self, t0: f64, x0: &[f64; N]) -> Option<Escape<N>> {
+        self.check(x0).map(|reason| Escape {
+            t: t0,
+            last_t: t0,
+            last_state: *x0,
+            reason,
+        })
+    }
+
+    /// One step of any [`Stepper`], then the bound checked: the one place
+    /// where an escape is detected and described.
+    ///
+    /// # Errors
+    /// The escape, if the new state is out of bounds or not finite, or the
+    /// stepper could not step (an adaptive step underflow). For a norm
+    /// escape `last_state` is the first state seen beyond the bound (at the
+    /// located crossing, for a stepper that can locate it); for a
+    /// non-finite state it is the last finite one, before the step.
+    #[inline(always)]
+    pub fn step<St: Stepper<N> + ?Sized, const N: usize>(
+        &self,
+        st: &mut St,
+    ) -> Result<(), Escape<N>> {
+        let (t_prev, x_prev) = (st.t(), *st.state());
+        if let Err(reason) = st.step() {
+            return Err(escape_from(reason, t_prev, x_prev));
+        }
+        match self.check(st.state()) {
+            None => Ok(()),
+            Some(reason) => Err(self.escape_after(st, reason, t_prev, x_prev)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn escape_after<St: Stepper<N> + ?Sized, const N: usize>(
+        &self,
+        st: &St,
+        reason: EscapeReason,
+        t_prev: f64,
+        x_prev: [f64; N],
+    ) -> Escape<N> {
+        let t = st.t();
+        let (t_cross, x_cross) = st.crossing(self.max_norm).unwrap_or((t, *st.state()));
+        let (last_t, last_state) = match reason {
+            EscapeReason::NonFinite => (t_prev, x_prev),
+            _ if all_finite(&x_cross) => (t_cross, x_cross),
+            _ => (t_prev, x_prev),
+        };
+        Escape {
+            t: t_cross,
+            last_t,
+            last_state,
+            reason,
+        }
+    }
+}
+
+#[cold]
+fn escape_from<const N: usize>(reason: EscapeReason, t: f64, x: [f64; N]) -> Escape<N> {
+    Escape {
+        t,
+        last_t: t,
+        last_state: x,
+        reason,
     }
 }
 

@@ -1,7 +1,7 @@
 //! Central finite differences: the reference every hand-written Jacobian is
 //! checked against.
 
-use crate::system::OdeSystem;
+use crate::system::{Jacobian, OdeSystem};
 
 /// The Jacobian of `sys` at `(t, x)` by central differences,
 /// `J[i][j] ≈ (f_i(x + h_j e_j) - f_i(x - h_j e_j)) / 2h_j` with
@@ -31,7 +31,7 @@ pub fn jacobian_fd<S: OdeSystem<N> + ?Sized, const N: usize>(
 
 /// Largest entry-wise difference between the analytic Jacobian and
 /// [`jacobian_fd`], scaled by `max(1, |J_ij|)`.
-pub fn jacobian_error<S: OdeSystem<N> + ?Sized, const N: usize>(
+pub fn jacobian_error<S: Jacobian<N> + ?Sized, const N: usize>(
     sys: &S,
     t: f64,
     x: &[f64; N],

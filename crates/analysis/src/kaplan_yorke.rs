@@ -39,11 +39,7 @@ use crate::error::AnalysisError;
 /// NaN or infinite. An empty spectrum has dimension 0.
 pub fn kaplan_yorke_dimension(exponents: &[f64]) -> Result<f64, AnalysisError> {
     if let Some(&bad) = exponents.iter().find(|v| !v.is_finite()) {
-        return Err(AnalysisError::InvalidOption {
-            option: "exponents",
-            value: bad,
-            requirement: "finite",
-        });
+        return Err(AnalysisError::invalid("exponents", bad, "finite"));
     }
     let mut l = exponents.to_vec();
     l.sort_by(|a, b| b.total_cmp(a));
@@ -56,6 +52,27 @@ pub fn kaplan_yorke_dimension(exponents: &[f64]) -> Result<f64, AnalysisError> {
         sum += lam;
     }
     Ok(l.len() as f64)
+}
+
+/// The Kaplan–Yorke dimension of a spectrum's mean exponents, and its
+/// standard error from the batch spectra: `(D, s_D / √B)` with `s_D` the
+/// sample standard deviation of the dimensions of the `B` batch means
+/// (each batch's spectrum gives its own dimension, so the error carries the
+/// nonlinearity of `D` in the exponents). An exponent list that is not
+/// finite counts as dimension 0.
+pub fn kaplan_yorke_with_uncertainty<const N: usize>(
+    s: &crate::lyapunov::LyapunovSpectrum<N>,
+) -> (f64, f64) {
+    let d = kaplan_yorke_dimension(&s.exponents).unwrap_or(0.0);
+    let per: Vec<f64> = s
+        .batch_means
+        .iter()
+        .map(|b| kaplan_yorke_dimension(b).unwrap_or(0.0))
+        .collect();
+    let n = per.len() as f64;
+    let mean = per.iter().sum::<f64>() / n;
+    let var = per.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (d, (var / n).sqrt())
 }
 
 #[cfg(test)]

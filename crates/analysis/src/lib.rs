@@ -1,64 +1,87 @@
-//! Generic tools for the numerical study of ODE systems: fixed-step and
-//! adaptive integrators with escape detection, equilibria (Newton from a
-//! grid) with eigenvalues and stability classification, divergence, and
-//! deterministic parallel parameter sweeps.
+//! Generic tools for the numerical study of ODE systems `ẋ = f(t, x)`:
 //!
-//! Everything here is generic over [`OdeSystem`]; this crate knows nothing
-//! about any particular model and never touches files.
+//! | group | modules | what |
+//! |---|---|---|
+//! | systems | [`system`] | capability traits: [`OdeSystem`] (right-hand side, forcing period, `sin`/`cos` fast path), [`Jacobian`] (and tangent map), [`TimeDerivative`]; the [`FiniteDifference`] adapter |
+//! | steppers | [`stepper`], [`rk4`](mod@rk4), [`dopri5`](mod@dopri5), [`tangent`] | one [`Stepper`] abstraction: fixed-step RK4, adaptive DOPRI5 with [`DenseOutput`], state + tangent vectors |
+//! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
+//! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
+//! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
+//! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty |
+//! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
+//!
+//! Everything here is generic over the traits of [`system`]; this crate
+//! knows nothing about any particular model and never touches files. A
+//! user who writes only `rhs` can integrate at once, and gets every
+//! algorithm that needs a Jacobian through [`FiniteDifference`].
 //!
 //! ```
-//! use analysis::{OdeSystem, Rk4Options, rk4};
+//! use analysis::{rk4, OdeSystem, Rk4Options, Stepper};
 //!
 //! /// Harmonic oscillator x'' = -x.
 //! struct Oscillator;
 //! impl OdeSystem<2> for Oscillator {
 //!     fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] { [x[1], -x[0]] }
-//!     fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] { [[0.0, 1.0], [-1.0, 0.0]] }
 //! }
 //!
-//! let run = rk4(&Oscillator, 0.0, [1.0, 0.0], 3.0, &Rk4Options::default()).unwrap();
+//! let opts = Rk4Options { duration: 3.0, ..Default::default() };
+//! let run = rk4(&Oscillator, 0.0, [1.0, 0.0], &opts).unwrap();
 //! let (t, x) = run.last().unwrap();
 //! assert!((x[0] - t.cos()).abs() < 1e-9); // x(t) = cos t
 //! ```
 #![warn(missing_docs)]
 
-mod bifurcation;
-mod divergence;
-mod dopri5;
-mod eigen;
-mod equilibria;
+pub mod control;
+pub mod divergence;
+pub mod dopri5;
+pub mod eigen;
+pub mod equilibria;
 mod error;
-mod escape;
+pub mod escape;
+pub mod extrema;
 mod finite_difference;
 pub mod kaplan_yorke;
 mod linsolve;
 pub mod lyapunov;
+pub mod matching;
+pub mod orbit;
+pub mod orbit_diagram;
+pub mod period;
 pub mod qr;
-mod rk4;
-mod sweep;
-mod system;
-mod trajectory;
+pub mod random;
+pub mod rk4;
+pub mod stepper;
+pub mod sweep;
+pub mod system;
+pub mod tangent;
+pub mod trajectory;
 mod vector;
 
-pub use bifurcation::{
-    bifurcation, detect_period, label_runs, locate_maximum, orbit, orbit_grid, BifurcationError,
-    BifurcationOptions, LabelRun, Maximum, Orbit, OrbitGrid, OrbitLabel, OrbitOptions, StartPolicy,
-};
+pub use control::{Cancelled, Control};
 pub use divergence::divergence;
-pub use dopri5::{dopri5, Dopri5Options};
+pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
 pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};
 pub use equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
 pub use error::AnalysisError;
 pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};
+pub use extrema::{locate_maximum, Maximum};
 pub use finite_difference::{jacobian_error, jacobian_fd};
-pub use kaplan_yorke::kaplan_yorke_dimension;
+pub use kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
 pub use lyapunov::{
-    lyapunov_spectrum, lyapunov_spectrum_extended, HistoryPoint, InitialBasis, LyapunovOptions,
-    LyapunovOutcome, LyapunovSpectrum, TangentStepper,
+    lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,
+    lyapunov_spectrum_with, HistoryPoint, InitialBasis, LyapunovOptions, LyapunovOutcome,
+    LyapunovSpectrum,
 };
+pub use matching::match_distance;
+pub use orbit::{orbit, orbit_grid, Orbit, OrbitGrid, OrbitIntegrator, OrbitLabel, OrbitOptions};
+pub use orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
+pub use period::{detect_period, label_runs, LabelRun};
 pub use qr::qr_mgs;
+pub use random::SplitMix64;
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
-pub use sweep::{continuation, linspace, sweep, Cancelled, Direction, SweepControl};
-pub use system::OdeSystem;
+pub use stepper::{steps_for, DenseOutput, Stepper};
+pub use sweep::{continuation, linspace, sweep, Direction};
+pub use system::{FiniteDifference, Jacobian, OdeSystem, TimeDerivative};
+pub use tangent::{Extended, TangentSpace, TangentStepper, Variational};
 pub use trajectory::Trajectory;
 pub use vector::mul_add;

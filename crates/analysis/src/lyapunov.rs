@@ -13,7 +13,7 @@
 //! the continuous-time QR form of Geist, Parlitz & Lauterborn (1990),
 //! *Prog. Theor. Phys.* 83, 875. The state and `k` tangent vectors are
 //! integrated together with classical RK4 (step `dt`), the tangent vectors
-//! through the system's tangent map [`OdeSystem::tangent`] (`J v` without
+//! through the system's tangent map [`Jacobian::tangent`] (`J v` without
 //! forming `J` when the system provides it). Every `Δt` (a whole number of
 //! steps) the vectors are re-orthonormalised by a QR factorisation
 //! `V = Q R` (modified Gram–Schmidt on stack arrays, [`crate::qr`]) and
@@ -57,7 +57,8 @@
 //! has `n + 1` exponents: the `n` above and one exactly zero (the `s`
 //! direction). [`lyapunov_spectrum_extended`] computes that spectrum, with
 //! tangent map `(v, w) ↦ (J v + w ∂f/∂t, 0)` using
-//! [`OdeSystem::time_derivative`].
+//! [`TimeDerivative::time_derivative`]. The stepping engine is
+//! [`TangentStepper`] ([`crate::tangent`]); this module is the averaging.
 //!
 //! So a statement like "the second exponent is approximately zero, as
 //! expected for a forced system where one exponent corresponds to the phase
@@ -78,12 +79,16 @@
 //! the basis has converged; they are not re-sorted (so that history,
 //! uncertainty and batches stay aligned with them).
 
-use crate::error::{require_finite, require_positive, AnalysisError};
+use crate::control::Control;
+use crate::error::{
+    require_finite, require_finite_state, require_non_negative, require_positive, AnalysisError,
+};
 use crate::escape::{Escape, EscapeBound, Outcome};
-use crate::qr::{orthonormalise_columns, qr_mgs};
-use crate::rk4::{combine, PhaseClock};
-use crate::system::OdeSystem;
-use crate::vector::{axpy, mul_add};
+use crate::qr::qr_mgs;
+use crate::random::SplitMix64;
+use crate::stepper::Stepper;
+use crate::system::{Jacobian, TimeDerivative};
+use crate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
 
 /// The tangent basis the computation starts from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -250,250 +255,6 @@ impl<const N: usize> LyapunovOutcome<N> {
     }
 }
 
-/// The state of a system and `k ≤ M` tangent vectors, advanced together by
-/// fixed-step RK4: the engine of [`lyapunov_spectrum`], public for
-/// benchmarks and for users who want their own averaging.
-///
-/// `M` is the tangent-space dimension: `M = N` for the system itself,
-/// `M = N + 1` for its autonomous extension (the last tangent component is
-/// the forcing phase, constant between re-orthonormalisations; see the
-/// module docs). Any other `M` is a compile-time error.
-///
-/// The vectors are stored as the columns of an `M × M` row-major matrix
-/// (`vectors()[i][j]` = component `i` of vector `j`), so each RK4 stage is
-/// lane-wise arithmetic on rows; only columns `0..k` are active.
-#[derive(Debug, Clone)]
-pub struct TangentStepper<S, const N: usize, const M: usize> {
-    sys: S,
-    t0: f64,
-    h: f64,
-    h2: f64,
-    h6: f64,
-    n: u64,
-    x: [f64; N],
-    v: [[f64; M]; M],
-    k: usize,
-    clock: Option<PhaseClock>,
-}
-
-impl<S: OdeSystem<N>, const N: usize, const M: usize> TangentStepper<S, N, M> {
-    const EXTENDED: bool = {
-        assert!(
-            M == N || M == N + 1,
-            "TangentStepper: M must be N (the system) or N + 1 (its autonomous extension)"
-        );
-        M == N + 1
-    };
-
-    /// Start at `(t0, x0)` with step `h`, tangent vectors the first `k`
-    /// columns of `basis` (`k` is clamped to `1..=M`). Nothing is validated
-    /// here: see [`lyapunov_spectrum`].
-    pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64, basis: [[f64; M]; M], k: usize) -> Self {
-        let _ = Self::EXTENDED;
-        let k = k.clamp(1, M);
-        let mut v = [[0.0; M]; M];
-        for (vi, bi) in v.iter_mut().zip(&basis) {
-            vi[..k].copy_from_slice(&bi[..k]);
-        }
-        let clock = sys.harmonic_forcing().map(|w| PhaseClock::new(w, t0, h));
-        Self {
-            sys,
-            t0,
-            h,
-            h2: 0.5 * h,
-            h6: h / 6.0,
-            n: 0,
-            x: x0,
-            v,
-            k,
-            clock,
-        }
-    }
-
-    /// Current time `t0 + n h`.
-    #[inline]
-    pub fn t(&self) -> f64 {
-        self.t0 + self.n as f64 * self.h
-    }
-
-    /// Current state.
-    #[inline]
-    pub fn state(&self) -> &[f64; N] {
-        &self.x
-    }
-
-    /// Current tangent vectors (columns `0..k`).
-    #[inline]
-    pub fn vectors(&self) -> &[[f64; M]; M] {
-        &self.v
-    }
-
-    /// Number of active tangent vectors.
-    pub fn k(&self) -> usize {
-        self.k
-    }
-
-    /// Steps taken.
-    #[inline]
-    pub fn steps(&self) -> u64 {
-        self.n
-    }
-
-    /// The system.
-    pub fn system(&self) -> &S {
-        &self.sys
-    }
-
-    /// The tangent map applied to every column of `v` at `(t, x)`: lane-wise
-    /// code (row `i` holds component `i` of every vector). Inactive columns
-    /// are zero and stay zero.
-    #[inline(always)]
-    fn tangent_stage(&self, t: f64, x: &[f64; N], v: &[[f64; M]; M]) -> [[f64; M]; M] {
-        let s = &self.sys;
-        let dfdt = if Self::EXTENDED {
-            s.time_derivative(t, x)
-        } else {
-            [0.0; N]
-        };
-        let mut a = [[0.0; M]; M];
-        for j in 0..M {
-            let vj: [f64; N] = std::array::from_fn(|i| v[i][j]);
-            let tj = s.tangent(t, x, &vj);
-            if Self::EXTENDED {
-                let w = v[M - 1][j];
-                for i in 0..N {
-                    a[i][j] = mul_add(w, dfdt[i], tj[i]);
-                }
-            } else {
-                for i in 0..N {
-                    a[i][j] = tj[i];
-                }
-            }
-        }
-        a
-    }
-
-    /// One RK4 step of the state; returns the stage times and states.
-    #[inline(always)]
-    fn state_step(&mut self) -> ([f64; 4], [[f64; N]; 4]) {
-        let t = self.t();
-        let (h, h2, h6) = (self.h, self.h2, self.h6);
-        let x = self.x;
-        let s = &self.sys;
-        let (f1, f2, f3, f4, x2, x3, x4);
-        match self.clock {
-            Some(ref mut c) => {
-                let [p0, p1, p2] = c.stages();
-                f1 = s.rhs_at_phase(t, p0, &x);
-                x2 = axpy(&x, h2, &f1);
-                f2 = s.rhs_at_phase(t + h2, p1, &x2);
-                x3 = axpy(&x, h2, &f2);
-                f3 = s.rhs_at_phase(t + h2, p1, &x3);
-                x4 = axpy(&x, h, &f3);
-                f4 = s.rhs_at_phase(t + h, p2, &x4);
-                c.advance(p2, self.n + 1, self.t0 + (self.n + 1) as f64 * h);
-            }
-            None => {
-                f1 = s.rhs(t, &x);
-                x2 = axpy(&x, h2, &f1);
-                f2 = s.rhs(t + h2, &x2);
-                x3 = axpy(&x, h2, &f2);
-                f3 = s.rhs(t + h2, &x3);
-                x4 = axpy(&x, h, &f3);
-                f4 = s.rhs(t + h, &x4);
-            }
-        }
-        self.x = combine(&x, h6, &f1, &f2, &f3, &f4);
-        self.n += 1;
-        ([t, t + h2, t + h2, t + h], [x, x2, x3, x4])
-    }
-
-    /// One RK4 step of the tangent vectors along the given stage states.
-    /// The slopes are accumulated as they are computed (throughput, not
-    /// latency, bounds this part), so only three `M × M` blocks are live.
-    #[inline(always)]
-    fn tangent_step(&mut self, ts: &[f64; 4], xs: &[[f64; N]; 4]) {
-        let (h, h2, h6) = (self.h, self.h2, self.h6);
-        let v = self.v;
-        let rows = |v: &[[f64; M]; M], c: f64, a: &[[f64; M]; M]| -> [[f64; M]; M] {
-            std::array::from_fn(|i| axpy(&v[i], c, &a[i]))
-        };
-        let a1 = self.tangent_stage(ts[0], &xs[0], &v);
-        let a2 = self.tangent_stage(ts[1], &xs[1], &rows(&v, h2, &a1));
-        let mut acc = rows(&a1, 2.0, &a2);
-        let a3 = self.tangent_stage(ts[2], &xs[2], &rows(&v, h2, &a2));
-        acc = rows(&acc, 2.0, &a3);
-        let a4 = self.tangent_stage(ts[3], &xs[3], &rows(&v, h, &a3));
-        acc = rows(&acc, 1.0, &a4);
-        self.v = rows(&v, h6, &acc);
-    }
-
-    /// Take one RK4 step of the state and the tangent vectors.
-    #[inline(always)]
-    pub fn step(&mut self) {
-        let (ts, xs) = self.state_step();
-        self.tangent_step(&ts, &xs);
-    }
-
-    /// Re-orthonormalise the tangent vectors (modified Gram–Schmidt);
-    /// returns the diagonal of `R` (growth factors; entries `k..M` are 0).
-    ///
-    /// Components below `1e-150` in magnitude are then set to zero. A unit
-    /// vector carries no information at that level, but such components
-    /// arise — and decay on into subnormal numbers, whose arithmetic is
-    /// ~100× slower — whenever a Gram–Schmidt vector converges into an
-    /// invariant subspace (e.g. the leading vectors of a chaotic autonomous
-    /// extension, whose phase components decay like `exp(−λ2 t)`).
-    #[inline(always)]
-    pub fn reorthonormalise(&mut self) -> [f64; M] {
-        let r = if self.k == M {
-            orthonormalise_columns(&mut self.v, M)
-        } else {
-            orthonormalise_columns(&mut self.v, self.k)
-        };
-        for row in self.v.iter_mut() {
-            for c in row.iter_mut() {
-                if c.abs() < 1e-150 {
-                    *c = 0.0;
-                }
-            }
-        }
-        r
-    }
-
-    /// `steps` RK4 steps, checking the escape bound after each, then a
-    /// re-orthonormalisation: one interval of the Benettin algorithm.
-    /// Returns the diagonal of `R`.
-    ///
-    /// # Errors
-    /// The escape, if the state left the bound; the stepper then stands at
-    /// the offending step.
-    #[inline]
-    pub fn run_interval(
-        &mut self,
-        steps: u64,
-        escape: &EscapeBound,
-    ) -> Result<[f64; M], Escape<N>> {
-        for _ in 0..steps {
-            let (t_prev, x_prev) = (self.t(), self.x);
-            self.step();
-            if let Some(reason) = escape.check(&self.x) {
-                let (last_t, last_state) = match reason {
-                    crate::EscapeReason::NonFinite => (t_prev, x_prev),
-                    _ => (self.t(), self.x),
-                };
-                return Err(Escape {
-                    t: self.t(),
-                    last_t,
-                    last_state,
-                    reason,
-                });
-            }
-        }
-        Ok(self.reorthonormalise())
-    }
-}
-
 /// A deterministic, platform-independent random orthonormal `M × M`
 /// matrix (columns), or the identity.
 fn initial_basis<const M: usize>(basis: InitialBasis) -> [[f64; M]; M] {
@@ -502,15 +263,8 @@ fn initial_basis<const M: usize>(basis: InitialBasis) -> [[f64; M]; M] {
         return identity;
     };
     // SplitMix64 (Steele, Lea & Flood 2014) and Box–Muller.
-    let mut state = seed;
-    let mut next = || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
-    let mut uniform = || ((next() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+    let mut rng = SplitMix64::new(seed);
+    let mut uniform = || rng.next_open01();
     let mut a = [[0.0; M]; M];
     for row in a.iter_mut() {
         for v in row.iter_mut() {
@@ -530,29 +284,22 @@ fn validate(opts: &LyapunovOptions, m: usize, t0: f64) -> Result<usize, Analysis
     require_positive("reorth_interval", opts.reorth_interval)?;
     require_positive("averaging", opts.averaging)?;
     require_positive("escape.max_norm", opts.escape.max_norm)?;
-    require_finite("transient", opts.transient)?;
+    require_non_negative("transient", opts.transient)?;
     require_finite("t0", t0)?;
-    if opts.transient < 0.0 {
-        return Err(AnalysisError::InvalidOption {
-            option: "transient",
-            value: opts.transient,
-            requirement: ">= 0",
-        });
-    }
     if opts.batches < 2 {
-        return Err(AnalysisError::InvalidOption {
-            option: "batches",
-            value: opts.batches as f64,
-            requirement: ">= 2 (the uncertainty needs a spread)",
-        });
+        return Err(AnalysisError::invalid(
+            "batches",
+            opts.batches,
+            ">= 2 (the uncertainty needs a spread)",
+        ));
     }
     let k = opts.k.unwrap_or(m);
     if k == 0 || k > m {
-        return Err(AnalysisError::InvalidOption {
-            option: "k",
-            value: k as f64,
-            requirement: "between 1 and the tangent-space dimension",
-        });
+        return Err(AnalysisError::invalid(
+            "k",
+            k,
+            "between 1 and the tangent-space dimension",
+        ));
     }
     Ok(k)
 }
@@ -572,20 +319,23 @@ fn fold<const M: usize>(prod: &mut [f64; M], logs: &mut [f64; M], k: usize) -> b
     true
 }
 
-fn drive<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
+/// Intervals between two looks at the cancel flag (cheap, but not free).
+const CANCEL_POLL: u64 = 1024;
+
+fn drive<S, T, const N: usize, const M: usize>(
     sys: &S,
+    space: T,
     t0: f64,
     x0: [f64; N],
     opts: &LyapunovOptions,
-) -> Result<LyapunovOutcome<N>, AnalysisError> {
+    ctl: &Control<'_>,
+) -> Result<LyapunovOutcome<N>, AnalysisError>
+where
+    S: Jacobian<N> + ?Sized,
+    T: TangentSpace<N, M>,
+{
     let k = validate(opts, M, t0)?;
-    if let Some(&bad) = x0.iter().find(|v| !v.is_finite()) {
-        return Err(AnalysisError::InvalidOption {
-            option: "x0",
-            value: bad,
-            requirement: "finite",
-        });
-    }
+    require_finite_state(&x0)?;
     let steps = ((opts.reorth_interval / opts.dt).round() as u64).max(1);
     let tau = steps as f64 * opts.dt;
     let n_transient = (opts.transient / tau).round() as u64;
@@ -608,8 +358,11 @@ fn drive<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
     }
 
     let mut st =
-        TangentStepper::<&S, N, M>::new(sys, t0, x0, opts.dt, initial_basis(opts.basis), k);
-    for _ in 0..n_transient {
+        TangentStepper::<T, N, M>::new(space, t0, x0, opts.dt, initial_basis(opts.basis), k);
+    for i in 0..n_transient {
+        if i % CANCEL_POLL == 0 {
+            ctl.check()?;
+        }
         match st.run_interval(steps, &opts.escape) {
             Err(e) => return Ok(LyapunovOutcome::Escaped(e)),
             Ok(r) => {
@@ -629,7 +382,10 @@ fn drive<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
     let mut history = Vec::with_capacity(opts.history_points.min(n_avg as usize));
     let mut done: u64 = 0;
     for _ in 0..batches {
-        for _ in 0..per_batch {
+        for i in 0..per_batch {
+            if i % CANCEL_POLL == 0 {
+                ctl.check()?;
+            }
             let jac = sys.jacobian(st.t(), st.state());
             div_sum += (0..N).map(|i| jac[i][i]).sum::<f64>();
             let r = match st.run_interval(steps, &opts.escape) {
@@ -661,6 +417,7 @@ fn drive<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
             finished[j] += logs[j];
         }
         batch_logs.push(std::mem::replace(&mut logs, [0.0; M]));
+        ctl.tick();
     }
 
     let averaging_time = n_avg as f64 * tau;
@@ -704,12 +461,14 @@ fn drive<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
 /// uncertainty and what the exponents of a forced system mean).
 ///
 /// ```
-/// use analysis::{lyapunov_spectrum, LyapunovOptions, OdeSystem};
+/// use analysis::{lyapunov_spectrum, Jacobian, LyapunovOptions, OdeSystem};
 ///
 /// /// ẋ = A x with eigenvalues −0.5 and −2: exponents (−0.5, −2).
 /// struct Linear;
 /// impl OdeSystem<2> for Linear {
 ///     fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] { [-0.5 * x[0] + x[1], -2.0 * x[1]] }
+/// }
+/// impl Jacobian<2> for Linear {
 ///     fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] { [[-0.5, 1.0], [0.0, -2.0]] }
 /// }
 ///
@@ -727,13 +486,30 @@ fn drive<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
 ///
 /// An escape of the trajectory is not an error: it is
 /// [`LyapunovOutcome::Escaped`], and no exponents are reported for it.
-pub fn lyapunov_spectrum<S: OdeSystem<N> + ?Sized, const N: usize>(
+pub fn lyapunov_spectrum<S: Jacobian<N> + ?Sized, const N: usize>(
     sys: &S,
     t0: f64,
     x0: [f64; N],
     opts: &LyapunovOptions,
 ) -> Result<LyapunovOutcome<N>, AnalysisError> {
-    drive::<S, N, N>(sys, t0, x0, opts)
+    lyapunov_spectrum_with(sys, t0, x0, opts, &Control::default())
+}
+
+/// [`lyapunov_spectrum`] under a [`Control`]: the cancel flag is polled
+/// every 1024 re-orthonormalisation intervals, and progress ticks once per
+/// finished batch (`opts.batches` ticks in all).
+///
+/// # Errors
+/// As [`lyapunov_spectrum`], and [`AnalysisError::Cancelled`] once the
+/// flag is set.
+pub fn lyapunov_spectrum_with<S: Jacobian<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    opts: &LyapunovOptions,
+    ctl: &Control<'_>,
+) -> Result<LyapunovOutcome<N>, AnalysisError> {
+    drive::<S, _, N, N>(sys, Variational(sys), t0, x0, opts, ctl)
 }
 
 /// The Lyapunov spectrum of the autonomous extension `(ẋ, ṡ) = (f(s, x),
@@ -743,22 +519,43 @@ pub fn lyapunov_spectrum<S: OdeSystem<N> + ?Sized, const N: usize>(
 /// call as `lyapunov_spectrum_extended::<_, 4, 5>(…)`.
 ///
 /// The tangent map is `(v, w) ↦ (J v + w ∂f/∂t, 0)`, with `∂f/∂t` from
-/// [`OdeSystem::time_derivative`] once per RK stage. Use the default
+/// [`TimeDerivative::time_derivative`] once per RK stage. Use the default
 /// random initial basis: from the identity the phase direction stays in
 /// the last slot (see the [module docs](crate::lyapunov)).
 ///
 /// # Errors
 /// As [`lyapunov_spectrum`] (`k` may be up to `N + 1`).
-pub fn lyapunov_spectrum_extended<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
+pub fn lyapunov_spectrum_extended<S, const N: usize, const M: usize>(
     sys: &S,
     t0: f64,
     x0: [f64; N],
     opts: &LyapunovOptions,
-) -> Result<LyapunovOutcome<N>, AnalysisError> {
+) -> Result<LyapunovOutcome<N>, AnalysisError>
+where
+    S: Jacobian<N> + TimeDerivative<N> + ?Sized,
+{
+    lyapunov_spectrum_extended_with::<S, N, M>(sys, t0, x0, opts, &Control::default())
+}
+
+/// [`lyapunov_spectrum_extended`] under a [`Control`] (as
+/// [`lyapunov_spectrum_with`]).
+///
+/// # Errors
+/// As [`lyapunov_spectrum_extended`], and [`AnalysisError::Cancelled`].
+pub fn lyapunov_spectrum_extended_with<S, const N: usize, const M: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    opts: &LyapunovOptions,
+    ctl: &Control<'_>,
+) -> Result<LyapunovOutcome<N>, AnalysisError>
+where
+    S: Jacobian<N> + TimeDerivative<N> + ?Sized,
+{
     const {
         assert!(M == N + 1, "lyapunov_spectrum_extended: M must be N + 1");
     }
-    drive::<S, N, M>(sys, t0, x0, opts)
+    drive::<S, _, N, M>(sys, Extended(sys), t0, x0, opts, ctl)
 }
 
 #[cfg(test)]
@@ -786,10 +583,12 @@ mod tests {
     #[test]
     fn bad_options_are_named() {
         struct Decay;
-        impl OdeSystem<1> for Decay {
+        impl crate::OdeSystem<1> for Decay {
             fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
                 [-x[0]]
             }
+        }
+        impl Jacobian<1> for Decay {
             fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
                 [[-1.0]]
             }

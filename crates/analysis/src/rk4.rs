@@ -15,13 +15,14 @@
 //!
 //! Global error O(h⁴). Times are computed as `t0 + n h` (no accumulated
 //! rounding in `t`). For systems that declare
-//! [`harmonic_forcing`](crate::OdeSystem::harmonic_forcing) the pair
+//! [`sin_cos_omega`](crate::OdeSystem::sin_cos_omega) the pair
 //! `(sin ωt, cos ωt)` at the stage times is advanced by a rotation through
 //! `ωh/2` and re-synchronised with `f64::sin_cos` every
 //! [`PHASE_RESYNC_STEPS`] steps, which removes three `sin` calls per step.
 
 use crate::error::{require_finite, require_positive, AnalysisError};
-use crate::escape::{Escape, EscapeBound, Outcome};
+use crate::escape::{EscapeBound, EscapeReason, Outcome};
+use crate::stepper::{steps_for, Stepper};
 use crate::system::OdeSystem;
 use crate::trajectory::Trajectory;
 use crate::vector::{axpy, mul_add};
@@ -33,7 +34,7 @@ pub const PHASE_RESYNC_STEPS: u64 = 256;
 
 /// One classical RK4 step from `(t, x)` with step `h`, calling only
 /// [`OdeSystem::rhs`]. For long runs prefer [`Rk4Stepper`], which also uses
-/// the harmonic-forcing fast path.
+/// the `sin`/`cos` fast path.
 #[inline]
 pub fn rk4_step<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
@@ -112,7 +113,9 @@ impl PhaseClock {
     }
 }
 
-/// A fixed-step RK4 integrator positioned at `(t0 + n h, x)`.
+/// A fixed-step RK4 integrator positioned at `(t0 + n h, x)`: the
+/// [`Stepper`] behind [`rk4`], orbit diagrams and (through
+/// [`TangentStepper`](crate::TangentStepper)) Lyapunov spectra.
 ///
 /// Owns its system by value; pass `&system` to borrow (the trait is
 /// implemented for references).
@@ -133,7 +136,7 @@ pub struct Rk4Stepper<S, const N: usize> {
 impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
     /// Start at `(t0, x0)` with step `h` (not validated here: see [`rk4`]).
     pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64) -> Self {
-        let clock = sys.harmonic_forcing().map(|w| PhaseClock::new(w, t0, h));
+        let clock = sys.sin_cos_omega().map(|w| PhaseClock::new(w, t0, h));
         Self {
             sys,
             t0,
@@ -146,24 +149,6 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
         }
     }
 
-    /// Current time `t0 + n h`.
-    #[inline]
-    pub fn t(&self) -> f64 {
-        self.t0 + self.n as f64 * self.h
-    }
-
-    /// Current state.
-    #[inline]
-    pub fn state(&self) -> &[f64; N] {
-        &self.x
-    }
-
-    /// Number of steps taken.
-    #[inline]
-    pub fn steps(&self) -> u64 {
-        self.n
-    }
-
     /// Step size.
     pub fn h(&self) -> f64 {
         self.h
@@ -174,9 +159,10 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
         &self.sys
     }
 
-    /// Take one step.
+    /// Take one step (infallible: the [`Stepper::step`] of a fixed-step
+    /// method never fails).
     #[inline(always)]
-    pub fn step(&mut self) {
+    pub fn advance(&mut self) {
         let t = self.t();
         let h = self.h;
         let (h2, h6) = (self.h2, self.h6);
@@ -201,19 +187,57 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
     }
 }
 
+impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Rk4Stepper<S, N> {
+    #[inline]
+    fn t(&self) -> f64 {
+        self.t0 + self.n as f64 * self.h
+    }
+
+    #[inline]
+    fn state(&self) -> &[f64; N] {
+        &self.x
+    }
+
+    #[inline]
+    fn steps(&self) -> u64 {
+        self.n
+    }
+
+    #[inline(always)]
+    fn step(&mut self) -> Result<(), EscapeReason> {
+        self.advance();
+        Ok(())
+    }
+
+    fn reset(&mut self, t0: f64, x0: [f64; N]) {
+        self.t0 = t0;
+        self.n = 0;
+        self.x = x0;
+        self.clock = self
+            .sys
+            .sin_cos_omega()
+            .map(|w| PhaseClock::new(w, t0, self.h));
+    }
+}
+
 /// Options of [`rk4`].
 ///
 /// # Options
 /// * `dt` — step size. Default `0.01`.
-/// * `sample_every` — keep every k-th step in the returned trajectory
-///   (the initial state is always kept). Default `1`.
+/// * `duration` — time integrated from `t0`, rounded to whole steps.
+///   Default `100`.
+/// * `sample_dt` — spacing of the returned samples, rounded to a whole
+///   number (≥ 1) of steps; the initial and the final state are always
+///   kept. Default `0.01` (every step at the default `dt`).
 /// * `escape` — the escape bound. Default [`EscapeBound::default`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rk4Options {
     /// Step size.
     pub dt: f64,
-    /// Keep every k-th step.
-    pub sample_every: usize,
+    /// Time integrated.
+    pub duration: f64,
+    /// Sample spacing (whole steps).
+    pub sample_dt: f64,
     /// When the run counts as escaped.
     pub escape: EscapeBound,
 }
@@ -222,21 +246,22 @@ impl Default for Rk4Options {
     fn default() -> Self {
         Self {
             dt: 0.01,
-            sample_every: 1,
+            duration: 100.0,
+            sample_dt: 0.01,
             escape: EscapeBound::default(),
         }
     }
 }
 
-/// Integrate from `(t0, x0)` to `t_end` with fixed-step RK4.
+/// Integrate from `(t0, x0)` for `opts.duration` with fixed-step RK4.
 ///
-/// The number of steps is `round((t_end - t0) / dt)`, so the run ends at
-/// the multiple of `dt` nearest `t_end`.
+/// The number of steps is `round(duration / dt)`, so the run ends at the
+/// multiple of `dt` nearest `t0 + duration`.
 ///
 /// # Errors
-/// [`AnalysisError::InvalidOption`] if `dt` is not finite and positive,
-/// `sample_every` is 0, `t0`/`t_end` are not finite or `t_end < t0`, or the
-/// escape bound is not positive.
+/// [`AnalysisError::InvalidOption`] if `dt` or `sample_dt` is not finite and
+/// positive, `duration` is negative or not finite, the run needs more than
+/// 2^53 steps, `t0` is not finite, or the escape bound is not positive.
 ///
 /// An escape is not an error: it is reported in
 /// [`Trajectory::outcome`], and the samples stop at the last finite state.
@@ -244,66 +269,34 @@ pub fn rk4<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
     t0: f64,
     x0: [f64; N],
-    t_end: f64,
     opts: &Rk4Options,
 ) -> Result<Trajectory<N>, AnalysisError> {
     require_positive("dt", opts.dt)?;
+    require_positive("sample_dt", opts.sample_dt)?;
     require_positive("escape.max_norm", opts.escape.max_norm)?;
     require_finite("t0", t0)?;
-    require_finite("t_end", t_end)?;
-    if t_end < t0 {
-        return Err(AnalysisError::InvalidOption {
-            option: "t_end",
-            value: t_end,
-            requirement: ">= t0",
-        });
-    }
-    if opts.sample_every == 0 {
-        return Err(AnalysisError::InvalidOption {
-            option: "sample_every",
-            value: 0.0,
-            requirement: ">= 1",
-        });
-    }
-    let n_steps = ((t_end - t0) / opts.dt).round() as u64;
-    let every = opts.sample_every as u64;
+    let n_steps = steps_for("duration", opts.duration, opts.dt)?;
+    let every = steps_for("sample_dt", opts.sample_dt, opts.dt)?.max(1);
     let mut out = Trajectory::with_capacity((n_steps / every) as usize + 2);
-    if let Some(reason) = opts.escape.check(&x0) {
-        out.outcome = Outcome::Escaped(Escape {
-            t: t0,
-            last_t: t0,
-            last_state: x0,
-            reason,
-        });
-        if reason != crate::EscapeReason::NonFinite {
+    if let Some(escape) = opts.escape.check_initial(t0, &x0) {
+        if escape.reason != EscapeReason::NonFinite {
             out.push(t0, x0);
         }
+        out.outcome = Outcome::Escaped(escape);
         return Ok(out);
     }
     out.push(t0, x0);
     let mut st = Rk4Stepper::new(sys, t0, x0, opts.dt);
     while st.steps() < n_steps {
-        let (t_prev, x_prev) = (st.t(), *st.state());
-        st.step();
-        let x = *st.state();
-        if let Some(reason) = opts.escape.check(&x) {
-            let (last_t, last_state) = match reason {
-                crate::EscapeReason::NonFinite => (t_prev, x_prev),
-                _ => (st.t(), x),
-            };
-            if out.t.last() != Some(&last_t) {
-                out.push(last_t, last_state);
+        if let Err(escape) = opts.escape.step(&mut st) {
+            if out.t.last() != Some(&escape.last_t) {
+                out.push(escape.last_t, escape.last_state);
             }
-            out.outcome = Outcome::Escaped(Escape {
-                t: st.t(),
-                last_t,
-                last_state,
-                reason,
-            });
+            out.outcome = Outcome::Escaped(escape);
             return Ok(out);
         }
         if st.steps() % every == 0 || st.steps() == n_steps {
-            out.push(st.t(), x);
+            out.push(st.t(), *st.state());
         }
     }
     Ok(out)

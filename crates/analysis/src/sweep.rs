@@ -10,9 +10,9 @@
 //! nature; run several branches (directions, panels) in parallel with
 //! [`rayon::join`] or [`sweep`] over branches.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use rayon::prelude::*;
+
+use crate::control::{Cancelled, Control};
 
 /// `n` evenly spaced values from `a` to `b` inclusive (`[a]` if `n == 1`,
 /// empty if `n == 0`). The last value is exactly `b`.
@@ -32,60 +32,17 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     }
 }
 
-/// The sweep was cancelled before it finished; no partial result is
-/// returned.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Cancelled;
-
-impl std::fmt::Display for Cancelled {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("sweep cancelled")
-    }
-}
-
-impl std::error::Error for Cancelled {}
-
-/// Cancellation flag and progress callback for a sweep. Both optional; the
-/// default does neither.
-#[derive(Clone, Copy, Default)]
-pub struct SweepControl<'a> {
-    /// Checked before each value; once `true`, the sweep returns
-    /// [`Cancelled`].
-    pub cancel: Option<&'a AtomicBool>,
-    /// Called once after each value completes (from worker threads).
-    pub on_progress: Option<&'a (dyn Fn() + Sync)>,
-}
-
-impl std::fmt::Debug for SweepControl<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SweepControl")
-            .field("cancel", &self.cancel.map(|c| c.load(Ordering::Relaxed)))
-            .field("on_progress", &self.on_progress.is_some())
-            .finish()
-    }
-}
-
-impl SweepControl<'_> {
-    fn cancelled(&self) -> bool {
-        self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
-    }
-
-    fn tick(&self) {
-        if let Some(p) = self.on_progress {
-            p();
-        }
-    }
-}
-
 /// Evaluate `f(i, values[i])` for every value, in parallel on the current
-/// rayon pool; results in input order.
+/// rayon pool; results in input order. The values may be of any `Copy`
+/// type: parameter values, indices, pairs of them.
 ///
 /// # Errors
 /// [`Cancelled`] if the control's flag was set before every value finished.
-pub fn sweep<T, F>(values: &[f64], f: F, ctl: &SweepControl<'_>) -> Result<Vec<T>, Cancelled>
+pub fn sweep<V, T, F>(values: &[V], f: F, ctl: &Control<'_>) -> Result<Vec<T>, Cancelled>
 where
+    V: Copy + Sync,
     T: Send,
-    F: Fn(usize, f64) -> T + Sync,
+    F: Fn(usize, V) -> T + Sync,
 {
     let out: Vec<Option<T>> = values
         .par_iter()
@@ -119,15 +76,16 @@ pub enum Direction {
 ///
 /// # Errors
 /// [`Cancelled`] if the control's flag was set before the walk finished.
-pub fn continuation<T, S, F>(
-    values: &[f64],
+pub fn continuation<V, T, S, F>(
+    values: &[V],
     start: S,
     direction: Direction,
     mut f: F,
-    ctl: &SweepControl<'_>,
+    ctl: &Control<'_>,
 ) -> Result<Vec<T>, Cancelled>
 where
-    F: FnMut(usize, f64, S) -> (T, S),
+    V: Copy,
+    F: FnMut(usize, V, S) -> (T, S),
 {
     let order: Vec<usize> = match direction {
         Direction::Forward => (0..values.len()).collect(),
@@ -153,6 +111,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::atomic::{AtomicBool, Ordering};
 
     #[test]
     fn linspace_hits_both_ends() {
@@ -175,10 +134,10 @@ mod tests {
             .build()
             .unwrap();
         let a = one
-            .install(|| sweep(&values, f, &SweepControl::default()))
+            .install(|| sweep(&values, f, &Control::default()))
             .unwrap();
         let b = four
-            .install(|| sweep(&values, f, &SweepControl::default()))
+            .install(|| sweep(&values, f, &Control::default()))
             .unwrap();
         assert_eq!(a, b);
         assert!(a.iter().enumerate().all(|(i, r)| r.0 == i));
@@ -187,7 +146,7 @@ mod tests {
     #[test]
     fn a_cancelled_sweep_returns_no_partial_result() {
         let flag = AtomicBool::new(true);
-        let ctl = SweepControl {
+        let ctl = Control {
             cancel: Some(&flag),
             on_progress: None,
         };
@@ -208,7 +167,7 @@ mod tests {
                 0.0,
                 d,
                 |_, v, s: f64| ((v, s), s + v),
-                &SweepControl::default(),
+                &Control::default(),
             )
             .unwrap()
         };
@@ -228,7 +187,7 @@ mod tests {
         let tick = || {
             n.fetch_add(1, Ordering::Relaxed);
         };
-        let ctl = SweepControl {
+        let ctl = Control {
             cancel: None,
             on_progress: Some(&tick),
         };

@@ -2,8 +2,8 @@
 //! and characteristic polynomials are known in closed form.
 
 use analysis::{
-    classify, divergence, eigenvalues, find_equilibria, Complex, EquilibriumOptions, Kind,
-    OdeSystem, ZERO_TOL,
+    classify, divergence, eigenvalues, find_equilibria, Complex, EquilibriumOptions, Jacobian,
+    Kind, OdeSystem, ZERO_TOL,
 };
 
 struct Lorenz {
@@ -21,6 +21,8 @@ impl OdeSystem<3> for Lorenz {
             x * y - self.beta * z,
         ]
     }
+}
+impl Jacobian<3> for Lorenz {
     fn jacobian(&self, _t: f64, x: &[f64; 3]) -> [[f64; 3]; 3] {
         let [x, y, z] = *x;
         [
@@ -63,7 +65,7 @@ fn show(z: &Complex) -> String {
 }
 
 /// Render every equilibrium found with its residual bound, eigenvalues and kind.
-fn check_equilibria<S: OdeSystem<3>>(sys: &S, opts: &EquilibriumOptions<3>) -> String {
+fn check_equilibria<S: Jacobian<3>>(sys: &S, opts: &EquilibriumOptions<3>) -> String {
     let found = find_equilibria(sys, opts).unwrap();
     let mut out = String::new();
     for e in &found {
@@ -183,6 +185,8 @@ fn a_linear_system_has_one_equilibrium_with_known_eigenvalues() {
         fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
             [-x[0] + 2.0 * x[1] - 1.0, -3.0 * x[1] + 3.0]
         }
+    }
+    impl Jacobian<2> for Linear {
         fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
             [[-1.0, 2.0], [0.0, -3.0]]
         }

@@ -1,7 +1,8 @@
 //! Integrator validation against problems with known solutions.
 
 use analysis::{
-    dopri5, rk4, Dopri5Options, EscapeBound, EscapeReason, OdeSystem, Outcome, Rk4Options,
+    dopri5, rk4, Dopri5Options, Dopri5Tolerances, EscapeBound, EscapeReason, Jacobian, OdeSystem,
+    Outcome, Rk4Options,
 };
 
 /// x' = -x + sin t, x(0) = 0; exact x(t) = (sin t - cos t + e^{-t}) / 2.
@@ -14,14 +15,16 @@ impl OdeSystem<1> for Relax {
     fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] {
         [-x[0] + t.sin()]
     }
-    fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
-        [[-1.0]]
-    }
-    fn harmonic_forcing(&self) -> Option<f64> {
+    fn sin_cos_omega(&self) -> Option<f64> {
         self.harmonic.then_some(1.0)
     }
     fn rhs_at_phase(&self, _t: f64, sc: (f64, f64), x: &[f64; 1]) -> [f64; 1] {
         [-x[0] + sc.0]
+    }
+}
+impl Jacobian<1> for Relax {
+    fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
+        [[-1.0]]
     }
 }
 
@@ -34,8 +37,8 @@ fn rk4_error(sys: &Relax, h: f64, t_end: f64) -> f64 {
         sys,
         0.0,
         [0.0],
-        t_end,
         &Rk4Options {
+            duration: t_end,
             dt: h,
             ..Default::default()
         },
@@ -68,11 +71,29 @@ fn harmonic_fast_path_matches_plain_rhs() {
     // long enough to cross several re-synchronisations of the phase clock
     let opts = Rk4Options {
         dt: 0.01,
-        sample_every: 100,
+        sample_dt: 1.0,
         ..Default::default()
     };
-    let a = rk4(&Relax { harmonic: false }, 0.3, [0.1], 300.0, &opts).unwrap();
-    let b = rk4(&Relax { harmonic: true }, 0.3, [0.1], 300.0, &opts).unwrap();
+    let a = rk4(
+        &Relax { harmonic: false },
+        0.3,
+        [0.1],
+        &Rk4Options {
+            duration: 300.0,
+            ..opts
+        },
+    )
+    .unwrap();
+    let b = rk4(
+        &Relax { harmonic: true },
+        0.3,
+        [0.1],
+        &Rk4Options {
+            duration: 300.0,
+            ..opts
+        },
+    )
+    .unwrap();
     assert_eq!(a.t, b.t);
     for (xa, xb) in a.x.iter().zip(&b.x) {
         assert!((xa[0] - xb[0]).abs() < 1e-12, "{} vs {}", xa[0], xb[0]);
@@ -82,12 +103,24 @@ fn harmonic_fast_path_matches_plain_rhs() {
 #[test]
 fn dopri5_meets_its_tolerance_at_every_sample() {
     let opts = Dopri5Options {
-        rtol: 1e-10,
-        atol: 1e-12,
+        tolerances: Dopri5Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Default::default()
+        },
         sample_dt: 0.1,
         ..Default::default()
     };
-    let run = dopri5(&Relax { harmonic: false }, 0.0, [0.0], 20.0, &opts).unwrap();
+    let run = dopri5(
+        &Relax { harmonic: false },
+        0.0,
+        [0.0],
+        &Dopri5Options {
+            duration: 20.0,
+            ..opts
+        },
+    )
+    .unwrap();
     assert!(run.outcome.is_completed());
     assert_eq!(run.len(), 201);
     assert_eq!(*run.t.last().unwrap(), 20.0);
@@ -108,6 +141,8 @@ impl OdeSystem<2> for Oscillator {
     fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
         [x[1], -x[0]]
     }
+}
+impl Jacobian<2> for Oscillator {
     fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
         [[0.0, 1.0], [-1.0, 0.0]]
     }
@@ -120,8 +155,8 @@ fn dopri5_and_rk4_agree_on_oscillator() {
         &Oscillator,
         0.0,
         [1.0, 0.0],
-        t_end,
         &Dopri5Options {
+            duration: t_end,
             sample_dt: 1.0,
             ..Default::default()
         },
@@ -131,10 +166,10 @@ fn dopri5_and_rk4_agree_on_oscillator() {
         &Oscillator,
         0.0,
         [1.0, 0.0],
-        t_end,
         &Rk4Options {
+            duration: t_end,
             dt: 1e-3,
-            sample_every: 1000,
+            sample_dt: 1.0,
             ..Default::default()
         },
     )
@@ -153,6 +188,8 @@ impl OdeSystem<1> for BlowUp {
     fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
         [x[0] * x[0]]
     }
+}
+impl Jacobian<1> for BlowUp {
     fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
         [[2.0 * x[0]]]
     }
@@ -166,8 +203,8 @@ fn escape_is_a_typed_outcome_with_its_time() {
         &BlowUp,
         0.0,
         [1.0],
-        5.0,
         &Rk4Options {
+            duration: 5.0,
             dt: 1e-4,
             escape: bound,
             ..Default::default()
@@ -186,8 +223,8 @@ fn escape_is_a_typed_outcome_with_its_time() {
         &BlowUp,
         0.0,
         [1.0],
-        5.0,
         &Dopri5Options {
+            duration: 5.0,
             escape: bound,
             ..Default::default()
         },
@@ -205,7 +242,16 @@ fn escape_is_a_typed_outcome_with_its_time() {
 
 #[test]
 fn non_finite_start_escapes_at_once() {
-    let r = rk4(&BlowUp, 2.0, [f64::NAN], 5.0, &Rk4Options::default()).unwrap();
+    let r = rk4(
+        &BlowUp,
+        2.0,
+        [f64::NAN],
+        &Rk4Options {
+            duration: 5.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let e = r.outcome.escape().expect("escaped");
     assert_eq!((e.t, e.reason), (2.0, EscapeReason::NonFinite));
     assert!(r.is_empty());
@@ -218,35 +264,47 @@ fn bad_options_are_named_errors() {
         &BlowUp,
         0.0,
         [0.0],
-        1.0,
         &Rk4Options {
+            duration: 1.0,
             dt: 0.0,
             ..Default::default()
         },
     )
     .unwrap_err();
     assert!(msg(e).contains("`dt`"));
-    let e = rk4(&BlowUp, 0.0, [0.0], -1.0, &Rk4Options::default()).unwrap_err();
-    assert!(msg(e).contains("`t_end`"));
     let e = rk4(
         &BlowUp,
         0.0,
         [0.0],
-        1.0,
         &Rk4Options {
-            sample_every: 0,
+            duration: -1.0,
             ..Default::default()
         },
     )
     .unwrap_err();
-    assert!(msg(e).contains("`sample_every`"));
+    assert!(msg(e).contains("`duration`"));
+    let e = rk4(
+        &BlowUp,
+        0.0,
+        [0.0],
+        &Rk4Options {
+            duration: 1.0,
+            sample_dt: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(msg(e).contains("`sample_dt`"));
     let e = dopri5(
         &BlowUp,
         0.0,
         [0.0],
-        1.0,
         &Dopri5Options {
-            rtol: f64::NAN,
+            duration: 1.0,
+            tolerances: Dopri5Tolerances {
+                rtol: f64::NAN,
+                ..Default::default()
+            },
             ..Default::default()
         },
     )
@@ -256,8 +314,8 @@ fn bad_options_are_named_errors() {
         &BlowUp,
         0.0,
         [0.0],
-        1.0,
         &Dopri5Options {
+            duration: 1.0,
             max_steps: 3,
             ..Default::default()
         },

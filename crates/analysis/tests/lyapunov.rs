@@ -6,9 +6,9 @@
 //! Runtime: well under a second in the test profile (opt-level 3).
 
 use analysis::{
-    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, qr_mgs, sweep,
-    EscapeBound, EscapeReason, InitialBasis, LyapunovOptions, LyapunovOutcome, LyapunovSpectrum,
-    OdeSystem, SweepControl,
+    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, qr_mgs, sweep, Control,
+    EscapeBound, EscapeReason, InitialBasis, Jacobian, LyapunovOptions, LyapunovOutcome,
+    LyapunovSpectrum, OdeSystem, TimeDerivative,
 };
 
 fn completed<const N: usize>(o: LyapunovOutcome<N>) -> LyapunovSpectrum<N> {
@@ -41,6 +41,8 @@ impl OdeSystem<3> for Linear {
     fn rhs(&self, _t: f64, x: &[f64; 3]) -> [f64; 3] {
         std::array::from_fn(|i| (0..3).map(|j| A[i][j] * x[j]).sum())
     }
+}
+impl Jacobian<3> for Linear {
     fn jacobian(&self, _t: f64, _x: &[f64; 3]) -> [[f64; 3]; 3] {
         A
     }
@@ -104,6 +106,8 @@ impl OdeSystem<4> for Diagonal {
     fn rhs(&self, _t: f64, x: &[f64; 4]) -> [f64; 4] {
         std::array::from_fn(|i| self.0[i] * x[i])
     }
+}
+impl Jacobian<4> for Diagonal {
     fn jacobian(&self, _t: f64, _x: &[f64; 4]) -> [[f64; 4]; 4] {
         std::array::from_fn(|i| std::array::from_fn(|j| if i == j { self.0[i] } else { 0.0 }))
     }
@@ -155,6 +159,8 @@ impl OdeSystem<3> for Lorenz {
         let [x, y, z] = *x;
         [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
     }
+}
+impl Jacobian<3> for Lorenz {
     fn jacobian(&self, _t: f64, x: &[f64; 3]) -> [[f64; 3]; 3] {
         let [x, y, z] = *x;
         [[-10.0, 10.0, 0.0], [28.0 - z, -1.0, -x], [y, x, -8.0 / 3.0]]
@@ -206,17 +212,21 @@ impl OdeSystem<2> for Duffing {
     fn rhs(&self, t: f64, x: &[f64; 2]) -> [f64; 2] {
         self.field(x, t.sin())
     }
-    fn jacobian(&self, _t: f64, x: &[f64; 2]) -> [[f64; 2]; 2] {
-        [[0.0, 1.0], [1.0 - 3.0 * x[0] * x[0], -0.25]]
-    }
-    fn time_derivative(&self, t: f64, _x: &[f64; 2]) -> [f64; 2] {
-        [0.0, self.f * t.cos()]
-    }
-    fn harmonic_forcing(&self) -> Option<f64> {
+    fn sin_cos_omega(&self) -> Option<f64> {
         Some(1.0)
     }
     fn rhs_at_phase(&self, _t: f64, sc: (f64, f64), x: &[f64; 2]) -> [f64; 2] {
         self.field(x, sc.0)
+    }
+}
+impl Jacobian<2> for Duffing {
+    fn jacobian(&self, _t: f64, x: &[f64; 2]) -> [[f64; 2]; 2] {
+        [[0.0, 1.0], [1.0 - 3.0 * x[0] * x[0], -0.25]]
+    }
+}
+impl TimeDerivative<2> for Duffing {
+    fn time_derivative(&self, t: f64, _x: &[f64; 2]) -> [f64; 2] {
+        [0.0, self.f * t.cos()]
     }
 }
 
@@ -331,6 +341,8 @@ impl OdeSystem<1> for BlowUp {
     fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
         [x[0] * x[0]]
     }
+}
+impl Jacobian<1> for BlowUp {
     fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
         [[2.0 * x[0]]]
     }
@@ -369,7 +381,7 @@ fn a_sweep_is_bitwise_identical_for_any_thread_count() {
                 sweep(
                     &amplitudes,
                     |_, f| lyapunov_spectrum(&Duffing { f }, 0.0, [0.1, 0.0], &opts).unwrap(),
-                    &SweepControl::default(),
+                    &Control::default(),
                 )
                 .unwrap()
             })

@@ -1,6 +1,6 @@
 //! The coupled pitch / fuel-slosh vector field for any [`Variant`].
 
-use analysis::{mul_add, OdeSystem};
+use analysis::{mul_add, Jacobian, OdeSystem, TimeDerivative};
 
 use crate::params::Params;
 use crate::variant::{SloshDrive, Variant};
@@ -149,7 +149,22 @@ impl OdeSystem<4> for FuelSlosh {
     fn rhs(&self, t: f64, x: &[f64; 4]) -> [f64; 4] {
         self.field(x, (self.omega * t).sin())
     }
+    /// `2π/|ω|`: the paper's sections and stroboscopic maps.
+    #[inline]
+    fn forcing_period(&self) -> Option<f64> {
+        Some(std::f64::consts::TAU / self.omega.abs())
+    }
 
+    #[inline(always)]
+    fn sin_cos_omega(&self) -> Option<f64> {
+        Some(self.omega)
+    }
+    #[inline(always)]
+    fn rhs_at_phase(&self, _t: f64, sin_cos: (f64, f64), x: &[f64; 4]) -> [f64; 4] {
+        self.field(x, sin_cos.0)
+    }
+}
+impl Jacobian<4> for FuelSlosh {
     fn jacobian(&self, _t: f64, x: &[f64; 4]) -> [[f64; 4]; 4] {
         let k = self.pitch_stiffness(x[0]);
         let (ba, bd) = (self.beta_acc, self.beta_disp);
@@ -165,7 +180,6 @@ impl OdeSystem<4> for FuelSlosh {
             ],
         ]
     }
-
     #[inline(always)]
     fn tangent(&self, _t: f64, x: &[f64; 4], v: &[f64; 4]) -> [f64; 4] {
         let k = self.pitch_stiffness(x[0]);
@@ -177,19 +191,10 @@ impl OdeSystem<4> for FuelSlosh {
             -self.ws2 * v[2] - self.cs * v[3] - self.beta_acc * dacc - self.beta_disp * v[0],
         ]
     }
-
+}
+impl TimeDerivative<4> for FuelSlosh {
     fn time_derivative(&self, t: f64, _x: &[f64; 4]) -> [f64; 4] {
         let g = self.f * self.omega * (self.omega * t).cos();
         [0.0, g, 0.0, -self.beta_acc * g]
-    }
-
-    #[inline(always)]
-    fn harmonic_forcing(&self) -> Option<f64> {
-        Some(self.omega)
-    }
-
-    #[inline(always)]
-    fn rhs_at_phase(&self, _t: f64, sin_cos: (f64, f64), x: &[f64; 4]) -> [f64; 4] {
-        self.field(x, sin_cos.0)
     }
 }

@@ -12,10 +12,10 @@ fn escape_times(variant: Variant) -> (Option<f64>, Option<f64>) {
         &sys,
         0.0,
         p.initial_state(),
-        200.0,
         &Rk4Options {
+            duration: 200.0,
             dt: 1e-3,
-            sample_every: 1000,
+            sample_dt: 1.0,
             escape: bound,
         },
     )
@@ -24,8 +24,8 @@ fn escape_times(variant: Variant) -> (Option<f64>, Option<f64>) {
         &sys,
         0.0,
         p.initial_state(),
-        200.0,
         &Dopri5Options {
+            duration: 200.0,
             sample_dt: 1.0,
             escape: bound,
             ..Default::default()

@@ -2,7 +2,7 @@
 //! ∂f/∂t and the harmonic fast path agree with finite differences and with
 //! each other at random states, times and parameters.
 
-use analysis::{jacobian_fd, OdeSystem};
+use analysis::{jacobian_fd, Jacobian, OdeSystem, TimeDerivative};
 use model::{FuelSlosh, Params, Variant};
 
 /// SplitMix64: a tiny deterministic generator, so failures reproduce.
@@ -97,7 +97,7 @@ fn time_derivative_and_phase_fast_path_agree_with_rhs() {
             let x: [f64; 4] = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
             let t = rng.uniform(0.0, 100.0);
             let w = sys
-                .harmonic_forcing()
+                .sin_cos_omega()
                 .expect("forced model declares its frequency");
             let fast = sys.rhs_at_phase(t, (w * t).sin_cos(), &x);
             let plain = sys.rhs(t, &x);

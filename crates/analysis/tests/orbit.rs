@@ -1,17 +1,15 @@
-//! Orbit diagrams: maxima located between steps, period labels from the
-//! stroboscopic section, start policies, determinism, and a small diagram
-//! of the paper's model summarised by label counts.
+//! Orbits and orbit diagrams on systems with known answers: maxima located
+//! between steps, period labels from the stroboscopic section, both
+//! integrators, start policies, cancellation and bad options.
 
-use std::collections::BTreeMap;
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::sync::atomic::AtomicBool;
 
 use analysis::{
-    bifurcation, detect_period, label_runs, linspace, locate_maximum, orbit, BifurcationError,
-    BifurcationOptions, Direction, EscapeBound, OdeSystem, Orbit, OrbitLabel, OrbitOptions,
-    StartPolicy, SweepControl,
+    detect_period, linspace, locate_maximum, orbit, orbit_diagram, AnalysisError, Cancelled,
+    Control, Direction, Dopri5Tolerances, Jacobian, OdeSystem, Orbit, OrbitDiagramOptions,
+    OrbitIntegrator, OrbitLabel, OrbitOptions, StartPolicy,
 };
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 
 /// `x'' + 2ζω0 x' + ω0² x = F1 sin(ωt) + F2 sin(ωt/2)`. With `F2 = 0` it is
 /// forced at `ω`; otherwise its forcing period is `4π/ω`.
@@ -50,18 +48,20 @@ impl OdeSystem<2> for ForcedLinear {
             -self.omega0 * self.omega0 * x[0] - 2.0 * self.zeta * self.omega0 * x[1] + forcing,
         ]
     }
+    fn forcing_period(&self) -> Option<f64> {
+        Some(if self.f2 == 0.0 {
+            TAU / self.omega
+        } else {
+            2.0 * TAU / self.omega
+        })
+    }
+}
+impl Jacobian<2> for ForcedLinear {
     fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
         [
             [0.0, 1.0],
             [-self.omega0 * self.omega0, -2.0 * self.zeta * self.omega0],
         ]
-    }
-    fn harmonic_forcing(&self) -> Option<f64> {
-        Some(if self.f2 == 0.0 {
-            self.omega
-        } else {
-            0.5 * self.omega
-        })
     }
 }
 
@@ -71,6 +71,8 @@ impl OdeSystem<2> for Oscillator {
     fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
         [x[1], -x[0]]
     }
+}
+impl Jacobian<2> for Oscillator {
     fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
         [[0.0, 1.0], [-1.0, 0.0]]
     }
@@ -82,6 +84,8 @@ impl OdeSystem<1> for Decay {
     fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
         [-x[0]]
     }
+}
+impl Jacobian<1> for Decay {
     fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
         [[-1.0]]
     }
@@ -128,7 +132,7 @@ fn maxima_of_an_integrated_oscillator_are_on_the_exact_solution() {
         record: 40.0,
         ..Default::default()
     };
-    let o = orbit(&Oscillator, [phi0.cos(), -phi0.sin()], &opts).unwrap();
+    let o = orbit(&Oscillator, 0.0, [phi0.cos(), -phi0.sin()], &opts).unwrap();
     // maxima at 2πk − φ0 for k = 1..6 inside (0, 40]
     assert_eq!(o.maxima.len(), 6, "{:?}", o.maxima);
     for (k, m) in o.maxima.iter().enumerate() {
@@ -149,7 +153,7 @@ fn a_forced_linear_oscillator_is_period_one_at_its_analytic_amplitude() {
         record: 60.0,
         ..Default::default()
     };
-    let o = orbit(&sys, [0.3, 0.0], &opts).unwrap();
+    let o = orbit(&sys, 0.0, [0.3, 0.0], &opts).unwrap();
     assert_eq!(o.label, OrbitLabel::Periodic { period: 1 });
     assert!(o.return_distance.unwrap() < 1e-9, "{:?}", o.return_distance);
     // one maximum per forcing period, all at the steady-state amplitude
@@ -167,6 +171,49 @@ fn a_forced_linear_oscillator_is_period_one_at_its_analytic_amplitude() {
 }
 
 #[test]
+fn the_adaptive_integrator_finds_the_same_orbit() {
+    let sys = ForcedLinear::new(0.1, 0.5, 1.3);
+    let opts = OrbitOptions {
+        transient: 250.0,
+        record: 60.0,
+        integrator: OrbitIntegrator::Dopri5(Dopri5Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Default::default()
+        }),
+        ..Default::default()
+    };
+    let o = orbit(&sys, 0.0, [0.3, 0.0], &opts).unwrap();
+    let fixed = orbit(
+        &sys,
+        0.0,
+        [0.3, 0.0],
+        &OrbitOptions {
+            integrator: OrbitIntegrator::Rk4,
+            ..opts
+        },
+    )
+    .unwrap();
+    assert_eq!(o.label, OrbitLabel::Periodic { period: 1 });
+    assert!(o.return_distance.unwrap() < 1e-8, "{:?}", o.return_distance);
+    // the same windows, the same number of section points and maxima
+    assert_eq!(o.section.len(), fixed.section.len());
+    assert!(o.maxima.len().abs_diff(fixed.maxima.len()) <= 1);
+    let a = sys.amplitude();
+    for m in &o.maxima {
+        assert!((m.value - a).abs() < 1e-6, "{} vs {a}", m.value);
+    }
+    // section points agree with the fixed-step ones to the accuracy of both
+    for (p, q) in o.section.iter().zip(&fixed.section) {
+        assert!((p[0] - q[0]).abs() < 1e-7 && (p[1] - q[1]).abs() < 1e-7);
+    }
+    // the maxima of the two integrators coincide in time too
+    for (m, n) in o.maxima.iter().zip(&fixed.maxima) {
+        assert!((m.t - n.t).abs() < 1e-4, "{} vs {}", m.t, n.t);
+    }
+}
+
+#[test]
 fn a_subharmonic_response_sampled_at_the_fast_period_is_period_two() {
     let sys = ForcedLinear {
         f2: 0.15,
@@ -179,7 +226,7 @@ fn a_subharmonic_response_sampled_at_the_fast_period_is_period_two() {
         period: Some(fast),
         ..Default::default()
     };
-    let o = orbit(&sys, [0.0, 0.0], &opts).unwrap();
+    let o = orbit(&sys, 0.0, [0.0, 0.0], &opts).unwrap();
     assert_eq!(o.label, OrbitLabel::Periodic { period: 2 });
     // the peaks alternate between two heights
     let mut heights: Vec<f64> = o.maxima.iter().map(|m| m.value).collect();
@@ -189,6 +236,7 @@ fn a_subharmonic_response_sampled_at_the_fast_period_is_period_two() {
     // sampled at its own (slow) forcing period it is period one
     let slow = orbit(
         &sys,
+        0.0,
         [0.0, 0.0],
         &OrbitOptions {
             period: None,
@@ -230,6 +278,7 @@ fn period_detection_finds_the_smallest_period_within_tolerance() {
 fn a_component_without_maxima_is_stationary() {
     let o = orbit(
         &Decay,
+        0.0,
         [1.0],
         &OrbitOptions {
             transient: 1.0,
@@ -257,16 +306,17 @@ fn fresh_and_continuation_agree_where_the_attractor_is_unique() {
         ..Default::default()
     };
     let run = |start| {
-        bifurcation(
+        orbit_diagram(
             &omegas,
             make,
+            0.0,
             [1.0, -0.5],
-            &BifurcationOptions {
+            &OrbitDiagramOptions {
                 orbit: orbit_opts,
                 start,
                 continued_transient: Some(100.0),
             },
-            &SweepControl::default(),
+            &Control::default(),
         )
         .unwrap()
     };
@@ -299,202 +349,50 @@ fn fresh_and_continuation_agree_where_the_attractor_is_unique() {
     }
 }
 
-/// F ∈ [0, 1] in `n` values; record 100; continued values get the same
-/// transient as fresh ones (the parameter step is coarse).
-fn model_sweep(variant: Variant, n: usize, start: StartPolicy, transient: f64) -> Vec<Orbit<4>> {
-    let p = Params::default();
-    let values = linspace(0.0, 1.0, n);
-    bifurcation(
-        &values,
-        |f| FuelSlosh::new(&Params { f, ..p }, variant),
-        p.initial_state(),
-        &BifurcationOptions {
-            orbit: OrbitOptions {
-                transient,
-                record: 100.0,
-                escape: EscapeBound::new(ESCAPE_RADIUS),
-                ..Default::default()
-            },
-            start,
-            continued_transient: None,
-        },
-        &SweepControl::default(),
-    )
-    .unwrap()
-}
-
-#[test]
-fn results_are_bitwise_identical_for_any_thread_count() {
-    let pool = |n| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap()
-    };
-    let bits = |r: &[Orbit<4>]| -> Vec<u64> {
-        r.iter()
-            .flat_map(|o| {
-                o.maxima
-                    .iter()
-                    .flat_map(|m| [m.t, m.value])
-                    .chain(o.section.iter().flatten().copied())
-                    .chain(o.end)
-                    .map(f64::to_bits)
-                    .collect::<Vec<_>>()
-            })
-            .collect()
-    };
-    for start in [
-        StartPolicy::Fresh,
-        StartPolicy::Continuation(Direction::Backward),
-    ] {
-        let one = pool(1).install(|| model_sweep(Variant::DoubleWell, 24, start, 200.0));
-        let three = pool(3).install(|| model_sweep(Variant::DoubleWell, 24, start, 200.0));
-        assert_eq!(bits(&one), bits(&three), "{}", start.name());
-        let labels = |r: &[Orbit<4>]| r.iter().map(|o| o.label).collect::<Vec<_>>();
-        assert_eq!(labels(&one), labels(&three));
-    }
-}
-
-#[test]
-fn escaped_values_carry_no_points_and_break_the_continuation() {
-    let fwd = model_sweep(
-        Variant::Printed,
-        21,
-        StartPolicy::Continuation(Direction::Forward),
-        200.0,
-    );
-    let fresh = model_sweep(Variant::Printed, 21, StartPolicy::Fresh, 200.0);
-    let mut saw_escape = false;
-    for r in [&fwd, &fresh] {
-        for o in r {
-            if let OrbitLabel::Escaped { t } = o.label {
-                saw_escape = true;
-                assert!(o.maxima.is_empty() && o.section.is_empty());
-                assert_eq!(o.outcome.escape().map(|e| e.t), Some(t));
-                assert!(t > 0.0 && o.end.iter().all(|v| v.is_finite()));
-            }
-        }
-    }
-    assert!(saw_escape, "the printed model escapes at some F ≤ 1");
-    // after an escape the branch restarts from the initial state
-    for w in fwd.windows(2) {
-        if w[0].label.is_escaped() {
-            assert!(!w[1].continued);
-        }
-    }
-}
-
-/// Counts of labels per start policy (periods listed as `pN × count`).
-fn check_summary(results: &[(StartPolicy, Vec<Orbit<4>>)]) -> String {
-    let mut out = String::new();
-    for (start, r) in results {
-        let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
-        let mut periods: BTreeMap<usize, usize> = BTreeMap::new();
-        for o in r {
-            *kinds.entry(o.label.name()).or_default() += 1;
-            if let Some(p) = o.label.period() {
-                *periods.entry(p).or_default() += 1;
-            }
-        }
-        let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{k} {n}")).collect();
-        let periods: Vec<String> = periods.iter().map(|(p, n)| format!("p{p}×{n}")).collect();
-        out += &format!(
-            "{:<8} {} ({})\n",
-            start.name(),
-            kinds.join(", "),
-            periods.join(" ")
-        );
-    }
-    out
-}
-
-#[test]
-fn quick_diagram_of_the_model_summarised() {
-    // F ∈ [0, 1], 21 values, transient 1000, record 100.
-    // Counts only: the chaotic point clouds themselves are not reproducible
-    // across platforms, but which values are periodic, aperiodic or escape
-    // is robust away from the boundaries between regimes.
-    let mut text = String::new();
-    for variant in [Variant::Printed, Variant::DoubleWell] {
-        let results: Vec<(StartPolicy, Vec<Orbit<4>>)> = StartPolicy::ALL
-            .iter()
-            .map(|&s| (s, model_sweep(variant, 21, s, 1000.0)))
-            .collect();
-        text += &format!("{variant}\n{}", check_summary(&results));
-    }
-    // The printed model escapes from the stated x0 for F ≥ 0.4 but stays
-    // bounded to F = 0.75 when continued from smaller F (hysteresis).
-    insta::assert_snapshot!(text, @r"
-    printed
-    fresh    escaped 13, periodic 8 (p1×8)
-    forward  escaped 5, periodic 16 (p1×16)
-    backward escaped 13, periodic 8 (p1×8)
-    double-well
-    fresh    aperiodic 17, periodic 4 (p1×2 p4×2)
-    forward  aperiodic 18, periodic 3 (p1×2 p4×1)
-    backward aperiodic 17, periodic 4 (p1×1 p3×1 p4×2)
-    ");
-}
-
-#[test]
-fn label_runs_read_off_a_branch() {
-    let r = model_sweep(Variant::DoubleWell, 21, StartPolicy::Fresh, 1000.0);
-    let labels: Vec<OrbitLabel> = r.iter().map(|o| o.label).collect();
-    let runs = label_runs(&labels);
-    assert_eq!(runs.first().map(|r| r.first), Some(0));
-    assert_eq!(runs.last().map(|r| r.last), Some(20));
-    // F = 0: the unforced double well settles at an equilibrium, a fixed
-    // point of the stroboscopic map
-    assert_eq!(labels[0], OrbitLabel::Periodic { period: 1 });
-}
-
 #[test]
 fn cancellation_and_bad_options_are_reported() {
     let flag = AtomicBool::new(true);
-    let ctl = SweepControl {
+    let ctl = Control {
         cancel: Some(&flag),
         on_progress: None,
     };
     let values = [0.5, 1.0];
     let make = |w: f64| ForcedLinear::new(0.1, 0.5, w);
     for start in StartPolicy::ALL {
-        let opts = BifurcationOptions {
+        let opts = OrbitDiagramOptions {
             start,
             ..Default::default()
         };
         assert_eq!(
-            bifurcation(&values, make, [0.0, 0.0], &opts, &ctl).unwrap_err(),
-            BifurcationError::Cancelled
+            orbit_diagram(&values, make, 0.0, [0.0, 0.0], &opts, &ctl).unwrap_err(),
+            AnalysisError::Cancelled(Cancelled)
         );
     }
-    let bad = BifurcationOptions {
+    let bad = OrbitDiagramOptions {
         orbit: OrbitOptions {
             component: 2,
             ..Default::default()
         },
         ..Default::default()
     };
-    let e = bifurcation(&values, make, [0.0, 0.0], &bad, &SweepControl::default()).unwrap_err();
+    let e = orbit_diagram(&values, make, 0.0, [0.0, 0.0], &bad, &Control::default()).unwrap_err();
     assert!(e.to_string().contains("component"), "{e}");
-    let bad = BifurcationOptions {
+    let bad = OrbitDiagramOptions {
         continued_transient: Some(f64::NAN),
         ..Default::default()
     };
-    let e = bifurcation(&values, make, [0.0, 0.0], &bad, &SweepControl::default()).unwrap_err();
+    let e = orbit_diagram(&values, make, 0.0, [0.0, 0.0], &bad, &Control::default()).unwrap_err();
     assert!(e.to_string().contains("continued_transient"), "{e}");
     // a system whose forcing frequency is zero has no period
-    let e = bifurcation(
+    let e = orbit_diagram(
         &[1.0, 0.0],
         make,
+        0.0,
         [0.0, 0.0],
-        &BifurcationOptions::default(),
-        &SweepControl::default(),
+        &OrbitDiagramOptions::default(),
+        &Control::default(),
     )
     .unwrap_err();
-    assert!(
-        matches!(e, BifurcationError::AtValue { index: 1, .. }),
-        "{e}"
-    );
+    assert!(matches!(e, AnalysisError::AtValue { index: 1, .. }), "{e}");
     assert!(e.to_string().contains("#1 = 0"), "{e}");
 }

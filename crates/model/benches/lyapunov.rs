@@ -1,6 +1,6 @@
 //! Per-step cost of the Lyapunov-spectrum engine on the paper's 4-D model.
 //!
-//! `cargo bench -p chaos-analysis --bench lyapunov`
+//! `cargo bench -p fuel-slosh-model --bench lyapunov`
 //!
 //! * `tangent_rk4_step` — one RK4 step of the state and 4 tangent vectors,
 //!   with the escape check of every step and one modified Gram–Schmidt
@@ -18,7 +18,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use analysis::{EscapeBound, TangentStepper};
+use analysis::{EscapeBound, Stepper, TangentStepper};
 use criterion::{criterion_group, criterion_main, Criterion};
 use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 
@@ -31,7 +31,8 @@ fn tangent_rk4_step(c: &mut Criterion) {
     let p = Params::default();
     let sys = FuelSlosh::new(&p, Variant::DoubleWell);
     let identity = std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
-    let mut st = TangentStepper::<_, 4, 4>::new(sys, 0.0, p.initial_state(), 0.01, identity, 4);
+    let mut st =
+        TangentStepper::<_, 4, 4>::variational(sys, 0.0, p.initial_state(), 0.01, identity, 4);
     let bound = EscapeBound::new(ESCAPE_RADIUS);
     let mut prod = [1.0f64; 4];
     c.bench_function("tangent_rk4_step", |b| {

@@ -1,6 +1,6 @@
 //! Per-step costs of the integrators on the paper's 4-D model.
 //!
-//! `cargo bench -p chaos-analysis --bench steps`
+//! `cargo bench -p fuel-slosh-model --bench steps`
 //!
 //! * `state_rk4_step` — one RK4 step of the state only (target ≤ 20 ns).
 //!
@@ -16,7 +16,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use analysis::Rk4Stepper;
+use analysis::{Rk4Stepper, Stepper};
 use criterion::{criterion_group, criterion_main, Criterion};
 use model::{FuelSlosh, Params, Variant};
 
@@ -31,7 +31,7 @@ fn state_rk4_step(c: &mut Criterion) {
             let start = Instant::now();
             for _ in 0..iters {
                 for _ in 0..BATCH {
-                    st.step();
+                    st.advance();
                 }
                 black_box(st.state());
             }

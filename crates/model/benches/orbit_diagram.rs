@@ -1,6 +1,6 @@
 //! The orbit-diagram workload on the paper's 4-D model.
 //!
-//! `cargo bench -p chaos-analysis --bench bifurcation`
+//! `cargo bench -p fuel-slosh-model --bench orbit_diagram`
 //!
 //! * `orbit_record_step` — cost of one step of the recording loop (RK4 step,
 //!   escape check, maximum detection and refinement, stroboscopic
@@ -38,7 +38,7 @@ fn orbit_record_step(c: &mut Criterion) {
         b.iter_custom(|iters| {
             let start = Instant::now();
             for _ in 0..iters {
-                black_box(orbit(&sys, black_box(x0), &opts).unwrap());
+                black_box(orbit(&sys, 0.0, black_box(x0), &opts).unwrap());
             }
             Duration::from_secs_f64(start.elapsed().as_secs_f64() / steps as f64)
         })
@@ -54,7 +54,7 @@ fn orbit_one_value(c: &mut Criterion) {
     let mut group = c.benchmark_group("orbit");
     group.sample_size(20);
     group.bench_function("orbit_one_value", |b| {
-        b.iter(|| black_box(orbit(&sys, black_box(x0), &opts).unwrap()))
+        b.iter(|| black_box(orbit(&sys, 0.0, black_box(x0), &opts).unwrap()))
     });
     group.finish();
 }
