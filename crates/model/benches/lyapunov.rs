@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 
 use analysis::{EscapeBound, Stepper, TangentStepper};
 use criterion::{criterion_group, criterion_main, Criterion};
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSlosh, InitialState, Params, Variant, ESCAPE_RADIUS};
 
 /// Intervals per benchmark iteration.
 const BATCH: u64 = 100;
@@ -31,8 +31,14 @@ fn tangent_rk4_step(c: &mut Criterion) {
     let p = Params::default();
     let sys = FuelSlosh::new(&p, Variant::DoubleWell);
     let identity = std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
-    let mut st =
-        TangentStepper::<_, 4, 4>::variational(sys, 0.0, p.initial_state(), 0.01, identity, 4);
+    let mut st = TangentStepper::<_, 4, 4>::variational(
+        sys,
+        0.0,
+        InitialState::PAPER.to_array(),
+        0.01,
+        identity,
+        4,
+    );
     let bound = EscapeBound::new(ESCAPE_RADIUS);
     let mut prod = [1.0f64; 4];
     c.bench_function("tangent_rk4_step", |b| {

@@ -18,11 +18,14 @@ use std::time::{Duration, Instant};
 
 use analysis::{orbit, orbit_grid, EscapeBound, OrbitOptions};
 use criterion::{criterion_group, criterion_main, Criterion};
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSlosh, InitialState, Params, Variant, ESCAPE_RADIUS};
 
 fn workload() -> (FuelSlosh, [f64; 4]) {
     let p = Params::default();
-    (FuelSlosh::new(&p, Variant::DoubleWell), p.initial_state())
+    (
+        FuelSlosh::new(&p, Variant::DoubleWell),
+        InitialState::PAPER.to_array(),
+    )
 }
 
 fn orbit_record_step(c: &mut Criterion) {

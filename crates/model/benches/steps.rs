@@ -18,14 +18,14 @@ use std::time::{Duration, Instant};
 
 use analysis::{Rk4Stepper, Stepper};
 use criterion::{criterion_group, criterion_main, Criterion};
-use model::{FuelSlosh, Params, Variant};
+use model::{FuelSlosh, InitialState, Params, Variant};
 
 const BATCH: u64 = 1000;
 
 fn state_rk4_step(c: &mut Criterion) {
     let p = Params::default();
     let sys = FuelSlosh::new(&p, Variant::DoubleWell);
-    let mut st = Rk4Stepper::new(sys, 0.0, p.initial_state(), 0.01);
+    let mut st = Rk4Stepper::new(sys, 0.0, InitialState::PAPER.to_array(), 0.01);
     c.bench_function("state_rk4_step", |b| {
         b.iter_custom(|iters| {
             let start = Instant::now();

@@ -20,11 +20,39 @@
 use crate::params::Params;
 use crate::variant::{SloshDrive, Variant};
 
-/// One equilibrium with a label: `O` (origin), `E+` (θ* > 0), `E-`.
+/// Which equilibrium: the origin or one of the symmetric pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum EquilibriumName {
+    /// `O`, the origin.
+    Origin,
+    /// `E+`, the pair member with θ* > 0.
+    Plus,
+    /// `E-`, the pair member with θ* < 0.
+    Minus,
+}
+
+impl EquilibriumName {
+    /// The paper's label: `O`, `E+` or `E-`.
+    pub fn label(self) -> &'static str {
+        match self {
+            EquilibriumName::Origin => "O",
+            EquilibriumName::Plus => "E+",
+            EquilibriumName::Minus => "E-",
+        }
+    }
+}
+
+impl std::fmt::Display for EquilibriumName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+/// One equilibrium with its name: `O` (origin), `E+` (θ* > 0), `E-`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Equilibrium {
-    /// `"O"`, `"E+"` or `"E-"`.
-    pub label: &'static str,
+    /// Origin, `E+` or `E-`.
+    pub name: EquilibriumName,
     /// `[θ*, q*, φ*, ψ*]`.
     pub x: [f64; 4],
 }
@@ -59,7 +87,7 @@ pub fn equilibria(params: &Params, variant: Variant) -> Equilibria {
         ),
     };
     let mut points = vec![Equilibrium {
-        label: "O",
+        name: EquilibriumName::Origin,
         x: [0.0; 4],
     }];
     let note = if c3 == 0.0 {
@@ -74,11 +102,11 @@ pub fn equilibria(params: &Params, variant: Variant) -> Equilibria {
         if r > 0.0 {
             let th = r.sqrt();
             points.push(Equilibrium {
-                label: "E+",
+                name: EquilibriumName::Plus,
                 x: [th, 0.0, phi_per_theta * th, 0.0],
             });
             points.push(Equilibrium {
-                label: "E-",
+                name: EquilibriumName::Minus,
                 x: [-th, 0.0, -phi_per_theta * th, 0.0],
             });
             None
@@ -110,7 +138,7 @@ mod tests {
                 assert!(
                     f.iter().all(|c| c.abs() < 1e-14),
                     "{v} {}: f = {f:?}",
-                    e.label
+                    e.name
                 );
             }
         }

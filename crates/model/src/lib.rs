@@ -27,8 +27,10 @@ mod params;
 mod system;
 mod variant;
 
-pub use equilibria::{equilibria, Equilibria, Equilibrium};
-pub use params::{field, Constraint, Field, Params, ParamsError, FIELDS};
+pub use equilibria::{equilibria, Equilibria, Equilibrium, EquilibriumName};
+pub use params::{
+    field, Constraint, Field, FieldKind, InitialState, Inputs, Params, ParamsError, FIELDS,
+};
 pub use system::FuelSlosh;
 pub use variant::{SloshDrive, Variant, VariantSpec};
 

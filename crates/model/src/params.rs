@@ -1,16 +1,13 @@
-//! The model's parameters (Table 1 of the paper) and initial condition,
-//! with JSON parsing that names every problem it finds.
+//! The model's parameters (Table 1 of the paper, [`Params`]), its initial
+//! condition ([`InitialState`]), and what a parameter file sets, both
+//! together ([`Inputs`]), with JSON parsing that names every problem it
+//! finds.
 //!
-//! Reading files is not this crate's job: [`Params::from_json`] takes text.
+//! Reading files is not this crate's job: [`Inputs::from_json`] takes text.
 
 use serde::Serialize;
 
-/// Parameters of Eq. (1) and the initial condition. Defaults are Table 1
-/// and the initial condition stated after it (θ0 = 0.05, q0 = 0,
-/// φ0 = 0.02, ψ0 = 0).
-///
-/// JSON keys are the field names below; a partial JSON object overrides
-/// only the fields it names (see [`Params::from_json`]).
+/// Parameters of Eq. (1). Defaults are Table 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Params {
     /// ωn, aircraft pitch natural frequency (rad/s). Table 1: 1.0.
@@ -31,6 +28,12 @@ pub struct Params {
     pub f: f64,
     /// ω, forcing frequency (rad/s). Table 1: 1.1.
     pub omega: f64,
+}
+
+/// The initial condition `[θ0, q0, φ0, ψ0]`. Default: the one stated after
+/// Table 1 (θ0 = 0.05, q0 = 0, φ0 = 0.02, ψ0 = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InitialState {
     /// θ(0), pitch angle (rad). Paper: 0.05.
     pub theta0: f64,
     /// q(0), pitch rate (rad/s). Paper: 0.
@@ -41,10 +44,55 @@ pub struct Params {
     pub psi0: f64,
 }
 
+impl InitialState {
+    /// The initial condition stated after Table 1.
+    pub const PAPER: InitialState = InitialState {
+        theta0: 0.05,
+        q0: 0.0,
+        phi0: 0.02,
+        psi0: 0.0,
+    };
+
+    /// As a state vector `[θ0, q0, φ0, ψ0]`.
+    pub fn to_array(&self) -> [f64; 4] {
+        [self.theta0, self.q0, self.phi0, self.psi0]
+    }
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+/// Everything a parameter file sets: the parameters and the initial
+/// condition. JSON keys are the field names of both (see [`FIELDS`]); a
+/// partial JSON object overrides only the fields it names (see
+/// [`Inputs::from_json`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Inputs {
+    /// The parameters of Eq. (1).
+    #[serde(flatten)]
+    pub params: Params,
+    /// The initial condition.
+    #[serde(flatten)]
+    pub initial: InitialState,
+}
+
 impl Default for Params {
     fn default() -> Self {
         Self::TABLE_1
     }
+}
+
+/// Whether a field is a parameter of Eq. (1) or part of the initial
+/// condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldKind {
+    /// A field of [`Params`].
+    Parameter,
+    /// A field of [`InitialState`].
+    Initial,
 }
 
 /// What values a field accepts (besides being finite, which all must be).
@@ -58,9 +106,10 @@ pub enum Constraint {
     Positive,
 }
 
-/// One parameter: its JSON key, the paper's symbol, meaning, unit,
-/// constraint and accessors. [`FIELDS`] lists them all; parsing, validation
-/// and parameter sweeps by name all go through it.
+/// One field of a parameter file: its JSON key, the paper's symbol,
+/// meaning, unit, constraint, kind and accessors. [`FIELDS`] lists them
+/// all; parsing, validation and parameter sweeps by name all go through
+/// it.
 #[derive(Clone, Copy)]
 pub struct Field {
     /// JSON key and CLI spelling, e.g. `"k_c"`.
@@ -73,10 +122,12 @@ pub struct Field {
     pub unit: &'static str,
     /// Accepted values.
     pub constraint: Constraint,
+    /// Parameter or initial condition.
+    pub kind: FieldKind,
     /// Read the field.
-    pub get: fn(&Params) -> f64,
+    pub get: fn(&Inputs) -> f64,
     /// Write the field.
-    pub set: fn(&mut Params, f64),
+    pub set: fn(&mut Inputs, f64),
 }
 
 impl std::fmt::Debug for Field {
@@ -87,19 +138,27 @@ impl std::fmt::Debug for Field {
 
 macro_rules! field {
     ($name:ident, $sym:expr, $meaning:expr, $unit:expr, $c:ident) => {
+        field!(params, Parameter, $name, $sym, $meaning, $unit, $c)
+    };
+    (initial $name:ident, $sym:expr, $meaning:expr, $unit:expr) => {
+        field!(initial, Initial, $name, $sym, $meaning, $unit, Any)
+    };
+    ($part:ident, $kind:ident, $name:ident, $sym:expr, $meaning:expr, $unit:expr, $c:ident) => {
         Field {
             name: stringify!($name),
             symbol: $sym,
             meaning: $meaning,
             unit: $unit,
             constraint: Constraint::$c,
-            get: |p| p.$name,
-            set: |p, v| p.$name = v,
+            kind: FieldKind::$kind,
+            get: |p| p.$part.$name,
+            set: |p, v| p.$part.$name = v,
         }
     };
 }
 
-/// Every field of [`Params`], in Table 1 order, then the initial condition.
+/// Every field of [`Inputs`]: the parameters in Table 1 order, then the
+/// initial condition.
 pub const FIELDS: &[Field] = &[
     field!(
         omega_n,
@@ -128,10 +187,10 @@ pub const FIELDS: &[Field] = &[
     ),
     field!(f, "F", "forcing amplitude", "rad/s²", Any),
     field!(omega, "ω", "forcing frequency", "rad/s", Positive),
-    field!(theta0, "θ0", "initial pitch angle", "rad", Any),
-    field!(q0, "q0", "initial pitch rate", "rad/s", Any),
-    field!(phi0, "φ0", "initial slosh angle", "rad", Any),
-    field!(psi0, "ψ0", "initial slosh rate", "rad/s", Any),
+    field!(initial theta0, "θ0", "initial pitch angle", "rad"),
+    field!(initial q0, "q0", "initial pitch rate", "rad/s"),
+    field!(initial phi0, "φ0", "initial slosh angle", "rad"),
+    field!(initial psi0, "ψ0", "initial slosh rate", "rad/s"),
 ];
 
 /// Look a field up by its JSON name.
@@ -261,7 +320,7 @@ fn json_kind(v: &serde_json::Value) -> &'static str {
 }
 
 impl Params {
-    /// Table 1 of the paper and the initial condition stated after it.
+    /// Table 1 of the paper.
     pub const TABLE_1: Params = Params {
         omega_n: 1.0,
         zeta: 0.02,
@@ -272,22 +331,68 @@ impl Params {
         k_c: 0.6,
         f: 0.4,
         omega: 1.1,
-        theta0: 0.05,
-        q0: 0.0,
-        phi0: 0.02,
-        psi0: 0.0,
+    };
+
+    /// Check every parameter: finite; dampings ζ, cs ≥ 0; frequencies ωn,
+    /// ωs, ω > 0. The first problem found (in [`FIELDS`] order) is returned.
+    ///
+    /// # Errors
+    /// [`ParamsError::NonFinite`], [`ParamsError::NegativeDamping`] or
+    /// [`ParamsError::NonPositiveFrequency`], naming the field and value.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        Inputs {
+            params: *self,
+            initial: InitialState::PAPER,
+        }
+        .validate()
+    }
+
+    /// A copy with the parameter `name` set to `value` (for parameter
+    /// sweeps), validated.
+    ///
+    /// # Errors
+    /// [`ParamsError::UnknownField`] for a name that is not a parameter (the
+    /// initial condition is not one); validation errors as
+    /// [`validate`](Params::validate).
+    pub fn with(&self, name: &str, value: f64) -> Result<Params, ParamsError> {
+        let fld = field(name)
+            .filter(|f| f.kind == FieldKind::Parameter)
+            .ok_or_else(|| ParamsError::UnknownField {
+                field: name.to_string(),
+            })?;
+        let mut i = Inputs {
+            params: *self,
+            initial: InitialState::PAPER,
+        };
+        (fld.set)(&mut i, value);
+        i.validate()?;
+        Ok(i.params)
+    }
+
+    /// A copy with the forcing removed (F = 0): the autonomous system the
+    /// paper's equilibrium analysis uses.
+    pub fn unforced(&self) -> Params {
+        Params { f: 0.0, ..*self }
+    }
+}
+
+impl Inputs {
+    /// Table 1 and the initial condition stated after it.
+    pub const PAPER: Inputs = Inputs {
+        params: Params::TABLE_1,
+        initial: InitialState::PAPER,
     };
 
     /// Parse a JSON object whose keys override the fields of `self`, then
-    /// [`validate`](Params::validate). Keys not named keep their values, so
-    /// `Params::default().override_json(r#"{"beta": 0.8}"#)` is Table 1 with
+    /// [`validate`](Inputs::validate). Keys not named keep their values, so
+    /// `Inputs::PAPER.override_json(r#"{"beta": 0.8}"#)` is Table 1 with
     /// β = 0.8.
     ///
     /// # Errors
     /// [`ParamsError`]: malformed JSON (line and column), not an object, an
     /// unknown key, a value that is not a number, or a value rejected by
-    /// [`validate`](Params::validate).
-    pub fn override_json(&self, text: &str) -> Result<Params, ParamsError> {
+    /// [`validate`](Inputs::validate).
+    pub fn override_json(&self, text: &str) -> Result<Inputs, ParamsError> {
         let value: serde_json::Value =
             serde_json::from_str(text).map_err(|e| ParamsError::Syntax {
                 line: e.line(),
@@ -312,16 +417,17 @@ impl Params {
         Ok(p)
     }
 
-    /// [`override_json`](Params::override_json) on top of Table 1.
+    /// [`override_json`](Inputs::override_json) on top of Table 1 and the
+    /// stated initial condition.
     ///
     /// # Errors
-    /// As [`override_json`](Params::override_json).
-    pub fn from_json(text: &str) -> Result<Params, ParamsError> {
-        Params::TABLE_1.override_json(text)
+    /// As [`override_json`](Inputs::override_json).
+    pub fn from_json(text: &str) -> Result<Inputs, ParamsError> {
+        Inputs::PAPER.override_json(text)
     }
 
     /// All fields as a pretty-printed JSON object (round-trips through
-    /// [`from_json`](Params::from_json)).
+    /// [`from_json`](Inputs::from_json)).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a struct of f64 always serialises")
     }
@@ -351,32 +457,5 @@ impl Params {
             }
         }
         Ok(())
-    }
-
-    /// A copy with the field `name` set to `value` (for parameter sweeps),
-    /// validated.
-    ///
-    /// # Errors
-    /// [`ParamsError::UnknownField`] for an unknown name; validation errors
-    /// as [`validate`](Params::validate).
-    pub fn with(&self, name: &str, value: f64) -> Result<Params, ParamsError> {
-        let fld = field(name).ok_or_else(|| ParamsError::UnknownField {
-            field: name.to_string(),
-        })?;
-        let mut p = *self;
-        (fld.set)(&mut p, value);
-        p.validate()?;
-        Ok(p)
-    }
-
-    /// The initial condition `[θ0, q0, φ0, ψ0]`.
-    pub fn initial_state(&self) -> [f64; 4] {
-        [self.theta0, self.q0, self.phi0, self.psi0]
-    }
-
-    /// A copy with the forcing removed (F = 0): the autonomous system the
-    /// paper's equilibrium analysis uses.
-    pub fn unforced(&self) -> Params {
-        Params { f: 0.0, ..*self }
     }
 }

@@ -36,7 +36,7 @@ fn agree(p: &Params, v: Variant) {
         assert!(
             best < 1e-10,
             "{v} {}: nearest Newton point is {best} away",
-            e.label
+            e.name
         );
     }
 }

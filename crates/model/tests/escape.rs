@@ -2,7 +2,7 @@
 //! a result, reported with its time, on which both integrators agree.
 
 use analysis::{dopri5, rk4, Dopri5Options, EscapeBound, Rk4Options};
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSlosh, InitialState, Params, Variant, ESCAPE_RADIUS};
 
 fn escape_times(variant: Variant) -> (Option<f64>, Option<f64>) {
     let p = Params::default();
@@ -11,7 +11,7 @@ fn escape_times(variant: Variant) -> (Option<f64>, Option<f64>) {
     let a = rk4(
         &sys,
         0.0,
-        p.initial_state(),
+        InitialState::PAPER.to_array(),
         &Rk4Options {
             duration: 200.0,
             dt: 1e-3,
@@ -23,7 +23,7 @@ fn escape_times(variant: Variant) -> (Option<f64>, Option<f64>) {
     let b = dopri5(
         &sys,
         0.0,
-        p.initial_state(),
+        InitialState::PAPER.to_array(),
         &Dopri5Options {
             duration: 200.0,
             sample_dt: 1.0,

@@ -7,7 +7,7 @@ use analysis::{
     label_runs, linspace, orbit_diagram, Control, Direction, EscapeBound, Orbit,
     OrbitDiagramOptions, OrbitLabel, OrbitOptions, StartPolicy,
 };
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSlosh, InitialState, Params, Variant, ESCAPE_RADIUS};
 
 /// F ∈ [0, 1] in `n` values; record 100; continued values get the same
 /// transient as fresh ones (the parameter step is coarse).
@@ -18,7 +18,7 @@ fn model_sweep(variant: Variant, n: usize, start: StartPolicy, transient: f64) -
         &values,
         |f| FuelSlosh::new(&Params { f, ..p }, variant),
         0.0,
-        p.initial_state(),
+        InitialState::PAPER.to_array(),
         &OrbitDiagramOptions {
             orbit: OrbitOptions {
                 transient,

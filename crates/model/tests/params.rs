@@ -1,9 +1,9 @@
 //! Parameter parsing and validation: every bad input names what is wrong.
 
-use model::{Params, ParamsError};
+use model::{InitialState, Inputs, Params, ParamsError};
 
 fn err(json: &str) -> ParamsError {
-    Params::from_json(json).expect_err(json)
+    Inputs::from_json(json).expect_err(json)
 }
 
 #[test]
@@ -13,31 +13,43 @@ fn defaults_are_table_1_and_the_stated_initial_condition() {
         p.omega_n, p.zeta, p.alpha, p.omega_s, p.c_s, p.beta, p.k_c, p.f, p.omega,
     ];
     assert_eq!(table, [1.0, 0.02, 1.0, 1.8, 0.05, 1.2, 0.6, 0.4, 1.1]);
-    assert_eq!(p.initial_state(), [0.05, 0.0, 0.02, 0.0]);
+    assert_eq!(InitialState::default().to_array(), [0.05, 0.0, 0.02, 0.0]);
+    assert_eq!(Inputs::default(), Inputs::PAPER);
 }
 
 #[test]
 fn a_partial_file_overrides_only_what_it_names() {
-    let p = Params::from_json(r#"{ "beta": 0.8, "phi0": 0.2 }"#).unwrap();
+    let p = Inputs::from_json(r#"{ "beta": 0.8, "phi0": 0.2 }"#).unwrap();
     assert_eq!(
         p,
-        Params {
-            beta: 0.8,
-            phi0: 0.2,
-            ..Params::default()
+        Inputs {
+            params: Params {
+                beta: 0.8,
+                ..Params::default()
+            },
+            initial: InitialState {
+                phi0: 0.2,
+                ..InitialState::PAPER
+            },
         }
     );
-    assert_eq!(Params::from_json("{}").unwrap(), Params::default());
+    assert_eq!(Inputs::from_json("{}").unwrap(), Inputs::PAPER);
 }
 
 #[test]
 fn json_round_trips() {
-    let p = Params {
-        zeta: 0.1,
-        k_c: -0.25,
-        ..Params::default()
+    let p = Inputs {
+        params: Params {
+            zeta: 0.1,
+            k_c: -0.25,
+            ..Params::default()
+        },
+        initial: InitialState {
+            psi0: -0.5,
+            ..InitialState::PAPER
+        },
     };
-    assert_eq!(Params::from_json(&p.to_json()).unwrap(), p);
+    assert_eq!(Inputs::from_json(&p.to_json()).unwrap(), p);
 }
 
 #[test]
@@ -100,7 +112,7 @@ fn negative_damping_is_rejected() {
         assert!(e.to_string().contains(name) && e.to_string().contains("-0.01"));
     }
     // zero damping is allowed (Fig. 7 sweeps ζ from 0)
-    assert!(Params::from_json(r#"{"zeta": 0, "c_s": 0}"#).is_ok());
+    assert!(Inputs::from_json(r#"{"zeta": 0, "c_s": 0}"#).is_ok());
 }
 
 #[test]
@@ -126,9 +138,12 @@ fn non_finite_values_are_rejected_by_validation() {
         p.validate(),
         Err(ParamsError::NonFinite { field: "k_c", .. })
     ));
-    let p = Params {
-        theta0: f64::INFINITY,
-        ..Params::default()
+    let p = Inputs {
+        initial: InitialState {
+            theta0: f64::INFINITY,
+            ..InitialState::PAPER
+        },
+        ..Inputs::PAPER
     };
     assert!(matches!(
         p.validate(),
@@ -148,6 +163,11 @@ fn set_by_name_validates() {
     ));
     assert!(matches!(
         Params::default().with("nope", 0.0),
+        Err(ParamsError::UnknownField { .. })
+    ));
+    // the initial condition is not a parameter
+    assert!(matches!(
+        Params::default().with("theta0", 0.1),
         Err(ParamsError::UnknownField { .. })
     ));
 }
