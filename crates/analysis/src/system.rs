@@ -7,7 +7,7 @@
 //! neither.
 //!
 //! An algorithm asks, by its trait bounds, for exactly what it uses:
-//! integrating ([`rk4`](crate::rk4), [`dopri5`](crate::dopri5)) and orbit
+//! integrating ([`rk4`](crate::rk4()), [`dopri5`](crate::dopri5())) and orbit
 //! diagrams need only [`OdeSystem`]; equilibria, eigenvalues and Lyapunov
 //! spectra need [`Jacobian`]; the spectrum of the autonomous extension of a
 //! forced system also needs [`TimeDerivative`].

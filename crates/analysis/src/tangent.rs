@@ -8,7 +8,7 @@
 //! [`Rk4Stepper`](crate::Rk4Stepper), the same fast path for `sin`/`cos`
 //! forcing), and one RK4 step of the tangent vectors along the four stage
 //! states, through the system's tangent map
-//! [`Jacobian::tangent`](crate::Jacobian::tangent). Because the tangent
+//! [`crate::Jacobian::tangent`]. Because the tangent
 //! propagator is exactly the derivative of the RK4 map, the computed
 //! growth rates are those of the discrete RK4 flow. Vectors are
 //! re-orthonormalised on request by modified Gram–Schmidt
@@ -119,7 +119,7 @@ impl<S: Jacobian<N> + TimeDerivative<N>, const N: usize, const M: usize> Tangent
 }
 
 /// The state of a system and `k ≤ M` tangent vectors, advanced together by
-/// fixed-step RK4: the engine of [`lyapunov_spectrum`], public for
+/// fixed-step RK4: the engine of [`lyapunov_spectrum`](crate::lyapunov_spectrum), public for
 /// benchmarks and for users who want their own averaging.
 ///
 /// `M` is the tangent-space dimension of the [`TangentSpace`] `S`:
@@ -171,7 +171,7 @@ impl<S: Jacobian<N> + TimeDerivative<N>, const N: usize, const M: usize>
 impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N, M> {
     /// Start at `(t0, x0)` with step `h`, tangent vectors the first `k`
     /// columns of `basis` (`k` is clamped to `1..=M`). Nothing is validated
-    /// here: see [`lyapunov_spectrum`].
+    /// here: see [`lyapunov_spectrum`](crate::lyapunov_spectrum).
     pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64, basis: [[f64; M]; M], k: usize) -> Self {
         let k = k.clamp(1, M);
         let mut v = [[0.0; M]; M];

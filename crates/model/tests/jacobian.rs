@@ -2,23 +2,11 @@
 //! ∂f/∂t and the harmonic fast path agree with finite differences and with
 //! each other at random states, times and parameters.
 
-use analysis::{jacobian_fd, Jacobian, OdeSystem, TimeDerivative};
+use analysis::{jacobian_fd, Jacobian, OdeSystem, SplitMix64, TimeDerivative};
 use model::{FuelSlosh, Params, Variant};
 
-/// SplitMix64: a tiny deterministic generator, so failures reproduce.
-struct Rng(u64);
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+/// A seeded generator, so failures reproduce.
+type Rng = SplitMix64;
 
 fn random_params(rng: &mut Rng) -> Params {
     Params {
@@ -31,7 +19,6 @@ fn random_params(rng: &mut Rng) -> Params {
         k_c: rng.uniform(-1.5, 1.5),
         f: rng.uniform(0.0, 1.0),
         omega: rng.uniform(0.5, 2.0),
-        ..Params::default()
     }
 }
 
@@ -39,7 +26,7 @@ const CASES: usize = 300;
 
 #[test]
 fn jacobian_matches_central_differences_for_every_variant() {
-    let mut rng = Rng(1);
+    let mut rng = Rng::new(1);
     for variant in Variant::ALL {
         for case in 0..CASES {
             let p = if case == 0 {
@@ -69,7 +56,7 @@ fn jacobian_matches_central_differences_for_every_variant() {
 
 #[test]
 fn tangent_map_is_the_jacobian_product() {
-    let mut rng = Rng(2);
+    let mut rng = Rng::new(2);
     for variant in Variant::ALL {
         for _ in 0..CASES {
             let sys = FuelSlosh::new(&random_params(&mut rng), variant);
@@ -90,7 +77,7 @@ fn tangent_map_is_the_jacobian_product() {
 
 #[test]
 fn time_derivative_and_phase_fast_path_agree_with_rhs() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for variant in Variant::ALL {
         for _ in 0..CASES {
             let sys = FuelSlosh::new(&random_params(&mut rng), variant);
@@ -119,7 +106,7 @@ fn time_derivative_and_phase_fast_path_agree_with_rhs() {
 
 #[test]
 fn divergence_is_the_trace_everywhere() {
-    let mut rng = Rng(4);
+    let mut rng = Rng::new(4);
     for variant in Variant::ALL {
         for _ in 0..CASES {
             let p = random_params(&mut rng);
