@@ -113,15 +113,12 @@ impl PhaseClock {
     }
 }
 
-/// A fixed-step RK4 integrator positioned at `(t0 + n h, x)`: the
-/// [`Stepper`] behind [`rk4`], orbit diagrams and (through
-/// [`TangentStepper`](crate::TangentStepper)) Lyapunov spectra.
-///
-/// Owns its system by value; pass `&system` to borrow (the trait is
-/// implemented for references).
+/// The step grid `t_n = t0 + n h` of a fixed-step RK4 stepper and the
+/// phase clock of the `sin`/`cos` fast path: the part [`Rk4Stepper`] and
+/// [`TangentStepper`](crate::TangentStepper) share, so both advance the
+/// state with the same arithmetic, bit for bit.
 #[derive(Debug, Clone)]
-pub struct Rk4Stepper<S, const N: usize> {
-    sys: S,
+pub(crate) struct Grid {
     t0: f64,
     h: f64,
     /// `h / 2`
@@ -129,29 +126,113 @@ pub struct Rk4Stepper<S, const N: usize> {
     /// `h / 6`
     h6: f64,
     n: u64,
-    x: [f64; N],
     clock: Option<PhaseClock>,
 }
 
-impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
-    /// Start at `(t0, x0)` with step `h` (not validated here: see [`rk4`]).
-    pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64) -> Self {
-        let clock = sys.sin_cos_omega().map(|w| PhaseClock::new(w, t0, h));
+impl Grid {
+    pub(crate) fn new(omega: Option<f64>, t0: f64, h: f64) -> Self {
         Self {
-            sys,
             t0,
             h,
             h2: 0.5 * h,
             h6: h / 6.0,
             n: 0,
-            x: x0,
-            clock,
+            clock: omega.map(|w| PhaseClock::new(w, t0, h)),
         }
+    }
+
+    /// Back to step 0 at `t0`.
+    pub(crate) fn restart(&mut self, omega: Option<f64>, t0: f64) {
+        *self = Self::new(omega, t0, self.h);
+    }
+
+    /// `t0 + n h`.
+    #[inline(always)]
+    pub(crate) fn t(&self) -> f64 {
+        self.t0 + self.n as f64 * self.h
+    }
+
+    #[inline(always)]
+    pub(crate) fn steps(&self) -> u64 {
+        self.n
+    }
+
+    #[inline(always)]
+    pub(crate) fn h(&self) -> f64 {
+        self.h
+    }
+
+    /// `(h, h/2, h/6)`.
+    #[inline(always)]
+    pub(crate) fn steps_sizes(&self) -> (f64, f64, f64) {
+        (self.h, self.h2, self.h6)
+    }
+
+    /// One RK4 step of the state from `x` at `t_n`: the new state, and the
+    /// stage times and states (for the tangent step along them).
+    #[inline(always)]
+    pub(crate) fn step<S: OdeSystem<N> + ?Sized, const N: usize>(
+        &mut self,
+        s: &S,
+        x: &[f64; N],
+    ) -> ([f64; N], [f64; 4], [[f64; N]; 4]) {
+        let t = self.t();
+        let (h, h2, h6) = (self.h, self.h2, self.h6);
+        let x = *x;
+        let (f1, f2, f3, f4, x2, x3, x4);
+        match self.clock {
+            Some(ref mut c) => {
+                let [p0, p1, p2] = c.stages();
+                f1 = s.rhs_at_phase(t, p0, &x);
+                x2 = axpy(&x, h2, &f1);
+                f2 = s.rhs_at_phase(t + h2, p1, &x2);
+                x3 = axpy(&x, h2, &f2);
+                f3 = s.rhs_at_phase(t + h2, p1, &x3);
+                x4 = axpy(&x, h, &f3);
+                f4 = s.rhs_at_phase(t + h, p2, &x4);
+                c.advance(p2, self.n + 1, self.t0 + (self.n + 1) as f64 * h);
+            }
+            None => {
+                f1 = s.rhs(t, &x);
+                x2 = axpy(&x, h2, &f1);
+                f2 = s.rhs(t + h2, &x2);
+                x3 = axpy(&x, h2, &f2);
+                f3 = s.rhs(t + h2, &x3);
+                x4 = axpy(&x, h, &f3);
+                f4 = s.rhs(t + h, &x4);
+            }
+        }
+        self.n += 1;
+        (
+            combine(&x, h6, &f1, &f2, &f3, &f4),
+            [t, t + h2, t + h2, t + h],
+            [x, x2, x3, x4],
+        )
+    }
+}
+
+/// A fixed-step RK4 integrator positioned at `(t0 + n h, x)`: the
+/// [`Stepper`] behind [`rk4`] and orbit diagrams.
+///
+/// Owns its system by value; pass `&system` to borrow (the trait is
+/// implemented for references).
+#[derive(Debug, Clone)]
+pub struct Rk4Stepper<S, const N: usize> {
+    sys: S,
+    grid: Grid,
+    x: [f64; N],
+}
+
+impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
+    /// Start at `(t0, x0)` with step `h` (not validated here: see [`rk4`]).
+    pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64) -> Self {
+        let grid = Grid::new(sys.sin_cos_omega(), t0, h);
+        Self { sys, grid, x: x0 }
     }
 
     /// Step size.
     pub fn h(&self) -> f64 {
-        self.h
+        self.grid.h()
     }
 
     /// The system.
@@ -163,34 +244,14 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
     /// method never fails).
     #[inline(always)]
     pub fn advance(&mut self) {
-        let t = self.t();
-        let h = self.h;
-        let (h2, h6) = (self.h2, self.h6);
-        let x = &self.x;
-        match self.clock {
-            Some(ref mut clock) => {
-                let [p0, p1, p2] = clock.stages();
-                let s = &self.sys;
-                let k1 = s.rhs_at_phase(t, p0, x);
-                let k2 = s.rhs_at_phase(t + h2, p1, &axpy(x, h2, &k1));
-                let k3 = s.rhs_at_phase(t + h2, p1, &axpy(x, h2, &k2));
-                let k4 = s.rhs_at_phase(t + h, p2, &axpy(x, h, &k3));
-                self.x = combine(x, h6, &k1, &k2, &k3, &k4);
-                self.n += 1;
-                clock.advance(p2, self.n, self.t0 + self.n as f64 * h);
-            }
-            None => {
-                self.x = rk4_step(&self.sys, t, x, h);
-                self.n += 1;
-            }
-        }
+        self.x = self.grid.step(&self.sys, &self.x).0;
     }
 }
 
 impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Rk4Stepper<S, N> {
     #[inline]
     fn t(&self) -> f64 {
-        self.t0 + self.n as f64 * self.h
+        self.grid.t()
     }
 
     #[inline]
@@ -200,7 +261,7 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Rk4Stepper<S, N> {
 
     #[inline]
     fn steps(&self) -> u64 {
-        self.n
+        self.grid.steps()
     }
 
     #[inline(always)]
@@ -210,13 +271,8 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Rk4Stepper<S, N> {
     }
 
     fn reset(&mut self, t0: f64, x0: [f64; N]) {
-        self.t0 = t0;
-        self.n = 0;
+        self.grid.restart(self.sys.sin_cos_omega(), t0);
         self.x = x0;
-        self.clock = self
-            .sys
-            .sin_cos_omega()
-            .map(|w| PhaseClock::new(w, t0, self.h));
     }
 }
 

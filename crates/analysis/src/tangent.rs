@@ -21,7 +21,7 @@
 
 use crate::escape::{Escape, EscapeBound, EscapeReason};
 use crate::qr::orthonormalise_columns;
-use crate::rk4::{combine, PhaseClock};
+use crate::rk4::Grid;
 use crate::stepper::Stepper;
 use crate::system::{Jacobian, OdeSystem, TimeDerivative};
 use crate::vector::{axpy, mul_add};
@@ -134,15 +134,10 @@ impl<S: Jacobian<N> + TimeDerivative<N>, const N: usize, const M: usize> Tangent
 #[derive(Debug, Clone)]
 pub struct TangentStepper<S, const N: usize, const M: usize> {
     sys: S,
-    t0: f64,
-    h: f64,
-    h2: f64,
-    h6: f64,
-    n: u64,
+    grid: Grid,
     x: [f64; N],
     v: [[f64; M]; M],
     k: usize,
-    clock: Option<PhaseClock>,
 }
 
 impl<S: Jacobian<N>, const N: usize, const M: usize> TangentStepper<Variational<S>, N, M> {
@@ -178,18 +173,13 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N,
         for (vi, bi) in v.iter_mut().zip(&basis) {
             vi[..k].copy_from_slice(&bi[..k]);
         }
-        let clock = sys.sin_cos_omega().map(|w| PhaseClock::new(w, t0, h));
+        let grid = Grid::new(sys.sin_cos_omega(), t0, h);
         Self {
             sys,
-            t0,
-            h,
-            h2: 0.5 * h,
-            h6: h / 6.0,
-            n: 0,
+            grid,
             x: x0,
             v,
             k,
-            clock,
         }
     }
 
@@ -220,36 +210,9 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N,
     /// One RK4 step of the state; returns the stage times and states.
     #[inline(always)]
     fn state_step(&mut self) -> ([f64; 4], [[f64; N]; 4]) {
-        let t = self.t0 + self.n as f64 * self.h;
-        let (h, h2, h6) = (self.h, self.h2, self.h6);
-        let x = self.x;
-        let s = &self.sys;
-        let (f1, f2, f3, f4, x2, x3, x4);
-        match self.clock {
-            Some(ref mut c) => {
-                let [p0, p1, p2] = c.stages();
-                f1 = s.rhs_at_phase(t, p0, &x);
-                x2 = axpy(&x, h2, &f1);
-                f2 = s.rhs_at_phase(t + h2, p1, &x2);
-                x3 = axpy(&x, h2, &f2);
-                f3 = s.rhs_at_phase(t + h2, p1, &x3);
-                x4 = axpy(&x, h, &f3);
-                f4 = s.rhs_at_phase(t + h, p2, &x4);
-                c.advance(p2, self.n + 1, self.t0 + (self.n + 1) as f64 * h);
-            }
-            None => {
-                f1 = s.rhs(t, &x);
-                x2 = axpy(&x, h2, &f1);
-                f2 = s.rhs(t + h2, &x2);
-                x3 = axpy(&x, h2, &f2);
-                f3 = s.rhs(t + h2, &x3);
-                x4 = axpy(&x, h, &f3);
-                f4 = s.rhs(t + h, &x4);
-            }
-        }
-        self.x = combine(&x, h6, &f1, &f2, &f3, &f4);
-        self.n += 1;
-        ([t, t + h2, t + h2, t + h], [x, x2, x3, x4])
+        let (x, ts, xs) = self.grid.step(&self.sys, &self.x);
+        self.x = x;
+        (ts, xs)
     }
 
     /// One RK4 step of the tangent vectors along the given stage states.
@@ -257,7 +220,7 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N,
     /// latency, bounds this part), so only three `M × M` blocks are live.
     #[inline(always)]
     fn tangent_step(&mut self, ts: &[f64; 4], xs: &[[f64; N]; 4]) {
-        let (h, h2, h6) = (self.h, self.h2, self.h6);
+        let (h, h2, h6) = self.grid.steps_sizes();
         let v = self.v;
         let rows = |v: &[[f64; M]; M], c: f64, a: &[[f64; M]; M]| -> [[f64; M]; M] {
             std::array::from_fn(|i| axpy(&v[i], c, &a[i]))
@@ -328,7 +291,7 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N,
 impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N> for TangentStepper<S, N, M> {
     #[inline]
     fn t(&self) -> f64 {
-        self.t0 + self.n as f64 * self.h
+        self.grid.t()
     }
 
     #[inline]
@@ -338,7 +301,7 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N> for Tange
 
     #[inline]
     fn steps(&self) -> u64 {
-        self.n
+        self.grid.steps()
     }
 
     /// One RK4 step of the state and the tangent vectors (infallible).
@@ -350,12 +313,7 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N> for Tange
 
     /// Back to `(t0, x0)`; the tangent vectors are kept.
     fn reset(&mut self, t0: f64, x0: [f64; N]) {
-        self.t0 = t0;
-        self.n = 0;
+        self.grid.restart(self.sys.sin_cos_omega(), t0);
         self.x = x0;
-        self.clock = self
-            .sys
-            .sin_cos_omega()
-            .map(|w| PhaseClock::new(w, t0, self.h));
     }
 }
