@@ -27,7 +27,7 @@
 //!   autonomous system has no section; its label comes from the sequence
 //!   of maxima instead (period in maxima per cycle), and fewer than two
 //!   maxima give [`OrbitLabel::Stationary`]. A run that leaves the escape
-//!   bound is [`OrbitLabel::Escaped`] with its time; its maxima and section
+//!   bound is [`OrbitLabel::Escaped`] (its time in [`Orbit::escape`]); its maxima and section
 //!   are empty, so an escaped value is never plotted as points.
 
 use crate::dopri5::{Dopri5Stepper, Dopri5Tolerances};
@@ -239,12 +239,8 @@ pub fn orbit_grid<S: OdeSystem<N> + ?Sized, const N: usize>(
 /// The cheap classification of one parameter value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum OrbitLabel {
-    /// The run left the escape bound at time `t` (counted from the start of
-    /// this value's run).
-    Escaped {
-        /// Escape time.
-        t: f64,
-    },
+    /// The run left the escape bound (when and how: [`Orbit::escape`]).
+    Escaped,
     /// The section (or, for an autonomous system, the maxima sequence)
     /// repeats after `period` periods (maxima) within the tolerance.
     Periodic {
@@ -270,13 +266,13 @@ impl OrbitLabel {
 
     /// True for [`OrbitLabel::Escaped`].
     pub fn is_escaped(&self) -> bool {
-        matches!(self, OrbitLabel::Escaped { .. })
+        matches!(self, OrbitLabel::Escaped)
     }
 
     /// Short name: `escaped`, `periodic`, `aperiodic`, `stationary`.
     pub fn name(&self) -> &'static str {
         match self {
-            OrbitLabel::Escaped { .. } => "escaped",
+            OrbitLabel::Escaped => "escaped",
             OrbitLabel::Periodic { .. } => "periodic",
             OrbitLabel::Aperiodic => "aperiodic",
             OrbitLabel::Stationary => "stationary",
@@ -287,7 +283,6 @@ impl OrbitLabel {
 impl std::fmt::Display for OrbitLabel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            OrbitLabel::Escaped { t } => write!(f, "escaped at t = {t}"),
             OrbitLabel::Periodic { period } => write!(f, "period {period}"),
             other => f.write_str(other.name()),
         }
@@ -310,8 +305,8 @@ pub struct Orbit<const N: usize> {
     /// smallest over the periods tried otherwise; `None` if nothing could be
     /// compared.
     pub return_distance: Option<f64>,
-    /// Completed or escaped.
-    pub outcome: Outcome<N>,
+    /// The escape, for an escaped run (time, reason, last finite state).
+    pub escape: Option<Escape<N>>,
     /// The final state (on escape: the last finite state).
     pub end: [f64; N],
     /// The grid used (step, period, window lengths).
@@ -322,6 +317,16 @@ pub struct Orbit<const N: usize> {
 }
 
 impl<const N: usize> Orbit<N> {
+    /// Completed or escaped, as an integration [`Outcome`].
+    pub fn outcome(&self) -> Outcome<N> {
+        self.escape.map_or(Outcome::Completed, Outcome::Escaped)
+    }
+
+    /// When the run escaped, if it did.
+    pub fn escape_time(&self) -> Option<f64> {
+        self.escape.map(|e| e.t)
+    }
+
     /// Smallest and largest maximum, if any.
     pub fn maxima_range(&self) -> Option<(f64, f64)> {
         let mut it = self.maxima.iter().map(|m| m.value);
@@ -339,7 +344,7 @@ impl<const N: usize> Orbit<N> {
 /// [`AnalysisError::InvalidOption`] for bad options (see [`orbit_grid`]) or
 /// a non-finite `t0`/`x0`; [`AnalysisError::TooManySteps`] if the adaptive
 /// integrator exhausts its budget. An escape is not an error: it is the
-/// label [`OrbitLabel::Escaped`] and the [`Orbit::outcome`].
+/// label [`OrbitLabel::Escaped`] with its [`Orbit::escape`].
 pub fn orbit<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
     t0: f64,
@@ -356,9 +361,9 @@ fn escaped<const N: usize>(grid: OrbitGrid, continued: bool, escape: Escape<N>) 
     Orbit {
         maxima: Vec::new(),
         section: Vec::new(),
-        label: OrbitLabel::Escaped { t: escape.t },
+        label: OrbitLabel::Escaped,
         return_distance: None,
-        outcome: Outcome::Escaped(escape),
+        escape: Some(escape),
         end: escape.last_state,
         grid,
         continued,
@@ -545,7 +550,7 @@ fn finish<const N: usize>(
         section,
         label,
         return_distance,
-        outcome: Outcome::Completed,
+        escape: None,
         end,
         grid,
         continued,

@@ -137,7 +137,7 @@ where
             |_, v, start| {
                 let r = one(v, start);
                 let next = match &r {
-                    Ok(o) if o.outcome.is_completed() => Some(o.end),
+                    Ok(o) if o.escape.is_none() => Some(o.end),
                     _ => None,
                 };
                 (r, next)

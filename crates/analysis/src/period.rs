@@ -53,7 +53,7 @@ pub struct LabelRun {
     pub first: usize,
     /// Index of the last value of the run (inclusive).
     pub last: usize,
-    /// The label (for escapes: the first value's).
+    /// The label.
     pub label: OrbitLabel,
 }
 
@@ -61,10 +61,7 @@ pub struct LabelRun {
 /// sequence `period 1 → period 2 → period 4` along a sweep. Escape times
 /// are ignored when comparing labels.
 pub fn label_runs<'a>(labels: impl IntoIterator<Item = &'a OrbitLabel>) -> Vec<LabelRun> {
-    let same = |a: &OrbitLabel, b: &OrbitLabel| match (a, b) {
-        (OrbitLabel::Escaped { .. }, OrbitLabel::Escaped { .. }) => true,
-        _ => a == b,
-    };
+    let same = |a: &OrbitLabel, b: &OrbitLabel| a == b;
     let mut runs: Vec<LabelRun> = Vec::new();
     for (i, l) in labels.into_iter().enumerate() {
         match runs.last_mut() {
@@ -90,8 +87,8 @@ mod tests {
             Periodic { period: 1 },
             Periodic { period: 1 },
             Periodic { period: 2 },
-            Escaped { t: 1.0 },
-            Escaped { t: 2.0 },
+            Escaped,
+            Escaped,
             Aperiodic,
         ];
         let runs = label_runs(&labels);

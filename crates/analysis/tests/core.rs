@@ -7,9 +7,9 @@ use std::error::Error;
 use std::sync::atomic::AtomicBool;
 
 use analysis::{
-    jacobian_error, lyapunov_spectrum_with, sweep, AnalysisError, Cancelled, Control,
-    DenseOutput, Dopri5Stepper, Dopri5Tolerances, EscapeBound, EscapeReason, FiniteDifference,
-    Jacobian, LyapunovOptions, OdeSystem, Rk4Stepper, Stepper, TangentStepper,
+    jacobian_error, lyapunov_spectrum_with, sweep, AnalysisError, Cancelled, Control, DenseOutput,
+    Dopri5Stepper, Dopri5Tolerances, EscapeBound, EscapeReason, FiniteDifference, Jacobian,
+    LyapunovOptions, OdeSystem, Rk4Stepper, Stepper, TangentStepper,
 };
 
 /// `x'' = −x`: `x(t) = cos t` from `(1, 0)`.
@@ -48,8 +48,13 @@ fn every_stepper_runs_behind_one_trait_and_resets() {
     let mut rk4 = Rk4Stepper::new(Oscillator, 0.0, [1.0, 0.0], 0.01);
     let mut dp = Dopri5Stepper::new(Oscillator, 0.0, [1.0, 0.0], Dopri5Tolerances::default());
     dp.stop_at(1.0);
-    let mut tan = TangentStepper::<_, 2, 2>::variational(Oscillator, 0.0, [1.0, 0.0], 0.01, identity, 2);
-    for x in [run_to(&mut rk4, 1.0), run_to(&mut dp, 1.0), run_to(&mut tan, 1.0)] {
+    let mut tan =
+        TangentStepper::<_, 2, 2>::variational(Oscillator, 0.0, [1.0, 0.0], 0.01, identity, 2);
+    for x in [
+        run_to(&mut rk4, 1.0),
+        run_to(&mut dp, 1.0),
+        run_to(&mut tan, 1.0),
+    ] {
         assert!((x[0] - 1f64.cos()).abs() < 1e-9, "{x:?}");
     }
     // RK4 and the tangent stepper advance the state with the same arithmetic
@@ -115,8 +120,14 @@ fn long_runs_and_sweeps_share_one_cancel_type() {
         cancel: Some(&flag),
         on_progress: None,
     };
-    let e = lyapunov_spectrum_with(&Oscillator, 0.0, [1.0, 0.0], &LyapunovOptions::default(), &ctl)
-        .unwrap_err();
+    let e = lyapunov_spectrum_with(
+        &Oscillator,
+        0.0,
+        [1.0, 0.0],
+        &LyapunovOptions::default(),
+        &ctl,
+    )
+    .unwrap_err();
     assert_eq!(e, AnalysisError::Cancelled(Cancelled));
     assert!(e.is_cancelled());
     assert!(e.source().is_some());

@@ -79,10 +79,11 @@ fn escaped_values_carry_no_points_and_break_the_continuation() {
     let mut saw_escape = false;
     for r in [&fwd, &fresh] {
         for o in r {
-            if let OrbitLabel::Escaped { t } = o.label {
+            if let Some(t) = o.escape_time() {
                 saw_escape = true;
+                assert_eq!(o.label, OrbitLabel::Escaped);
                 assert!(o.maxima.is_empty() && o.section.is_empty());
-                assert_eq!(o.outcome.escape().map(|e| e.t), Some(t));
+                assert!(o.outcome().escape().is_some());
                 assert!(t > 0.0 && o.end.iter().all(|v| v.is_finite()));
             }
         }
