@@ -13,12 +13,22 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::plot::{self, num, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
 use crate::registry::{Job, Produced, Quality};
 
 /// Registry description.
 pub const REPRODUCES: &str =
     "Figure 4: time series of θ, q, φ, ψ (Table 1 parameters, stated initial condition)";
+
+/// Title, size and panel grid of the page.
+const LAYOUT: Layout = Layout::new(
+    "Figure 4 — time series of the four states",
+    (1400, 1500),
+    (4, 1),
+);
+
+/// The frame of the four panels.
+const FRAME: Frame = Frame::new(12, None, (48, 80), 235, (16, 18));
 
 /// Integration step (s).
 pub const DT: f64 = 0.01;
@@ -66,9 +76,8 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         .out
         .write(&job.variant_file("fig4.csv"), csv.into_string().as_bytes())?];
 
-    let spec = job.variant.spec();
     let mut caption = vec![
-        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::variant_line(job.variant),
         plot::params_caption(&p),
         format!(
             "{};  classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s",
@@ -76,26 +85,13 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
             num(DT * every as f64, 3)
         ),
     ];
-    if let Outcome::Escaped(e) = traj.outcome {
-        caption.push(format!(
-            "escaped at t = {} s ({}): curves end at the last finite state; time axis shortened to show it",
-            num(e.t, 5),
-            e.reason
-        ));
+    if let Outcome::Escaped(e) = &traj.outcome {
+        caption.push(plot::escape_caption(e, "the last finite state"));
     }
-    let drawing = TimeSeries {
-        traj: &traj,
-        caption,
-        t_end,
-    };
-    files.push(plot::render_png(
+    let drawing = plot::Figure::new(&LAYOUT, caption, TimeSeries { traj: &traj, t_end });
+    files.extend(plot::render_pair(
         job.out,
-        &job.variant_file("fig4.png"),
-        &drawing,
-    )?);
-    files.push(plot::render_svg(
-        job.out,
-        &job.variant_file("fig4.svg"),
+        &job.variant_file("fig4"),
         &drawing,
     )?);
 
@@ -118,51 +114,25 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
 
 struct TimeSeries<'a> {
     traj: &'a Trajectory<4>,
-    caption: Vec<String>,
     t_end: f64,
 }
 
-impl Drawing for TimeSeries<'_> {
-    fn size(&self) -> (u32, u32) {
-        (1400, 1500)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+impl Panels for TimeSeries<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let body = plot::draw_caption(
-            root,
-            "Figure 4 — time series of the four states",
-            &self.caption,
-        )?;
-        let panels = body.split_evenly((4, 1));
         let escape = self.traj.outcome.escape().copied();
         // an early escape is shown zoomed: the time axis ends shortly after it
         let t_max = escape.map_or(self.t_end, |e| (1.2 * e.t).ceil().clamp(1.0, self.t_end));
         let shown: Vec<usize> = (0..self.traj.len())
             .filter(|&i| self.traj.x[i].iter().map(|v| v * v).sum::<f64>() <= DISPLAY_NORM.powi(2))
             .collect();
-        for (k, panel) in panels.iter().enumerate() {
+        for (k, panel) in areas.iter().enumerate() {
             let (_, symbol, unit) = STATES[k];
             let range = plot::padded_range(shown.iter().map(|&i| self.traj.x[i][k]), 0.05);
-            let mut chart = ChartBuilder::on(panel)
-                .margin(12)
-                .x_label_area_size(48)
-                .y_label_area_size(80)
-                .build_cartesian_2d(0.0..t_max, range.0..range.1)?;
-            chart
-                .configure_mesh()
-                .x_label_formatter(&|v| plot::tick(*v))
-                .y_label_formatter(&|v| plot::tick(*v))
-                .light_line_style(RGBColor(235, 235, 235))
-                .x_desc("t (s)")
-                .y_desc(format!("{symbol} ({unit})"))
-                .label_style((FONT, 16))
-                .axis_desc_style((FONT, 18))
-                .draw()?;
-            let color = PALETTE[k];
+            let axes = Axes::new((0.0, t_max), range, "t (s)", format!("{symbol} ({unit})"));
+            let mut chart = plot::chart(panel, &FRAME, &axes)?;
             let pts: Vec<(f64, f64)> = self
                 .traj
                 .t
@@ -170,15 +140,14 @@ impl Drawing for TimeSeries<'_> {
                 .zip(&self.traj.x)
                 .map(|(t, x)| (*t, x[k]))
                 .collect();
-            let pieces = plot::clip_polyline(&pts, range);
-            for (j, piece) in pieces.into_iter().enumerate() {
-                let s = chart.draw_series(LineSeries::new(piece, color.stroke_width(1)))?;
-                if j == 0 {
-                    s.label(format!("{symbol}(t)")).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
-                }
-            }
+            let label = format!("{symbol}(t)");
+            plot::pieces(
+                &mut chart,
+                plot::clip_polyline(&pts, range),
+                (PALETTE[k], 1),
+                &label,
+                |_| false,
+            )?;
             if let Some(e) = escape {
                 let v = e.last_state[k].clamp(range.0, range.1);
                 chart.draw_series(std::iter::once(Cross::new(
@@ -186,23 +155,9 @@ impl Drawing for TimeSeries<'_> {
                     6,
                     ESCAPE_COLOR.stroke_width(2),
                 )))?;
-                chart
-                    .draw_series(LineSeries::new(
-                        vec![(e.t, range.0), (e.t, range.1)],
-                        ESCAPE_COLOR.stroke_width(2),
-                    ))?
-                    .label(format!("escape at t = {} s", num(e.t, 5)))
-                    .legend(|(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], ESCAPE_COLOR.stroke_width(2))
-                    });
+                plot::escape_line(&mut chart, e.t, range)?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 16))
-                .draw()?;
+            plot::legend(&mut chart, SeriesLabelPosition::UpperRight, 16)?;
         }
         Ok(())
     }

@@ -22,12 +22,24 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::plot::{
+    self, num, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE,
+};
 use crate::registry::{Job, Produced, Quality};
 
 /// Registry description.
 pub const REPRODUCES: &str =
     "Figure 5: the six 2-D phase portraits (θ–q, θ–φ, θ–ψ, q–φ, q–ψ, φ–ψ), transient removed, equilibria overlaid";
+
+/// Title, size and panel grid of the page.
+const LAYOUT: Layout = Layout::new(
+    "Figure 5 — phase portraits: the six 2-D projections",
+    (1800, 1400),
+    (2, 3),
+);
+
+/// The frame of the six panels.
+const FRAME: Frame = Frame::new(10, Some(20), (44, 64), 238, (14, 16));
 
 /// Integration step (s).
 pub const DT: f64 = 0.01;
@@ -90,7 +102,6 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         .write(&job.variant_file("fig5.csv"), csv.into_string().as_bytes())?];
 
     let eq = model::equilibria(&p, job.variant);
-    let spec = job.variant.spec();
     let eq_text: Vec<String> = eq
         .points
         .iter()
@@ -100,7 +111,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         })
         .collect();
     let mut caption = vec![
-        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::variant_line(job.variant),
         plot::params_caption(&p),
         format!(
             "{};  classical RK4, h = {DT} s, plotted every {} s",
@@ -135,20 +146,18 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
             e.reason
         )),
     }
-    let drawing = Portraits {
-        samples: &samples,
-        equilibria: &eq.points,
-        escape: escape.map(|e| (e.t, e.last_state)),
+    let drawing = plot::Figure::new(
+        &LAYOUT,
         caption,
-    };
-    files.push(plot::render_png(
+        Portraits {
+            samples: &samples,
+            equilibria: &eq.points,
+            escape: escape.map(|e| (e.t, e.last_state)),
+        },
+    );
+    files.extend(plot::render_pair(
         job.out,
-        &job.variant_file("fig5.png"),
-        &drawing,
-    )?);
-    files.push(plot::render_svg(
-        job.out,
-        &job.variant_file("fig5.svg"),
+        &job.variant_file("fig5"),
         &drawing,
     )?);
 
@@ -171,97 +180,18 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     Ok(Produced { files, summary })
 }
 
-/// Split a polyline into the pieces inside the rectangle
-/// `[x0, x1] × [y0, y1]`, cutting each segment at the frame
-/// (Liang–Barsky clipping), so nothing is drawn outside a chart.
-pub fn clip_polyline_2d(
-    points: &[(f64, f64)],
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
-) -> Vec<Vec<(f64, f64)>> {
-    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut cur: Vec<(f64, f64)> = Vec::new();
-    let mut flush = |cur: &mut Vec<(f64, f64)>| {
-        if cur.len() > 1 {
-            pieces.push(std::mem::take(cur));
-        }
-        cur.clear();
-    };
-    for w in points.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-        let mut inside = a.0.is_finite() && a.1.is_finite() && b.0.is_finite() && b.1.is_finite();
-        for (p, q) in [
-            (-dx, a.0 - x0),
-            (dx, x1 - a.0),
-            (-dy, a.1 - y0),
-            (dy, y1 - a.1),
-        ] {
-            if !inside {
-                break;
-            }
-            if p == 0.0 {
-                inside = q >= 0.0;
-            } else {
-                let r = q / p;
-                if p < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-                inside = t0 <= t1;
-            }
-        }
-        if !inside {
-            flush(&mut cur);
-            continue;
-        }
-        let at = |t: f64| {
-            if t == 0.0 {
-                a
-            } else if t == 1.0 {
-                b
-            } else {
-                (a.0 + t * dx, a.1 + t * dy)
-            }
-        };
-        if t0 > 0.0 || cur.is_empty() {
-            flush(&mut cur);
-            cur.push(at(t0));
-        }
-        cur.push(at(t1));
-        if t1 < 1.0 {
-            flush(&mut cur);
-        }
-    }
-    flush(&mut cur);
-    pieces
-}
-
 struct Portraits<'a> {
     samples: &'a [(f64, [f64; 4])],
     equilibria: &'a [Equilibrium],
     /// Escape time and last finite state.
     escape: Option<(f64, [f64; 4])>,
-    caption: Vec<String>,
 }
 
-impl Drawing for Portraits<'_> {
-    fn size(&self) -> (u32, u32) {
-        (1800, 1400)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+impl Panels for Portraits<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let body = plot::draw_caption(
-            root,
-            "Figure 5 — phase portraits: the six 2-D projections",
-            &self.caption,
-        )?;
         let shown: Vec<&[f64; 4]> = self
             .samples
             .iter()
@@ -277,33 +207,20 @@ impl Drawing for Portraits<'_> {
                 0.1,
             )
         };
-        let panels = body.split_evenly((2, 3));
-        for (n, (&(i, j), panel)) in PAIRS.iter().zip(panels.iter()).enumerate() {
+        for (n, (&(i, j), panel)) in PAIRS.iter().zip(areas.iter()).enumerate() {
             let (rx, ry) = (range(i), range(j));
             let letter = (b'a' + n as u8) as char;
-            let mut chart = ChartBuilder::on(panel)
-                .margin(10)
-                .margin_right(20)
-                .caption(
-                    format!("({letter}) {}–{}", STATES[i].0, STATES[j].0),
-                    (FONT, 20),
-                )
-                .x_label_area_size(44)
-                .y_label_area_size(64)
-                .build_cartesian_2d(rx.0..rx.1, ry.0..ry.1)?;
-            chart
-                .configure_mesh()
-                .x_label_formatter(&|v| plot::tick(*v))
-                .y_label_formatter(&|v| plot::tick(*v))
-                .light_line_style(RGBColor(238, 238, 238))
-                .x_desc(format!("{} ({})", STATES[i].0, STATES[i].1))
-                .y_desc(format!("{} ({})", STATES[j].0, STATES[j].1))
-                .label_style((FONT, 14))
-                .axis_desc_style((FONT, 16))
-                .draw()?;
+            let axes = Axes::new(
+                rx,
+                ry,
+                format!("{} ({})", STATES[i].0, STATES[i].1),
+                format!("{} ({})", STATES[j].0, STATES[j].1),
+            )
+            .title(format!("({letter}) {}–{}", STATES[i].0, STATES[j].0), 20);
+            let mut chart = plot::chart(panel, &FRAME, &axes)?;
             let pts: Vec<(f64, f64)> = self.samples.iter().map(|(_, x)| (x[i], x[j])).collect();
             let color = PALETTE[0];
-            for piece in clip_polyline_2d(&pts, rx, ry) {
+            for piece in plot::clip_polyline_2d(&pts, rx, ry) {
                 chart.draw_series(LineSeries::new(piece, color.stroke_width(1)))?;
             }
             // equilibria that coincide in this projection share one marker
@@ -407,26 +324,5 @@ mod tests {
             }
         }
         std::fs::remove_dir_all(root).unwrap();
-    }
-
-    #[test]
-    fn clipping_cuts_at_every_edge() {
-        let pts = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 0.5), (-0.5, -3.0)];
-        let pieces = clip_polyline_2d(&pts, (-1.0, 1.0), (-1.0, 1.0));
-        assert_eq!(pieces.len(), 2, "{pieces:?}");
-        assert_eq!(pieces[0], vec![(0.0, 0.0), (1.0, 0.0)]);
-        // (2, 2) → (0, 0.5) crosses x = 1 at y = 1.25, still outside, and
-        // enters through y = 1 at x = 2/3
-        let p1 = &pieces[1];
-        assert!((p1[0].0 - 2.0 / 3.0).abs() < 1e-12 && (p1[0].1 - 1.0).abs() < 1e-12);
-        assert_eq!(p1[1], (0.0, 0.5));
-        let last = p1[2];
-        // (0, 0.5) → (−0.5, −3) leaves through y = −1 at x = −0.5·1.5/3.5
-        assert!((last.1 + 1.0).abs() < 1e-12 && (last.0 + 0.75 / 3.5).abs() < 1e-12);
-        // non-finite points break the line; a fully outside segment is dropped
-        assert!(clip_polyline_2d(&[(5.0, 5.0), (6.0, 6.0)], (0.0, 1.0), (0.0, 1.0)).is_empty());
-        assert!(
-            clip_polyline_2d(&[(0.0, 0.0), (f64::NAN, 0.5)], (0.0, 1.0), (0.0, 1.0)).is_empty()
-        );
     }
 }

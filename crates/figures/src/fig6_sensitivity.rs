@@ -29,13 +29,23 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::plot::{self, num, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
 use crate::registry::{Job, Produced, Quality};
 use crate::table_lyapunov;
 
 /// Registry description.
 pub const REPRODUCES: &str =
     "Figure 6: θ(t) of twin trajectories 1e-6 apart, and the growth of their distance";
+
+/// Title, size and panel grid of the page.
+const LAYOUT: Layout = Layout::new(
+    "Figure 6 — sensitive dependence on initial conditions",
+    (1400, 1100),
+    (2, 1),
+);
+
+/// The frame of both panels.
+const FRAME: Frame = Frame::new(12, None, (48, 80), 235, (16, 18));
 
 /// `x1(0)` of Figure 6 (φ0 = 0.2, not the stated 0.02).
 pub const X1: [f64; 4] = [0.05, 0.0, 0.2, 0.0];
@@ -187,7 +197,6 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         .out
         .write(&job.variant_file("fig6.csv"), csv.into_string().as_bytes())?];
 
-    let spec = job.variant.spec();
     let lambda_text = match &lambda {
         Some(LyapunovOutcome::Completed(s)) => format!(
             "λ1 = {} (Benettin, averaged over {} time units)",
@@ -217,7 +226,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         (None, None) => format!("no growth rate: d(t) never reaches {D_FIT_END:e} by t = {t_end} s"),
     };
     let mut caption = vec![
-        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::variant_line(job.variant),
         plot::params_caption(&p),
         format!(
             "x1(0) = (0.05, 0, 0.2, 0) as in the paper's Fig. 6 (φ0 = 0.2; the paper's stated initial condition has φ0 = 0.02); x2(0) = x1(0) + ({DELTA:e}, 0, 0, 0)"
@@ -228,31 +237,25 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         ),
         format!("{fit_text};  {lambda_text}"),
     ];
-    if let Some(e) = escaped {
-        caption.push(format!(
-            "escaped at t = {} s ({}): curves end at the last common finite sample; time axis shortened to show it",
-            num(e.t, 5),
-            e.reason
-        ));
+    if let Some(e) = &escaped {
+        caption.push(plot::escape_caption(e, "the last common finite sample"));
     }
-    let drawing = Sensitivity {
-        a: &a,
-        b: &b,
-        t: &t,
-        d: &d,
-        fit,
-        escape: escaped.map(|e| e.t),
+    let drawing = plot::Figure::new(
+        &LAYOUT,
         caption,
-        t_end,
-    };
-    files.push(plot::render_png(
+        Sensitivity {
+            a: &a,
+            b: &b,
+            t: &t,
+            d: &d,
+            fit,
+            escape: escaped.map(|e| e.t),
+            t_end,
+        },
+    );
+    files.extend(plot::render_pair(
         job.out,
-        &job.variant_file("fig6.png"),
-        &drawing,
-    )?);
-    files.push(plot::render_svg(
-        job.out,
-        &job.variant_file("fig6.svg"),
+        &job.variant_file("fig6"),
         &drawing,
     )?);
 
@@ -289,26 +292,14 @@ struct Sensitivity<'a> {
     d: &'a [f64],
     fit: Option<GrowthFit>,
     escape: Option<f64>,
-    caption: Vec<String>,
     t_end: f64,
 }
 
-impl Drawing for Sensitivity<'_> {
-    fn size(&self) -> (u32, u32) {
-        (1400, 1100)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+impl Panels for Sensitivity<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let body = plot::draw_caption(
-            root,
-            "Figure 6 — sensitive dependence on initial conditions",
-            &self.caption,
-        )?;
-        let panels = body.split_evenly((2, 1));
         let t_max = self
             .escape
             .map_or(self.t_end, |te| (1.2 * te).ceil().clamp(1.0, self.t_end));
@@ -324,55 +315,21 @@ impl Drawing for Sensitivity<'_> {
             .filter(|p| p.1.abs() <= 10.0)
             .map(|p| p.1);
         let range = plot::padded_range(shown, 0.05);
-        let mut chart = ChartBuilder::on(&panels[0])
-            .margin(12)
-            .x_label_area_size(48)
-            .y_label_area_size(80)
-            .caption("(a) pitch angle of both trajectories", (FONT, 18))
-            .build_cartesian_2d(0.0..t_max, range.0..range.1)?;
-        chart
-            .configure_mesh()
-            .x_label_formatter(&|v| plot::tick(*v))
-            .y_label_formatter(&|v| plot::tick(*v))
-            .light_line_style(RGBColor(235, 235, 235))
-            .x_desc("t (s)")
-            .y_desc("θ (rad)")
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 18))
-            .draw()?;
+        let axes = Axes::new((0.0, t_max), range, "t (s)", "θ (rad)")
+            .title("(a) pitch angle of both trajectories", 18);
+        let mut chart = plot::chart(&areas[0], &FRAME, &axes)?;
         for (k, (pts, label)) in [(&pa, "θ of x1"), (&pb, "θ of x2 (θ0 + 1e-6)")]
             .into_iter()
             .enumerate()
         {
-            let color = PALETTE[k];
             let width = if k == 0 { 2 } else { 1 };
-            for (j, piece) in plot::clip_polyline(pts, range).into_iter().enumerate() {
-                let s = chart.draw_series(LineSeries::new(piece, color.stroke_width(width)))?;
-                if j == 0 {
-                    s.label(label).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
-                }
-            }
+            let pieces = plot::clip_polyline(pts, range);
+            plot::pieces(&mut chart, pieces, (PALETTE[k], width), label, |_| false)?;
         }
         if let Some(te) = self.escape {
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(te, range.0), (te, range.1)],
-                    ESCAPE_COLOR.stroke_width(2),
-                ))?
-                .label(format!("escape at t = {} s", num(te, 5)))
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], ESCAPE_COLOR.stroke_width(2))
-                });
+            plot::escape_line(&mut chart, te, range)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 16))
-            .draw()?;
+        plot::legend(&mut chart, SeriesLabelPosition::UpperLeft, 16)?;
 
         // (b) log10 of the distance, with the fitted growth
         let pts: Vec<(f64, f64)> = self
@@ -383,29 +340,14 @@ impl Drawing for Sensitivity<'_> {
             .map(|(t, d)| (*t, d.log10()))
             .collect();
         let range = plot::padded_range(pts.iter().map(|p| p.1), 0.05);
-        let mut chart = ChartBuilder::on(&panels[1])
-            .margin(12)
-            .x_label_area_size(48)
-            .y_label_area_size(80)
-            .caption("(b) distance between the trajectories", (FONT, 18))
-            .build_cartesian_2d(0.0..t_max, range.0..range.1)?;
-        chart
-            .configure_mesh()
-            .x_label_formatter(&|v| plot::tick(*v))
-            .y_label_formatter(&|v| plot::tick(*v))
-            .light_line_style(RGBColor(235, 235, 235))
-            .x_desc("t (s)")
-            .y_desc("log10 ‖x1 − x2‖")
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 18))
-            .draw()?;
+        let axes = Axes::new((0.0, t_max), range, "t (s)", "log10 ‖x1 − x2‖")
+            .title("(b) distance between the trajectories", 18);
+        let mut chart = plot::chart(&areas[1], &FRAME, &axes)?;
         let color = PALETTE[0];
         chart
             .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
             .label("log10 d(t)")
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+            .legend(plot::line_key(color, 2));
         if let Some(f) = self.fit {
             let line = |t: f64| (f.intercept + f.rate * t) / std::f64::consts::LN_10;
             let fit_color = PALETTE[1];
@@ -418,28 +360,12 @@ impl Drawing for Sensitivity<'_> {
                     "fit over the growth phase: rate {} 1/s",
                     num(f.rate, 3)
                 ))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], fit_color.stroke_width(3))
-                });
+                .legend(plot::line_key(fit_color, 3));
         }
         if let Some(te) = self.escape {
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(te, range.0), (te, range.1)],
-                    ESCAPE_COLOR.stroke_width(2),
-                ))?
-                .label(format!("escape at t = {} s", num(te, 5)))
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], ESCAPE_COLOR.stroke_width(2))
-                });
+            plot::escape_line(&mut chart, te, range)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 16))
-            .draw()?;
+        plot::legend(&mut chart, SeriesLabelPosition::UpperLeft, 16)?;
         Ok(())
     }
 }

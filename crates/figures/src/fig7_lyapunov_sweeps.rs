@@ -29,13 +29,23 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::plot::{self, num, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
 use crate::registry::{Job, Produced, Quality};
 use crate::table_lyapunov;
 
 /// Registry description.
 pub const REPRODUCES: &str =
     "Figure 7: Lyapunov spectrum versus F, ζ, Kc and ωs (others at Table 1)";
+
+/// Title, size and panel grid of the page.
+const LAYOUT: Layout = Layout::new(
+    "Figure 7 — Lyapunov spectrum versus parameters",
+    (1600, 1250),
+    (2, 2),
+);
+
+/// The frame of the four panels.
+const FRAME: Frame = Frame::new(14, None, (48, 80), 235, (15, 17));
 
 /// One panel: parameter (JSON name), symbol, unit, range.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -266,9 +276,8 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
                 .write(&job.variant_file(&name), panel_csv(r).as_bytes())?,
         );
     }
-    let spec = job.variant.spec();
     let caption = vec![
-        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::variant_line(job.variant),
         format!(
             "each panel varies one parameter, all others at: {}",
             plot::params_caption(&job.params)
@@ -284,18 +293,10 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         ),
         "the four exponents of the forced system (Eq. 1); its autonomous extension adds an exactly zero fifth exponent, not drawn; ✕ below the curves: trajectory escaped (‖x‖ > 100), no exponents".to_string(),
     ];
-    let drawing = Sweeps {
-        panels: &panels,
-        caption,
-    };
-    files.push(plot::render_png(
+    let drawing = plot::Figure::new(&LAYOUT, caption, Sweeps { panels: &panels });
+    files.extend(plot::render_pair(
         job.out,
-        &job.variant_file("fig7.png"),
-        &drawing,
-    )?);
-    files.push(plot::render_svg(
-        job.out,
-        &job.variant_file("fig7.svg"),
+        &job.variant_file("fig7"),
         &drawing,
     )?);
 
@@ -331,7 +332,6 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
 
 struct Sweeps<'a> {
     panels: &'a [PanelResult],
-    caption: Vec<String>,
 }
 
 /// Maximal runs of consecutive values with exponents, as polylines of
@@ -355,22 +355,12 @@ fn segments(r: &PanelResult, j: usize) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
-impl Drawing for Sweeps<'_> {
-    fn size(&self) -> (u32, u32) {
-        (1600, 1250)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+impl Panels for Sweeps<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let body = plot::draw_caption(
-            root,
-            "Figure 7 — Lyapunov spectrum versus parameters",
-            &self.caption,
-        )?;
-        for (r, area) in self.panels.iter().zip(body.split_evenly((2, 2)).iter()) {
+        for (r, area) in self.panels.iter().zip(areas.iter()) {
             let finite = r.points.iter().flat_map(|p| match p {
                 Point::Spectrum { exponents, .. } => exponents.to_vec(),
                 _ => vec![],
@@ -380,52 +370,32 @@ impl Drawing for Sweeps<'_> {
             let span = hi - lo;
             let (lo, hi) = (lo - 0.06 * span, hi + 0.45 * span);
             let (x0, x1) = r.panel.range;
-            let mut chart = ChartBuilder::on(area)
-                .margin(14)
-                .x_label_area_size(48)
-                .y_label_area_size(80)
-                .caption(
-                    format!("({}) spectrum versus {}", r.panel.letter, r.panel.symbol),
-                    (FONT, 18),
-                )
-                .build_cartesian_2d(x0..x1, lo..hi)?;
-            chart
-                .configure_mesh()
-                .x_label_formatter(&|v| plot::tick(*v))
-                .y_label_formatter(&|v| plot::tick(*v))
-                .light_line_style(RGBColor(235, 235, 235))
-                .x_desc(format!("{} ({})", r.panel.symbol, r.panel.unit))
-                .y_desc("λ (1/s)")
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 17))
-                .draw()?;
+            let axes = Axes::new(
+                (x0, x1),
+                (lo, hi),
+                format!("{} ({})", r.panel.symbol, r.panel.unit),
+                "λ (1/s)",
+            )
+            .title(
+                format!("({}) spectrum versus {}", r.panel.letter, r.panel.symbol),
+                18,
+            );
+            let mut chart = plot::chart(area, &FRAME, &axes)?;
             chart
                 .draw_series(LineSeries::new(
                     vec![(x0, 0.0), (x1, 0.0)],
                     BLACK.stroke_width(1),
                 ))?
                 .label("λ = 0")
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1))
-                });
+                .legend(plot::line_key(BLACK, 1));
             for (j, &color) in PALETTE.iter().enumerate().take(4) {
-                for (k, seg) in segments(r, j).into_iter().enumerate() {
-                    // dots at quick resolution, and always for a value
-                    // isolated between escapes (a line of one point is
-                    // invisible)
-                    let dots = r.values.len() <= 41 || seg.len() == 1;
-                    chart.draw_series(
-                        seg.iter()
-                            .filter(|_| dots)
-                            .map(|&p| Circle::new(p, 2, color.filled())),
-                    )?;
-                    let s = chart.draw_series(LineSeries::new(seg, color.stroke_width(2)))?;
-                    if k == 0 {
-                        s.label(format!("λ{}", j + 1)).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                        });
-                    }
-                }
+                // dots at quick resolution, and always for a value isolated
+                // between escapes (a line of one point is invisible)
+                let quick = r.values.len() <= 41;
+                let label = format!("λ{}", j + 1);
+                plot::pieces(&mut chart, segments(r, j), (color, 2), &label, |seg| {
+                    quick || seg.len() == 1
+                })?;
             }
             let marker_y = lo + 0.03 * (hi - lo);
             let escaped: Vec<(f64, f64)> = r
@@ -449,13 +419,7 @@ impl Drawing for Sweeps<'_> {
                     ))
                     .legend(|(x, y)| Cross::new((x + 10, y), 4, ESCAPE_COLOR.stroke_width(2)));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FONT, 14))
-                .draw()?;
+            plot::legend(&mut chart, SeriesLabelPosition::UpperRight, 14)?;
         }
         Ok(())
     }

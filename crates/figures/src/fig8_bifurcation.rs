@@ -34,11 +34,23 @@ use rayon::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
+use crate::plot::{
+    self, num, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE,
+};
 use crate::registry::{Job, Produced, Quality};
 
 /// Registry description.
 pub const REPRODUCES: &str = "Figure 8: bifurcation diagrams, maxima of θ versus F, ω, Kc, cs (fresh starts and forward/backward continuation)";
+
+/// Title, size and panel grid of the page.
+const LAYOUT: Layout = Layout::new(
+    "Figure 8 — bifurcation diagrams: local maxima of θ",
+    (2000, 1800),
+    (2, 2),
+);
+
+/// The frame of the four panels.
+const FRAME: Frame = Frame::new(10, Some(24), (48, 72), 240, (15, 17));
 
 /// The swept parameters: JSON name and range.
 pub const PANELS: [(&str, f64, f64); 4] = [
@@ -220,9 +232,8 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         .and_then(|pn| pn.sweeps.first())
         .and_then(|sw| sw.first())
         .map(|o| o.grid.h);
-    let spec = variant.spec();
     let caption = vec![
-        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::variant_line(variant),
         format!(
             "{};  each panel sweeps one parameter, the others as listed",
             plot::params_caption(&p)
@@ -248,10 +259,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
             num(orbit_defaults.period_tol, 3)
         ),
     ];
-    let drawing = Diagram {
-        panels: &panels,
-        caption,
-    };
+    let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels: &panels });
     files.push(plot::render_png(
         job.out,
         &job.variant_file("fig8.png"),
@@ -391,25 +399,13 @@ const SWEEP_COLORS: [RGBColor; 3] = [RGBColor(90, 90, 90), PALETTE[0], PALETTE[1
 
 struct Diagram<'a> {
     panels: &'a [Panel],
-    caption: Vec<String>,
 }
 
-impl Drawing for Diagram<'_> {
-    fn size(&self) -> (u32, u32) {
-        (2000, 1800)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+impl Panels for Diagram<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let body = plot::draw_caption(
-            root,
-            "Figure 8 — bifurcation diagrams: local maxima of θ",
-            &self.caption,
-        )?;
-        let areas = body.split_evenly((2, 2));
         for (k, (pn, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
             draw_panel(pn, k, area)?;
         }
@@ -457,28 +453,14 @@ where
     let strip = if escaped_any { 0.14 * span } else { 0.0 };
     let y_lo = lo - strip;
     let row_y = |r: usize| lo - strip * (r as f64 + 0.5) / 3.0;
-    let mut chart = ChartBuilder::on(&plot_area)
-        .margin(10)
-        .margin_right(24)
-        .x_label_area_size(48)
-        .y_label_area_size(72)
-        .build_cartesian_2d(x_lo..x_hi, y_lo..hi)?;
-    chart
-        .configure_mesh()
-        .x_label_formatter(&|v| plot::tick(*v))
-        .y_label_formatter(&|v| {
-            if *v < lo {
-                String::new()
-            } else {
-                plot::tick(*v)
-            }
-        })
-        .light_line_style(RGBColor(240, 240, 240))
-        .x_desc(format!("{symbol} ({unit})"))
-        .y_desc("θ at local maxima (rad)")
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 17))
-        .draw()?;
+    let axes = Axes::new(
+        (x_lo, x_hi),
+        (y_lo, hi),
+        format!("{symbol} ({unit})"),
+        "θ at local maxima (rad)",
+    )
+    .y_ticks_from(lo);
+    let mut chart = plot::chart(&plot_area, &FRAME, &axes)?;
 
     let names = [
         "fresh start",
@@ -550,13 +532,7 @@ where
             (FONT, 18).into_font(),
         )))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT, 14))
-        .draw()?;
+    plot::legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
     Ok(())
 }
 
