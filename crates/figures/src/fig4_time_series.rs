@@ -13,8 +13,9 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
+use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
 use crate::registry::{Job, Produced, Quality};
+use crate::text::num;
 
 /// Registry description.
 pub const REPRODUCES: &str =

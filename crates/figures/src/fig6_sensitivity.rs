@@ -29,9 +29,10 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
+use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
 use crate::registry::{Job, Produced, Quality};
 use crate::table_lyapunov;
+use crate::text::num;
 
 /// Registry description.
 pub const REPRODUCES: &str =
@@ -200,7 +201,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     let lambda_text = match &lambda {
         Some(LyapunovOutcome::Completed(s)) => format!(
             "λ1 = {} (Benettin, averaged over {} time units)",
-            table_lyapunov::value_pm(s.exponents[0], s.uncertainty[0]),
+            crate::text::value_pm(s.exponents[0], s.uncertainty[0]),
             num(s.averaging_time, 6)
         ),
         Some(LyapunovOutcome::Escaped(e)) => {

@@ -24,15 +24,12 @@ use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
-use crate::plot::{self, num};
+use crate::plot;
 use crate::registry::{Job, Produced, Quality};
+use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 
 /// Registry description.
 pub const REPRODUCES: &str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
-
-/// Values are never shown with more decimals than this (an uncertainty
-/// below `0.5e-6` is shown as `<1e-6`).
-pub const MAX_DECIMALS: usize = 6;
 
 /// The Lyapunov settings of the table (and of Fig. 6's λ1) at a quality.
 ///
@@ -109,55 +106,6 @@ pub fn compute(
             })
         })
         .collect()
-}
-
-/// Decimal places supported by an uncertainty: those of its first
-/// significant figure (after rounding it to one figure), at most
-/// [`MAX_DECIMALS`].
-pub fn decimals_for(uncertainty: f64) -> usize {
-    if !(uncertainty.is_finite() && uncertainty > 0.0) {
-        return MAX_DECIMALS;
-    }
-    let mut e = uncertainty.log10().floor() as i32;
-    if (uncertainty / 10f64.powi(e)).round() >= 10.0 {
-        e += 1;
-    }
-    (-e).clamp(0, MAX_DECIMALS as i32) as usize
-}
-
-/// `value` rounded to `decimals`, with `-0.000…` written `0.000…` (the sign
-/// of a value that rounds to zero is noise).
-pub fn fixed(value: f64, decimals: usize) -> String {
-    let s = format!("{value:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
-    }
-}
-
-/// `value ± uncertainty`, both to the decimal place of the uncertainty's
-/// first significant figure: `value_pm(0.15981, 0.0023) = "0.160 ± 0.002"`.
-/// An uncertainty below half a unit of the last of [`MAX_DECIMALS`]
-/// decimals is written `<1e-6`.
-pub fn value_pm(value: f64, uncertainty: f64) -> String {
-    let d = decimals_for(uncertainty);
-    let u = fixed(uncertainty, d);
-    if u.chars().all(|c| c == '0' || c == '.') {
-        format!("{} ± <1e-{MAX_DECIMALS}", fixed(value, d))
-    } else {
-        format!("{} ± {u}", fixed(value, d))
-    }
-}
-
-/// An order-of-magnitude bound `< 1eN` for a small accuracy check, stable
-/// under rounding noise (`0` only if exactly zero).
-pub fn magnitude_bound(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else {
-        format!("< 1e{}", x.abs().log10().ceil() as i32)
-    }
 }
 
 /// Kaplan–Yorke dimension of the mean spectrum, and the standard error of
@@ -408,22 +356,4 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         summary.insert(r.variant.name().into(), v);
     }
     Ok(Produced { files, summary })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn values_are_rounded_to_their_uncertainty() {
-        assert_eq!(value_pm(0.15981, 0.0023), "0.160 ± 0.002");
-        assert_eq!(value_pm(0.15981, 0.0096), "0.16 ± 0.01"); // 0.0096 rounds to 0.01
-        assert_eq!(value_pm(-14.5707, 0.48), "-14.6 ± 0.5");
-        assert_eq!(value_pm(123.4, 12.0), "123 ± 12");
-        assert_eq!(value_pm(-0.00002, 0.0004), "0.0000 ± 0.0004");
-        assert_eq!(value_pm(-0.0204, 1e-9), "-0.020400 ± <1e-6");
-        assert_eq!(decimals_for(0.0), MAX_DECIMALS);
-        assert_eq!(magnitude_bound(3.3e-10), "< 1e-9");
-        assert_eq!(magnitude_bound(-2e-4), "< 1e-3");
-    }
 }

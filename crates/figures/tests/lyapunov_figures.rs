@@ -90,7 +90,7 @@ fn fig6_fits_the_growth_phase_and_reports_the_printed_escape() {
     insta::assert_snapshot!(
         format!(
             "double-well: fitted rate {} 1/s over t in [{}, {}] s; lambda1 (quick) {:.2}",
-            figures::plot::num(rate, 3),
+            figures::text::num(rate, 3),
             window[0],
             window[1],
             lambda1

@@ -18,8 +18,9 @@ use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{PanelResult, Point};
 use crate::ledger::Claim;
-use crate::table_lyapunov::{kaplan_yorke_with_uncertainty, value_pm};
+use crate::table_lyapunov::kaplan_yorke_with_uncertainty;
 use crate::text::sig;
+use crate::text::value_pm;
 
 /// Significantly positive (see the module docs).
 fn positive(l: f64, sigma: f64, averaging: f64) -> bool {
@@ -208,7 +209,7 @@ pub fn sum_computed(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
         Ok(Finding::of(
             v,
             verdict_if(d.abs() < 1e-6),
-            format!("Σλ − ⟨∇·f⟩ = {}", crate::table_lyapunov::magnitude_bound(d)),
+            format!("Σλ − ⟨∇·f⟩ = {}", crate::text::magnitude_bound(d)),
             format!(
                 "Σλ = {} against ⟨∇·f⟩ = {}; agreement means |Σλ − ⟨∇·f⟩| < 1e-6",
                 sig(s.exponents.iter().sum::<f64>(), 6),

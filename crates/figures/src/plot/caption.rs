@@ -5,7 +5,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::{num, FONT};
+use super::FONT;
+use crate::text::num;
 
 /// `variant `<name>`: <summary>`, the first line of every caption (every
 /// caption names the variant that produced it).

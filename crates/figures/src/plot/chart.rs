@@ -6,7 +6,8 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{num, tick, DrawResult, ESCAPE_COLOR, FONT};
+use super::{DrawResult, ESCAPE_COLOR, FONT};
+use crate::text::{num, tick};
 
 /// A chart with `f64` axes on any backend.
 pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;

@@ -201,4 +201,10 @@ mod tests {
             clip_polyline_2d(&[(0.0, 0.0), (f64::NAN, 0.5)], (0.0, 1.0), (0.0, 1.0)).is_empty()
         );
     }
+
+    #[test]
+    fn ranges_are_padded() {
+        assert_eq!(padded_range([1.0, 3.0], 0.05), (0.9, 3.1));
+        assert_eq!(padded_range([], 0.05), (-1.0, 1.0));
+    }
 }

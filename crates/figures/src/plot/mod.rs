@@ -2,7 +2,8 @@
 //! [`Drawing`] rendered to PNG and SVG through [`Output`]'s atomic writes
 //! ([`render_pair`]), line clipping and ranges; chart frames, legends and
 //! escape markers in [`chart`]; caption blocks and caption lines in
-//! [`caption`].
+//! [`caption`]. Numbers in captions and tick labels are formatted by
+//! [`crate::text`].
 
 pub mod caption;
 pub mod chart;
@@ -182,56 +183,4 @@ pub fn render_pair(
         render_png(out, &format!("{stem}.png"), drawing)?,
         render_svg(out, &format!("{stem}.svg"), drawing)?,
     ])
-}
-
-/// A number for captions: up to `sig` significant figures, no trailing
-/// zeros, plain notation for moderate magnitudes.
-pub fn num(v: f64, sig: usize) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if !(-4..6).contains(&mag) {
-        return format!("{:.*e}", sig.saturating_sub(1), v);
-    }
-    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
-/// Axis tick label: like [`num`] with 4 significant figures, and never
-/// `-0`.
-pub fn tick(v: f64) -> String {
-    // tick positions are computed in floating point: 0 may arrive as 1e-17
-    let s = num(if v.abs() < 1e-12 { 0.0 } else { v }, 4);
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_for_captions() {
-        assert_eq!(num(0.02, 6), "0.02");
-        assert_eq!(num(1.0, 6), "1");
-        assert_eq!(num(8.545064, 4), "8.545");
-        assert_eq!(num(-0.3266, 3), "-0.327");
-        assert_eq!(num(1e-7, 3), "1.00e-7");
-        assert_eq!(padded_range([1.0, 3.0], 0.05), (0.9, 3.1));
-        assert_eq!(padded_range([], 0.05), (-1.0, 1.0));
-        assert_eq!(tick(-5.551e-17), "0");
-        assert_eq!(tick(-0.2), "-0.2");
-    }
 }
