@@ -14,7 +14,8 @@ use plotters::prelude::*;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
-use crate::registry::{Job, Produced, Quality};
+use crate::registry::{Job, Produced};
+use crate::settings::fig4::{horizon, DT};
 use crate::text::num;
 
 /// Registry description.
@@ -31,21 +32,10 @@ const LAYOUT: Layout = Layout::new(
 /// The frame of the four panels.
 const FRAME: Frame = Frame::new(12, None, (48, 80), 235, (16, 18));
 
-/// Integration step (s).
-pub const DT: f64 = 0.01;
-
 /// Panel y-ranges are fitted to samples with `|x|` at most this, so an
 /// escaping trajectory's last blow-up does not flatten the rest; the clipped
 /// part leaves the frame at its edge.
 pub const DISPLAY_NORM: f64 = 10.0;
-
-/// `(t_end, keep every k-th step)` for a quality.
-pub fn horizon(quality: Quality) -> (f64, usize) {
-    match quality {
-        Quality::Quick => (60.0, 10),
-        Quality::Publication => (300.0, 5),
-    }
-}
 
 const STATES: [(&str, &str, &str); 4] = [
     ("theta", "θ", "rad"),

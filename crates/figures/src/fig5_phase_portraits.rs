@@ -23,7 +23,10 @@ use plotters::prelude::*;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
-use crate::registry::{Job, Produced, Quality};
+#[cfg(test)]
+use crate::registry::Quality;
+use crate::registry::{Job, Produced};
+use crate::settings::fig5::{horizon, DT};
 use crate::text::num;
 
 /// Registry description.
@@ -40,21 +43,10 @@ const LAYOUT: Layout = Layout::new(
 /// The frame of the six panels.
 const FRAME: Frame = Frame::new(10, Some(20), (44, 64), 238, (14, 16));
 
-/// Integration step (s).
-pub const DT: f64 = 0.01;
-
 /// Panel ranges are fitted to samples with `|x|` at most this (and to the
 /// equilibria), so an escaping trajectory's blow-up does not flatten the
 /// rest; the clipped part leaves the frame at its edge.
 pub const DISPLAY_NORM: f64 = 10.0;
-
-/// `(transient, recorded time, plot every k-th step)` for a quality.
-pub fn horizon(quality: Quality) -> (f64, f64, usize) {
-    match quality {
-        Quality::Quick => (50.0, 100.0, 5),
-        Quality::Publication => (200.0, 300.0, 5),
-    }
-}
 
 const STATES: [(&str, &str); 4] = [("θ", "rad"), ("q", "rad/s"), ("φ", "rad"), ("ψ", "rad/s")];
 

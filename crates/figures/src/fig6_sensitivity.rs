@@ -12,7 +12,7 @@
 //! `ln d` against `t` over the growth phase (from `t = 0` until `d` first
 //! reaches [`D_FIT_END`]), and, beside the fitted rate, the largest
 //! Lyapunov exponent λ1 computed by the Benettin algorithm from `x1(0)`
-//! (settings of [`crate::table_lyapunov::options`]).
+//! (settings of [`crate::settings::lyapunov`]).
 //!
 //! Files: `<variant>/fig6.png`, `fig6.svg`, and `fig6.csv`
 //! (`t, theta1, q1, phi1, psi1, theta2, q2, phi2, psi2, distance,
@@ -30,8 +30,8 @@ use plotters::prelude::*;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
-use crate::registry::{Job, Produced, Quality};
-use crate::table_lyapunov;
+use crate::registry::{Job, Produced};
+use crate::settings::fig6::{horizon, DT};
 use crate::text::num;
 
 /// Registry description.
@@ -57,17 +57,6 @@ pub const DELTA: f64 = 1e-6;
 /// The growth phase ends when the distance first reaches this (four decades
 /// above `d(0)`, still far below the attractor's size of order 1).
 pub const D_FIT_END: f64 = 1e-2;
-
-/// Integration step (s).
-pub const DT: f64 = 0.01;
-
-/// `(t_end, keep every k-th step)` for a quality.
-pub fn horizon(quality: Quality) -> (f64, usize) {
-    match quality {
-        Quality::Quick => (150.0, 10),
-        Quality::Publication => (250.0, 5),
-    }
-}
 
 /// A least-squares exponential growth rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,7 +129,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     // λ1 from x1(0): only the largest exponent is needed (k = 1)
     let lopts = LyapunovOptions {
         k: Some(1),
-        ..table_lyapunov::options(job.quality)
+        ..crate::settings::lyapunov(job.quality)
     };
     let lambda = if escaped.is_none() {
         Some(lyapunov_spectrum(&sys, 0.0, X1, &lopts)?)

@@ -30,8 +30,7 @@ use plotters::prelude::*;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
-use crate::registry::{Job, Produced, Quality};
-use crate::table_lyapunov;
+use crate::registry::{Job, Produced};
 use crate::text::num;
 
 /// Registry description.
@@ -94,29 +93,6 @@ pub const PANELS: [Panel; 4] = [
         range: (0.5, 3.0),
     },
 ];
-
-/// Values per panel and the Lyapunov options at a quality.
-///
-/// Publication: 201 values per panel, transient 500, averaging 5000 time
-/// units. Quick: 21 values, transient 50, averaging 300. Both: RK4
-/// `h = 0.01`, `Δt = 0.1`, 10 batches, random initial basis (seed 1),
-/// escape at `|x| > ESCAPE_RADIUS`.
-pub fn settings(quality: Quality) -> (usize, LyapunovOptions) {
-    let base = table_lyapunov::options(quality);
-    let (n, transient, averaging) = match quality {
-        Quality::Quick => (21, 50.0, 300.0),
-        Quality::Publication => (201, 500.0, 5000.0),
-    };
-    (
-        n,
-        LyapunovOptions {
-            transient,
-            averaging,
-            history_points: 0,
-            ..base
-        },
-    )
-}
 
 /// The result at one parameter value.
 #[derive(Debug, Clone, PartialEq)]
@@ -255,7 +231,7 @@ pub fn panel_csv(r: &PanelResult) -> String {
 /// # Errors
 /// As [`compute`]; file and plotting errors naming the file.
 pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let (n, opts) = settings(job.quality);
+    let (n, opts) = crate::settings::fig7::sweeps(job.quality);
     let bar = job.progress.bar(
         (PANELS.len() * n) as u64,
         &format!("fig7 {}", job.variant.name()),

@@ -35,7 +35,10 @@ use rayon::prelude::*;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
-use crate::registry::{Job, Produced, Quality};
+#[cfg(test)]
+use crate::registry::Quality;
+use crate::registry::{Job, Produced};
+use crate::settings::fig8::{settings, Settings, DT};
 use crate::text::num;
 
 /// Registry description.
@@ -58,40 +61,6 @@ pub const PANELS: [(&str, f64, f64); 4] = [
     ("k_c", 0.0, 1.5),
     ("c_s", 0.0, 0.3),
 ];
-
-/// Largest RK4 step; the step used is `T/⌈T/DT⌉` for the forcing period T.
-pub const DT: f64 = 0.01;
-
-/// Resolution of one run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
-    /// Parameter values per panel.
-    pub values: usize,
-    /// Transient of a value started from the initial condition (s).
-    pub transient: f64,
-    /// Transient of a value continued from the previous value's end state.
-    pub continued_transient: f64,
-    /// Recording window (s).
-    pub record: f64,
-}
-
-/// The settings of a quality.
-pub fn settings(quality: Quality) -> Settings {
-    match quality {
-        Quality::Quick => Settings {
-            values: 80,
-            transient: 300.0,
-            continued_transient: 100.0,
-            record: 100.0,
-        },
-        Quality::Publication => Settings {
-            values: 1000,
-            transient: 1000.0,
-            continued_transient: 200.0,
-            record: 300.0,
-        },
-    }
-}
 
 /// One panel's three sweeps, in [`StartPolicy::ALL`] order.
 #[derive(Debug, Clone)]

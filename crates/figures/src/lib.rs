@@ -29,6 +29,7 @@ pub mod ledger;
 mod output;
 pub mod plot;
 mod registry;
+pub mod settings;
 pub mod table_equilibria;
 pub mod table_lyapunov;
 pub mod text;

@@ -17,8 +17,8 @@
 //! [`value_pm`].
 
 use analysis::{
-    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, sweep, EscapeBound,
-    InitialBasis, LyapunovOptions, LyapunovOutcome, LyapunovSpectrum, SweepControl,
+    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, sweep, LyapunovOptions,
+    LyapunovOutcome, LyapunovSpectrum, SweepControl,
 };
 use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
@@ -30,30 +30,6 @@ use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 
 /// Registry description.
 pub const REPRODUCES: &str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
-
-/// The Lyapunov settings of the table (and of Fig. 6's λ1) at a quality.
-///
-/// Both: RK4 `h = 0.01`, re-orthonormalisation every `Δt = 0.1`, 10
-/// batches, random orthonormal initial basis (seed 1), escape at
-/// `|x| > ESCAPE_RADIUS`. Quick: transient 200, averaging 2000 time units.
-/// Publication: transient 1000, averaging 50 000.
-pub fn options(quality: Quality) -> LyapunovOptions {
-    let (transient, averaging) = match quality {
-        Quality::Quick => (200.0, 2000.0),
-        Quality::Publication => (1000.0, 50_000.0),
-    };
-    LyapunovOptions {
-        dt: 0.01,
-        reorth_interval: 0.1,
-        transient,
-        averaging,
-        k: None,
-        basis: InitialBasis::Random { seed: 1 },
-        batches: 10,
-        history_points: 100,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-    }
-}
 
 /// The two spectra of one variant.
 #[derive(Debug, Clone, PartialEq)]
@@ -324,7 +300,7 @@ pub fn render_json(
 /// [`FigureError::Cancelled`] on Ctrl-C (nothing written), file errors
 /// naming the file.
 pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let opts = options(job.quality);
+    let opts = crate::settings::lyapunov(job.quality);
     let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
     let tick = || bar.inc(1);
     let ctl = SweepControl {

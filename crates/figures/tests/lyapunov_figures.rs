@@ -50,7 +50,7 @@ static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
 #[test]
 fn lyapunov_table_at_publication_settings() {
     let p = Params::default();
-    let opts = table_lyapunov::options(Quality::Publication);
+    let opts = figures::settings::lyapunov(Quality::Publication);
     let rows = table_lyapunov::compute(&p, &opts, &SweepControl::default()).unwrap();
     assert_eq!(
         rows.len(),
@@ -139,7 +139,7 @@ fn fig7_marks_escapes_and_never_writes_them_as_numbers() {
     let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
     let made = fig7::run(&job(Variant::Printed, &out, &progress, &cancel)).unwrap();
     assert_eq!(made.files.len(), 6);
-    let (n, _) = fig7::settings(Quality::Quick);
+    let (n, _) = figures::settings::fig7::sweeps(Quality::Quick);
     let mut escaped = 0;
     for panel in fig7::PANELS {
         let name = format!("printed/fig7{}_{}.csv", panel.letter, panel.field);
@@ -168,7 +168,7 @@ fn fig7_marks_escapes_and_never_writes_them_as_numbers() {
 
 #[test]
 fn fig7_sweep_is_bitwise_identical_for_any_thread_count() {
-    let (_, opts) = fig7::settings(Quality::Quick);
+    let (_, opts) = figures::settings::fig7::sweeps(Quality::Quick);
     let opts = analysis::LyapunovOptions {
         transient: 20.0,
         averaging: 100.0,

@@ -14,6 +14,7 @@ use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::ledger::Ledger;
 use crate::registry::{Progress, Quality};
+use crate::settings;
 use crate::table_equilibria::{equilibria_table, VariantEquilibria};
 use crate::table_lyapunov::{self, VariantSpectra};
 
@@ -46,9 +47,6 @@ impl std::fmt::Debug for Context<'_> {
             .finish()
     }
 }
-
-/// Step of the audit's own integrations.
-pub const DT: f64 = 0.01;
 
 impl<'a> Context<'a> {
     /// A context with an empty cache.
@@ -110,12 +108,10 @@ impl<'a> Context<'a> {
             .expect("every variant is tabulated"))
     }
 
-    /// Length of the long run from the stated initial condition.
+    /// Length of the long run from the stated initial condition
+    /// ([`settings::audit::long_run_time`]).
     pub fn long_run_time(&self) -> f64 {
-        match self.quality {
-            Quality::Quick => 400.0,
-            Quality::Publication => 3000.0,
-        }
+        settings::audit::long_run_time(self.quality)
     }
 
     /// RK4 from the stated initial condition to [`Context::long_run_time`],
@@ -124,7 +120,7 @@ impl<'a> Context<'a> {
         self.long_runs[Self::slot(v)].get_or_init(|| {
             let sys = FuelSlosh::new(&self.params, v);
             let opts = Rk4Options {
-                dt: DT,
+                dt: settings::audit::DT,
                 sample_every: 5,
                 escape: EscapeBound::new(ESCAPE_RADIUS),
             };
@@ -146,23 +142,10 @@ impl<'a> Context<'a> {
             .expect("known variant")
     }
 
-    /// Resolution of the audit's orbit diagrams: coarser than Figure 8 in
-    /// the number of values, the same transient and recording windows.
-    pub fn bifurcation_settings(&self) -> fig8::Settings {
-        match self.quality {
-            Quality::Quick => fig8::Settings {
-                values: 21,
-                transient: 300.0,
-                continued_transient: 100.0,
-                record: 100.0,
-            },
-            Quality::Publication => fig8::Settings {
-                values: 201,
-                transient: 1000.0,
-                continued_transient: 200.0,
-                record: 300.0,
-            },
-        }
+    /// Resolution of the audit's orbit diagrams
+    /// ([`settings::fig8::audit`]).
+    pub fn bifurcation_settings(&self) -> settings::fig8::Settings {
+        settings::fig8::audit(self.quality)
     }
 
     /// The Figure 8 sweeps of one variant at [`Context::bifurcation_settings`].
@@ -208,10 +191,10 @@ impl<'a> Context<'a> {
     }
 
     /// Lyapunov settings of the audit's spectra at Table 1: those of the
-    /// Lyapunov table ([`table_lyapunov::options`]), so the audit's numbers
+    /// Lyapunov table ([`settings::lyapunov`]), so the audit's numbers
     /// are the table's.
     pub fn spectrum_options(&self) -> LyapunovOptions {
-        table_lyapunov::options(self.quality)
+        settings::lyapunov(self.quality)
     }
 
     /// The forced and extended spectra of every variant at
@@ -262,7 +245,7 @@ impl<'a> Context<'a> {
     pub fn orbit_options(&self) -> OrbitOptions {
         let s = self.bifurcation_settings();
         OrbitOptions {
-            dt: fig8::DT,
+            dt: settings::fig8::DT,
             transient: s.transient,
             record: s.record,
             escape: EscapeBound::new(ESCAPE_RADIUS),
@@ -271,23 +254,9 @@ impl<'a> Context<'a> {
     }
 
     /// Resolution of the audit's Figure 7 sweeps: values per panel and
-    /// Lyapunov options. Quick: as `fig7 --quick` (21 values, transient 50,
-    /// averaging 300). Publication: 51 values, transient 500, averaging
-    /// 2000 (coarser than Figure 7's 201 values and 5000, which are for the
-    /// figure's smooth lines; the claims are about ranges and trends).
+    /// Lyapunov options ([`settings::audit::sweeps`]).
     pub fn sweep_settings(&self) -> (usize, LyapunovOptions) {
-        let (n, opts) = fig7::settings(self.quality);
-        match self.quality {
-            Quality::Quick => (n, opts),
-            Quality::Publication => (
-                51,
-                LyapunovOptions {
-                    transient: 500.0,
-                    averaging: 2000.0,
-                    ..opts
-                },
-            ),
-        }
+        settings::audit::sweeps(self.quality)
     }
 
     /// The Figure 7 sweeps of one variant at [`Context::sweep_settings`].

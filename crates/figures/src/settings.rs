@@ -1,0 +1,221 @@
+//! Every artifact's settings per [`Quality`], in one place: figure modules,
+//! tables and the audit read their resolutions here, never from each
+//! other.
+
+use analysis::{EscapeBound, InitialBasis, LyapunovOptions};
+use model::ESCAPE_RADIUS;
+
+use crate::registry::Quality;
+
+/// The Lyapunov settings of the Lyapunov table (id `lyapunov`), of
+/// Figure 6's λ1 and of the audit's spectra, at a quality.
+///
+/// Both: RK4 `h = 0.01`, re-orthonormalisation every `Δt = 0.1`, 10
+/// batches, random orthonormal initial basis (seed 1), escape at
+/// `|x| > ESCAPE_RADIUS`. Quick: transient 200, averaging 2000 time units.
+/// Publication: transient 1000, averaging 50 000.
+pub fn lyapunov(quality: Quality) -> LyapunovOptions {
+    let (transient, averaging) = match quality {
+        Quality::Quick => (200.0, 2000.0),
+        Quality::Publication => (1000.0, 50_000.0),
+    };
+    LyapunovOptions {
+        dt: 0.01,
+        reorth_interval: 0.1,
+        transient,
+        averaging,
+        k: None,
+        basis: InitialBasis::Random { seed: 1 },
+        batches: 10,
+        history_points: 100,
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+    }
+}
+
+/// Figure 4, time series.
+pub mod fig4 {
+    use super::Quality;
+
+    /// Integration step (s).
+    pub const DT: f64 = 0.01;
+
+    /// `(t_end, keep every k-th step)` for a quality.
+    pub fn horizon(quality: Quality) -> (f64, usize) {
+        match quality {
+            Quality::Quick => (60.0, 10),
+            Quality::Publication => (300.0, 5),
+        }
+    }
+}
+
+/// Figure 5, phase portraits.
+pub mod fig5 {
+    use super::Quality;
+
+    /// Integration step (s).
+    pub const DT: f64 = 0.01;
+
+    /// `(transient, recorded time, plot every k-th step)` for a quality.
+    pub fn horizon(quality: Quality) -> (f64, f64, usize) {
+        match quality {
+            Quality::Quick => (50.0, 100.0, 5),
+            Quality::Publication => (200.0, 300.0, 5),
+        }
+    }
+}
+
+/// Figure 6, sensitivity to initial conditions (its λ1 uses
+/// [`super::lyapunov`]).
+pub mod fig6 {
+    use super::Quality;
+
+    /// Integration step (s).
+    pub const DT: f64 = 0.01;
+
+    /// `(t_end, keep every k-th step)` for a quality.
+    pub fn horizon(quality: Quality) -> (f64, usize) {
+        match quality {
+            Quality::Quick => (150.0, 10),
+            Quality::Publication => (250.0, 5),
+        }
+    }
+}
+
+/// Figure 7, Lyapunov spectrum versus parameters.
+pub mod fig7 {
+    use analysis::LyapunovOptions;
+
+    use super::Quality;
+
+    /// Values per panel and the Lyapunov options at a quality.
+    ///
+    /// Publication: 201 values per panel, transient 500, averaging 5000 time
+    /// units. Quick: 21 values, transient 50, averaging 300. Both: RK4
+    /// `h = 0.01`, `Δt = 0.1`, 10 batches, random initial basis (seed 1),
+    /// escape at `|x| > ESCAPE_RADIUS` (as [`super::lyapunov`]), no history.
+    pub fn sweeps(quality: Quality) -> (usize, LyapunovOptions) {
+        let base = super::lyapunov(quality);
+        let (n, transient, averaging) = match quality {
+            Quality::Quick => (21, 50.0, 300.0),
+            Quality::Publication => (201, 500.0, 5000.0),
+        };
+        (
+            n,
+            LyapunovOptions {
+                transient,
+                averaging,
+                history_points: 0,
+                ..base
+            },
+        )
+    }
+}
+
+/// Figure 8, orbit (bifurcation) diagrams.
+pub mod fig8 {
+    use super::Quality;
+
+    /// Largest RK4 step; the step used is `T/⌈T/DT⌉` for the forcing
+    /// period T. The audit's own orbits use it too.
+    pub const DT: f64 = 0.01;
+
+    /// Resolution of one set of orbit diagrams.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Settings {
+        /// Parameter values per panel.
+        pub values: usize,
+        /// Transient of a value started from the initial condition (s).
+        pub transient: f64,
+        /// Transient of a value continued from the previous value's end
+        /// state.
+        pub continued_transient: f64,
+        /// Recording window (s).
+        pub record: f64,
+    }
+
+    /// Figure 8's settings at a quality.
+    pub fn settings(quality: Quality) -> Settings {
+        match quality {
+            Quality::Quick => Settings {
+                values: 80,
+                ..windows(quality)
+            },
+            Quality::Publication => Settings {
+                values: 1000,
+                ..windows(quality)
+            },
+        }
+    }
+
+    /// The transient and recording windows of a quality (Figure 8 and the
+    /// audit share them); `values` is 0 here.
+    fn windows(quality: Quality) -> Settings {
+        match quality {
+            Quality::Quick => Settings {
+                values: 0,
+                transient: 300.0,
+                continued_transient: 100.0,
+                record: 100.0,
+            },
+            Quality::Publication => Settings {
+                values: 0,
+                transient: 1000.0,
+                continued_transient: 200.0,
+                record: 300.0,
+            },
+        }
+    }
+
+    /// Resolution of the audit's orbit diagrams: coarser than Figure 8 in
+    /// the number of values (21 quick, 201 publication), the same
+    /// transient and recording windows.
+    pub fn audit(quality: Quality) -> Settings {
+        let values = match quality {
+            Quality::Quick => 21,
+            Quality::Publication => 201,
+        };
+        Settings {
+            values,
+            ..windows(quality)
+        }
+    }
+}
+
+/// The audit's own resolutions (its spectra use [`lyapunov`], its orbit
+/// diagrams [`fig8::audit`]).
+pub mod audit {
+    use analysis::LyapunovOptions;
+
+    use super::Quality;
+
+    /// Step of the audit's own integrations.
+    pub const DT: f64 = 0.01;
+
+    /// Length of the long run from the stated initial condition.
+    pub fn long_run_time(quality: Quality) -> f64 {
+        match quality {
+            Quality::Quick => 400.0,
+            Quality::Publication => 3000.0,
+        }
+    }
+
+    /// Resolution of the audit's Figure 7 sweeps: values per panel and
+    /// Lyapunov options. Quick: as `fig7 --quick` (21 values, transient 50,
+    /// averaging 300). Publication: 51 values, transient 500, averaging
+    /// 2000 (coarser than Figure 7's 201 values and 5000, which are for the
+    /// figure's smooth lines; the claims are about ranges and trends).
+    pub fn sweeps(quality: Quality) -> (usize, LyapunovOptions) {
+        let (n, opts) = super::fig7::sweeps(quality);
+        match quality {
+            Quality::Quick => (n, opts),
+            Quality::Publication => (
+                51,
+                LyapunovOptions {
+                    transient: 500.0,
+                    averaging: 2000.0,
+                    ..opts
+                },
+            ),
+        }
+    }
+}
