@@ -22,10 +22,8 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
+use crate::job::{Job, Produced};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
-#[cfg(test)]
-use crate::registry::Quality;
-use crate::registry::{Job, Produced};
 use crate::settings::fig5::{horizon, DT};
 use crate::text::num;
 
@@ -266,30 +264,16 @@ impl Panels for Portraits<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Output;
-    use crate::registry::Progress;
-    use model::{Params, Variant};
-    use std::sync::atomic::AtomicBool;
+    use crate::job::{Quality, Scratch};
+    use model::Variant;
 
     #[test]
     fn an_early_escape_is_shown_from_t0_and_a_bounded_run_after_the_transient() {
-        let root = std::env::temp_dir().join(format!("fig5-test-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
-        let out = Output::new(&root);
-        let progress = Progress::hidden();
-        let cancel = AtomicBool::new(false);
+        let scratch = Scratch::new("fig5");
+        let root = scratch.out.root();
         let (transient, record, _) = horizon(Quality::Quick);
         for variant in [Variant::Printed, Variant::DoubleWell] {
-            let job = Job {
-                params: Params::default(),
-                variant,
-                variants: &[variant],
-                quality: Quality::Quick,
-                out: &out,
-                progress: &progress,
-                ledger: &crate::ledger::Ledger::default(),
-                cancel: &cancel,
-            };
+            let job = scratch.job(variant);
             let made = run(&job).unwrap();
             assert_eq!(made.files.len(), 3);
             let csv = std::fs::read_to_string(root.join(variant.name()).join("fig5.csv")).unwrap();

@@ -29,8 +29,8 @@ use plotters::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
+use crate::job::{Job, Produced};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
-use crate::registry::{Job, Produced};
 use crate::settings::fig6::{horizon, DT};
 use crate::text::num;
 

@@ -34,10 +34,8 @@ use rayon::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
+use crate::job::{Job, Produced};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
-#[cfg(test)]
-use crate::registry::Quality;
-use crate::registry::{Job, Produced};
 use crate::settings::fig8::{settings, Settings, DT};
 use crate::text::num;
 
@@ -97,7 +95,7 @@ pub fn compute(
     p: Params,
     variant: model::Variant,
     s: Settings,
-    progress: &crate::registry::Progress,
+    progress: &crate::job::Progress,
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Result<Vec<Panel>, FigureError> {
     // validate every swept value before computing anything
@@ -507,27 +505,13 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Output;
-    use crate::registry::Progress;
-    use std::sync::atomic::AtomicBool;
+    use crate::job::{Quality, Scratch};
 
     #[test]
     fn quick_run_writes_summary_points_and_png() {
-        let root = std::env::temp_dir().join(format!("fig8-test-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
-        let out = Output::new(&root);
-        let progress = Progress::hidden();
-        let cancel = AtomicBool::new(false);
-        let job = Job {
-            params: Params::default(),
-            variant: model::Variant::Printed,
-            variants: &[model::Variant::Printed],
-            quality: Quality::Quick,
-            out: &out,
-            progress: &progress,
-            ledger: &crate::ledger::Ledger::default(),
-            cancel: &cancel,
-        };
+        let scratch = Scratch::new("fig8");
+        let root = scratch.out.root();
+        let job = scratch.job(model::Variant::Printed);
         let made = run(&job).unwrap();
         assert_eq!(
             made.files,
@@ -560,7 +544,9 @@ mod tests {
         );
         assert!(points.lines().count() > 100);
         // cancelled: an error, and no further files
-        cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+        scratch
+            .cancel
+            .store(true, std::sync::atomic::Ordering::Relaxed);
         assert!(matches!(run(&job), Err(FigureError::Cancelled)));
         std::fs::remove_dir_all(root).unwrap();
     }

@@ -25,6 +25,7 @@ pub mod fig5_phase_portraits;
 pub mod fig6_sensitivity;
 pub mod fig7_lyapunov_sweeps;
 pub mod fig8_bifurcation;
+mod job;
 pub mod ledger;
 mod output;
 pub mod plot;
@@ -35,5 +36,6 @@ pub mod table_lyapunov;
 pub mod text;
 
 pub use error::FigureError;
+pub use job::{Job, Produced, Progress, Quality, Scope};
 pub use output::{Output, TEMP_PREFIX};
-pub use registry::{figure, FigureSpec, Job, Produced, Progress, Quality, Scope, FIGURES};
+pub use registry::{figure, FigureSpec, FIGURES};

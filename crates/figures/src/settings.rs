@@ -5,7 +5,7 @@
 use analysis::{EscapeBound, InitialBasis, LyapunovOptions};
 use model::ESCAPE_RADIUS;
 
-use crate::registry::Quality;
+use crate::job::Quality;
 
 /// The Lyapunov settings of the Lyapunov table (id `lyapunov`), of
 /// Figure 6's λ1 and of the audit's spectra, at a quality.

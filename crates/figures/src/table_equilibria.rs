@@ -20,9 +20,9 @@ use model::{equilibria, FuelSlosh, Params, Variant};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
+use crate::job::{Job, Produced};
 use crate::ledger::{Ledger, LedgerError};
 use crate::plot::params_caption;
-use crate::registry::{Job, Produced};
 use crate::text::{bounded, complex, sig};
 
 /// Registry description.

@@ -24,8 +24,8 @@ use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
+use crate::job::{Job, Produced, Quality};
 use crate::plot;
-use crate::registry::{Job, Produced, Quality};
 use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 
 /// Registry description.

@@ -6,8 +6,8 @@ use model::{FuelSlosh, Variant, ESCAPE_RADIUS};
 
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
+use crate::job::Quality;
 use crate::ledger::Claim;
-use crate::registry::Quality;
 use crate::text::sig;
 
 /// Time discarded before statistics of the long run.
