@@ -17,14 +17,15 @@
 //! [`value_pm`].
 
 use analysis::{
-    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, sweep, LyapunovOptions,
-    LyapunovOutcome, LyapunovSpectrum, SweepControl,
+    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, LyapunovOptions, LyapunovOutcome,
+    SweepControl,
 };
 use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Quality};
+use crate::kaplan_yorke::kaplan_yorke_with_uncertainty;
 use crate::plot;
 use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 
@@ -82,21 +83,6 @@ pub fn compute(
             })
         })
         .collect()
-}
-
-/// Kaplan–Yorke dimension of the mean spectrum, and the standard error of
-/// the dimensions of the batch spectra.
-pub fn kaplan_yorke_with_uncertainty<const N: usize>(s: &LyapunovSpectrum<N>) -> (f64, f64) {
-    let d = kaplan_yorke_dimension(&s.exponents).unwrap_or(0.0);
-    let per: Vec<f64> = s
-        .batch_means
-        .iter()
-        .map(|b| kaplan_yorke_dimension(b).unwrap_or(0.0))
-        .collect();
-    let n = per.len() as f64;
-    let mean = per.iter().sum::<f64>() / n;
-    let var = per.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    (d, (var / n).sqrt())
 }
 
 fn outcome_text(o: &LyapunovOutcome<4>) -> String {

@@ -8,7 +8,8 @@ use model::{FuelSlosh, Params, Variant};
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
-use crate::table_equilibria::{match_distance, VariantEquilibria};
+use crate::matching::match_distance;
+use crate::table_equilibria::VariantEquilibria;
 use crate::text::{complex, sig};
 
 fn ledger_err(e: crate::ledger::LedgerError) -> FigureError {

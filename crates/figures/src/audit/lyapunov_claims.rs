@@ -17,8 +17,8 @@ use model::{FuelSlosh, Variant};
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{PanelResult, Point};
+use crate::kaplan_yorke::kaplan_yorke_with_uncertainty;
 use crate::ledger::Claim;
-use crate::table_lyapunov::kaplan_yorke_with_uncertainty;
 use crate::text::sig;
 use crate::text::value_pm;
 
