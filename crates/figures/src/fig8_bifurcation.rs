@@ -34,11 +34,23 @@ use rayon::prelude::*;
 
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::plot::{self, num, DrawResult, Drawing, ESCAPE_COLOR, FONT, PALETTE};
-use crate::registry::{Job, Produced, Quality};
+use crate::job::{Job, Produced};
+use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
+use crate::settings::fig8::{settings, Settings, DT};
+use crate::text::num;
 
 /// Registry description.
 pub const REPRODUCES: &str = "Figure 8: bifurcation diagrams, maxima of θ versus F, ω, Kc, cs (fresh starts and forward/backward continuation)";
+
+/// Title, size and panel grid of the page.
+const LAYOUT: Layout = Layout::new(
+    "Figure 8 — bifurcation diagrams: local maxima of θ",
+    (2000, 1800),
+    (2, 2),
+);
+
+/// The frame of the four panels.
+const FRAME: Frame = Frame::new(10, Some(24), (48, 72), 240, (15, 17));
 
 /// The swept parameters: JSON name and range.
 pub const PANELS: [(&str, f64, f64); 4] = [
@@ -47,40 +59,6 @@ pub const PANELS: [(&str, f64, f64); 4] = [
     ("k_c", 0.0, 1.5),
     ("c_s", 0.0, 0.3),
 ];
-
-/// Largest RK4 step; the step used is `T/⌈T/DT⌉` for the forcing period T.
-pub const DT: f64 = 0.01;
-
-/// Resolution of one run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
-    /// Parameter values per panel.
-    pub values: usize,
-    /// Transient of a value started from the initial condition (s).
-    pub transient: f64,
-    /// Transient of a value continued from the previous value's end state.
-    pub continued_transient: f64,
-    /// Recording window (s).
-    pub record: f64,
-}
-
-/// The settings of a quality.
-pub fn settings(quality: Quality) -> Settings {
-    match quality {
-        Quality::Quick => Settings {
-            values: 80,
-            transient: 300.0,
-            continued_transient: 100.0,
-            record: 100.0,
-        },
-        Quality::Publication => Settings {
-            values: 1000,
-            transient: 1000.0,
-            continued_transient: 200.0,
-            record: 300.0,
-        },
-    }
-}
 
 /// One panel's three sweeps, in [`StartPolicy::ALL`] order.
 #[derive(Debug, Clone)]
@@ -117,7 +95,7 @@ pub fn compute(
     p: Params,
     variant: model::Variant,
     s: Settings,
-    progress: &crate::registry::Progress,
+    progress: &crate::job::Progress,
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Result<Vec<Panel>, FigureError> {
     // validate every swept value before computing anything
@@ -220,9 +198,8 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         .and_then(|pn| pn.sweeps.first())
         .and_then(|sw| sw.first())
         .map(|o| o.grid.h);
-    let spec = variant.spec();
     let caption = vec![
-        format!("variant `{}`: {}", spec.name, spec.summary),
+        plot::variant_line(variant),
         format!(
             "{};  each panel sweeps one parameter, the others as listed",
             plot::params_caption(&p)
@@ -248,10 +225,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
             num(orbit_defaults.period_tol, 3)
         ),
     ];
-    let drawing = Diagram {
-        panels: &panels,
-        caption,
-    };
+    let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels: &panels });
     files.push(plot::render_png(
         job.out,
         &job.variant_file("fig8.png"),
@@ -391,25 +365,13 @@ const SWEEP_COLORS: [RGBColor; 3] = [RGBColor(90, 90, 90), PALETTE[0], PALETTE[1
 
 struct Diagram<'a> {
     panels: &'a [Panel],
-    caption: Vec<String>,
 }
 
-impl Drawing for Diagram<'_> {
-    fn size(&self) -> (u32, u32) {
-        (2000, 1800)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+impl Panels for Diagram<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let body = plot::draw_caption(
-            root,
-            "Figure 8 — bifurcation diagrams: local maxima of θ",
-            &self.caption,
-        )?;
-        let areas = body.split_evenly((2, 2));
         for (k, (pn, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
             draw_panel(pn, k, area)?;
         }
@@ -457,28 +419,14 @@ where
     let strip = if escaped_any { 0.14 * span } else { 0.0 };
     let y_lo = lo - strip;
     let row_y = |r: usize| lo - strip * (r as f64 + 0.5) / 3.0;
-    let mut chart = ChartBuilder::on(&plot_area)
-        .margin(10)
-        .margin_right(24)
-        .x_label_area_size(48)
-        .y_label_area_size(72)
-        .build_cartesian_2d(x_lo..x_hi, y_lo..hi)?;
-    chart
-        .configure_mesh()
-        .x_label_formatter(&|v| plot::tick(*v))
-        .y_label_formatter(&|v| {
-            if *v < lo {
-                String::new()
-            } else {
-                plot::tick(*v)
-            }
-        })
-        .light_line_style(RGBColor(240, 240, 240))
-        .x_desc(format!("{symbol} ({unit})"))
-        .y_desc("θ at local maxima (rad)")
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 17))
-        .draw()?;
+    let axes = Axes::new(
+        (x_lo, x_hi),
+        (y_lo, hi),
+        format!("{symbol} ({unit})"),
+        "θ at local maxima (rad)",
+    )
+    .y_ticks_from(lo);
+    let mut chart = plot::chart(&plot_area, &FRAME, &axes)?;
 
     let names = [
         "fresh start",
@@ -550,40 +498,20 @@ where
             (FONT, 18).into_font(),
         )))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT, 14))
-        .draw()?;
+    plot::legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
     Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Output;
-    use crate::registry::Progress;
-    use std::sync::atomic::AtomicBool;
+    use crate::job::{Quality, Scratch};
 
     #[test]
     fn quick_run_writes_summary_points_and_png() {
-        let root = std::env::temp_dir().join(format!("fig8-test-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
-        let out = Output::new(&root);
-        let progress = Progress::hidden();
-        let cancel = AtomicBool::new(false);
-        let job = Job {
-            params: Params::default(),
-            variant: model::Variant::Printed,
-            variants: &[model::Variant::Printed],
-            quality: Quality::Quick,
-            out: &out,
-            progress: &progress,
-            ledger: &crate::ledger::Ledger::default(),
-            cancel: &cancel,
-        };
+        let scratch = Scratch::new("fig8");
+        let root = scratch.out.root();
+        let job = scratch.job(model::Variant::Printed);
         let made = run(&job).unwrap();
         assert_eq!(
             made.files,
@@ -616,7 +544,9 @@ mod tests {
         );
         assert!(points.lines().count() > 100);
         // cancelled: an error, and no further files
-        cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+        scratch
+            .cancel
+            .store(true, std::sync::atomic::Ordering::Relaxed);
         assert!(matches!(run(&job), Err(FigureError::Cancelled)));
         std::fs::remove_dir_all(root).unwrap();
     }

@@ -17,46 +17,20 @@
 //! [`value_pm`].
 
 use analysis::{
-    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, sweep, EscapeBound,
-    InitialBasis, LyapunovOptions, LyapunovOutcome, LyapunovSpectrum, SweepControl,
+    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, LyapunovOptions, LyapunovOutcome,
+    SweepControl,
 };
 use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
-use crate::plot::{self, num};
-use crate::registry::{Job, Produced, Quality};
+use crate::job::{Job, Produced, Quality};
+use crate::kaplan_yorke::kaplan_yorke_with_uncertainty;
+use crate::plot;
+use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 
 /// Registry description.
 pub const REPRODUCES: &str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
-
-/// Values are never shown with more decimals than this (an uncertainty
-/// below `0.5e-6` is shown as `<1e-6`).
-pub const MAX_DECIMALS: usize = 6;
-
-/// The Lyapunov settings of the table (and of Fig. 6's λ1) at a quality.
-///
-/// Both: RK4 `h = 0.01`, re-orthonormalisation every `Δt = 0.1`, 10
-/// batches, random orthonormal initial basis (seed 1), escape at
-/// `|x| > ESCAPE_RADIUS`. Quick: transient 200, averaging 2000 time units.
-/// Publication: transient 1000, averaging 50 000.
-pub fn options(quality: Quality) -> LyapunovOptions {
-    let (transient, averaging) = match quality {
-        Quality::Quick => (200.0, 2000.0),
-        Quality::Publication => (1000.0, 50_000.0),
-    };
-    LyapunovOptions {
-        dt: 0.01,
-        reorth_interval: 0.1,
-        transient,
-        averaging,
-        k: None,
-        basis: InitialBasis::Random { seed: 1 },
-        batches: 10,
-        history_points: 100,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-    }
-}
 
 /// The two spectra of one variant.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,70 +83,6 @@ pub fn compute(
             })
         })
         .collect()
-}
-
-/// Decimal places supported by an uncertainty: those of its first
-/// significant figure (after rounding it to one figure), at most
-/// [`MAX_DECIMALS`].
-pub fn decimals_for(uncertainty: f64) -> usize {
-    if !(uncertainty.is_finite() && uncertainty > 0.0) {
-        return MAX_DECIMALS;
-    }
-    let mut e = uncertainty.log10().floor() as i32;
-    if (uncertainty / 10f64.powi(e)).round() >= 10.0 {
-        e += 1;
-    }
-    (-e).clamp(0, MAX_DECIMALS as i32) as usize
-}
-
-/// `value` rounded to `decimals`, with `-0.000…` written `0.000…` (the sign
-/// of a value that rounds to zero is noise).
-pub fn fixed(value: f64, decimals: usize) -> String {
-    let s = format!("{value:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
-    }
-}
-
-/// `value ± uncertainty`, both to the decimal place of the uncertainty's
-/// first significant figure: `value_pm(0.15981, 0.0023) = "0.160 ± 0.002"`.
-/// An uncertainty below half a unit of the last of [`MAX_DECIMALS`]
-/// decimals is written `<1e-6`.
-pub fn value_pm(value: f64, uncertainty: f64) -> String {
-    let d = decimals_for(uncertainty);
-    let u = fixed(uncertainty, d);
-    if u.chars().all(|c| c == '0' || c == '.') {
-        format!("{} ± <1e-{MAX_DECIMALS}", fixed(value, d))
-    } else {
-        format!("{} ± {u}", fixed(value, d))
-    }
-}
-
-/// An order-of-magnitude bound `< 1eN` for a small accuracy check, stable
-/// under rounding noise (`0` only if exactly zero).
-pub fn magnitude_bound(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else {
-        format!("< 1e{}", x.abs().log10().ceil() as i32)
-    }
-}
-
-/// Kaplan–Yorke dimension of the mean spectrum, and the standard error of
-/// the dimensions of the batch spectra.
-pub fn kaplan_yorke_with_uncertainty<const N: usize>(s: &LyapunovSpectrum<N>) -> (f64, f64) {
-    let d = kaplan_yorke_dimension(&s.exponents).unwrap_or(0.0);
-    let per: Vec<f64> = s
-        .batch_means
-        .iter()
-        .map(|b| kaplan_yorke_dimension(b).unwrap_or(0.0))
-        .collect();
-    let n = per.len() as f64;
-    let mean = per.iter().sum::<f64>() / n;
-    let var = per.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    (d, (var / n).sqrt())
 }
 
 fn outcome_text(o: &LyapunovOutcome<4>) -> String {
@@ -376,7 +286,7 @@ pub fn render_json(
 /// [`FigureError::Cancelled`] on Ctrl-C (nothing written), file errors
 /// naming the file.
 pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let opts = options(job.quality);
+    let opts = crate::settings::lyapunov(job.quality);
     let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
     let tick = || bar.inc(1);
     let ctl = SweepControl {
@@ -408,22 +318,4 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         summary.insert(r.variant.name().into(), v);
     }
     Ok(Produced { files, summary })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn values_are_rounded_to_their_uncertainty() {
-        assert_eq!(value_pm(0.15981, 0.0023), "0.160 ± 0.002");
-        assert_eq!(value_pm(0.15981, 0.0096), "0.16 ± 0.01"); // 0.0096 rounds to 0.01
-        assert_eq!(value_pm(-14.5707, 0.48), "-14.6 ± 0.5");
-        assert_eq!(value_pm(123.4, 12.0), "123 ± 12");
-        assert_eq!(value_pm(-0.00002, 0.0004), "0.0000 ± 0.0004");
-        assert_eq!(value_pm(-0.0204, 1e-9), "-0.020400 ± <1e-6");
-        assert_eq!(decimals_for(0.0), MAX_DECIMALS);
-        assert_eq!(magnitude_bound(3.3e-10), "< 1e-9");
-        assert_eq!(magnitude_bound(-2e-4), "< 1e-3");
-    }
 }
