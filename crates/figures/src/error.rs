@@ -82,8 +82,19 @@ impl std::error::Error for FigureError {
     }
 }
 
+impl From<analysis::Cancelled> for FigureError {
+    fn from(_: analysis::Cancelled) -> Self {
+        FigureError::Cancelled
+    }
+}
+
 impl From<analysis::AnalysisError> for FigureError {
+    /// A cancellation stays a cancellation (the one the xtask reports as
+    /// such); any other analysis error is wrapped.
     fn from(e: analysis::AnalysisError) -> Self {
+        if e.is_cancelled() {
+            return FigureError::Cancelled;
+        }
         FigureError::Analysis(e)
     }
 }

@@ -54,10 +54,11 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     let (t_end, every) = horizon(job.quality);
     let opts = Rk4Options {
         dt: DT,
-        sample_every: every,
+        duration: t_end,
+        sample_dt: every as f64 * DT,
         escape: EscapeBound::new(ESCAPE_RADIUS),
     };
-    let traj = rk4(&sys, 0.0, p.initial_state(), t_end, &opts)?;
+    let traj = rk4(&sys, 0.0, job.initial.to_array(), &opts)?;
 
     let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
     for (t, x) in traj.t.iter().zip(&traj.x) {
@@ -72,7 +73,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         plot::params_caption(&p),
         format!(
             "{};  classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s",
-            plot::initial_caption(&p.initial_state()),
+            plot::initial_caption(&job.initial.to_array()),
             num(DT * every as f64, 3)
         ),
     ];

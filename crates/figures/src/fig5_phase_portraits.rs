@@ -62,10 +62,11 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     let t_end = transient + record;
     let opts = Rk4Options {
         dt: DT,
-        sample_every: 1,
+        duration: t_end,
+        sample_dt: DT,
         escape: EscapeBound::new(ESCAPE_RADIUS),
     };
-    let traj = rk4(&sys, 0.0, p.initial_state(), t_end, &opts)?;
+    let traj = rk4(&sys, 0.0, job.initial.to_array(), &opts)?;
     job.check_cancelled()?;
     let escape = traj.outcome.escape().copied();
     // escaped during the transient: nothing after it to show, so show all
@@ -96,7 +97,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         .iter()
         .map(|e| {
             let c: Vec<String> = e.x.iter().map(|v| num(*v, 4)).collect();
-            format!("{} = ({})", e.label, c.join(", "))
+            format!("{} = ({})", e.name, c.join(", "))
         })
         .collect();
     let mut caption = vec![
@@ -104,7 +105,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         plot::params_caption(&p),
         format!(
             "{};  classical RK4, h = {DT} s, plotted every {} s",
-            plot::initial_caption(&p.initial_state()),
+            plot::initial_caption(&job.initial.to_array()),
             num(DT * every as f64, 3)
         ),
         format!(
@@ -216,7 +217,7 @@ impl Panels for Portraits<'_> {
             let mut marks: Vec<((f64, f64), Vec<String>)> = Vec::new();
             for e in self.equilibria {
                 let (x, y) = (e.x[i], e.x[j]);
-                let label = e.label.replace('-', "−");
+                let label = e.name.label().replace('-', "−");
                 match marks
                     .iter_mut()
                     .find(|(p, _)| (p.0 - x).abs() < 1e-12 && (p.1 - y).abs() < 1e-12)

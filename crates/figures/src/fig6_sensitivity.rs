@@ -111,13 +111,14 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     let (t_end, every) = horizon(job.quality);
     let opts = Rk4Options {
         dt: DT,
-        sample_every: every,
+        duration: t_end,
+        sample_dt: every as f64 * DT,
         escape: EscapeBound::new(ESCAPE_RADIUS),
     };
     let x2 = [X1[0] + DELTA, X1[1], X1[2], X1[3]];
     let (a, b) = rayon::join(
-        || rk4(&sys, 0.0, X1, t_end, &opts),
-        || rk4(&sys, 0.0, x2, t_end, &opts),
+        || rk4(&sys, 0.0, X1, &opts),
+        || rk4(&sys, 0.0, x2, &opts),
     );
     let (a, b) = (a?, b?);
     job.check_cancelled()?;

@@ -21,7 +21,7 @@
 //! anything is written, with a progress bar.
 
 use analysis::{
-    linspace, lyapunov_spectrum, sweep, LyapunovOptions, LyapunovOutcome, SweepControl,
+    linspace, lyapunov_spectrum, sweep, LyapunovOptions, LyapunovOutcome, Control,
 };
 use model::{FuelSlosh, Params};
 use plotters::coord::Shift;
@@ -135,10 +135,11 @@ pub struct PanelResult {
 /// [`FigureError::Cancelled`], or analysis errors for bad options.
 pub fn compute(
     params: &Params,
+    x0: [f64; 4],
     variant: model::Variant,
     n: usize,
     opts: &LyapunovOptions,
-    ctl: &SweepControl<'_>,
+    ctl: &Control<'_>,
 ) -> Result<Vec<PanelResult>, FigureError> {
     let per_panel: Vec<Vec<f64>> = PANELS
         .iter()
@@ -152,7 +153,6 @@ pub fn compute(
         }
     }
     let flat: Vec<f64> = per_panel.iter().flatten().copied().collect();
-    let x0 = params.initial_state();
     let runs = sweep(
         &flat,
         |i, _| lyapunov_spectrum(&systems[i], 0.0, x0, opts),
@@ -237,11 +237,11 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         &format!("fig7 {}", job.variant.name()),
     );
     let tick = || bar.inc(1);
-    let ctl = SweepControl {
+    let ctl = Control {
         cancel: Some(job.cancel),
         on_progress: Some(&tick),
     };
-    let panels = compute(&job.params, job.variant, n, &opts, &ctl)?;
+    let panels = compute(&job.params, job.initial.to_array(), job.variant, n, &opts, &ctl)?;
     bar.finish_and_clear();
     job.check_cancelled()?;
 
@@ -262,7 +262,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         format!(
             "{} values per panel, each from {} (fresh start); Benettin/QR: RK4 h = {}, re-orthonormalised every {} s, transient {} s, averaged over {} s",
             n,
-            plot::initial_caption(&job.params.initial_state()),
+            plot::initial_caption(&job.initial.to_array()),
             num(opts.dt, 4),
             num(opts.reorth_interval, 4),
             num(opts.transient, 6),

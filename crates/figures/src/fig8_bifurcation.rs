@@ -24,10 +24,10 @@ use std::collections::BTreeMap;
 use std::io::Write;
 
 use analysis::{
-    bifurcation, linspace, BifurcationError, BifurcationOptions, EscapeBound, Orbit, OrbitLabel,
-    OrbitOptions, StartPolicy, SweepControl,
+    linspace, orbit_diagram, AnalysisError, Cancelled, Control, EscapeBound, Orbit,
+    OrbitDiagramOptions, OrbitLabel, OrbitOptions, StartPolicy,
 };
-use model::{FuelSlosh, Params, ESCAPE_RADIUS};
+use model::{FuelSlosh, InitialState, Inputs, Params, ESCAPE_RADIUS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -71,15 +71,6 @@ pub struct Panel {
     pub sweeps: Vec<Vec<Orbit<4>>>,
 }
 
-fn sweep_error(e: BifurcationError) -> FigureError {
-    match e {
-        BifurcationError::Cancelled => FigureError::Cancelled,
-        BifurcationError::Options(a) | BifurcationError::AtValue { error: a, .. } => {
-            FigureError::Analysis(a)
-        }
-    }
-}
-
 fn symbol_unit(name: &str) -> (&'static str, &'static str) {
     model::field(name).map_or(("?", ""), |f| (f.symbol, f.unit))
 }
@@ -93,6 +84,7 @@ fn symbol_unit(name: &str) -> (&'static str, &'static str) {
 /// one invalid), or cancellation.
 pub fn compute(
     p: Params,
+    x0: [f64; 4],
     variant: model::Variant,
     s: Settings,
     progress: &crate::job::Progress,
@@ -110,7 +102,7 @@ pub fn compute(
         })?;
         axes.push((name, field, values));
     }
-    let opts = |start| BifurcationOptions {
+    let opts = |start| OrbitDiagramOptions {
         orbit: OrbitOptions {
             component: 0,
             dt: DT,
@@ -122,14 +114,13 @@ pub fn compute(
         start,
         continued_transient: Some(s.continued_transient),
     };
-    let x0 = p.initial_state();
 
     let bar = progress.bar(
         (PANELS.len() * StartPolicy::ALL.len() * s.values) as u64,
         &format!("fig8 {}", variant.name()),
     );
     let tick = || bar.inc(1);
-    let ctl = SweepControl {
+    let ctl = Control {
         cancel: Some(cancel),
         on_progress: Some(&tick),
     };
@@ -139,17 +130,20 @@ pub fn compute(
     let tasks: Vec<(usize, StartPolicy)> = (0..axes.len())
         .flat_map(|i| StartPolicy::ALL.map(|st| (i, st)))
         .collect();
-    let results: Vec<Result<Vec<Orbit<4>>, BifurcationError>> = tasks
+    let results: Vec<Result<Vec<Orbit<4>>, AnalysisError>> = tasks
         .par_iter()
         .map(|&(i, start)| {
             let (_, field, values) = &axes[i];
             let set = field.set;
             let make = |v: f64| {
-                let mut q: Params = p;
+                let mut q = Inputs {
+                    params: p,
+                    initial: InitialState::PAPER,
+                };
                 set(&mut q, v);
-                FuelSlosh::new(&q, variant)
+                FuelSlosh::new(&q.params, variant)
             };
-            bifurcation(values, make, x0, &opts(start), &ctl)
+            orbit_diagram(values, make, 0.0, x0, &opts(start), &ctl)
         })
         .collect();
     bar.finish_and_clear();
@@ -161,8 +155,8 @@ pub fn compute(
             .map(|_| {
                 results
                     .next()
-                    .unwrap_or(Err(BifurcationError::Cancelled))
-                    .map_err(sweep_error)
+                    .unwrap_or(Err(AnalysisError::Cancelled(Cancelled)))
+                    .map_err(FigureError::from)
             })
             .collect::<Result<Vec<_>, _>>()?;
         panels.push(Panel {
@@ -181,9 +175,9 @@ pub fn compute(
 /// one invalid), cancellation, file and plotting errors, naming the file.
 pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     let s = settings(job.quality);
-    let panels = compute(job.params, job.variant, s, job.progress, job.cancel)?;
+    let x0 = job.initial.to_array();
+    let panels = compute(job.params, x0, job.variant, s, job.progress, job.cancel)?;
     let (p, variant) = (job.params, job.variant);
-    let x0 = p.initial_state();
     let orbit_defaults = OrbitOptions::default();
     job.check_cancelled()?;
 
@@ -310,10 +304,7 @@ fn summary_csv(panels: &[Panel]) -> String {
         for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
             for (v, o) in pn.values.iter().zip(sw) {
                 let range = o.maxima_range();
-                let escape = match o.label {
-                    OrbitLabel::Escaped { t } => Some(t),
-                    _ => None,
-                };
+                let escape = o.escape_time();
                 csv.row_cells(&[
                     pn.name.to_string(),
                     v.to_string(),

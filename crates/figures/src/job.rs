@@ -5,7 +5,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-use model::{Params, Variant};
+use model::{Params, Variant, InitialState};
 
 use crate::error::FigureError;
 use crate::output::Output;
@@ -94,6 +94,8 @@ impl Progress {
 pub struct Job<'a> {
     /// Parameters (Table 1 unless overridden by `--params`).
     pub params: Params,
+    /// The initial condition (the paper's unless overridden by `--params`).
+    pub initial: InitialState,
     /// The variant, for [`Scope::PerVariant`] entries.
     pub variant: Variant,
     /// Every selected variant (for [`Scope::AllVariants`] entries).
@@ -113,6 +115,15 @@ pub struct Job<'a> {
 }
 
 impl Job<'_> {
+    /// The parameters and the initial condition together, as a parameter
+    /// file states them (and as tables record them).
+    pub fn inputs(&self) -> model::Inputs {
+        model::Inputs {
+            params: self.params,
+            initial: self.initial,
+        }
+    }
+
     /// [`FigureError::Cancelled`] once Ctrl-C was pressed.
     ///
     /// # Errors
@@ -175,6 +186,7 @@ impl Scratch {
     pub fn job(&self, variant: Variant) -> Job<'_> {
         Job {
             params: Params::default(),
+            initial: InitialState::PAPER,
             variant,
             variants: &self.variants,
             quality: Quality::Quick,

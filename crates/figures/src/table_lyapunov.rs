@@ -18,14 +18,14 @@
 
 use analysis::{
     lyapunov_spectrum, lyapunov_spectrum_extended, sweep, LyapunovOptions, LyapunovOutcome,
-    SweepControl,
+    Control,
 };
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Quality};
-use crate::kaplan_yorke::kaplan_yorke_with_uncertainty;
+use analysis::kaplan_yorke_with_uncertainty;
 use crate::plot;
 use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 
@@ -52,19 +52,23 @@ pub struct VariantSpectra {
 /// invalid options.
 pub fn compute(
     params: &Params,
+    x0: [f64; 4],
     opts: &LyapunovOptions,
-    ctl: &SweepControl<'_>,
+    ctl: &Control<'_>,
 ) -> Result<Vec<VariantSpectra>, FigureError> {
-    let jobs: Vec<f64> = (0..2 * Variant::ALL.len()).map(|i| i as f64).collect();
-    let x0 = params.initial_state();
+    // (variant, extended?): the forced and the extended spectrum of each
+    let jobs: Vec<(Variant, bool)> = Variant::ALL
+        .iter()
+        .flat_map(|&v| [(v, false), (v, true)])
+        .collect();
     let runs = sweep(
         &jobs,
-        |i, _| {
-            let sys = FuelSlosh::new(params, Variant::ALL[i / 2]);
-            if i % 2 == 0 {
-                lyapunov_spectrum(&sys, 0.0, x0, opts)
-            } else {
+        |_, (variant, extended)| {
+            let sys = FuelSlosh::new(params, variant);
+            if extended {
                 lyapunov_spectrum_extended::<_, 4, 5>(&sys, 0.0, x0, opts)
+            } else {
+                lyapunov_spectrum(&sys, 0.0, x0, opts)
             }
         },
         ctl,
@@ -127,7 +131,7 @@ fn spectrum_cells(o: &LyapunovOutcome<4>, n: usize) -> Vec<String> {
 
 /// The table as Markdown.
 pub fn render_markdown(
-    params: &Params,
+    inputs: &Inputs,
     quality: Quality,
     opts: &LyapunovOptions,
     rows: &[VariantSpectra],
@@ -141,11 +145,11 @@ pub fn render_markdown(
     ));
     md.push_str(&format!(
         "* Parameters: {}.\n",
-        plot::params_caption(params)
+        plot::params_caption(&inputs.params)
     ));
     md.push_str(&format!(
         "* Initial condition: {} (the condition stated after Table 1).\n",
-        plot::initial_caption(&params.initial_state())
+        plot::initial_caption(&inputs.initial.to_array())
     ));
     md.push_str(&format!(
         "* Method: Benettin et al. (1980) / Geist et al. (1990): state and tangent vectors by \
@@ -251,7 +255,7 @@ fn spectrum_json(o: &LyapunovOutcome<4>) -> Value {
 
 /// The table as JSON (full precision).
 pub fn render_json(
-    params: &Params,
+    inputs: &Inputs,
     quality: Quality,
     opts: &LyapunovOptions,
     rows: &[VariantSpectra],
@@ -259,8 +263,8 @@ pub fn render_json(
     json!({
         "table": "lyapunov",
         "quality": quality,
-        "parameters": params,
-        "initial_condition": params.initial_state(),
+        "parameters": inputs,
+        "initial_condition": inputs.initial.to_array(),
         "settings": {
             "method": "Benettin et al. 1980 / Geist et al. 1990; RK4; modified Gram-Schmidt",
             "dt": opts.dt,
@@ -289,15 +293,16 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
     let opts = crate::settings::lyapunov(job.quality);
     let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
     let tick = || bar.inc(1);
-    let ctl = SweepControl {
+    let ctl = Control {
         cancel: Some(job.cancel),
         on_progress: Some(&tick),
     };
-    let rows = compute(&job.params, &opts, &ctl)?;
+    let rows = compute(&job.params, job.initial.to_array(), &opts, &ctl)?;
     bar.finish_and_clear();
     job.check_cancelled()?;
-    let md = render_markdown(&job.params, job.quality, &opts, &rows);
-    let js = render_json(&job.params, job.quality, &opts, &rows);
+    let inputs = job.inputs();
+    let md = render_markdown(&inputs, job.quality, &opts, &rows);
+    let js = render_json(&inputs, job.quality, &opts, &rows);
     let files = vec![
         job.out.write("tables/lyapunov.md", md.as_bytes())?,
         job.out.write(

@@ -383,6 +383,14 @@ impl Inputs {
         initial: InitialState::PAPER,
     };
 
+    /// The same with the forcing removed (F = 0; see [`Params::unforced`]).
+    pub fn unforced(&self) -> Inputs {
+        Inputs {
+            params: self.params.unforced(),
+            initial: self.initial,
+        }
+    }
+
     /// Parse a JSON object whose keys override the fields of `self`, then
     /// [`validate`](Inputs::validate). Keys not named keep their values, so
     /// `Inputs::PAPER.override_json(r#"{"beta": 0.8}"#)` is Table 1 with

@@ -5,9 +5,9 @@ use std::sync::OnceLock;
 
 use analysis::{
     lyapunov_spectrum, orbit, rk4, sweep, EscapeBound, LyapunovOptions, LyapunovOutcome, Orbit,
-    OrbitOptions, Rk4Options, SweepControl, Trajectory,
+    OrbitOptions, Rk4Options, Control, Trajectory,
 };
-use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
@@ -22,6 +22,8 @@ use crate::table_lyapunov::{self, VariantSpectra};
 pub struct Context<'a> {
     /// Parameters (Table 1 unless overridden).
     pub params: Params,
+    /// The stated initial condition (unless overridden).
+    pub initial: InitialState,
     /// The claims.
     pub ledger: &'a Ledger,
     /// Resolution of statistical computations.
@@ -51,14 +53,15 @@ impl std::fmt::Debug for Context<'_> {
 impl<'a> Context<'a> {
     /// A context with an empty cache.
     pub fn new(
-        params: Params,
+        inputs: Inputs,
         ledger: &'a Ledger,
         quality: Quality,
         progress: &'a Progress,
         cancel: &'a AtomicBool,
     ) -> Self {
         Self {
-            params,
+            params: inputs.params,
+            initial: inputs.initial,
             ledger,
             quality,
             progress,
@@ -121,16 +124,11 @@ impl<'a> Context<'a> {
             let sys = FuelSlosh::new(&self.params, v);
             let opts = Rk4Options {
                 dt: settings::audit::DT,
-                sample_every: 5,
+                duration: self.long_run_time(),
+                sample_dt: 5.0 * settings::audit::DT,
                 escape: EscapeBound::new(ESCAPE_RADIUS),
             };
-            rk4(
-                &sys,
-                0.0,
-                self.params.initial_state(),
-                self.long_run_time(),
-                &opts,
-            )
+            rk4(&sys, 0.0, self.initial.to_array(), &opts)
             .expect("valid fixed options")
         })
     }
@@ -156,6 +154,7 @@ impl<'a> Context<'a> {
         self.cached(&self.bifurcations[Self::slot(v)], "Figure 8 sweeps", || {
             fig8::compute(
                 self.params,
+                self.initial.to_array(),
                 v,
                 self.bifurcation_settings(),
                 self.progress,
@@ -183,8 +182,8 @@ impl<'a> Context<'a> {
         }
     }
 
-    fn control<'s>(&'s self, tick: &'s (dyn Fn() + Sync)) -> SweepControl<'s> {
-        SweepControl {
+    fn control<'s>(&'s self, tick: &'s (dyn Fn() + Sync)) -> Control<'s> {
+        Control {
             cancel: Some(self.cancel),
             on_progress: Some(tick),
         }
@@ -210,6 +209,7 @@ impl<'a> Context<'a> {
             let tick = || bar.inc(1);
             let r = table_lyapunov::compute(
                 &self.params,
+                self.initial.to_array(),
                 &self.spectrum_options(),
                 &self.control(&tick),
             );
@@ -234,7 +234,8 @@ impl<'a> Context<'a> {
         self.orbits[Self::slot(v)].get_or_init(|| {
             orbit(
                 &FuelSlosh::new(&self.params, v),
-                self.params.initial_state(),
+                0.0,
+                self.initial.to_array(),
                 &self.orbit_options(),
             )
             .expect("valid fixed options")
@@ -274,7 +275,7 @@ impl<'a> Context<'a> {
                     &format!("audit: fig7 {}", v.name()),
                 );
                 let tick = || bar.inc(1);
-                let r = fig7::compute(&self.params, v, n, &opts, &self.control(&tick));
+                let r = fig7::compute(&self.params, self.initial.to_array(), v, n, &opts, &self.control(&tick));
                 bar.finish_and_clear();
                 r
             },
@@ -294,7 +295,7 @@ impl<'a> Context<'a> {
             .ledger
             .vector::<4>("ic.fig6_vs_stated")
             .map_err(FigureError::Ledger)?;
-        let x0 = self.params.initial_state();
+        let x0 = self.initial.to_array();
         Ok(vec![fig6, x0.map(|c| -c), [0.5, 0.0, -0.1, 0.0]])
     }
 
@@ -314,20 +315,16 @@ impl<'a> Context<'a> {
             "spectra from other initial conditions",
             || {
                 let n = starts.len();
-                let jobs: Vec<f64> = (0..Variant::ALL.len() * n).map(|i| i as f64).collect();
+                let jobs: Vec<(Variant, [f64; 4])> = Variant::ALL
+                    .iter()
+                    .flat_map(|&v| starts.iter().map(move |&x0| (v, x0)))
+                    .collect();
                 let bar = self.progress.bar(jobs.len() as u64, "audit: other starts");
                 let tick = || bar.inc(1);
                 let opts = self.spectrum_options();
                 let runs = sweep(
                     &jobs,
-                    |i, _| {
-                        lyapunov_spectrum(
-                            &FuelSlosh::new(&self.params, Variant::ALL[i / n]),
-                            0.0,
-                            starts[i % n],
-                            &opts,
-                        )
-                    },
+                    |_, (v, x0)| lyapunov_spectrum(&FuelSlosh::new(&self.params, v), 0.0, x0, &opts),
                     &self.control(&tick),
                 )
                 .map_err(|_| FigureError::Cancelled)?;

@@ -1,6 +1,7 @@
 //! Evaluators for statements about trajectories: boundedness, switching
 //! between the wells, and the divergence of twin trajectories (Fig. 6).
 
+use analysis::Stepper;
 use analysis::{Outcome, Rk4Options, Rk4Stepper};
 use model::{FuelSlosh, Variant, ESCAPE_RADIUS};
 
@@ -167,8 +168,8 @@ pub fn twin_divergence(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>,
             let mut b = Rk4Stepper::new(&sys, 0.0, [x1[0] + delta, x1[1], x1[2], x1[3]], dt);
             let (mut size, mut d_max, mut t_sep) = (0.0f64, 0.0f64, None);
             for _ in 0..steps {
-                a.step();
-                b.step();
+                a.advance();
+                b.advance();
                 if bound.check(a.state()).is_some() || bound.check(b.state()).is_some() {
                     return Finding::of(
                         v,

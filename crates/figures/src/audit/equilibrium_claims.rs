@@ -1,5 +1,6 @@
 //! Evaluators for the model description and the equilibrium section.
 
+use analysis::Jacobian;
 use analysis::{
     divergence, eigenvalues, find_equilibria, Complex, EquilibriumOptions, Kind, OdeSystem,
 };
@@ -8,7 +9,7 @@ use model::{FuelSlosh, Params, Variant};
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
-use crate::matching::match_distance;
+use analysis::match_distance;
 use crate::table_equilibria::VariantEquilibria;
 use crate::text::{complex, sig};
 
@@ -110,7 +111,7 @@ pub fn fig6_initial_condition(
     claim: &Claim,
 ) -> Result<Vec<Finding>, FigureError> {
     let (fig6, tol) = ctx.ledger.vector::<4>(&claim.id).map_err(ledger_err)?;
-    let stated = model::Params::default().initial_state();
+    let stated = model::InitialState::PAPER.to_array();
     let d = fig6
         .iter()
         .zip(&stated)

@@ -17,7 +17,7 @@ use model::{FuelSlosh, Variant};
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{PanelResult, Point};
-use crate::kaplan_yorke::kaplan_yorke_with_uncertainty;
+use analysis::kaplan_yorke_with_uncertainty;
 use crate::ledger::Claim;
 use crate::text::sig;
 use crate::text::value_pm;
@@ -185,7 +185,7 @@ pub fn sum_reported(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
     let div = analysis::divergence(
         &FuelSlosh::new(&ctx.params, Variant::Printed),
         0.0,
-        &ctx.params.initial_state(),
+        &ctx.initial.to_array(),
     );
     let allowed = 4.0 * tol;
     let ok = (sum - div).abs() <= allowed;

@@ -374,8 +374,9 @@ pub struct ClaimResult {
 pub struct Audit {
     /// Resolution of the statistical computations.
     pub quality: crate::Quality,
-    /// The parameters (Table 1 unless overridden).
-    pub params: model::Params,
+    /// The parameters and initial condition (the paper's unless
+    /// overridden).
+    pub inputs: model::Inputs,
     /// Every claim, in ledger order.
     pub results: Vec<ClaimResult>,
 }
@@ -445,7 +446,10 @@ pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureErro
     bar.finish_and_clear();
     Ok(Audit {
         quality: ctx.quality,
-        params: ctx.params,
+        inputs: model::Inputs {
+            params: ctx.params,
+            initial: ctx.initial,
+        },
         results,
     })
 }

@@ -76,7 +76,7 @@ pub fn to_markdown(a: &Audit) -> String {
          model variant by the workspace's analysis code. Parameters: {}; stated initial condition unless a claim says \
          otherwise.\n\n",
         a.quality.name(),
-        params_caption(&a.params)
+        params_caption(&a.inputs.params)
     );
     s += "## Summary\n\n";
     s += "| variant | reproduced | not reproduced | inconsistent | not applicable | not checkable |\n|---|---|---|---|---|---|\n";
@@ -180,7 +180,7 @@ pub fn to_markdown(a: &Audit) -> String {
 pub fn to_json(a: &Audit) -> Value {
     json!({
         "quality": a.quality.name(),
-        "parameters": a.params,
+        "parameters": a.inputs,
         "summary": Variant::ALL.iter().map(|&v| json!({
             "variant": v.name(),
             "counts": Verdict::ALL.iter().map(|&d| (d.name().to_string(), json!(a.count(Some(v), d)))).collect::<serde_json::Map<_, _>>(),

@@ -17,10 +17,14 @@ pub fn variant_line(variant: model::Variant) -> String {
 
 /// One caption line listing every Table 1 parameter by its symbol.
 pub fn params_caption(p: &model::Params) -> String {
+    let inputs = model::Inputs {
+        params: *p,
+        ..model::Inputs::PAPER
+    };
     model::FIELDS
         .iter()
-        .filter(|f| !f.name.ends_with('0'))
-        .map(|f| format!("{} = {}", f.symbol, num((f.get)(p), 6)))
+        .filter(|f| f.kind == model::FieldKind::Parameter)
+        .map(|f| format!("{} = {}", f.symbol, num((f.get)(&inputs), 6)))
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -21,6 +21,7 @@ pub use paper_check::{
 };
 pub use render::{equilibria_json, equilibria_markdown, paper_check_json, paper_check_markdown};
 
+use analysis::Jacobian;
 use analysis::{
     classify, divergence, eigenvalues, find_equilibria, Classification, Complex, EigenError,
     EquilibriumOptions, OdeSystem, ZERO_TOL,
@@ -127,7 +128,7 @@ pub fn equilibria_table(params: &Params) -> Result<Vec<VariantEquilibria>, Figur
                     let f = sys.rhs(0.0, &e.x);
                     let (ev, c) = spectrum(&sys.jacobian(0.0, &e.x));
                     EquilibriumRow {
-                        label: e.label,
+                        label: e.name.label(),
                         x: e.x,
                         residual: f.iter().map(|v| v * v).sum::<f64>().sqrt(),
                         newton_distance: found
@@ -171,7 +172,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         )?,
         job.out.write(
             "tables/equilibria.json",
-            pretty(&equilibria_json(&job.params, &table)).as_bytes(),
+            pretty(&equilibria_json(&job.inputs(), &table)).as_bytes(),
         )?,
         job.out.write(
             "tables/paper_equilibrium_check.md",
@@ -179,7 +180,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         )?,
         job.out.write(
             "tables/paper_equilibrium_check.json",
-            pretty(&paper_check_json(&job.params, &check)).as_bytes(),
+            pretty(&paper_check_json(&job.inputs(), &check)).as_bytes(),
         )?,
     ];
     let mut summary = serde_json::Map::new();

@@ -2,13 +2,14 @@
 //! eigenvalues, the uncoupled formulas, the divergence), each evaluated
 //! under every variant.
 
+use analysis::Jacobian;
 use analysis::{divergence, eigenvalues, Classification, Complex, OdeSystem};
-use model::{equilibria, FuelSlosh, Params, Variant};
+use model::{EquilibriumName, equilibria, FuelSlosh, Params, Variant};
 
 use super::{dist, max_abs_diff, spectrum};
 use crate::error::FigureError;
 use crate::ledger::{Ledger, LedgerError};
-use crate::matching::match_distance;
+use analysis::match_distance;
 
 /// A printed point evaluated under one variant.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,7 +138,7 @@ pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, Figur
     // every variant's own E+
     let mut probe: Vec<(String, [f64; 4])> = vec![("printed E+".into(), e_plus)];
     for v in Variant::ALL {
-        if let Some(e) = equilibria(&p, v).points.iter().find(|e| e.label == "E+") {
+        if let Some(e) = equilibria(&p, v).points.iter().find(|e| e.name == EquilibriumName::Plus) {
             probe.push((format!("E+ of {}", v.name()), e.x));
         }
     }
@@ -161,7 +162,7 @@ pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, Figur
             let nearest = eqs
                 .points
                 .iter()
-                .map(|e| (e.label, dist(&e.x, &x)))
+                .map(|e| (e.name.label(), dist(&e.x, &x)))
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .unwrap_or(("O", dist(&[0.0; 4], &x)));
             points.push(PrintedPointRow {
@@ -180,7 +181,7 @@ pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, Figur
                 max_abs_diff: max_abs_diff(&flat(&sys.jacobian(0.0, x)), &flat(&printed_j)),
             });
         }
-        if let Some(e) = eqs.points.iter().find(|e| e.label == "E+") {
+        if let Some(e) = eqs.points.iter().find(|e| e.name == EquilibriumName::Plus) {
             if let (Ok(ev), Some(c)) = spectrum(&sys.jacobian(0.0, &e.x)) {
                 let d = match_distance(&ev, &reported_eigenvalues);
                 eigen_compare.push(EigenCompareRow {

@@ -2,7 +2,7 @@
 //! figures) and JSON (full precision).
 
 use analysis::{Classification, Complex, ZERO_TOL};
-use model::Params;
+use model::{Inputs, Params};
 use serde_json::{json, Value};
 
 use super::{PaperCheck, VariantEquilibria, RESIDUAL_FLOOR, SIG};
@@ -222,9 +222,9 @@ fn class_json(c: &Option<Classification>) -> Value {
 }
 
 /// `tables/equilibria.json` (full precision).
-pub fn equilibria_json(params: &Params, table: &[VariantEquilibria]) -> Value {
+pub fn equilibria_json(inputs: &Inputs, table: &[VariantEquilibria]) -> Value {
     json!({
-        "parameters": params.unforced(),
+        "parameters": inputs.unforced(),
         "variants": table.iter().map(|ve| json!({
             "variant": ve.variant.name(),
             "cubic": {"c1": ve.cubic.0, "c3": ve.cubic.1},
@@ -244,9 +244,9 @@ pub fn equilibria_json(params: &Params, table: &[VariantEquilibria]) -> Value {
 }
 
 /// `tables/paper_equilibrium_check.json` (full precision).
-pub fn paper_check_json(params: &Params, c: &PaperCheck) -> Value {
+pub fn paper_check_json(inputs: &Inputs, c: &PaperCheck) -> Value {
     json!({
-        "parameters": params.unforced(),
+        "parameters": inputs.unforced(),
         "E_pm": {"tolerance": c.points_tolerance, "rows": c.points.iter().map(|r| json!({
             "variant": r.variant.name(), "point": r.label, "x": r.x, "residual": r.residual,
             "nearest_equilibrium": r.nearest.0, "distance": r.nearest.1,
