@@ -11,6 +11,9 @@ use crate::error::XtaskError;
 use crate::manifest::{git_revision, Entry, Manifest};
 use crate::paths;
 
+/// The variants a plain `cargo xtask figures` draws (the committed set).
+pub const DEFAULT_VARIANTS: &str = "printed,double-well";
+
 /// Options of `cargo xtask figures`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FiguresArgs {
@@ -24,7 +27,7 @@ pub struct FiguresArgs {
     #[arg(
         long = "variant",
         value_delimiter = ',',
-        default_value = "printed,double-well"
+        default_value = DEFAULT_VARIANTS
     )]
     pub variants: Vec<String>,
     /// Output directory [default: <workspace>/figures].
@@ -36,6 +39,21 @@ pub struct FiguresArgs {
     /// A JSON file of parameters overriding Table 1 (partial: only the keys it names).
     #[arg(long)]
     pub params: Option<PathBuf>,
+}
+
+impl FiguresArgs {
+    /// The arguments of a plain `cargo xtask figures` (what the committed
+    /// outputs are made with), with `threads` workers.
+    pub fn publication(threads: Option<usize>) -> Self {
+        FiguresArgs {
+            quick: false,
+            only: Vec::new(),
+            variants: DEFAULT_VARIANTS.split(',').map(String::from).collect(),
+            out: None,
+            threads,
+            params: None,
+        }
+    }
 }
 
 /// What a run did.
@@ -110,14 +128,34 @@ pub fn load_ledger() -> Result<figures::ledger::Ledger, XtaskError> {
     figures::ledger::Ledger::parse(&text).map_err(|error| XtaskError::Ledger { path, error })
 }
 
-/// Run `figures`.
-///
-/// All inputs (parameter file, ids, variants, threads) are validated before
-/// anything is computed or written.
+/// A validated run of `figures`: everything is known, nothing computed.
+pub struct Plan {
+    /// Parameters.
+    pub params: Params,
+    /// The claims ledger.
+    pub ledger: figures::ledger::Ledger,
+    /// Selected variants.
+    pub variants: Vec<Variant>,
+    /// Registry entries to run, with their variant (`None`: all variants).
+    pub tasks: Vec<(&'static figures::FigureSpec, Option<Variant>)>,
+    /// Whether the audit runs after the registry.
+    pub audit: bool,
+    /// Resolution.
+    pub quality: Quality,
+    /// Where figures, tables and `manifest.json` go.
+    pub out_dir: PathBuf,
+    /// Where `AUDIT.md` and `audit.json` go.
+    pub audit_dir: PathBuf,
+    /// The worker pool.
+    pub pool: rayon::ThreadPool,
+}
+
+/// Validate every input of `figures` and decide what to run, computing
+/// nothing and touching no output.
 ///
 /// # Errors
-/// Input errors as above; the first figure that fails, naming it.
-pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
+/// Parameter file, ledger, `--only`, `--variant` and `--threads` errors.
+pub fn plan(args: &FiguresArgs) -> Result<Plan, XtaskError> {
     let params = load_params(args.params.as_deref())?;
     let ledger = load_ledger()?;
     let variants: Vec<Variant> = args
@@ -138,36 +176,82 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
         .as_deref()
         .map(paths::from_cli)
         .unwrap_or_else(paths::figures_dir);
-    let out = Output::new(&out_dir);
-    out.remove_stale_temporaries();
+    // the audit goes to paper/ for the committed outputs, beside the
+    // figures for any other --out (so test runs never touch paper/)
+    let audit_dir = if args.out.is_some() {
+        out_dir.clone()
+    } else {
+        paths::paper_dir()
+    };
     let quality = if args.quick {
         Quality::Quick
     } else {
         Quality::Publication
     };
+    let selected = |id: &str| args.only.is_empty() || args.only.iter().any(|o| o == id);
+    let mut tasks = Vec::new();
+    for spec in FIGURES.iter().filter(|f| selected(f.id)) {
+        match spec.scope {
+            Scope::PerVariant => tasks.extend(variants.iter().map(|v| (spec, Some(*v)))),
+            Scope::AllVariants => tasks.push((spec, None)),
+        }
+    }
+    Ok(Plan {
+        params,
+        ledger,
+        variants,
+        tasks,
+        audit: selected(AUDIT_ID),
+        quality,
+        out_dir,
+        audit_dir,
+        pool,
+    })
+}
+
+/// Run `figures`: [`plan`], then [`execute`].
+///
+/// All inputs (parameter file, ids, variants, threads) are validated before
+/// anything is computed or written.
+///
+/// # Errors
+/// Input errors as above; the first figure that fails, naming it.
+pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
+    execute(&plan(args)?)
+}
+
+/// Carry out a [`Plan`]: run its registry entries, then the audit, and
+/// write `manifest.json` (merged with the entries already in `out_dir`).
+///
+/// # Errors
+/// The first figure that fails, naming it; the audit; the manifest.
+pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
+    let Plan {
+        params,
+        ledger,
+        variants,
+        tasks,
+        audit,
+        quality,
+        out_dir,
+        audit_dir,
+        pool,
+    } = plan;
+    let (params, quality) = (*params, *quality);
+    let out = Output::new(out_dir);
+    out.remove_stale_temporaries();
     let revision = git_revision(&paths::workspace_root());
     let progress = Progress::stderr();
     let cancel: &AtomicBool = crate::cancel::flag();
     let parameters = serde_json::to_value(params).expect("params serialise");
 
-    let manifest_path = paths::manifest(&out_dir);
+    let manifest_path = paths::manifest(out_dir);
     let mut manifest = std::fs::read_to_string(&manifest_path)
         .ok()
         .and_then(|t| Manifest::parse(&t))
         .unwrap_or_default();
     manifest.generated_by = "cargo xtask figures".into();
 
-    let selected: Vec<_> = FIGURES
-        .iter()
-        .filter(|f| args.only.is_empty() || args.only.iter().any(|id| id == f.id))
-        .collect();
-    let mut tasks: Vec<(&figures::FigureSpec, Option<Variant>)> = Vec::new();
-    for spec in &selected {
-        match spec.scope {
-            Scope::PerVariant => tasks.extend(variants.iter().map(|v| (*spec, Some(*v)))),
-            Scope::AllVariants => tasks.push((*spec, None)),
-        }
-    }
     let overall = progress.bar(tasks.len() as u64, "figures");
     let mut produced = Vec::new();
     // print one artifact's line and enter it in the manifest
@@ -196,17 +280,17 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
         produced.push(entry);
     };
     let result = pool.install(|| -> Result<(), XtaskError> {
-        for (spec, variant) in &tasks {
+        for (spec, variant) in tasks {
             let variant_name = variant.map_or("all".to_string(), |v| v.name().to_string());
             overall.set_message(format!("{} {variant_name}", spec.id));
             let job = Job {
                 params,
                 variant: variant.unwrap_or_default(),
-                variants: &variants,
+                variants,
                 quality,
                 out: &out,
                 progress: &progress,
-                ledger: &ledger,
+                ledger,
                 cancel,
             };
             let start = Instant::now();
@@ -226,16 +310,9 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
             );
             overall.inc(1);
         }
-        if args.only.is_empty() || args.only.iter().any(|id| id == AUDIT_ID) {
+        if *audit {
             overall.set_message("audit");
-            // the audit goes to paper/ for the committed outputs, beside the
-            // figures for any other --out (so test runs never touch paper/)
-            let audit_dir = if args.out.is_some() {
-                out_dir.clone()
-            } else {
-                paths::paper_dir()
-            };
-            let r = crate::audit_cmd::write_audit(params, &ledger, quality, &audit_dir, &progress)?;
+            let r = crate::audit_cmd::write_audit(params, ledger, quality, audit_dir, &progress)?;
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();
             summary.insert("most_consistent_variant".into(), best.name().into());
@@ -244,7 +321,7 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
                 AUDIT_ID,
                 "all".into(),
                 "Audit: every claim of paper/claims.json under every variant",
-                r.files.iter().map(|f| relative(&out_dir, f)).collect(),
+                r.files.iter().map(|f| relative(out_dir, f)).collect(),
                 r.seconds,
                 summary,
             );
@@ -258,7 +335,7 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
         .map_err(XtaskError::Manifest)?;
     result?;
     Ok(FiguresReport {
-        out: out_dir,
+        out: out_dir.clone(),
         manifest,
         produced,
     })
