@@ -16,7 +16,7 @@ fn run_quick(out: &std::path::Path, extra: &[&str]) -> Result<xtask::FiguresRepo
     args.extend_from_slice(extra);
     xtask(&args).map(|r| match r {
         Report::Figures(f) => f,
-        Report::Audit(_) => unreachable!("`figures` reports figures"),
+        Report::Audit(_) | Report::Check(_) => unreachable!("`figures` reports figures"),
     })
 }
 
@@ -277,5 +277,34 @@ fn audit_command_writes_both_files_and_names_bad_input() {
         std::fs::read_dir(&bad).unwrap().count(),
         1,
         "nothing but the parameter file"
+    );
+}
+
+#[test]
+fn check_refuses_options_that_change_the_run_before_any_work() {
+    let out = scratch_dir("check-usage");
+    let dir = out.to_str().unwrap().to_string();
+    let params = format!("{dir}/p.json");
+    for extra in [
+        vec!["--quick"],
+        vec!["--only", "fig4"],
+        vec!["--variant", "printed"],
+        vec!["--out", dir.as_str()],
+        vec!["--params", params.as_str()],
+    ] {
+        let mut args = vec!["figures", "--check"];
+        args.extend_from_slice(&extra);
+        let e = xtask(&args).unwrap_err();
+        let msg = e.to_string();
+        assert_eq!(e.exit_code(), 2, "{extra:?}: {msg}");
+        assert!(
+            matches!(e, XtaskError::Usage(_)) && msg.contains("--check") && msg.contains(extra[0]),
+            "{extra:?}: {msg}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        0,
+        "nothing written"
     );
 }

@@ -57,6 +57,22 @@ pub enum XtaskError {
     Manifest(figures::FigureError),
     /// The audit failed.
     Audit(figures::FigureError),
+    /// `--check` was combined with options that change the run (named).
+    CheckConflict(String),
+    /// The scratch directory of `--check` could not be prepared or read.
+    Scratch {
+        /// The directory.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// `--check`: the committed artifacts are not what the code produces.
+    Stale {
+        /// Every difference, in path order.
+        findings: Vec<crate::check::Finding>,
+        /// Where the regenerated tree is.
+        scratch: PathBuf,
+    },
 }
 
 impl std::fmt::Display for XtaskError {
@@ -89,6 +105,31 @@ impl std::fmt::Display for XtaskError {
             XtaskError::Figure { id, variant, error } => write!(f, "{id} ({variant}): {error}"),
             XtaskError::Manifest(e) => write!(f, "manifest: {e}"),
             XtaskError::Audit(e) => write!(f, "audit: {e}"),
+            XtaskError::CheckConflict(opts) => write!(
+                f,
+                "--check regenerates exactly what a plain `cargo xtask figures` writes; \
+                 it cannot be combined with {opts}"
+            ),
+            XtaskError::Scratch { path, source } => {
+                write!(f, "--check scratch directory {}: {source}", path.display())
+            }
+            XtaskError::Stale { findings, scratch } => {
+                writeln!(
+                    f,
+                    "stale: {} difference(s) between the committed artifacts and what the \
+                     committed code produces:",
+                    findings.len()
+                )?;
+                for x in findings {
+                    writeln!(f, "  - {x}")?;
+                }
+                write!(
+                    f,
+                    "(regenerated files: {}; to fix: commit your changes, run \
+                     `cargo xtask figures`, commit its outputs)",
+                    scratch.display()
+                )
+            }
         }
     }
 }
@@ -100,6 +141,7 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Usage(e) => e.exit_code(),
+            XtaskError::CheckConflict(_) => 2,
             _ => 1,
         }
     }

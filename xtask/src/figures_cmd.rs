@@ -17,6 +17,11 @@ pub const DEFAULT_VARIANTS: &str = "printed,double-well";
 /// Options of `cargo xtask figures`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FiguresArgs {
+    /// Regenerate everything at publication resolution into a scratch
+    /// directory and compare with the committed figures/ and audit; fail
+    /// naming every file that differs.
+    #[arg(long, conflicts_with_all = ["quick", "only", "variants", "out", "params"])]
+    pub check: bool,
     /// Low resolution (seconds in total); what the tests run.
     #[arg(long)]
     pub quick: bool,
@@ -46,6 +51,7 @@ impl FiguresArgs {
     /// outputs are made with), with `threads` workers.
     pub fn publication(threads: Option<usize>) -> Self {
         FiguresArgs {
+            check: false,
             quick: false,
             only: Vec::new(),
             variants: DEFAULT_VARIANTS.split(',').map(String::from).collect(),

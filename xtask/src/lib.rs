@@ -4,6 +4,10 @@
 //! * `cargo xtask figures [--quick] [--only ids] [--variant names] [--out dir]
 //!   [--threads N] [--params file.json]` — regenerate figures, data, tables
 //!   and `manifest.json`, then the audit.
+//! * `cargo xtask figures --check [--threads N]` — regenerate everything a
+//!   plain `cargo xtask figures` writes into a scratch directory and fail,
+//!   naming every file, if the committed `figures/` and audit differ
+//!   ([`check`]).
 //! * `cargo xtask audit [--quick] [--out dir] [--threads N] [--params file.json]`
 //!   — evaluate every claim of `paper/claims.json` under every variant and
 //!   write `AUDIT.md` and `audit.json` (default `paper/`).
@@ -12,6 +16,7 @@
 
 pub mod audit_cmd;
 pub mod cancel;
+pub mod check;
 pub mod error;
 pub mod figures_cmd;
 pub mod manifest;
@@ -20,6 +25,7 @@ pub mod paths;
 use clap::{Parser, Subcommand};
 
 pub use audit_cmd::{AuditArgs, AuditReport};
+pub use check::CheckReport;
 pub use error::XtaskError;
 pub use figures_cmd::{FiguresArgs, FiguresReport};
 
@@ -51,9 +57,12 @@ pub enum Report {
     Figures(FiguresReport),
     /// `audit`.
     Audit(AuditReport),
+    /// `figures --check`, when everything is fresh.
+    Check(CheckReport),
 }
 
-/// Parse `args` (including the program name) and run the command.
+/// Parse `args` (including the program name), validate, plan and run the
+/// command.
 ///
 /// # Errors
 /// [`XtaskError`], naming what is wrong.
@@ -64,6 +73,7 @@ where
 {
     let cli = Cli::try_parse_from(args).map_err(XtaskError::Usage)?;
     match cli.command {
+        Command::Figures(a) if a.check => check::run(&a).map(Report::Check),
         Command::Figures(a) => figures_cmd::run(&a).map(Report::Figures),
         Command::Audit(a) => audit_cmd::run(&a).map(Report::Audit),
     }

@@ -20,6 +20,13 @@ fn main() {
                 r.files[0].display()
             );
         }
+        Ok(Report::Check(r)) => {
+            println!(
+                "fresh: {} committed files under figures/ and paper/ are what the committed \
+                 code produces (manifest compared without seconds and git_revision)",
+                r.compared
+            );
+        }
         Err(XtaskError::Usage(e)) => {
             // help and version are "errors" to clap; print them its way
             let code = e.exit_code();

@@ -33,3 +33,9 @@ pub fn manifest(out: &Path) -> PathBuf {
 pub fn from_cli(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
+
+/// Scratch tree of `cargo xtask figures --check` (`figures/` and `paper/`
+/// regenerated there, never in the workspace's own): `target/xtask-check`.
+pub fn check_scratch() -> PathBuf {
+    workspace_root().join("target").join("xtask-check")
+}
