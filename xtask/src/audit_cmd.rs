@@ -19,7 +19,7 @@ pub struct AuditArgs {
     /// Low resolution for the statistical claims (seconds); what the tests run.
     #[arg(long)]
     pub quick: bool,
-    /// Output directory [default: <workspace>/paper].
+    /// Output directory [default: the workspace's paper/].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads [default: all cores].

@@ -35,7 +35,7 @@ pub struct FiguresArgs {
         default_value = DEFAULT_VARIANTS
     )]
     pub variants: Vec<String>,
-    /// Output directory [default: <workspace>/figures].
+    /// Output directory [default: the workspace's figures/].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads [default: all cores].
