@@ -7,7 +7,7 @@ use std::time::Instant;
 use figures::audit::{self, Audit, Context};
 use figures::ledger::Ledger;
 use figures::{Output, Progress, Quality};
-use model::Params;
+use model::Inputs;
 
 use crate::error::XtaskError;
 use crate::figures_cmd::{load_ledger, load_params, thread_pool};
@@ -46,7 +46,7 @@ pub struct AuditReport {
 /// # Errors
 /// Evaluation and file errors.
 pub fn write_audit(
-    params: Params,
+    params: Inputs,
     ledger: &Ledger,
     quality: Quality,
     out: &Path,

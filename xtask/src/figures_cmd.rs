@@ -5,7 +5,7 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use figures::{Job, Output, Progress, Quality, Scope, FIGURES};
-use model::{Params, Variant};
+use model::{Inputs, Variant};
 
 use crate::error::XtaskError;
 use crate::manifest::{git_revision, Entry, Manifest};
@@ -78,16 +78,16 @@ pub struct FiguresReport {
 /// # Errors
 /// [`XtaskError::ParamsFile`] if it cannot be read, [`XtaskError::Params`]
 /// (naming the file and the field) if it is invalid.
-pub fn load_params(path: Option<&std::path::Path>) -> Result<Params, XtaskError> {
+pub fn load_params(path: Option<&std::path::Path>) -> Result<Inputs, XtaskError> {
     let Some(path) = path else {
-        return Ok(Params::default());
+        return Ok(Inputs::PAPER);
     };
     let path = paths::from_cli(path);
     let text = std::fs::read_to_string(&path).map_err(|source| XtaskError::ParamsFile {
         path: path.clone(),
         source,
     })?;
-    Params::from_json(&text).map_err(|error| XtaskError::Params { path, error })
+    Inputs::from_json(&text).map_err(|error| XtaskError::Params { path, error })
 }
 
 /// The `--only` id of the audit, which `figures` runs after the registry.
@@ -136,8 +136,8 @@ pub fn load_ledger() -> Result<figures::ledger::Ledger, XtaskError> {
 
 /// A validated run of `figures`: everything is known, nothing computed.
 pub struct Plan {
-    /// Parameters.
-    pub params: Params,
+    /// Parameters and initial condition.
+    pub params: Inputs,
     /// The claims ledger.
     pub ledger: figures::ledger::Ledger,
     /// Selected variants.
@@ -290,7 +290,8 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             let variant_name = variant.map_or("all".to_string(), |v| v.name().to_string());
             overall.set_message(format!("{} {variant_name}", spec.id));
             let job = Job {
-                params,
+                params: params.params,
+                initial: params.initial,
                 variant: variant.unwrap_or_default(),
                 variants,
                 quality,

@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 use figures::audit::{self, Context, Verdict};
 use figures::ledger::Ledger;
 use figures::{Progress, Quality};
-use model::{Params, Variant};
+use model::{Inputs, Variant};
 
 fn ledger() -> Ledger {
     Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
@@ -38,7 +38,7 @@ fn an_unevaluated_claim_stops_the_audit_with_its_id() {
     let l = Ledger::parse(&text).unwrap();
     let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
     let e = audit::run(&Context::new(
-        Params::default(),
+        Inputs::PAPER,
         &l,
         Quality::Quick,
         &p,
@@ -59,7 +59,7 @@ fn findings_are_complete_and_explained() {
     let l = ledger();
     let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
     let a = audit::run(&Context::new(
-        Params::default(),
+        Inputs::PAPER,
         &l,
         Quality::Quick,
         &p,
@@ -130,7 +130,7 @@ fn audit_table_quick() {
     let l = ledger();
     let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
     let a = audit::run(&Context::new(
-        Params::default(),
+        Inputs::PAPER,
         &l,
         Quality::Quick,
         &p,

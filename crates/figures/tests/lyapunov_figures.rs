@@ -5,12 +5,12 @@
 
 use std::sync::atomic::AtomicBool;
 
-use analysis::SweepControl;
+use analysis::Control;
 use figures::{
     fig6_sensitivity, fig7_lyapunov_sweeps as fig7, table_lyapunov, FigureError, Job, Output,
     Progress, Quality,
 };
-use model::{Params, Variant};
+use model::{InitialState, Inputs, Params, Variant};
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("figures-lyapunov-{name}-{}", std::process::id()));
@@ -26,6 +26,7 @@ fn job<'a>(
 ) -> Job<'a> {
     Job {
         params: Params::default(),
+        initial: InitialState::PAPER,
         variant,
         variants: &[Variant::Printed, Variant::DoubleWell],
         quality: Quality::Quick,
@@ -42,16 +43,15 @@ static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
     claims: Vec::new(),
 };
 
-/// The table at publication settings (as committed under
-/// `figures/tables/`), rendered and pinned. Values are rounded to their
-/// batch-means uncertainty by the renderer, so the snapshot pins exactly
-/// the digits the computation supports (and, being deterministic, the same
-/// text on every run on this platform).
+/// The table at publication settings: what it must contain. The rendered
+/// table itself (values rounded to their batch-means uncertainty) is the
+/// committed `figures/tables/lyapunov.md`, which `cargo xtask figures
+/// --check` regenerates and compares byte for byte.
 #[test]
 fn lyapunov_table_at_publication_settings() {
     let p = Params::default();
     let opts = figures::settings::lyapunov(Quality::Publication);
-    let rows = table_lyapunov::compute(&p, &opts, &SweepControl::default()).unwrap();
+    let rows = table_lyapunov::compute(&p, InitialState::PAPER.to_array(), &opts, &Control::default()).unwrap();
     assert_eq!(
         rows.len(),
         Variant::ALL.len(),
@@ -72,8 +72,8 @@ fn lyapunov_table_at_publication_settings() {
             );
         }
     }
-    let md = table_lyapunov::render_markdown(&p, Quality::Publication, &opts, &rows);
-    insta::assert_snapshot!("lyapunov_table_publication", md);
+    let md = table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows);
+    assert!(md.contains("escaped") && !md.contains("NaN"), "{md}");
 }
 
 #[test]
@@ -182,10 +182,11 @@ fn fig7_sweep_is_bitwise_identical_for_any_thread_count() {
             .install(|| {
                 fig7::compute(
                     &Params::default(),
+                    InitialState::PAPER.to_array(),
                     Variant::DoubleWell,
                     6,
                     &opts,
-                    &SweepControl::default(),
+                    &Control::default(),
                 )
                 .unwrap()
             })

@@ -1,5 +1,7 @@
-//! The equilibrium-section tables: pinned as rendered text (6 significant
-//! figures), plus the exact identities they rest on.
+//! The equilibrium-section tables: the exact identities they rest on. The
+//! rendered tables themselves are pinned by the committed
+//! `figures/tables/equilibria.md` and `paper_equilibrium_check.md`, which
+//! `cargo xtask figures --check` regenerates and compares byte for byte.
 
 use analysis::Kind;
 use figures::ledger::Ledger;
@@ -12,22 +14,13 @@ fn ledger() -> Ledger {
     Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
 }
 
-fn check_equilibria(p: &Params) -> String {
-    equilibria_markdown(p, &equilibria_table(p).unwrap())
-}
-
-fn check_paper(p: &Params) -> String {
-    paper_check_markdown(p, &paper_check(p, &ledger()).unwrap())
-}
-
 #[test]
-fn equilibria_table_at_table_1() {
-    insta::assert_snapshot!("equilibria", check_equilibria(&Params::default()));
-}
-
-#[test]
-fn paper_equilibrium_check_at_table_1() {
-    insta::assert_snapshot!("paper_equilibrium_check", check_paper(&Params::default()));
+fn both_tables_render_at_table_1() {
+    let p = Params::default();
+    let md = equilibria_markdown(&p, &equilibria_table(&p).unwrap());
+    assert!(md.starts_with("# Equilibria") && md.contains("double-well-eq2"));
+    let md = paper_check_markdown(&p, &paper_check(&p, &ledger()).unwrap());
+    assert!(!md.contains("NaN"), "{md}");
 }
 
 #[test]
