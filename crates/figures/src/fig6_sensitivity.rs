@@ -116,10 +116,7 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         escape: EscapeBound::new(ESCAPE_RADIUS),
     };
     let x2 = [X1[0] + DELTA, X1[1], X1[2], X1[3]];
-    let (a, b) = rayon::join(
-        || rk4(&sys, 0.0, X1, &opts),
-        || rk4(&sys, 0.0, x2, &opts),
-    );
+    let (a, b) = rayon::join(|| rk4(&sys, 0.0, X1, &opts), || rk4(&sys, 0.0, x2, &opts));
     let (a, b) = (a?, b?);
     job.check_cancelled()?;
     // the earlier of the two escapes, if any

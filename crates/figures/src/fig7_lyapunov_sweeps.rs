@@ -16,13 +16,11 @@
 //! `fig7a_f.csv`, `fig7b_zeta.csv`, `fig7c_k_c.csv`, `fig7d_omega_s.csv`
 //! (`<param>, outcome, escape_time, lambda1..4, uncertainty1..4`).
 //!
-//! All 4 × n values run as one parallel [`analysis::sweep`] (results are
+//! All 4 × n values run as one parallel [`analysis::sweep()`] (results are
 //! bitwise identical for any thread count), cancellable with Ctrl-C before
 //! anything is written, with a progress bar.
 
-use analysis::{
-    linspace, lyapunov_spectrum, sweep, LyapunovOptions, LyapunovOutcome, Control,
-};
+use analysis::{linspace, lyapunov_spectrum, sweep, Control, LyapunovOptions, LyapunovOutcome};
 use model::{FuelSlosh, Params};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -241,7 +239,14 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
         cancel: Some(job.cancel),
         on_progress: Some(&tick),
     };
-    let panels = compute(&job.params, job.initial.to_array(), job.variant, n, &opts, &ctl)?;
+    let panels = compute(
+        &job.params,
+        job.initial.to_array(),
+        job.variant,
+        n,
+        &opts,
+        &ctl,
+    )?;
     bar.finish_and_clear();
     job.check_cancelled()?;
 

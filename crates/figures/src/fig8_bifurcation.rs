@@ -3,7 +3,7 @@
 //! slosh-to-pitch coupling Kc ∈ [0, 1.5] and the slosh damping
 //! cs ∈ [0, 0.3], every other parameter as given (Table 1 by default).
 //!
-//! Each panel is computed three times with [`analysis::bifurcation`]:
+//! Each panel is computed three times with [`analysis::orbit_diagram()`]:
 //! from the stated initial condition at every value (`fresh`, grey), and by
 //! forward and backward continuation (each value starts from the previous
 //! value's end state; blue and orange), so coexisting attractors and
@@ -277,7 +277,7 @@ fn label_counts_text(sweep: &[Orbit<4>]) -> String {
     for o in sweep {
         match o.label {
             OrbitLabel::Periodic { .. } => per += 1,
-            OrbitLabel::Escaped { .. } => esc += 1,
+            OrbitLabel::Escaped => esc += 1,
             _ => ap += 1,
         }
     }

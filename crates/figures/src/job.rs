@@ -5,7 +5,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-use model::{Params, Variant, InitialState};
+use model::{InitialState, Params, Variant};
 
 use crate::error::FigureError;
 use crate::output::Output;

@@ -65,7 +65,7 @@ pub mod fig5 {
 }
 
 /// Figure 6, sensitivity to initial conditions (its λ1 uses
-/// [`super::lyapunov`]).
+/// [`lyapunov`](crate::settings::lyapunov())).
 pub mod fig6 {
     use super::Quality;
 

@@ -17,17 +17,16 @@
 //! [`value_pm`].
 
 use analysis::{
-    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, LyapunovOptions, LyapunovOutcome,
-    Control,
+    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, Control, LyapunovOptions, LyapunovOutcome,
 };
 use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Quality};
-use analysis::kaplan_yorke_with_uncertainty;
 use crate::plot;
 use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
+use analysis::kaplan_yorke_with_uncertainty;
 
 /// Registry description.
 pub const REPRODUCES: &str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";

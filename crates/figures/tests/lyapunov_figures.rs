@@ -51,7 +51,13 @@ static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
 fn lyapunov_table_at_publication_settings() {
     let p = Params::default();
     let opts = figures::settings::lyapunov(Quality::Publication);
-    let rows = table_lyapunov::compute(&p, InitialState::PAPER.to_array(), &opts, &Control::default()).unwrap();
+    let rows = table_lyapunov::compute(
+        &p,
+        InitialState::PAPER.to_array(),
+        &opts,
+        &Control::default(),
+    )
+    .unwrap();
     assert_eq!(
         rows.len(),
         Variant::ALL.len(),

@@ -30,7 +30,7 @@ fn runs(orbits: &[Orbit<4>]) -> Vec<LabelRun> {
 pub(super) fn label_text(l: &OrbitLabel) -> String {
     match l {
         OrbitLabel::Periodic { period } => format!("period {period}"),
-        OrbitLabel::Escaped { .. } => "escaped".into(),
+        OrbitLabel::Escaped => "escaped".into(),
         other => other.name().to_string(),
     }
 }

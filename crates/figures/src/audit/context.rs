@@ -4,8 +4,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 use analysis::{
-    lyapunov_spectrum, orbit, rk4, sweep, EscapeBound, LyapunovOptions, LyapunovOutcome, Orbit,
-    OrbitOptions, Rk4Options, Control, Trajectory,
+    lyapunov_spectrum, orbit, rk4, sweep, Control, EscapeBound, LyapunovOptions, LyapunovOutcome,
+    Orbit, OrbitOptions, Rk4Options, Trajectory,
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
@@ -128,8 +128,7 @@ impl<'a> Context<'a> {
                 sample_dt: 5.0 * settings::audit::DT,
                 escape: EscapeBound::new(ESCAPE_RADIUS),
             };
-            rk4(&sys, 0.0, self.initial.to_array(), &opts)
-            .expect("valid fixed options")
+            rk4(&sys, 0.0, self.initial.to_array(), &opts).expect("valid fixed options")
         })
     }
 
@@ -275,7 +274,14 @@ impl<'a> Context<'a> {
                     &format!("audit: fig7 {}", v.name()),
                 );
                 let tick = || bar.inc(1);
-                let r = fig7::compute(&self.params, self.initial.to_array(), v, n, &opts, &self.control(&tick));
+                let r = fig7::compute(
+                    &self.params,
+                    self.initial.to_array(),
+                    v,
+                    n,
+                    &opts,
+                    &self.control(&tick),
+                );
                 bar.finish_and_clear();
                 r
             },
@@ -324,7 +330,9 @@ impl<'a> Context<'a> {
                 let opts = self.spectrum_options();
                 let runs = sweep(
                     &jobs,
-                    |_, (v, x0)| lyapunov_spectrum(&FuelSlosh::new(&self.params, v), 0.0, x0, &opts),
+                    |_, (v, x0)| {
+                        lyapunov_spectrum(&FuelSlosh::new(&self.params, v), 0.0, x0, &opts)
+                    },
                     &self.control(&tick),
                 )
                 .map_err(|_| FigureError::Cancelled)?;

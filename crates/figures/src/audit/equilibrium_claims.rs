@@ -9,9 +9,9 @@ use model::{FuelSlosh, Params, Variant};
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
-use analysis::match_distance;
 use crate::table_equilibria::VariantEquilibria;
 use crate::text::{complex, sig};
+use analysis::match_distance;
 
 fn ledger_err(e: crate::ledger::LedgerError) -> FigureError {
     FigureError::Ledger(e)

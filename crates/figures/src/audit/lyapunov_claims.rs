@@ -17,10 +17,10 @@ use model::{FuelSlosh, Variant};
 use super::{verdict_if, Context, Finding, Verdict};
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{PanelResult, Point};
-use analysis::kaplan_yorke_with_uncertainty;
 use crate::ledger::Claim;
 use crate::text::sig;
 use crate::text::value_pm;
+use analysis::kaplan_yorke_with_uncertainty;
 
 /// Significantly positive (see the module docs).
 fn positive(l: f64, sigma: f64, averaging: f64) -> bool {

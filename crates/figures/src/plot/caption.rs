@@ -8,7 +8,7 @@ use plotters::style::FontStyle;
 use super::FONT;
 use crate::text::num;
 
-/// `variant `<name>`: <summary>`, the first line of every caption (every
+/// `variant <name>: <summary>`, the first line of every caption (every
 /// caption names the variant that produced it).
 pub fn variant_line(variant: model::Variant) -> String {
     let spec = variant.spec();

@@ -1,7 +1,7 @@
 //! The plotting kit every figure draws with: bundled fonts, colours, one
 //! [`Drawing`] rendered to PNG and SVG through [`Output`]'s atomic writes
 //! ([`render_pair`]), line clipping and ranges; chart frames, legends and
-//! escape markers in [`chart`]; caption blocks and caption lines in
+//! escape markers in [`chart`](mod@chart); caption blocks and caption lines in
 //! [`caption`]. Numbers in captions and tick labels are formatted by
 //! [`crate::text`].
 

@@ -4,7 +4,7 @@
 
 use analysis::Jacobian;
 use analysis::{divergence, eigenvalues, Classification, Complex, OdeSystem};
-use model::{EquilibriumName, equilibria, FuelSlosh, Params, Variant};
+use model::{equilibria, EquilibriumName, FuelSlosh, Params, Variant};
 
 use super::{dist, max_abs_diff, spectrum};
 use crate::error::FigureError;
@@ -138,7 +138,11 @@ pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, Figur
     // every variant's own E+
     let mut probe: Vec<(String, [f64; 4])> = vec![("printed E+".into(), e_plus)];
     for v in Variant::ALL {
-        if let Some(e) = equilibria(&p, v).points.iter().find(|e| e.name == EquilibriumName::Plus) {
+        if let Some(e) = equilibria(&p, v)
+            .points
+            .iter()
+            .find(|e| e.name == EquilibriumName::Plus)
+        {
             probe.push((format!("E+ of {}", v.name()), e.x));
         }
     }
