@@ -268,7 +268,13 @@ pub fn compare_manifests(committed: &str, regenerated: &str) -> Vec<String> {
         (_, Err(e)) => return vec![format!("the regenerated manifest is not valid JSON: {e}")],
     };
     if a == b {
-        return Vec::new();
+        // serde_json parses decimals to within an ulp, so two numbers that
+        // differ only in their last digit can parse equal: compare the
+        // lines as written too (the manifest is pretty-printed, one field a
+        // line), ignoring the volatile fields
+        return textual_difference(committed, regenerated)
+            .into_iter()
+            .collect();
     }
     let mut out = Vec::new();
     // everything but the artifact list
@@ -312,6 +318,37 @@ pub fn compare_manifests(committed: &str, regenerated: &str) -> Vec<String> {
         out.push("the artifacts are listed in a different order (or repeated)".into());
     }
     out
+}
+
+/// The first line on which two pretty-printed manifests differ, the lines
+/// of [`VOLATILE_FIELDS`] left out.
+fn textual_difference(committed: &str, regenerated: &str) -> Option<String> {
+    let kept = |t: &str| -> Vec<(usize, String)> {
+        t.lines()
+            .enumerate()
+            .filter(|(_, l)| {
+                let key = l.trim_start();
+                !VOLATILE_FIELDS
+                    .iter()
+                    .any(|f| key.starts_with(&format!("\"{f}\":")))
+            })
+            .map(|(i, l)| (i + 1, l.trim().to_string()))
+            .collect()
+    };
+    let (a, b) = (kept(committed), kept(regenerated));
+    let first = a.iter().zip(&b).find(|(x, y)| x.1 != y.1);
+    match first {
+        Some(((line, x), (_, y))) => Some(format!(
+            "line {line}: committed `{x}`, regenerated `{y}` (the same number to the \
+             parser, not as written)"
+        )),
+        None if a.len() != b.len() => Some(format!(
+            "{} lines committed, {} regenerated",
+            a.len(),
+            b.len()
+        )),
+        None => None,
+    }
 }
 
 /// Append `path: committed X, regenerated Y` for every leaf where `a` and
@@ -593,6 +630,18 @@ mod tests {
         assert!(in_scope("figures/manifest.json"));
         assert!(in_scope("figures/printed/README.md"));
         assert!(!in_scope("README.md"));
+    }
+
+    #[test]
+    fn numbers_that_differ_in_their_last_digit_are_a_difference() {
+        // 0.051 and 0.051000000000000004 are one ulp apart; serde_json
+        // (without float_roundtrip) may parse both to the same f64
+        let a = manifest("abc", 1.0, 0.051);
+        let b = a.replace("0.051", "0.051000000000000004");
+        assert_ne!(a, b);
+        let d = compare_manifests(&a, &b);
+        assert_eq!(d.len(), 1, "{d:?}");
+        assert!(d[0].contains("0.051000000000000004"), "{d:?}");
     }
 
     #[test]
