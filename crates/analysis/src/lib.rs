@@ -77,7 +77,7 @@ pub use orbit::{orbit, orbit_grid, Orbit, OrbitGrid, OrbitIntegrator, OrbitLabel
 pub use orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
 pub use period::{detect_period, label_runs, LabelRun};
 pub use qr::qr_mgs;
-pub use random::SplitMix64;
+pub use random::{random_orthonormal, SplitMix64};
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
 pub use stepper::{steps_for, DenseOutput, Stepper};
 pub use sweep::{continuation, linspace, sweep, Direction};

@@ -84,8 +84,7 @@ use crate::error::{
     require_finite, require_finite_state, require_non_negative, require_positive, AnalysisError,
 };
 use crate::escape::{Escape, EscapeBound, Outcome};
-use crate::qr::qr_mgs;
-use crate::random::SplitMix64;
+use crate::random::{identity, random_orthonormal};
 use crate::stepper::Stepper;
 use crate::system::{Jacobian, TimeDerivative};
 use crate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
@@ -255,28 +254,13 @@ impl<const N: usize> LyapunovOutcome<N> {
     }
 }
 
-/// A deterministic, platform-independent random orthonormal `M × M`
-/// matrix (columns), or the identity.
+/// The starting basis: the identity, or a seeded random orthonormal one
+/// ([`random_orthonormal`]).
 fn initial_basis<const M: usize>(basis: InitialBasis) -> [[f64; M]; M] {
-    let identity = std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))));
-    let InitialBasis::Random { seed } = basis else {
-        return identity;
-    };
-    // SplitMix64 (Steele, Lea & Flood 2014) and Box–Muller.
-    let mut rng = SplitMix64::new(seed);
-    let mut uniform = || rng.next_open01();
-    let mut a = [[0.0; M]; M];
-    for row in a.iter_mut() {
-        for v in row.iter_mut() {
-            let (u1, u2) = (uniform(), uniform());
-            // cos of an angle in [0, 2π): only + − × / and sqrt/ln/cos, whose
-            // results are correctly rounded or near enough that the basis is
-            // orthonormal to rounding on every platform; exact bitwise
-            // equality across platforms is not needed.
-            *v = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-        }
+    match basis {
+        InitialBasis::Identity => identity(),
+        InitialBasis::Random { seed } => random_orthonormal(seed),
     }
-    qr_mgs(&a).map_or(identity, |(q, _)| q)
 }
 
 fn validate(opts: &LyapunovOptions, m: usize, t0: f64) -> Result<usize, AnalysisError> {
@@ -556,76 +540,4 @@ where
         assert!(M == N + 1, "lyapunov_spectrum_extended: M must be N + 1");
     }
     drive::<S, _, N, M>(sys, Extended(sys), t0, x0, opts, ctl)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn random_basis_is_orthonormal_and_seeded() {
-        let b: [[f64; 5]; 5] = initial_basis(InitialBasis::Random { seed: 7 });
-        for i in 0..5 {
-            for j in 0..5 {
-                let d: f64 = (0..5).map(|r| b[r][i] * b[r][j]).sum();
-                let e = if i == j { 1.0 } else { 0.0 };
-                assert!((d - e).abs() < 1e-14, "({i},{j}): {d}");
-            }
-        }
-        let c: [[f64; 5]; 5] = initial_basis(InitialBasis::Random { seed: 7 });
-        assert_eq!(b, c);
-        let d: [[f64; 5]; 5] = initial_basis(InitialBasis::Random { seed: 8 });
-        assert_ne!(b, d);
-        let id: [[f64; 3]; 3] = initial_basis(InitialBasis::Identity);
-        assert_eq!(id, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
-    }
-
-    #[test]
-    fn bad_options_are_named() {
-        struct Decay;
-        impl crate::OdeSystem<1> for Decay {
-            fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
-                [-x[0]]
-            }
-        }
-        impl Jacobian<1> for Decay {
-            fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
-                [[-1.0]]
-            }
-        }
-        let run = |o: LyapunovOptions| lyapunov_spectrum(&Decay, 0.0, [1.0], &o).unwrap_err();
-        let d = LyapunovOptions::default();
-        for (opts, name) in [
-            (LyapunovOptions { dt: 0.0, ..d }, "dt"),
-            (
-                LyapunovOptions {
-                    reorth_interval: f64::NAN,
-                    ..d
-                },
-                "reorth_interval",
-            ),
-            (
-                LyapunovOptions {
-                    transient: -1.0,
-                    ..d
-                },
-                "transient",
-            ),
-            (
-                LyapunovOptions {
-                    averaging: 0.0,
-                    ..d
-                },
-                "averaging",
-            ),
-            (LyapunovOptions { batches: 1, ..d }, "batches"),
-            (LyapunovOptions { k: Some(2), ..d }, "k"),
-            (LyapunovOptions { k: Some(0), ..d }, "k"),
-        ] {
-            let msg = run(opts).to_string();
-            assert!(msg.contains(&format!("`{name}`")), "{name}: {msg}");
-        }
-        let e = lyapunov_spectrum(&Decay, 0.0, [f64::NAN], &d).unwrap_err();
-        assert!(e.to_string().contains("x0"));
-    }
 }

@@ -41,9 +41,52 @@ impl SplitMix64 {
     }
 }
 
+/// The `M × M` identity.
+pub fn identity<const M: usize>() -> [[f64; M]; M] {
+    std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))))
+}
+
+/// A seeded random orthonormal `M × M` matrix (its columns): Gaussian
+/// entries by Box–Muller from [`SplitMix64`], orthonormalised by modified
+/// Gram–Schmidt ([`qr_mgs`](crate::qr_mgs)); the identity in the
+/// (probability-zero) case of a singular draw. Deterministic for a seed.
+pub fn random_orthonormal<const M: usize>(seed: u64) -> [[f64; M]; M] {
+    let mut rng = SplitMix64::new(seed);
+    let mut a = [[0.0; M]; M];
+    for row in a.iter_mut() {
+        for v in row.iter_mut() {
+            let (u1, u2) = (rng.next_open01(), rng.next_open01());
+            // cos of an angle in [0, 2π): only + − × / and sqrt/ln/cos, whose
+            // results are correctly rounded or near enough that the basis is
+            // orthonormal to rounding on every platform; exact bitwise
+            // equality across platforms is not needed.
+            *v = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+        }
+    }
+    crate::qr::qr_mgs(&a).map_or_else(identity, |(q, _)| q)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn random_basis_is_orthonormal_and_seeded() {
+        let b: [[f64; 5]; 5] = random_orthonormal(7);
+        for i in 0..5 {
+            for j in 0..5 {
+                let d: f64 = (0..5).map(|r| b[r][i] * b[r][j]).sum();
+                let e = if i == j { 1.0 } else { 0.0 };
+                assert!((d - e).abs() < 1e-14, "({i},{j}): {d}");
+            }
+        }
+        let c: [[f64; 5]; 5] = random_orthonormal(7);
+        assert_eq!(b, c);
+        let d: [[f64; 5]; 5] = random_orthonormal(8);
+        assert_ne!(b, d);
+        let id: [[f64; 3]; 3] = identity();
+        assert_eq!(id, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+    }
 
     #[test]
     fn reference_values() {

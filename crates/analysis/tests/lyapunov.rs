@@ -399,3 +399,52 @@ fn a_sweep_is_bitwise_identical_for_any_thread_count() {
     };
     assert_eq!(bits(&one), bits(&three));
 }
+
+#[test]
+fn bad_options_are_named_in_errors() {
+    struct Decay;
+    impl OdeSystem<1> for Decay {
+        fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
+            [-x[0]]
+        }
+    }
+    impl Jacobian<1> for Decay {
+        fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
+            [[-1.0]]
+        }
+    }
+    let run = |o: LyapunovOptions| lyapunov_spectrum(&Decay, 0.0, [1.0], &o).unwrap_err();
+    let d = LyapunovOptions::default();
+    for (opts, name) in [
+        (LyapunovOptions { dt: 0.0, ..d }, "dt"),
+        (
+            LyapunovOptions {
+                reorth_interval: f64::NAN,
+                ..d
+            },
+            "reorth_interval",
+        ),
+        (
+            LyapunovOptions {
+                transient: -1.0,
+                ..d
+            },
+            "transient",
+        ),
+        (
+            LyapunovOptions {
+                averaging: 0.0,
+                ..d
+            },
+            "averaging",
+        ),
+        (LyapunovOptions { batches: 1, ..d }, "batches"),
+        (LyapunovOptions { k: Some(2), ..d }, "k"),
+        (LyapunovOptions { k: Some(0), ..d }, "k"),
+    ] {
+        let msg = run(opts).to_string();
+        assert!(msg.contains(&format!("`{name}`")), "{name}: {msg}");
+    }
+    let e = lyapunov_spectrum(&Decay, 0.0, [f64::NAN], &d).unwrap_err();
+    assert!(e.to_string().contains("x0"));
+}

@@ -6,9 +6,9 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use std::sync::atomic::AtomicBool;
 
 use analysis::{
-    detect_period, linspace, locate_maximum, orbit, orbit_diagram, AnalysisError, Cancelled,
-    Control, Direction, Dopri5Tolerances, Jacobian, OdeSystem, Orbit, OrbitDiagramOptions,
-    OrbitIntegrator, OrbitLabel, OrbitOptions, StartPolicy,
+    detect_period, linspace, locate_maximum, orbit, orbit_diagram, orbit_grid, AnalysisError,
+    Cancelled, Control, Direction, Dopri5Tolerances, Jacobian, OdeSystem, Orbit,
+    OrbitDiagramOptions, OrbitIntegrator, OrbitLabel, OrbitOptions, StartPolicy,
 };
 
 /// `x'' + 2ζω0 x' + ω0² x = F1 sin(ωt) + F2 sin(ωt/2)`. With `F2 = 0` it is
@@ -395,4 +395,53 @@ fn cancellation_and_bad_options_are_reported() {
     .unwrap_err();
     assert!(matches!(e, AnalysisError::AtValue { index: 1, .. }), "{e}");
     assert!(e.to_string().contains("#1 = 0"), "{e}");
+}
+
+#[test]
+fn whole_periods_survive_rounding() {
+    struct Forced;
+    impl OdeSystem<1> for Forced {
+        fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] {
+            [-x[0] + t.sin()]
+        }
+        fn forcing_period(&self) -> Option<f64> {
+            Some(std::f64::consts::TAU)
+        }
+    }
+    let tau = std::f64::consts::TAU;
+    let opts = OrbitOptions {
+        transient: 3.0 * tau,
+        record: 2.0 * tau,
+        ..Default::default()
+    };
+    let g = orbit_grid(&Forced, &opts).unwrap();
+    let m = g.steps_per_period.unwrap();
+    assert_eq!(m, 629);
+    assert_eq!(g.transient_steps, 3 * m);
+    assert_eq!(g.record_steps, 2 * m);
+    assert!(g.h <= 0.01);
+}
+
+#[test]
+fn bad_orbit_options_are_named() {
+    let e = OrbitOptions {
+        component: 3,
+        ..Default::default()
+    }
+    .validate(2)
+    .unwrap_err();
+    assert!(e.to_string().contains("component"), "{e}");
+    let e = OrbitOptions {
+        transient: -1.0,
+        ..Default::default()
+    }
+    .validate(2)
+    .unwrap_err();
+    assert!(e.to_string().contains("transient"), "{e}");
+    let long = OrbitOptions {
+        record: 1e300,
+        ..Default::default()
+    };
+    let e = orbit_grid(&Oscillator, &long).unwrap_err();
+    assert!(e.to_string().contains("record"), "{e}");
 }
