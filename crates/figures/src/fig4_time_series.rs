@@ -11,16 +11,13 @@ use model::{FuelSlosh, ESCAPE_RADIUS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Produced};
+use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
 use crate::settings::fig4::{horizon, DT};
 use crate::text::num;
-
-/// Registry description.
-pub const REPRODUCES: &str =
-    "Figure 4: time series of θ, q, φ, ψ (Table 1 parameters, stated initial condition)";
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
@@ -44,64 +41,84 @@ const STATES: [(&str, &str, &str); 4] = [
     ("psi", "ψ", "rad/s"),
 ];
 
-/// Integrate, write CSV, PNG and SVG.
-///
-/// # Errors
-/// File and plotting errors, naming the file.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let p = job.params;
-    let sys = FuelSlosh::new(&p, job.variant);
-    let (t_end, every) = horizon(job.quality);
-    let opts = Rk4Options {
-        dt: DT,
-        duration: t_end,
-        sample_dt: every as f64 * DT,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-    };
-    let traj = rk4(&sys, 0.0, job.initial.to_array(), &opts)?;
+/// Figure 4 (registry id `fig4`).
+#[derive(Debug, Clone, Copy)]
+pub struct Fig4;
 
-    let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
-    for (t, x) in traj.t.iter().zip(&traj.x) {
-        csv.row(&[*t, x[0], x[1], x[2], x[3]]);
+/// The manifest facts of Figure 4.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// The integrator and its step.
+    pub integrator: String,
+    /// End of the integration (s).
+    pub t_end: f64,
+    /// Samples plotted.
+    pub samples: usize,
+    /// How the integration ended.
+    #[serde(flatten)]
+    pub ended: Ended,
+}
+
+impl Artifact for Fig4 {
+    const REPRODUCES: &'static str =
+        "Figure 4: time series of θ, q, φ, ψ (Table 1 parameters, stated initial condition)";
+    /// `(t_end, keep every k-th step)`.
+    type Settings = (f64, usize);
+    type Data = Trajectory<4>;
+    type Summary = Summary;
+
+    fn settings(quality: Quality) -> Self::Settings {
+        horizon(quality)
     }
-    let mut files = vec![job
-        .out
-        .write(&job.variant_file("fig4.csv"), csv.into_string().as_bytes())?];
 
-    let mut caption = vec![
-        plot::variant_line(job.variant),
-        plot::params_caption(&p),
-        format!(
-            "{};  classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s",
-            plot::initial_caption(&job.initial.to_array()),
-            num(DT * every as f64, 3)
-        ),
-    ];
-    if let Outcome::Escaped(e) = &traj.outcome {
-        caption.push(plot::escape_caption(e, "the last finite state"));
+    fn compute(job: &Job<'_>, &(t_end, every): &Self::Settings) -> Result<Self::Data, FigureError> {
+        let sys = FuelSlosh::new(&job.params, job.variant);
+        let opts = Rk4Options {
+            dt: DT,
+            duration: t_end,
+            sample_dt: every as f64 * DT,
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+        };
+        Ok(rk4(&sys, 0.0, job.initial.to_array(), &opts)?)
     }
-    let drawing = plot::Figure::new(&LAYOUT, caption, TimeSeries { traj: &traj, t_end });
-    files.extend(plot::render_pair(
-        job.out,
-        &job.variant_file("fig4"),
-        &drawing,
-    )?);
 
-    let mut summary = serde_json::Map::new();
-    summary.insert("integrator".into(), format!("rk4 h={DT}").into());
-    summary.insert("t_end".into(), t_end.into());
-    summary.insert("samples".into(), traj.len().into());
-    match traj.outcome {
-        Outcome::Completed => {
-            summary.insert("outcome".into(), "completed".into());
+    fn render(
+        job: &Job<'_>,
+        &(t_end, every): &Self::Settings,
+        traj: &Self::Data,
+    ) -> Result<(Vec<String>, Summary), FigureError> {
+        let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
+        for (t, x) in traj.t.iter().zip(&traj.x) {
+            csv.row(&[*t, x[0], x[1], x[2], x[3]]);
         }
-        Outcome::Escaped(e) => {
-            summary.insert("outcome".into(), "escaped".into());
-            summary.insert("escape_time".into(), e.t.into());
-            summary.insert("escape_reason".into(), e.reason.to_string().into());
+        let mut files = vec![variant_csv(job, "fig4.csv", &csv.into_string())?];
+        let mut caption = vec![
+            plot::variant_line(job.variant),
+            plot::params_caption(&job.params),
+            format!(
+                "{};  classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s",
+                plot::initial_caption(&job.initial.to_array()),
+                num(DT * every as f64, 3)
+            ),
+        ];
+        if let Outcome::Escaped(e) = &traj.outcome {
+            caption.push(plot::escape_caption(e, "the last finite state"));
         }
+        files.extend(page(
+            job,
+            "fig4",
+            &LAYOUT,
+            caption,
+            TimeSeries { traj, t_end },
+        )?);
+        let summary = Summary {
+            integrator: rk4_integrator(DT),
+            t_end,
+            samples: traj.len(),
+            ended: Ended::new(traj.outcome.escape()),
+        };
+        Ok((files, summary))
     }
-    Ok(Produced { files, summary })
 }
 
 struct TimeSeries<'a> {

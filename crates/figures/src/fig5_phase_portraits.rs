@@ -15,21 +15,18 @@
 //! Files: `<variant>/fig5.png`, `fig5.svg`, and the plotted samples as
 //! `fig5.csv` (`t,theta,q,phi,psi`).
 
-use analysis::{rk4, EscapeBound, Outcome, Rk4Options};
+use analysis::{rk4, Escape, EscapeBound, Rk4Options};
 use model::{Equilibrium, FuelSlosh, ESCAPE_RADIUS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Produced};
+use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
 use crate::settings::fig5::{horizon, DT};
 use crate::text::num;
-
-/// Registry description.
-pub const REPRODUCES: &str =
-    "Figure 5: the six 2-D phase portraits (θ–q, θ–φ, θ–ψ, q–φ, q–ψ, φ–ψ), transient removed, equilibria overlaid";
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
@@ -51,123 +48,168 @@ const STATES: [(&str, &str); 4] = [("θ", "rad"), ("q", "rad/s"), ("φ", "rad"),
 /// The six projections, as state index pairs, in panel order (a)–(f).
 pub const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
 
-/// Integrate, write CSV, PNG and SVG.
-///
-/// # Errors
-/// File and plotting errors, naming the file.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let p = job.params;
-    let sys = FuelSlosh::new(&p, job.variant);
-    let (transient, record, every) = horizon(job.quality);
-    let t_end = transient + record;
-    let opts = Rk4Options {
-        dt: DT,
-        duration: t_end,
-        sample_dt: DT,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-    };
-    let traj = rk4(&sys, 0.0, job.initial.to_array(), &opts)?;
-    job.check_cancelled()?;
-    let escape = traj.outcome.escape().copied();
-    // escaped during the transient: nothing after it to show, so show all
-    let early = escape.is_some_and(|e| e.last_t < transient);
-    let t_from = if early { 0.0 } else { transient };
-    let n = traj.len();
-    let samples: Vec<(f64, [f64; 4])> = (0..n)
-        .filter(|&i| {
-            let t = traj.t[i];
-            // every k-th step of the window; all steps of an early escape
-            // (a few hundred); always the last sample
-            t >= t_from - 1e-9 && (early || i % every == 0 || i == n - 1)
-        })
-        .map(|i| (traj.t[i], traj.x[i]))
-        .collect();
+/// Figure 5 (registry id `fig5`).
+#[derive(Debug, Clone, Copy)]
+pub struct Fig5;
 
-    let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
-    for (t, x) in &samples {
-        csv.row(&[*t, x[0], x[1], x[2], x[3]]);
-    }
-    let mut files = vec![job
-        .out
-        .write(&job.variant_file("fig5.csv"), csv.into_string().as_bytes())?];
+/// What Figure 5 plots.
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// The plotted samples `(t, x)`.
+    pub samples: Vec<(f64, [f64; 4])>,
+    /// The escape, if the trajectory escaped.
+    pub escape: Option<Escape<4>>,
+    /// It escaped before the transient was over (the whole trajectory is
+    /// shown).
+    pub early: bool,
+    /// Start of the shown window (s).
+    pub t_from: f64,
+    /// The variant's equilibria of the unforced system.
+    pub equilibria: model::Equilibria,
+}
 
-    let eq = model::equilibria(&p, job.variant);
-    let eq_text: Vec<String> = eq
-        .points
-        .iter()
-        .map(|e| {
-            let c: Vec<String> = e.x.iter().map(|v| num(*v, 4)).collect();
-            format!("{} = ({})", e.name, c.join(", "))
-        })
-        .collect();
-    let mut caption = vec![
-        plot::variant_line(job.variant),
-        plot::params_caption(&p),
-        format!(
-            "{};  classical RK4, h = {DT} s, plotted every {} s",
-            plot::initial_caption(&job.initial.to_array()),
-            num(DT * every as f64, 3)
-        ),
-        format!(
-            "equilibria of the unforced system (F = 0), (θ, q, φ, ψ): {}{}",
-            eq_text.join(";  "),
-            eq.note
-                .as_ref()
-                .map_or(String::new(), |n| format!("  ({n})"))
-        ),
-    ];
-    match escape {
-        None => caption.push(format!(
-            "transient t ∈ [0, {}) s removed; shown t ∈ [{}, {}] s",
-            num(transient, 6),
-            num(transient, 6),
-            num(t_end, 6)
-        )),
-        Some(e) if early => caption.push(format!(
-            "escaped at t = {} s ({}), before the {} s transient ended: the projections show the whole trajectory from t = 0 up to the escape (×), not an attractor",
-            num(e.t, 5),
-            e.reason,
-            num(transient, 6)
-        )),
-        Some(e) => caption.push(format!(
-            "transient t ∈ [0, {}) s removed; escaped at t = {} s ({}): shown up to the escape (×)",
-            num(transient, 6),
-            num(e.t, 5),
-            e.reason
-        )),
+/// The manifest facts of Figure 5.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// The integrator and its step.
+    pub integrator: String,
+    /// The transient removed (s).
+    pub transient: f64,
+    /// End of the integration (s).
+    pub t_end: f64,
+    /// Start of the shown window (s).
+    pub shown_from: f64,
+    /// Samples plotted.
+    pub samples: usize,
+    /// How the integration ended (no reason recorded).
+    #[serde(flatten)]
+    pub ended: Ended,
+    /// For an escape: whether it came during the transient.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub escaped_during_transient: Option<bool>,
+}
+
+impl Artifact for Fig5 {
+    const REPRODUCES: &'static str =
+        "Figure 5: the six 2-D phase portraits (θ–q, θ–φ, θ–ψ, q–φ, q–ψ, φ–ψ), transient removed, equilibria overlaid";
+    /// `(transient, recorded time, plot every k-th step)`.
+    type Settings = (f64, f64, usize);
+    type Data = Data;
+    type Summary = Summary;
+
+    fn settings(quality: Quality) -> Self::Settings {
+        horizon(quality)
     }
-    let drawing = plot::Figure::new(
-        &LAYOUT,
-        caption,
-        Portraits {
-            samples: &samples,
+
+    fn compute(
+        job: &Job<'_>,
+        &(transient, record, every): &Self::Settings,
+    ) -> Result<Data, FigureError> {
+        let sys = FuelSlosh::new(&job.params, job.variant);
+        let opts = Rk4Options {
+            dt: DT,
+            duration: transient + record,
+            sample_dt: DT,
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+        };
+        let traj = rk4(&sys, 0.0, job.initial.to_array(), &opts)?;
+        job.check_cancelled()?;
+        let escape = traj.outcome.escape().copied();
+        // escaped during the transient: nothing after it to show, so show all
+        let early = escape.is_some_and(|e| e.last_t < transient);
+        let t_from = if early { 0.0 } else { transient };
+        let n = traj.len();
+        let samples = (0..n)
+            .filter(|&i| {
+                let t = traj.t[i];
+                // every k-th step of the window; all steps of an early escape
+                // (a few hundred); always the last sample
+                t >= t_from - 1e-9 && (early || i % every == 0 || i == n - 1)
+            })
+            .map(|i| (traj.t[i], traj.x[i]))
+            .collect();
+        Ok(Data {
+            samples,
+            escape,
+            early,
+            t_from,
+            equilibria: model::equilibria(&job.params, job.variant),
+        })
+    }
+
+    fn render(
+        job: &Job<'_>,
+        &(transient, record, every): &Self::Settings,
+        d: &Data,
+    ) -> Result<(Vec<String>, Summary), FigureError> {
+        let t_end = transient + record;
+        let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
+        for (t, x) in &d.samples {
+            csv.row(&[*t, x[0], x[1], x[2], x[3]]);
+        }
+        let mut files = vec![variant_csv(job, "fig5.csv", &csv.into_string())?];
+        let eq = &d.equilibria;
+        let eq_text: Vec<String> = eq
+            .points
+            .iter()
+            .map(|e| {
+                let c: Vec<String> = e.x.iter().map(|v| num(*v, 4)).collect();
+                format!("{} = ({})", e.name, c.join(", "))
+            })
+            .collect();
+        let mut caption = vec![
+            plot::variant_line(job.variant),
+            plot::params_caption(&job.params),
+            format!(
+                "{};  classical RK4, h = {DT} s, plotted every {} s",
+                plot::initial_caption(&job.initial.to_array()),
+                num(DT * every as f64, 3)
+            ),
+            format!(
+                "equilibria of the unforced system (F = 0), (θ, q, φ, ψ): {}{}",
+                eq_text.join(";  "),
+                eq.note
+                    .as_ref()
+                    .map_or(String::new(), |n| format!("  ({n})"))
+            ),
+        ];
+        match d.escape {
+            None => caption.push(format!(
+                "transient t ∈ [0, {}) s removed; shown t ∈ [{}, {}] s",
+                num(transient, 6),
+                num(transient, 6),
+                num(t_end, 6)
+            )),
+            Some(e) if d.early => caption.push(format!(
+                "escaped at t = {} s ({}), before the {} s transient ended: the projections show the whole trajectory from t = 0 up to the escape (×), not an attractor",
+                num(e.t, 5),
+                e.reason,
+                num(transient, 6)
+            )),
+            Some(e) => caption.push(format!(
+                "transient t ∈ [0, {}) s removed; escaped at t = {} s ({}): shown up to the escape (×)",
+                num(transient, 6),
+                num(e.t, 5),
+                e.reason
+            )),
+        }
+        let portraits = Portraits {
+            samples: &d.samples,
             equilibria: &eq.points,
-            escape: escape.map(|e| (e.t, e.last_state)),
-        },
-    );
-    files.extend(plot::render_pair(
-        job.out,
-        &job.variant_file("fig5"),
-        &drawing,
-    )?);
-
-    let mut summary = serde_json::Map::new();
-    summary.insert("integrator".into(), format!("rk4 h={DT}").into());
-    summary.insert("transient".into(), transient.into());
-    summary.insert("t_end".into(), t_end.into());
-    summary.insert("shown_from".into(), t_from.into());
-    summary.insert("samples".into(), samples.len().into());
-    match traj.outcome {
-        Outcome::Completed => {
-            summary.insert("outcome".into(), "completed".into());
-        }
-        Outcome::Escaped(e) => {
-            summary.insert("outcome".into(), "escaped".into());
-            summary.insert("escape_time".into(), e.t.into());
-            summary.insert("escaped_during_transient".into(), early.into());
-        }
+            escape: d.escape.map(|e| (e.t, e.last_state)),
+        };
+        files.extend(page(job, "fig5", &LAYOUT, caption, portraits)?);
+        let summary = Summary {
+            integrator: rk4_integrator(DT),
+            transient,
+            t_end,
+            shown_from: d.t_from,
+            samples: d.samples.len(),
+            ended: Ended::without_reason(d.escape.as_ref()),
+            escaped_during_transient: d.escape.map(|_| d.early),
+        };
+        Ok((files, summary))
     }
-    Ok(Produced { files, summary })
 }
 
 struct Portraits<'a> {
@@ -275,7 +317,7 @@ mod tests {
         let (transient, record, _) = horizon(Quality::Quick);
         for variant in [Variant::Printed, Variant::DoubleWell] {
             let job = scratch.job(variant);
-            let made = run(&job).unwrap();
+            let made = crate::artifact::run::<Fig5>(&job).unwrap();
             assert_eq!(made.files.len(), 3);
             let csv = std::fs::read_to_string(root.join(variant.name()).join("fig5.csv")).unwrap();
             let times: Vec<f64> = csv

@@ -22,21 +22,18 @@
 //! bounded growth phase to fit.
 
 use analysis::{lyapunov_spectrum, rk4, EscapeBound, LyapunovOptions, LyapunovOutcome};
-use analysis::{Rk4Options, Trajectory};
+use analysis::{Escape, Rk4Options, Trajectory};
 use model::{FuelSlosh, ESCAPE_RADIUS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Produced};
+use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
 use crate::settings::fig6::{horizon, DT};
 use crate::text::num;
-
-/// Registry description.
-pub const REPRODUCES: &str =
-    "Figure 6: θ(t) of twin trajectories 1e-6 apart, and the growth of their distance";
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
@@ -101,176 +98,255 @@ pub fn fit_growth(t: &[f64], d: &[f64], d_end: f64) -> Option<GrowthFit> {
     })
 }
 
-/// Integrate both trajectories and λ1, write CSV, PNG and SVG.
-///
-/// # Errors
-/// File and plotting errors, naming the file; [`FigureError::Cancelled`].
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let p = job.params;
-    let sys = FuelSlosh::new(&p, job.variant);
-    let (t_end, every) = horizon(job.quality);
-    let opts = Rk4Options {
-        dt: DT,
-        duration: t_end,
-        sample_dt: every as f64 * DT,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-    };
-    let x2 = [X1[0] + DELTA, X1[1], X1[2], X1[3]];
-    let (a, b) = rayon::join(|| rk4(&sys, 0.0, X1, &opts), || rk4(&sys, 0.0, x2, &opts));
-    let (a, b) = (a?, b?);
-    job.check_cancelled()?;
-    // the earlier of the two escapes, if any
-    let escaped = match (a.outcome.escape(), b.outcome.escape()) {
-        (Some(ea), Some(eb)) => Some(if eb.t < ea.t { *eb } else { *ea }),
-        (ea, eb) => ea.or(eb).copied(),
-    };
-    // λ1 from x1(0): only the largest exponent is needed (k = 1)
-    let lopts = LyapunovOptions {
-        k: Some(1),
-        ..crate::settings::lyapunov(job.quality)
-    };
-    let lambda = if escaped.is_none() {
-        Some(lyapunov_spectrum(&sys, 0.0, X1, &lopts)?)
-    } else {
-        None
-    };
-    job.check_cancelled()?;
+/// Figure 6 (registry id `fig6`).
+#[derive(Debug, Clone, Copy)]
+pub struct Fig6;
 
-    // common samples (both integrations use the same time grid)
-    let n = a.len().min(b.len());
-    let t: Vec<f64> = a.t[..n].to_vec();
-    let d: Vec<f64> = (0..n)
-        .map(|i| {
-            (0..4)
-                .map(|k| (a.x[i][k] - b.x[i][k]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .collect();
-    let fit = if escaped.is_none() {
-        fit_growth(&t, &d, D_FIT_END)
-    } else {
-        None
-    };
+/// Figure 6's resolution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// End of the integrations (s).
+    pub t_end: f64,
+    /// Keep every k-th step.
+    pub every: usize,
+    /// The λ1 settings ([`crate::settings::lyapunov`], one exponent).
+    pub lyapunov: LyapunovOptions,
+}
 
-    let mut csv = Csv::new(&[
-        "t",
-        "theta1",
-        "q1",
-        "phi1",
-        "psi1",
-        "theta2",
-        "q2",
-        "phi2",
-        "psi2",
-        "distance",
-        "log10_distance",
-    ]);
-    for i in 0..n {
-        let mut cells: Vec<String> = std::iter::once(t[i])
-            .chain(a.x[i])
-            .chain(b.x[i])
-            .chain(std::iter::once(d[i]))
-            .map(|v| v.to_string())
-            .collect();
-        // d = 0 has no logarithm: leave the cell empty rather than write -inf
-        cells.push(if d[i] > 0.0 {
-            d[i].log10().to_string()
+/// What Figure 6 plots.
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// The trajectory from `x1(0)`.
+    pub a: Trajectory<4>,
+    /// The trajectory from `x2(0)`.
+    pub b: Trajectory<4>,
+    /// The earlier of the two escapes, if any.
+    pub escaped: Option<Escape<4>>,
+    /// λ1 from `x1(0)`, if neither escaped.
+    pub lambda: Option<LyapunovOutcome<4>>,
+    /// The common sample times.
+    pub t: Vec<f64>,
+    /// The distance at each common sample.
+    pub d: Vec<f64>,
+    /// The growth fit, if any.
+    pub fit: Option<GrowthFit>,
+}
+
+/// The manifest facts of Figure 6.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// The integrator and its step.
+    pub integrator: String,
+    /// `x1(0)`.
+    pub x1_0: [f64; 4],
+    /// The perturbation of θ0.
+    pub delta_theta0: f64,
+    /// End of the integrations (s).
+    pub t_end: f64,
+    /// How the integrations ended (the earlier escape).
+    #[serde(flatten)]
+    pub ended: Ended,
+    /// The fitted growth rate.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fitted_growth_rate: Option<f64>,
+    /// The fit window.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit_window: Option<[f64; 2]>,
+    /// λ1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambda1: Option<f64>,
+    /// Its uncertainty.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambda1_uncertainty: Option<f64>,
+}
+
+impl Artifact for Fig6 {
+    const REPRODUCES: &'static str =
+        "Figure 6: θ(t) of twin trajectories 1e-6 apart, and the growth of their distance";
+    type Settings = Settings;
+    type Data = Data;
+    type Summary = Summary;
+
+    fn settings(quality: Quality) -> Settings {
+        let (t_end, every) = horizon(quality);
+        Settings {
+            t_end,
+            every,
+            // λ1 from x1(0): only the largest exponent is needed (k = 1)
+            lyapunov: LyapunovOptions {
+                k: Some(1),
+                ..crate::settings::lyapunov(quality)
+            },
+        }
+    }
+
+    fn compute(job: &Job<'_>, s: &Settings) -> Result<Data, FigureError> {
+        let sys = FuelSlosh::new(&job.params, job.variant);
+        let opts = Rk4Options {
+            dt: DT,
+            duration: s.t_end,
+            sample_dt: s.every as f64 * DT,
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+        };
+        let x2 = [X1[0] + DELTA, X1[1], X1[2], X1[3]];
+        let (a, b) = rayon::join(|| rk4(&sys, 0.0, X1, &opts), || rk4(&sys, 0.0, x2, &opts));
+        let (a, b) = (a?, b?);
+        job.check_cancelled()?;
+        // the earlier of the two escapes, if any
+        let escaped = match (a.outcome.escape(), b.outcome.escape()) {
+            (Some(ea), Some(eb)) => Some(if eb.t < ea.t { *eb } else { *ea }),
+            (ea, eb) => ea.or(eb).copied(),
+        };
+        let lambda = if escaped.is_none() {
+            Some(lyapunov_spectrum(&sys, 0.0, X1, &s.lyapunov)?)
         } else {
-            String::new()
-        });
-        csv.row_cells(&cells);
-    }
-    let mut files = vec![job
-        .out
-        .write(&job.variant_file("fig6.csv"), csv.into_string().as_bytes())?];
+            None
+        };
+        job.check_cancelled()?;
 
-    let lambda_text = match &lambda {
-        Some(LyapunovOutcome::Completed(s)) => format!(
-            "λ1 = {} (Benettin, averaged over {} time units)",
-            crate::text::value_pm(s.exponents[0], s.uncertainty[0]),
-            num(s.averaging_time, 6)
-        ),
-        Some(LyapunovOutcome::Escaped(e)) => {
-            format!("λ1: the trajectory escapes at t = {}", num(e.t, 5))
-        }
-        Some(LyapunovOutcome::TangentBreakdown { t }) => {
-            format!("λ1: tangent breakdown at t = {}", num(*t, 5))
-        }
-        None => "λ1: none (the trajectories escape)".to_string(),
-    };
-    let fit_text = match (&fit, &escaped) {
-        (Some(f), _) => format!(
-            "fitted growth rate of d(t): {} 1/s over t ∈ [{}, {}] s (until d first reaches {D_FIT_END:e})",
-            num(f.rate, 3),
-            num(f.t_start, 4),
-            num(f.t_end, 4)
-        ),
-        (None, Some(e)) => format!(
-            "no growth rate: the trajectories escape at t = {} s ({}) before any bounded growth phase",
-            num(e.t, 5),
-            e.reason
-        ),
-        (None, None) => format!("no growth rate: d(t) never reaches {D_FIT_END:e} by t = {t_end} s"),
-    };
-    let mut caption = vec![
-        plot::variant_line(job.variant),
-        plot::params_caption(&p),
-        format!(
-            "x1(0) = (0.05, 0, 0.2, 0) as in the paper's Fig. 6 (φ0 = 0.2; the paper's stated initial condition has φ0 = 0.02); x2(0) = x1(0) + ({DELTA:e}, 0, 0, 0)"
-        ),
-        format!(
-            "classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s; d = ‖x1 − x2‖ over all four states",
-            num(DT * every as f64, 3)
-        ),
-        format!("{fit_text};  {lambda_text}"),
-    ];
-    if let Some(e) = &escaped {
-        caption.push(plot::escape_caption(e, "the last common finite sample"));
-    }
-    let drawing = plot::Figure::new(
-        &LAYOUT,
-        caption,
-        Sensitivity {
-            a: &a,
-            b: &b,
-            t: &t,
-            d: &d,
+        // common samples (both integrations use the same time grid)
+        let n = a.len().min(b.len());
+        let t: Vec<f64> = a.t[..n].to_vec();
+        let d: Vec<f64> = (0..n)
+            .map(|i| {
+                (0..4)
+                    .map(|k| (a.x[i][k] - b.x[i][k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .collect();
+        let fit = if escaped.is_none() {
+            fit_growth(&t, &d, D_FIT_END)
+        } else {
+            None
+        };
+        Ok(Data {
+            a,
+            b,
+            escaped,
+            lambda,
+            t,
+            d,
             fit,
+        })
+    }
+
+    fn render(
+        job: &Job<'_>,
+        s: &Settings,
+        data: &Data,
+    ) -> Result<(Vec<String>, Summary), FigureError> {
+        let Data {
+            a,
+            b,
+            escaped,
+            lambda,
+            t,
+            d,
+            fit,
+        } = data;
+        let (t_end, every) = (s.t_end, s.every);
+        let mut csv = Csv::new(&[
+            "t",
+            "theta1",
+            "q1",
+            "phi1",
+            "psi1",
+            "theta2",
+            "q2",
+            "phi2",
+            "psi2",
+            "distance",
+            "log10_distance",
+        ]);
+        for i in 0..t.len() {
+            let mut cells: Vec<String> = std::iter::once(t[i])
+                .chain(a.x[i])
+                .chain(b.x[i])
+                .chain(std::iter::once(d[i]))
+                .map(|v| v.to_string())
+                .collect();
+            // d = 0 has no logarithm: leave the cell empty rather than write -inf
+            cells.push(if d[i] > 0.0 {
+                d[i].log10().to_string()
+            } else {
+                String::new()
+            });
+            csv.row_cells(&cells);
+        }
+        let mut files = vec![variant_csv(job, "fig6.csv", &csv.into_string())?];
+
+        let lambda_text = match lambda {
+            Some(LyapunovOutcome::Completed(s)) => format!(
+                "λ1 = {} (Benettin, averaged over {} time units)",
+                crate::text::value_pm(s.exponents[0], s.uncertainty[0]),
+                num(s.averaging_time, 6)
+            ),
+            Some(LyapunovOutcome::Escaped(e)) => {
+                format!("λ1: the trajectory escapes at t = {}", num(e.t, 5))
+            }
+            Some(LyapunovOutcome::TangentBreakdown { t }) => {
+                format!("λ1: tangent breakdown at t = {}", num(*t, 5))
+            }
+            None => "λ1: none (the trajectories escape)".to_string(),
+        };
+        let fit_text = match (fit, escaped) {
+            (Some(f), _) => format!(
+                "fitted growth rate of d(t): {} 1/s over t ∈ [{}, {}] s (until d first reaches {D_FIT_END:e})",
+                num(f.rate, 3),
+                num(f.t_start, 4),
+                num(f.t_end, 4)
+            ),
+            (None, Some(e)) => format!(
+                "no growth rate: the trajectories escape at t = {} s ({}) before any bounded growth phase",
+                num(e.t, 5),
+                e.reason
+            ),
+            (None, None) => format!("no growth rate: d(t) never reaches {D_FIT_END:e} by t = {t_end} s"),
+        };
+        let mut caption = vec![
+            plot::variant_line(job.variant),
+            plot::params_caption(&job.params),
+            format!(
+                "x1(0) = (0.05, 0, 0.2, 0) as in the paper's Fig. 6 (φ0 = 0.2; the paper's stated initial condition has φ0 = 0.02); x2(0) = x1(0) + ({DELTA:e}, 0, 0, 0)"
+            ),
+            format!(
+                "classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s; d = ‖x1 − x2‖ over all four states",
+                num(DT * every as f64, 3)
+            ),
+            format!("{fit_text};  {lambda_text}"),
+        ];
+        if let Some(e) = escaped {
+            caption.push(plot::escape_caption(e, "the last common finite sample"));
+        }
+        let panels = Sensitivity {
+            a,
+            b,
+            t,
+            d,
+            fit: *fit,
             escape: escaped.map(|e| e.t),
             t_end,
-        },
-    );
-    files.extend(plot::render_pair(
-        job.out,
-        &job.variant_file("fig6"),
-        &drawing,
-    )?);
+        };
+        files.extend(page(job, "fig6", &LAYOUT, caption, panels)?);
 
-    let mut summary = serde_json::Map::new();
-    summary.insert("integrator".into(), format!("rk4 h={DT}").into());
-    summary.insert("x1_0".into(), serde_json::json!(X1));
-    summary.insert("delta_theta0".into(), DELTA.into());
-    summary.insert("t_end".into(), t_end.into());
-    match escaped {
-        None => {
-            summary.insert("outcome".into(), "completed".into());
-        }
-        Some(e) => {
-            summary.insert("outcome".into(), "escaped".into());
-            summary.insert("escape_time".into(), e.t.into());
-            summary.insert("escape_reason".into(), e.reason.to_string().into());
-        }
+        let spectrum = match lambda {
+            Some(LyapunovOutcome::Completed(s)) => Some(s),
+            _ => None,
+        };
+        let summary = Summary {
+            integrator: rk4_integrator(DT),
+            x1_0: X1,
+            delta_theta0: DELTA,
+            t_end,
+            ended: Ended::new(escaped.as_ref()),
+            fitted_growth_rate: fit.map(|f| f.rate),
+            fit_window: fit.map(|f| [f.t_start, f.t_end]),
+            lambda1: spectrum.map(|s| s.exponents[0]),
+            lambda1_uncertainty: spectrum.map(|s| s.uncertainty[0]),
+        };
+        Ok((files, summary))
     }
-    if let Some(f) = fit {
-        summary.insert("fitted_growth_rate".into(), f.rate.into());
-        summary.insert("fit_window".into(), serde_json::json!([f.t_start, f.t_end]));
-    }
-    if let Some(LyapunovOutcome::Completed(s)) = &lambda {
-        summary.insert("lambda1".into(), s.exponents[0].into());
-        summary.insert("lambda1_uncertainty".into(), s.uncertainty[0].into());
-    }
-    Ok(Produced { files, summary })
 }
 
 struct Sensitivity<'a> {

@@ -20,20 +20,19 @@
 //! bitwise identical for any thread count), cancellable with Ctrl-C before
 //! anything is written, with a progress bar.
 
+use std::collections::BTreeMap;
+
 use analysis::{linspace, lyapunov_spectrum, sweep, Control, LyapunovOptions, LyapunovOutcome};
 use model::{FuelSlosh, Params};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::artifact::{page, variant_csv, Artifact};
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Produced};
+use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
 use crate::text::num;
-
-/// Registry description.
-pub const REPRODUCES: &str =
-    "Figure 7: Lyapunov spectrum versus F, ζ, Kc and ωs (others at Table 1)";
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
@@ -224,70 +223,40 @@ pub fn panel_csv(r: &PanelResult) -> String {
     csv.into_string()
 }
 
-/// Compute, write the CSVs, PNG and SVG.
-///
-/// # Errors
-/// As [`compute`]; file and plotting errors naming the file.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let (n, opts) = crate::settings::fig7::sweeps(job.quality);
-    let bar = job.progress.bar(
-        (PANELS.len() * n) as u64,
-        &format!("fig7 {}", job.variant.name()),
-    );
-    let tick = || bar.inc(1);
-    let ctl = Control {
-        cancel: Some(job.cancel),
-        on_progress: Some(&tick),
-    };
-    let panels = compute(
-        &job.params,
-        job.initial.to_array(),
-        job.variant,
-        n,
-        &opts,
-        &ctl,
-    )?;
-    bar.finish_and_clear();
-    job.check_cancelled()?;
+/// Figure 7 (registry id `fig7`).
+#[derive(Debug, Clone, Copy)]
+pub struct Fig7;
 
-    let mut files = Vec::new();
-    for r in &panels {
-        let name = format!("fig7{}_{}.csv", r.panel.letter, r.panel.field);
-        files.push(
-            job.out
-                .write(&job.variant_file(&name), panel_csv(r).as_bytes())?,
-        );
-    }
-    let caption = vec![
-        plot::variant_line(job.variant),
-        format!(
-            "each panel varies one parameter, all others at: {}",
-            plot::params_caption(&job.params)
-        ),
-        format!(
-            "{} values per panel, each from {} (fresh start); Benettin/QR: RK4 h = {}, re-orthonormalised every {} s, transient {} s, averaged over {} s",
-            n,
-            plot::initial_caption(&job.initial.to_array()),
-            num(opts.dt, 4),
-            num(opts.reorth_interval, 4),
-            num(opts.transient, 6),
-            num(opts.averaging, 6)
-        ),
-        "the four exponents of the forced system (Eq. 1); its autonomous extension adds an exactly zero fifth exponent, not drawn; ✕ below the curves: trajectory escaped (‖x‖ > 100), no exponents".to_string(),
-    ];
-    let drawing = plot::Figure::new(&LAYOUT, caption, Sweeps { panels: &panels });
-    files.extend(plot::render_pair(
-        job.out,
-        &job.variant_file("fig7"),
-        &drawing,
-    )?);
+/// The manifest facts of one panel of Figure 7.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PanelSummary {
+    /// Values without exponents (escaped or broken down).
+    pub no_exponents: usize,
+    /// The largest λ1 of the panel.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_lambda1: Option<f64>,
+    /// The value where it is reached.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at: Option<f64>,
+}
 
-    let mut summary = serde_json::Map::new();
-    summary.insert("values_per_panel".into(), n.into());
-    summary.insert("transient".into(), opts.transient.into());
-    summary.insert("averaging".into(), opts.averaging.into());
-    for r in &panels {
-        let escaped = r
+/// The manifest facts of Figure 7.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// Values per panel.
+    pub values_per_panel: usize,
+    /// Lyapunov transient (s).
+    pub transient: f64,
+    /// Lyapunov averaging time (s).
+    pub averaging: f64,
+    /// Per panel, keyed by the swept parameter's JSON name.
+    #[serde(flatten)]
+    pub panels: BTreeMap<&'static str, PanelSummary>,
+}
+
+impl PanelSummary {
+    fn new(r: &PanelResult) -> Self {
+        let no_exponents = r
             .points
             .iter()
             .filter(|p| !matches!(p, Point::Spectrum { .. }))
@@ -301,15 +270,87 @@ pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
                 _ => None,
             })
             .max_by(|a, b| a.1.total_cmp(&b.1));
-        let mut s = serde_json::Map::new();
-        s.insert("no_exponents".into(), escaped.into());
-        if let Some((v, l)) = best {
-            s.insert("max_lambda1".into(), l.into());
-            s.insert("at".into(), v.into());
+        Self {
+            no_exponents,
+            max_lambda1: best.map(|b| b.1),
+            at: best.map(|b| b.0),
         }
-        summary.insert(r.panel.field.into(), s.into());
     }
-    Ok(Produced { files, summary })
+}
+
+impl Artifact for Fig7 {
+    const REPRODUCES: &'static str =
+        "Figure 7: Lyapunov spectrum versus F, ζ, Kc and ωs (others at Table 1)";
+    /// Values per panel and the Lyapunov options.
+    type Settings = (usize, LyapunovOptions);
+    type Data = Vec<PanelResult>;
+    type Summary = Summary;
+
+    fn settings(quality: Quality) -> Self::Settings {
+        crate::settings::fig7::sweeps(quality)
+    }
+
+    fn compute(job: &Job<'_>, (n, opts): &Self::Settings) -> Result<Self::Data, FigureError> {
+        let bar = job.progress.bar(
+            (PANELS.len() * n) as u64,
+            &format!("fig7 {}", job.variant.name()),
+        );
+        let tick = || bar.inc(1);
+        let ctl = Control {
+            cancel: Some(job.cancel),
+            on_progress: Some(&tick),
+        };
+        let panels = compute(
+            &job.params,
+            job.initial.to_array(),
+            job.variant,
+            *n,
+            opts,
+            &ctl,
+        );
+        bar.finish_and_clear();
+        panels
+    }
+
+    fn render(
+        job: &Job<'_>,
+        (n, opts): &Self::Settings,
+        panels: &Self::Data,
+    ) -> Result<(Vec<String>, Summary), FigureError> {
+        let mut files = Vec::new();
+        for r in panels {
+            let name = format!("fig7{}_{}.csv", r.panel.letter, r.panel.field);
+            files.push(variant_csv(job, &name, &panel_csv(r))?);
+        }
+        let caption = vec![
+            plot::variant_line(job.variant),
+            format!(
+                "each panel varies one parameter, all others at: {}",
+                plot::params_caption(&job.params)
+            ),
+            format!(
+                "{} values per panel, each from {} (fresh start); Benettin/QR: RK4 h = {}, re-orthonormalised every {} s, transient {} s, averaged over {} s",
+                n,
+                plot::initial_caption(&job.initial.to_array()),
+                num(opts.dt, 4),
+                num(opts.reorth_interval, 4),
+                num(opts.transient, 6),
+                num(opts.averaging, 6)
+            ),
+            "the four exponents of the forced system (Eq. 1); its autonomous extension adds an exactly zero fifth exponent, not drawn; ✕ below the curves: trajectory escaped (‖x‖ > 100), no exponents".to_string(),
+        ];
+        files.extend(page(job, "fig7", &LAYOUT, caption, Sweeps { panels })?);
+        let summary = Summary {
+            values_per_panel: *n,
+            transient: opts.transient,
+            averaging: opts.averaging,
+            panels: panels
+                .iter()
+                .map(|r| (r.panel.field, PanelSummary::new(r)))
+                .collect(),
+        };
+        Ok((files, summary))
+    }
 }
 
 struct Sweeps<'a> {

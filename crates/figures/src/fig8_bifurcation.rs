@@ -32,15 +32,13 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use rayon::prelude::*;
 
+use crate::artifact::{variant_csv, Artifact};
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Produced};
+use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
 use crate::settings::fig8::{settings, Settings, DT};
 use crate::text::num;
-
-/// Registry description.
-pub const REPRODUCES: &str = "Figure 8: bifurcation diagrams, maxima of θ versus F, ω, Kc, cs (fresh starts and forward/backward continuation)";
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
@@ -168,108 +166,161 @@ pub fn compute(
     Ok(panels)
 }
 
-/// Compute the 12 sweeps, write the CSVs and the PNG.
-///
-/// # Errors
-/// An invalid swept parameter value (e.g. a `--params` file that makes
-/// one invalid), cancellation, file and plotting errors, naming the file.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let s = settings(job.quality);
-    let x0 = job.initial.to_array();
-    let panels = compute(job.params, x0, job.variant, s, job.progress, job.cancel)?;
-    let (p, variant) = (job.params, job.variant);
-    let orbit_defaults = OrbitOptions::default();
-    job.check_cancelled()?;
+/// Figure 8 (registry id `fig8`).
+#[derive(Debug, Clone, Copy)]
+pub struct Fig8;
 
-    let mut files = vec![job.out.write(
-        &job.variant_file("fig8.csv"),
-        summary_csv(&panels).as_bytes(),
-    )?];
-    files.push(write_points(job, &panels)?);
-
-    let grid_h = panels
-        .first()
-        .and_then(|pn| pn.sweeps.first())
-        .and_then(|sw| sw.first())
-        .map(|o| o.grid.h);
-    let caption = vec![
-        plot::variant_line(variant),
-        format!(
-            "{};  each panel sweeps one parameter, the others as listed",
-            plot::params_caption(&p)
-        ),
-        format!(
-            "local maxima of θ in the recording window, located by cubic Hermite interpolation between RK4 steps; h = T/⌈T/{DT}⌉ for the forcing period T = 2π/ω{}; {} values per panel",
-            grid_h.map_or(String::new(), |h| format!(" (h = {} s at ω = {})", num(h, 6), num(p.omega, 6))),
-            s.values
-        ),
-        format!(
-            "grey, fresh: every value from {}, transient {} s, recording {} s (both rounded up to whole forcing periods)",
-            plot::initial_caption(&x0),
-            num(s.transient, 6),
-            num(s.record, 6)
-        ),
-        format!(
-            "blue / orange, forward / backward continuation: each value from the previous value's end state; transient shortened to {} s since it starts on (next to) an attractor — the first value and any value after an escape start from x(0) with the full transient",
-            num(s.continued_transient, 6)
-        ),
-        format!(
-            "label per value from the stroboscopic section (period n ≤ {} if every section point returns within {} relative after n forcing periods, else aperiodic); escaped (|x| > {ESCAPE_RADIUS}): no points, red ticks in a strip below the data (rows: fresh, forward, backward)",
-            orbit_defaults.max_period,
-            num(orbit_defaults.period_tol, 3)
-        ),
-    ];
-    let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels: &panels });
-    files.push(plot::render_png(
-        job.out,
-        &job.variant_file("fig8.png"),
-        &drawing,
-    )?);
-
-    let mut summary = serde_json::Map::new();
-    summary.insert("integrator".into(), format!("rk4 h<={DT}").into());
-    summary.insert("values_per_panel".into(), s.values.into());
-    summary.insert("transient".into(), s.transient.into());
-    summary.insert("continued_transient".into(), s.continued_transient.into());
-    summary.insert("record".into(), s.record.into());
-    let mut labels = serde_json::Map::new();
-    for pn in &panels {
-        let mut per = serde_json::Map::new();
-        for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
-            per.insert(start.name().into(), counts(sw));
-        }
-        labels.insert(pn.name.into(), per.into());
-    }
-    summary.insert("labels".into(), labels.into());
-    let points: usize = panels
-        .iter()
-        .flat_map(|pn| pn.sweeps.iter().flatten())
-        .map(|o| o.maxima.len())
-        .sum();
-    summary.insert("points".into(), points.into());
-    Ok(Produced { files, summary })
+/// How the values of one sweep are labelled.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LabelCounts {
+    /// Periodic values.
+    pub periodic: usize,
+    /// Aperiodic values.
+    pub aperiodic: usize,
+    /// Escaped values.
+    pub escaped: usize,
+    /// Periodic values per period (keys: the period as text).
+    pub periods: BTreeMap<String, usize>,
 }
 
-/// `{"periodic": n, "aperiodic": n, "escaped": n, "periods": {"1": n, …}}`.
-fn counts(sweep: &[Orbit<4>]) -> serde_json::Value {
-    let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
-    let mut periods: BTreeMap<usize, usize> = BTreeMap::new();
-    for o in sweep {
-        *kinds.entry(o.label.name()).or_default() += 1;
-        if let Some(n) = o.label.period() {
-            *periods.entry(n).or_default() += 1;
+impl LabelCounts {
+    fn new(sweep: &[Orbit<4>]) -> Self {
+        let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+        let mut periods: BTreeMap<String, usize> = BTreeMap::new();
+        for o in sweep {
+            *kinds.entry(o.label.name()).or_default() += 1;
+            if let Some(n) = o.label.period() {
+                *periods.entry(n.to_string()).or_default() += 1;
+            }
+        }
+        let kind = |k| kinds.get(k).copied().unwrap_or(0);
+        Self {
+            periodic: kind("periodic"),
+            aperiodic: kind("aperiodic"),
+            escaped: kind("escaped"),
+            periods,
         }
     }
-    let mut m = serde_json::Map::new();
-    for k in ["periodic", "aperiodic", "escaped"] {
-        m.insert(k.into(), kinds.get(k).copied().unwrap_or(0).into());
+}
+
+/// The manifest facts of Figure 8.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// The integrator and its largest step.
+    pub integrator: String,
+    /// Values per panel.
+    pub values_per_panel: usize,
+    /// Transient of a fresh start (s).
+    pub transient: f64,
+    /// Transient of a continued value (s).
+    pub continued_transient: f64,
+    /// Recording window (s).
+    pub record: f64,
+    /// Per panel (swept parameter) and start policy.
+    pub labels: BTreeMap<&'static str, BTreeMap<&'static str, LabelCounts>>,
+    /// Maxima plotted.
+    pub points: usize,
+}
+
+impl Artifact for Fig8 {
+    const REPRODUCES: &'static str = "Figure 8: bifurcation diagrams, maxima of θ versus F, ω, Kc, cs (fresh starts and forward/backward continuation)";
+    type Settings = Settings;
+    type Data = Vec<Panel>;
+    type Summary = Summary;
+
+    fn settings(quality: Quality) -> Settings {
+        settings(quality)
     }
-    let periods: serde_json::Map<String, serde_json::Value> = periods
-        .into_iter()
-        .map(|(n, c)| (n.to_string(), c.into()))
-        .collect();
-    m.insert("periods".into(), periods.into());
-    m.into()
+
+    /// The 12 sweeps ([`compute`]).
+    fn compute(job: &Job<'_>, s: &Settings) -> Result<Vec<Panel>, FigureError> {
+        compute(
+            job.params,
+            job.initial.to_array(),
+            job.variant,
+            *s,
+            job.progress,
+            job.cancel,
+        )
+    }
+
+    /// The CSVs and the PNG.
+    fn render(
+        job: &Job<'_>,
+        s: &Settings,
+        panels: &Vec<Panel>,
+    ) -> Result<(Vec<String>, Summary), FigureError> {
+        let (p, variant, x0) = (job.params, job.variant, job.initial.to_array());
+        let orbit_defaults = OrbitOptions::default();
+        let mut files = vec![variant_csv(job, "fig8.csv", &summary_csv(panels))?];
+        files.push(write_points(job, panels)?);
+
+        let grid_h = panels
+            .first()
+            .and_then(|pn| pn.sweeps.first())
+            .and_then(|sw| sw.first())
+            .map(|o| o.grid.h);
+        let caption = vec![
+            plot::variant_line(variant),
+            format!(
+                "{};  each panel sweeps one parameter, the others as listed",
+                plot::params_caption(&p)
+            ),
+            format!(
+                "local maxima of θ in the recording window, located by cubic Hermite interpolation between RK4 steps; h = T/⌈T/{DT}⌉ for the forcing period T = 2π/ω{}; {} values per panel",
+                grid_h.map_or(String::new(), |h| format!(" (h = {} s at ω = {})", num(h, 6), num(p.omega, 6))),
+                s.values
+            ),
+            format!(
+                "grey, fresh: every value from {}, transient {} s, recording {} s (both rounded up to whole forcing periods)",
+                plot::initial_caption(&x0),
+                num(s.transient, 6),
+                num(s.record, 6)
+            ),
+            format!(
+                "blue / orange, forward / backward continuation: each value from the previous value's end state; transient shortened to {} s since it starts on (next to) an attractor — the first value and any value after an escape start from x(0) with the full transient",
+                num(s.continued_transient, 6)
+            ),
+            format!(
+                "label per value from the stroboscopic section (period n ≤ {} if every section point returns within {} relative after n forcing periods, else aperiodic); escaped (|x| > {ESCAPE_RADIUS}): no points, red ticks in a strip below the data (rows: fresh, forward, backward)",
+                orbit_defaults.max_period,
+                num(orbit_defaults.period_tol, 3)
+            ),
+        ];
+        let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels });
+        files.push(plot::render_png(
+            job.out,
+            &job.variant_file("fig8.png"),
+            &drawing,
+        )?);
+
+        let labels = panels
+            .iter()
+            .map(|pn| {
+                let per = StartPolicy::ALL
+                    .iter()
+                    .zip(&pn.sweeps)
+                    .map(|(start, sw)| (start.name(), LabelCounts::new(sw)))
+                    .collect();
+                (pn.name, per)
+            })
+            .collect();
+        let points = panels
+            .iter()
+            .flat_map(|pn| pn.sweeps.iter().flatten())
+            .map(|o| o.maxima.len())
+            .sum();
+        let summary = Summary {
+            integrator: format!("rk4 h<={DT}"),
+            values_per_panel: s.values,
+            transient: s.transient,
+            continued_transient: s.continued_transient,
+            record: s.record,
+            labels,
+            points,
+        };
+        Ok((files, summary))
+    }
 }
 
 fn label_counts_text(sweep: &[Orbit<4>]) -> String {
@@ -503,7 +554,7 @@ mod tests {
         let scratch = Scratch::new("fig8");
         let root = scratch.out.root();
         let job = scratch.job(model::Variant::Printed);
-        let made = run(&job).unwrap();
+        let made = crate::artifact::run::<Fig8>(&job).unwrap();
         assert_eq!(
             made.files,
             [
@@ -538,7 +589,10 @@ mod tests {
         scratch
             .cancel
             .store(true, std::sync::atomic::Ordering::Relaxed);
-        assert!(matches!(run(&job), Err(FigureError::Cancelled)));
+        assert!(matches!(
+            crate::artifact::run::<Fig8>(&job),
+            Err(FigureError::Cancelled)
+        ));
         std::fs::remove_dir_all(root).unwrap();
     }
 }

@@ -17,6 +17,7 @@
 //! | `fig8` | [`fig8_bifurcation`] | Figure 8, bifurcation diagrams |
 #![warn(missing_docs)]
 
+pub mod artifact;
 pub mod audit;
 pub mod csv;
 mod error;
@@ -35,6 +36,7 @@ pub mod table_equilibria;
 pub mod table_lyapunov;
 pub mod text;
 
+pub use artifact::{run, Artifact};
 pub use error::FigureError;
 pub use job::{Job, Produced, Progress, Quality, Scope};
 pub use output::{Output, TEMP_PREFIX};

@@ -2,8 +2,13 @@
 //! on top of the figure modules: it imports them, they import only
 //! [`crate::job`].
 
+use crate::artifact::{run, Artifact};
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Scope};
+use crate::table_equilibria::EquilibriumTables;
+use crate::table_lyapunov::LyapunovTable;
+use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
+use crate::{fig7_lyapunov_sweeps, fig8_bifurcation};
 
 /// One entry of the registry.
 #[derive(Debug, Clone, Copy)]
@@ -14,54 +19,29 @@ pub struct FigureSpec {
     pub reproduces: &'static str,
     /// Per variant or once.
     pub scope: Scope,
-    /// Compute and write.
+    /// Compute and write ([`run`] of the entry's [`Artifact`]).
     pub run: fn(&Job<'_>) -> Result<Produced, FigureError>,
+}
+
+/// The entry of artifact `A`: its id, scope, description and [`run`].
+const fn entry<A: Artifact>(id: &'static str, scope: Scope) -> FigureSpec {
+    FigureSpec {
+        id,
+        reproduces: A::REPRODUCES,
+        scope,
+        run: run::<A>,
+    }
 }
 
 /// Everything `cargo xtask figures` makes, in order.
 pub const FIGURES: &[FigureSpec] = &[
-    FigureSpec {
-        id: "tables",
-        reproduces: crate::table_equilibria::REPRODUCES,
-        scope: Scope::AllVariants,
-        run: crate::table_equilibria::run,
-    },
-    FigureSpec {
-        id: "lyapunov",
-        reproduces: crate::table_lyapunov::REPRODUCES,
-        scope: Scope::AllVariants,
-        run: crate::table_lyapunov::run,
-    },
-    FigureSpec {
-        id: "fig4",
-        reproduces: crate::fig4_time_series::REPRODUCES,
-        scope: Scope::PerVariant,
-        run: crate::fig4_time_series::run,
-    },
-    FigureSpec {
-        id: "fig5",
-        reproduces: crate::fig5_phase_portraits::REPRODUCES,
-        scope: Scope::PerVariant,
-        run: crate::fig5_phase_portraits::run,
-    },
-    FigureSpec {
-        id: "fig6",
-        reproduces: crate::fig6_sensitivity::REPRODUCES,
-        scope: Scope::PerVariant,
-        run: crate::fig6_sensitivity::run,
-    },
-    FigureSpec {
-        id: "fig7",
-        reproduces: crate::fig7_lyapunov_sweeps::REPRODUCES,
-        scope: Scope::PerVariant,
-        run: crate::fig7_lyapunov_sweeps::run,
-    },
-    FigureSpec {
-        id: "fig8",
-        reproduces: crate::fig8_bifurcation::REPRODUCES,
-        scope: Scope::PerVariant,
-        run: crate::fig8_bifurcation::run,
-    },
+    entry::<EquilibriumTables>("tables", Scope::AllVariants),
+    entry::<LyapunovTable>("lyapunov", Scope::AllVariants),
+    entry::<fig4_time_series::Fig4>("fig4", Scope::PerVariant),
+    entry::<fig5_phase_portraits::Fig5>("fig5", Scope::PerVariant),
+    entry::<fig6_sensitivity::Fig6>("fig6", Scope::PerVariant),
+    entry::<fig7_lyapunov_sweeps::Fig7>("fig7", Scope::PerVariant),
+    entry::<fig8_bifurcation::Fig8>("fig8", Scope::PerVariant),
 ];
 
 /// Look an entry up by id.

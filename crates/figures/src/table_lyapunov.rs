@@ -16,20 +16,20 @@
 //! [`analysis::lyapunov`]), never finer than [`MAX_DECIMALS`]; see
 //! [`value_pm`].
 
+use std::collections::BTreeMap;
+
 use analysis::{
     lyapunov_spectrum, lyapunov_spectrum_extended, sweep, Control, LyapunovOptions, LyapunovOutcome,
 };
 use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
+use crate::artifact::Artifact;
 use crate::error::FigureError;
-use crate::job::{Job, Produced, Quality};
+use crate::job::{Job, Quality};
 use crate::plot;
 use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
 use analysis::kaplan_yorke_with_uncertainty;
-
-/// Registry description.
-pub const REPRODUCES: &str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
 
 /// The two spectra of one variant.
 #[derive(Debug, Clone, PartialEq)]
@@ -283,43 +283,96 @@ pub fn render_json(
     })
 }
 
-/// Compute every variant's spectra and write the table.
-///
-/// # Errors
-/// [`FigureError::Cancelled`] on Ctrl-C (nothing written), file errors
-/// naming the file.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let opts = crate::settings::lyapunov(job.quality);
-    let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
-    let tick = || bar.inc(1);
-    let ctl = Control {
-        cancel: Some(job.cancel),
-        on_progress: Some(&tick),
-    };
-    let rows = compute(&job.params, job.initial.to_array(), &opts, &ctl)?;
-    bar.finish_and_clear();
-    job.check_cancelled()?;
-    let inputs = job.inputs();
-    let md = render_markdown(&inputs, job.quality, &opts, &rows);
-    let js = render_json(&inputs, job.quality, &opts, &rows);
-    let files = vec![
-        job.out.write("tables/lyapunov.md", md.as_bytes())?,
-        job.out.write(
-            "tables/lyapunov.json",
-            (serde_json::to_string_pretty(&js).expect("json serialises") + "\n").as_bytes(),
-        )?,
-    ];
-    let mut summary = serde_json::Map::new();
-    for r in &rows {
-        let v = match &r.forced {
-            LyapunovOutcome::Completed(s) => json!({
-                "outcome": "completed",
-                "lambda1": s.exponents[0],
-                "lambda1_uncertainty": s.uncertainty[0],
-            }),
-            other => spectrum_json(other),
-        };
-        summary.insert(r.variant.name().into(), v);
+/// The Lyapunov table (registry id `lyapunov`).
+#[derive(Debug, Clone, Copy)]
+pub struct LyapunovTable;
+
+/// The manifest facts of one variant's forced spectrum.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+pub enum ForcedSummary {
+    /// λ1 and its uncertainty.
+    Completed {
+        /// λ1.
+        lambda1: f64,
+        /// Its batch-means standard error.
+        lambda1_uncertainty: f64,
+    },
+    /// The trajectory escaped.
+    Escaped {
+        /// Escape time.
+        escape_time: f64,
+        /// Why.
+        escape_reason: String,
+        /// The last finite state.
+        last_state: [f64; 4],
+    },
+    /// The tangent vectors broke down.
+    TangentBreakdown {
+        /// Detection time.
+        time: f64,
+    },
+}
+
+impl ForcedSummary {
+    fn new(o: &LyapunovOutcome<4>) -> Self {
+        match o {
+            LyapunovOutcome::Completed(s) => Self::Completed {
+                lambda1: s.exponents[0],
+                lambda1_uncertainty: s.uncertainty[0],
+            },
+            LyapunovOutcome::Escaped(e) => Self::Escaped {
+                escape_time: e.t,
+                escape_reason: e.reason.to_string(),
+                last_state: e.last_state,
+            },
+            LyapunovOutcome::TangentBreakdown { t } => Self::TangentBreakdown { time: *t },
+        }
     }
-    Ok(Produced { files, summary })
+}
+
+impl Artifact for LyapunovTable {
+    const REPRODUCES: &'static str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
+    type Settings = LyapunovOptions;
+    type Data = Vec<VariantSpectra>;
+    /// The forced spectrum of each variant, keyed by its name.
+    type Summary = BTreeMap<&'static str, ForcedSummary>;
+
+    fn settings(quality: Quality) -> LyapunovOptions {
+        crate::settings::lyapunov(quality)
+    }
+
+    fn compute(job: &Job<'_>, opts: &LyapunovOptions) -> Result<Self::Data, FigureError> {
+        let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
+        let tick = || bar.inc(1);
+        let ctl = Control {
+            cancel: Some(job.cancel),
+            on_progress: Some(&tick),
+        };
+        let rows = compute(&job.params, job.initial.to_array(), opts, &ctl);
+        bar.finish_and_clear();
+        rows
+    }
+
+    fn render(
+        job: &Job<'_>,
+        opts: &LyapunovOptions,
+        rows: &Self::Data,
+    ) -> Result<(Vec<String>, Self::Summary), FigureError> {
+        let inputs = job.inputs();
+        let md = render_markdown(&inputs, job.quality, opts, rows);
+        let js = render_json(&inputs, job.quality, opts, rows);
+        let files = vec![
+            job.out.write("tables/lyapunov.md", md.as_bytes())?,
+            job.out.write(
+                "tables/lyapunov.json",
+                (serde_json::to_string_pretty(&js).expect("json serialises") + "\n").as_bytes(),
+            )?,
+        ];
+        let summary = rows
+            .iter()
+            .map(|r| (r.variant.name(), ForcedSummary::new(&r.forced)))
+            .collect();
+        Ok((files, summary))
+    }
 }

@@ -88,7 +88,9 @@ fn fig6_fits_the_growth_phase_and_reports_the_printed_escape() {
     let out = Output::new(&root);
     let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
 
-    let dw = fig6_sensitivity::run(&job(Variant::DoubleWell, &out, &progress, &cancel)).unwrap();
+    let dw =
+        figures::run::<fig6_sensitivity::Fig6>(&job(Variant::DoubleWell, &out, &progress, &cancel))
+            .unwrap();
     let rate = dw.summary["fitted_growth_rate"].as_f64().unwrap();
     let window = dw.summary["fit_window"].as_array().unwrap();
     let lambda1 = dw.summary["lambda1"].as_f64().unwrap();
@@ -121,7 +123,9 @@ fn fig6_fits_the_growth_phase_and_reports_the_printed_escape() {
     assert_eq!(first[5], 0.05 + 1e-6);
     assert!((first[9] - 1e-6).abs() < 1e-15);
 
-    let pr = fig6_sensitivity::run(&job(Variant::Printed, &out, &progress, &cancel)).unwrap();
+    let pr =
+        figures::run::<fig6_sensitivity::Fig6>(&job(Variant::Printed, &out, &progress, &cancel))
+            .unwrap();
     assert_eq!(pr.summary["outcome"], "escaped");
     let t = pr.summary["escape_time"].as_f64().unwrap();
     assert!((8.0..9.0).contains(&t), "{t}");
@@ -143,7 +147,8 @@ fn fig7_marks_escapes_and_never_writes_them_as_numbers() {
     let root = scratch("fig7");
     let out = Output::new(&root);
     let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
-    let made = fig7::run(&job(Variant::Printed, &out, &progress, &cancel)).unwrap();
+    let made =
+        figures::run::<fig7::Fig7>(&job(Variant::Printed, &out, &progress, &cancel)).unwrap();
     assert_eq!(made.files.len(), 6);
     let (n, _) = figures::settings::fig7::sweeps(Quality::Quick);
     let mut escaped = 0;
@@ -206,13 +211,16 @@ fn cancelled_runs_write_nothing() {
     let out = Output::new(&root);
     let (progress, cancel) = (Progress::hidden(), AtomicBool::new(true));
     let j = job(Variant::DoubleWell, &out, &progress, &cancel);
-    assert!(matches!(fig7::run(&j), Err(FigureError::Cancelled)));
     assert!(matches!(
-        table_lyapunov::run(&j),
+        figures::run::<fig7::Fig7>(&j),
         Err(FigureError::Cancelled)
     ));
     assert!(matches!(
-        fig6_sensitivity::run(&j),
+        figures::run::<table_lyapunov::LyapunovTable>(&j),
+        Err(FigureError::Cancelled)
+    ));
+    assert!(matches!(
+        figures::run::<fig6_sensitivity::Fig6>(&j),
         Err(FigureError::Cancelled)
     ));
     assert!(!root.exists(), "nothing may be written");

@@ -21,20 +21,19 @@ pub use paper_check::{
 };
 pub use render::{equilibria_json, equilibria_markdown, paper_check_json, paper_check_markdown};
 
+use std::collections::BTreeMap;
+
 use analysis::Jacobian;
 use analysis::{
     classify, divergence, eigenvalues, find_equilibria, Classification, Complex, EigenError,
     EquilibriumOptions, OdeSystem, ZERO_TOL,
 };
 use model::{equilibria, FuelSlosh, Params, Variant};
-use serde_json::{json, Value};
+use serde_json::Value;
 
+use crate::artifact::Artifact;
 use crate::error::FigureError;
-use crate::job::{Job, Produced};
-
-/// Registry description.
-pub const REPRODUCES: &str =
-    "Equilibrium section: equilibria, Jacobian eigenvalues, stability, divergence; the paper's printed values checked";
+use crate::job::{Job, Quality};
 
 /// Significant figures in the rendered tables.
 pub const SIG: usize = 6;
@@ -157,49 +156,68 @@ pub fn equilibria_table(params: &Params) -> Result<Vec<VariantEquilibria>, Figur
         .collect()
 }
 
-/// Compute and write the four files.
-///
-/// # Errors
-/// Ledger, analysis and file errors.
-pub fn run(job: &Job<'_>) -> Result<Produced, FigureError> {
-    let table = equilibria_table(&job.params)?;
-    let check = paper_check(&job.params, job.ledger)?;
-    let pretty = |v: &Value| serde_json::to_string_pretty(v).expect("json") + "\n";
-    let files = vec![
-        job.out.write(
-            "tables/equilibria.md",
-            equilibria_markdown(&job.params, &table).as_bytes(),
-        )?,
-        job.out.write(
-            "tables/equilibria.json",
-            pretty(&equilibria_json(&job.inputs(), &table)).as_bytes(),
-        )?,
-        job.out.write(
-            "tables/paper_equilibrium_check.md",
-            paper_check_markdown(&job.params, &check).as_bytes(),
-        )?,
-        job.out.write(
-            "tables/paper_equilibrium_check.json",
-            pretty(&paper_check_json(&job.inputs(), &check)).as_bytes(),
-        )?,
-    ];
-    let mut summary = serde_json::Map::new();
-    for ve in &table {
-        summary.insert(
-            format!("{}_equilibria", ve.variant.name()),
-            Value::Array(
-                ve.rows
+/// The equilibrium tables (registry id `tables`).
+#[derive(Debug, Clone, Copy)]
+pub struct EquilibriumTables;
+
+impl Artifact for EquilibriumTables {
+    const REPRODUCES: &'static str =
+        "Equilibrium section: equilibria, Jacobian eigenvalues, stability, divergence; the paper's printed values checked";
+    /// Exact and cheap: one resolution.
+    type Settings = ();
+    /// The equilibria of every variant and the paper's values checked.
+    type Data = (Vec<VariantEquilibria>, PaperCheck);
+    /// `<variant>_equilibria`: `"<label>: <kind>"` per equilibrium.
+    type Summary = BTreeMap<String, Vec<String>>;
+
+    fn settings(_: Quality) {}
+
+    fn compute(job: &Job<'_>, (): &()) -> Result<Self::Data, FigureError> {
+        Ok((
+            equilibria_table(&job.params)?,
+            paper_check(&job.params, job.ledger)?,
+        ))
+    }
+
+    /// The four files.
+    fn render(
+        job: &Job<'_>,
+        (): &(),
+        (table, check): &Self::Data,
+    ) -> Result<(Vec<String>, Self::Summary), FigureError> {
+        let pretty = |v: &Value| serde_json::to_string_pretty(v).expect("json") + "\n";
+        let files = vec![
+            job.out.write(
+                "tables/equilibria.md",
+                equilibria_markdown(&job.params, table).as_bytes(),
+            )?,
+            job.out.write(
+                "tables/equilibria.json",
+                pretty(&equilibria_json(&job.inputs(), table)).as_bytes(),
+            )?,
+            job.out.write(
+                "tables/paper_equilibrium_check.md",
+                paper_check_markdown(&job.params, check).as_bytes(),
+            )?,
+            job.out.write(
+                "tables/paper_equilibrium_check.json",
+                pretty(&paper_check_json(&job.inputs(), check)).as_bytes(),
+            )?,
+        ];
+        let summary = table
+            .iter()
+            .map(|ve| {
+                let kinds = ve
+                    .rows
                     .iter()
                     .map(|r| {
-                        json!(format!(
-                            "{}: {}",
-                            r.label,
-                            r.classification.map_or("—", |c| c.kind.name())
-                        ))
+                        let kind = r.classification.map_or("—", |c| c.kind.name());
+                        format!("{}: {kind}", r.label)
                     })
-                    .collect(),
-            ),
-        );
+                    .collect();
+                (format!("{}_equilibria", ve.variant.name()), kinds)
+            })
+            .collect();
+        Ok((files, summary))
     }
-    Ok(Produced { files, summary })
 }

@@ -1,0 +1,138 @@
+//! The one interface of every registry entry: an [`Artifact`] has settings
+//! per [`Quality`], computes typed data from a [`Job`], and renders that
+//! data to files and a typed summary; [`run`] composes the three into what
+//! the registry calls. The helpers below write what several artifacts
+//! write alike: a per-variant CSV ([`variant_csv`]), a page as PNG + SVG
+//! ([`page`]), and the outcome of one integration in a summary
+//! ([`Ended`]).
+
+use analysis::Escape;
+use serde::Serialize;
+
+use crate::error::FigureError;
+use crate::job::{Job, Produced, Quality};
+use crate::plot::{self, Layout, Panels};
+
+/// A figure or table: what it reproduces, its settings, its computation
+/// and its drawing, apart.
+pub trait Artifact {
+    /// What of the paper it reproduces (one line, for the registry and the
+    /// manifest).
+    const REPRODUCES: &'static str;
+    /// Its resolution (from [`crate::settings`]).
+    type Settings;
+    /// The typed result of the computation.
+    type Data;
+    /// The facts recorded in the manifest; must serialise to a JSON object.
+    type Summary: Serialize;
+
+    /// The settings at a quality.
+    fn settings(quality: Quality) -> Self::Settings;
+
+    /// Compute (polling `job.cancel`, drawing progress on `job.progress`);
+    /// writes nothing.
+    ///
+    /// # Errors
+    /// [`FigureError::Cancelled`], invalid parameters, analysis errors.
+    fn compute(job: &Job<'_>, settings: &Self::Settings) -> Result<Self::Data, FigureError>;
+
+    /// Write the files of `data`; returns their names (relative to the
+    /// output root, in the order written) and the summary.
+    ///
+    /// # Errors
+    /// File and plotting errors, naming the file.
+    fn render(
+        job: &Job<'_>,
+        settings: &Self::Settings,
+        data: &Self::Data,
+    ) -> Result<(Vec<String>, Self::Summary), FigureError>;
+}
+
+/// Settings, compute, a last cancellation check, render: what every
+/// registry entry runs.
+///
+/// # Errors
+/// As [`Artifact::compute`] and [`Artifact::render`].
+///
+/// # Panics
+/// If `A::Summary` does not serialise to a JSON object (a bug of `A`).
+pub fn run<A: Artifact>(job: &Job<'_>) -> Result<Produced, FigureError> {
+    let settings = A::settings(job.quality);
+    let data = A::compute(job, &settings)?;
+    job.check_cancelled()?;
+    let (files, summary) = A::render(job, &settings, &data)?;
+    match serde_json::to_value(summary) {
+        Ok(serde_json::Value::Object(summary)) => Ok(Produced { files, summary }),
+        other => panic!("a summary must serialise to a JSON object, got {other:?}"),
+    }
+}
+
+/// Write `text` as the per-variant file `name`; returns its name.
+///
+/// # Errors
+/// File errors, naming the file.
+pub fn variant_csv(job: &Job<'_>, name: &str, text: &str) -> Result<String, FigureError> {
+    job.out.write(&job.variant_file(name), text.as_bytes())
+}
+
+/// Draw a page of `layout` with `caption` and `panels` to the per-variant
+/// `<stem>.png` and `<stem>.svg`; returns both names.
+///
+/// # Errors
+/// As [`plot::render_pair`].
+pub fn page<P: Panels>(
+    job: &Job<'_>,
+    stem: &str,
+    layout: &Layout,
+    caption: Vec<String>,
+    panels: P,
+) -> Result<Vec<String>, FigureError> {
+    let drawing = plot::Figure::new(layout, caption, panels);
+    plot::render_pair(job.out, &job.variant_file(stem), &drawing)
+}
+
+/// How an integration ended, as summaries record it: `outcome`
+/// (`completed` or `escaped`) and, for an escape, its time and (where the
+/// figure records it) its reason.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Ended {
+    /// `completed` or `escaped`.
+    pub outcome: &'static str,
+    /// Escape time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub escape_time: Option<f64>,
+    /// Why it escaped.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub escape_reason: Option<String>,
+}
+
+impl Ended {
+    /// From an escape, if any, with its reason.
+    pub fn new(escape: Option<&Escape<4>>) -> Self {
+        match escape {
+            None => Self {
+                outcome: "completed",
+                escape_time: None,
+                escape_reason: None,
+            },
+            Some(e) => Self {
+                outcome: "escaped",
+                escape_time: Some(e.t),
+                escape_reason: Some(e.reason.to_string()),
+            },
+        }
+    }
+
+    /// As [`Ended::new`] without the reason.
+    pub fn without_reason(escape: Option<&Escape<4>>) -> Self {
+        Self {
+            escape_reason: None,
+            ..Self::new(escape)
+        }
+    }
+}
+
+/// The `integrator` of a summary for RK4 at a fixed step `dt`.
+pub fn rk4_integrator(dt: f64) -> String {
+    format!("rk4 h={dt}")
+}
