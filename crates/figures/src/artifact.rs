@@ -9,9 +9,11 @@
 use analysis::Escape;
 use serde::Serialize;
 
+use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Quality};
 use crate::plot::{self, Layout, Panels};
+use crate::text::num;
 
 /// A figure or table: what it reproduces, its settings, its computation
 /// and its drawing, apart.
@@ -89,6 +91,31 @@ pub fn page<P: Panels>(
 ) -> Result<Vec<String>, FigureError> {
     let drawing = plot::Figure::new(layout, caption, panels);
     plot::render_pair(job.out, &job.variant_file(stem), &drawing)
+}
+
+/// The CSV `t,theta,q,phi,psi` of state samples.
+pub fn states_csv<'a>(samples: impl IntoIterator<Item = (f64, &'a [f64; 4])>) -> String {
+    let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
+    for (t, x) in samples {
+        csv.row(&[t, x[0], x[1], x[2], x[3]]);
+    }
+    csv.into_string()
+}
+
+/// The caption lines of one RK4 run of step `dt` from the job's initial
+/// condition, plotted every `every` steps: variant, parameters, and the
+/// initial condition with the integrator (`span` follows the step, e.g.
+/// `", t ∈ [0, 300] s"`).
+pub fn rk4_caption(job: &Job<'_>, dt: f64, every: usize, span: &str) -> Vec<String> {
+    vec![
+        plot::variant_line(job.variant),
+        plot::params_caption(&job.params),
+        format!(
+            "{};  classical RK4, h = {dt} s{span}, plotted every {} s",
+            plot::initial_caption(&job.initial.to_array()),
+            num(dt * every as f64, 3)
+        ),
+    ]
 }
 
 /// How an integration ended, as summaries record it: `outcome`

@@ -11,13 +11,12 @@ use model::{FuelSlosh, ESCAPE_RADIUS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
-use crate::csv::Csv;
+use crate::artifact::{page, rk4_caption, rk4_integrator, states_csv, variant_csv};
+use crate::artifact::{Artifact, Ended};
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
-use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, PALETTE};
+use crate::plot::{self, Axes, DrawResult, Layout, Panels, ESCAPE_COLOR, PALETTE, TIME_FRAME};
 use crate::settings::fig4::{horizon, DT};
-use crate::text::num;
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
@@ -25,9 +24,6 @@ const LAYOUT: Layout = Layout::new(
     (1400, 1500),
     (4, 1),
 );
-
-/// The frame of the four panels.
-const FRAME: Frame = Frame::new(12, None, (48, 80), 235, (16, 18));
 
 /// Panel y-ranges are fitted to samples with `|x|` at most this, so an
 /// escaping trajectory's last blow-up does not flatten the rest; the clipped
@@ -87,20 +83,9 @@ impl Artifact for Fig4 {
         &(t_end, every): &Self::Settings,
         traj: &Self::Data,
     ) -> Result<(Vec<String>, Summary), FigureError> {
-        let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
-        for (t, x) in traj.t.iter().zip(&traj.x) {
-            csv.row(&[*t, x[0], x[1], x[2], x[3]]);
-        }
-        let mut files = vec![variant_csv(job, "fig4.csv", &csv.into_string())?];
-        let mut caption = vec![
-            plot::variant_line(job.variant),
-            plot::params_caption(&job.params),
-            format!(
-                "{};  classical RK4, h = {DT} s, t ∈ [0, {t_end}] s, plotted every {} s",
-                plot::initial_caption(&job.initial.to_array()),
-                num(DT * every as f64, 3)
-            ),
-        ];
+        let csv = states_csv(traj.t.iter().copied().zip(&traj.x));
+        let mut files = vec![variant_csv(job, "fig4.csv", &csv)?];
+        let mut caption = rk4_caption(job, DT, every, &format!(", t ∈ [0, {t_end}] s"));
         if let Outcome::Escaped(e) = &traj.outcome {
             caption.push(plot::escape_caption(e, "the last finite state"));
         }
@@ -141,7 +126,7 @@ impl Panels for TimeSeries<'_> {
             let (_, symbol, unit) = STATES[k];
             let range = plot::padded_range(shown.iter().map(|&i| self.traj.x[i][k]), 0.05);
             let axes = Axes::new((0.0, t_max), range, "t (s)", format!("{symbol} ({unit})"));
-            let mut chart = plot::chart(panel, &FRAME, &axes)?;
+            let mut chart = plot::chart(panel, &TIME_FRAME, &axes)?;
             let pts: Vec<(f64, f64)> = self
                 .traj
                 .t

@@ -20,8 +20,8 @@ use model::{Equilibrium, FuelSlosh, ESCAPE_RADIUS};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
-use crate::csv::Csv;
+use crate::artifact::{page, rk4_caption, rk4_integrator, states_csv, variant_csv};
+use crate::artifact::{Artifact, Ended};
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
@@ -143,11 +143,8 @@ impl Artifact for Fig5 {
         d: &Data,
     ) -> Result<(Vec<String>, Summary), FigureError> {
         let t_end = transient + record;
-        let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
-        for (t, x) in &d.samples {
-            csv.row(&[*t, x[0], x[1], x[2], x[3]]);
-        }
-        let mut files = vec![variant_csv(job, "fig5.csv", &csv.into_string())?];
+        let csv = states_csv(d.samples.iter().map(|(t, x)| (*t, x)));
+        let mut files = vec![variant_csv(job, "fig5.csv", &csv)?];
         let eq = &d.equilibria;
         let eq_text: Vec<String> = eq
             .points
@@ -157,22 +154,14 @@ impl Artifact for Fig5 {
                 format!("{} = ({})", e.name, c.join(", "))
             })
             .collect();
-        let mut caption = vec![
-            plot::variant_line(job.variant),
-            plot::params_caption(&job.params),
-            format!(
-                "{};  classical RK4, h = {DT} s, plotted every {} s",
-                plot::initial_caption(&job.initial.to_array()),
-                num(DT * every as f64, 3)
-            ),
-            format!(
-                "equilibria of the unforced system (F = 0), (θ, q, φ, ψ): {}{}",
-                eq_text.join(";  "),
-                eq.note
-                    .as_ref()
-                    .map_or(String::new(), |n| format!("  ({n})"))
-            ),
-        ];
+        let mut caption = rk4_caption(job, DT, every, "");
+        caption.push(format!(
+            "equilibria of the unforced system (F = 0), (θ, q, φ, ψ): {}{}",
+            eq_text.join(";  "),
+            eq.note
+                .as_ref()
+                .map_or(String::new(), |n| format!("  ({n})"))
+        ));
         match d.escape {
             None => caption.push(format!(
                 "transient t ∈ [0, {}) s removed; shown t ∈ [{}, {}] s",
@@ -313,13 +302,11 @@ mod tests {
     #[test]
     fn an_early_escape_is_shown_from_t0_and_a_bounded_run_after_the_transient() {
         let scratch = Scratch::new("fig5");
-        let root = scratch.out.root();
         let (transient, record, _) = horizon(Quality::Quick);
         for variant in [Variant::Printed, Variant::DoubleWell] {
-            let job = scratch.job(variant);
-            let made = crate::artifact::run::<Fig5>(&job).unwrap();
+            let made = scratch.run::<Fig5>(variant).unwrap();
             assert_eq!(made.files.len(), 3);
-            let csv = std::fs::read_to_string(root.join(variant.name()).join("fig5.csv")).unwrap();
+            let csv = scratch.read(&format!("{}/fig5.csv", variant.name()));
             let times: Vec<f64> = csv
                 .lines()
                 .skip(1)
@@ -341,6 +328,5 @@ mod tests {
                 }
             }
         }
-        std::fs::remove_dir_all(root).unwrap();
     }
 }

@@ -31,7 +31,7 @@ use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
-use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
+use crate::plot::{self, Axes, DrawResult, Layout, Panels, PALETTE, TIME_FRAME};
 use crate::settings::fig6::{horizon, DT};
 use crate::text::num;
 
@@ -41,9 +41,6 @@ const LAYOUT: Layout = Layout::new(
     (1400, 1100),
     (2, 1),
 );
-
-/// The frame of both panels.
-const FRAME: Frame = Frame::new(12, None, (48, 80), 235, (16, 18));
 
 /// `x1(0)` of Figure 6 (φ0 = 0.2, not the stated 0.02).
 pub const X1: [f64; 4] = [0.05, 0.0, 0.2, 0.0];
@@ -381,7 +378,7 @@ impl Panels for Sensitivity<'_> {
         let range = plot::padded_range(shown, 0.05);
         let axes = Axes::new((0.0, t_max), range, "t (s)", "θ (rad)")
             .title("(a) pitch angle of both trajectories", 18);
-        let mut chart = plot::chart(&areas[0], &FRAME, &axes)?;
+        let mut chart = plot::chart(&areas[0], &TIME_FRAME, &axes)?;
         for (k, (pts, label)) in [(&pa, "θ of x1"), (&pb, "θ of x2 (θ0 + 1e-6)")]
             .into_iter()
             .enumerate()
@@ -406,7 +403,7 @@ impl Panels for Sensitivity<'_> {
         let range = plot::padded_range(pts.iter().map(|p| p.1), 0.05);
         let axes = Axes::new((0.0, t_max), range, "t (s)", "log10 ‖x1 − x2‖")
             .title("(b) distance between the trajectories", 18);
-        let mut chart = plot::chart(&areas[1], &FRAME, &axes)?;
+        let mut chart = plot::chart(&areas[1], &TIME_FRAME, &axes)?;
         let color = PALETTE[0];
         chart
             .draw_series(LineSeries::new(pts, color.stroke_width(2)))?

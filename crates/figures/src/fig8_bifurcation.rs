@@ -552,9 +552,7 @@ mod tests {
     #[test]
     fn quick_run_writes_summary_points_and_png() {
         let scratch = Scratch::new("fig8");
-        let root = scratch.out.root();
-        let job = scratch.job(model::Variant::Printed);
-        let made = crate::artifact::run::<Fig8>(&job).unwrap();
+        let made = scratch.run::<Fig8>(model::Variant::Printed).unwrap();
         assert_eq!(
             made.files,
             [
@@ -563,7 +561,7 @@ mod tests {
                 "printed/fig8.png"
             ]
         );
-        let summary = std::fs::read_to_string(root.join("printed/fig8.csv")).unwrap();
+        let summary = scratch.read("printed/fig8.csv");
         let rows: Vec<&str> = summary.lines().collect();
         assert_eq!(rows.len(), 1 + 4 * 3 * settings(Quality::Quick).values);
         // escaped rows carry their time and no maxima; nothing is NaN
@@ -579,7 +577,7 @@ mod tests {
             }
         }
         assert!(escaped > 0, "the printed model escapes somewhere");
-        let points = std::fs::read_to_string(root.join("printed/fig8_points.csv")).unwrap();
+        let points = scratch.read("printed/fig8_points.csv");
         assert_eq!(
             points.lines().next(),
             Some("parameter,value,sweep,theta_max")
@@ -590,9 +588,8 @@ mod tests {
             .cancel
             .store(true, std::sync::atomic::Ordering::Relaxed);
         assert!(matches!(
-            crate::artifact::run::<Fig8>(&job),
+            scratch.run::<Fig8>(model::Variant::Printed),
             Err(FigureError::Cancelled)
         ));
-        std::fs::remove_dir_all(root).unwrap();
     }
 }

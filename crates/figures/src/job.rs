@@ -182,6 +182,19 @@ impl Scratch {
         }
     }
 
+    /// Run artifact `A` quickly for `variant` into this directory.
+    pub fn run<A: crate::artifact::Artifact>(
+        &self,
+        variant: Variant,
+    ) -> Result<Produced, FigureError> {
+        crate::artifact::run::<A>(&self.job(variant))
+    }
+
+    /// The text of the file `rel` written here.
+    pub fn read(&self, rel: &str) -> String {
+        std::fs::read_to_string(self.out.path(rel)).unwrap()
+    }
+
     /// A quick job for `variant` writing into this directory.
     pub fn job(&self, variant: Variant) -> Job<'_> {
         Job {
@@ -195,5 +208,12 @@ impl Scratch {
             ledger: &self.ledger,
             cancel: &self.cancel,
         }
+    }
+}
+
+#[cfg(test)]
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(self.out.root());
     }
 }

@@ -28,7 +28,7 @@ use crate::artifact::Artifact;
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
 use crate::plot;
-use crate::text::{fixed, magnitude_bound, num, value_pm, MAX_DECIMALS};
+use crate::text::{fixed, magnitude_bound, md_table, num, value_pm, MAX_DECIMALS};
 use analysis::kaplan_yorke_with_uncertainty;
 
 /// The two spectra of one variant.
@@ -128,6 +128,27 @@ fn spectrum_cells(o: &LyapunovOutcome<4>, n: usize) -> Vec<String> {
     }
 }
 
+/// One Markdown table of `n` exponents per variant: header, rule, a row
+/// per variant with the spectrum `pick` chooses.
+fn spectrum_table(
+    md: &mut String,
+    rows: &[VariantSpectra],
+    n: usize,
+    pick: fn(&VariantSpectra) -> &LyapunovOutcome<4>,
+) {
+    let lambdas: Vec<String> = (1..=n).map(|i| format!("λ{i}")).collect();
+    let header = format!(
+        "variant | outcome | {} | Σλ | ⟨∇·f⟩ | Σλ − ⟨∇·f⟩ | D_KY",
+        lambdas.join(" | ")
+    );
+    md.push_str(&md_table(&header, rows, |r| {
+        let o = pick(r);
+        let mut cells = vec![format!("`{}`", r.variant.name()), outcome_text(o)];
+        cells.extend(spectrum_cells(o, n));
+        cells
+    }));
+}
+
 /// The table as Markdown.
 pub fn render_markdown(
     inputs: &Inputs,
@@ -167,23 +188,9 @@ pub fn render_markdown(
     ));
 
     md.push_str("## The forced system, Eq. (1): four exponents\n\n");
-    md.push_str("| variant | outcome | λ1 | λ2 | λ3 | λ4 | Σλ | ⟨∇·f⟩ | Σλ − ⟨∇·f⟩ | D_KY |\n");
-    md.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
-    for r in rows {
-        let mut cells = vec![format!("`{}`", r.variant.name()), outcome_text(&r.forced)];
-        cells.extend(spectrum_cells(&r.forced, 4));
-        md.push_str(&format!("| {} |\n", cells.join(" | ")));
-    }
+    spectrum_table(&mut md, rows, 4, |r| &r.forced);
     md.push_str("\n## Autonomous extension (forcing phase as a fifth state): five exponents\n\n");
-    md.push_str(
-        "| variant | outcome | λ1 | λ2 | λ3 | λ4 | λ5 | Σλ | ⟨∇·f⟩ | Σλ − ⟨∇·f⟩ | D_KY |\n",
-    );
-    md.push_str("|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for r in rows {
-        let mut cells = vec![format!("`{}`", r.variant.name()), outcome_text(&r.extended)];
-        cells.extend(spectrum_cells(&r.extended, 5));
-        md.push_str(&format!("| {} |\n", cells.join(" | ")));
-    }
+    spectrum_table(&mut md, rows, 5, |r| &r.extended);
 
     md.push_str("\n## Precision\n\n");
     md.push_str(&format!(

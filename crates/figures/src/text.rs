@@ -4,9 +4,32 @@
 //! significant figures, so small values are never rounded to zero and
 //! round-off noise never reaches the text); [`value_pm`], [`fixed`],
 //! [`decimals_for`] and [`magnitude_bound`] for statistical estimates
-//! (rounded to their uncertainty).
+//! (rounded to their uncertainty); [`md_row`] and [`md_table`] for
+//! Markdown tables.
 
 use analysis::Complex;
+
+/// One row of a Markdown table: `| a | b |` and a newline.
+pub fn md_row<S: AsRef<str>>(cells: &[S]) -> String {
+    let cells: Vec<&str> = cells.iter().map(AsRef::as_ref).collect();
+    format!("| {} |\n", cells.join(" | "))
+}
+
+/// A Markdown table: the `header` row (its cells separated by `" | "`),
+/// the rule, and one row per item.
+pub fn md_table<T>(
+    header: &str,
+    items: impl IntoIterator<Item = T>,
+    row: impl Fn(T) -> Vec<String>,
+) -> String {
+    let header: Vec<&str> = header.split(" | ").collect();
+    let mut s = md_row(&header);
+    s += &format!("|{}\n", "---|".repeat(header.len()));
+    for item in items {
+        s += &md_row(&row(item));
+    }
+    s
+}
 
 /// `v` with exactly `n` significant figures: plain notation for
 /// `1e-4 ≤ |v| < 1e6`, scientific otherwise; `0` for zero; never `-0`.

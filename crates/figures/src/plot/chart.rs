@@ -47,6 +47,9 @@ impl Frame {
     }
 }
 
+/// The frame of the time-series panels (Figures 4 and 6).
+pub const TIME_FRAME: Frame = Frame::new(12, None, (48, 80), 235, (16, 18));
+
 /// What one chart shows: ranges, axis descriptions, an optional title.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axes {

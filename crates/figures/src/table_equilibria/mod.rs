@@ -186,24 +186,22 @@ impl Artifact for EquilibriumTables {
         (table, check): &Self::Data,
     ) -> Result<(Vec<String>, Self::Summary), FigureError> {
         let pretty = |v: &Value| serde_json::to_string_pretty(v).expect("json") + "\n";
-        let files = vec![
-            job.out.write(
-                "tables/equilibria.md",
-                equilibria_markdown(&job.params, table).as_bytes(),
-            )?,
-            job.out.write(
-                "tables/equilibria.json",
-                pretty(&equilibria_json(&job.inputs(), table)).as_bytes(),
-            )?,
-            job.out.write(
-                "tables/paper_equilibrium_check.md",
-                paper_check_markdown(&job.params, check).as_bytes(),
-            )?,
-            job.out.write(
-                "tables/paper_equilibrium_check.json",
-                pretty(&paper_check_json(&job.inputs(), check)).as_bytes(),
-            )?,
-        ];
+        let (params, inputs) = (&job.params, &job.inputs());
+        let files = [
+            ("equilibria.md", equilibria_markdown(params, table)),
+            ("equilibria.json", pretty(&equilibria_json(inputs, table))),
+            (
+                "paper_equilibrium_check.md",
+                paper_check_markdown(params, check),
+            ),
+            (
+                "paper_equilibrium_check.json",
+                pretty(&paper_check_json(inputs, check)),
+            ),
+        ]
+        .iter()
+        .map(|(name, text)| job.out.write(&format!("tables/{name}"), text.as_bytes()))
+        .collect::<Result<_, _>>()?;
         let summary = table
             .iter()
             .map(|ve| {
