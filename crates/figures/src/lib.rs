@@ -1,20 +1,22 @@
 //! The paper's figures and tables.
 //!
-//! One module per figure, named after the paper's figure; each is listed
-//! in [`FIGURES`], which `cargo xtask figures` walks. A module computes
+//! One module per figure, named after the paper's figure; each defines one
+//! [`Artifact`] (settings per quality, a typed computation, a drawing that
+//! writes the files and returns a typed summary), listed in [`FIGURES`] as
+//! [`run`]`::<A>`, which `cargo xtask figures` walks. A module computes
 //! with `model` and `analysis`, writes a CSV of exactly what it plots
 //! beside a PNG (and SVG where sensible) through [`Output`], whose writes
 //! are atomic, and returns what it wrote for the manifest.
 //!
-//! | id | module | reproduces |
-//! |---|---|---|
-//! | `tables` | [`table_equilibria`] | equilibrium section: equilibria, eigenvalues, stability, divergence |
-//! | `lyapunov` | [`table_lyapunov`] | Lyapunov spectra and Kaplan–Yorke dimension, every variant |
-//! | `fig4` | [`fig4_time_series`] | Figure 4, time series |
-//! | `fig5` | [`fig5_phase_portraits`] | Figure 5, the six phase portraits |
-//! | `fig6` | [`fig6_sensitivity`] | Figure 6, sensitivity to initial conditions |
-//! | `fig7` | [`fig7_lyapunov_sweeps`] | Figure 7, Lyapunov spectrum versus parameters |
-//! | `fig8` | [`fig8_bifurcation`] | Figure 8, bifurcation diagrams |
+//! | id | module | artifact | reproduces |
+//! |---|---|---|---|
+//! | `tables` | [`table_equilibria`] | [`EquilibriumTables`](table_equilibria::EquilibriumTables) | equilibrium section: equilibria, eigenvalues, stability, divergence |
+//! | `lyapunov` | [`table_lyapunov`] | [`LyapunovTable`](table_lyapunov::LyapunovTable) | Lyapunov spectra and Kaplan–Yorke dimension, every variant |
+//! | `fig4` | [`fig4_time_series`] | [`Fig4`](fig4_time_series::Fig4) | Figure 4, time series |
+//! | `fig5` | [`fig5_phase_portraits`] | [`Fig5`](fig5_phase_portraits::Fig5) | Figure 5, the six phase portraits |
+//! | `fig6` | [`fig6_sensitivity`] | [`Fig6`](fig6_sensitivity::Fig6) | Figure 6, sensitivity to initial conditions |
+//! | `fig7` | [`fig7_lyapunov_sweeps`] | [`Fig7`](fig7_lyapunov_sweeps::Fig7) | Figure 7, Lyapunov spectrum versus parameters |
+//! | `fig8` | [`fig8_bifurcation`] | [`Fig8`](fig8_bifurcation::Fig8) | Figure 8, bifurcation diagrams |
 #![warn(missing_docs)]
 
 pub mod artifact;

@@ -1,6 +1,7 @@
 //! The list of everything `cargo xtask figures` produces. The registry sits
-//! on top of the figure modules: it imports them, they import only
-//! [`crate::job`].
+//! on top of the figure modules: it imports them and lists each one's
+//! [`Artifact`] with its id and scope; they import only [`crate::job`] and
+//! [`crate::artifact`].
 
 use crate::artifact::{run, Artifact};
 use crate::error::FigureError;
