@@ -163,3 +163,39 @@ impl Ended {
 pub fn rk4_integrator(dt: f64) -> String {
     format!("rk4 h={dt}")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fig4_time_series::Fig4;
+    use crate::job::Scratch;
+
+    #[test]
+    fn a_summary_keeps_its_json_types_and_leaves_absent_keys_out() {
+        let scratch = Scratch::new("artifact");
+        let printed = scratch.run::<Fig4>(model::Variant::Printed).unwrap();
+        let bounded = scratch.run::<Fig4>(model::Variant::DoubleWell).unwrap();
+        let keys = |p: &Produced| p.summary.keys().cloned().collect::<Vec<_>>();
+        // sorted by name, whatever the field order; the escape keys only
+        // where it escaped
+        assert_eq!(
+            keys(&printed),
+            [
+                "escape_reason",
+                "escape_time",
+                "integrator",
+                "outcome",
+                "samples",
+                "t_end"
+            ]
+        );
+        assert_eq!(
+            keys(&bounded),
+            ["integrator", "outcome", "samples", "t_end"]
+        );
+        // a count is an integer, a time a float
+        assert!(bounded.summary["samples"].is_u64());
+        assert!(bounded.summary["t_end"].is_f64());
+        assert_eq!(printed.files.len(), 3);
+    }
+}
