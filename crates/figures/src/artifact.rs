@@ -166,36 +166,40 @@ pub fn rk4_integrator(dt: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+    use analysis::EscapeReason;
+
     use super::*;
-    use crate::fig4_time_series::Fig4;
-    use crate::job::Scratch;
+    use crate::fig4_time_series::Summary;
+
+    /// A summary as the manifest records it: through a JSON object.
+    fn manifest_json(summary: &Summary) -> String {
+        serde_json::to_value(summary).unwrap().to_string()
+    }
 
     #[test]
     fn a_summary_keeps_its_json_types_and_leaves_absent_keys_out() {
-        let scratch = Scratch::new("artifact");
-        let printed = scratch.run::<Fig4>(model::Variant::Printed).unwrap();
-        let bounded = scratch.run::<Fig4>(model::Variant::DoubleWell).unwrap();
-        let keys = |p: &Produced| p.summary.keys().cloned().collect::<Vec<_>>();
-        // sorted by name, whatever the field order; the escape keys only
-        // where it escaped
+        let escape = Escape {
+            t: 8.55,
+            last_t: 8.54,
+            last_state: [0.0; 4],
+            reason: EscapeReason::NonFinite,
+        };
+        let summary = |escape: Option<&Escape<4>>| Summary {
+            integrator: rk4_integrator(0.01),
+            t_end: 300.0,
+            samples: 6001,
+            ended: Ended::new(escape),
+        };
+        // keys sorted by name whatever the field order; a count is an
+        // integer, a time a float; the escape keys only where it escaped
         assert_eq!(
-            keys(&printed),
-            [
-                "escape_reason",
-                "escape_time",
-                "integrator",
-                "outcome",
-                "samples",
-                "t_end"
-            ]
+            manifest_json(&summary(None)),
+            r#"{"integrator":"rk4 h=0.01","outcome":"completed","samples":6001,"t_end":300.0}"#
         );
         assert_eq!(
-            keys(&bounded),
-            ["integrator", "outcome", "samples", "t_end"]
+            manifest_json(&summary(Some(&escape))),
+            r#"{"escape_reason":"state became non-finite","escape_time":8.55,"integrator":"rk4 h=0.01","outcome":"escaped","samples":6001,"t_end":300.0}"#
         );
-        // a count is an integer, a time a float
-        assert!(bounded.summary["samples"].is_u64());
-        assert!(bounded.summary["t_end"].is_f64());
-        assert_eq!(printed.files.len(), 3);
+        assert_eq!(Ended::without_reason(Some(&escape)).escape_reason, None);
     }
 }
