@@ -168,9 +168,7 @@ pub fn twin_divergence(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>,
             let mut b = Rk4Stepper::new(&sys, 0.0, [x1[0] + delta, x1[1], x1[2], x1[3]], dt);
             let (mut size, mut d_max, mut t_sep) = (0.0f64, 0.0f64, None);
             for _ in 0..steps {
-                a.advance();
-                b.advance();
-                if bound.check(a.state()).is_some() || bound.check(b.state()).is_some() {
+                if bound.step(&mut a).is_err() || bound.step(&mut b).is_err() {
                     return Finding::of(
                         v,
                         Verdict::NotApplicable,
