@@ -261,6 +261,10 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
         self.accepted
     }
 
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
     fn reset(&mut self, t0: f64, x0: [f64; N]) {
         let k1 = self.sys.rhs(t0, &x0);
         let (rtol, atol) = (self.tol.rtol, self.tol.atol);
@@ -395,10 +399,6 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
 }
 
 impl<S: OdeSystem<N>, const N: usize> DenseOutput<N> for Dopri5Stepper<S, N> {
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-
     fn interpolate(&self, s: f64) -> [f64; N] {
         if s == self.t {
             self.x

@@ -72,38 +72,47 @@ impl EscapeBound {
         &self,
         st: &mut St,
     ) -> Result<(), Escape<N>> {
-        let (t_prev, x_prev) = (st.t(), *st.state());
+        let x_prev = *st.state();
         if let Err(reason) = st.step() {
-            return Err(escape_from(reason, t_prev, x_prev));
+            // a failed step leaves the stepper where it was
+            return Err(escape_from(reason, st.t(), x_prev));
         }
         match self.check(st.state()) {
             None => Ok(()),
-            Some(reason) => Err(self.escape_after(st, reason, t_prev, x_prev)),
+            // everything the description needs is read here, so the cold
+            // function gets values, not the stepper (a reference to it kept
+            // alive in the loop would keep its fields out of registers)
+            Some(reason) => Err(describe(
+                reason,
+                (st.t(), *st.state()),
+                (st.t_prev(), x_prev),
+                st.crossing(self.max_norm),
+            )),
         }
     }
+}
 
-    #[cold]
-    #[inline(never)]
-    fn escape_after<St: Stepper<N> + ?Sized, const N: usize>(
-        &self,
-        st: &St,
-        reason: EscapeReason,
-        t_prev: f64,
-        x_prev: [f64; N],
-    ) -> Escape<N> {
-        let t = st.t();
-        let (t_cross, x_cross) = st.crossing(self.max_norm).unwrap_or((t, *st.state()));
-        let (last_t, last_state) = match reason {
-            EscapeReason::NonFinite => (t_prev, x_prev),
-            _ if all_finite(&x_cross) => (t_cross, x_cross),
-            _ => (t_prev, x_prev),
-        };
-        Escape {
-            t: t_cross,
-            last_t,
-            last_state,
-            reason,
-        }
+/// The escape after a step from `prev` to `now`, crossing the bound at
+/// `crossing` if the stepper located it.
+#[cold]
+#[inline(never)]
+fn describe<const N: usize>(
+    reason: EscapeReason,
+    now: (f64, [f64; N]),
+    prev: (f64, [f64; N]),
+    crossing: Option<(f64, [f64; N])>,
+) -> Escape<N> {
+    let (t_cross, x_cross) = crossing.unwrap_or(now);
+    let (last_t, last_state) = match reason {
+        EscapeReason::NonFinite => prev,
+        _ if all_finite(&x_cross) => (t_cross, x_cross),
+        _ => prev,
+    };
+    Escape {
+        t: t_cross,
+        last_t,
+        last_state,
+        reason,
     }
 }
 

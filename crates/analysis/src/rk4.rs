@@ -162,6 +162,11 @@ impl Grid {
         self.h
     }
 
+    /// `t0 + (n − 1) h`, or `t0` before the first step.
+    pub(crate) fn t_prev(&self) -> f64 {
+        self.t0 + self.n.saturating_sub(1) as f64 * self.h
+    }
+
     /// `(h, h/2, h/6)`.
     #[inline(always)]
     pub(crate) fn steps_sizes(&self) -> (f64, f64, f64) {
@@ -289,6 +294,11 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Rk4Stepper<S, N> {
     #[inline]
     fn steps(&self) -> u64 {
         self.grid.steps()
+    }
+
+    #[inline]
+    fn t_prev(&self) -> f64 {
+        self.grid.t_prev()
     }
 
     #[inline(always)]

@@ -26,6 +26,11 @@ pub trait Stepper<const N: usize> {
     /// Steps taken since the start (or the last [`reset`](Stepper::reset)).
     fn steps(&self) -> u64;
 
+    /// Time before the last step (equal to [`t`](Stepper::t) before the
+    /// first). Read only when a step went wrong, so a fixed-step method
+    /// computes it instead of storing it.
+    fn t_prev(&self) -> f64;
+
     /// Advance by one step.
     ///
     /// # Errors
@@ -50,9 +55,6 @@ pub trait Stepper<const N: usize> {
 
 /// A stepper that can evaluate its solution anywhere in its last step.
 pub trait DenseOutput<const N: usize>: Stepper<N> {
-    /// Start of the last step (equal to [`Stepper::t`] before the first).
-    fn t_prev(&self) -> f64;
-
     /// The state at `s ∈ [t_prev, t]` from the continuous extension.
     fn interpolate(&self, s: f64) -> [f64; N];
 

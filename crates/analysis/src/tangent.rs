@@ -304,6 +304,11 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N> for Tange
         self.grid.steps()
     }
 
+    #[inline]
+    fn t_prev(&self) -> f64 {
+        self.grid.t_prev()
+    }
+
     /// One RK4 step of the state and the tangent vectors (infallible).
     #[inline(always)]
     fn step(&mut self) -> Result<(), EscapeReason> {
