@@ -6,32 +6,14 @@
 use std::error::Error;
 use std::sync::atomic::AtomicBool;
 
+mod common;
+use common::{BlowUp, Oscillator};
+
 use analysis::{
     jacobian_error, lyapunov_spectrum_with, sweep, AnalysisError, Cancelled, Control, DenseOutput,
     Dopri5Stepper, Dopri5Tolerances, EscapeBound, EscapeReason, FiniteDifference, Jacobian,
     LyapunovOptions, OdeSystem, Rk4Stepper, Stepper, TangentStepper,
 };
-
-/// `x'' = −x`: `x(t) = cos t` from `(1, 0)`.
-struct Oscillator;
-impl OdeSystem<2> for Oscillator {
-    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
-        [x[1], -x[0]]
-    }
-}
-impl Jacobian<2> for Oscillator {
-    fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
-        [[0.0, 1.0], [-1.0, 0.0]]
-    }
-}
-
-/// `x' = x²`: blows up at `t = 1` from `x(0) = 1`.
-struct BlowUp;
-impl OdeSystem<1> for BlowUp {
-    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
-        [x[0] * x[0]]
-    }
-}
 
 /// Run any stepper to `t_end` and return its state: the trait is all the
 /// driver needs.

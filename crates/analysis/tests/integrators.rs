@@ -1,5 +1,8 @@
 //! Integrator validation against problems with known solutions.
 
+mod common;
+use common::{BlowUp, Oscillator};
+
 use analysis::{
     dopri5, rk4, Dopri5Options, Dopri5Tolerances, EscapeBound, EscapeReason, Jacobian, OdeSystem,
     Outcome, Rk4Options,
@@ -134,20 +137,6 @@ fn dopri5_meets_its_tolerance_at_every_sample() {
     assert!(worst < 1e-8, "worst dense-output error {worst}");
 }
 
-/// Harmonic oscillator: x(t) = cos t exactly; a long run checks the
-/// adaptive integrator's global error on an undamped problem.
-struct Oscillator;
-impl OdeSystem<2> for Oscillator {
-    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
-        [x[1], -x[0]]
-    }
-}
-impl Jacobian<2> for Oscillator {
-    fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
-        [[0.0, 1.0], [-1.0, 0.0]]
-    }
-}
-
 #[test]
 fn dopri5_and_rk4_agree_on_oscillator() {
     let t_end = 50.0;
@@ -179,19 +168,6 @@ fn dopri5_and_rk4_agree_on_oscillator() {
         assert!((ta - tb).abs() < 1e-9);
         assert!((xa[0] - ta.cos()).abs() < 1e-7, "dopri5 at {ta}");
         assert!((xb[0] - tb.cos()).abs() < 1e-9, "rk4 at {tb}");
-    }
-}
-
-/// x' = x², x(0) = 1: blows up at t = 1; |x| = B at t = 1 - 1/B.
-struct BlowUp;
-impl OdeSystem<1> for BlowUp {
-    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
-        [x[0] * x[0]]
-    }
-}
-impl Jacobian<1> for BlowUp {
-    fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
-        [[2.0 * x[0]]]
     }
 }
 

@@ -5,6 +5,9 @@
 //!
 //! Runtime: well under a second in the test profile (opt-level 3).
 
+mod common;
+use common::{BlowUp, Decay};
+
 use analysis::{
     kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, qr_mgs, sweep, Control,
     EscapeBound, EscapeReason, InitialBasis, Jacobian, LyapunovOptions, LyapunovOutcome,
@@ -334,20 +337,6 @@ fn modified_gram_schmidt_matches_faer_householder_qr() {
 
 // --- escapes, and sweeps that do not depend on the thread count ------------
 
-/// `ẋ = x²`: blows up at t = 1/x0.
-struct BlowUp;
-
-impl OdeSystem<1> for BlowUp {
-    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
-        [x[0] * x[0]]
-    }
-}
-impl Jacobian<1> for BlowUp {
-    fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
-        [[2.0 * x[0]]]
-    }
-}
-
 #[test]
 fn a_blow_up_is_a_typed_escape_not_nan() {
     let opts = LyapunovOptions {
@@ -402,17 +391,6 @@ fn a_sweep_is_bitwise_identical_for_any_thread_count() {
 
 #[test]
 fn bad_options_are_named_in_errors() {
-    struct Decay;
-    impl OdeSystem<1> for Decay {
-        fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
-            [-x[0]]
-        }
-    }
-    impl Jacobian<1> for Decay {
-        fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
-            [[-1.0]]
-        }
-    }
     let run = |o: LyapunovOptions| lyapunov_spectrum(&Decay, 0.0, [1.0], &o).unwrap_err();
     let d = LyapunovOptions::default();
     for (opts, name) in [

@@ -5,6 +5,9 @@
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::sync::atomic::AtomicBool;
 
+mod common;
+use common::{Decay, Oscillator};
+
 use analysis::{
     detect_period, linspace, locate_maximum, orbit, orbit_diagram, orbit_grid, AnalysisError,
     Cancelled, Control, Direction, Dopri5Tolerances, Jacobian, OdeSystem, Orbit,
@@ -62,32 +65,6 @@ impl Jacobian<2> for ForcedLinear {
             [0.0, 1.0],
             [-self.omega0 * self.omega0, -2.0 * self.zeta * self.omega0],
         ]
-    }
-}
-
-/// `x'' = −x`: `x(t) = cos(t + φ0)`, maxima 1 at `t = 2πk − φ0`.
-struct Oscillator;
-impl OdeSystem<2> for Oscillator {
-    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
-        [x[1], -x[0]]
-    }
-}
-impl Jacobian<2> for Oscillator {
-    fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
-        [[0.0, 1.0], [-1.0, 0.0]]
-    }
-}
-
-/// `x' = −x`: no maxima at all.
-struct Decay;
-impl OdeSystem<1> for Decay {
-    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
-        [-x[0]]
-    }
-}
-impl Jacobian<1> for Decay {
-    fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
-        [[-1.0]]
     }
 }
 

@@ -1,0 +1,44 @@
+//! Systems with known answers, shared by the integration tests.
+#![allow(dead_code)] // each test crate uses some of them
+
+use analysis::{Jacobian, OdeSystem};
+
+/// Harmonic oscillator `x'' = −x`: `x(t) = cos(t + φ0)`, maxima 1 at
+/// `t = 2πk − φ0`; from `(1, 0)`, `x(t) = cos t` exactly.
+pub struct Oscillator;
+impl OdeSystem<2> for Oscillator {
+    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
+        [x[1], -x[0]]
+    }
+}
+impl Jacobian<2> for Oscillator {
+    fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
+        [[0.0, 1.0], [-1.0, 0.0]]
+    }
+}
+
+/// `x' = x²`, `x(0) = 1`: blows up at `t = 1`; `|x| = B` at `t = 1 − 1/B`.
+pub struct BlowUp;
+impl OdeSystem<1> for BlowUp {
+    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
+        [x[0] * x[0]]
+    }
+}
+impl Jacobian<1> for BlowUp {
+    fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
+        [[2.0 * x[0]]]
+    }
+}
+
+/// `x' = −x`: no maxima, exponent −1.
+pub struct Decay;
+impl OdeSystem<1> for Decay {
+    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
+        [-x[0]]
+    }
+}
+impl Jacobian<1> for Decay {
+    fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] {
+        [[-1.0]]
+    }
+}
