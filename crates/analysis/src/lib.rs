@@ -7,7 +7,7 @@
 //! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
 //! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
-//! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty |
+//! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
 //! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
@@ -56,6 +56,7 @@ pub mod system;
 pub mod tangent;
 pub mod trajectory;
 mod vector;
+pub mod zero_one;
 
 pub use control::{Cancelled, Control};
 pub use divergence::divergence;
@@ -85,3 +86,4 @@ pub use system::{FiniteDifference, Jacobian, OdeSystem, TimeDerivative};
 pub use tangent::{Extended, TangentSpace, TangentStepper, Variational};
 pub use trajectory::Trajectory;
 pub use vector::mul_add;
+pub use zero_one::{zero_one_test, ZeroOne, ZeroOneOptions};
