@@ -7,7 +7,7 @@
 //! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
 //! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
-//! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
+//! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
 //! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
@@ -31,6 +31,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod classify;
 pub mod control;
 pub mod divergence;
 pub mod dopri5;
@@ -58,6 +59,10 @@ pub mod trajectory;
 mod vector;
 pub mod zero_one;
 
+pub use classify::{
+    classified_orbit, classified_orbit_diagram, exponent_sign, AttractorClass, ClassRule,
+    ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Evidence, Lambda1, Undecided,
+};
 pub use control::{Cancelled, Control};
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};

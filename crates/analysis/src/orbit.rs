@@ -357,7 +357,11 @@ pub fn orbit<S: OdeSystem<N> + ?Sized, const N: usize>(
     run(sys, t0, x0, opts, grid, false)
 }
 
-fn escaped<const N: usize>(grid: OrbitGrid, continued: bool, escape: Escape<N>) -> Orbit<N> {
+pub(crate) fn escaped<const N: usize>(
+    grid: OrbitGrid,
+    continued: bool,
+    escape: Escape<N>,
+) -> Orbit<N> {
     Orbit {
         maxima: Vec::new(),
         section: Vec::new(),
@@ -397,9 +401,7 @@ fn run_rk4<S: OdeSystem<N> + ?Sized, const N: usize>(
     continued: bool,
 ) -> Orbit<N> {
     let bound = opts.escape;
-    let k = opts.component;
-    let h = grid.h;
-    let mut st = Rk4Stepper::new(sys, t0, x0, h);
+    let mut st = Rk4Stepper::new(sys, t0, x0, grid.h);
 
     // transient
     for _ in 0..grid.transient_steps {
@@ -408,7 +410,30 @@ fn run_rk4<S: OdeSystem<N> + ?Sized, const N: usize>(
         }
     }
 
-    // recording
+    record_rk4(&mut st, sys, t0, opts, grid, continued, |_| {})
+}
+
+/// The recording window of a fixed-step run on `grid`, from wherever `st`
+/// stands (the end of the transient): maxima, section and label, calling
+/// `each` after every step. `st` must step on the grid (`t0 + n h`), e.g. an
+/// [`Rk4Stepper`] or a [`TangentStepper`](crate::TangentStepper) built on
+/// the same grid, which advance the state bit for bit alike.
+pub(crate) fn record_rk4<St, S, const N: usize>(
+    st: &mut St,
+    sys: &S,
+    t0: f64,
+    opts: &OrbitOptions,
+    grid: OrbitGrid,
+    continued: bool,
+    mut each: impl FnMut(&mut St),
+) -> Orbit<N>
+where
+    St: Stepper<N>,
+    S: OdeSystem<N> + ?Sized,
+{
+    let bound = opts.escape;
+    let k = opts.component;
+    let h = grid.h;
     let strobe = grid.steps_per_period;
     let mut section =
         Vec::with_capacity(strobe.map_or(0, |m| (grid.record_steps / m) as usize + 1));
@@ -422,9 +447,10 @@ fn run_rk4<S: OdeSystem<N> + ?Sized, const N: usize>(
     // the strict `<` below reject the window's first sample as a maximum.
     let (mut xa, mut xb) = (start, start);
     for _ in 0..grid.record_steps {
-        if let Err(e) = bound.step(&mut st) {
+        if let Err(e) = bound.step(st) {
             return escaped(grid, continued, e);
         }
+        each(st);
         let xc = *st.state();
         if xa[k] < xb[k] && xb[k] >= xc[k] {
             maxima.push(refine(sys, k, (t0, st.steps(), h), (&xa, &xb, &xc)));

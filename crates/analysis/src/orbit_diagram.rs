@@ -96,50 +96,61 @@ where
     S: OdeSystem<N>,
     F: Fn(f64) -> S + Sync,
 {
-    let fresh_opts = opts.orbit;
+    diagram(
+        values,
+        t0,
+        x0,
+        &opts.orbit,
+        opts.start,
+        opts.continued_transient,
+        ctl,
+        |v, x, o, continued| {
+            let sys = make(v);
+            run(&sys, t0, x, o, orbit_grid(&sys, o)?, continued)
+        },
+        |o| o.escape.is_none().then_some(o.end),
+    )
+}
+
+/// The sweep behind [`orbit_diagram`] and
+/// [`classified_orbit_diagram`](crate::classified_orbit_diagram): `one(v,
+/// start, opts, continued)` at each value with the start policy, `end(r)`
+/// the state a continuation goes on from (`None` after an escape: the next
+/// value starts from `x0`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn diagram<R: Send, const N: usize>(
+    values: &[f64],
+    t0: f64,
+    x0: [f64; N],
+    fresh_opts: &OrbitOptions,
+    start: StartPolicy,
+    continued_transient: Option<f64>,
+    ctl: &Control<'_>,
+    one: impl Fn(f64, [f64; N], &OrbitOptions, bool) -> Result<R, AnalysisError> + Sync,
+    end: impl Fn(&R) -> Option<[f64; N]> + Sync,
+) -> Result<Vec<R>, AnalysisError> {
     fresh_opts.validate(N)?;
     require_finite("t0", t0)?;
     require_finite_state(&x0)?;
     let continued_opts = OrbitOptions {
-        transient: opts.continued_transient.unwrap_or(fresh_opts.transient),
-        ..fresh_opts
+        transient: continued_transient.unwrap_or(fresh_opts.transient),
+        ..*fresh_opts
     };
     continued_opts
         .validate(N)
         .map_err(|e| e.renamed("continued_transient"))?;
-    let one = |v: f64, start: Option<[f64; N]>| -> Result<Orbit<N>, AnalysisError> {
-        let sys = make(v);
-        match start {
-            Some(x) => run(
-                &sys,
-                t0,
-                x,
-                &continued_opts,
-                orbit_grid(&sys, &continued_opts)?,
-                true,
-            ),
-            None => run(
-                &sys,
-                t0,
-                x0,
-                &fresh_opts,
-                orbit_grid(&sys, &fresh_opts)?,
-                false,
-            ),
-        }
-    };
-    let results: Vec<Result<Orbit<N>, AnalysisError>> = match opts.start {
-        StartPolicy::Fresh => sweep(values, |_, v| one(v, None), ctl)?,
+    let results: Vec<Result<R, AnalysisError>> = match start {
+        StartPolicy::Fresh => sweep(values, |_, v| one(v, x0, fresh_opts, false), ctl)?,
         StartPolicy::Continuation(direction) => continuation(
             values,
             None,
             direction,
-            |_, v, start| {
-                let r = one(v, start);
-                let next = match &r {
-                    Ok(o) if o.escape.is_none() => Some(o.end),
-                    _ => None,
+            |_, v, start: Option<[f64; N]>| {
+                let r = match start {
+                    Some(x) => one(v, x, &continued_opts, true),
+                    None => one(v, x0, fresh_opts, false),
                 };
+                let next = r.as_ref().ok().and_then(&end);
                 (r, next)
             },
             ctl,

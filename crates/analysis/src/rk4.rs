@@ -240,6 +240,13 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
         self.grid.h()
     }
 
+    /// The system, the step grid (with its phase clock) and the state: to
+    /// go on from here with a [`TangentStepper`](crate::TangentStepper) on
+    /// the same grid, bit for bit as if this stepper had gone on.
+    pub(crate) fn into_parts(self) -> (S, Grid, [f64; N]) {
+        (self.sys, self.grid, self.x)
+    }
+
     /// The system.
     pub fn system(&self) -> &S {
         &self.sys

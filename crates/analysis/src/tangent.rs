@@ -168,12 +168,25 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N,
     /// columns of `basis` (`k` is clamped to `1..=M`). Nothing is validated
     /// here: see [`lyapunov_spectrum`](crate::lyapunov_spectrum).
     pub fn new(sys: S, t0: f64, x0: [f64; N], h: f64, basis: [[f64; M]; M], k: usize) -> Self {
+        let grid = Grid::new(sys.sin_cos_omega(), t0, h);
+        Self::on_grid(sys, grid, x0, basis, k)
+    }
+
+    /// Go on from a state standing on `grid` (e.g. an
+    /// [`Rk4Stepper`](crate::Rk4Stepper)'s, through its `into_parts`), so
+    /// that the state advances exactly as the state-only stepper would have.
+    pub(crate) fn on_grid(
+        sys: S,
+        grid: Grid,
+        x0: [f64; N],
+        basis: [[f64; M]; M],
+        k: usize,
+    ) -> Self {
         let k = k.clamp(1, M);
         let mut v = [[0.0; M]; M];
         for (vi, bi) in v.iter_mut().zip(&basis) {
             vi[..k].copy_from_slice(&bi[..k]);
         }
-        let grid = Grid::new(sys.sin_cos_omega(), t0, h);
         Self {
             sys,
             grid,
