@@ -15,7 +15,7 @@
 //! | class | forced system (section at the forcing period) | autonomous system |
 //! |---|---|---|
 //! | escaped | the run left the escape bound | same |
-//! | periodic, period n | the section returns after n periods **and** λ1 < −tol | the maxima repeat **and** \|λ1\| ≤ tol |
+//! | periodic, period n | the section returns after n periods **and** λ1 < −z σ (negative beyond its error) | the maxima repeat **and** \|λ1\| ≤ tol |
 //! | quasi-periodic | no period, \|λ1\| ≤ tol, K < K* | same |
 //! | chaotic | no period, λ1 > tol **and** K ≥ K* | same |
 //! | stationary | — | fewer than two maxima and λ1 < −tol |
@@ -27,7 +27,7 @@
 //! # Method
 //! * The orbit: [`crate::orbit`] (fixed-step RK4 on a grid of whole
 //!   forcing periods). The state is stepped by an [`Rk4Stepper`] through
-//!   the transient, then by a [`TangentStepper`] on the same step grid, so
+//!   the transient, then, with one tangent vector, on the same step grid, so
 //!   the maxima, section and period are bit for bit those of [`orbit`]
 //!   (tested).
 //! * λ1: Benettin et al. (1980) with one tangent vector, started from a
@@ -54,7 +54,7 @@ use crate::random::random_orthonormal;
 use crate::rk4::Rk4Stepper;
 use crate::stepper::Stepper;
 use crate::system::Jacobian;
-use crate::tangent::{TangentStepper, Variational};
+use crate::tangent::VectorStepper;
 use crate::zero_one::{zero_one_test, ZeroOneOptions};
 
 /// The rule that turns [`Evidence`] into an [`AttractorClass`] (see the
@@ -99,7 +99,7 @@ impl ClassRule {
     /// The rule in one sentence, with its cut-offs.
     pub fn describe(&self) -> String {
         format!(
-            "with tol = max({z}σ, {c}/T): periodic if the section returns and λ1 < −tol; \
+            "with tol = max({z}σ, {c}/T): periodic if the section returns and λ1 < −{z}σ; \
              quasi-periodic if it does not, |λ1| ≤ tol and K < {k}; chaotic if it does not, \
              λ1 > tol and K ≥ {k}; otherwise undecided",
             z = self.sigma_factor,
@@ -124,7 +124,9 @@ impl ClassRule {
         let regular_k = e.k.is_some_and(|k| k < self.k_chaos);
         if e.forced {
             match e.period {
-                Some(period) if negative => AttractorClass::Periodic { period },
+                Some(period) if l < -self.sigma_factor * e.sigma.unwrap_or(0.0) => {
+                    AttractorClass::Periodic { period }
+                }
                 Some(_) => AttractorClass::Undecided(Undecided::PeriodicNotContracting),
                 None if positive && chaotic_k => AttractorClass::Chaotic,
                 None if positive => AttractorClass::Undecided(Undecided::ExponentWithoutZeroOne),
@@ -202,8 +204,8 @@ pub enum AttractorClass {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Undecided {
     /// The section returns, but the exponent is not negative beyond its
-    /// tolerance (forced), or not zero (autonomous): near a bifurcation, or
-    /// a transient passing close to an orbit.
+    /// error (forced), or not zero (autonomous): near a bifurcation, or a
+    /// transient passing close to an orbit.
     PeriodicNotContracting,
     /// A negative exponent but no period up to the longest looked for: a
     /// slowly contracting periodic orbit, or a longer period.
@@ -250,10 +252,23 @@ impl AttractorClass {
 }
 
 impl Undecided {
+    /// Short name, for tables: `periodic-not-contracting`,
+    /// `contracting-without-period`, `exponent-without-0-1`,
+    /// `0-1-without-exponent`, `no-exponent`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Undecided::PeriodicNotContracting => "periodic-not-contracting",
+            Undecided::ContractingWithoutPeriod => "contracting-without-period",
+            Undecided::ExponentWithoutZeroOne => "exponent-without-0-1",
+            Undecided::ZeroOneWithoutExponent => "0-1-without-exponent",
+            Undecided::NoExponent => "no-exponent",
+        }
+    }
+
     /// Why, in a few words.
     pub fn describe(&self) -> &'static str {
         match self {
-            Undecided::PeriodicNotContracting => "returns, but λ1 not beyond its tolerance",
+            Undecided::PeriodicNotContracting => "returns, but λ1 not negative beyond its error",
             Undecided::ContractingWithoutPeriod => "λ1 < 0 but no period found",
             Undecided::ExponentWithoutZeroOne => "λ1 > 0 but the 0-1 test regular",
             Undecided::ZeroOneWithoutExponent => "λ1 ≈ 0 but the 0-1 test chaotic",
@@ -579,17 +594,17 @@ fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
     }
     let (s, g, x) = st.into_parts();
     let basis = random_orthonormal::<N>(opts.seed);
-    let mut ts = TangentStepper::<_, N, N>::on_grid(Variational(s), g, x, basis, 1);
+    let mut ts = VectorStepper::on_grid(s, g, x, std::array::from_fn(|i| basis[i][0]));
     let mut broke = false;
     for i in 1..=align_steps {
         if let Err(e) = bound.step(&mut ts) {
             return Ok(no_exponent(escaped(grid, continued, e)));
         }
         if i % reorth == 0 {
-            broke |= !growth_ok(ts.reorthonormalise()[0]);
+            broke |= !growth_ok(ts.renormalise());
         }
     }
-    broke |= !growth_ok(ts.reorthonormalise()[0]);
+    broke |= !growth_ok(ts.renormalise());
 
     // the window: ln growth per batch, 0-1 samples
     let batches = opts.batches as u64;
@@ -607,7 +622,7 @@ fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
         let done = ts.steps() - start_step;
         since += 1;
         if since == reorth || done == record {
-            let r = ts.reorthonormalise()[0];
+            let r = ts.renormalise();
             broke |= !growth_ok(r);
             // the batch this interval ends in
             let b = (((done - 1) * batches) / record) as usize;

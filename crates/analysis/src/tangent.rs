@@ -335,3 +335,81 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N> for Tange
         self.x = x0;
     }
 }
+
+/// The state and **one** tangent vector advanced together by RK4: the
+/// engine of λ1 alone ([`crate::classify`]). The same arithmetic as a
+/// [`TangentStepper`] with `k = 1` (state bit for bit as
+/// [`Rk4Stepper`](crate::Rk4Stepper)), without the `M × M` block a full
+/// basis needs: four tangent-map evaluations of one vector per step.
+#[derive(Debug, Clone)]
+pub(crate) struct VectorStepper<S, const N: usize> {
+    sys: S,
+    grid: Grid,
+    x: [f64; N],
+    v: [f64; N],
+}
+
+impl<S: Jacobian<N>, const N: usize> VectorStepper<S, N> {
+    /// Go on from a state standing on `grid` with tangent vector `v`.
+    pub(crate) fn on_grid(sys: S, grid: Grid, x: [f64; N], v: [f64; N]) -> Self {
+        Self { sys, grid, x, v }
+    }
+
+    /// Normalise the tangent vector; returns its length before.
+    #[inline]
+    pub(crate) fn renormalise(&mut self) -> f64 {
+        let n = crate::vector::norm_sq(&self.v).sqrt();
+        if n > 0.0 && n.is_finite() {
+            let inv = 1.0 / n;
+            for c in self.v.iter_mut() {
+                *c *= inv;
+            }
+        }
+        n
+    }
+}
+
+impl<S: Jacobian<N>, const N: usize> Stepper<N> for VectorStepper<S, N> {
+    #[inline]
+    fn t(&self) -> f64 {
+        self.grid.t()
+    }
+
+    #[inline]
+    fn state(&self) -> &[f64; N] {
+        &self.x
+    }
+
+    #[inline]
+    fn steps(&self) -> u64 {
+        self.grid.steps()
+    }
+
+    #[inline]
+    fn t_prev(&self) -> f64 {
+        self.grid.t_prev()
+    }
+
+    /// One RK4 step of the state and the vector (infallible).
+    #[inline(always)]
+    fn step(&mut self) -> Result<(), EscapeReason> {
+        let (x, ts, xs) = self.grid.step(&self.sys, &self.x);
+        self.x = x;
+        let (h, h2, h6) = self.grid.steps_sizes();
+        let s = &self.sys;
+        let v = self.v;
+        let a1 = s.tangent(ts[0], &xs[0], &v);
+        let a2 = s.tangent(ts[1], &xs[1], &axpy(&v, h2, &a1));
+        let a3 = s.tangent(ts[2], &xs[2], &axpy(&v, h2, &a2));
+        let a4 = s.tangent(ts[3], &xs[3], &axpy(&v, h, &a3));
+        let acc: [f64; N] = std::array::from_fn(|i| mul_add(2.0, a2[i] + a3[i], a1[i]) + a4[i]);
+        self.v = axpy(&v, h6, &acc);
+        Ok(())
+    }
+
+    /// Back to `(t0, x0)`; the vector is kept.
+    fn reset(&mut self, t0: f64, x0: [f64; N]) {
+        self.grid.restart(self.sys.sin_cos_omega(), t0);
+        self.x = x0;
+    }
+}

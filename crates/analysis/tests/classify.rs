@@ -253,8 +253,8 @@ fn the_rule_as_a_table() {
     let cases = [
         (evidence(-0.05, 0.001, 0.0, Some(2)), "period 2"),
         (
-            evidence(-0.005, 0.001, 0.0, Some(2)),
-            "undecided (returns, but λ1 not beyond its tolerance)",
+            evidence(-0.002, 0.001, 0.0, Some(2)),
+            "undecided (returns, but λ1 not negative beyond its error)",
         ),
         (evidence(0.05, 0.001, 0.95, None), "chaotic"),
         // 3σ = 0.06 > 0.05: not resolved; a chaotic K then disagrees

@@ -24,8 +24,8 @@ use std::collections::BTreeMap;
 use std::io::Write;
 
 use analysis::{
-    linspace, orbit_diagram, AnalysisError, Cancelled, Control, EscapeBound, Orbit,
-    OrbitDiagramOptions, OrbitLabel, OrbitOptions, StartPolicy,
+    classified_orbit_diagram, linspace, AnalysisError, AttractorClass, Cancelled,
+    ClassifiedDiagramOptions, ClassifiedOrbit, Control, OrbitOptions, StartPolicy,
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, ESCAPE_RADIUS};
 use plotters::coord::Shift;
@@ -37,7 +37,7 @@ use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
-use crate::settings::fig8::{settings, Settings, DT};
+use crate::settings::fig8::{classify, settings, Settings, DT};
 use crate::text::num;
 
 /// Title, size and panel grid of the page.
@@ -65,8 +65,9 @@ pub struct Panel {
     pub name: &'static str,
     /// Its values.
     pub values: Vec<f64>,
-    /// One orbit per value, for each start policy of [`StartPolicy::ALL`].
-    pub sweeps: Vec<Vec<Orbit<4>>>,
+    /// One classified orbit per value, for each start policy of
+    /// [`StartPolicy::ALL`].
+    pub sweeps: Vec<Vec<ClassifiedOrbit<4>>>,
 }
 
 fn symbol_unit(name: &str) -> (&'static str, &'static str) {
@@ -74,8 +75,8 @@ fn symbol_unit(name: &str) -> (&'static str, &'static str) {
 }
 
 /// The 12 sweeps of one variant (4 panels × [`StartPolicy::ALL`]) at
-/// resolution `s`, run in parallel on the current rayon pool. The audit
-/// calls this too, at its own resolution.
+/// resolution `s`, every value classified ([`classify`]), run in parallel
+/// on the current rayon pool. The audit reads these same panels.
 ///
 /// # Errors
 /// An invalid swept parameter value (e.g. a `--params` file that makes
@@ -100,15 +101,8 @@ pub fn compute(
         })?;
         axes.push((name, field, values));
     }
-    let opts = |start| OrbitDiagramOptions {
-        orbit: OrbitOptions {
-            component: 0,
-            dt: DT,
-            transient: s.transient,
-            record: s.record,
-            escape: EscapeBound::new(ESCAPE_RADIUS),
-            ..Default::default()
-        },
+    let opts = |start| ClassifiedDiagramOptions {
+        classify: classify(&s),
         start,
         continued_transient: Some(s.continued_transient),
     };
@@ -128,7 +122,7 @@ pub fn compute(
     let tasks: Vec<(usize, StartPolicy)> = (0..axes.len())
         .flat_map(|i| StartPolicy::ALL.map(|st| (i, st)))
         .collect();
-    let results: Vec<Result<Vec<Orbit<4>>, AnalysisError>> = tasks
+    let results: Vec<Result<Vec<ClassifiedOrbit<4>>, AnalysisError>> = tasks
         .par_iter()
         .map(|&(i, start)| {
             let (_, field, values) = &axes[i];
@@ -141,7 +135,7 @@ pub fn compute(
                 set(&mut q, v);
                 FuelSlosh::new(&q.params, variant)
             };
-            orbit_diagram(values, make, 0.0, x0, &opts(start), &ctl)
+            classified_orbit_diagram(values, make, 0.0, x0, &opts(start), &ctl)
         })
         .collect();
     bar.finish_and_clear();
@@ -170,28 +164,33 @@ pub fn compute(
 #[derive(Debug, Clone, Copy)]
 pub struct Fig8;
 
-/// How the values of one sweep are labelled.
+/// How the values of one sweep are labelled and classified.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LabelCounts {
-    /// Periodic values.
+    /// Values whose section returns (period label).
     pub periodic: usize,
-    /// Aperiodic values.
+    /// Values whose section does not return.
     pub aperiodic: usize,
     /// Escaped values.
     pub escaped: usize,
     /// Periodic values per period (keys: the period as text).
     pub periods: BTreeMap<String, usize>,
+    /// Values per attractor class (keys: [`AttractorClass::name`]).
+    pub classes: BTreeMap<&'static str, usize>,
 }
 
 impl LabelCounts {
-    fn new(sweep: &[Orbit<4>]) -> Self {
+    fn new(sweep: &[ClassifiedOrbit<4>]) -> Self {
         let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
         let mut periods: BTreeMap<String, usize> = BTreeMap::new();
-        for o in sweep {
+        let mut classes: BTreeMap<&'static str, usize> = BTreeMap::new();
+        for c in sweep {
+            let o = &c.orbit;
             *kinds.entry(o.label.name()).or_default() += 1;
             if let Some(n) = o.label.period() {
                 *periods.entry(n.to_string()).or_default() += 1;
             }
+            *classes.entry(c.class.name()).or_default() += 1;
         }
         let kind = |k| kinds.get(k).copied().unwrap_or(0);
         Self {
@@ -199,6 +198,7 @@ impl LabelCounts {
             aperiodic: kind("aperiodic"),
             escaped: kind("escaped"),
             periods,
+            classes,
         }
     }
 }
@@ -259,7 +259,7 @@ impl Artifact for Fig8 {
             .first()
             .and_then(|pn| pn.sweeps.first())
             .and_then(|sw| sw.first())
-            .map(|o| o.grid.h);
+            .map(|o| o.orbit.grid.h);
         let caption = vec![
             plot::variant_line(variant),
             format!(
@@ -282,9 +282,12 @@ impl Artifact for Fig8 {
                 num(s.continued_transient, 6)
             ),
             format!(
-                "label per value from the stroboscopic section (period n ≤ {} if every section point returns within {} relative after n forcing periods, else aperiodic); escaped (|x| > {ESCAPE_RADIUS}): no points, red ticks in a strip below the data (rows: fresh, forward, backward)",
+                "class per value (strip below the data; rows: fresh, forward, backward) from the recording window of the same run: {}; section return within {} relative, periods ≤ {}; λ1 from one tangent vector aligned over the last {} s of the transient, σ from 10 batch means; K = 0-1 test on θ sampled {} times per forcing period",
+                crate::settings::class_rule().describe(),
+                num(orbit_defaults.period_tol, 3),
                 orbit_defaults.max_period,
-                num(orbit_defaults.period_tol, 3)
+                num(crate::settings::fig8::ALIGN, 3),
+                crate::settings::fig8::SAMPLES_PER_PERIOD,
             ),
         ];
         let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels });
@@ -308,7 +311,7 @@ impl Artifact for Fig8 {
         let points = panels
             .iter()
             .flat_map(|pn| pn.sweeps.iter().flatten())
-            .map(|o| o.maxima.len())
+            .map(|o| o.orbit.maxima.len())
             .sum();
         let summary = Summary {
             integrator: format!("rk4 h<={DT}"),
@@ -323,16 +326,17 @@ impl Artifact for Fig8 {
     }
 }
 
-fn label_counts_text(sweep: &[Orbit<4>]) -> String {
-    let (mut per, mut ap, mut esc) = (0, 0, 0);
-    for o in sweep {
-        match o.label {
-            OrbitLabel::Periodic { .. } => per += 1,
-            OrbitLabel::Escaped => esc += 1,
-            _ => ap += 1,
-        }
-    }
-    format!("{per}/{ap}/{esc}")
+/// `chaotic/quasi-periodic/periodic/undecided/escaped` counts of a sweep.
+fn class_counts_text(sweep: &[ClassifiedOrbit<4>]) -> String {
+    let count = |f: fn(&AttractorClass) -> bool| sweep.iter().filter(|c| f(&c.class)).count();
+    format!(
+        "{}/{}/{}/{}/{}",
+        count(|c| c.is_chaotic()),
+        count(|c| matches!(c, AttractorClass::QuasiPeriodic)),
+        count(|c| c.period().is_some()),
+        count(|c| c.is_undecided()),
+        count(|c| matches!(c, AttractorClass::Escaped)),
+    )
 }
 
 fn summary_csv(panels: &[Panel]) -> String {
@@ -349,13 +353,21 @@ fn summary_csv(panels: &[Panel]) -> String {
         "n_maxima",
         "maxima_min",
         "maxima_max",
+        "lambda1",
+        "lambda1_sigma",
+        "k01",
+        "class",
+        "undecided_because",
     ]);
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    let sci = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4e}"));
     for pn in panels {
         for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
-            for (v, o) in pn.values.iter().zip(sw) {
+            for (v, c) in pn.values.iter().zip(sw) {
+                let o = &c.orbit;
                 let range = o.maxima_range();
                 let escape = o.escape_time();
+                let lambda = c.lambda1.as_ref();
                 csv.row_cells(&[
                     pn.name.to_string(),
                     v.to_string(),
@@ -370,6 +382,14 @@ fn summary_csv(panels: &[Panel]) -> String {
                     o.maxima.len().to_string(),
                     opt(range.map(|r| r.0)),
                     opt(range.map(|r| r.1)),
+                    sci(lambda.map(|l| l.value)),
+                    sci(lambda.map(|l| l.sigma)),
+                    c.k.map_or(String::new(), |k| format!("{k:.3}")),
+                    c.class.name().to_string(),
+                    match c.class {
+                        AttractorClass::Undecided(u) => u.name().to_string(),
+                        _ => String::new(),
+                    },
                 ]);
             }
         }
@@ -391,8 +411,8 @@ fn write_points(job: &Job<'_>, panels: &[Panel]) -> Result<String, FigureError> 
         writeln!(w, "parameter,value,sweep,theta_max").map_err(io)?;
         for pn in panels {
             for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
-                for (v, o) in pn.values.iter().zip(sw) {
-                    for m in &o.maxima {
+                for (v, c) in pn.values.iter().zip(sw) {
+                    for m in &c.orbit.maxima {
                         writeln!(w, "{},{v},{},{}", pn.name, start.name(), m.value).map_err(io)?;
                     }
                 }
@@ -421,6 +441,24 @@ impl Panels for Diagram<'_> {
     }
 }
 
+/// Colours of the attractor classes in the class strip, with their legend
+/// names.
+const CLASS_COLORS: [(&str, RGBColor); 5] = [
+    ("chaotic", RGBColor(120, 0, 160)),
+    ("quasi-periodic", PALETTE[2]),
+    ("periodic", PALETTE[5]),
+    ("undecided", RGBColor(185, 185, 185)),
+    ("escaped", ESCAPE_COLOR),
+];
+
+fn class_color(c: &AttractorClass) -> RGBColor {
+    let name = c.name();
+    CLASS_COLORS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(BLACK, |(_, col)| *col)
+}
+
 fn draw_panel<DB: DrawingBackend>(pn: &Panel, k: usize, area: &DrawingArea<DB, Shift>) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -436,10 +474,13 @@ where
     let counts: Vec<String> = StartPolicy::ALL
         .iter()
         .zip(&pn.sweeps)
-        .map(|(st, sw)| format!("{} {}", st.name(), label_counts_text(sw)))
+        .map(|(st, sw)| format!("{} {}", st.name(), class_counts_text(sw)))
         .collect();
     head.draw(&Text::new(
-        format!("periodic/aperiodic/escaped values: {}", counts.join(", ")),
+        format!(
+            "chaotic/quasi-periodic/periodic/undecided/escaped values: {}",
+            counts.join(", ")
+        ),
         (16, 30),
         (FONT, 15).into_font(),
     ))?;
@@ -452,13 +493,13 @@ where
         pn.sweeps
             .iter()
             .flatten()
-            .flat_map(|o| o.maxima.iter().map(|m| m.value)),
+            .flat_map(|o| o.orbit.maxima.iter().map(|m| m.value)),
         0.04,
     );
     let span = hi - lo;
-    // the escape strip below the data, three rows, if anything escaped
-    let escaped_any = pn.sweeps.iter().flatten().any(|o| o.label.is_escaped());
-    let strip = if escaped_any { 0.14 * span } else { 0.0 };
+    // the class strip below the data: three rows (fresh, forward, backward),
+    // one tick per value in the colour of its class
+    let strip = 0.16 * span;
     let y_lo = lo - strip;
     let row_y = |r: usize| lo - strip * (r as f64 + 0.5) / 3.0;
     let axes = Axes::new(
@@ -482,7 +523,8 @@ where
             color.mix(1.0)
         };
         let pts = pn.values.iter().zip(sw).flat_map(|(&v, o)| {
-            o.maxima
+            o.orbit
+                .maxima
                 .iter()
                 .map(move |m| Pixel::new((v, m.value), style))
         });
@@ -491,49 +533,45 @@ where
             .label(names[r])
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], color.filled()));
     }
-    if escaped_any {
-        chart.draw_series(std::iter::once(PathElement::new(
-            vec![(x_lo, lo), (x_hi, lo)],
-            BLACK.mix(0.4).stroke_width(1),
-        )))?;
-        // escape ticks, one row per sweep kind
-        let half_row = strip / 6.0 * 0.8;
-        for (r, sw) in pn.sweeps.iter().enumerate() {
-            let y = row_y(r);
-            let ticks = pn
-                .values
-                .iter()
-                .zip(sw)
-                .filter(|(_, o)| o.label.is_escaped())
-                .map(|(&v, _)| {
-                    PathElement::new(
-                        vec![(v, y - half_row), (v, y + half_row)],
-                        ESCAPE_COLOR.stroke_width(1),
-                    )
-                });
-            chart.draw_series(ticks)?;
-            // row name on a light box, readable over a solid run of ticks
-            chart.draw_series(std::iter::once(
-                EmptyElement::at((x_lo, y))
-                    + Rectangle::new([(3, -8), (40, 7)], WHITE.mix(0.85).filled())
-                    + Text::new(
-                        ["fresh", "fwd", "bwd"][r],
-                        (6, -7),
-                        (FONT, 12).into_font().color(&BLACK),
-                    ),
-            ))?;
-        }
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(x_lo, lo), (x_hi, lo)],
+        BLACK.mix(0.4).stroke_width(1),
+    )))?;
+    let half_row = strip / 6.0 * 0.8;
+    for (r, sw) in pn.sweeps.iter().enumerate() {
+        let y = row_y(r);
+        let ticks = pn.values.iter().zip(sw).map(|(&v, o)| {
+            PathElement::new(
+                vec![(v, y - half_row), (v, y + half_row)],
+                class_color(&o.class).stroke_width(1),
+            )
+        });
+        chart.draw_series(ticks)?;
+        // row name on a light box, readable over a solid run of ticks
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((x_lo, y))
+                + Rectangle::new([(3, -8), (40, 7)], WHITE.mix(0.85).filled())
+                + Text::new(
+                    ["fresh", "fwd", "bwd"][r],
+                    (6, -7),
+                    (FONT, 12).into_font().color(&BLACK),
+                ),
+        ))?;
+    }
+    for (name, color) in CLASS_COLORS {
+        let label = if name == "escaped" {
+            format!("escaped (|x| > {ESCAPE_RADIUS})")
+        } else {
+            name.to_string()
+        };
         chart
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label(format!("escaped (|x| > {ESCAPE_RADIUS})"))
-            .legend(|(x, y)| {
-                PathElement::new(
-                    vec![(x + 5, y - 6), (x + 5, y + 6)],
-                    ESCAPE_COLOR.stroke_width(2),
-                )
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x + 5, y - 6), (x + 5, y + 6)], color.stroke_width(3))
             });
     }
-    if pn.sweeps.iter().flatten().all(|o| o.maxima.is_empty()) {
+    if pn.sweeps.iter().flatten().all(|o| o.orbit.maxima.is_empty()) {
         chart.draw_series(std::iter::once(Text::new(
             "no bounded value: nothing to plot",
             (x_lo + 0.3 * (x_hi - x_lo), lo + 0.5 * span),
@@ -568,10 +606,11 @@ mod tests {
         let mut escaped = 0;
         for r in &rows[1..] {
             let c: Vec<&str> = r.split(',').collect();
-            assert_eq!(c.len(), 12, "{r}");
+            assert_eq!(c.len(), 17, "{r}");
             assert!(!r.contains("NaN") && !r.contains("inf"), "{r}");
             if c[4] == "escaped" {
                 escaped += 1;
+                assert_eq!(c[15], "escaped");
                 assert!(c[6].parse::<f64>().unwrap() > 0.0);
                 assert_eq!(c[9], "0");
             }

@@ -2,7 +2,7 @@
 //! tables and the audit read their resolutions here, never from each
 //! other.
 
-use analysis::{EscapeBound, InitialBasis, LyapunovOptions};
+use analysis::{ClassRule, EscapeBound, InitialBasis, LyapunovOptions};
 use model::ESCAPE_RADIUS;
 
 use crate::job::Quality;
@@ -111,9 +111,50 @@ pub mod fig7 {
     }
 }
 
+/// The rule that classifies an attractor from one run (Figure 8's values,
+/// the audit's runs): [`ClassRule::default`] — `tol = max(3σ, 10/T)`,
+/// `K* = 0.5`.
+pub fn class_rule() -> ClassRule {
+    ClassRule::default()
+}
+
 /// Figure 8, orbit (bifurcation) diagrams.
 pub mod fig8 {
+    use analysis::{ClassifyOptions, EscapeBound, OrbitOptions};
+    use model::ESCAPE_RADIUS;
+
     use super::Quality;
+
+    /// Time before the recording window during which the tangent vector of
+    /// λ1 aligns (taken from the end of the transient).
+    pub const ALIGN: f64 = 50.0;
+
+    /// Samples of θ per forcing period read by the 0-1 test: a regular
+    /// sampling keeps a periodic orbit periodic, and 4 per period gives the
+    /// 300 s window ~200 samples (one per period gives 52, too few: the
+    /// Table 1 torus of `double-well-eq2` then reads K = 0.85).
+    pub const SAMPLES_PER_PERIOD: u64 = 4;
+
+    /// The classified orbit run of one value with the transient
+    /// `transient` (fresh or continued) and the recording window of `s`:
+    /// maxima of θ, the section, λ1 and K over the window, the class by
+    /// [`super::class_rule`].
+    pub fn classify(s: &Settings) -> ClassifyOptions {
+        ClassifyOptions {
+            orbit: OrbitOptions {
+                component: 0,
+                dt: DT,
+                transient: s.transient,
+                record: s.record,
+                escape: EscapeBound::new(ESCAPE_RADIUS),
+                ..Default::default()
+            },
+            align: ALIGN,
+            samples_per_period: SAMPLES_PER_PERIOD,
+            rule: super::class_rule(),
+            ..Default::default()
+        }
+    }
 
     /// Largest RK4 step; the step used is `T/⌈T/DT⌉` for the forcing
     /// period T. The audit's own orbits use it too.

@@ -3,7 +3,7 @@
 //! stroboscopic section, from fresh starts and forward/backward
 //! continuation.
 
-use analysis::{label_runs, LabelRun, Orbit, OrbitLabel};
+use analysis::{label_runs, ClassifiedOrbit, LabelRun, OrbitLabel};
 use model::Variant;
 
 use super::{verdict_if, Context, Finding};
@@ -22,8 +22,8 @@ fn panel<'p>(panels: &'p [Panel], name: &str) -> &'p Panel {
 
 const KINDS: [&str; 3] = ["fresh", "forward", "backward"];
 
-fn runs(orbits: &[Orbit<4>]) -> Vec<LabelRun> {
-    label_runs(orbits.iter().map(|o| &o.label))
+fn runs(orbits: &[ClassifiedOrbit<4>]) -> Vec<LabelRun> {
+    label_runs(orbits.iter().map(|o| &o.orbit.label))
 }
 
 /// "period n", "escaped" or the label's name.
@@ -91,7 +91,7 @@ pub fn small_periodic(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figu
                     let sym = model::field(name).map_or(*name, |f| f.symbol);
                     (
                         format!("{sym} = {}", sig(p.values[0], 3)),
-                        p.sweeps[0][0].label,
+                        p.sweeps[0][0].orbit.label,
                     )
                 })
                 .collect();
@@ -226,10 +226,10 @@ pub fn high_kc_chaos(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figur
             let p = panel(ctx.bifurcation(v)?, "k_c");
             let fresh = &p.sweeps[0];
             let r = runs(fresh);
-            let top = |i: usize| fresh[i].maxima_range().map_or(f64::NEG_INFINITY, |(_, hi)| hi);
+            let top = |i: usize| fresh[i].orbit.maxima_range().map_or(f64::NEG_INFINITY, |(_, hi)| hi);
             let first_periodic = r.first().filter(|r0| r0.label.period().is_some());
             let cut = first_periodic.map_or(0, |r0| r0.last + 1);
-            let aperiodic: Vec<usize> = (cut..fresh.len()).filter(|&i| is_aperiodic(&fresh[i].label)).collect();
+            let aperiodic: Vec<usize> = (cut..fresh.len()).filter(|&i| is_aperiodic(&fresh[i].orbit.label)).collect();
             let low_top = first_periodic.map_or(f64::NEG_INFINITY, |r0| (r0.first..=r0.last).map(top).fold(f64::NEG_INFINITY, f64::max));
             let high_top = aperiodic.iter().map(|&i| top(i)).fold(f64::NEG_INFINITY, f64::max);
             let ok = first_periodic.is_some() && aperiodic.len() >= 3 && high_top > low_top;
@@ -298,5 +298,5 @@ pub fn windows(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError
 
 /// Whether a Fig. 8 label is aperiodic (for agreement with λ1 > 0).
 pub(super) fn aperiodic_labels(p: &Panel) -> Vec<bool> {
-    p.sweeps[0].iter().map(|o| is_aperiodic(&o.label)).collect()
+    p.sweeps[0].iter().map(|o| is_aperiodic(&o.orbit.label)).collect()
 }

@@ -547,7 +547,7 @@ pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Fi
                         .min_by(|a, c| (a.1 - x).abs().total_cmp(&(c.1 - x).abs()))
                         .map(|(j, _)| j)
                         .expect("values");
-                    if b.sweeps[0][j].label.is_escaped() {
+                    if b.sweeps[0][j].orbit.label.is_escaped() {
                         continue;
                     }
                     total += 1;
