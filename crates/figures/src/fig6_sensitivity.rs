@@ -95,6 +95,78 @@ pub fn fit_growth(t: &[f64], d: &[f64], d_end: f64) -> Option<GrowthFit> {
     })
 }
 
+/// The twin trajectories of Figure 6 and what is measured on them.
+#[derive(Debug, Clone)]
+pub struct Twins {
+    /// The trajectory from `x1(0)`.
+    pub a: Trajectory<4>,
+    /// The trajectory from `x2(0) = x1(0) + (δ, 0, 0, 0)`.
+    pub b: Trajectory<4>,
+    /// The earlier of the two escapes, if any.
+    pub escaped: Option<Escape<4>>,
+    /// The common sample times.
+    pub t: Vec<f64>,
+    /// The distance `‖x1 − x2‖` at each common sample.
+    pub d: Vec<f64>,
+    /// The growth fit ([`fit_growth`] up to [`D_FIT_END`]), if neither
+    /// trajectory escaped.
+    pub fit: Option<GrowthFit>,
+}
+
+/// Integrate `x1` and `x1 + (delta, 0, 0, 0)` by RK4 (step [`DT`], escape
+/// radius [`ESCAPE_RADIUS`]) to `t_end`, keeping every `every`-th step, and
+/// fit the growth of their distance: Figure 6's computation without λ1
+/// (the audit uses it too).
+///
+/// # Errors
+/// Invalid options (a non-positive `t_end` or `every = 0`).
+pub fn twins(
+    sys: &FuelSlosh,
+    x1: [f64; 4],
+    delta: f64,
+    t_end: f64,
+    every: usize,
+) -> Result<Twins, FigureError> {
+    let opts = Rk4Options {
+        dt: DT,
+        duration: t_end,
+        sample_dt: every as f64 * DT,
+        escape: EscapeBound::new(ESCAPE_RADIUS),
+    };
+    let x2 = [x1[0] + delta, x1[1], x1[2], x1[3]];
+    let (a, b) = rayon::join(|| rk4(sys, 0.0, x1, &opts), || rk4(sys, 0.0, x2, &opts));
+    let (a, b) = (a?, b?);
+    // the earlier of the two escapes, if any
+    let escaped = match (a.outcome.escape(), b.outcome.escape()) {
+        (Some(ea), Some(eb)) => Some(if eb.t < ea.t { *eb } else { *ea }),
+        (ea, eb) => ea.or(eb).copied(),
+    };
+    // common samples (both integrations use the same time grid)
+    let n = a.len().min(b.len());
+    let t: Vec<f64> = a.t[..n].to_vec();
+    let d: Vec<f64> = (0..n)
+        .map(|i| {
+            (0..4)
+                .map(|k| (a.x[i][k] - b.x[i][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    let fit = if escaped.is_none() {
+        fit_growth(&t, &d, D_FIT_END)
+    } else {
+        None
+    };
+    Ok(Twins {
+        a,
+        b,
+        escaped,
+        t,
+        d,
+        fit,
+    })
+}
+
 /// Figure 6 (registry id `fig6`).
 #[derive(Debug, Clone, Copy)]
 pub struct Fig6;
@@ -179,44 +251,21 @@ impl Artifact for Fig6 {
 
     fn compute(job: &Job<'_>, s: &Settings) -> Result<Data, FigureError> {
         let sys = FuelSlosh::new(&job.params, job.variant);
-        let opts = Rk4Options {
-            dt: DT,
-            duration: s.t_end,
-            sample_dt: s.every as f64 * DT,
-            escape: EscapeBound::new(ESCAPE_RADIUS),
-        };
-        let x2 = [X1[0] + DELTA, X1[1], X1[2], X1[3]];
-        let (a, b) = rayon::join(|| rk4(&sys, 0.0, X1, &opts), || rk4(&sys, 0.0, x2, &opts));
-        let (a, b) = (a?, b?);
+        let Twins {
+            a,
+            b,
+            escaped,
+            t,
+            d,
+            fit,
+        } = twins(&sys, X1, DELTA, s.t_end, s.every)?;
         job.check_cancelled()?;
-        // the earlier of the two escapes, if any
-        let escaped = match (a.outcome.escape(), b.outcome.escape()) {
-            (Some(ea), Some(eb)) => Some(if eb.t < ea.t { *eb } else { *ea }),
-            (ea, eb) => ea.or(eb).copied(),
-        };
         let lambda = if escaped.is_none() {
             Some(lyapunov_spectrum(&sys, 0.0, X1, &s.lyapunov)?)
         } else {
             None
         };
         job.check_cancelled()?;
-
-        // common samples (both integrations use the same time grid)
-        let n = a.len().min(b.len());
-        let t: Vec<f64> = a.t[..n].to_vec();
-        let d: Vec<f64> = (0..n)
-            .map(|i| {
-                (0..4)
-                    .map(|k| (a.x[i][k] - b.x[i][k]).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .collect();
-        let fit = if escaped.is_none() {
-            fit_growth(&t, &d, D_FIT_END)
-        } else {
-            None
-        };
         Ok(Data {
             a,
             b,
