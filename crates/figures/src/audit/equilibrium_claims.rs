@@ -54,7 +54,9 @@ fn printed_jacobian_formula(p: &Params, x: &[f64; 4]) -> [[f64; 4]; 4] {
     ]
 }
 
-const PROBE_STATES: [[f64; 4]; 4] = [
+/// States at which vector-field identities are checked (a spread of signs
+/// and magnitudes).
+pub(super) const PROBE_STATES: [[f64; 4]; 4] = [
     [0.3, -0.2, 0.1, 0.4],
     [-1.2, 0.7, -0.5, 0.2],
     [0.9, 0.0, -0.3, 0.0],
@@ -186,7 +188,7 @@ pub fn origin(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError>
 }
 
 /// Residual of the paper's Eq. (2) at `(θ, φ)`.
-fn eq2_residual(p: &Params, th: f64, ph: f64) -> f64 {
+pub(super) fn eq2_residual(p: &Params, th: f64, ph: f64) -> f64 {
     let a = -p.omega_n * p.omega_n * th + p.alpha * th.powi(3) - p.k_c * ph;
     let b = -p.omega_s * p.omega_s * ph - p.beta * th;
     a.abs().max(b.abs())
@@ -194,7 +196,7 @@ fn eq2_residual(p: &Params, th: f64, ph: f64) -> f64 {
 
 /// The solutions of the paper's Eq. (2) as printed: `θ* = 0` or
 /// `θ*² = (ωn² − Kcβ/ωs²)/α`, with `φ* = −βθ*/ωs²`.
-fn eq2_solutions(p: &Params) -> Vec<[f64; 4]> {
+pub(super) fn eq2_solutions(p: &Params) -> Vec<[f64; 4]> {
     let ws2 = p.omega_s * p.omega_s;
     let mut out = vec![[0.0; 4]];
     if p.alpha != 0.0 {

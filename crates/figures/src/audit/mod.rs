@@ -23,6 +23,7 @@ mod context;
 mod dynamics_claims;
 mod equilibrium_claims;
 mod lyapunov_claims;
+mod paper_claims;
 mod render;
 
 use model::Variant;
@@ -157,6 +158,18 @@ pub const EVALUATORS: &[Evaluator] = &[
         evaluate: equilibrium_claims::jacobian_formula,
     },
     Evaluator {
+        claim: "model.nonlinear_pendulum",
+        evaluate: paper_claims::nonlinear_pendulum,
+    },
+    Evaluator {
+        claim: "model.mass_ratio_length",
+        evaluate: paper_claims::mass_ratio_length,
+    },
+    Evaluator {
+        claim: "text.dimensionless_rad_s",
+        evaluate: paper_claims::dimensionless_rad_s,
+    },
+    Evaluator {
         claim: "ic.fig6_vs_stated",
         evaluate: equilibrium_claims::fig6_initial_condition,
     },
@@ -171,6 +184,10 @@ pub const EVALUATORS: &[Evaluator] = &[
     Evaluator {
         claim: "eq.eq2_conditions",
         evaluate: equilibrium_claims::eq2_conditions,
+    },
+    Evaluator {
+        claim: "eq.eq2_vs_eq1",
+        evaluate: paper_claims::eq2_vs_eq1,
     },
     Evaluator {
         claim: "eq.two_symmetric",
@@ -221,6 +238,10 @@ pub const EVALUATORS: &[Evaluator] = &[
         evaluate: lyapunov_claims::chaotic_time_series,
     },
     Evaluator {
+        claim: "text.psi_dot_rate",
+        evaluate: paper_claims::psi_dot_rate,
+    },
+    Evaluator {
         claim: "fig4.switching",
         evaluate: dynamics_claims::switching,
     },
@@ -229,8 +250,20 @@ pub const EVALUATORS: &[Evaluator] = &[
         evaluate: dynamics_claims::butterfly,
     },
     Evaluator {
+        claim: "fig5.correlation",
+        evaluate: paper_claims::correlation,
+    },
+    Evaluator {
         claim: "fig5.not_periodic",
         evaluate: lyapunov_claims::not_periodic,
+    },
+    Evaluator {
+        claim: "fig6.growth_law",
+        evaluate: paper_claims::growth_law,
+    },
+    Evaluator {
+        claim: "fig6.first_cycles",
+        evaluate: paper_claims::first_cycles,
     },
     Evaluator {
         claim: "fig6.divergence",
@@ -245,12 +278,20 @@ pub const EVALUATORS: &[Evaluator] = &[
         evaluate: lyapunov_claims::positive_exponent,
     },
     Evaluator {
+        claim: "concl.definitive_proof",
+        evaluate: paper_claims::definitive_proof,
+    },
+    Evaluator {
         claim: "lyap.lambda2_zero",
         evaluate: lyapunov_claims::lambda2_zero,
     },
     Evaluator {
         claim: "lyap.sum_reported",
         evaluate: lyapunov_claims::sum_reported,
+    },
+    Evaluator {
+        claim: "text.section_3_7",
+        evaluate: paper_claims::section_3_7,
     },
     Evaluator {
         claim: "lyap.sum_computed",
