@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use figures::audit::{self, Audit, Context};
 use figures::ledger::Ledger;
-use figures::{Output, Progress, Quality};
-use model::Inputs;
+use figures::{EvidenceStore, Output, Progress, Quality};
+use model::{Inputs, Variant};
 
 use crate::error::XtaskError;
 use crate::figures_cmd::{load_ledger, load_params, thread_pool};
@@ -41,7 +41,10 @@ pub struct AuditReport {
     pub seconds: f64,
 }
 
-/// Evaluate and write `AUDIT.md` and `audit.json` into `out`.
+/// Evaluate (reading the figures' data kept in `evidence`, computing what
+/// no figure of the run did) and write `AUDIT.md`, `audit.json` and, for
+/// every variant not in `with_figures`, its evidence files
+/// (`evidence/<variant>/`) into `out`.
 ///
 /// # Errors
 /// Evaluation and file errors.
@@ -51,14 +54,33 @@ pub fn write_audit(
     quality: Quality,
     out: &Path,
     progress: &Progress,
+    evidence: &EvidenceStore,
+    with_figures: &[Variant],
 ) -> Result<AuditReport, XtaskError> {
     let start = Instant::now();
-    let ctx = Context::new(params, ledger, quality, progress, crate::cancel::flag());
+    let ctx = Context::new(
+        params,
+        ledger,
+        quality,
+        progress,
+        crate::cancel::flag(),
+        evidence,
+    );
     let a = audit::run(&ctx).map_err(XtaskError::Audit)?;
     let o = Output::new(out);
     let md = audit::to_markdown(&a);
     let json = serde_json::to_string_pretty(&audit::to_json(&a)).expect("json") + "\n";
-    let files = vec![
+    let mut evidence_files = Vec::new();
+    for v in Variant::ALL {
+        if !with_figures.contains(&v) {
+            for f in
+                figures::evidence::write_evidence(&o, v, evidence).map_err(XtaskError::Audit)?
+            {
+                evidence_files.push(o.path(&f));
+            }
+        }
+    }
+    let mut files = vec![
         o.path(
             &o.write("AUDIT.md", md.as_bytes())
                 .map_err(XtaskError::Audit)?,
@@ -68,6 +90,7 @@ pub fn write_audit(
                 .map_err(XtaskError::Audit)?,
         ),
     ];
+    files.extend(evidence_files);
     Ok(AuditReport {
         audit: a,
         files,
@@ -95,5 +118,11 @@ pub fn run(args: &AuditArgs) -> Result<AuditReport, XtaskError> {
         Quality::Publication
     };
     let progress = Progress::stderr();
-    pool.install(|| write_audit(params, &ledger, quality, &out, &progress))
+    let evidence = EvidenceStore::new();
+    let committed = crate::figures_cmd::default_variants();
+    pool.install(|| {
+        write_audit(
+            params, &ledger, quality, &out, &progress, &evidence, &committed,
+        )
+    })
 }

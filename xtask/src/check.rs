@@ -32,9 +32,9 @@ pub const VOLATILE_FIELDS: [&str; 2] = ["seconds", "git_revision"];
 ///
 /// In scope: everything under `figures/` except the hand-written
 /// `figures/README.md`, the git-ignored point clouds (`*_points.csv`) and
-/// write temporaries (`.tmp-*`); and the audit, `paper/AUDIT.md` and
-/// `paper/audit.json`. The rest of `paper/` (`claims.json`, `README.md`) is
-/// written by hand.
+/// write temporaries (`.tmp-*`); and the audit, `paper/AUDIT.md`,
+/// `paper/audit.json` and its evidence files `paper/evidence/**`. The rest
+/// of `paper/` (`claims.json`, `README.md`) is written by hand.
 pub fn in_scope(rel: &str) -> bool {
     let name = rel.rsplit('/').next().unwrap_or(rel);
     if name.starts_with(".tmp-") {
@@ -42,7 +42,11 @@ pub fn in_scope(rel: &str) -> bool {
     }
     match rel.strip_prefix("figures/") {
         Some(inner) => inner != "README.md" && !name.ends_with("_points.csv"),
-        None => rel == "paper/AUDIT.md" || rel == "paper/audit.json",
+        None => {
+            rel == "paper/AUDIT.md"
+                || rel == "paper/audit.json"
+                || rel.starts_with("paper/evidence/")
+        }
     }
 }
 

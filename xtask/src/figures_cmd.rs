@@ -14,6 +14,14 @@ use crate::paths;
 /// The variants a plain `cargo xtask figures` draws (the committed set).
 pub const DEFAULT_VARIANTS: &str = "printed,double-well";
 
+/// [`DEFAULT_VARIANTS`] as variants.
+pub fn default_variants() -> Vec<Variant> {
+    DEFAULT_VARIANTS
+        .split(',')
+        .filter_map(|n| Variant::ALL.iter().copied().find(|v| v.name() == n))
+        .collect()
+}
+
 /// Options of `cargo xtask figures`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FiguresArgs {
@@ -258,6 +266,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
         .unwrap_or_default();
     manifest.generated_by = "cargo xtask figures".into();
 
+    let evidence = figures::EvidenceStore::new();
     let overall = progress.bar(tasks.len() as u64, "figures");
     let mut produced = Vec::new();
     // print one artifact's line and enter it in the manifest
@@ -299,6 +308,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 progress: &progress,
                 ledger,
                 cancel,
+                evidence: &evidence,
             };
             let start = Instant::now();
             let made = (spec.run)(&job).map_err(|error| XtaskError::Figure {
@@ -319,7 +329,18 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
         }
         if *audit {
             overall.set_message("audit");
-            let r = crate::audit_cmd::write_audit(params, ledger, quality, audit_dir, &progress)?;
+            // the figure variants of this run have their figures (and CSVs)
+            // beside the audit; the others get evidence files
+            let with_figures: Vec<Variant> = variants.to_vec();
+            let r = crate::audit_cmd::write_audit(
+                params,
+                ledger,
+                quality,
+                audit_dir,
+                &progress,
+                &evidence,
+                &with_figures,
+            )?;
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();
             summary.insert("most_consistent_variant".into(), best.name().into());

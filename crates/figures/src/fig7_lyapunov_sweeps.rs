@@ -100,6 +100,10 @@ pub enum Point {
         exponents: [f64; 4],
         /// Batch-means standard errors.
         uncertainty: [f64; 4],
+        /// λ1 and its standard error from the first half of the batches
+        /// (the averaging window halved: the audit's check that a verdict
+        /// does not hang on the window).
+        lambda1_half: [f64; 2],
     },
     /// The trajectory escaped at this time: no exponents.
     Escaped {
@@ -162,6 +166,7 @@ pub fn compute(
             LyapunovOutcome::Completed(s) => Point::Spectrum {
                 exponents: std::array::from_fn(|j| s.exponents[j]),
                 uncertainty: std::array::from_fn(|j| s.uncertainty[j]),
+                lambda1_half: first_half(&s.batch_means, 0),
             },
             LyapunovOutcome::Escaped(e) => Point::Escaped { t: e.t },
             LyapunovOutcome::TangentBreakdown { t } => Point::Breakdown { t },
@@ -179,7 +184,33 @@ pub fn compute(
         .collect())
 }
 
-/// The CSV of one panel.
+/// Mean and standard error of exponent `j` over the first half of the
+/// batches.
+fn first_half(batches: &[Vec<f64>], j: usize) -> [f64; 2] {
+    let b: Vec<f64> = batches[..(batches.len() / 2).max(1)]
+        .iter()
+        .map(|b| b[j])
+        .collect();
+    let n = b.len() as f64;
+    let mean = b.iter().sum::<f64>() / n;
+    let var = b.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    [mean, (var / n).sqrt()]
+}
+
+/// Every panel's CSV with its file name (`fig7a_f.csv` …).
+pub fn panel_csvs(panels: &[PanelResult]) -> Vec<(String, String)> {
+    panels
+        .iter()
+        .map(|r| {
+            (
+                format!("fig7{}_{}.csv", r.panel.letter, r.panel.field),
+                panel_csv(r),
+            )
+        })
+        .collect()
+}
+
+/// One panel's CSV.
 pub fn panel_csv(r: &PanelResult) -> String {
     let mut csv = Csv::new(&[
         r.panel.field,
@@ -200,6 +231,7 @@ pub fn panel_csv(r: &PanelResult) -> String {
             Point::Spectrum {
                 exponents,
                 uncertainty,
+                ..
             } => {
                 cells.push("completed".into());
                 cells.push(String::new());
@@ -309,7 +341,9 @@ impl Artifact for Fig7 {
             &ctl,
         );
         bar.finish_and_clear();
-        panels
+        let panels = panels?;
+        job.evidence.keep_fig7(job.variant, &panels);
+        Ok(panels)
     }
 
     fn render(
@@ -318,9 +352,8 @@ impl Artifact for Fig7 {
         panels: &Self::Data,
     ) -> Result<(Vec<String>, Summary), FigureError> {
         let mut files = Vec::new();
-        for r in panels {
-            let name = format!("fig7{}_{}.csv", r.panel.letter, r.panel.field);
-            files.push(variant_csv(job, &name, &panel_csv(r))?);
+        for (name, text) in panel_csvs(panels) {
+            files.push(variant_csv(job, &name, &text)?);
         }
         let caption = vec![
             plot::variant_line(job.variant),
@@ -461,15 +494,18 @@ mod tests {
                 Point::Spectrum {
                     exponents: [0.1, 0.0, -0.1, -0.2],
                     uncertainty: [0.0; 4],
+                    lambda1_half: [0.0; 2],
                 },
                 Point::Spectrum {
                     exponents: [0.2, 0.0, -0.1, -0.2],
                     uncertainty: [0.0; 4],
+                    lambda1_half: [0.0; 2],
                 },
                 Point::Escaped { t: 8.5 },
                 Point::Spectrum {
                     exponents: [0.3, 0.0, -0.1, -0.2],
                     uncertainty: [0.0; 4],
+                    lambda1_half: [0.0; 2],
                 },
                 Point::Breakdown { t: 3.0 },
             ],

@@ -232,16 +232,18 @@ impl Artifact for Fig8 {
         settings(quality)
     }
 
-    /// The 12 sweeps ([`compute`]).
+    /// The 12 sweeps ([`compute`]), kept for the audit.
     fn compute(job: &Job<'_>, s: &Settings) -> Result<Vec<Panel>, FigureError> {
-        compute(
+        let panels = compute(
             job.params,
             job.initial.to_array(),
             job.variant,
             *s,
             job.progress,
             job.cancel,
-        )
+        )?;
+        job.evidence.keep_fig8(job.variant, &panels);
+        Ok(panels)
     }
 
     /// The CSVs and the PNG.
@@ -339,7 +341,9 @@ fn class_counts_text(sweep: &[ClassifiedOrbit<4>]) -> String {
     )
 }
 
-fn summary_csv(panels: &[Panel]) -> String {
+/// `fig8.csv`: one row per parameter value and sweep kind (label, class,
+/// λ1, K, range of maxima).
+pub fn summary_csv(panels: &[Panel]) -> String {
     let mut csv = Csv::new(&[
         "parameter",
         "value",
@@ -571,7 +575,12 @@ where
                 PathElement::new(vec![(x + 5, y - 6), (x + 5, y + 6)], color.stroke_width(3))
             });
     }
-    if pn.sweeps.iter().flatten().all(|o| o.orbit.maxima.is_empty()) {
+    if pn
+        .sweeps
+        .iter()
+        .flatten()
+        .all(|o| o.orbit.maxima.is_empty())
+    {
         chart.draw_series(std::iter::once(Text::new(
             "no bounded value: nothing to plot",
             (x_lo + 0.3 * (x_hi - x_lo), lo + 0.5 * span),

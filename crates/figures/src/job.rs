@@ -112,6 +112,8 @@ pub struct Job<'a> {
     /// Set by Ctrl-C; long computations poll it and return
     /// [`FigureError::Cancelled`].
     pub cancel: &'a AtomicBool,
+    /// Where figures keep the data the audit of the same run judges.
+    pub evidence: &'a crate::evidence::EvidenceStore,
 }
 
 impl Job<'_> {
@@ -165,6 +167,8 @@ pub(crate) struct Scratch {
     pub cancel: AtomicBool,
     /// The variants of an all-variant job.
     pub variants: [Variant; 2],
+    /// The evidence store.
+    pub evidence: crate::evidence::EvidenceStore,
 }
 
 #[cfg(test)]
@@ -179,6 +183,7 @@ impl Scratch {
             ledger: crate::ledger::Ledger::default(),
             cancel: AtomicBool::new(false),
             variants: [Variant::Printed, Variant::DoubleWell],
+            evidence: crate::evidence::EvidenceStore::new(),
         }
     }
 
@@ -207,6 +212,7 @@ impl Scratch {
             progress: &self.progress,
             ledger: &self.ledger,
             cancel: &self.cancel,
+            evidence: &self.evidence,
         }
     }
 }

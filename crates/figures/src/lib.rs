@@ -23,6 +23,7 @@ pub mod artifact;
 pub mod audit;
 pub mod csv;
 mod error;
+pub mod evidence;
 pub mod fig4_time_series;
 pub mod fig5_phase_portraits;
 pub mod fig6_sensitivity;
@@ -40,6 +41,7 @@ pub mod text;
 
 pub use artifact::{run, Artifact};
 pub use error::FigureError;
+pub use evidence::EvidenceStore;
 pub use job::{Job, Produced, Progress, Quality, Scope};
 pub use output::{Output, TEMP_PREFIX};
 pub use registry::{figure, FigureSpec, FIGURES};

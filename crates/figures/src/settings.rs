@@ -89,15 +89,18 @@ pub mod fig7 {
 
     /// Values per panel and the Lyapunov options at a quality.
     ///
-    /// Publication: 201 values per panel, transient 500, averaging 5000 time
-    /// units. Quick: 21 values, transient 50, averaging 300. Both: RK4
+    /// Publication: 201 values per panel, transient 500, averaging 2000 time
+    /// units (σ of λ1 about 0.003 on the chaotic attractor; the audit judges
+    /// these values for all four variants, and 5000 would put the paper's
+    /// figures, tables and audit above their 60 s budget). Quick: 21 values,
+    /// transient 50, averaging 300. Both: RK4
     /// `h = 0.01`, `Δt = 0.1`, 10 batches, random initial basis (seed 1),
     /// escape at `|x| > ESCAPE_RADIUS` (as [`super::lyapunov`]), no history.
     pub fn sweeps(quality: Quality) -> (usize, LyapunovOptions) {
         let base = super::lyapunov(quality);
         let (n, transient, averaging) = match quality {
             Quality::Quick => (21, 50.0, 300.0),
-            Quality::Publication => (201, 500.0, 5000.0),
+            Quality::Publication => (201, 500.0, 2000.0),
         };
         (
             n,
@@ -181,8 +184,11 @@ pub mod fig8 {
                 values: 80,
                 ..windows(quality)
             },
+            // 500 values: every value also carries λ1 and the 0-1 test, and
+            // the audit judges these sweeps for all four variants within
+            // the 60 s budget
             Quality::Publication => Settings {
-                values: 1000,
+                values: 500,
                 ..windows(quality)
             },
         }
@@ -206,27 +212,11 @@ pub mod fig8 {
             },
         }
     }
-
-    /// Resolution of the audit's orbit diagrams: coarser than Figure 8 in
-    /// the number of values (21 quick, 201 publication), the same
-    /// transient and recording windows.
-    pub fn audit(quality: Quality) -> Settings {
-        let values = match quality {
-            Quality::Quick => 21,
-            Quality::Publication => 201,
-        };
-        Settings {
-            values,
-            ..windows(quality)
-        }
-    }
 }
 
-/// The audit's own resolutions (its spectra use [`lyapunov`], its orbit
-/// diagrams [`fig8::audit`]).
+/// The audit's own runs (it judges the figures' data otherwise: Figure 7,
+/// Figure 8 and the Lyapunov table at their own settings).
 pub mod audit {
-    use analysis::LyapunovOptions;
-
     use super::Quality;
 
     /// Step of the audit's own integrations.
@@ -240,23 +230,20 @@ pub mod audit {
         }
     }
 
-    /// Resolution of the audit's Figure 7 sweeps: values per panel and
-    /// Lyapunov options. Quick: as `fig7 --quick` (21 values, transient 50,
-    /// averaging 300). Publication: 51 values, transient 500, averaging
-    /// 2000 (coarser than Figure 7's 201 values and 5000, which are for the
-    /// figure's smooth lines; the claims are about ranges and trends).
-    pub fn sweeps(quality: Quality) -> (usize, LyapunovOptions) {
-        let (n, opts) = super::fig7::sweeps(quality);
-        match quality {
-            Quality::Quick => (n, opts),
-            Quality::Publication => (
-                51,
-                LyapunovOptions {
-                    transient: 500.0,
-                    averaging: 2000.0,
-                    ..opts
-                },
-            ),
-        }
+    /// Transient of the classified long run (s).
+    pub const CLASSIFIED_TRANSIENT: f64 = 1000.0;
+
+    /// The classified long run from the stated initial condition: Figure
+    /// 8's classification (λ1 from one tangent vector, the 0-1 test, the
+    /// section period, [`super::class_rule`]) on a recording window of
+    /// [`long_run_time`] after a transient of [`CLASSIFIED_TRANSIENT`].
+    pub fn classified_run(quality: Quality) -> analysis::ClassifyOptions {
+        let windows = super::fig8::Settings {
+            values: 0,
+            transient: CLASSIFIED_TRANSIENT,
+            continued_transient: 0.0,
+            record: long_run_time(quality),
+        };
+        super::fig8::classify(&windows)
     }
 }

@@ -358,7 +358,9 @@ impl Artifact for LyapunovTable {
         };
         let rows = compute(&job.params, job.initial.to_array(), opts, &ctl);
         bar.finish_and_clear();
-        rows
+        let rows = rows?;
+        job.evidence.keep_spectra(&rows);
+        Ok(rows)
     }
 
     fn render(

@@ -6,6 +6,7 @@ use std::sync::atomic::AtomicBool;
 
 use figures::audit::{self, Context, Verdict};
 use figures::ledger::Ledger;
+use figures::EvidenceStore;
 use figures::{Progress, Quality};
 use model::{Inputs, Variant};
 
@@ -43,6 +44,7 @@ fn an_unevaluated_claim_stops_the_audit_with_its_id() {
         Quality::Quick,
         &p,
         &cancel,
+        &EvidenceStore::new(),
     ))
     .unwrap_err();
     let msg = e.to_string();
@@ -64,6 +66,7 @@ fn findings_are_complete_and_explained() {
         Quality::Quick,
         &p,
         &cancel,
+        &EvidenceStore::new(),
     ))
     .unwrap();
     for r in &a.results {
@@ -106,11 +109,12 @@ fn findings_are_complete_and_explained() {
     assert_eq!(verdicts("lyap.sum_reported"), vec![Verdict::Reproduced]);
     assert_eq!(verdicts("ky.from_reported"), vec![Verdict::Reproduced]);
     // the computed spectra pass the sum check wherever they exist; the
-    // printed model has none (it escapes)
+    // printed model has none (it escapes: not reproduced, by the one rule
+    // for claims about a bounded motion under an escaping variant)
     assert_eq!(
         verdicts("lyap.sum_computed"),
         vec![
-            Verdict::NotApplicable,
+            Verdict::NotReproduced,
             Verdict::Reproduced,
             Verdict::Reproduced,
             Verdict::Reproduced
@@ -135,6 +139,7 @@ fn audit_table_quick() {
         Quality::Quick,
         &p,
         &cancel,
+        &EvidenceStore::new(),
     ))
     .unwrap();
     let md = audit::to_markdown(&a);

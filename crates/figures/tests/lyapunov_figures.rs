@@ -34,8 +34,12 @@ fn job<'a>(
         progress,
         ledger: &LEDGER,
         cancel,
+        evidence: &EVIDENCE,
     }
 }
+
+static EVIDENCE: std::sync::LazyLock<figures::EvidenceStore> =
+    std::sync::LazyLock::new(figures::EvidenceStore::new);
 
 static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
     paper: String::new(),

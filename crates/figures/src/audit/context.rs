@@ -4,12 +4,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 use analysis::{
-    lyapunov_spectrum, orbit, rk4, sweep, Control, EscapeBound, LyapunovOptions, LyapunovOutcome,
-    Orbit, OrbitOptions, Rk4Options, Trajectory,
+    classified_orbit, lyapunov_spectrum, rk4, sweep, ClassifiedOrbit, ClassifyOptions, Control,
+    EscapeBound, LyapunovOptions, LyapunovOutcome, Rk4Options, Trajectory,
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
 use crate::error::FigureError;
+use crate::evidence::EvidenceStore;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::job::{Progress, Quality};
@@ -32,12 +33,13 @@ pub struct Context<'a> {
     pub progress: &'a Progress,
     /// Ctrl-C flag.
     pub cancel: &'a AtomicBool,
+    /// The figures' data of this run (Figure 7, Figure 8, the Lyapunov
+    /// table), computed here at the figures' settings where no figure of
+    /// the run did.
+    pub evidence: &'a EvidenceStore,
     equilibria: OnceLock<Result<Vec<VariantEquilibria>, String>>,
     long_runs: [OnceLock<Trajectory<4>>; 4],
-    bifurcations: [OnceLock<Result<Vec<Panel>, String>>; 4],
-    spectra: OnceLock<Result<Vec<VariantSpectra>, String>>,
-    orbits: [OnceLock<Orbit<4>>; 4],
-    lyapunov_sweeps: [OnceLock<Result<Vec<PanelResult>, String>>; 4],
+    classified: [OnceLock<Result<ClassifiedOrbit<4>, String>>; 4],
     other_starts: OnceLock<Result<Vec<Vec<LyapunovOutcome<4>>>, String>>,
 }
 
@@ -58,6 +60,7 @@ impl<'a> Context<'a> {
         quality: Quality,
         progress: &'a Progress,
         cancel: &'a AtomicBool,
+        evidence: &'a EvidenceStore,
     ) -> Self {
         Self {
             params: inputs.params,
@@ -66,12 +69,10 @@ impl<'a> Context<'a> {
             quality,
             progress,
             cancel,
+            evidence,
             equilibria: OnceLock::new(),
             long_runs: Default::default(),
-            bifurcations: Default::default(),
-            spectra: OnceLock::new(),
-            orbits: Default::default(),
-            lyapunov_sweeps: Default::default(),
+            classified: Default::default(),
             other_starts: OnceLock::new(),
         }
     }
@@ -139,18 +140,19 @@ impl<'a> Context<'a> {
             .expect("known variant")
     }
 
-    /// Resolution of the audit's orbit diagrams
-    /// ([`settings::fig8::audit`]).
+    /// Figure 8's settings at the audit's quality (the audit judges the
+    /// figure's own data).
     pub fn bifurcation_settings(&self) -> settings::fig8::Settings {
-        settings::fig8::audit(self.quality)
+        settings::fig8::settings(self.quality)
     }
 
-    /// The Figure 8 sweeps of one variant at [`Context::bifurcation_settings`].
+    /// Figure 8's classified sweeps of one variant: those the figure
+    /// computed in this run, else computed here with the figure's settings.
     ///
     /// # Errors
-    /// Cancellation, or an invalid swept value (as text).
+    /// Cancellation, or an invalid swept value.
     pub fn bifurcation(&self, v: Variant) -> Result<&[Panel], FigureError> {
-        self.cached(&self.bifurcations[Self::slot(v)], "Figure 8 sweeps", || {
+        self.evidence.fig8_or(v, || {
             fig8::compute(
                 self.params,
                 self.initial.to_array(),
@@ -160,7 +162,6 @@ impl<'a> Context<'a> {
                 self.cancel,
             )
         })
-        .map(Vec::as_slice)
     }
 
     /// A result computed once (the error kept as text, so the cache can be
@@ -196,12 +197,13 @@ impl<'a> Context<'a> {
     }
 
     /// The forced and extended spectra of every variant at
-    /// [`Context::spectrum_options`] (as in `tables/lyapunov.md`).
+    /// [`Context::spectrum_options`]: the Lyapunov table's of this run, else
+    /// computed here with the table's settings.
     ///
     /// # Errors
-    /// Cancellation, or an analysis error (as text).
+    /// Cancellation, or an analysis error.
     pub fn spectra(&self) -> Result<&[VariantSpectra], FigureError> {
-        self.cached(&self.spectra, "Lyapunov spectra", || {
+        self.evidence.spectra_or(|| {
             let bar = self
                 .progress
                 .bar(2 * Variant::ALL.len() as u64, "audit: spectra");
@@ -215,7 +217,6 @@ impl<'a> Context<'a> {
             bar.finish_and_clear();
             r
         })
-        .map(Vec::as_slice)
     }
 
     /// The spectra of one variant.
@@ -226,67 +227,63 @@ impl<'a> Context<'a> {
         Ok(&self.spectra()?[Self::slot(v)])
     }
 
-    /// The orbit (stroboscopic section, label) from the stated initial
-    /// condition at the parameters, with the orbit-diagram settings
-    /// ([`Context::bifurcation_settings`] transient and record).
-    pub fn orbit(&self, v: Variant) -> &Orbit<4> {
-        self.orbits[Self::slot(v)].get_or_init(|| {
-            orbit(
-                &FuelSlosh::new(&self.params, v),
-                0.0,
-                self.initial.to_array(),
-                &self.orbit_options(),
-            )
-            .expect("valid fixed options")
-        })
+    /// Options of [`Context::classified`]
+    /// ([`settings::audit::classified_run`]).
+    pub fn classify_options(&self) -> ClassifyOptions {
+        settings::audit::classified_run(self.quality)
     }
 
-    /// Options of [`Context::orbit`].
-    pub fn orbit_options(&self) -> OrbitOptions {
-        let s = self.bifurcation_settings();
-        OrbitOptions {
-            dt: settings::fig8::DT,
-            transient: s.transient,
-            record: s.record,
-            escape: EscapeBound::new(ESCAPE_RADIUS),
-            ..Default::default()
-        }
-    }
-
-    /// Resolution of the audit's Figure 7 sweeps: values per panel and
-    /// Lyapunov options ([`settings::audit::sweeps`]).
-    pub fn sweep_settings(&self) -> (usize, LyapunovOptions) {
-        settings::audit::sweeps(self.quality)
-    }
-
-    /// The Figure 7 sweeps of one variant at [`Context::sweep_settings`].
+    /// The long run from the stated initial condition at the parameters,
+    /// classified on its recording window (λ1, the 0-1 test, the section
+    /// period): the evidence of every claim about the attractor at Table 1.
     ///
     /// # Errors
-    /// Cancellation, or an invalid swept value (as text).
-    pub fn lyapunov_sweeps(&self, v: Variant) -> Result<&[PanelResult], FigureError> {
+    /// An invalid option (as text).
+    pub fn classified(&self, v: Variant) -> Result<&ClassifiedOrbit<4>, FigureError> {
         self.cached(
-            &self.lyapunov_sweeps[Self::slot(v)],
-            "Figure 7 sweeps",
+            &self.classified[Self::slot(v)],
+            "classified long run",
             || {
-                let (n, opts) = self.sweep_settings();
-                let bar = self.progress.bar(
-                    (fig7::PANELS.len() * n) as u64,
-                    &format!("audit: fig7 {}", v.name()),
-                );
-                let tick = || bar.inc(1);
-                let r = fig7::compute(
-                    &self.params,
+                Ok(classified_orbit(
+                    &FuelSlosh::new(&self.params, v),
+                    0.0,
                     self.initial.to_array(),
-                    v,
-                    n,
-                    &opts,
-                    &self.control(&tick),
-                );
-                bar.finish_and_clear();
-                r
+                    &self.classify_options(),
+                )?)
             },
         )
-        .map(Vec::as_slice)
+    }
+
+    /// Figure 7's settings at the audit's quality: values per panel and
+    /// Lyapunov options.
+    pub fn sweep_settings(&self) -> (usize, LyapunovOptions) {
+        settings::fig7::sweeps(self.quality)
+    }
+
+    /// Figure 7's sweeps of one variant: those the figure computed in this
+    /// run, else computed here with the figure's settings.
+    ///
+    /// # Errors
+    /// Cancellation, or an invalid swept value.
+    pub fn lyapunov_sweeps(&self, v: Variant) -> Result<&[PanelResult], FigureError> {
+        self.evidence.fig7_or(v, || {
+            let (n, opts) = self.sweep_settings();
+            let bar = self.progress.bar(
+                (fig7::PANELS.len() * n) as u64,
+                &format!("audit: fig7 {}", v.name()),
+            );
+            let tick = || bar.inc(1);
+            let r = fig7::compute(
+                &self.params,
+                self.initial.to_array(),
+                v,
+                n,
+                &opts,
+                &self.control(&tick),
+            );
+            bar.finish_and_clear();
+            r
+        })
     }
 
     /// Initial conditions besides the stated one, for chaos verdicts that

@@ -6,7 +6,7 @@ use analysis::{
 };
 use model::{FuelSlosh, Params, Variant};
 
-use super::{verdict_if, Context, Finding, Verdict};
+use super::{verdict_if, Context, Finding, Knobs, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::table_equilibria::VariantEquilibria;
@@ -64,7 +64,7 @@ pub(super) const PROBE_STATES: [[f64; 4]; 4] = [
 ];
 
 /// `model.schematics`.
-pub fn schematics(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn schematics(_: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     Ok(vec![Finding::paper(
         Verdict::NotCheckable,
         "—",
@@ -73,7 +73,7 @@ pub fn schematics(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureErro
 }
 
 /// `concl.experimental`.
-pub fn experimental(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn experimental(_: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     Ok(vec![Finding::paper(
         Verdict::NotCheckable,
         "—",
@@ -82,7 +82,12 @@ pub fn experimental(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
 }
 
 /// `model.jacobian_formula`: the printed symbolic J against each variant's.
-pub fn jacobian_formula(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn jacobian_formula(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    let jacobian_tol = k.cutoff("jacobian_tol", 1e-12);
     let p = ctx.params.unforced();
     Ok(Variant::ALL
         .iter()
@@ -92,7 +97,7 @@ pub fn jacobian_formula(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Fi
                 .iter()
                 .map(|x| max_entry_diff(&sys.jacobian(0.0, x), &printed_jacobian_formula(&p, x)))
                 .fold(0.0, f64::max);
-            let ok = d < 1e-12;
+            let ok = d < jacobian_tol;
             Finding::of(
                 v,
                 verdict_if(ok),
@@ -111,8 +116,10 @@ pub fn jacobian_formula(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Fi
 pub fn fig6_initial_condition(
     ctx: &Context<'_>,
     claim: &Claim,
+    k: &Knobs,
 ) -> Result<Vec<Finding>, FigureError> {
     let (fig6, tol) = ctx.ledger.vector::<4>(&claim.id).map_err(ledger_err)?;
+    let tol = k.cutoff("tolerance", tol);
     let stated = model::InitialState::PAPER.to_array();
     let d = fig6
         .iter()
@@ -143,7 +150,8 @@ pub fn fig6_initial_condition(
 }
 
 /// `eq.q_psi_zero`: every equilibrium the generic finder locates.
-pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let zero_tol = k.cutoff("zero_tol", 1e-12);
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -157,12 +165,12 @@ pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
                 .fold(0.0, f64::max);
             Ok(Finding::of(
                 v,
-                verdict_if(worst < 1e-12),
+                verdict_if(worst < zero_tol),
                 format!(
                     "{} equilibri{}, max |q*|, |ψ*| {}",
                     found.len(),
                     if found.len() == 1 { "um" } else { "a" },
-                    crate::text::bounded(worst, 1e-12, 3)
+                    crate::text::bounded(worst, zero_tol, 3)
                 ),
                 "Newton from a grid in [-3, 3]^4: every equilibrium found has q* = ψ* = 0",
             ))
@@ -171,7 +179,7 @@ pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
 }
 
 /// `eq.origin`.
-pub fn origin(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn origin(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     Ok(Variant::ALL
         .iter()
         .map(|&v| {
@@ -213,7 +221,12 @@ pub(super) fn eq2_solutions(p: &Params) -> Vec<[f64; 4]> {
 /// `eq.eq2_conditions`: are Eq. (2)'s solutions the variant's equilibria?
 /// Both directions: every equilibrium satisfies Eq. (2), and every solution
 /// of Eq. (2) is an equilibrium.
-pub fn eq2_conditions(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn eq2_conditions(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    let zero_tol = k.cutoff("zero_tol", 1e-12);
     let p = ctx.params;
     let sols = eq2_solutions(&p);
     Variant::ALL
@@ -226,11 +239,11 @@ pub fn eq2_conditions(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figu
                 .iter()
                 .map(|x| sys.rhs(0.0, x).iter().map(|c| c.abs()).fold(0.0, f64::max))
                 .fold(0.0, f64::max);
-            let ok = worst < 1e-12 && worst_back < 1e-12;
+            let ok = worst < zero_tol && worst_back < zero_tol;
             let reason = if ok {
                 format!("Eq. (2)'s {} solutions are exactly the variant's equilibria", sols.len())
-            } else if worst >= 1e-12 {
-                let bad: Vec<_> = ve.rows.iter().filter(|r| eq2_residual(&p, r.x[0], r.x[2]) >= 1e-12).map(|r| r.label).collect();
+            } else if worst >= zero_tol {
+                let bad: Vec<_> = ve.rows.iter().filter(|r| eq2_residual(&p, r.x[0], r.x[2]) >= zero_tol).map(|r| r.label).collect();
                 format!("Eq. (2) fails at {} of this variant (residual {})", bad.join(", "), sig(worst, 3))
             } else {
                 format!(
@@ -245,8 +258,8 @@ pub fn eq2_conditions(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figu
                 verdict_if(ok),
                 format!(
                     "Eq. (2) residual at equilibria {}; |f| at Eq. (2) solutions {}",
-                    crate::text::bounded(worst, 1e-12, 3),
-                    crate::text::bounded(worst_back, 1e-12, 3)
+                    crate::text::bounded(worst, zero_tol, 3),
+                    crate::text::bounded(worst_back, zero_tol, 3)
                 ),
                 reason,
             ))
@@ -255,7 +268,8 @@ pub fn eq2_conditions(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figu
 }
 
 /// `eq.two_symmetric`.
-pub fn two_symmetric(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn two_symmetric(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let zero_tol = k.cutoff("zero_tol", 1e-12);
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -266,7 +280,7 @@ pub fn two_symmetric(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figur
                     .x
                     .iter()
                     .zip(&nontrivial[1].x)
-                    .all(|(a, b)| (a + b).abs() < 1e-12);
+                    .all(|(a, b)| (a + b).abs() < zero_tol);
             Ok(Finding::of(
                 v,
                 verdict_if(symmetric),
@@ -282,7 +296,11 @@ pub fn two_symmetric(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figur
 }
 
 /// `eq.phi_opposite_sign`.
-pub fn phi_opposite_sign(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn phi_opposite_sign(
+    ctx: &Context<'_>,
+    _: &Claim,
+    _k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -308,8 +326,9 @@ pub fn phi_opposite_sign(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, F
 }
 
 /// `eq.E_pm`: the printed point against each variant's equilibria.
-pub fn e_pm(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn e_pm(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let (printed, tol) = ctx.ledger.vector::<4>(&claim.id).map_err(ledger_err)?;
+    let tol = k.cutoff("tolerance", tol);
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -351,8 +370,9 @@ pub fn e_pm(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureErro
 
 /// `eq.J_E_plus`: each variant's Jacobian at its E+, and which formula and
 /// point the printed matrix actually comes from.
-pub fn j_e_plus(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn j_e_plus(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let (printed, tol) = ctx.ledger.matrix::<4>(&claim.id).map_err(ledger_err)?;
+    let tol = k.cutoff("tolerance", tol);
     let p = ctx.params.unforced();
     let mut out = Vec::new();
     let mut best: Option<(f64, Variant, Variant)> = None;
@@ -409,8 +429,13 @@ fn eig_text(ev: &[Complex]) -> String {
 }
 
 /// `eq.eigenvalues_E_plus`.
-pub fn eigenvalues_e_plus(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn eigenvalues_e_plus(
+    ctx: &Context<'_>,
+    claim: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx.ledger.complex(&claim.id).map_err(ledger_err)?;
+    let tol = k.cutoff("tolerance", tol);
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -438,12 +463,17 @@ pub fn eigenvalues_e_plus(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Findin
 }
 
 /// `eq.J_vs_eigenvalues`: the printed matrix against the printed eigenvalues.
-pub fn j_vs_eigenvalues(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn j_vs_eigenvalues(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let (printed, _) = ctx.ledger.matrix::<4>("eq.J_E_plus").map_err(ledger_err)?;
     let (reported, tol) = ctx
         .ledger
         .complex("eq.eigenvalues_E_plus")
         .map_err(ledger_err)?;
+    let tol = k.cutoff("tolerance", tol);
     let ev = eigenvalues(&printed).map_err(|e| FigureError::Audit {
         what: "eigenvalues of the printed J(E+)".into(),
         message: e.to_string(),
@@ -458,7 +488,7 @@ pub fn j_vs_eigenvalues(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Fi
 }
 
 /// `eq.stable_foci`.
-pub fn stable_foci(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn stable_foci(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -497,7 +527,7 @@ pub fn stable_foci(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureE
 }
 
 /// `eq.uncoupled_eigenvalues`.
-pub fn uncoupled(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn uncoupled(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let check = crate::table_equilibria::paper_check(&ctx.params, ctx.ledger)?;
     Ok(check
         .uncoupled
@@ -522,7 +552,11 @@ pub fn uncoupled(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureErr
 }
 
 /// `div.closed_form`.
-pub fn divergence_closed_form(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn divergence_closed_form(
+    ctx: &Context<'_>,
+    _: &Claim,
+    _k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let p = ctx.params;
     let closed = -2.0 * p.zeta * p.omega_n - p.c_s;
     Ok(Variant::ALL
@@ -556,8 +590,13 @@ pub fn divergence_closed_form(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Findin
 }
 
 /// `div.value`.
-pub fn divergence_value(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn divergence_value(
+    ctx: &Context<'_>,
+    claim: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(ledger_err)?;
+    let tol = k.cutoff("tolerance", tol);
     Ok(Variant::ALL
         .iter()
         .map(|&v| {

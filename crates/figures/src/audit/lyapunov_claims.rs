@@ -11,10 +11,13 @@
 //! `|λ| ≤ 3σ + 10/T`. A value claim printed to 3 decimals agrees when
 //! `|computed − reported| ≤ tolerance + 2σ`.
 
-use analysis::{kaplan_yorke_dimension, LyapunovOutcome, LyapunovSpectrum};
+use std::cmp::Ordering;
+
+use analysis::{kaplan_yorke_dimension, AttractorClass, LyapunovOutcome, LyapunovSpectrum};
 use model::{FuelSlosh, Variant};
 
-use super::{verdict_if, Context, Finding, Verdict};
+use super::criteria::{self, class_rule, sign};
+use super::{verdict_if, Context, Finding, Knobs, Verdict};
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{PanelResult, Point};
 use crate::ledger::Claim;
@@ -22,14 +25,29 @@ use crate::text::sig;
 use crate::text::value_pm;
 use analysis::kaplan_yorke_with_uncertainty;
 
-/// Significantly positive (see the module docs).
-fn positive(l: f64, sigma: f64, averaging: f64) -> bool {
-    l > 3.0 * sigma && l > 10.0 / averaging
+/// Exponent `j` of a spectrum with its σ and window: the whole averaging
+/// window, or (when the knobs halve windows) the first half of its batches.
+fn exponent<const N: usize>(s: &LyapunovSpectrum<N>, j: usize, k: &Knobs) -> (f64, f64, f64) {
+    if !k.halved() {
+        return (s.exponents[j], s.uncertainty[j], s.averaging_time);
+    }
+    let b: Vec<f64> = s.batch_means[..(s.batch_means.len() / 2).max(1)]
+        .iter()
+        .map(|b| b[j])
+        .collect();
+    let n = b.len() as f64;
+    let mean = b.iter().sum::<f64>() / n;
+    let var = b.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (
+        mean,
+        (var / n).sqrt(),
+        s.averaging_time * n / s.batch_means.len() as f64,
+    )
 }
 
-/// Zero within the statistical and finite-time resolution.
-fn zero(l: f64, sigma: f64, averaging: f64) -> bool {
-    l.abs() <= 3.0 * sigma + 10.0 / averaging
+/// Positive by the sign rule.
+fn positive(l: f64, sigma: f64, window: f64, k: &Knobs) -> bool {
+    sign(l, sigma, window, k) == Ordering::Greater
 }
 
 fn spectrum_text<const N: usize>(s: &LyapunovSpectrum<N>) -> String {
@@ -42,50 +60,46 @@ fn spectrum_text<const N: usize>(s: &LyapunovSpectrum<N>) -> String {
     format!("({})", parts.join(", "))
 }
 
-/// A variant whose run from the stated initial condition escapes: the
-/// claim, made of the paper's Table 1 system, is not reproduced by it.
-fn escaped(v: Variant, o: &LyapunovOutcome<4>, verdict: Verdict) -> Finding {
-    let what = match o {
-        LyapunovOutcome::Escaped(e) => format!("escapes at t = {}", sig(e.t, 4)),
-        LyapunovOutcome::TangentBreakdown { t } => {
-            format!("tangent breakdown at t = {}", sig(*t, 4))
-        }
-        LyapunovOutcome::Completed(_) => unreachable!("only called without a spectrum"),
-    };
-    Finding::of(
-        v,
-        verdict,
-        what.clone(),
-        format!(
-            "no attractor, no spectrum: the trajectory from the stated initial condition {what}"
+/// A run without a spectrum: the escape rule, or (tangent breakdown) no
+/// exponent to judge.
+fn no_spectrum(v: Variant, o: &LyapunovOutcome<4>) -> Finding {
+    match o {
+        LyapunovOutcome::Escaped(e) => criteria::escaped(v, e),
+        LyapunovOutcome::TangentBreakdown { t } => Finding::of(
+            v,
+            Verdict::NotReproduced,
+            format!("tangent breakdown at t = {}", sig(*t, 4)),
+            "no exponents to judge",
         ),
-    )
+        LyapunovOutcome::Completed(_) => unreachable!("only called without a spectrum"),
+    }
 }
 
-/// Per variant: the forced 4-exponent spectrum, or the escaped finding.
+/// Per variant: the forced 4-exponent spectrum, or the escape rule.
 fn per_spectrum(
     ctx: &Context<'_>,
-    if_escaped: Verdict,
     f: impl Fn(Variant, &LyapunovSpectrum<4>) -> Result<Finding, FigureError>,
 ) -> Result<Vec<Finding>, FigureError> {
     ctx.spectra()?
         .iter()
         .map(|r| match r.forced.spectrum() {
             Some(s) => f(r.variant, s),
-            None => Ok(escaped(r.variant, &r.forced, if_escaped)),
+            None => Ok(no_spectrum(r.variant, &r.forced)),
         })
         .collect()
 }
 
 /// `lyap.spectrum`: the four exponents against the reported ones.
-pub fn spectrum(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn spectrum(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx
         .ledger
         .vector::<4>(&claim.id)
         .map_err(FigureError::Ledger)?;
-    per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
+    let tol = k.cutoff("tolerance", tol);
+    per_spectrum(ctx, |v, s| {
+        let e: Vec<(f64, f64, f64)> = (0..4).map(|j| exponent(s, j, k)).collect();
         let off: Vec<f64> = (0..4)
-            .map(|j| (s.exponents[j] - reported[j]).abs() - tol - 2.0 * s.uncertainty[j])
+            .map(|j| (e[j].0 - reported[j]).abs() - tol - 2.0 * e[j].1)
             .collect();
         let worst = (0..4)
             .max_by(|&a, &b| off[a].total_cmp(&off[b]))
@@ -97,23 +111,27 @@ pub fn spectrum(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, Figure
             format!(
                 "largest miss λ{}: {} against {} (allowed: printed precision {} + 2σ)",
                 worst + 1,
-                value_pm(s.exponents[worst], s.uncertainty[worst]),
+                value_pm(e[worst].0, e[worst].1),
                 reported[worst],
-                tol
+                sig(tol, 2)
             ),
         ))
     })
 }
 
 /// `lyap.positive`: λ1 positive from the stated initial condition and
-/// from at least one of the other starts
+/// from at least `min_other_starts` of the other starts
 /// ([`Context::other_initial_conditions`]); starts that reach another
 /// attractor or escape are listed (coexisting attractors).
-pub fn positive_exponent(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    let t = ctx.spectrum_options().averaging;
+pub fn positive_exponent(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let starts = ctx.other_initial_conditions()?;
-    per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
-        let (l, u) = (s.exponents[0], s.uncertainty[0]);
+    let needed = k.count("min_other_starts", 1);
+    per_spectrum(ctx, |v, s| {
+        let (l, u, t) = exponent(s, 0, k);
         let others = ctx.spectra_from_other_starts(v)?;
         let mut confirmed = 0;
         let parts: Vec<String> = starts
@@ -126,8 +144,9 @@ pub fn positive_exponent(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, F
                 );
                 match o.spectrum() {
                     Some(r) => {
-                        confirmed += usize::from(positive(r.exponents[0], r.uncertainty[0], t));
-                        format!("{x}: {}", value_pm(r.exponents[0], r.uncertainty[0]))
+                        let (lr, ur, tr) = exponent(r, 0, k);
+                        confirmed += usize::from(positive(lr, ur, tr, k));
+                        format!("{x}: {}", value_pm(lr, ur))
                     }
                     None => format!("{x}: escapes"),
                 }
@@ -135,28 +154,31 @@ pub fn positive_exponent(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, F
             .collect();
         Ok(Finding::of(
             v,
-            verdict_if(positive(l, u, t) && confirmed >= 1),
-            format!("λ1 = {}; positive from {confirmed} of {} other starts", value_pm(l, u), starts.len()),
+            verdict_if(positive(l, u, t, k) && confirmed >= needed),
             format!(
-                "positive means λ1 > 3σ and > 10/T = {}, from the stated start and at least one other; other starts: {}",
-                sig(10.0 / t, 2),
+                "λ1 = {}; positive from {confirmed} of {} other starts",
+                value_pm(l, u),
+                starts.len()
+            ),
+            format!(
+                "needed: positive from the stated start and from at least {needed} other; other starts: {}",
                 parts.join("; ")
             ),
         ))
     })
 }
 
-/// `lyap.lambda2_zero`: the forced λ2, and the extension's zero exponent.
-pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    let t = ctx.spectrum_options().averaging;
+/// `lyap.lambda2_zero`: the autonomous extension's λ2 (the spectrum in
+/// which a zero exponent is expected) is zero and is the phase exponent.
+pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     ctx.spectra()?
         .iter()
         .map(|r| {
             let (Some(f), Some(e)) = (r.forced.spectrum(), r.extended.spectrum()) else {
-                return Ok(escaped(r.variant, &r.forced, Verdict::NotApplicable));
+                return Ok(no_spectrum(r.variant, &r.forced));
             };
-            let forced_zero = zero(f.exponents[1], f.uncertainty[1], t);
-            let ext_zero = zero(e.exponents[1], e.uncertainty[1], t);
+            let (l2, u2, t) = exponent(e, 1, k);
+            let zero = sign(l2, u2, t, k) == Ordering::Equal;
             // the rank of the extension's phase exponent: the one nearest 0
             let rank = (0..e.exponents.len())
                 .min_by(|&a, &b| e.exponents[a].abs().total_cmp(&e.exponents[b].abs()))
@@ -164,11 +186,14 @@ pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
                 + 1;
             Ok(Finding::of(
                 r.variant,
-                verdict_if(forced_zero || ext_zero),
-                format!("forced λ2 = {}; extension λ2 = {}", value_pm(f.exponents[1], f.uncertainty[1]), value_pm(e.exponents[1], e.uncertainty[1])),
+                verdict_if(zero && rank == 2),
                 format!(
-                    "the forced 4-D spectrum needs no zero exponent; the extension's phase exponent (exactly 0) is λ{rank} of 5{}",
-                    if rank == 2 { ", as the claim says" } else { ", not λ2" }
+                    "extension λ2 = {}; forced λ2 = {}",
+                    value_pm(l2, u2),
+                    value_pm(f.exponents[1], f.uncertainty[1])
+                ),
+                format!(
+                    "the extension's phase exponent (exactly 0) is λ{rank} of 5; the forced 4-D spectrum needs no zero exponent and is not consulted"
                 ),
             ))
         })
@@ -176,11 +201,12 @@ pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
 }
 
 /// `lyap.sum_reported`: the paper's spectrum against its divergence.
-pub fn sum_reported(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn sum_reported(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx
         .ledger
         .vector::<4>("lyap.spectrum")
         .map_err(FigureError::Ledger)?;
+    let tol = k.cutoff("tolerance", tol);
     let sum: f64 = reported.iter().sum();
     let div = analysis::divergence(
         &FuelSlosh::new(&ctx.params, Variant::Printed),
@@ -203,15 +229,16 @@ pub fn sum_reported(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
 
 /// `lyap.sum_computed`: the computed spectrum against the computed
 /// time-averaged divergence.
-pub fn sum_computed(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    per_spectrum(ctx, Verdict::NotApplicable, |v, s| {
+pub fn sum_computed(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let tol = k.cutoff("sum_tol", 1e-6);
+    per_spectrum(ctx, |v, s| {
         let d = s.sum_minus_divergence.unwrap_or(f64::INFINITY);
         Ok(Finding::of(
             v,
-            verdict_if(d.abs() < 1e-6),
+            verdict_if(d.abs() < tol),
             format!("Σλ − ⟨∇·f⟩ = {}", crate::text::magnitude_bound(d)),
             format!(
-                "Σλ = {} against ⟨∇·f⟩ = {}; agreement means |Σλ − ⟨∇·f⟩| < 1e-6",
+                "Σλ = {} against ⟨∇·f⟩ = {}",
                 sig(s.exponents.iter().sum::<f64>(), 6),
                 sig(s.divergence, 6)
             ),
@@ -220,25 +247,39 @@ pub fn sum_computed(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
 }
 
 /// `ky.from_reported`: Kaplan–Yorke of the paper's own spectrum.
-pub fn ky_from_reported(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn ky_from_reported(
+    ctx: &Context<'_>,
+    claim: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let (spectrum, _) = ctx
         .ledger
         .vector::<4>("lyap.spectrum")
         .map_err(FigureError::Ledger)?;
     let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
+    let tol = k.cutoff("tolerance", tol);
     let d = kaplan_yorke_dimension(&spectrum).map_err(FigureError::Analysis)?;
     let ok = (d - reported).abs() <= tol;
     Ok(vec![Finding::paper(
         if ok { Verdict::Reproduced } else { Verdict::Inconsistent },
         format!("D_KY = {}", sig(d, 4)),
-        format!("Kaplan–Yorke (1979) of the reported spectrum gives {} against the reported {reported} (tolerance {tol})", sig(d, 4)),
+        format!(
+            "Kaplan–Yorke (1979) of the reported spectrum gives {} against the reported {reported} (tolerance {})",
+            sig(d, 4),
+            sig(tol, 2)
+        ),
     )])
 }
 
 /// `ky.dimension`.
-pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn ky_dimension(
+    ctx: &Context<'_>,
+    claim: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
-    per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
+    let tol = k.cutoff("tolerance", tol);
+    per_spectrum(ctx, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
         let ext = ctx
             .spectra_of(v)?
@@ -250,7 +291,8 @@ pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, Fi
             verdict_if((d - reported).abs() <= tol + 2.0 * u),
             format!("D_KY = {}", value_pm(d, u)),
             format!(
-                "of the 4 forced exponents, against {reported} (allowed: {tol} + 2σ){}",
+                "of the 4 forced exponents, against {reported} (allowed: {} + 2σ){}",
+                sig(tol, 2),
                 ext.map_or(String::new(), |(de, ue)| format!(
                     "; of the 5-exponent extension: {}",
                     value_pm(de, ue)
@@ -261,77 +303,114 @@ pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, Fi
 }
 
 /// `ky.exceeds_3`.
-pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
+pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let z = class_rule(k).sigma_factor;
+    per_spectrum(ctx, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
         Ok(Finding::of(
             v,
-            verdict_if(d - 3.0 * u > 3.0),
+            verdict_if(d - z * u > 3.0),
             format!("D_KY = {}", value_pm(d, u)),
-            "exceeds 3 means D_KY − 3σ > 3 (4 forced exponents)",
+            format!("D_KY − {}σ = {}", sig(z, 3), sig(d - z * u, 4)),
         ))
     })
 }
 
-/// `fig4.chaotic`: irregular (no period of the stroboscopic section) and
-/// a positive λ1.
-pub fn chaotic_time_series(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    not_regular(ctx, "irregular, non-repeating means: no period ≤ {max} of the stroboscopic section and λ1 positive")
+/// The class of the long run from the stated initial condition by the
+/// knobs' class rule (the halved window when asked): the one chaos
+/// criterion of the claims about the attractor at Table 1.
+pub(super) fn class_at_table1(
+    ctx: &Context<'_>,
+    v: Variant,
+    k: &Knobs,
+) -> Result<(AttractorClass, String), FigureError> {
+    let r = ctx.classified(v)?;
+    let e = if k.halved() {
+        r.halved_evidence()
+    } else {
+        r.evidence
+    };
+    let class = class_rule(k).classify(&e);
+    let f = |x: Option<f64>| x.map_or("—".to_string(), |x| sig(x, 3));
+    let text = format!(
+        "{class}: λ1 = {} ± {}, K = {}, section {} (window {} s)",
+        f(e.lambda1),
+        f(e.sigma),
+        f(e.k),
+        e.period
+            .map_or("without period".to_string(), |p| format!("period {p}")),
+        sig(e.window, 4)
+    );
+    Ok((class, text))
 }
 
-/// `fig5.not_periodic`: neither a limit cycle (a period of the section)
-/// nor a torus (λ1 = 0).
-pub fn not_periodic(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    not_regular(ctx, "not a limit cycle: no period ≤ {max} of the stroboscopic section; not a torus: λ1 positive, not zero")
+/// Per variant, whether the class of the long run passes `test`; an
+/// escaping run by the escape rule.
+fn by_class(
+    ctx: &Context<'_>,
+    k: &Knobs,
+    test: impl Fn(&AttractorClass) -> bool,
+) -> Result<Vec<Finding>, FigureError> {
+    Variant::ALL
+        .iter()
+        .map(|&v| {
+            if let Some(e) = ctx.classified(v)?.orbit.escape {
+                return Ok(criteria::escaped(v, &e));
+            }
+            let (class, text) = class_at_table1(ctx, v, k)?;
+            Ok(Finding::of(
+                v,
+                verdict_if(test(&class)),
+                class.to_string(),
+                text,
+            ))
+        })
+        .collect()
 }
 
-/// `test` with `{max}` standing for the longest period looked for.
-fn not_regular(ctx: &Context<'_>, test: &str) -> Result<Vec<Finding>, FigureError> {
-    let t = ctx.spectrum_options().averaging;
-    let max = ctx.orbit_options().max_period;
-    let test = test.replace("{max}", &max.to_string());
-    per_spectrum(ctx, Verdict::NotReproduced, |v, s| {
-        let o = ctx.orbit(v);
-        let label = super::bifurcation_claims::label_text(&o.label);
-        let (l, u) = (s.exponents[0], s.uncertainty[0]);
-        let aperiodic = matches!(o.label, analysis::OrbitLabel::Aperiodic);
-        let ok = aperiodic && positive(l, u, t);
-        let limit = if aperiodic && zero(l, u, t) {
-            "; the section has no short period but λ1 = 0: a torus (quasi-periodic)"
-        } else if aperiodic && l < 0.0 {
-            &format!("; the section has no period ≤ {max} yet λ1 < 0: a slowly attracting or long-period cycle, not chaos (the section test alone cannot tell)")
-        } else {
-            ""
-        };
-        Ok(Finding::of(
-            v,
-            verdict_if(ok),
-            format!("section {label}; λ1 = {}", value_pm(l, u)),
-            format!("{test}{limit}"),
-        ))
-    })
+/// `fig4.chaotic`: the long run is chaotic by the class rule.
+pub fn chaotic_time_series(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    by_class(ctx, k, AttractorClass::is_chaotic)
+}
+
+/// `fig5.not_periodic`: neither a limit cycle nor a torus — by the one
+/// chaos criterion (undecided is neither).
+pub fn not_periodic(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    by_class(ctx, k, AttractorClass::is_chaotic)
 }
 
 // ---- Figure 7 ----
 
-/// λ1, its σ and whether it is positive, at every value of a panel
-/// (`None` where the run escaped).
-fn lambda1(p: &PanelResult, averaging: f64) -> Vec<Option<(f64, f64, bool)>> {
+/// λ1, its σ and its sign at every value of a panel (`None` where the run
+/// escaped); the halved window when the knobs ask, with the window used.
+fn lambda1(p: &PanelResult, averaging: f64, k: &Knobs) -> Vec<Option<(f64, f64, Ordering)>> {
+    let halved = k.halved();
+    let window = if halved { averaging / 2.0 } else { averaging };
     p.points
         .iter()
         .map(|pt| match pt {
             Point::Spectrum {
                 exponents,
                 uncertainty,
-            } => Some((
-                exponents[0],
-                uncertainty[0],
-                positive(exponents[0], uncertainty[0], averaging),
-            )),
+                lambda1_half,
+            } => {
+                let (l, u) = if halved {
+                    (lambda1_half[0], lambda1_half[1])
+                } else {
+                    (exponents[0], uncertainty[0])
+                };
+                Some((l, u, sign(l, u, window, k)))
+            }
             _ => None,
         })
         .collect()
 }
+
+type Lambdas = [Option<(f64, f64, Ordering)>];
 
 fn sweep_panel<'p>(panels: &'p [PanelResult], field: &str) -> &'p PanelResult {
     panels
@@ -340,32 +419,33 @@ fn sweep_panel<'p>(panels: &'p [PanelResult], field: &str) -> &'p PanelResult {
         .expect("every Fig. 7 parameter is swept")
 }
 
-/// Per variant, a test on one Fig. 7 panel; not applicable where every
-/// value escapes.
+/// Per variant, a test on one Fig. 7 panel; a panel whose every value
+/// escapes by the escape rule.
 fn per_panel(
     ctx: &Context<'_>,
     field: &str,
-    f: impl Fn(&PanelResult, &[Option<(f64, f64, bool)>]) -> (bool, String, String),
+    k: &Knobs,
+    f: impl Fn(Variant, &PanelResult, &Lambdas) -> Result<(bool, String, String), FigureError>,
 ) -> Result<Vec<Finding>, FigureError> {
     let t = ctx.sweep_settings().1.averaging;
     Variant::ALL
         .iter()
         .map(|&v| {
             let p = sweep_panel(ctx.lyapunov_sweeps(v)?, field);
-            let l = lambda1(p, t);
+            let l = lambda1(p, t, k);
             if l.iter().all(Option::is_none) {
                 return Ok(Finding::of(
                     v,
-                    Verdict::NotApplicable,
+                    Verdict::NotReproduced,
                     "every value escapes",
                     format!(
-                        "all {} values of {} escape from the stated initial condition",
+                        "all {} values of {} escape from the stated initial condition: the bounded motion the claim describes does not exist",
                         l.len(),
                         p.panel.symbol
                     ),
                 ));
             }
-            let (ok, reproduced, reason) = f(p, &l);
+            let (ok, reproduced, reason) = f(v, p, &l)?;
             let escapes = l.iter().filter(|x| x.is_none()).count();
             let reason = if escapes > 0 {
                 format!("{reason} ({escapes} of {} values escape)", l.len())
@@ -378,27 +458,35 @@ fn per_panel(
 }
 
 /// Index and value of the largest λ1.
-fn argmax(l: &[Option<(f64, f64, bool)>]) -> Option<(usize, f64, f64)> {
+fn argmax(l: &Lambdas) -> Option<(usize, f64, f64)> {
     l.iter()
         .enumerate()
         .filter_map(|(i, x)| x.map(|(a, u, _)| (i, a, u)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
 }
 
-fn positive_at(l: &[Option<(f64, f64, bool)>], i: usize) -> bool {
-    matches!(l[i], Some((_, _, true)))
+fn sign_at(l: &Lambdas, i: usize) -> Option<Ordering> {
+    l[i].map(|(_, _, s)| s)
 }
 
-fn fraction_positive(l: &[Option<(f64, f64, bool)>]) -> f64 {
-    l.iter().filter(|x| matches!(x, Some((_, _, true)))).count() as f64 / l.len() as f64
+fn positive_at(l: &Lambdas, i: usize) -> bool {
+    sign_at(l, i) == Some(Ordering::Greater)
+}
+
+fn fraction(l: &[Option<(f64, f64, Ordering)>], s: Ordering) -> f64 {
+    l.iter().filter(|x| x.is_some_and(|x| x.2 == s)).count() as f64 / l.len().max(1) as f64
+}
+
+fn at(x: Option<(f64, f64, Ordering)>) -> String {
+    x.map_or("escaped".into(), |(a, u, _)| value_pm(a, u))
 }
 
 /// `fig7a.F_onset`: not chaotic at F = 0, chaotic for some larger F.
-pub fn f_onset(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    per_panel(ctx, "f", |p, l| {
+pub fn f_onset(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    per_panel(ctx, "f", k, |_, p, l| {
         let onset = (0..l.len()).find(|&i| positive_at(l, i));
         let ok = !positive_at(l, 0) && l[0].is_some() && onset.is_some();
-        (
+        Ok((
             ok,
             match onset {
                 Some(i) => format!("λ1 > 0 first at F = {}", sig(p.values[i], 3)),
@@ -406,90 +494,176 @@ pub fn f_onset(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError
             },
             format!(
                 "λ1(F = 0) = {}; λ1 positive at {:.0} % of the values",
-                l[0].map_or("escaped".into(), |(a, u, _)| value_pm(a, u)),
-                100.0 * fraction_positive(l)
+                at(l[0]),
+                100.0 * fraction(l, Ordering::Greater)
             ),
-        )
+        ))
     })
 }
 
 /// `fig7b.zeta_collapse`: chaotic at some ζ, not at the largest ζ.
-pub fn zeta_collapse(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    per_panel(ctx, "zeta", |p, l| {
+pub fn zeta_collapse(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    per_panel(ctx, "zeta", k, |_, p, l| {
         let last_pos = (0..l.len()).rev().find(|&i| positive_at(l, i));
         let end = l.len() - 1;
         let ok = last_pos.is_some_and(|i| i < end) && l[end].is_some() && !positive_at(l, end);
-        (
+        Ok((
             ok,
             match last_pos {
                 Some(i) => format!("λ1 > 0 up to ζ = {}", sig(p.values[i], 3)),
                 None => "λ1 never positive".into(),
             },
+            format!("λ1(ζ = {}) = {}", sig(p.values[end], 3), at(l[end])),
+        ))
+    })
+}
+
+/// `fig4.low_damping`: at Table 1 the long run is not periodic, and the
+/// largest ζ of Fig. 7b settles onto a periodic orbit (λ1 negative).
+pub fn low_damping(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    per_panel(ctx, "zeta", k, |v, p, l| {
+        let (class, text) = class_at_table1(ctx, v, k)?;
+        let unsettled = matches!(
+            class,
+            AttractorClass::Chaotic | AttractorClass::QuasiPeriodic
+        );
+        let end = l.len() - 1;
+        let settles = sign_at(l, end) == Some(Ordering::Less);
+        Ok((
+            unsettled && settles,
             format!(
-                "collapse means λ1 positive at some ζ and not at ζ = {}, where λ1 = {}",
+                "at Table 1 {class}; λ1(ζ = {}) = {}",
                 sig(p.values[end], 3),
-                l[end].map_or("escaped".into(), |(a, u, _)| value_pm(a, u))
+                at(l[end])
             ),
-        )
+            format!("long run at ζ = {}: {text}", sig(ctx.params.zeta, 3)),
+        ))
     })
 }
 
 /// `fig7c.Kc_rise_fall`: λ1 largest at an interior Kc, clearly below that
 /// at both ends.
-pub fn kc_rise_fall(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
-    per_panel(ctx, "k_c", |p, l| {
+pub fn kc_rise_fall(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let z = class_rule(k).sigma_factor;
+    per_panel(ctx, "k_c", k, |_, p, l| {
         let Some((i, m, u)) = argmax(l) else {
-            return (false, "no exponents".into(), String::new());
+            return Ok((false, "no exponents".into(), String::new()));
         };
         let end = l.len() - 1;
-        let below = |x: Option<(f64, f64, bool)>| x.is_none_or(|(a, ua, _)| a < m - 3.0 * (u + ua));
+        let below =
+            |x: Option<(f64, f64, Ordering)>| x.is_none_or(|(a, ua, _)| a < m - z * (u + ua));
         let ok = positive_at(l, i) && i > 0 && i < end && below(l[0]) && below(l[end]);
-        let at =
-            |x: Option<(f64, f64, bool)>| x.map_or("escaped".into(), |(a, ua, _)| value_pm(a, ua));
-        (
+        Ok((
             ok,
-            format!("max λ1 = {} at Kc = {}", value_pm(m, u), sig(p.values[i], 3)),
             format!(
-                "rise and fall means the maximum positive, inside the range, above λ1(Kc = 0) = {} and λ1(Kc = {}) = {} by 3σ",
+                "max λ1 = {} at Kc = {}",
+                value_pm(m, u),
+                sig(p.values[i], 3)
+            ),
+            format!(
+                "λ1(Kc = 0) = {}, λ1(Kc = {}) = {}",
                 at(l[0]),
                 sig(p.values[end], 3),
                 at(l[end])
             ),
-        )
+        ))
+    })
+}
+
+/// `fig7c.excessive_coupling`: λ1 negative over most of the top of the
+/// Kc range, where the Fig. 8c maxima are larger than at Table 1's Kc.
+pub fn excessive_coupling(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    let top = k.cutoff("top_share", 0.2);
+    let share = k.cutoff("min_share", 0.5);
+    let kc0 = ctx.params.k_c;
+    per_panel(ctx, "k_c", k, |v, p, l| {
+        let (lo, hi) = p.panel.range;
+        let from = hi - top * (hi - lo);
+        let idx: Vec<usize> = (0..l.len()).filter(|&i| p.values[i] >= from).collect();
+        let neg = idx
+            .iter()
+            .filter(|&&i| sign_at(l, i) == Some(Ordering::Less))
+            .count() as f64
+            / idx.len().max(1) as f64;
+        let b = ctx
+            .bifurcation(v)?
+            .iter()
+            .find(|b| b.name == "k_c")
+            .expect("Fig. 8 sweeps Kc");
+        let top_of = |pred: &dyn Fn(f64) -> bool| {
+            b.values
+                .iter()
+                .zip(&b.sweeps[0])
+                .filter(|(x, _)| pred(**x))
+                .filter_map(|(_, c)| c.orbit.maxima_range().map(|r| r.1))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let high = top_of(&|x| x >= from);
+        let step = b.values.get(1).map_or(0.0, |x1| x1 - b.values[0]);
+        let at_table = top_of(&|x| (x - kc0).abs() <= step);
+        let ok = neg >= share && high > at_table;
+        Ok((
+            ok,
+            format!("λ1 < 0 at {:.0} % of Kc ≥ {}", 100.0 * neg, sig(from, 3)),
+            format!(
+                "needed ≥ {:.0} % negative; Fig. 8c (fresh) max θ there {}, at Kc = {} {}",
+                100.0 * share,
+                if high.is_finite() {
+                    sig(high, 3)
+                } else {
+                    "—".into()
+                },
+                sig(kc0, 3),
+                if at_table.is_finite() {
+                    sig(at_table, 3)
+                } else {
+                    "—".into()
+                }
+            ),
+        ))
     })
 }
 
 /// `fig7d.omega_s_competition`: the largest λ1 away from ωs = ω and
 /// ωs = ωn.
-pub fn omega_s_competition(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn omega_s_competition(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let (w, wn) = (ctx.params.omega, ctx.params.omega_n);
-    per_panel(ctx, "omega_s", |p, l| {
+    per_panel(ctx, "omega_s", k, |_, p, l| {
         let Some((i, m, u)) = argmax(l) else {
-            return (false, "no exponents".into(), String::new());
+            return Ok((false, "no exponents".into(), String::new()));
         };
         let step = p.values[1] - p.values[0];
         let at_peak = p.values[i];
         let away = (at_peak - w).abs() > 2.0 * step && (at_peak - wn).abs() > 2.0 * step;
         let ok = positive_at(l, i) && away;
-        (
+        Ok((
             ok,
             format!("max λ1 = {} at ωs = {}", value_pm(m, u), sig(at_peak, 3)),
             format!(
-                "maximised away from resonance means a positive maximum more than two grid steps ({}) from ωs = ω = {} and ωs = ωn = {}",
+                "two grid steps = {}; ωs = ω = {}, ωs = ωn = {}",
                 sig(2.0 * step, 2),
                 sig(w, 3),
                 sig(wn, 3)
             ),
-        )
+        ))
     })
 }
 
-/// `fig7.robust`: in every panel, λ1 positive at half of the values or
-/// more (periodic windows inside a chaotic range are allowed: the paper
-/// itself reports them); the longest run of consecutive positive values
-/// is shown beside.
-pub fn robust(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+/// `fig7.robust`: in every panel, λ1 positive at `positive_share` of the
+/// values or more (periodic windows inside a chaotic range are allowed: the
+/// paper itself reports them); the longest run of consecutive positive
+/// values is shown beside.
+pub fn robust(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let t = ctx.sweep_settings().1.averaging;
+    let share = k.cutoff("positive_share", 0.5);
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -497,15 +671,15 @@ pub fn robust(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError>
             let mut all = true;
             let (mut fractions, mut runs) = (Vec::new(), Vec::new());
             for p in panels {
-                let l = lambda1(p, t);
+                let l = lambda1(p, t, k);
                 let (mut best, mut cur) = (0usize, 0usize);
                 for x in &l {
-                    cur = if matches!(x, Some((_, _, true))) { cur + 1 } else { 0 };
+                    cur = if x.is_some_and(|x| x.2 == Ordering::Greater) { cur + 1 } else { 0 };
                     best = best.max(cur);
                 }
                 let span = if best > 0 { (best - 1) as f64 / (l.len() - 1) as f64 } else { 0.0 };
-                let frac = fraction_positive(&l);
-                all &= frac >= 0.5;
+                let frac = fraction(&l, Ordering::Greater);
+                all &= frac >= share;
                 fractions.push(format!("{} {:.0} %", p.panel.symbol, 100.0 * frac));
                 runs.push(format!("{} {:.0} %", p.panel.symbol, 100.0 * span));
             }
@@ -514,7 +688,8 @@ pub fn robust(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError>
                 verdict_if(all),
                 format!("λ1 positive at: {}", fractions.join(", ")),
                 format!(
-                    "wide ranges means λ1 positive at ≥ 50 % of the values of each of the four panels; longest run of consecutive positive values, as a share of the range: {}",
+                    "needed ≥ {:.0} % in every panel; longest run of consecutive positive values, as a share of the range: {}",
+                    100.0 * share,
                     runs.join(", ")
                 ),
             ))
@@ -522,51 +697,126 @@ pub fn robust(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError>
         .collect()
 }
 
-/// `fig8.matches_lyapunov`: on the parameters both figures sweep (F, Kc),
-/// the Fig. 8 label at the nearest value is aperiodic exactly where λ1 is
-/// positive.
-pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+/// One value where Figure 7 and Figure 8 disagree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Disagreement {
+    /// The swept parameter (JSON name).
+    pub parameter: &'static str,
+    /// Its value in Figure 7.
+    pub value: f64,
+    /// λ1 ± σ in Figure 7.
+    pub lambda1: (f64, f64),
+    /// The class in Figure 8 at the nearest value (fresh start).
+    pub class: AttractorClass,
+}
+
+/// Figure 7's λ1 sign against Figure 8's class (fresh, nearest value) on
+/// the parameters both sweep: `(agree, compared, disagreements)`; values
+/// escaping or undecided in either are not compared.
+pub fn fig7_vs_fig8(
+    ctx: &Context<'_>,
+    v: Variant,
+    k: &Knobs,
+) -> Result<(usize, usize, Vec<Disagreement>), FigureError> {
     let t = ctx.sweep_settings().1.averaging;
+    let sweeps = ctx.lyapunov_sweeps(v)?;
+    let orbits = ctx.bifurcation(v)?;
+    let rule = class_rule(k);
+    let (mut agree, mut total, mut off) = (0usize, 0usize, Vec::new());
+    for field in ["f", "k_c"] {
+        let s = sweep_panel(sweeps, field);
+        let Some(b) = orbits.iter().find(|p| p.name == field) else {
+            continue;
+        };
+        for (x, l) in s.values.iter().zip(lambda1(s, t, k)) {
+            let Some((lv, lu, sg)) = l else { continue };
+            let j = b
+                .values
+                .iter()
+                .enumerate()
+                .min_by(|a, c| (a.1 - x).abs().total_cmp(&(c.1 - x).abs()))
+                .map(|(j, _)| j)
+                .expect("values");
+            let c = &b.sweeps[0][j];
+            let class = rule.classify(&if k.halved() {
+                c.halved_evidence()
+            } else {
+                c.evidence
+            });
+            let expected = match class {
+                AttractorClass::Chaotic => Ordering::Greater,
+                AttractorClass::Periodic { .. } => Ordering::Less,
+                AttractorClass::QuasiPeriodic => Ordering::Equal,
+                _ => continue,
+            };
+            if sg == Ordering::Equal && expected != Ordering::Equal {
+                // λ1 not resolved in Fig. 7: not decided there
+                continue;
+            }
+            total += 1;
+            if sg == expected {
+                agree += 1;
+            } else {
+                off.push(Disagreement {
+                    parameter: field,
+                    value: *x,
+                    lambda1: (lv, lu),
+                    class,
+                });
+            }
+        }
+    }
+    Ok((agree, total, off))
+}
+
+/// `fig8.matches_lyapunov`: on the parameters both figures sweep (F, Kc),
+/// the sign of λ1 in Figure 7 and the class in Figure 8 agree.
+pub fn matches_lyapunov(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    let needed = k.cutoff("agree_fraction", 0.8);
     Variant::ALL
         .iter()
         .map(|&v| {
-            let sweeps = ctx.lyapunov_sweeps(v)?;
-            let orbits = ctx.bifurcation(v)?;
-            let (mut agree, mut total, mut chaotic) = (0usize, 0usize, 0usize);
-            let (mut periodic_but_positive, mut aperiodic_not_positive) = (0usize, 0usize);
-            for field in ["f", "k_c"] {
-                let s = sweep_panel(sweeps, field);
-                let Some(b) = orbits.iter().find(|p| p.name == field) else { continue };
-                let aperiodic = super::bifurcation_claims::aperiodic_labels(b);
-                for (x, l) in s.values.iter().zip(lambda1(s, t)) {
-                    let Some((_, _, pos)) = l else { continue };
-                    let j = b
-                        .values
-                        .iter()
-                        .enumerate()
-                        .min_by(|a, c| (a.1 - x).abs().total_cmp(&(c.1 - x).abs()))
-                        .map(|(j, _)| j)
-                        .expect("values");
-                    if b.sweeps[0][j].orbit.label.is_escaped() {
-                        continue;
-                    }
-                    total += 1;
-                    chaotic += usize::from(pos);
-                    agree += usize::from(pos == aperiodic[j]);
-                    periodic_but_positive += usize::from(pos && !aperiodic[j]);
-                    aperiodic_not_positive += usize::from(!pos && aperiodic[j]);
-                }
-            }
+            let (agree, total, off) = fig7_vs_fig8(ctx, v, k)?;
             if total == 0 {
-                return Ok(Finding::of(v, Verdict::NotApplicable, "every value escapes", "no value of F or Kc is bounded in both figures"));
+                return Ok(Finding::of(
+                    v,
+                    Verdict::NotReproduced,
+                    "nothing to compare",
+                    "no value of F or Kc is decided in both figures (escaped or undecided)",
+                ));
             }
             let frac = agree as f64 / total as f64;
+            let listed: Vec<String> = off
+                .iter()
+                .take(8)
+                .map(|d| {
+                    let sym = model::field(d.parameter).map_or(d.parameter, |f| f.symbol);
+                    format!(
+                        "{sym} = {}: λ1 {} vs {}",
+                        sig(d.value, 3),
+                        value_pm(d.lambda1.0, d.lambda1.1),
+                        d.class
+                    )
+                })
+                .collect();
             Ok(Finding::of(
                 v,
-                verdict_if(frac >= 0.8 && chaotic > 0),
+                verdict_if(frac >= needed),
                 format!("agree at {agree} of {total} values ({:.0} %)", 100.0 * frac),
                 format!(
-                    "of the {total} F and Kc values bounded in both figures, λ1 is positive at {chaotic}; disagreements: {periodic_but_positive} periodic in Fig. 8 with λ1 positive, {aperiodic_not_positive} aperiodic with λ1 not positive (slow transients, tori); consistent means agreement at ≥ 80 % and λ1 positive somewhere"
+                    "needed ≥ {:.0} %; {} disagreements{}{}",
+                    100.0 * needed,
+                    off.len(),
+                    if listed.is_empty() {
+                        String::new()
+                    } else {
+                        format!(": {}", listed.join("; "))
+                    },
+                    if off.len() > listed.len() { " …" } else { "" }
                 ),
             ))
         })

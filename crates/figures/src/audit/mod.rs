@@ -20,6 +20,7 @@
 
 mod bifurcation_claims;
 mod context;
+pub mod criteria;
 mod dynamics_claims;
 mod equilibrium_claims;
 mod lyapunov_claims;
@@ -29,6 +30,7 @@ mod render;
 use model::Variant;
 
 pub use context::Context;
+pub use criteria::Knobs;
 pub use render::{to_json, to_markdown};
 
 use crate::error::FigureError;
@@ -88,6 +90,9 @@ pub struct Finding {
     pub verdict: Verdict,
     /// One line built from the computed numbers.
     pub reason: String,
+    /// The first move of a cut-off (or of the window) that changes the
+    /// verdict, and the verdict it gives then; `None`: robust.
+    pub fragile: Option<(String, Verdict)>,
 }
 
 impl Finding {
@@ -103,6 +108,7 @@ impl Finding {
             reproduced: reproduced.into(),
             verdict,
             reason: reason.into(),
+            fragile: None,
         }
     }
 
@@ -117,6 +123,7 @@ impl Finding {
             reproduced: reproduced.into(),
             verdict,
             reason: reason.into(),
+            fragile: None,
         }
     }
 }
@@ -135,8 +142,11 @@ pub fn verdict_if(ok: bool) -> Verdict {
 pub struct Evaluator {
     /// The claim id.
     pub claim: &'static str,
-    /// The computation.
-    pub evaluate: fn(&Context<'_>, &Claim) -> Result<Vec<Finding>, FigureError>,
+    /// The rule, in one sentence (printed in the claim's section of
+    /// `AUDIT.md`); named cut-offs in backticks.
+    pub rule: &'static str,
+    /// The computation, with the cut-offs and windows of `Knobs`.
+    pub evaluate: fn(&Context<'_>, &Claim, &Knobs) -> Result<Vec<Finding>, FigureError>,
 }
 
 impl std::fmt::Debug for Evaluator {
@@ -151,214 +161,282 @@ impl std::fmt::Debug for Evaluator {
 pub const EVALUATORS: &[Evaluator] = &[
     Evaluator {
         claim: "model.schematics",
+        rule: "Nothing to compute: not checkable.",
         evaluate: equilibrium_claims::schematics,
     },
     Evaluator {
         claim: "model.jacobian_formula",
+        rule: "Reproduced if the variant's analytic Jacobian equals the printed formula within `jacobian_tol` at every probe state.",
         evaluate: equilibrium_claims::jacobian_formula,
     },
     Evaluator {
         claim: "model.nonlinear_pendulum",
+        rule: "Inconsistent if the printed model's slosh acceleration ψ̇ is affine in (φ, ψ): every second difference at the probe states below `affine_tol`.",
         evaluate: paper_claims::nonlinear_pendulum,
     },
     Evaluator {
         claim: "model.mass_ratio_length",
+        rule: "Not checkable if no input of the model is a mass ratio or a pendulum length (nothing to relate the parameters to).",
         evaluate: paper_claims::mass_ratio_length,
     },
     Evaluator {
         claim: "text.dimensionless_rad_s",
+        rule: "Inconsistent if a frequency of Table 1 (ωn, ωs, ω) carries a unit although the parameters are called dimensionless.",
         evaluate: paper_claims::dimensionless_rad_s,
     },
     Evaluator {
         claim: "ic.fig6_vs_stated",
+        rule: "Inconsistent if the Fig. 6 initial condition differs from the stated one by more than `tolerance` in a component.",
         evaluate: equilibrium_claims::fig6_initial_condition,
     },
     Evaluator {
         claim: "eq.q_psi_zero",
+        rule: "Reproduced if every equilibrium found by Newton from the grid has |q*|, |ψ*| < `zero_tol`.",
         evaluate: equilibrium_claims::q_psi_zero,
     },
     Evaluator {
         claim: "eq.origin",
+        rule: "Reproduced if |f(0)| ≤ `zero_tol` with F = 0.",
         evaluate: equilibrium_claims::origin,
     },
     Evaluator {
         claim: "eq.eq2_conditions",
+        rule: "Reproduced if Eq. (2) vanishes (within `zero_tol`) at every equilibrium of the variant and every solution of Eq. (2) is an equilibrium.",
         evaluate: equilibrium_claims::eq2_conditions,
     },
     Evaluator {
         claim: "eq.eq2_vs_eq1",
+        rule: "Inconsistent if Eq. (2) has a residual ≥ `eq2_residual_tol` at an equilibrium of Eq. (1) as printed, or Eq. (1) at a solution of Eq. (2).",
         evaluate: paper_claims::eq2_vs_eq1,
     },
     Evaluator {
         claim: "eq.two_symmetric",
+        rule: "Reproduced if the variant has exactly two nontrivial equilibria, mirror images within `zero_tol`.",
         evaluate: equilibrium_claims::two_symmetric,
     },
     Evaluator {
         claim: "eq.phi_opposite_sign",
+        rule: "Reproduced if φ* has the opposite sign of θ* at E±.",
         evaluate: equilibrium_claims::phi_opposite_sign,
     },
     Evaluator {
         claim: "eq.E_pm",
+        rule: "Reproduced if an equilibrium of the variant lies within `tolerance` (the printed precision) of the printed E+.",
         evaluate: equilibrium_claims::e_pm,
     },
     Evaluator {
         claim: "eq.J_E_plus",
+        rule: "Reproduced if the variant's Jacobian at its own E+ matches the printed matrix within `tolerance`; inconsistent if it matches only another reading's formula or point.",
         evaluate: equilibrium_claims::j_e_plus,
     },
     Evaluator {
         claim: "eq.eigenvalues_E_plus",
+        rule: "Reproduced if the eigenvalues of the variant's J(E+) match the printed ones within `tolerance`.",
         evaluate: equilibrium_claims::eigenvalues_e_plus,
     },
     Evaluator {
         claim: "eq.J_vs_eigenvalues",
+        rule: "Inconsistent if the eigenvalues of the printed matrix differ from the printed eigenvalues by more than `tolerance`.",
         evaluate: equilibrium_claims::j_vs_eigenvalues,
     },
     Evaluator {
         claim: "eq.stable_foci",
+        rule: "Reproduced if E± are both stable foci (every eigenvalue with negative real part, complex pairs).",
         evaluate: equilibrium_claims::stable_foci,
     },
     Evaluator {
         claim: "eq.uncoupled_eigenvalues",
+        rule: "Reproduced if the printed uncoupled eigenvalue formula matches the eigenvalues of the variant's uncoupled Jacobian within `zero_tol` (and is a number).",
         evaluate: equilibrium_claims::uncoupled,
     },
     Evaluator {
         claim: "div.closed_form",
+        rule: "Reproduced if ∇·f = −2ζωn − cs within `zero_tol` at every probe state.",
         evaluate: equilibrium_claims::divergence_closed_form,
     },
     Evaluator {
         claim: "div.value",
+        rule: "Reproduced if the computed divergence equals the printed value within `tolerance`.",
         evaluate: equilibrium_claims::divergence_value,
     },
     Evaluator {
         claim: "div.bounded",
+        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius).",
         evaluate: dynamics_claims::bounded,
     },
     Evaluator {
         claim: "fig4.chaotic",
+        rule: "Chaotic by the class rule (no period, λ1 > max(zσ, c/T), K ≥ K*) on the long run from the stated initial condition.",
         evaluate: lyapunov_claims::chaotic_time_series,
     },
     Evaluator {
         claim: "text.psi_dot_rate",
+        rule: "Inconsistent if φ̇ = ψ (within `rate_tol` at the probe states, in every variant), so that ψ, not ψ̇, is the slosh rate.",
         evaluate: paper_claims::psi_dot_rate,
     },
     Evaluator {
         claim: "fig4.switching",
+        rule: "The switching rule on the long run: ≥ `min_switches` passages between θ > θe/2 and θ < −θe/2 with interval CV > `switch_cv`.",
         evaluate: dynamics_claims::switching,
     },
     Evaluator {
+        claim: "fig4.low_damping",
+        rule: "The long run at Table 1 is not periodic (class chaotic or quasi-periodic), and at the largest ζ of Fig. 7b λ1 is negative (more damping settles it onto a periodic orbit).",
+        evaluate: lyapunov_claims::low_damping,
+    },
+    Evaluator {
         claim: "fig5.butterfly",
+        rule: "E± stable foci, O a saddle, and the switching rule on the long run (as `fig4.switching`).",
         evaluate: dynamics_claims::butterfly,
     },
     Evaluator {
         claim: "fig5.correlation",
+        rule: "Reproduced if |r(θ, φ)| ≥ `high_correlation` over the long run after its first fifth.",
         evaluate: paper_claims::correlation,
     },
     Evaluator {
         claim: "fig5.not_periodic",
+        rule: "Neither periodic nor quasi-periodic: the class of the long run is chaotic by the class rule (as `fig4.chaotic`).",
         evaluate: lyapunov_claims::not_periodic,
     },
     Evaluator {
         claim: "fig6.growth_law",
+        rule: "Reproduced if λ1 of the Lyapunov table is positive beyond `lambda_sigmas`σ and the fitted growth rate of the Fig. 6 twin distance is within `growth_rel_tol`·λ1 of it.",
         evaluate: paper_claims::growth_law,
     },
     Evaluator {
         claim: "fig6.first_cycles",
+        rule: "Reproduced if the Fig. 6 twin pitch angles differ by less than `indistinguishable` rad over the first `few_cycles` forcing periods.",
         evaluate: paper_claims::first_cycles,
     },
     Evaluator {
         claim: "fig6.divergence",
+        rule: "Reproduced if the distance of the Fig. 6 twins grows to `separation` × the attractor size within the run.",
         evaluate: dynamics_claims::twin_divergence,
     },
     Evaluator {
         claim: "lyap.spectrum",
+        rule: "Reproduced if every computed exponent is within `tolerance` (the printed precision) + 2σ of the printed one.",
         evaluate: lyapunov_claims::spectrum,
     },
     Evaluator {
         claim: "lyap.positive",
+        rule: "λ1 positive by the sign rule (λ1 > max(zσ, c/T)) from the stated start and from at least `min_other_starts` of the other starts.",
         evaluate: lyapunov_claims::positive_exponent,
     },
     Evaluator {
         claim: "concl.definitive_proof",
+        rule: "Not checkable: numerical exponents are evidence, not proof, and no computer-assisted proof is given.",
         evaluate: paper_claims::definitive_proof,
     },
     Evaluator {
         claim: "lyap.lambda2_zero",
+        rule: "Reproduced if λ2 of the autonomous extension (the spectrum in which a zero exponent is expected) is zero by the sign rule and is the phase exponent.",
         evaluate: lyapunov_claims::lambda2_zero,
     },
     Evaluator {
         claim: "lyap.sum_reported",
+        rule: "Inconsistent if the printed exponents' sum differs from the computed ∇·f by more than 4 × `tolerance`.",
         evaluate: lyapunov_claims::sum_reported,
     },
     Evaluator {
         claim: "text.section_3_7",
+        rule: "Inconsistent: the text refers to a numbered section the paper does not have (the ledger's quote and note).",
         evaluate: paper_claims::section_3_7,
     },
     Evaluator {
         claim: "lyap.sum_computed",
+        rule: "Reproduced if |Σλ − ⟨∇·f⟩| < `sum_tol` for the computed spectrum.",
         evaluate: lyapunov_claims::sum_computed,
     },
     Evaluator {
         claim: "ky.from_reported",
+        rule: "Inconsistent if Kaplan–Yorke of the printed spectrum differs from the printed dimension by more than `tolerance`.",
         evaluate: lyapunov_claims::ky_from_reported,
     },
     Evaluator {
         claim: "ky.dimension",
+        rule: "Reproduced if D_KY of the computed spectrum is within `tolerance` + 2σ of the printed value.",
         evaluate: lyapunov_claims::ky_dimension,
     },
     Evaluator {
         claim: "ky.exceeds_3",
+        rule: "Reproduced if D_KY − zσ > 3 (z = `sigma_factor`).",
         evaluate: lyapunov_claims::ky_exceeds_3,
     },
     Evaluator {
         claim: "fig7a.F_onset",
+        rule: "On Fig. 7a: λ1 at F = 0 not positive and positive at some larger F (the sign rule).",
         evaluate: lyapunov_claims::f_onset,
     },
     Evaluator {
         claim: "fig7b.zeta_collapse",
+        rule: "On Fig. 7b: λ1 positive at some ζ and not positive at the largest ζ (the sign rule).",
         evaluate: lyapunov_claims::zeta_collapse,
     },
     Evaluator {
         claim: "fig7c.Kc_rise_fall",
+        rule: "On Fig. 7c: the largest λ1 positive, at an interior Kc, above λ1 at both ends by zσ (combined).",
         evaluate: lyapunov_claims::kc_rise_fall,
     },
     Evaluator {
+        claim: "fig7c.excessive_coupling",
+        rule: "On Fig. 7c: λ1 negative (the sign rule) at ≥ `min_share` of the values in the top `top_share` of the Kc range, and there the Fig. 8c maxima reach above those at Table 1's Kc.",
+        evaluate: lyapunov_claims::excessive_coupling,
+    },
+    Evaluator {
         claim: "fig7d.omega_s_competition",
+        rule: "On Fig. 7d: the largest λ1 positive and more than two grid steps from ωs = ω and ωs = ωn.",
         evaluate: lyapunov_claims::omega_s_competition,
     },
     Evaluator {
         claim: "fig7.robust",
+        rule: "λ1 positive (the sign rule) at ≥ `positive_share` of the values of each of the four Fig. 7 panels.",
         evaluate: lyapunov_claims::robust,
     },
     Evaluator {
         claim: "fig8.small_periodic",
+        rule: "Class periodic of period 1 at the smallest value in ≥ `min_panels` of the four fresh Fig. 8 sweeps.",
         evaluate: bifurcation_claims::small_periodic,
     },
     Evaluator {
         claim: "fig8a.period_doubling",
+        rule: "A 1 → 2 → 4 sequence of section periods in a Fig. 8a sweep whose period-2 run starts within `onset_window` of the printed F.",
         evaluate: bifurcation_claims::period_doubling,
     },
     Evaluator {
         claim: "fig8a.dense_cloud",
+        rule: "The onset rule on the fresh Fig. 8a classes: a periodic run, then a chaotic run spanning ≥ `min_run_share` of the values (undecided values skipped over).",
         evaluate: bifurcation_claims::dense_cloud,
     },
     Evaluator {
         claim: "fig8c.low_Kc_cycle",
+        rule: "The fresh Fig. 8c sweep starts with a run of ≥ `min_run` periodic values.",
         evaluate: bifurcation_claims::low_kc_cycle,
     },
     Evaluator {
         claim: "fig8c.high_Kc_chaos",
+        rule: "Beyond the low-Kc periodic run of Fig. 8c (fresh), ≥ `min_chaotic` chaotic values whose maxima reach above the periodic run's.",
         evaluate: bifurcation_claims::high_kc_chaos,
     },
     Evaluator {
         claim: "fig8b.windows",
+        rule: "The periodic-window rule on the fresh Fig. 8b classes: a periodic run with chaotic runs on both sides.",
         evaluate: bifurcation_claims::windows,
     },
     Evaluator {
         claim: "fig8.matches_lyapunov",
+        rule: "On F and Kc, the sign of λ1 in Fig. 7 and the class in Fig. 8 (fresh, nearest value) agree (positive ↔ chaotic, negative ↔ periodic) at ≥ `agree_fraction` of the values where both are decided.",
         evaluate: lyapunov_claims::matches_lyapunov,
     },
     Evaluator {
+        claim: "concl.period_doubling",
+        rule: "A p → 2p → 4p sequence of section periods in any panel and sweep kind of Fig. 8.",
+        evaluate: bifurcation_claims::cascades,
+    },
+    Evaluator {
         claim: "concl.experimental",
+        rule: "Nothing to compute: not checkable.",
         evaluate: equilibrium_claims::experimental,
     },
 ];
@@ -406,8 +484,31 @@ pub fn coverage(ledger: &Ledger) -> Coverage {
 pub struct ClaimResult {
     /// The claim, as in the ledger.
     pub claim: Claim,
+    /// Its rule (the evaluator's).
+    pub rule: &'static str,
+    /// The cut-offs the rule used, with their nominal values.
+    pub cutoffs: Vec<(&'static str, f64)>,
+    /// Whether it read averaged statistics (and was re-run with the
+    /// windows halved).
+    pub statistical: bool,
     /// Its findings.
     pub findings: Vec<Finding>,
+}
+
+impl ClaimResult {
+    /// Whether the claim tells the bounded variants apart: their robust
+    /// verdicts are not all the same. A claim every bounded variant passes,
+    /// or fails, alike (an identity such as the divergence) does not rank
+    /// them; neither does one that only an escaping variant fails.
+    pub fn discriminates(&self, bounded: &[Variant]) -> bool {
+        let v: Vec<(Verdict, bool)> = self
+            .findings
+            .iter()
+            .filter(|f| f.variant.is_some_and(|v| bounded.contains(&v)))
+            .map(|f| (f.verdict, f.fragile.is_none()))
+            .collect();
+        v.windows(2).any(|w| w[0] != w[1])
+    }
 }
 
 /// A whole audit.
@@ -420,25 +521,56 @@ pub struct Audit {
     pub inputs: model::Inputs,
     /// Every claim, in ledger order.
     pub results: Vec<ClaimResult>,
+    /// The variants whose long run from the stated initial condition stays
+    /// bounded (the ones a claim must tell apart to rank them).
+    pub bounded: Vec<Variant>,
 }
 
 impl Audit {
-    /// Number of findings with `verdict` for `variant` (`None`: the
-    /// variant-independent ones).
+    /// Number of robust findings with `verdict` for `variant` (`None`: the
+    /// variant-independent ones); fragile findings are counted apart
+    /// ([`Audit::fragile`]).
     pub fn count(&self, variant: Option<Variant>, verdict: Verdict) -> usize {
         self.results
             .iter()
             .flat_map(|r| &r.findings)
-            .filter(|f| f.variant == variant && f.verdict == verdict)
+            .filter(|f| f.variant == variant && f.verdict == verdict && f.fragile.is_none())
             .count()
     }
 
-    /// The variant with the most `reproduced` findings (ties: the earlier
-    /// in [`Variant::ALL`]) and its count.
+    /// Number of fragile findings for `variant`.
+    pub fn fragile(&self, variant: Option<Variant>) -> usize {
+        self.results
+            .iter()
+            .flat_map(|r| &r.findings)
+            .filter(|f| f.variant == variant && f.fragile.is_some())
+            .count()
+    }
+
+    /// The claims that tell the variants apart ([`ClaimResult::discriminates`]).
+    pub fn discriminating(&self) -> impl Iterator<Item = &ClaimResult> {
+        self.results
+            .iter()
+            .filter(|r| r.discriminates(&self.bounded))
+    }
+
+    /// Robust `reproduced` findings of `v` among the discriminating claims.
+    pub fn ranked_reproduced(&self, v: Variant) -> usize {
+        self.discriminating()
+            .flat_map(|r| &r.findings)
+            .filter(|f| {
+                f.variant == Some(v) && f.verdict == Verdict::Reproduced && f.fragile.is_none()
+            })
+            .count()
+    }
+
+    /// The variant with the most robust `reproduced` findings among the
+    /// discriminating claims (ties: the earlier in [`Variant::ALL`]) and
+    /// its count.
     pub fn most_consistent(&self) -> (Variant, usize) {
         Variant::ALL
             .iter()
-            .map(|&v| (v, self.count(Some(v), Verdict::Reproduced)))
+            .map(|&v| (v, self.ranked_reproduced(v)))
             .fold(
                 (Variant::Printed, 0),
                 |best, x| if x.1 > best.1 { x } else { best },
@@ -462,6 +594,46 @@ pub fn run(ctx: &Context<'_>) -> Result<Audit, FigureError> {
     evaluate(ctx, &ctx.ledger.claims)
 }
 
+/// One claim at the nominal knobs, then with each cut-off it used moved by
+/// [`criteria::MOVES`] and, if it read statistics, with the windows halved;
+/// a finding whose verdict changes under a move is marked fragile with the
+/// first such move.
+///
+/// # Errors
+/// The evaluator's.
+fn evaluate_one(
+    ctx: &Context<'_>,
+    claim: &Claim,
+    ev: &Evaluator,
+) -> Result<ClaimResult, FigureError> {
+    let nominal = Knobs::nominal();
+    let mut findings = (ev.evaluate)(ctx, claim, &nominal)?;
+    let cutoffs = nominal.used();
+    let statistical = nominal.is_statistical();
+    let mut moves: Vec<Knobs> = cutoffs
+        .iter()
+        .flat_map(|&(name, _)| criteria::MOVES.map(|f| Knobs::moved(name, f)))
+        .collect();
+    if statistical {
+        moves.push(Knobs::halved_windows());
+    }
+    for k in moves {
+        let again = (ev.evaluate)(ctx, claim, &k)?;
+        for (f, g) in findings.iter_mut().zip(&again) {
+            if f.fragile.is_none() && f.variant == g.variant && f.verdict != g.verdict {
+                f.fragile = Some((k.describe_move(), g.verdict));
+            }
+        }
+    }
+    Ok(ClaimResult {
+        claim: claim.clone(),
+        rule: ev.rule,
+        cutoffs,
+        statistical,
+        findings,
+    })
+}
+
 /// Evaluate the given claims (no coverage check: for partial audits).
 ///
 /// # Errors
@@ -477,11 +649,7 @@ pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureErro
             claims_without_evaluator: vec![claim.id.clone()],
             evaluators_without_claim: vec![],
         })?;
-        let findings = (ev.evaluate)(ctx, claim)?;
-        results.push(ClaimResult {
-            claim: claim.clone(),
-            findings,
-        });
+        results.push(evaluate_one(ctx, claim, ev)?);
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -492,5 +660,84 @@ pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureErro
             initial: ctx.initial,
         },
         results,
+        bounded: Variant::ALL
+            .iter()
+            .copied()
+            .filter(|&v| ctx.long_run(v).outcome.escape().is_none())
+            .collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ledger::ClaimKind;
+
+    /// A claim decided by a hair (0.78 against 0.8) and one by a margin
+    /// (0.3 against 0.8) under the same cut-off.
+    fn hair_and_margin(_: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+        let cut = k.cutoff("share", 0.8);
+        Ok(vec![
+            Finding::of(Variant::Printed, verdict_if(0.78 >= cut), "0.78", "hair"),
+            Finding::of(Variant::DoubleWell, verdict_if(0.3 >= cut), "0.3", "margin"),
+        ])
+    }
+
+    #[test]
+    fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
+        let ledger = Ledger::default();
+        let (progress, cancel) = (
+            crate::Progress::hidden(),
+            std::sync::atomic::AtomicBool::new(false),
+        );
+        let store = crate::EvidenceStore::new();
+        let ctx = Context::new(
+            model::Inputs::PAPER,
+            &ledger,
+            crate::Quality::Quick,
+            &progress,
+            &cancel,
+            &store,
+        );
+        let claim = Claim {
+            id: "test.hair".into(),
+            location: "here".into(),
+            kind: ClaimKind::Qualitative,
+            quote: "q".into(),
+            reported: None,
+            tolerance: None,
+            note: None,
+        };
+        let ev = Evaluator {
+            claim: "test.hair",
+            rule: "share ≥ `share`",
+            evaluate: hair_and_margin,
+        };
+        let r = evaluate_one(&ctx, &claim, &ev).unwrap();
+        assert_eq!(r.cutoffs, vec![("share", 0.8)]);
+        assert!(!r.statistical);
+        let (hair, margin) = (&r.findings[0], &r.findings[1]);
+        assert_eq!(hair.verdict, Verdict::NotReproduced);
+        assert_eq!(
+            hair.fragile,
+            Some(("share 0.8 → 0.6".to_string(), Verdict::Reproduced))
+        );
+        assert_eq!(margin.fragile, None);
+        let audit = Audit {
+            quality: crate::Quality::Quick,
+            inputs: model::Inputs::PAPER,
+            results: vec![r],
+            bounded: vec![Variant::Printed, Variant::DoubleWell],
+        };
+        // fragile findings are not in the robust counts
+        assert_eq!(
+            audit.count(Some(Variant::Printed), Verdict::NotReproduced),
+            0
+        );
+        assert_eq!(audit.fragile(Some(Variant::Printed)), 1);
+        assert_eq!(
+            audit.count(Some(Variant::DoubleWell), Verdict::NotReproduced),
+            1
+        );
+    }
 }

@@ -13,8 +13,9 @@
 use analysis::{OdeSystem, Outcome};
 use model::{FuelSlosh, Variant};
 
+use super::criteria;
 use super::equilibrium_claims::{eq2_residual, eq2_solutions, PROBE_STATES};
-use super::{verdict_if, Context, Finding, Verdict};
+use super::{verdict_if, Context, Finding, Knobs, Verdict};
 use crate::error::FigureError;
 use crate::fig6_sensitivity::{twins, Twins, D_FIT_END};
 use crate::ledger::Claim;
@@ -55,19 +56,6 @@ const FEW_CYCLES: f64 = 3.0;
 
 fn ledger_err(e: crate::ledger::LedgerError) -> FigureError {
     FigureError::Ledger(e)
-}
-
-/// The finding of a variant whose trajectory escapes: nothing to `what`.
-fn escaped(v: Variant, t: f64, what: &str) -> Finding {
-    Finding::of(
-        v,
-        Verdict::NotReproduced,
-        format!("escapes at t = {}", sig(t, 4)),
-        format!(
-            "the trajectory escapes at t = {}: there is no bounded motion to {what}",
-            sig(t, 4)
-        ),
-    )
 }
 
 /// `label = v`, or `label < floor` at round-off level.
@@ -156,23 +144,28 @@ fn fig6_twins(ctx: &Context<'_>, v: Variant) -> Result<Twins, FigureError> {
 /// `model.nonlinear_pendulum`: inconsistent if the printed model's slosh
 /// acceleration ψ̇ is affine in (φ, ψ) (every second difference below
 /// [`AFFINE_TOL`] at the probe states), reproduced otherwise.
-pub fn nonlinear_pendulum(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn nonlinear_pendulum(
+    ctx: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    let affine_tol = k.cutoff("affine_tol", AFFINE_TOL);
     let sys = FuelSlosh::new(&ctx.params, Variant::Printed);
     let d = max_second_difference(&sys, 3, &[2, 3], &PROBE_STATES, 0.7, AFFINE_STEP);
-    let affine = d < AFFINE_TOL;
+    let affine = d < affine_tol;
     Ok(vec![Finding::paper(
         if affine {
             Verdict::Inconsistent
         } else {
             Verdict::Reproduced
         },
-        measured("max |Δ²ψ̇| in (φ, ψ)", d, AFFINE_TOL),
+        measured("max |Δ²ψ̇| in (φ, ψ)", d, affine_tol),
         if affine {
             format!(
                 "Eq. (1)'s slosh equation is linear in (φ, ψ): every second difference of ψ̇ (step {}) at {} probe states is below {}, so the slosh \"pendulum\" is a linear oscillator (no sin φ)",
                 sig(AFFINE_STEP, 1),
                 PROBE_STATES.len(),
-                sig(AFFINE_TOL, 1)
+                sig(affine_tol, 1)
             )
         } else {
             format!(
@@ -186,7 +179,11 @@ pub fn nonlinear_pendulum(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, 
 /// `model.mass_ratio_length`: not checkable if no field of the model
 /// ([`model::FIELDS`]) is a mass ratio or a pendulum length, reproduced if
 /// one is.
-pub fn mass_ratio_length(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn mass_ratio_length(
+    _: &Context<'_>,
+    _: &Claim,
+    _k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let is_it = |f: &model::Field| {
         let m = f.meaning.to_lowercase();
         ["ms/mb", "ms", "mb", "l"].contains(&f.symbol) || m.contains("mass") || m.contains("length")
@@ -217,7 +214,11 @@ pub fn mass_ratio_length(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Fig
 
 /// `text.dimensionless_rad_s`: inconsistent if any of Table 1's frequencies
 /// (ωn, ωs, ω) has a unit other than 1 in [`model::FIELDS`].
-pub fn dimensionless_rad_s(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn dimensionless_rad_s(
+    _: &Context<'_>,
+    _: &Claim,
+    _k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let with_units: Vec<String> = ["omega_n", "omega_s", "omega"]
         .iter()
         .filter_map(|n| model::field(n))
@@ -245,7 +246,8 @@ pub fn dimensionless_rad_s(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, F
 /// `eq.eq2_vs_eq1`: inconsistent if Eq. (2) has a residual of at least
 /// [`EQ2_RESIDUAL_TOL`] at an equilibrium of Eq. (1) as printed (variant
 /// printed), or Eq. (1) at a solution of Eq. (2); reproduced otherwise.
-pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let eq2_residual_tol = k.cutoff("eq2_residual_tol", EQ2_RESIDUAL_TOL);
     let p = ctx.params;
     let ve = ctx.equilibria_of(Variant::Printed)?;
     let (mut worst, mut at) = (0.0f64, None);
@@ -261,11 +263,11 @@ pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
         .iter()
         .map(|x| max_abs(&sys.rhs(0.0, x)))
         .fold(0.0, f64::max);
-    let differ = worst >= EQ2_RESIDUAL_TOL || back >= EQ2_RESIDUAL_TOL;
+    let differ = worst >= eq2_residual_tol || back >= eq2_residual_tol;
     let reproduced = format!(
         "Eq. (2) residual at Eq. (1)'s equilibria {}; |f| of Eq. (1) at Eq. (2)'s solutions {}",
-        bounded(worst, EQ2_RESIDUAL_TOL, 3),
-        bounded(back, EQ2_RESIDUAL_TOL, 3)
+        bounded(worst, eq2_residual_tol, 3),
+        bounded(back, eq2_residual_tol, 3)
     );
     Ok(vec![if differ {
         let where_ = at.map_or(String::new(), |r| {
@@ -299,7 +301,8 @@ pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
 /// `text.psi_dot_rate`: inconsistent if φ̇ = ψ (|φ̇ − ψ| below
 /// [`RATE_TOL`] at the probe states in every variant), so that ψ, not ψ̇,
 /// is the slosh rate.
-pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let rate_tol = k.cutoff("rate_tol", RATE_TOL);
     let d = Variant::ALL
         .iter()
         .flat_map(|&v| {
@@ -309,20 +312,20 @@ pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
                 .map(move |x| (sys.rhs(0.7, x)[2] - x[3]).abs())
         })
         .fold(0.0, f64::max);
-    let rate = d < RATE_TOL;
+    let rate = d < rate_tol;
     Ok(vec![Finding::paper(
         if rate {
             Verdict::Inconsistent
         } else {
             Verdict::Reproduced
         },
-        measured("max |φ̇ − ψ|", d, RATE_TOL),
+        measured("max |φ̇ − ψ|", d, rate_tol),
         if rate {
             format!(
                 "φ̇ = ψ at {} probe states in all {} variants ({}): ψ is the slosh rate and ψ̇ = φ̈ the slosh acceleration, not \"its rate\"",
                 PROBE_STATES.len(),
                 Variant::ALL.len(),
-                measured("max |φ̇ − ψ|", d, RATE_TOL)
+                measured("max |φ̇ − ψ|", d, rate_tol)
             )
         } else {
             format!("φ̇ differs from ψ by up to {}", sig(d, 3))
@@ -333,7 +336,8 @@ pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
 /// `fig5.correlation`: reproduced if the Pearson correlation of θ and φ
 /// over the long run (after a transient of [`CORRELATION_TRANSIENT`] of it)
 /// has |r| ≥ [`HIGH_CORRELATION`].
-pub fn correlation(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let high_correlation = k.cutoff("high_correlation", HIGH_CORRELATION);
     let t_end = ctx.long_run_time();
     let t0 = CORRELATION_TRANSIENT * t_end;
     Ok(Variant::ALL
@@ -341,7 +345,7 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureE
         .map(|&v| {
             let run = ctx.long_run(v);
             if let Outcome::Escaped(e) = run.outcome {
-                return escaped(v, e.t, "correlate");
+                return criteria::escaped_at(v, e.t);
             }
             let (th, ph): (Vec<f64>, Vec<f64>) = run
                 .t
@@ -363,14 +367,14 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureE
                 ),
                 Some(r) => Finding::of(
                     v,
-                    verdict_if(r.abs() >= HIGH_CORRELATION),
+                    verdict_if(r.abs() >= high_correlation),
                     format!("r(θ, φ) = {}", sig(r, 3)),
                     format!(
                         "Pearson correlation of θ and φ over t ∈ [{}, {}] ({} samples); high means |r| ≥ {}",
                         sig(t0, 3),
                         sig(t_end, 3),
                         th.len(),
-                        HIGH_CORRELATION
+                        high_correlation
                     ),
                 ),
             }
@@ -381,13 +385,15 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureE
 /// `fig6.growth_law`: reproduced if λ1 of the Lyapunov table exceeds
 /// [`LAMBDA_SIGMAS`] standard errors and the fitted growth rate of the
 /// Fig. 6 twin distance is within [`GROWTH_REL_TOL`]·λ1 of it.
-pub fn growth_law(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let growth_rel_tol = k.cutoff("growth_rel_tol", GROWTH_REL_TOL);
+    let lambda_sigmas = k.cutoff("lambda_sigmas", LAMBDA_SIGMAS);
     Variant::ALL
         .iter()
         .map(|&v| {
             let tw = fig6_twins(ctx, v)?;
             if let Some(e) = tw.escaped {
-                return Ok(escaped(v, e.t, "fit"));
+                return Ok(criteria::escaped_at(v, e.t));
             }
             let forced = &ctx.spectra_of(v)?.forced;
             let Some(s) = forced.spectrum() else {
@@ -396,10 +402,10 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
                     analysis::LyapunovOutcome::TangentBreakdown { t } => *t,
                     analysis::LyapunovOutcome::Completed(_) => unreachable!("no spectrum"),
                 };
-                return Ok(escaped(v, t, "fit"));
+                return Ok(criteria::escaped_at(v, t));
             };
             let (l, u) = (s.exponents[0], s.uncertainty[0]);
-            let positive = l > LAMBDA_SIGMAS * u;
+            let positive = l > lambda_sigmas * u;
             let lambda = value_pm(l, u);
             let no_growth = || {
                 format!(
@@ -418,7 +424,7 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
                     ),
                     format!(
                         "λ1 is not positive beyond {}σ, so there is no exponential growth law; {}",
-                        LAMBDA_SIGMAS,
+                        lambda_sigmas,
                         fit.map_or_else(no_growth, |f| format!("the fitted rate is {} 1/s", sig(f.rate, 3)))
                     ),
                 ),
@@ -432,7 +438,7 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
                     let off = (fit.rate - l).abs();
                     Finding::of(
                         v,
-                        verdict_if(off <= GROWTH_REL_TOL * l),
+                        verdict_if(off <= growth_rel_tol * l),
                         format!("rate {} 1/s; λ1 = {lambda}", sig(fit.rate, 3)),
                         format!(
                             "least-squares rate of ln d over t ∈ [{}, {}] (until d reaches {}): |rate − λ1| = {} = {}% of λ1 (allowed {}%)",
@@ -441,7 +447,7 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
                             sig(D_FIT_END, 1),
                             sig(off, 2),
                             sig(100.0 * off / l, 2),
-                            sig(100.0 * GROWTH_REL_TOL, 2)
+                            sig(100.0 * growth_rel_tol, 2)
                         ),
                     )
                 }
@@ -453,28 +459,30 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureEr
 /// `fig6.first_cycles`: reproduced if the Fig. 6 twin pitch angles differ
 /// by less than [`INDISTINGUISHABLE`] rad over the first [`FEW_CYCLES`]
 /// forcing periods 2π/ω.
-pub fn first_cycles(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn first_cycles(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let indistinguishable = k.cutoff("indistinguishable", INDISTINGUISHABLE);
+    let few_cycles = k.cutoff("few_cycles", FEW_CYCLES);
     Variant::ALL
         .iter()
         .map(|&v| {
             let period = FuelSlosh::new(&ctx.params, v)
                 .forcing_period()
                 .expect("the model is forced");
-            let window = FEW_CYCLES * period;
+            let window = few_cycles * period;
             let tw = fig6_twins(ctx, v)?;
             if let Some(e) = tw.escaped.filter(|e| e.t <= window) {
-                return Ok(escaped(v, e.t, "compare"));
+                return Ok(criteria::escaped_at(v, e.t));
             }
             let gap = max_theta_gap(&tw, window);
             Ok(Finding::of(
                 v,
-                verdict_if(gap < INDISTINGUISHABLE),
+                verdict_if(gap < indistinguishable),
                 format!("max |Δθ| = {} rad", sig(gap, 3)),
                 format!(
                     "over the first {} forcing periods (t ≤ {}); indistinguishable means |Δθ| < {} rad",
-                    FEW_CYCLES,
+                    few_cycles,
                     sig(window, 3),
-                    sig(INDISTINGUISHABLE, 1)
+                    sig(indistinguishable, 1)
                 ),
             ))
         })
@@ -483,7 +491,11 @@ pub fn first_cycles(ctx: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figure
 
 /// `concl.definitive_proof`: not checkable — numerical Lyapunov exponents
 /// are evidence, and the paper gives no computer-assisted proof to verify.
-pub fn definitive_proof(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn definitive_proof(
+    _: &Context<'_>,
+    _: &Claim,
+    _k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     Ok(vec![Finding::paper(
         Verdict::NotCheckable,
         "—",
@@ -494,7 +506,11 @@ pub fn definitive_proof(_: &Context<'_>, _: &Claim) -> Result<Vec<Finding>, Figu
 /// `text.section_3_7`: inconsistent — the paper refers to a "Section 3.7"
 /// while its sections are unnumbered (the evidence is the ledger's quote
 /// and note).
-pub fn section_3_7(_: &Context<'_>, claim: &Claim) -> Result<Vec<Finding>, FigureError> {
+pub fn section_3_7(
+    _: &Context<'_>,
+    claim: &Claim,
+    _k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
     let refs = claim.quote.matches("Section 3.7").count();
     Ok(vec![Finding::paper(
         Verdict::Inconsistent,

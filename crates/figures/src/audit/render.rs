@@ -61,9 +61,40 @@ fn symbol(v: Verdict) -> &'static str {
 fn verdict_cell(findings: &[&Finding]) -> String {
     findings
         .iter()
-        .map(|f| symbol(f.verdict))
+        .map(|f| {
+            if f.fragile.is_some() {
+                format!("{}*", symbol(f.verdict))
+            } else {
+                symbol(f.verdict).to_string()
+            }
+        })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// "robust", or the move that flips the verdict and what it gives.
+fn robustness(f: &Finding) -> String {
+    match &f.fragile {
+        None => "robust".into(),
+        Some((by, then)) => format!("**fragile**: {by} gives {then}"),
+    }
+}
+
+/// The cut-offs of a rule: "`k_chaos` = 0.5, `sigma_factor` = 3".
+fn cutoffs_text(r: &super::ClaimResult) -> String {
+    let mut parts: Vec<String> = r
+        .cutoffs
+        .iter()
+        .map(|(n, v)| format!("`{n}` = {}", crate::text::num(*v, 3)))
+        .collect();
+    if r.statistical {
+        parts.push("averaging windows (re-run halved)".into());
+    }
+    if parts.is_empty() {
+        "none".into()
+    } else {
+        parts.join(", ")
+    }
 }
 
 /// `AUDIT.md`.
@@ -79,30 +110,69 @@ pub fn to_markdown(a: &Audit) -> String {
         params_caption(&a.inputs.params)
     );
     s += "## Summary\n\n";
-    s += "| variant | reproduced | not reproduced | inconsistent | not applicable | not checkable |\n|---|---|---|---|---|---|\n";
+    s += "Robust verdicts only; a verdict that changes when one of its cut-offs moves by ±25 % (or its averaging \
+          window is halved) is counted under *fragile* instead.\n\n";
+    s += "| variant | reproduced | not reproduced | inconsistent | not applicable | not checkable | fragile | reproduced, discriminating claims |\n|---|---|---|---|---|---|---|---|\n";
+    let n_disc = a.discriminating().count();
     for v in Variant::ALL {
         s += &format!("| `{}` |", v.name());
         for verdict in Verdict::ALL {
             s += &format!(" {} |", a.count(Some(v), verdict));
         }
-        s += "\n";
+        s += &format!(
+            " {} | {} of {n_disc} |\n",
+            a.fragile(Some(v)),
+            a.ranked_reproduced(v)
+        );
     }
     s += "| (paper vs itself) |";
     for verdict in Verdict::ALL {
         s += &format!(" {} |", a.count(None, verdict));
     }
-    s += "\n\n";
+    s += &format!(" {} | |\n\n", a.fragile(None));
     let (best, n) = a.most_consistent();
-    let total = a
+    let shared: Vec<String> = a
         .results
         .iter()
-        .filter(|r| r.findings.iter().any(|f| f.variant == Some(best)))
-        .count();
+        .filter(|r| r.findings.iter().any(|f| f.variant.is_some()) && !r.discriminates(&a.bounded))
+        .map(|r| format!("`{}`", r.claim.id))
+        .collect();
     s += &format!(
-        "Most consistent with the paper: `{}` ({n} of {total} claims reproduced). {}\n\n",
+        "Most consistent with the paper: `{}` ({n} of the {n_disc} claims that tell the variants apart reproduced, robustly). {}\n\n\
+         Ranked only on claims whose robust verdicts differ between the variants that stay bounded ({}); the {} claims \
+         those variants pass or fail alike (identities such as the divergence) are shown but not ranked: {}. Statements \
+         of the paper about itself are not ranked either.\n\n",
         best.name(),
-        best.spec().summary
+        best.spec().summary,
+        a.bounded.iter().map(|v| format!("`{}`", v.name())).collect::<Vec<_>>().join(", "),
+        shared.len(),
+        shared.join(", ")
     );
+    let fragile: Vec<String> = a
+        .results
+        .iter()
+        .flat_map(|r| {
+            r.findings.iter().filter_map(move |f| {
+                f.fragile.as_ref().map(|(by, then)| {
+                    format!(
+                        "* `{}` under {}: {} → {then} when {by} ({})",
+                        r.claim.id,
+                        f.variant
+                            .map_or("(paper)".to_string(), |v| format!("`{}`", v.name())),
+                        f.verdict,
+                        cell(&f.reproduced)
+                    )
+                })
+            })
+        })
+        .collect();
+    if !fragile.is_empty() {
+        s += &format!(
+            "Fragile verdicts ({}):\n\n{}\n\n",
+            fragile.len(),
+            fragile.join("\n")
+        );
+    }
     let own: Vec<_> = a
         .results
         .iter()
@@ -124,7 +194,7 @@ pub fn to_markdown(a: &Audit) -> String {
         s += "\n";
     }
     s += "Legend: ✓ reproduced, ✗ not reproduced, ≠ inconsistent (the paper disagrees with itself), n/a not applicable, \
-          — not checkable.\n\n";
+          — not checkable; * fragile (the verdict changes when a cut-off moves by ±25 % or the window is halved).\n\n";
     s += "## Claims at a glance\n\n| claim | kind | location | paper |";
     for v in Variant::ALL {
         s += &format!(" `{}` |", v.name());
@@ -161,14 +231,16 @@ pub fn to_markdown(a: &Audit) -> String {
         if let Some(n) = &c.note {
             s += &format!("Note: {n}\n\n");
         }
-        s += "| variant | reproduced | verdict | reason |\n|---|---|---|---|\n";
+        s += &format!("Rule: {} Cut-offs: {}.\n\n", r.rule, cutoffs_text(r));
+        s += "| variant | reproduced | verdict | robustness | reason |\n|---|---|---|---|---|\n";
         for f in &r.findings {
             s += &format!(
-                "| {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} |\n",
                 f.variant
                     .map_or("(paper)".to_string(), |v| format!("`{}`", v.name())),
                 cell(&f.reproduced),
                 f.verdict,
+                robustness(f),
                 cell(&f.reason)
             );
         }
@@ -184,7 +256,10 @@ pub fn to_json(a: &Audit) -> Value {
         "summary": Variant::ALL.iter().map(|&v| json!({
             "variant": v.name(),
             "counts": Verdict::ALL.iter().map(|&d| (d.name().to_string(), json!(a.count(Some(v), d)))).collect::<serde_json::Map<_, _>>(),
+            "fragile": a.fragile(Some(v)),
+            "reproduced_discriminating": a.ranked_reproduced(v),
         })).collect::<Vec<_>>(),
+        "discriminating_claims": a.discriminating().map(|r| r.claim.id.clone()).collect::<Vec<_>>(),
         "most_consistent": a.most_consistent().0.name(),
         "claims": a.results.iter().map(|r| json!({
             "id": r.claim.id,
@@ -192,11 +267,15 @@ pub fn to_json(a: &Audit) -> Value {
             "kind": kind_name(r.claim.kind),
             "quote": r.claim.quote,
             "reported": reported_text(&r.claim),
+            "rule": r.rule,
+            "cutoffs": r.cutoffs.iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            "statistical": r.statistical,
             "findings": r.findings.iter().map(|f| json!({
                 "variant": f.variant.map(|v| v.name()),
                 "reproduced": f.reproduced,
                 "verdict": f.verdict.name(),
                 "reason": f.reason,
+                "fragile": f.fragile.as_ref().map(|(by, then)| json!({"move": by, "verdict": then.name()})),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })
