@@ -611,15 +611,16 @@ fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
     let record = grid.record_steps;
     let mut logs = vec![0.0; opts.batches];
     let mut batch_steps = vec![0u64; opts.batches];
+    // 0-1 samples every `spacing` steps (forced systems; u64::MAX: none)
     let spacing = grid
         .steps_per_period
-        .map(|m| (m / opts.samples_per_period).max(1));
-    let mut samples = Vec::new();
+        .map_or(u64::MAX, |m| (m / opts.samples_per_period).max(1));
+    let mut samples = Vec::with_capacity((record / spacing.max(1)) as usize + 1);
     let c = opts.zero_one_component;
-    let start_step = ts.steps();
-    let mut since = 0u64;
+    // countdowns instead of divisions in the per-step path
+    let (mut since, mut to_sample, mut done) = (0u64, spacing, 0u64);
     let orbit = record_rk4(&mut ts, sys, t0, orbit_opts, grid, continued, |ts| {
-        let done = ts.steps() - start_step;
+        done += 1;
         since += 1;
         if since == reorth || done == record {
             let r = ts.renormalise();
@@ -630,10 +631,10 @@ fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
             batch_steps[b] += since;
             since = 0;
         }
-        if let Some(sp) = spacing {
-            if done % sp == 0 {
-                samples.push(ts.state()[c]);
-            }
+        to_sample -= 1;
+        if to_sample == 0 {
+            samples.push(ts.state()[c]);
+            to_sample = spacing;
         }
     });
     if orbit.escape.is_some() {

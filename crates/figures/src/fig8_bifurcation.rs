@@ -43,7 +43,7 @@ use crate::text::num;
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(
     "Figure 8 — bifurcation diagrams: local maxima of θ",
-    (2000, 1800),
+    (2000, 1840),
     (2, 2),
 );
 
@@ -284,13 +284,16 @@ impl Artifact for Fig8 {
                 num(s.continued_transient, 6)
             ),
             format!(
-                "class per value (strip below the data; rows: fresh, forward, backward) from the recording window of the same run: {}; section return within {} relative, periods ≤ {}; λ1 from one tangent vector aligned over the last {} s of the transient, σ from 10 batch means; K = 0-1 test on θ sampled {} times per forcing period",
-                crate::settings::class_rule().describe(),
+                "class per value (strip below the data; rows: fresh, forward, backward) from the recording window of the same run; section return within {} relative, periods ≤ {}",
                 num(orbit_defaults.period_tol, 3),
                 orbit_defaults.max_period,
+            ),
+            format!(
+                "λ1 from one tangent vector aligned over the last {} s of the transient, σ from 10 batch means; K = 0-1 test (Gottwald & Melbourne 2009) on θ sampled {} times per forcing period",
                 num(crate::settings::fig8::ALIGN, 3),
                 crate::settings::fig8::SAMPLES_PER_PERIOD,
             ),
+            format!("class rule: {}", crate::settings::class_rule().describe()),
         ];
         let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels });
         files.push(plot::render_png(
