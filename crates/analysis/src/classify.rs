@@ -46,6 +46,7 @@
 
 use crate::control::Control;
 use crate::error::{require_finite, require_finite_state, require_positive, AnalysisError};
+use crate::lyapunov::mean_and_error;
 use crate::orbit::{
     escaped, orbit_grid, record_rk4, Orbit, OrbitGrid, OrbitIntegrator, OrbitOptions,
 };
@@ -313,17 +314,6 @@ impl Lambda1 {
             window: self.window * b.len() as f64 / self.batch_means.len() as f64,
         }
     }
-}
-
-/// Mean and standard error of the mean (0 for fewer than two values).
-fn mean_and_error(b: &[f64]) -> (f64, f64) {
-    let n = b.len() as f64;
-    let mean = b.iter().sum::<f64>() / n;
-    if b.len() < 2 {
-        return (mean, 0.0);
-    }
-    let var = b.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, (var / n).sqrt())
 }
 
 /// Options of [`classified_orbit`].

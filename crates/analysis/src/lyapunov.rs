@@ -209,6 +209,34 @@ pub struct LyapunovSpectrum<const N: usize> {
     pub end_state: [f64; N],
 }
 
+impl<const N: usize> LyapunovSpectrum<N> {
+    /// Exponent `j` estimated from the first half of the batches (the
+    /// averaging window halved): `(mean, standard error, window)`. The
+    /// check that a statement about an exponent does not hang on the length
+    /// of its window.
+    pub fn first_half(&self, j: usize) -> (f64, f64, f64) {
+        let b: Vec<f64> = self.batch_means[..(self.batch_means.len() / 2).max(1)]
+            .iter()
+            .map(|b| b[j])
+            .collect();
+        let (mean, sigma) = mean_and_error(&b);
+        let window = self.averaging_time * b.len() as f64 / self.batch_means.len() as f64;
+        (mean, sigma, window)
+    }
+}
+
+/// Mean and standard error of the mean of batch estimates (0 for fewer
+/// than two).
+pub(crate) fn mean_and_error(b: &[f64]) -> (f64, f64) {
+    let n = b.len() as f64;
+    let mean = b.iter().sum::<f64>() / n;
+    if b.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = b.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
 /// How a spectrum computation ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LyapunovOutcome<const N: usize> {

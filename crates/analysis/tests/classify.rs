@@ -10,7 +10,7 @@ use analysis::{
     ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Control, Evidence,
     FiniteDifference, Jacobian, OdeSystem, OrbitOptions, StartPolicy, Undecided,
 };
-use common::BlowUp;
+use common::{BlowUp, Lorenz, VanDerPol};
 
 /// `ẍ + 2ζẋ + ω0² x = F cos ωt`: one stable periodic orbit (λ1 = −ζ) for
 /// ζ > 0; for ζ = 0 and ω0/ω irrational a torus (λ1 = 0).
@@ -36,22 +36,6 @@ impl OdeSystem<2> for ForcedLinear {
 impl Jacobian<2> for ForcedLinear {
     fn jacobian(&self, _t: f64, _x: &[f64; 2]) -> [[f64; 2]; 2] {
         [[0.0, 1.0], [-self.omega0 * self.omega0, -2.0 * self.zeta]]
-    }
-}
-
-struct Lorenz;
-impl OdeSystem<3> for Lorenz {
-    fn rhs(&self, _t: f64, x: &[f64; 3]) -> [f64; 3] {
-        let [x, y, z] = *x;
-        [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
-    }
-}
-
-/// Van der Pol, μ = 1: a stable limit cycle.
-struct VanDerPol;
-impl OdeSystem<2> for VanDerPol {
-    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
-        [x[1], (1.0 - x[0] * x[0]) * x[1] - x[0]]
     }
 }
 

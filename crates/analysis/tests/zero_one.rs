@@ -10,6 +10,10 @@
 //! densely (spacing 0.05: the 2000 samples span only 100 time units) gives
 //! a much lower `K`, as GM 2009 warn for oversampled flows.
 
+mod common;
+
+use common::{Lorenz, VanDerPol};
+
 use analysis::{rk4, zero_one_test, OdeSystem, Rk4Options, ZeroOne, ZeroOneOptions};
 
 /// `v` with `n` significant figures, `-0` printed as `0`.
@@ -39,22 +43,6 @@ fn logistic(r: f64) -> Vec<f64> {
         })
         .skip(1000)
         .collect()
-}
-
-struct Lorenz;
-impl OdeSystem<3> for Lorenz {
-    fn rhs(&self, _t: f64, x: &[f64; 3]) -> [f64; 3] {
-        let [x, y, z] = *x;
-        [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
-    }
-}
-
-/// Van der Pol `x'' − μ (1 − x²) x' + x = 0`, μ = 1: a stable limit cycle.
-struct VanDerPol;
-impl OdeSystem<2> for VanDerPol {
-    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
-        [x[1], (1.0 - x[0] * x[0]) * x[1] - x[0]]
-    }
 }
 
 /// Component `i` of `N = 2000` samples of a flow at spacing `spacing`,

@@ -166,7 +166,10 @@ pub fn compute(
             LyapunovOutcome::Completed(s) => Point::Spectrum {
                 exponents: std::array::from_fn(|j| s.exponents[j]),
                 uncertainty: std::array::from_fn(|j| s.uncertainty[j]),
-                lambda1_half: first_half(&s.batch_means, 0),
+                lambda1_half: {
+                    let (l, u, _) = s.first_half(0);
+                    [l, u]
+                },
             },
             LyapunovOutcome::Escaped(e) => Point::Escaped { t: e.t },
             LyapunovOutcome::TangentBreakdown { t } => Point::Breakdown { t },
@@ -182,19 +185,6 @@ pub fn compute(
             values,
         })
         .collect())
-}
-
-/// Mean and standard error of exponent `j` over the first half of the
-/// batches.
-fn first_half(batches: &[Vec<f64>], j: usize) -> [f64; 2] {
-    let b: Vec<f64> = batches[..(batches.len() / 2).max(1)]
-        .iter()
-        .map(|b| b[j])
-        .collect();
-    let n = b.len() as f64;
-    let mean = b.iter().sum::<f64>() / n;
-    let var = b.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    [mean, (var / n).sqrt()]
 }
 
 /// Every panel's CSV with its file name (`fig7a_f.csv` …).

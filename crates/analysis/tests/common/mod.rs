@@ -42,3 +42,21 @@ impl Jacobian<1> for Decay {
         [[-1.0]]
     }
 }
+
+/// Lorenz (σ = 10, ρ = 28, β = 8/3) with only `rhs`: chaotic, λ1 ≈ 0.906.
+pub struct Lorenz;
+impl OdeSystem<3> for Lorenz {
+    fn rhs(&self, _t: f64, x: &[f64; 3]) -> [f64; 3] {
+        let [x, y, z] = *x;
+        [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
+    }
+}
+
+/// Van der Pol `x'' − μ (1 − x²) x' + x = 0`, μ = 1: a stable limit cycle
+/// of period ≈ 6.66.
+pub struct VanDerPol;
+impl OdeSystem<2> for VanDerPol {
+    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
+        [x[1], (1.0 - x[0] * x[0]) * x[1] - x[0]]
+    }
+}

@@ -7,7 +7,9 @@
 use analysis::{label_runs, AttractorClass, ClassifiedOrbit, LabelRun};
 use model::Variant;
 
-use super::criteria::{class_rule, class_runs, decided_runs, onset, periodic_windows, ClassRun};
+use super::criteria::{
+    self, class_rule, class_runs, decided_runs, onset, periodic_windows, ClassRun,
+};
 use super::{verdict_if, Context, Finding, Knobs, Verdict};
 use crate::error::FigureError;
 use crate::fig8_bifurcation::{Panel, PANELS};
@@ -108,14 +110,11 @@ fn per_panel(
         .map(|&v| {
             let p = panel(ctx.bifurcation(v)?, name);
             if p.sweeps.iter().flatten().all(|c| c.orbit.escape.is_some()) {
-                return Ok(Finding::of(
+                let sym = model::field(name).map_or(name, |f| f.symbol);
+                return Ok(criteria::all_escape(
                     v,
-                    Verdict::NotReproduced,
-                    "every value escapes",
-                    format!(
-                        "all {} values of every sweep escape: the bounded motion the claim describes does not exist",
-                        p.values.len()
-                    ),
+                    p.values.len(),
+                    &format!("{sym}, in every sweep kind"),
                 ));
             }
             let (ok, reproduced, reason) = f(p);

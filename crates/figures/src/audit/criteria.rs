@@ -205,6 +205,18 @@ pub fn switch_times(t: &[f64], theta: impl Iterator<Item = f64>, th_e: f64, from
     times
 }
 
+/// The escape rule for a sweep whose every one of `n` values escapes.
+pub fn all_escape(v: Variant, n: usize, what: &str) -> Finding {
+    Finding::of(
+        v,
+        Verdict::NotReproduced,
+        "every value escapes",
+        format!(
+            "all {n} values of {what} escape from the stated initial condition: the bounded motion the claim describes does not exist"
+        ),
+    )
+}
+
 /// The switching criterion on passage times: `(ok, number of switches,
 /// coefficient of variation of the intervals)`.
 pub fn switching(times: &[f64], k: &Knobs) -> (bool, usize, f64) {
@@ -239,27 +251,20 @@ impl ClassRun {
 
 /// The runs of equal class names along a sweep.
 pub fn class_runs(classes: &[AttractorClass]) -> Vec<ClassRun> {
-    let mut runs: Vec<ClassRun> = Vec::new();
-    for (i, c) in classes.iter().enumerate() {
-        match runs.last_mut() {
-            Some(r) if r.class == c.name() => r.last = i,
-            _ => runs.push(ClassRun {
-                class: c.name(),
-                first: i,
-                last: i,
-            }),
-        }
-    }
-    runs
+    runs_of(classes, false)
 }
 
 /// The runs of equal classes among the decided values: undecided values
 /// are skipped over (they neither break a run nor count in it), so a run
 /// spans from its first to its last value of that class.
 pub fn decided_runs(classes: &[AttractorClass]) -> Vec<ClassRun> {
+    runs_of(classes, true)
+}
+
+fn runs_of(classes: &[AttractorClass], skip_undecided: bool) -> Vec<ClassRun> {
     let mut runs: Vec<ClassRun> = Vec::new();
     for (i, c) in classes.iter().enumerate() {
-        if c.is_undecided() {
+        if skip_undecided && c.is_undecided() {
             continue;
         }
         match runs.last_mut() {

@@ -28,21 +28,11 @@ use analysis::kaplan_yorke_with_uncertainty;
 /// Exponent `j` of a spectrum with its σ and window: the whole averaging
 /// window, or (when the knobs halve windows) the first half of its batches.
 fn exponent<const N: usize>(s: &LyapunovSpectrum<N>, j: usize, k: &Knobs) -> (f64, f64, f64) {
-    if !k.halved() {
-        return (s.exponents[j], s.uncertainty[j], s.averaging_time);
+    if k.halved() {
+        s.first_half(j)
+    } else {
+        (s.exponents[j], s.uncertainty[j], s.averaging_time)
     }
-    let b: Vec<f64> = s.batch_means[..(s.batch_means.len() / 2).max(1)]
-        .iter()
-        .map(|b| b[j])
-        .collect();
-    let n = b.len() as f64;
-    let mean = b.iter().sum::<f64>() / n;
-    let var = b.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    (
-        mean,
-        (var / n).sqrt(),
-        s.averaging_time * n / s.batch_means.len() as f64,
-    )
 }
 
 /// Positive by the sign rule.
@@ -434,16 +424,7 @@ fn per_panel(
             let p = sweep_panel(ctx.lyapunov_sweeps(v)?, field);
             let l = lambda1(p, t, k);
             if l.iter().all(Option::is_none) {
-                return Ok(Finding::of(
-                    v,
-                    Verdict::NotReproduced,
-                    "every value escapes",
-                    format!(
-                        "all {} values of {} escape from the stated initial condition: the bounded motion the claim describes does not exist",
-                        l.len(),
-                        p.panel.symbol
-                    ),
-                ));
+                return Ok(criteria::all_escape(v, l.len(), p.panel.symbol));
             }
             let (ok, reproduced, reason) = f(v, p, &l)?;
             let escapes = l.iter().filter(|x| x.is_none()).count();
