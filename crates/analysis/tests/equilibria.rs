@@ -1,6 +1,10 @@
 //! Equilibria, eigenvalues and classification on Lorenz, whose equilibria
 //! and characteristic polynomials are known in closed form.
 
+mod common;
+
+use common::sig;
+
 use analysis::{
     classify, divergence, eigenvalues, find_equilibria, Complex, EquilibriumOptions, Jacobian,
     Kind, OdeSystem, ZERO_TOL,
@@ -38,22 +42,6 @@ const LORENZ: Lorenz = Lorenz {
     rho: 28.0,
     beta: 8.0 / 3.0,
 };
-
-/// `v` with `n` significant figures, `-0` printed as `0`.
-fn sig(v: f64, n: usize) -> String {
-    let s = format!("{:.*e}", n - 1, v);
-    let (m, e) = s.split_once('e').unwrap();
-    let m = if m
-        .trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        m.trim_start_matches('-')
-    } else {
-        m
-    };
-    format!("{m}e{e}")
-}
 
 fn show(z: &Complex) -> String {
     format!(

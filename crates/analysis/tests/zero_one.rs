@@ -12,25 +12,11 @@
 
 mod common;
 
+use common::sig;
+
 use common::{Lorenz, VanDerPol};
 
 use analysis::{rk4, zero_one_test, OdeSystem, Rk4Options, ZeroOne, ZeroOneOptions};
-
-/// `v` with `n` significant figures, `-0` printed as `0`.
-fn sig(v: f64, n: usize) -> String {
-    let s = format!("{:.*e}", n - 1, v);
-    let (m, e) = s.split_once('e').unwrap();
-    let m = if m
-        .trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        m.trim_start_matches('-')
-    } else {
-        m
-    };
-    format!("{m}e{e}")
-}
 
 /// `N = 2000` iterates of the logistic map `x ↦ r x (1 − x)` from 0.3,
 /// after 1000 discarded.

@@ -60,3 +60,19 @@ impl OdeSystem<2> for VanDerPol {
         [x[1], (1.0 - x[0] * x[0]) * x[1] - x[0]]
     }
 }
+
+/// `v` with `n` significant figures, `-0` printed as `0`.
+pub fn sig(v: f64, n: usize) -> String {
+    let s = format!("{:.*e}", n - 1, v);
+    let (m, e) = s.split_once('e').unwrap();
+    let m = if m
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        m.trim_start_matches('-')
+    } else {
+        m
+    };
+    format!("{m}e{e}")
+}
