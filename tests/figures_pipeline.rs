@@ -248,7 +248,11 @@ fn audit_command_writes_both_files_and_names_bad_input() {
     let Report::Audit(a) = r else {
         unreachable!("`audit` reports an audit")
     };
-    assert_eq!(a.files.len(), 2);
+    // AUDIT.md, audit.json, and the evidence of the two variants without
+    // committed figures (four Fig. 7 panels and Fig. 8 each)
+    assert_eq!(a.files.len(), 2 + 2 * 5, "{:?}", a.files);
+    assert!(out.join("evidence/hardening/fig8.csv").is_file());
+    assert!(out.join("evidence/double-well-eq2/fig7a_f.csv").is_file());
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("audit.json")).unwrap()).unwrap();
     assert!(

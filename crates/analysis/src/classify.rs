@@ -1,7 +1,7 @@
 //! The class of an attractor from one run: escaped, periodic (period n),
 //! quasi-periodic, chaotic, or undecided, with the evidence behind it.
 //!
-//! A period label alone ([`OrbitLabel`]) cannot tell chaos from a torus, a
+//! A period label alone ([`OrbitLabel`](crate::OrbitLabel)) cannot tell chaos from a torus, a
 //! slowly contracting periodic orbit or a period longer than the longest
 //! one looked for. [`classified_orbit`] adds two independent indicators
 //! measured on the *same* window as the maxima and the section: the
@@ -25,7 +25,7 @@
 //! ([`Undecided`]); it is never counted as chaos or as order.
 //!
 //! # Method
-//! * The orbit: [`crate::orbit`] (fixed-step RK4 on a grid of whole
+//! * The orbit: [`orbit`](mod@crate::orbit) (fixed-step RK4 on a grid of whole
 //!   forcing periods). The state is stepped by an [`Rk4Stepper`] through
 //!   the transient, then, with one tangent vector, on the same step grid, so
 //!   the maxima, section and period are bit for bit those of [`orbit`]
@@ -59,7 +59,7 @@ use crate::tangent::VectorStepper;
 use crate::zero_one::{zero_one_test, ZeroOneOptions};
 
 /// The rule that turns [`Evidence`] into an [`AttractorClass`] (see the
-/// [module docs](crate::classify) for the table).
+/// [module docs](mod@crate::classify) for the table).
 ///
 /// # Options
 /// * `sigma_factor` — `z`: how many standard errors make an exponent
@@ -449,7 +449,7 @@ impl<const N: usize> ClassifiedOrbit<N> {
 
 /// Integrate `sys` from `(t0, x0)` as [`orbit`](crate::orbit()) does, and
 /// classify the recording window by λ1, the 0-1 test and the period (see
-/// the [module docs](crate::classify)).
+/// the [module docs](mod@crate::classify)).
 ///
 /// # Errors
 /// [`AnalysisError::InvalidOption`] for bad options or a non-finite

@@ -12,9 +12,7 @@
 
 mod common;
 
-use common::sig;
-
-use common::{Lorenz, VanDerPol};
+use common::{sig, Lorenz, VanDerPol};
 
 use analysis::{rk4, zero_one_test, OdeSystem, Rk4Options, ZeroOne, ZeroOneOptions};
 

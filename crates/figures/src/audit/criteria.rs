@@ -16,7 +16,7 @@
 //!   stated initial condition is *not reproduced* by a variant whose
 //!   trajectory escapes — the motion the claim describes does not exist.
 //! * **chaos** ([`class_rule`]): chaotic means the attractor class of
-//!   [`analysis::classify`]: no period, λ1 > max(zσ, c/T) *and* the 0-1
+//!   [`analysis::classify`](mod@analysis::classify): no period, λ1 > max(zσ, c/T) *and* the 0-1
 //!   test K ≥ K\*; its three cut-offs are `sigma_factor`, `resolution` and
 //!   `k_chaos`.
 //! * **sign of an exponent** ([`sign`]): positive above max(zσ, c/T),
