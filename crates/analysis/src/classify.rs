@@ -167,7 +167,8 @@ pub struct Evidence {
     pub lambda1: Option<f64>,
     /// Its batch-means standard error.
     pub sigma: Option<f64>,
-    /// The 0-1 statistic (`None`: too few samples, or escaped).
+    /// The 0-1 statistic (`None`: too few samples, escaped, or not needed:
+    /// a forced run whose section returns is classified by λ1 alone).
     pub k: Option<f64>,
     /// The period of the section (forced) or of the maxima (autonomous).
     pub period: Option<usize>,
@@ -648,7 +649,15 @@ fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
     if !forced {
         samples = orbit.maxima.iter().map(|m| m.value).collect();
     }
-    let k_of = |s: &[f64]| zero_one_test(s, &opts.zero_one).ok().map(|z| z.k);
+    // K decides only between chaotic, quasi-periodic and undecided: a forced
+    // run whose section returns is classified by λ1 alone, so its K is not
+    // computed
+    let needed = !forced || orbit.label.period().is_none();
+    let k_of = |s: &[f64]| {
+        needed
+            .then(|| zero_one_test(s, &opts.zero_one).ok().map(|z| z.k))
+            .flatten()
+    };
     let k = k_of(&samples);
     let k_half = k_of(&samples[..samples.len() / 2]);
     let evidence = Evidence {

@@ -192,10 +192,19 @@ pub fn zero_one_test(series: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOne, A
 /// are scratch.
 fn k_of_c(phi: &[f64], mean: f64, c: f64, p: &mut [f64], q: &mut [f64], d: &mut [f64]) -> f64 {
     let n = phi.len();
-    // p[j − 1] = p_c(j); the angle jc is evaluated directly (no recurrence)
+    // p[j − 1] = p_c(j); (sin jc, cos jc) advanced by a rotation through c
+    // and evaluated afresh every RESYNC steps, so the rounding of the
+    // recurrence never accumulates beyond ~RESYNC ulps
+    const RESYNC: usize = 32;
+    let (sc, cc) = c.sin_cos();
     let (mut ps, mut qs) = (0.0, 0.0);
+    let (mut s, mut co) = (0.0, 1.0);
     for (j, &v) in phi.iter().enumerate() {
-        let (s, co) = ((j + 1) as f64 * c).sin_cos();
+        (s, co) = if j % RESYNC == 0 {
+            ((j + 1) as f64 * c).sin_cos()
+        } else {
+            (s * cc + co * sc, co * cc - s * sc)
+        };
         ps += v * co;
         qs += v * s;
         p[j] = ps;
