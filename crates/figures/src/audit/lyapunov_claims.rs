@@ -586,7 +586,8 @@ pub fn excessive_coupling(
         let high = top_of(&|x| x >= from);
         let step = b.values.get(1).map_or(0.0, |x1| x1 - b.values[0]);
         let at_table = top_of(&|x| (x - kc0).abs() <= step);
-        let ok = neg >= share && high > at_table;
+        // the comparison needs a bounded orbit at Table 1's Kc
+        let ok = neg >= share && at_table.is_finite() && high > at_table;
         Ok((
             ok,
             format!("λ1 < 0 at {:.0} % of Kc ≥ {}", 100.0 * neg, sig(from, 3)),
@@ -692,18 +693,28 @@ pub struct Disagreement {
 }
 
 /// Figure 7's λ1 sign against Figure 8's class (fresh, nearest value) on
-/// the parameters both sweep: `(agree, compared, disagreements)`; values
-/// escaping or undecided in either are not compared.
-pub fn fig7_vs_fig8(
-    ctx: &Context<'_>,
-    v: Variant,
-    k: &Knobs,
-) -> Result<(usize, usize, Vec<Disagreement>), FigureError> {
+/// the parameters both sweep.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Comparison {
+    /// Values where the two agree.
+    pub agree: usize,
+    /// Of those, values positive in Figure 7 and chaotic in Figure 8.
+    pub chaotic: usize,
+    /// Values compared (decided and bounded in both).
+    pub total: usize,
+    /// Where they disagree.
+    pub disagreements: Vec<Disagreement>,
+}
+
+/// Figure 7's λ1 sign against Figure 8's class (fresh, nearest value) on
+/// the parameters both sweep; values escaping or undecided in either are
+/// not compared.
+pub fn fig7_vs_fig8(ctx: &Context<'_>, v: Variant, k: &Knobs) -> Result<Comparison, FigureError> {
     let t = ctx.sweep_settings().1.averaging;
     let sweeps = ctx.lyapunov_sweeps(v)?;
     let orbits = ctx.bifurcation(v)?;
     let rule = class_rule(k);
-    let (mut agree, mut total, mut off) = (0usize, 0usize, Vec::new());
+    let mut cmp = Comparison::default();
     for field in ["f", "k_c"] {
         let s = sweep_panel(sweeps, field);
         let Some(b) = orbits.iter().find(|p| p.name == field) else {
@@ -734,11 +745,12 @@ pub fn fig7_vs_fig8(
                 // λ1 not resolved in Fig. 7: not decided there
                 continue;
             }
-            total += 1;
+            cmp.total += 1;
             if sg == expected {
-                agree += 1;
+                cmp.agree += 1;
+                cmp.chaotic += usize::from(expected == Ordering::Greater);
             } else {
-                off.push(Disagreement {
+                cmp.disagreements.push(Disagreement {
                     parameter: field,
                     value: *x,
                     lambda1: (lv, lu),
@@ -747,7 +759,7 @@ pub fn fig7_vs_fig8(
             }
         }
     }
-    Ok((agree, total, off))
+    Ok(cmp)
 }
 
 /// `fig8.matches_lyapunov`: on the parameters both figures sweep (F, Kc),
@@ -761,7 +773,8 @@ pub fn matches_lyapunov(
     Variant::ALL
         .iter()
         .map(|&v| {
-            let (agree, total, off) = fig7_vs_fig8(ctx, v, k)?;
+            let cmp = fig7_vs_fig8(ctx, v, k)?;
+            let (agree, total, off) = (cmp.agree, cmp.total, &cmp.disagreements);
             if total == 0 {
                 return Ok(Finding::of(
                     v,
@@ -786,11 +799,12 @@ pub fn matches_lyapunov(
                 .collect();
             Ok(Finding::of(
                 v,
-                verdict_if(frac >= needed),
+                verdict_if(frac >= needed && cmp.chaotic > 0),
                 format!("agree at {agree} of {total} values ({:.0} %)", 100.0 * frac),
                 format!(
-                    "needed ≥ {:.0} %; {} disagreements{}{}",
+                    "needed ≥ {:.0} % and chaos somewhere (λ1 positive and chaotic together at {} values); {} disagreements{}{}",
                     100.0 * needed,
+                    cmp.chaotic,
                     off.len(),
                     if listed.is_empty() {
                         String::new()

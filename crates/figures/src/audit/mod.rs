@@ -381,7 +381,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig7c.excessive_coupling",
-        rule: "On Fig. 7c: λ1 negative (the sign rule) at ≥ `min_share` of the values in the top `top_share` of the Kc range, and there the Fig. 8c maxima reach above those at Table 1's Kc.",
+        rule: "On Fig. 7c: λ1 negative (the sign rule) at ≥ `min_share` of the values in the top `top_share` of the Kc range, and there the Fig. 8c maxima reach above those of the bounded orbit at Table 1's Kc.",
         evaluate: lyapunov_claims::excessive_coupling,
     },
     Evaluator {
@@ -426,7 +426,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig8.matches_lyapunov",
-        rule: "On F and Kc, the sign of λ1 in Fig. 7 and the class in Fig. 8 (fresh, nearest value) agree (positive ↔ chaotic, negative ↔ periodic) at ≥ `agree_fraction` of the values where both are decided.",
+        rule: "On F and Kc, the sign of λ1 in Fig. 7 and the class in Fig. 8 (fresh, nearest value) agree (positive ↔ chaotic, negative ↔ periodic, zero ↔ quasi-periodic) at ≥ `agree_fraction` of the values where both are decided, and are chaotic together somewhere.",
         evaluate: lyapunov_claims::matches_lyapunov,
     },
     Evaluator {
