@@ -248,9 +248,15 @@ fn audit_command_writes_both_files_and_names_bad_input() {
     let Report::Audit(a) = r else {
         unreachable!("`audit` reports an audit")
     };
-    // AUDIT.md, audit.json, and the evidence of the two variants without
-    // committed figures (four Fig. 7 panels and Fig. 8 each)
-    assert_eq!(a.files.len(), 2 + 2 * 5, "{:?}", a.files);
+    // AUDIT.md, audit.json, the Fig. 7 / Fig. 8 disagreements, and the
+    // evidence of the two variants without committed figures (four Fig. 7
+    // panels and Fig. 8 each)
+    assert_eq!(a.files.len(), 2 + 1 + 2 * 5, "{:?}", a.files);
+    let off = std::fs::read_to_string(out.join("evidence/fig7_vs_fig8.csv")).unwrap();
+    assert_eq!(
+        off.lines().next(),
+        Some("variant,parameter,value,lambda1,lambda1_sigma,fig8_class")
+    );
     assert!(out.join("evidence/hardening/fig8.csv").is_file());
     assert!(out.join("evidence/double-well-eq2/fig7a_f.csv").is_file());
     let json: serde_json::Value =

@@ -71,6 +71,16 @@ pub fn write_audit(
     let md = audit::to_markdown(&a);
     let json = serde_json::to_string_pretty(&audit::to_json(&a)).expect("json") + "\n";
     let mut evidence_files = Vec::new();
+    let disagreements = audit::disagreements_csv(&ctx).map_err(XtaskError::Audit)?;
+    evidence_files.push(
+        o.path(
+            &o.write(
+                &format!("{}/fig7_vs_fig8.csv", figures::evidence::EVIDENCE_DIR),
+                disagreements.as_bytes(),
+            )
+            .map_err(XtaskError::Audit)?,
+        ),
+    );
     for v in Variant::ALL {
         if !with_figures.contains(&v) {
             for f in

@@ -31,6 +31,38 @@ use model::Variant;
 
 pub use context::Context;
 pub use criteria::Knobs;
+pub use lyapunov_claims::{fig7_vs_fig8, Comparison, Disagreement};
+
+/// Every value where Figure 7 and Figure 8 disagree, for every variant
+/// (nominal cut-offs), as CSV: `variant, parameter, value, lambda1,
+/// lambda1_sigma, fig8_class` — the full list behind
+/// `fig8.matches_lyapunov`.
+///
+/// # Errors
+/// As [`fig7_vs_fig8`].
+pub fn disagreements_csv(ctx: &Context<'_>) -> Result<String, FigureError> {
+    let mut csv = crate::csv::Csv::new(&[
+        "variant",
+        "parameter",
+        "value",
+        "lambda1",
+        "lambda1_sigma",
+        "fig8_class",
+    ]);
+    for v in Variant::ALL {
+        for d in fig7_vs_fig8(ctx, v, &Knobs::nominal())?.disagreements {
+            csv.row_cells(&[
+                v.name().to_string(),
+                d.parameter.to_string(),
+                d.value.to_string(),
+                format!("{:.4e}", d.lambda1.0),
+                format!("{:.4e}", d.lambda1.1),
+                d.class.name().to_string(),
+            ]);
+        }
+    }
+    Ok(csv.into_string())
+}
 pub use render::{to_json, to_markdown};
 
 use crate::error::FigureError;
