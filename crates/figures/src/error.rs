@@ -41,6 +41,20 @@ pub enum FigureError {
         /// Why it failed.
         message: String,
     },
+    /// The inputs would make a run exceed a budget (steps or points kept):
+    /// refused before any work ([`crate::budget::check`]).
+    Budget {
+        /// The parameter responsible, as in a parameter file (`omega`).
+        parameter: String,
+        /// Its value, as text.
+        value: String,
+        /// Where it comes from (the parameter file, or `Table 1`).
+        source: String,
+        /// What it would cost, e.g. `the Figure 8 transient would need 6.3e11 steps`.
+        estimate: String,
+        /// The budget, e.g. `at most 1e9 steps per run`.
+        budget: String,
+    },
     /// The run was cancelled (Ctrl-C); nothing partial was written.
     Cancelled,
 }
@@ -65,6 +79,16 @@ impl std::fmt::Display for FigureError {
                 evaluators_without_claim.join(", ")
             ),
             FigureError::Audit { what, message } => write!(f, "audit: {what}: {message}"),
+            FigureError::Budget {
+                parameter,
+                value,
+                source,
+                estimate,
+                budget,
+            } => write!(
+                f,
+                "{parameter} = {value} in {source}: {estimate} ({budget})"
+            ),
             FigureError::Cancelled => write!(f, "cancelled"),
         }
     }

@@ -21,6 +21,7 @@
 
 pub mod artifact;
 pub mod audit;
+pub mod budget;
 pub mod csv;
 mod error;
 pub mod evidence;
