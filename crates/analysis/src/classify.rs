@@ -334,6 +334,10 @@ impl Lambda1 {
 /// * `samples_per_period` — samples of that component per section period
 ///   (forced systems). Default `4`.
 /// * `rule` — the class rule. Default [`ClassRule::default`].
+/// * `keep_section` — keep the section points in the result's
+///   [`Orbit::section`] (one per period: a sweep over many values at a
+///   high forcing frequency can hold gigabytes of them); `false` drops them
+///   once the label and return distance are known. Default `true`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClassifyOptions {
     /// The orbit run.
@@ -354,6 +358,8 @@ pub struct ClassifyOptions {
     pub samples_per_period: u64,
     /// The class rule.
     pub rule: ClassRule,
+    /// Keep the section points.
+    pub keep_section: bool,
 }
 
 impl Default for ClassifyOptions {
@@ -368,6 +374,7 @@ impl Default for ClassifyOptions {
             zero_one_component: 0,
             samples_per_period: 4,
             rule: ClassRule::default(),
+            keep_section: true,
         }
     }
 }
@@ -660,6 +667,10 @@ fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
     };
     let k = k_of(&samples);
     let k_half = k_of(&samples[..samples.len() / 2]);
+    let mut orbit = orbit;
+    if !opts.keep_section {
+        orbit.section = Vec::new();
+    }
     let evidence = Evidence {
         window,
         escape_time: None,

@@ -1,17 +1,55 @@
 //! The validity domain of a run, checked before any work: the integration
-//! steps and the points kept that the inputs imply for every artifact, each
-//! against a stated budget, so that a parameter file whose run would take
-//! hours or fill the memory is refused with the estimate and the parameter
-//! responsible, instead of running.
+//! steps that the inputs imply, against stated budgets, so that a
+//! parameter file whose run would take hours or fill the memory is refused
+//! with the estimate and the parameter responsible, instead of running.
+//!
+//! # What depends on the inputs
+//! Every artifact integrates with a fixed step over fixed windows, except
+//! the orbit runs of Figure 8 and of the audit (which judges Figure 8 for
+//! every variant): there the step is `T/⌈T/h⌉` for the forcing period
+//! `T = 2π/|ω|` and both windows are rounded up to whole periods, so the
+//! forcing frequency ω sets the work of every value of the F, Kc and cs
+//! panels. Two rules, both stated in the refusal:
+//! * **a window holds a period**: `T` must not exceed Figure 8's recording
+//!   window (100 s quick, 300 s publication), else the section has one
+//!   point and the window is stretched to whole periods (ω = 10⁻⁶ asked
+//!   for 6·10¹¹ steps);
+//! * **work per value**: an orbit run may take at most [`MAX_RUN_FACTOR`]
+//!   times the steps it takes at Table 1's ω at the same resolution (a large
+//!   ω shrinks the step to `T` and keeps one section point per period:
+//!   ω = 10⁶ asked for 5·10⁷ points per run).
+//!
+//! The other artifacts' work does not depend on the inputs; nothing else
+//! is checked here (a run that escapes ends early, and cancellation is
+//! polled between values).
 
-use model::Inputs;
+use model::{FuelSlosh, Inputs, Variant};
 
 use crate::error::FigureError;
 use crate::job::Quality;
+use crate::settings;
+use crate::text::num;
+
+/// An orbit run may cost at most this many times its cost at Table 1's ω.
+pub const MAX_RUN_FACTOR: f64 = 4.0;
+
+/// The steps of one fresh orbit run of Figure 8 at forcing frequency
+/// `omega` (transient + recording window, both rounded up to whole
+/// periods), or why there is no such run.
+fn run_steps(inputs: &Inputs, omega: f64, s: &settings::fig8::Settings) -> Result<f64, String> {
+    let mut p = inputs.params;
+    p.omega = omega;
+    let sys = FuelSlosh::new(&p, Variant::Printed);
+    let opts = settings::fig8::classify(s).orbit;
+    analysis::orbit_grid(&sys, &opts)
+        .map(|g| (g.transient_steps + g.record_steps) as f64)
+        .map_err(|e| e.to_string())
+}
 
 /// Check that a run of the artifacts `ids` (registry ids and `audit`) with
-/// `inputs` at `quality` stays within the budgets; `source` names the
-/// parameter file in messages (e.g. `p.json`, or `Table 1`).
+/// `inputs` at `quality` stays within the budgets (see the module docs);
+/// `source` names the parameter file in messages (e.g. `p.json`, or
+/// `Table 1`).
 ///
 /// # Errors
 /// [`FigureError::Budget`] naming the parameter, its value, the file, the
@@ -22,6 +60,101 @@ pub fn check(
     ids: &[&str],
     source: &str,
 ) -> Result<(), FigureError> {
-    let _ = (inputs, quality, ids, source);
+    if !ids.iter().any(|id| *id == "fig8" || *id == "audit") {
+        return Ok(());
+    }
+    let s = settings::fig8::settings(quality);
+    let omega = inputs.params.omega;
+    let refuse = |estimate: String, budget: String| FigureError::Budget {
+        parameter: "omega".into(),
+        value: num(omega, 6),
+        source: source.into(),
+        estimate,
+        budget,
+    };
+    let period = std::f64::consts::TAU / omega.abs();
+    if !(period <= s.record) {
+        return Err(refuse(
+            format!(
+                "the forcing period 2π/|ω| = {} s is longer than Figure 8's recording window of {} s",
+                num(period, 3),
+                num(s.record, 3)
+            ),
+            "a window must hold at least one forcing period".into(),
+        ));
+    }
+    let steps = run_steps(inputs, omega, &s).map_err(|e| {
+        refuse(
+            format!("a Figure 8 value has no valid step grid ({e})"),
+            "at most 2^53 steps".into(),
+        )
+    })?;
+    let reference = run_steps(&Inputs::PAPER, model::Params::default().omega, &s)
+        .expect("Table 1 has a valid grid");
+    if steps > MAX_RUN_FACTOR * reference {
+        return Err(refuse(
+            format!(
+                "a Figure 8 value would need {} RK4 steps, {}× its {} at Table 1's ω",
+                num(steps, 3),
+                num(steps / reference, 3),
+                num(reference, 3)
+            ),
+            format!("at most {}×", num(MAX_RUN_FACTOR, 3)),
+        ));
+    }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_omega(omega: f64) -> Inputs {
+        let mut q = Inputs::PAPER;
+        q.params.omega = omega;
+        q
+    }
+
+    #[test]
+    fn table_1_and_moderate_frequencies_pass() {
+        for q in [Quality::Quick, Quality::Publication] {
+            for w in [1.1, 0.5, 2.0, 20.0, -1.1, 500.0] {
+                check(&with_omega(w), q, &["fig8"], "p.json").unwrap();
+            }
+        }
+        // nothing but Figure 8 and the audit depends on ω
+        check(
+            &with_omega(1e-6),
+            Quality::Quick,
+            &["fig7", "tables"],
+            "p.json",
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn extreme_frequencies_are_refused_naming_omega_and_the_file() {
+        let cases = [
+            (1e-6, "longer than Figure 8's recording window"),
+            (1e-15, "longer than Figure 8's recording window"),
+            (0.0, "longer than Figure 8's recording window"),
+            (0.001, "longer than Figure 8's recording window"),
+            (1e6, "RK4 steps"),
+            (1e10, "RK4 steps"),
+            (1e43, "no valid step grid"),
+            (f64::MAX, "no valid step grid"),
+        ];
+        for (w, fragment) in cases {
+            let e = check(&with_omega(w), Quality::Quick, &["audit"], "p.json").unwrap_err();
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with("omega = ") && msg.contains("in p.json"),
+                "{msg}"
+            );
+            assert!(msg.contains(fragment), "{w}: {msg}");
+        }
+        // a period between the quick and the publication window
+        assert!(check(&with_omega(0.05), Quality::Quick, &["fig8"], "x").is_err());
+        check(&with_omega(0.05), Quality::Publication, &["fig8"], "x").unwrap();
+    }
 }

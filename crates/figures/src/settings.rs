@@ -155,6 +155,9 @@ pub mod fig8 {
             align: ALIGN,
             samples_per_period: SAMPLES_PER_PERIOD,
             rule: super::class_rule(),
+            // nothing downstream reads the section points, and a sweep at a
+            // high forcing frequency would hold one per period of every value
+            keep_section: false,
             ..Default::default()
         }
     }
