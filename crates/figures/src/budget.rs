@@ -73,7 +73,8 @@ pub fn check(
         budget,
     };
     let period = std::f64::consts::TAU / omega.abs();
-    if !(period <= s.record) {
+    // NaN or infinite periods fail too (ω = 0 has no period)
+    if period.is_nan() || period > s.record {
         return Err(refuse(
             format!(
                 "the forcing period 2π/|ω| = {} s is longer than Figure 8's recording window of {} s",
