@@ -249,19 +249,57 @@ pub enum ParamsError {
         /// The value.
         value: f64,
     },
+    /// The text starts with a UTF-8 byte-order mark, which JSON forbids
+    /// (RFC 8259 §8.1) and which editors hide.
+    ByteOrderMark,
+    /// The text is empty or only whitespace.
+    Empty,
+    /// The object sets the same field twice (JSON parsers disagree on
+    /// which one wins; serde_json would silently keep the last).
+    DuplicateField {
+        /// The key.
+        field: &'static str,
+        /// The first value, as written.
+        first: String,
+        /// The repeated value, as written.
+        second: String,
+    },
+    /// A number written as `-0` (any spelling of negative zero): a sign
+    /// that means nothing in the model and usually a typo.
+    NegativeZero {
+        /// The key.
+        field: &'static str,
+        /// The value, as written.
+        text: String,
+    },
+    /// A nonzero number too small for an `f64`: it would be read as 0 or
+    /// as a subnormal number (below 2.2e-308 in magnitude), losing what
+    /// was written.
+    Underflow {
+        /// The key.
+        field: &'static str,
+        /// The value, as written.
+        text: String,
+    },
 }
 
 impl ParamsError {
     /// The field the error is about, if it is about one.
     pub fn field(&self) -> Option<&str> {
         match self {
-            ParamsError::Syntax { .. } | ParamsError::NotAnObject { .. } => None,
+            ParamsError::Syntax { .. }
+            | ParamsError::NotAnObject { .. }
+            | ParamsError::ByteOrderMark
+            | ParamsError::Empty => None,
             ParamsError::UnknownField { field } | ParamsError::NotANumber { field, .. } => {
                 Some(field)
             }
             ParamsError::NonFinite { field, .. }
             | ParamsError::NegativeDamping { field, .. }
-            | ParamsError::NonPositiveFrequency { field, .. } => Some(field),
+            | ParamsError::NonPositiveFrequency { field, .. }
+            | ParamsError::DuplicateField { field, .. }
+            | ParamsError::NegativeZero { field, .. }
+            | ParamsError::Underflow { field, .. } => Some(field),
         }
     }
 }
@@ -291,22 +329,216 @@ impl std::fmt::Display for ParamsError {
                 )
             }
             ParamsError::NotANumber { field, found } => {
+                let found = abbreviate(found);
                 write!(f, "field `{field}`: expected a number, found {found}")
             }
             ParamsError::NonFinite { field, value } => {
-                write!(f, "field `{field}`: value {value} is not finite")
+                write!(f, "field `{field}`: value {value:?} is not finite")
             }
             ParamsError::NegativeDamping { field, value } => {
-                write!(f, "field `{field}`: damping must be >= 0, got {value}")
+                write!(f, "field `{field}`: damping must be >= 0, got {value:?}")
             }
             ParamsError::NonPositiveFrequency { field, value } => {
-                write!(f, "field `{field}`: frequency must be > 0, got {value}")
+                write!(f, "field `{field}`: frequency must be > 0, got {value:?}")
             }
+            ParamsError::ByteOrderMark => write!(
+                f,
+                "the text starts with a byte-order mark (U+FEFF), which JSON does not allow; \
+                 remove the UTF-8 byte-order mark (save the file as UTF-8 without BOM)"
+            ),
+            ParamsError::Empty => write!(
+                f,
+                "the parameter file is empty; expected a JSON object such as {{\"beta\": 0.8}} \
+                 (or {{}} for Table 1)"
+            ),
+            ParamsError::DuplicateField {
+                field,
+                first,
+                second,
+            } => {
+                let (first, second) = (abbreviate(first), abbreviate(second));
+                write!(
+                    f,
+                    "field `{field}` is set more than once (first {first}, then {second}); \
+                     set each field at most once"
+                )
+            }
+            ParamsError::NegativeZero { field, text } => write!(
+                f,
+                "field `{field}`: value {text} is negative zero; write 0 without a sign"
+            ),
+            ParamsError::Underflow { field, text } => write!(
+                f,
+                "field `{field}`: value {text} underflows: it is nonzero but too small for a \
+                 64-bit float (it would be read as 0 or a subnormal number, below 2.2e-308 \
+                 in magnitude); write 0 or a larger value"
+            ),
         }
     }
 }
 
 impl std::error::Error for ParamsError {}
+
+/// At most 80 characters of a value as written, for messages.
+fn abbreviate(text: &str) -> std::borrow::Cow<'_, str> {
+    const MAX: usize = 80;
+    match text.char_indices().nth(MAX) {
+        None => text.into(),
+        Some((cut, _)) => format!("{}… ({} bytes in all)", &text[..cut], text.len()).into(),
+    }
+}
+
+/// JSON whitespace (RFC 8259 §2).
+fn is_json_ws(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | b'\r')
+}
+
+/// One `"key": value` member of the top-level object, as written.
+struct RawMember<'a> {
+    /// The key, unescaped (`None` if it is not a valid JSON string).
+    key: Option<String>,
+    /// The value's text, exactly as written (no surrounding whitespace).
+    raw: &'a str,
+}
+
+/// A lenient scan of the members of the top-level object of `text`, in
+/// order and keeping duplicates (which `serde_json::Map` does not). It
+/// never checks more than structure: on valid JSON it returns every
+/// member and `true`; on invalid JSON the members before the first
+/// problem it sees and `false` (used to say which field a syntax error
+/// is in).
+fn scan_members(text: &str) -> (Vec<RawMember<'_>>, bool) {
+    let b = text.as_bytes();
+    let mut members = Vec::new();
+    let mut i = 0;
+    let ws = |i: &mut usize| {
+        while *i < b.len() && is_json_ws(b[*i]) {
+            *i += 1;
+        }
+    };
+    // the end (exclusive) of the string starting at the quote at `i`
+    let string_end = |mut i: usize| -> Option<usize> {
+        i += 1;
+        while i < b.len() {
+            match b[i] {
+                b'\\' => i += 2,
+                b'"' => return Some(i + 1),
+                _ => i += 1,
+            }
+        }
+        None
+    };
+    ws(&mut i);
+    if b.get(i) != Some(&b'{') {
+        return (members, false);
+    }
+    i += 1;
+    loop {
+        ws(&mut i);
+        match b.get(i) {
+            Some(b'}') => return (members, true),
+            Some(b'"') => {}
+            _ => return (members, false),
+        }
+        let Some(key_end) = string_end(i) else {
+            return (members, false);
+        };
+        let key = serde_json::from_str::<String>(&text[i..key_end]).ok();
+        i = key_end;
+        ws(&mut i);
+        if b.get(i) != Some(&b':') {
+            return (members, false);
+        }
+        i += 1;
+        ws(&mut i);
+        let start = i;
+        match b.get(i) {
+            None => return (members, false),
+            Some(b'"') => match string_end(i) {
+                Some(e) => i = e,
+                None => return (members, false),
+            },
+            Some(b'{' | b'[') => {
+                let mut depth = 0usize;
+                while i < b.len() {
+                    match b[i] {
+                        b'"' => match string_end(i) {
+                            Some(e) => {
+                                i = e;
+                                continue;
+                            }
+                            None => return (members, false),
+                        },
+                        b'{' | b'[' => depth += 1,
+                        b'}' | b']' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                i += 1;
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                    i += 1;
+                }
+                if depth != 0 {
+                    return (members, false);
+                }
+            }
+            Some(_) => {
+                while i < b.len() && !is_json_ws(b[i]) && !matches!(b[i], b',' | b'}' | b']') {
+                    i += 1;
+                }
+            }
+        }
+        members.push(RawMember {
+            key,
+            raw: &text[start..i],
+        });
+        ws(&mut i);
+        match b.get(i) {
+            Some(b',') => i += 1,
+            Some(b'}') => return (members, true),
+            _ => return (members, false),
+        }
+    }
+}
+
+/// Whether the mantissa of a JSON number as written has a nonzero digit.
+fn mantissa_is_nonzero(raw: &str) -> bool {
+    raw.bytes()
+        .take_while(|c| !matches!(c, b'e' | b'E'))
+        .any(|c| matches!(c, b'1'..=b'9'))
+}
+
+/// A syntax error, with the field it is in when a scan can tell.
+fn syntax_error(text: &str, e: &serde_json::Error) -> ParamsError {
+    let mut message = e.to_string();
+    let (members, _) = scan_members(text);
+    // the first member whose value does not parse alone is where it is
+    if let Some(m) = members
+        .iter()
+        .find(|m| serde_json::from_str::<serde_json::Value>(m.raw).is_err())
+    {
+        let key = m.key.as_deref().unwrap_or("?");
+        let raw = abbreviate(m.raw);
+        let why = match m.raw.trim_start_matches(['-', '+']).to_ascii_lowercase() {
+            t if t == "nan" || t.starts_with("inf") => {
+                "JSON has no NaN or infinity; write a finite number"
+            }
+            _ if m.raw.parse::<f64>().is_ok_and(f64::is_infinite) => {
+                "the number is beyond the largest finite 64-bit float (about 1.8e308)"
+            }
+            _ => "not a JSON value",
+        };
+        message = format!("{message} (in field `{key}`, value {raw}: {why})");
+    }
+    ParamsError::Syntax {
+        line: e.line(),
+        column: e.column(),
+        message,
+    }
+}
 
 fn json_kind(v: &serde_json::Value) -> &'static str {
     match v {
@@ -396,29 +628,79 @@ impl Inputs {
     /// `Inputs::PAPER.override_json(r#"{"beta": 0.8}"#)` is Table 1 with
     /// β = 0.8.
     ///
+    /// The text must be strict JSON: no byte-order mark, not empty, one
+    /// object, each key at most once, and every number exactly an `f64`
+    /// that means what was written (no `-0`, nothing that underflows to 0
+    /// or to a subnormal, nothing beyond the finite range).
+    ///
     /// # Errors
-    /// [`ParamsError`]: malformed JSON (line and column), not an object, an
-    /// unknown key, a value that is not a number, or a value rejected by
-    /// [`validate`](Inputs::validate).
+    /// [`ParamsError`]: malformed JSON (line and column, and the field when
+    /// the problem is in a value), a byte-order mark, an empty text, not an
+    /// object, an unknown or repeated key, a value that is not a number, is
+    /// negative zero or underflows, or a value rejected by
+    /// [`validate`](Inputs::validate). Each names the field and the value
+    /// as written.
     pub fn override_json(&self, text: &str) -> Result<Inputs, ParamsError> {
+        if text
+            .trim_start_matches(|c: char| c.is_ascii() && is_json_ws(c as u8))
+            .starts_with('\u{feff}')
+        {
+            return Err(ParamsError::ByteOrderMark);
+        }
+        if text.bytes().all(is_json_ws) {
+            return Err(ParamsError::Empty);
+        }
         let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| ParamsError::Syntax {
-                line: e.line(),
-                column: e.column(),
-                message: e.to_string(),
-            })?;
-        let serde_json::Value::Object(map) = value else {
+            serde_json::from_str(text).map_err(|e| syntax_error(text, &e))?;
+        if !value.is_object() {
             return Err(ParamsError::NotAnObject {
                 found: json_kind(&value),
             });
-        };
+        }
+        // serde_json's map keeps the last of duplicate keys and has lost
+        // how numbers were written: read the members again from the text.
+        let (members, complete) = scan_members(text);
+        if !complete {
+            return Err(ParamsError::Syntax {
+                line: 1,
+                column: 1,
+                message: "the object could not be read member by member (a bug: please report \
+                          it with the file)"
+                    .into(),
+            });
+        }
         let mut p = *self;
-        for (key, v) in &map {
-            let fld = field(key).ok_or_else(|| ParamsError::UnknownField { field: key.clone() })?;
+        let mut seen: Vec<(&'static str, &str)> = Vec::new();
+        for m in &members {
+            let key = m.key.clone().unwrap_or_default();
+            let fld = field(&key).ok_or(ParamsError::UnknownField { field: key })?;
+            let field = fld.name;
+            if let Some((_, first)) = seen.iter().find(|(n, _)| *n == field) {
+                return Err(ParamsError::DuplicateField {
+                    field,
+                    first: (*first).to_string(),
+                    second: m.raw.to_string(),
+                });
+            }
+            seen.push((field, m.raw));
+            let v: serde_json::Value =
+                serde_json::from_str(m.raw).map_err(|e| syntax_error(text, &e))?;
             let x = v.as_f64().ok_or_else(|| ParamsError::NotANumber {
-                field: key.clone(),
-                found: v.to_string(),
+                field: field.to_string(),
+                found: m.raw.to_string(),
             })?;
+            if mantissa_is_nonzero(m.raw) && (x == 0.0 || x.is_subnormal()) {
+                return Err(ParamsError::Underflow {
+                    field,
+                    text: m.raw.to_string(),
+                });
+            }
+            if x == 0.0 && x.is_sign_negative() {
+                return Err(ParamsError::NegativeZero {
+                    field,
+                    text: m.raw.to_string(),
+                });
+            }
             (fld.set)(&mut p, x);
         }
         p.validate()?;

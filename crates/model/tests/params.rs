@@ -171,3 +171,62 @@ fn set_by_name_validates() {
         Err(ParamsError::UnknownField { .. })
     ));
 }
+
+#[test]
+fn duplicate_keys_are_rejected_not_last_wins() {
+    let e = err(r#"{"beta": 0.8, "zeta": 0.1, "beta": 0.9}"#);
+    assert_eq!(
+        e,
+        ParamsError::DuplicateField {
+            field: "beta",
+            first: "0.8".into(),
+            second: "0.9".into()
+        }
+    );
+    assert!(e.to_string().contains("`beta`") && e.to_string().contains("0.9"));
+    // the same key spelled with an escape is the same key
+    assert_eq!(err(r#"{"\u0062eta": 1, "beta": 2}"#).field(), Some("beta"));
+}
+
+#[test]
+fn numbers_must_mean_what_is_written() {
+    for (text, field) in [
+        (r#"{"beta": 1e-400}"#, "beta"),
+        (r#"{"zeta": 1e-310}"#, "zeta"),
+        (r#"{"k_c": -4.9e-324}"#, "k_c"),
+    ] {
+        let e = err(text);
+        assert!(
+            matches!(&e, ParamsError::Underflow { field: f, .. } if *f == field),
+            "{text}: {e:?}"
+        );
+        assert!(e.to_string().contains("underflows"), "{e}");
+    }
+    for v in ["-0", "-0.0", "-0e3", "-0.000E-2"] {
+        let e = err(&format!(r#"{{"theta0": {v}}}"#));
+        assert_eq!(
+            e,
+            ParamsError::NegativeZero {
+                field: "theta0",
+                text: v.into()
+            }
+        );
+        assert!(e.to_string().contains(v));
+    }
+    // a written zero, and the smallest normal number, are fine
+    assert!(Inputs::from_json(r#"{"q0": 0, "psi0": 0.0e-999, "beta": 2.3e-308}"#).is_ok());
+    // out-of-range and NaN-like values name the field in the syntax error
+    let e = err(r#"{"alpha": 1e999}"#).to_string();
+    assert!(e.contains("`alpha`") && e.contains("1e999"), "{e}");
+    let e = err(r#"{"f": NaN}"#).to_string();
+    assert!(e.contains("`f`") && e.contains("NaN"), "{e}");
+}
+
+#[test]
+fn a_byte_order_mark_or_an_empty_file_is_named() {
+    let e = err("\u{feff}{\"beta\": 0.8}");
+    assert_eq!(e, ParamsError::ByteOrderMark);
+    assert!(e.to_string().contains("remove the UTF-8 byte-order mark"));
+    assert_eq!(err(""), ParamsError::Empty);
+    assert_eq!(err(" \n\t"), ParamsError::Empty);
+}
