@@ -92,6 +92,14 @@ pub enum LedgerError {
         /// What is missing.
         missing: &'static str,
     },
+    /// A tolerance (on a claim of any kind) that is negative (`-0`
+    /// included) or not finite.
+    BadTolerance {
+        /// The claim.
+        id: String,
+        /// The tolerance, as written when it was beyond the `f64` range.
+        value: String,
+    },
     /// A lookup for an id that is not in the ledger.
     Missing(String),
     /// A claim whose reported value has another shape than its user needs.
@@ -115,6 +123,10 @@ impl std::fmt::Display for LedgerError {
             LedgerError::IncompleteValue { id, missing } => {
                 write!(f, "claim `{id}` is a value claim without {missing}")
             }
+            LedgerError::BadTolerance { id, value } => write!(
+                f,
+                "claim `{id}`: `tolerance` {value} must be a finite number >= 0"
+            ),
             LedgerError::Missing(id) => write!(f, "no claim with id `{id}`"),
             LedgerError::WrongShape { id, expected } => {
                 write!(f, "claim `{id}`: expected {expected}")
@@ -131,15 +143,25 @@ impl Ledger {
     /// # Errors
     /// [`LedgerError`] naming the position, field, kind or claim id.
     pub fn parse(text: &str) -> Result<Ledger, LedgerError> {
-        let ledger: Ledger = serde_json::from_str(text).map_err(|e| LedgerError::Syntax {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
+        let ledger: Ledger = serde_json::from_str(text).map_err(|e| {
+            overflowing_tolerance(text, &e).unwrap_or_else(|| LedgerError::Syntax {
+                line: e.line(),
+                column: e.column(),
+                message: e.to_string(),
+            })
         })?;
         let mut seen = std::collections::BTreeSet::new();
         for c in &ledger.claims {
             if !seen.insert(c.id.as_str()) {
                 return Err(LedgerError::DuplicateId(c.id.clone()));
+            }
+            if let Some(t) = c.tolerance {
+                if !t.is_finite() || t.is_sign_negative() {
+                    return Err(LedgerError::BadTolerance {
+                        id: c.id.clone(),
+                        value: format!("{t:?}"),
+                    });
+                }
             }
             if c.kind == ClaimKind::Value {
                 if c.reported.is_none() {
@@ -247,6 +269,43 @@ impl Ledger {
     }
 }
 
+/// A JSON number beyond the `f64` range is a syntax error to serde_json
+/// (so a tolerance of `1e999` never reaches validation): when that is the
+/// error and the number is a claim's `tolerance`, say which claim.
+fn overflowing_tolerance(text: &str, e: &serde_json::Error) -> Option<LedgerError> {
+    if !e.to_string().starts_with("number out of range") {
+        return None;
+    }
+    // serde_json's position is within the number (at its last byte, or
+    // where the exponent overflowed): widen it to the whole token
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(e.line().checked_sub(1)?)
+        .map(str::len)
+        .sum();
+    let bytes = text.as_bytes();
+    let at = (line_start + e.column()).checked_sub(1)?;
+    let is_num = |b: u8| b.is_ascii_digit() || matches!(b, b'-' | b'+' | b'.' | b'e' | b'E');
+    if !is_num(*bytes.get(at)?) {
+        return None;
+    }
+    let start = (0..=at).rev().take_while(|&i| is_num(bytes[i])).last()?;
+    let end = (at..bytes.len()).take_while(|&i| is_num(bytes[i])).last()? + 1;
+    let token = &text[start..end];
+    const MARK: &str = "<number out of range: ledger.rs placeholder>";
+    let patched = format!("{}\"{MARK}\"{}", &text[..start], &text[end..]);
+    let value: serde_json::Value = serde_json::from_str(&patched).ok()?;
+    let claim = value
+        .get("claims")?
+        .as_array()?
+        .iter()
+        .find(|c| c.get("tolerance").and_then(|t| t.as_str()) == Some(MARK))?;
+    Some(LedgerError::BadTolerance {
+        id: claim.get("id")?.as_str()?.to_string(),
+        value: token.to_string(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -290,6 +349,30 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("quotation"), "{e}");
+    }
+
+    #[test]
+    fn a_negative_or_non_finite_tolerance_is_rejected_on_any_kind() {
+        let qualitative = r#"{"paper": "p", "source": "s", "claims": [
+            {"id": "q", "location": "l", "kind": "qualitative", "quote": "q", "tolerance": TOL}
+        ]}"#;
+        for ledger in [ONE.replace("0.1", "TOL"), qualitative.to_string()] {
+            for tol in ["-0.1", "-0", "-1e-300", "1e999", "-1e999"] {
+                let e = Ledger::parse(&ledger.replace("TOL", tol)).unwrap_err();
+                assert!(
+                    matches!(&e, LedgerError::BadTolerance { .. }),
+                    "{tol}: {e:?}"
+                );
+                let id = if ledger.contains("\"q\", \"location\"") {
+                    "`q`"
+                } else {
+                    "`a`"
+                };
+                assert!(e.to_string().contains(id), "{e}");
+            }
+        }
+        // zero is fine where no tolerance is needed
+        Ledger::parse(&qualitative.replace("TOL", "0")).unwrap();
     }
 
     #[test]
