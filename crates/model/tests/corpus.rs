@@ -23,8 +23,8 @@ fn every_malformed_parameter_file_is_rejected_with_its_message() {
             .split_once('\t')
             .unwrap_or_else(|| panic!("expected.txt: no tab in {line:?}"));
         assert!(listed.insert(file.to_string()), "{file} listed twice");
-        let text = std::fs::read_to_string(dir.join(file))
-            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        let text =
+            std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
         match model::Inputs::from_json(&text) {
             Ok(p) => failures.push(format!("{file}: accepted as {p:?}")),
             Err(e) => {
@@ -41,7 +41,10 @@ fn every_malformed_parameter_file_is_rejected_with_its_message() {
         .filter(|n| n.ends_with(".json"))
         .collect();
     let unlisted: Vec<_> = on_disk.difference(&listed).collect();
-    assert!(unlisted.is_empty(), "files not in expected.txt: {unlisted:?}");
+    assert!(
+        unlisted.is_empty(),
+        "files not in expected.txt: {unlisted:?}"
+    );
     assert!(listed.len() >= 30, "only {} files", listed.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -51,7 +51,7 @@ fn value(rng: &mut SplitMix64) -> String {
             ],
         )
         .into(),
-        7 => pick(
+        17 => pick(
             rng,
             &[
                 "null",
@@ -104,7 +104,7 @@ fn file(rng: &mut SplitMix64) -> String {
 #[test]
 fn random_parameter_files_give_valid_inputs_or_a_clear_error() {
     let started = std::time::Instant::now();
-    let mut rng = SplitMix64::new(0x5105_4f11_e5);
+    let mut rng = SplitMix64::new(0x0051_054f_11e5);
     let (mut accepted, mut rejected) = (0, 0);
     for case in 0..CASES {
         let text = file(&mut rng);
