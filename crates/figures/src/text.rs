@@ -5,9 +5,54 @@
 //! round-off noise never reaches the text); [`value_pm`], [`fixed`],
 //! [`decimals_for`] and [`magnitude_bound`] for statistical estimates
 //! (rounded to their uncertainty); [`md_row`] and [`md_table`] for
-//! Markdown tables.
+//! Markdown tables; [`nan_aware_max`], [`missing`] and [`json_num`] for
+//! values that may not be finite (a non-finite value is never printed as
+//! `NaN` or `inf`: it is a missing value with its reason).
 
 use analysis::Complex;
+use serde_json::{json, Value};
+
+/// Why a value is not finite, in words (never the tokens `NaN`/`inf`).
+pub fn non_finite_kind(v: f64) -> &'static str {
+    if v.is_nan() {
+        "undefined (0/0, ∞ − ∞ or the root of a negative number)"
+    } else {
+        "overflow"
+    }
+}
+
+/// A missing value with its reason: `— (not finite: reason)`.
+pub fn missing(reason: &str) -> String {
+    format!("— (not finite: {reason})")
+}
+
+/// The largest of `values` (0 for none), propagating NaN: a maximum over
+/// computed differences that met a NaN is NaN, never the largest of the
+/// others (`fold(0.0, f64::max)` silently drops NaN).
+pub fn nan_aware_max(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0, |m, v| {
+        if m.is_nan() || v.is_nan() {
+            f64::NAN
+        } else {
+            m.max(v)
+        }
+    })
+}
+
+/// `v` as JSON: the number if finite, else `{"missing": "not finite: …"}`
+/// (serde_json would write `null`).
+pub fn json_num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        json!({ "missing": format!("not finite: {}", non_finite_kind(v)) })
+    }
+}
+
+/// A list of numbers as JSON, each through [`json_num`].
+pub fn json_nums(v: &[f64]) -> Value {
+    Value::Array(v.iter().map(|x| json_num(*x)).collect())
+}
 
 /// One row of a Markdown table: `| a | b |` and a newline.
 pub fn md_row<S: AsRef<str>>(cells: &[S]) -> String {
@@ -39,7 +84,7 @@ pub fn sig(v: f64, n: usize) -> String {
         return "0".into();
     }
     if !v.is_finite() {
-        return format!("{v}");
+        return missing(non_finite_kind(v));
     }
     let mag = v.abs().log10().floor() as i32;
     let s = if (-4..6).contains(&mag) {
@@ -68,6 +113,10 @@ pub fn sig(v: f64, n: usize) -> String {
 /// A complex number as `a ± bi` with `n` significant figures per part
 /// (`a` alone when the imaginary part is exactly zero).
 pub fn complex(z: &Complex, n: usize) -> String {
+    if !(z.re.is_finite() && z.im.is_finite()) {
+        let bad = if z.re.is_finite() { z.im } else { z.re };
+        return missing(non_finite_kind(bad));
+    }
     if z.im == 0.0 {
         sig(z.re, n)
     } else {
@@ -83,7 +132,9 @@ pub fn complex(z: &Complex, n: usize) -> String {
 /// `v` to `n` significant figures, or `< floor` when below it (for
 /// residuals at round-off level, whose digits differ across platforms).
 pub fn bounded(v: f64, floor: f64, n: usize) -> String {
-    if v.abs() < floor {
+    if !v.is_finite() {
+        sig(v, n)
+    } else if v.abs() < floor {
         format!("< {}", sig(floor, 1))
     } else {
         sig(v, n)
@@ -97,7 +148,7 @@ pub fn num(v: f64, sig: usize) -> String {
         return "0".into();
     }
     if !v.is_finite() {
-        return format!("{v}");
+        return missing(non_finite_kind(v));
     }
     let mag = v.abs().log10().floor() as i32;
     if !(-4..6).contains(&mag) {
@@ -145,6 +196,9 @@ pub fn decimals_for(uncertainty: f64) -> usize {
 /// `value` rounded to `decimals`, with `-0.000…` written `0.000…` (the sign
 /// of a value that rounds to zero is noise).
 pub fn fixed(value: f64, decimals: usize) -> String {
+    if !value.is_finite() {
+        return missing(non_finite_kind(value));
+    }
     let s = format!("{value:.decimals$}");
     if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
         s[1..].to_string()
@@ -158,6 +212,16 @@ pub fn fixed(value: f64, decimals: usize) -> String {
 /// An uncertainty below half a unit of the last of [`MAX_DECIMALS`]
 /// decimals is written `<1e-6`.
 pub fn value_pm(value: f64, uncertainty: f64) -> String {
+    if !value.is_finite() {
+        return missing(non_finite_kind(value));
+    }
+    if !uncertainty.is_finite() {
+        return format!(
+            "{} ± {}",
+            fixed(value, MAX_DECIMALS),
+            missing(non_finite_kind(uncertainty))
+        );
+    }
     let d = decimals_for(uncertainty);
     let u = fixed(uncertainty, d);
     if u.chars().all(|c| c == '0' || c == '.') {
@@ -170,7 +234,9 @@ pub fn value_pm(value: f64, uncertainty: f64) -> String {
 /// An order-of-magnitude bound `< 1eN` for a small accuracy check, stable
 /// under rounding noise (`0` only if exactly zero).
 pub fn magnitude_bound(x: f64) -> String {
-    if x == 0.0 {
+    if !x.is_finite() {
+        missing(non_finite_kind(x))
+    } else if x == 0.0 {
         "0".into()
     } else {
         format!("< 1e{}", x.abs().log10().ceil() as i32)
@@ -220,5 +286,56 @@ mod tests {
         assert_eq!(decimals_for(0.0), MAX_DECIMALS);
         assert_eq!(magnitude_bound(3.3e-10), "< 1e-9");
         assert_eq!(magnitude_bound(-2e-4), "< 1e-3");
+    }
+
+    /// No formatter ever writes the tokens `NaN` or `inf`.
+    #[test]
+    fn non_finite_values_are_missing_with_a_reason() {
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for s in [
+                sig(v, 6),
+                num(v, 4),
+                tick(v),
+                bounded(v, 1e-12, 3),
+                fixed(v, 3),
+                value_pm(v, 0.1),
+                value_pm(0.5, v),
+                magnitude_bound(v),
+                complex(&Complex::new(-2.0, v), 6),
+                complex(&Complex::new(v, 1.0), 6),
+            ] {
+                assert!(
+                    s.starts_with("— (not finite: ") || s.contains("± — (not finite: "),
+                    "{s}"
+                );
+                assert!(!s.contains("NaN") && !s.contains("inf"), "{s}");
+            }
+        }
+        assert!(sig(f64::NAN, 6).contains("undefined"));
+        assert!(sig(f64::INFINITY, 6).contains("overflow"));
+        // bounded never hides a NaN under "< floor"
+        assert_ne!(bounded(f64::NAN, 1e-12, 6), "< 1e-12");
+    }
+
+    #[test]
+    fn the_maximum_propagates_nan() {
+        assert_eq!(nan_aware_max([]), 0.0);
+        assert_eq!(nan_aware_max([1.0, 3.0, 2.0]), 3.0);
+        assert!(nan_aware_max([1.0, f64::NAN, 2.0]).is_nan());
+        assert!(nan_aware_max([f64::NAN]).is_nan());
+        assert!(nan_aware_max([f64::NAN, f64::INFINITY]).is_nan());
+        assert_eq!(nan_aware_max([1.0, f64::INFINITY]), f64::INFINITY);
+        // the old fold dropped it
+        assert_eq!([1.0, f64::NAN].into_iter().fold(0.0, f64::max), 1.0);
+    }
+
+    #[test]
+    fn json_numbers_are_never_null() {
+        assert_eq!(json_num(1.5), json!(1.5));
+        for v in [f64::NAN, f64::INFINITY] {
+            let j = json_num(v);
+            assert!(j["missing"].as_str().unwrap().starts_with("not finite: "));
+        }
+        assert!(!json_nums(&[1.0, f64::NAN]).to_string().contains("null"));
     }
 }

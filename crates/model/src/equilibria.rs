@@ -112,6 +112,14 @@ pub fn equilibria(params: &Params, variant: Variant) -> Equilibria {
             None
         } else if r == 0.0 {
             Some("−c1/c3 = 0: the nontrivial pair merges with the origin (triple root)".to_string())
+        } else if r.is_nan() {
+            // never write the value: it would print as "NaN"
+            Some(
+                "−c1/c3 is undefined (c1 or c3 overflows): no nontrivial equilibria computed"
+                    .to_string(),
+            )
+        } else if r.is_infinite() {
+            Some("−c1/c3 overflows to −∞ < 0: no nontrivial equilibria".to_string())
         } else {
             Some(format!("−c1/c3 = {r} < 0: no nontrivial equilibria"))
         }

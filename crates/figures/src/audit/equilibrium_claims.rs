@@ -10,7 +10,7 @@ use super::{verdict_if, Context, Finding, Knobs, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::table_equilibria::VariantEquilibria;
-use crate::text::{complex, sig};
+use crate::text::{complex, missing, nan_aware_max, non_finite_kind, sig};
 use analysis::match_distance;
 
 fn ledger_err(e: crate::ledger::LedgerError) -> FigureError {
@@ -33,9 +33,25 @@ fn e_plus(ve: &VariantEquilibria) -> Option<[f64; 4]> {
 }
 
 fn max_entry_diff(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> f64 {
-    (0..4)
-        .flat_map(|i| (0..4).map(move |j| (a[i][j] - b[i][j]).abs()))
-        .fold(0.0, f64::max)
+    nan_aware_max((0..4).flat_map(|i| (0..4).map(move |j| (a[i][j] - b[i][j]).abs())))
+}
+
+/// A `not checkable` finding for `v` if a value the verdict needs is not
+/// finite: `what` names it (e.g. "max |ΔJ|"); `None` if all are finite.
+fn not_finite(v: Variant, what: &str, values: &[f64]) -> Option<Finding> {
+    let bad = values.iter().copied().find(|x| !x.is_finite())?;
+    let why = non_finite_kind(bad);
+    Some(Finding::of(
+        v,
+        Verdict::NotCheckable,
+        format!("{what} {}", missing(why)),
+        format!("{what} is not finite ({why}) at these parameters: nothing to compare"),
+    ))
+}
+
+/// [`not_finite`] for a point: its coordinates.
+fn point_not_finite(v: Variant, what: &str, x: &[f64; 4]) -> Option<Finding> {
+    not_finite(v, what, x)
 }
 
 /// The paper's symbolic Jacobian, as printed (the claim under test).
@@ -93,10 +109,14 @@ pub fn jacobian_formula(
         .iter()
         .map(|&v| {
             let sys = FuelSlosh::new(&p, v);
-            let d = PROBE_STATES
-                .iter()
-                .map(|x| max_entry_diff(&sys.jacobian(0.0, x), &printed_jacobian_formula(&p, x)))
-                .fold(0.0, f64::max);
+            let d = nan_aware_max(
+                PROBE_STATES
+                    .iter()
+                    .map(|x| max_entry_diff(&sys.jacobian(0.0, x), &printed_jacobian_formula(&p, x))),
+            );
+            if let Some(f) = not_finite(v, "max |ΔJ|", &[d]) {
+                return f;
+            }
             let ok = d < jacobian_tol;
             Finding::of(
                 v,
@@ -121,11 +141,7 @@ pub fn fig6_initial_condition(
     let (fig6, tol) = ctx.ledger.vector::<4>(&claim.id).map_err(ledger_err)?;
     let tol = k.cutoff("tolerance", tol);
     let stated = model::InitialState::PAPER.to_array();
-    let d = fig6
-        .iter()
-        .zip(&stated)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let d = nan_aware_max(fig6.iter().zip(&stated).map(|(a, b)| (a - b).abs()));
     let names = ["θ0", "q0", "φ0", "ψ0"];
     let diffs: Vec<String> = (0..4)
         .filter(|&i| (fig6[i] - stated[i]).abs() > tol)
@@ -159,10 +175,14 @@ pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding
                 &unforced(ctx, v),
                 &EquilibriumOptions::in_box([-3.0; 4], [3.0; 4]),
             )?;
-            let worst = found
-                .iter()
-                .map(|e| e.x[1].abs().max(e.x[3].abs()))
-                .fold(0.0, f64::max);
+            let worst = nan_aware_max(
+                found
+                    .iter()
+                    .map(|e| nan_aware_max([e.x[1].abs(), e.x[3].abs()])),
+            );
+            if let Some(f) = not_finite(v, "max |q*|, |ψ*|", &[worst]) {
+                return Ok(f);
+            }
             Ok(Finding::of(
                 v,
                 verdict_if(worst < zero_tol),
@@ -184,7 +204,10 @@ pub fn origin(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, 
         .iter()
         .map(|&v| {
             let f = unforced(ctx, v).rhs(0.0, &[0.0; 4]);
-            let r = f.iter().map(|c| c.abs()).fold(0.0, f64::max);
+            let r = nan_aware_max(f.iter().map(|c| c.abs()));
+            if let Some(f) = not_finite(v, "|f(0)|", &[r]) {
+                return f;
+            }
             Finding::of(
                 v,
                 verdict_if(r == 0.0),
@@ -199,7 +222,7 @@ pub fn origin(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, 
 pub(super) fn eq2_residual(p: &Params, th: f64, ph: f64) -> f64 {
     let a = -p.omega_n * p.omega_n * th + p.alpha * th.powi(3) - p.k_c * ph;
     let b = -p.omega_s * p.omega_s * ph - p.beta * th;
-    a.abs().max(b.abs())
+    nan_aware_max([a.abs(), b.abs()])
 }
 
 /// The solutions of the paper's Eq. (2) as printed: `θ* = 0` or
@@ -233,12 +256,14 @@ pub fn eq2_conditions(
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
-            let worst = ve.rows.iter().map(|r| eq2_residual(&p, r.x[0], r.x[2])).fold(0.0, f64::max);
+            let worst = nan_aware_max(ve.rows.iter().map(|r| eq2_residual(&p, r.x[0], r.x[2])));
             let sys = unforced(ctx, v);
-            let worst_back = sols
-                .iter()
-                .map(|x| sys.rhs(0.0, x).iter().map(|c| c.abs()).fold(0.0, f64::max))
-                .fold(0.0, f64::max);
+            let worst_back = nan_aware_max(
+                sols.iter().map(|x| nan_aware_max(sys.rhs(0.0, x).iter().map(|c| c.abs()))),
+            );
+            if let Some(f) = not_finite(v, "the Eq. (2) residual", &[worst, worst_back]) {
+                return Ok(f);
+            }
             let ok = worst < zero_tol && worst_back < zero_tol;
             let reason = if ok {
                 format!("Eq. (2)'s {} solutions are exactly the variant's equilibria", sols.len())
@@ -275,6 +300,12 @@ pub fn two_symmetric(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Find
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
             let nontrivial: Vec<_> = ve.rows.iter().filter(|r| r.label != "O").collect();
+            if let Some(f) = nontrivial
+                .iter()
+                .find_map(|r| point_not_finite(v, r.label, &r.x))
+            {
+                return Ok(f);
+            }
             let symmetric = nontrivial.len() == 2
                 && nontrivial[0]
                     .x
@@ -307,6 +338,9 @@ pub fn phi_opposite_sign(
             let ve = ctx.equilibria_of(v)?;
             Ok(match e_plus(ve) {
                 None => Finding::of(v, Verdict::NotReproduced, "no E±", "the variant has no nontrivial equilibria"),
+                Some(x) if !x.iter().all(|c| c.is_finite()) => {
+                    point_not_finite(v, "E+", &x).expect("not finite")
+                }
                 Some(x) => {
                     let ok = x[2] != 0.0 && x[2].signum() == -x[0].signum();
                     Finding::of(
@@ -346,11 +380,10 @@ pub fn e_pm(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>,
                     ),
                 ),
                 Some(x) => {
-                    let d = x
-                        .iter()
-                        .zip(&printed)
-                        .map(|(a, b)| (a - b).abs())
-                        .fold(0.0, f64::max);
+                    let d = nan_aware_max(x.iter().zip(&printed).map(|(a, b)| (a - b).abs()));
+                    if let Some(f) = not_finite(v, "max |Δ| from the printed E+", &[d]) {
+                        return Ok(f);
+                    }
                     Finding::of(
                         v,
                         verdict_if(d <= tol),
@@ -389,11 +422,15 @@ pub fn j_e_plus(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Findi
         };
         for &formula in &Variant::ALL {
             let d = max_entry_diff(&FuelSlosh::new(&p, formula).jacobian(0.0, &x), &printed);
-            if best.is_none_or(|b| d < b.0) {
+            if d.is_finite() && best.is_none_or(|b| d < b.0) {
                 best = Some((d, formula, v));
             }
         }
         let d = max_entry_diff(&FuelSlosh::new(&p, v).jacobian(0.0, &x), &printed);
+        if let Some(f) = not_finite(v, "max |ΔJ| at its E+", &[d]) {
+            out.push(f);
+            continue;
+        }
         out.push(Finding::of(
             v,
             verdict_if(d <= tol),
@@ -441,15 +478,28 @@ pub fn eigenvalues_e_plus(
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
             let row = ve.rows.iter().find(|r| r.label == "E+");
-            Ok(match row.and_then(|r| r.eigenvalues.as_ref().ok()) {
+            Ok(match row.map(|r| r.eigenvalues.as_ref()) {
                 None => Finding::of(
                     v,
                     Verdict::NotReproduced,
                     "no E+",
                     "the variant has no nontrivial equilibria",
                 ),
-                Some(ev) => {
+                Some(Err(e)) => Finding::of(
+                    v,
+                    Verdict::NotCheckable,
+                    missing(&e.to_string()),
+                    format!("no eigenvalues at E+: {e}"),
+                ),
+                Some(Ok(ev)) => {
                     let d = match_distance(ev, &reported);
+                    if let Some(f) = not_finite(
+                        v,
+                        "the eigenvalues at E+",
+                        &ev.iter().flat_map(|z| [z.re, z.im, d]).collect::<Vec<_>>(),
+                    ) {
+                        return Ok(f);
+                    }
                     Finding::of(
                         v,
                         verdict_if(d <= tol),
@@ -502,6 +552,18 @@ pub fn stable_foci(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Findi
                     "the variant has no nontrivial equilibria",
                 ));
             }
+            if let Some(r) = pair.iter().find(|r| r.classification.is_none()) {
+                let why = match &r.eigenvalues {
+                    Err(e) => e.to_string(),
+                    Ok(_) => "the eigenvalues overflow".to_string(),
+                };
+                return Ok(Finding::of(
+                    v,
+                    Verdict::NotCheckable,
+                    missing(&why),
+                    format!("{} cannot be classified: {why}", r.label),
+                ));
+            }
             let kinds: Vec<Kind> = pair
                 .iter()
                 .filter_map(|r| r.classification.map(|c| c.kind))
@@ -512,7 +574,13 @@ pub fn stable_foci(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Findi
                 .filter_map(|r| r.eigenvalues.as_ref().ok())
                 .flatten()
                 .map(|z| z.re)
-                .fold(f64::NEG_INFINITY, f64::max);
+                .fold(f64::NEG_INFINITY, |m, x| {
+                    if m.is_nan() || x.is_nan() {
+                        f64::NAN
+                    } else {
+                        m.max(x)
+                    }
+                });
             Ok(Finding::of(
                 v,
                 verdict_if(ok),
@@ -533,6 +601,17 @@ pub fn uncoupled(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding
         .uncoupled
         .iter()
         .map(|r| {
+            if let Some(why) = &r.not_finite {
+                return Finding::of(
+                    r.variant,
+                    Verdict::NotCheckable,
+                    missing(why),
+                    format!("not finite: {why}"),
+                );
+            }
+            if let Some(f) = not_finite(r.variant, "max |Δλ|", &[r.max_abs_diff]) {
+                return f;
+            }
             let ok = r.max_abs_diff < 1e-10;
             Finding::of(
                 r.variant,
@@ -574,8 +653,11 @@ pub fn divergence_closed_form(
                 })
                 .chain(std::iter::once(
                     (divergence(&sys, 0.0, &[0.0; 4]) - closed).abs(),
-                ))
-                .fold(0.0, f64::max);
+                ));
+            let d = nan_aware_max(d);
+            if let Some(f) = not_finite(v, "tr J − (−2ζωn − cs)", &[closed, d]) {
+                return f;
+            }
             Finding::of(
                 v,
                 verdict_if(d < 1e-14),
@@ -601,6 +683,9 @@ pub fn divergence_value(
         .iter()
         .map(|&v| {
             let d = divergence(&FuelSlosh::new(&ctx.params, v), 0.0, &[0.0; 4]);
+            if let Some(f) = not_finite(v, "∇·f", &[d]) {
+                return f;
+            }
             Finding::of(
                 v,
                 verdict_if((d - reported).abs() <= tol),

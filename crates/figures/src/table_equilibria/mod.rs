@@ -16,8 +16,8 @@ mod paper_check;
 mod render;
 
 pub use paper_check::{
-    paper_check, DivergenceRow, EigenCompareRow, JacobianSourceRow, PaperCheck, PrintedPointRow,
-    UncoupledRow,
+    paper_check, uncoupled_formula, DivergenceRow, EigenCompareRow, JacobianSourceRow, PaperCheck,
+    PrintedPointRow, UncoupledRow,
 };
 pub use render::{equilibria_json, equilibria_markdown, paper_check_json, paper_check_markdown};
 
@@ -34,6 +34,7 @@ use serde_json::Value;
 use crate::artifact::Artifact;
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
+use crate::text::nan_aware_max;
 
 /// Significant figures in the rendered tables.
 pub const SIG: usize = 6;
@@ -76,12 +77,9 @@ pub struct VariantEquilibria {
     pub divergence: f64,
 }
 
-/// Largest absolute difference of paired entries.
+/// Largest absolute difference of paired entries (NaN if any is NaN).
 pub(crate) fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    nan_aware_max(a.iter().zip(b).map(|(x, y)| (x - y).abs()))
 }
 
 /// Euclidean distance.
@@ -93,13 +91,24 @@ pub(crate) fn dist(a: &[f64; 4], b: &[f64; 4]) -> f64 {
         .sqrt()
 }
 
-/// Eigenvalues and classification of a matrix.
+/// Eigenvalues and classification of a matrix. A matrix with a non-finite
+/// entry is an error ([`EigenError::NonFinite`]); eigenvalues that overflow
+/// are kept (rendered as missing) but not classified.
 pub(crate) fn spectrum(
     j: &[[f64; 4]; 4],
 ) -> (Result<Vec<Complex>, EigenError>, Option<Classification>) {
     let ev = eigenvalues(j);
-    let c = ev.as_ref().ok().map(|e| classify(e, ZERO_TOL));
+    let c = ev
+        .as_ref()
+        .ok()
+        .filter(|e| all_finite(e))
+        .map(|e| classify(e, ZERO_TOL));
     (ev, c)
+}
+
+/// Every real and imaginary part finite.
+pub(crate) fn all_finite(z: &[Complex]) -> bool {
+    z.iter().all(|z| z.re.is_finite() && z.im.is_finite())
 }
 
 /// Equilibria of every variant at `params` with F = 0.
@@ -113,12 +122,13 @@ pub fn equilibria_table(params: &Params) -> Result<Vec<VariantEquilibria>, Figur
         .map(|&v| {
             let sys = FuelSlosh::new(&p, v);
             let exact = equilibria(&p, v);
-            let reach = exact
-                .points
-                .iter()
-                .flat_map(|e| e.x)
-                .fold(0.0f64, |m, c| m.max(c.abs()));
-            let b = (1.5 * reach).max(3.0);
+            let reach = nan_aware_max(exact.points.iter().flat_map(|e| e.x).map(f64::abs));
+            // a closed-form point that overflowed is reported as such in its
+            // row; Newton then searches the default box
+            let b = match (1.5 * reach).max(3.0) {
+                b if b.is_finite() => b,
+                _ => 3.0,
+            };
             let found = find_equilibria(&sys, &EquilibriumOptions::in_box([-b; 4], [b; 4]))?;
             let rows = exact
                 .points

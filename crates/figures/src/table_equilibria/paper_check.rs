@@ -6,9 +6,10 @@ use analysis::Jacobian;
 use analysis::{divergence, eigenvalues, Classification, Complex, OdeSystem};
 use model::{equilibria, EquilibriumName, FuelSlosh, Params, Variant};
 
-use super::{dist, max_abs_diff, spectrum};
+use super::{all_finite, dist, max_abs_diff, spectrum};
 use crate::error::FigureError;
 use crate::ledger::{Ledger, LedgerError};
+use crate::text::nan_aware_max;
 use analysis::match_distance;
 
 /// A printed point evaluated under one variant.
@@ -57,12 +58,17 @@ pub struct EigenCompareRow {
 pub struct UncoupledRow {
     /// The variant.
     pub variant: Variant,
-    /// The paper's formulas evaluated.
+    /// The paper's formulas evaluated (a part may be NaN: see
+    /// `not_finite`).
     pub formula: Vec<Complex>,
-    /// Eigenvalues of the variant's Jacobian at the origin, Kc = β = 0.
+    /// Eigenvalues of the variant's Jacobian at the origin, Kc = β = 0
+    /// (empty if they could not be computed: see `not_finite`).
     pub computed: Vec<Complex>,
-    /// [`match_distance`].
+    /// [`match_distance`]; NaN when `not_finite` is set.
     pub max_abs_diff: f64,
+    /// Why the comparison cannot be made, if it cannot: the formula or the
+    /// computed eigenvalues are not finite.
+    pub not_finite: Option<String>,
 }
 
 /// The divergence of one variant against the paper's value.
@@ -106,6 +112,34 @@ pub struct PaperCheck {
     pub divergence: Vec<DivergenceRow>,
     /// Tolerance of the reported divergence.
     pub divergence_tolerance: f64,
+}
+
+/// The paper's uncoupled formulas λ1,2 = −ζωn ± iωn√(1−ζ²),
+/// λ3,4 = −cs/2 ± i√(ωs² − cs²/4) evaluated as printed, sorted; and why
+/// they are not finite, if a part is not (the square root of a negative
+/// number for an overdamped mode, or an overflow).
+pub fn uncoupled_formula(q: &Params) -> (Vec<Complex>, Option<String>) {
+    let (z, wn, cs, ws) = (q.zeta, q.omega_n, q.c_s, q.omega_s);
+    let (r1, r2) = (1.0 - z * z, ws * ws - cs * cs / 4.0);
+    let a = wn * r1.sqrt();
+    let b = r2.sqrt();
+    let mut formula = vec![
+        Complex::new(-z * wn, a),
+        Complex::new(-z * wn, -a),
+        Complex::new(-cs / 2.0, b),
+        Complex::new(-cs / 2.0, -b),
+    ];
+    formula.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    let problem = if all_finite(&formula) {
+        None
+    } else if r1 < 0.0 {
+        Some("the uncoupled formula takes sqrt of a negative number (1 − ζ² < 0: the pitch mode is overdamped)".to_string())
+    } else if r2 < 0.0 {
+        Some("the uncoupled formula takes sqrt of a negative number (ωs² − cs²/4 < 0: the slosh mode is overdamped)".to_string())
+    } else {
+        Some("the uncoupled formula overflows".to_string())
+    };
+    (formula, problem)
 }
 
 fn ledger_err(e: LedgerError) -> FigureError {
@@ -200,30 +234,38 @@ pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, Figur
 
     let uncoupled = Variant::ALL
         .iter()
-        .filter_map(|&v| {
+        .map(|&v| {
             let q = Params {
                 k_c: 0.0,
                 beta: 0.0,
                 ..p
             };
-            let (z, wn, cs, ws) = (q.zeta, q.omega_n, q.c_s, q.omega_s);
-            let a = wn * (1.0 - z * z).sqrt();
-            let b = (ws * ws - cs * cs / 4.0).sqrt();
-            let mut formula = vec![
-                Complex::new(-z * wn, a),
-                Complex::new(-z * wn, -a),
-                Complex::new(-cs / 2.0, b),
-                Complex::new(-cs / 2.0, -b),
-            ];
-            formula.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
-            let computed = eigenvalues(&FuelSlosh::new(&q, v).jacobian(0.0, &[0.0; 4])).ok()?;
-            let d = match_distance(&formula, &computed);
-            Some(UncoupledRow {
+            let (formula, formula_problem) = uncoupled_formula(&q);
+            let (computed, computed_problem) =
+                match eigenvalues(&FuelSlosh::new(&q, v).jacobian(0.0, &[0.0; 4])) {
+                    Ok(ev) if all_finite(&ev) => (ev, None),
+                    Ok(_) => (
+                        Vec::new(),
+                        Some("the eigenvalues at the origin overflow".to_string()),
+                    ),
+                    Err(e) => (
+                        Vec::new(),
+                        Some(format!("no eigenvalues at the origin: {e}")),
+                    ),
+                };
+            let not_finite = formula_problem.or(computed_problem);
+            let d = if not_finite.is_some() {
+                f64::NAN
+            } else {
+                match_distance(&formula, &computed)
+            };
+            UncoupledRow {
                 variant: v,
                 formula,
                 computed,
                 max_abs_diff: d,
-            })
+                not_finite,
+            }
         })
         .collect();
 
@@ -238,13 +280,14 @@ pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, Figur
         .map(|&v| {
             let sys = FuelSlosh::new(&p, v);
             let t0 = divergence(&sys, 0.0, &[0.0; 4]);
-            let spread = equilibria(&p, v)
+            let eqs = equilibria(&p, v);
+            let spread = eqs
                 .points
                 .iter()
                 .map(|e| e.x)
                 .chain(states)
-                .map(|x| (divergence(&sys, 0.0, &x) - t0).abs())
-                .fold(0.0, f64::max);
+                .map(|x| (divergence(&sys, 0.0, &x) - t0).abs());
+            let spread = nan_aware_max(spread);
             DivergenceRow {
                 variant: v,
                 trace: t0,

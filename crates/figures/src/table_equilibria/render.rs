@@ -5,9 +5,9 @@ use analysis::{Classification, Complex, ZERO_TOL};
 use model::{Inputs, Params};
 use serde_json::{json, Value};
 
-use super::{PaperCheck, VariantEquilibria, RESIDUAL_FLOOR, SIG};
+use super::{all_finite, PaperCheck, VariantEquilibria, RESIDUAL_FLOOR, SIG};
 use crate::plot::params_caption;
-use crate::text::{bounded, complex, md_table, sig};
+use crate::text::{bounded, complex, json_num, json_nums, md_table, missing, sig};
 
 fn vec4(x: &[f64; 4]) -> String {
     format!(
@@ -83,9 +83,21 @@ pub fn equilibria_markdown(params: &Params, table: &[VariantEquilibria]) -> Stri
             };
             let mut cells = vec![r.label.to_string()];
             cells.extend(r.x.iter().map(|v| sig(*v, SIG)));
+            let point_ok = r.x.iter().all(|v| v.is_finite());
+            let newton = if !point_ok {
+                missing("the closed-form point overflows")
+            } else if r.newton_distance == f64::INFINITY {
+                "— (the finder found no equilibrium)".to_string()
+            } else {
+                bounded(r.newton_distance, 1e-10, 3)
+            };
             cells.extend([
-                bounded(r.residual, RESIDUAL_FLOOR, 3),
-                bounded(r.newton_distance, 1e-10, 3),
+                if point_ok {
+                    bounded(r.residual, RESIDUAL_FLOOR, 3)
+                } else {
+                    missing("the closed-form point overflows")
+                },
+                newton,
                 ev,
                 kind,
                 index,
@@ -177,11 +189,20 @@ pub fn paper_check_markdown(params: &Params, c: &PaperCheck) -> String {
     s += "origin with Kc = β = 0.\n\n";
     let header = "variant | formulas | computed | max \\|Δλ\\|";
     s += &md_table(header, &c.uncoupled, |r| {
+        let (formula, computed) = (eig_list(&r.formula), eig_list(&r.computed));
+        let diff = match &r.not_finite {
+            Some(why) => missing(why),
+            None => bounded(r.max_abs_diff, RESIDUAL_FLOOR, SIG),
+        };
+        let or_missing = |text: String, ok: bool| match (&r.not_finite, ok) {
+            (Some(why), false) => missing(why),
+            _ => text,
+        };
         vec![
             code(r.variant.name()),
-            eig_list(&r.formula),
-            eig_list(&r.computed),
-            bounded(r.max_abs_diff, RESIDUAL_FLOOR, SIG),
+            or_missing(formula, all_finite(&r.formula)),
+            or_missing(computed, !r.computed.is_empty()),
+            diff,
         ]
     });
 
@@ -206,7 +227,19 @@ pub fn paper_check_markdown(params: &Params, c: &PaperCheck) -> String {
 }
 
 fn cjson(z: &[Complex]) -> Value {
-    Value::Array(z.iter().map(|z| json!([z.re, z.im])).collect())
+    Value::Array(
+        z.iter()
+            .map(|z| json!([json_num(z.re), json_num(z.im)]))
+            .collect(),
+    )
+}
+
+fn vjson(x: &[f64; 4]) -> Value {
+    json_nums(x)
+}
+
+fn mjson(m: &[[f64; 4]; 4]) -> Value {
+    Value::Array(m.iter().map(|r| json_nums(r)).collect())
 }
 
 fn class_json(c: &Option<Classification>) -> Value {
@@ -222,18 +255,22 @@ pub fn equilibria_json(inputs: &Inputs, table: &[VariantEquilibria]) -> Value {
         "parameters": inputs.unforced(),
         "variants": table.iter().map(|ve| json!({
             "variant": ve.variant.name(),
-            "cubic": {"c1": ve.cubic.0, "c3": ve.cubic.1},
+            "cubic": {"c1": json_num(ve.cubic.0), "c3": json_num(ve.cubic.1)},
             "note": ve.note,
-            "divergence": ve.divergence,
+            "divergence": json_num(ve.divergence),
             "equilibria": ve.rows.iter().map(|r| json!({
                 "label": r.label,
-                "x": r.x,
-                "residual": r.residual,
-                "newton_distance": r.newton_distance,
+                "x": vjson(&r.x),
+                "residual": json_num(r.residual),
+                "newton_distance": if r.newton_distance == f64::INFINITY && r.x.iter().all(|v| v.is_finite()) {
+                    json!({"missing": "the finder found no equilibrium"})
+                } else {
+                    json_num(r.newton_distance)
+                },
                 "eigenvalues": match &r.eigenvalues { Ok(e) => cjson(e), Err(e) => json!({"error": e.to_string()}) },
                 "classification": class_json(&r.classification),
             })).collect::<Vec<_>>(),
-            "unmatched_newton": ve.unmatched_newton,
+            "unmatched_newton": ve.unmatched_newton.iter().map(vjson).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })
 }
@@ -243,24 +280,35 @@ pub fn paper_check_json(inputs: &Inputs, c: &PaperCheck) -> Value {
     json!({
         "parameters": inputs.unforced(),
         "E_pm": {"tolerance": c.points_tolerance, "rows": c.points.iter().map(|r| json!({
-            "variant": r.variant.name(), "point": r.label, "x": r.x, "residual": r.residual,
-            "nearest_equilibrium": r.nearest.0, "distance": r.nearest.1,
+            "variant": r.variant.name(), "point": r.label, "x": vjson(&r.x), "residual": json_num(r.residual),
+            "nearest_equilibrium": r.nearest.0, "distance": json_num(r.nearest.1),
         })).collect::<Vec<_>>()},
-        "J_E_plus": {"printed": c.printed_j, "tolerance": c.j_tolerance, "sources": c.j_sources.iter().map(|r| json!({
-            "formula": r.formula.name(), "at": r.at, "x": r.x, "max_abs_diff": r.max_abs_diff,
+        "J_E_plus": {"printed": mjson(&c.printed_j), "tolerance": c.j_tolerance, "sources": c.j_sources.iter().map(|r| json!({
+            "formula": r.formula.name(), "at": r.at, "x": vjson(&r.x), "max_abs_diff": json_num(r.max_abs_diff),
         })).collect::<Vec<_>>()},
         "eigenvalues_E_plus": {"reported": cjson(&c.reported_eigenvalues), "tolerance": c.eigen_tolerance,
             "computed": c.eigen_compare.iter().map(|r| json!({
                 "source": r.source, "eigenvalues": cjson(&r.eigenvalues),
-                "classification": class_json(&Some(r.classification)), "max_abs_diff": r.max_abs_diff,
+                "classification": class_json(&Some(r.classification)), "max_abs_diff": json_num(r.max_abs_diff),
             })).collect::<Vec<_>>()},
-        "uncoupled": c.uncoupled.iter().map(|r| json!({
-            "variant": r.variant.name(), "formula": cjson(&r.formula), "computed": cjson(&r.computed),
-            "max_abs_diff": r.max_abs_diff,
-        })).collect::<Vec<_>>(),
+        "uncoupled": c.uncoupled.iter().map(|r| match &r.not_finite {
+            None => json!({
+                "variant": r.variant.name(), "formula": cjson(&r.formula), "computed": cjson(&r.computed),
+                "max_abs_diff": json_num(r.max_abs_diff),
+            }),
+            Some(why) => {
+                let m = json!({"missing": format!("not finite: {why}")});
+                json!({
+                    "variant": r.variant.name(),
+                    "formula": if all_finite(&r.formula) { cjson(&r.formula) } else { m.clone() },
+                    "computed": if r.computed.is_empty() { m.clone() } else { cjson(&r.computed) },
+                    "max_abs_diff": m,
+                })
+            }
+        }).collect::<Vec<_>>(),
         "divergence": {"tolerance": c.divergence_tolerance, "rows": c.divergence.iter().map(|r| json!({
-            "variant": r.variant.name(), "trace": r.trace, "trace_spread": r.trace_spread,
-            "closed_form": r.closed_form, "reported": r.reported,
+            "variant": r.variant.name(), "trace": json_num(r.trace), "trace_spread": json_num(r.trace_spread),
+            "closed_form": json_num(r.closed_form), "reported": r.reported,
         })).collect::<Vec<_>>()},
     })
 }
