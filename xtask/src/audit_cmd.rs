@@ -10,7 +10,9 @@ use figures::{EvidenceStore, Output, Progress, Quality};
 use model::{Inputs, Variant};
 
 use crate::error::XtaskError;
-use crate::figures_cmd::{load_ledger, load_params, thread_pool};
+use crate::figures_cmd::{
+    check_budget, check_ledger_coverage, load_ledger_from, load_params, thread_pool, AUDIT_ID,
+};
 use crate::paths;
 
 /// Options of `cargo xtask audit`.
@@ -111,22 +113,30 @@ pub fn write_audit(
 /// Run `audit`.
 ///
 /// # Errors
-/// Input errors (parameter file, ledger, threads) before anything is
-/// computed; then evaluation and file errors.
+/// Input errors before anything is computed, in this order: the output
+/// directory, the ledger (and its coverage), the parameter file, threads,
+/// the cost budget; then another run holding the directory; then
+/// evaluation and file errors.
 pub fn run(args: &AuditArgs) -> Result<AuditReport, XtaskError> {
-    let params = load_params(args.params.as_deref())?;
-    let ledger = load_ledger()?;
-    let pool = thread_pool(args.threads)?;
     let out = args
         .out
         .as_deref()
         .map(paths::from_cli)
         .unwrap_or_else(paths::paper_dir);
+    crate::lock::check_writable(&out)?;
+    let ledger_path = paths::claims();
+    let ledger = load_ledger_from(&ledger_path)?;
+    check_ledger_coverage(&ledger_path, &ledger)?;
+    let params = load_params(args.params.as_deref())?;
+    let pool = thread_pool(args.threads)?;
     let quality = if args.quick {
         Quality::Quick
     } else {
         Quality::Publication
     };
+    check_budget(&params, quality, &[AUDIT_ID], args.params.as_deref())?;
+    let _lock = crate::lock::OutLock::acquire(&out)?;
+    Output::new(&out).remove_stale_temporaries();
     let progress = Progress::stderr();
     let evidence = EvidenceStore::new();
     let committed = crate::figures_cmd::default_variants();

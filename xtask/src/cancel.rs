@@ -1,40 +1,69 @@
-//! Ctrl-C handling without a dependency: the first SIGINT sets a flag that
-//! long computations poll (they then stop and return `Cancelled`, having
-//! written nothing partial, since every write is atomic); a second SIGINT
-//! exits at once.
+//! Ctrl-C and SIGTERM handling without a dependency: the first SIGINT or
+//! SIGTERM (what `timeout` and CI send) sets a flag that long computations
+//! poll (they then stop and return `Cancelled`, having written nothing
+//! partial, since every write is atomic) and records the signal; a second
+//! one exits at once. The process then exits with 128 + the signal number
+//! (130 after SIGINT, 143 after SIGTERM), whatever the run returned.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
 static CANCELLED: AtomicBool = AtomicBool::new(false);
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
+
+/// SIGINT's number.
+pub const SIGINT: i32 = 2;
+/// SIGTERM's number.
+pub const SIGTERM: i32 = 15;
 
 /// The process-wide cancellation flag.
 pub fn flag() -> &'static AtomicBool {
     &CANCELLED
 }
 
+/// The first signal that cancelled the run, if any.
+pub fn signal() -> Option<i32> {
+    match SIGNAL.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(s),
+    }
+}
+
+/// Record `signum` as received (what the handler does): sets the flag and,
+/// for the first signal, remembers it. Returns whether the flag was already
+/// set.
+pub fn note_signal(signum: i32) -> bool {
+    let _ = SIGNAL.compare_exchange(0, signum, Ordering::SeqCst, Ordering::SeqCst);
+    CANCELLED.swap(true, Ordering::SeqCst)
+}
+
+/// The exit code a cancelled process must end with: 128 + the signal
+/// (130 after SIGINT, 143 after SIGTERM); `None` if no signal arrived.
+pub fn exit_code() -> Option<i32> {
+    signal().map(|s| 128 + s)
+}
+
 #[cfg(unix)]
 mod imp {
     use super::*;
-
-    const SIGINT: i32 = 2;
 
     extern "C" {
         fn signal(signum: i32, handler: extern "C" fn(i32)) -> usize;
         fn _exit(status: i32) -> !;
     }
 
-    extern "C" fn on_sigint(_: i32) {
-        // only async-signal-safe work here: an atomic swap, or _exit
-        if CANCELLED.swap(true, Ordering::SeqCst) {
-            unsafe { _exit(130) }
+    extern "C" fn on_signal(signum: i32) {
+        // only async-signal-safe work here: atomic operations, or _exit
+        if note_signal(signum) {
+            unsafe { _exit(128 + signum) }
         }
     }
 
     pub fn install() {
-        // SAFETY: `signal` is the C library's; the handler only performs an
-        // atomic operation or `_exit`, both async-signal-safe.
+        // SAFETY: `signal` is the C library's; the handler only performs
+        // atomic operations or `_exit`, all async-signal-safe.
         unsafe {
-            signal(SIGINT, on_sigint);
+            signal(SIGINT, on_signal);
+            signal(SIGTERM, on_signal);
         }
     }
 }
@@ -44,9 +73,9 @@ mod imp {
     pub fn install() {}
 }
 
-/// Install the SIGINT handler (Unix; a no-op elsewhere, where Ctrl-C simply
-/// terminates — still without partial files, only stray temporaries that
-/// the next run removes).
+/// Install the SIGINT and SIGTERM handler (Unix; a no-op elsewhere, where
+/// Ctrl-C simply terminates — still without partial files, only stray
+/// temporaries that the next run removes).
 pub fn install_handler() {
     imp::install();
 }

@@ -450,10 +450,11 @@ pub fn validate(args: &FiguresArgs) -> Result<(), XtaskError> {
 /// As [`figures_cmd::plan`].
 pub fn plan(args: &FiguresArgs, scratch: &Path) -> Result<figures_cmd::Plan, XtaskError> {
     validate(args)?;
-    let mut plan = figures_cmd::plan(&FiguresArgs::publication(args.threads))?;
-    plan.out_dir = scratch.join("figures");
-    plan.audit_dir = scratch.join("paper");
-    Ok(plan)
+    figures_cmd::plan_in(
+        &FiguresArgs::publication(args.threads),
+        scratch.join("figures"),
+        scratch.join("paper"),
+    )
 }
 
 /// Run `figures --check`: validate, plan, regenerate into

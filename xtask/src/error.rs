@@ -57,6 +57,33 @@ pub enum XtaskError {
     Manifest(figures::FigureError),
     /// The audit failed.
     Audit(figures::FigureError),
+    /// The claims ledger does not cover the audit's evaluators (or the
+    /// reverse): found before any work.
+    LedgerCoverage {
+        /// The file.
+        path: PathBuf,
+        /// The coverage error.
+        error: figures::FigureError,
+    },
+    /// The output directory cannot be used (a file, under a file, not
+    /// writable).
+    OutDir {
+        /// The directory.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// Another run holds the output directory.
+    Locked {
+        /// The directory.
+        dir: PathBuf,
+        /// The pid in the lock file, if readable.
+        pid: Option<u32>,
+        /// The lock file.
+        lock: PathBuf,
+    },
+    /// The inputs exceed a cost budget ([`figures::budget::check`]).
+    Budget(figures::FigureError),
     /// `--check` was combined with options that change the run (named).
     CheckConflict(String),
     /// The scratch directory of `--check` could not be prepared or read.
@@ -104,7 +131,26 @@ impl std::fmt::Display for XtaskError {
             XtaskError::Threads(msg) => write!(f, "--threads: {msg}"),
             XtaskError::Figure { id, variant, error } => write!(f, "{id} ({variant}): {error}"),
             XtaskError::Manifest(e) => write!(f, "manifest: {e}"),
+            // the figures crate's audit errors already say `audit:`
+            XtaskError::Audit(e @ figures::FigureError::Audit { .. }) => write!(f, "{e}"),
             XtaskError::Audit(e) => write!(f, "audit: {e}"),
+            XtaskError::LedgerCoverage { path, error } => {
+                write!(f, "claims ledger {}: {error}", path.display())
+            }
+            XtaskError::OutDir { path, message } => {
+                write!(f, "--out {}: {message}", path.display())
+            }
+            XtaskError::Locked { dir, pid, lock } => {
+                let by = pid.map_or("another run".to_string(), |p| format!("pid {p}"));
+                write!(
+                    f,
+                    "output directory {} is in use by {by} (lock file {}); wait for that \
+                     run to end, or remove the lock file if no such run exists",
+                    dir.display(),
+                    lock.display()
+                )
+            }
+            XtaskError::Budget(e) => write!(f, "{e}"),
             XtaskError::CheckConflict(opts) => write!(
                 f,
                 "--check regenerates exactly what a plain `cargo xtask figures` writes; \
@@ -144,5 +190,21 @@ impl XtaskError {
             XtaskError::CheckConflict(_) => 2,
             _ => 1,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_audit_error_says_audit_once() {
+        let e = XtaskError::Audit(figures::FigureError::Audit {
+            what: "equilibrium table".into(),
+            message: "no root".into(),
+        });
+        assert_eq!(e.to_string(), "audit: equilibrium table: no root");
+        let e = XtaskError::Audit(figures::FigureError::Cancelled);
+        assert_eq!(e.to_string(), "audit: cancelled");
     }
 }

@@ -101,19 +101,75 @@ pub fn load_params(path: Option<&std::path::Path>) -> Result<Inputs, XtaskError>
 /// The `--only` id of the audit, which `figures` runs after the registry.
 pub const AUDIT_ID: &str = "audit";
 
+/// The largest `--threads` accepted: four workers per available core
+/// (more only adds contention; 100000 would spin for minutes starting).
+pub fn max_threads() -> usize {
+    4 * std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+}
+
 /// A rayon pool of `threads` workers (all cores if `None`).
 ///
 /// # Errors
-/// [`XtaskError::Threads`] for 0 or a pool that cannot start.
+/// [`XtaskError::Threads`] for 0, more than [`max_threads`], or a pool that
+/// cannot start.
 pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, XtaskError> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
-        if n == 0 {
-            return Err(XtaskError::Threads("must be at least 1".into()));
-        }
+        check_threads(n)?;
         pool = pool.num_threads(n);
     }
     pool.build().map_err(|e| XtaskError::Threads(e.to_string()))
+}
+
+/// Check a `--threads` value against `1..=`[`max_threads`].
+///
+/// # Errors
+/// [`XtaskError::Threads`] naming the value and the bound.
+pub fn check_threads(n: usize) -> Result<(), XtaskError> {
+    let max = max_threads();
+    if n == 0 {
+        return Err(XtaskError::Threads("must be at least 1".into()));
+    }
+    if n > max {
+        return Err(XtaskError::Threads(format!(
+            "{n} is more than {max} (at most 4 per available core)"
+        )));
+    }
+    Ok(())
+}
+
+/// `--variant` names, trimmed, without repeats (first occurrence kept).
+///
+/// # Errors
+/// [`XtaskError::UnknownVariant`].
+pub fn parse_variants(names: &[String]) -> Result<Vec<Variant>, XtaskError> {
+    let mut variants = Vec::new();
+    for name in names {
+        let v = Variant::from_name(name.trim()).map_err(XtaskError::UnknownVariant)?;
+        if !variants.contains(&v) {
+            variants.push(v);
+        }
+    }
+    Ok(variants)
+}
+
+/// How the parameter source is named in budget messages: the file as given,
+/// or `Table 1`.
+pub fn params_source(params: Option<&Path>) -> String {
+    params.map_or_else(|| "Table 1".to_string(), |p| p.display().to_string())
+}
+
+/// Run [`figures::budget::check`] for `ids`.
+///
+/// # Errors
+/// [`XtaskError::Budget`] with the budget's message.
+pub fn check_budget(
+    inputs: &Inputs,
+    quality: Quality,
+    ids: &[&str],
+    params: Option<&Path>,
+) -> Result<(), XtaskError> {
+    figures::budget::check(inputs, quality, ids, &params_source(params)).map_err(XtaskError::Budget)
 }
 
 /// `to` relative to the directory `from` (with `..` where needed).
@@ -134,12 +190,43 @@ fn relative(from: &Path, to: &Path) -> String {
 /// # Errors
 /// [`XtaskError::LedgerFile`] or [`XtaskError::Ledger`], naming the file.
 pub fn load_ledger() -> Result<figures::ledger::Ledger, XtaskError> {
-    let path = paths::claims();
+    load_ledger_from(&paths::claims())
+}
+
+/// [`load_ledger`] from `path`.
+///
+/// # Errors
+/// As [`load_ledger`].
+pub fn load_ledger_from(path: &Path) -> Result<figures::ledger::Ledger, XtaskError> {
+    let path = path.to_path_buf();
     let text = std::fs::read_to_string(&path).map_err(|source| XtaskError::LedgerFile {
         path: path.clone(),
         source,
     })?;
     figures::ledger::Ledger::parse(&text).map_err(|error| XtaskError::Ledger { path, error })
+}
+
+/// Check that the audit can evaluate `ledger` (read from `path`): every
+/// claim has an evaluator and every evaluator a claim.
+///
+/// # Errors
+/// [`XtaskError::LedgerCoverage`], naming the file and the ids.
+pub fn check_ledger_coverage(
+    path: &Path,
+    ledger: &figures::ledger::Ledger,
+) -> Result<(), XtaskError> {
+    let cov = figures::audit::coverage(ledger);
+    if cov.is_complete() {
+        Ok(())
+    } else {
+        Err(XtaskError::LedgerCoverage {
+            path: path.to_path_buf(),
+            error: figures::FigureError::Coverage {
+                claims_without_evaluator: cov.claims_without_evaluator,
+                evaluators_without_claim: cov.evaluators_without_claim,
+            },
+        })
+    }
 }
 
 /// A validated run of `figures`: everything is known, nothing computed.
@@ -168,23 +255,9 @@ pub struct Plan {
 /// nothing and touching no output.
 ///
 /// # Errors
-/// Parameter file, ledger, `--only`, `--variant` and `--threads` errors.
+/// Output directory, ledger, parameter file, `--only`, `--variant`,
+/// `--threads` and budget errors, in that order.
 pub fn plan(args: &FiguresArgs) -> Result<Plan, XtaskError> {
-    let params = load_params(args.params.as_deref())?;
-    let ledger = load_ledger()?;
-    let variants: Vec<Variant> = args
-        .variants
-        .iter()
-        .map(|v| Variant::from_name(v.trim()))
-        .collect::<Result<_, _>>()
-        .map_err(XtaskError::UnknownVariant)?;
-    for id in &args.only {
-        if figures::figure(id).is_none() && id != AUDIT_ID {
-            return Err(XtaskError::UnknownFigure { id: id.clone() });
-        }
-    }
-    let pool = thread_pool(args.threads)?;
-
     let out_dir = args
         .out
         .as_deref()
@@ -197,25 +270,69 @@ pub fn plan(args: &FiguresArgs) -> Result<Plan, XtaskError> {
     } else {
         paths::paper_dir()
     };
+    plan_in(args, out_dir, audit_dir)
+}
+
+/// [`plan`] with the output directories decided by the caller.
+///
+/// Checks, in order and before anything is computed: the output
+/// directories can be written, the ledger is valid (and covers the audit
+/// if it runs), the parameter file is valid, the ids, variants and threads,
+/// and the cost budget. The first error found is the one returned.
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_in(
+    args: &FiguresArgs,
+    out_dir: PathBuf,
+    audit_dir: PathBuf,
+) -> Result<Plan, XtaskError> {
+    let only: Vec<&str> = args.only.iter().map(|o| o.trim()).collect();
+    let selected = |id: &str| only.is_empty() || only.contains(&id);
+    let audit = selected(AUDIT_ID);
+
+    crate::lock::check_writable(&out_dir)?;
+    if audit && audit_dir != out_dir {
+        crate::lock::check_writable(&audit_dir)?;
+    }
+    let ledger_path = paths::claims();
+    let ledger = load_ledger_from(&ledger_path)?;
+    if audit {
+        check_ledger_coverage(&ledger_path, &ledger)?;
+    }
+    let params = load_params(args.params.as_deref())?;
+    let variants = parse_variants(&args.variants)?;
+    for id in &only {
+        if figures::figure(id).is_none() && *id != AUDIT_ID {
+            return Err(XtaskError::UnknownFigure { id: id.to_string() });
+        }
+    }
+    let pool = thread_pool(args.threads)?;
+
     let quality = if args.quick {
         Quality::Quick
     } else {
         Quality::Publication
     };
-    let selected = |id: &str| args.only.is_empty() || args.only.iter().any(|o| o == id);
     let mut tasks = Vec::new();
+    let mut ids: Vec<&str> = Vec::new();
     for spec in FIGURES.iter().filter(|f| selected(f.id)) {
+        ids.push(spec.id);
         match spec.scope {
             Scope::PerVariant => tasks.extend(variants.iter().map(|v| (spec, Some(*v)))),
             Scope::AllVariants => tasks.push((spec, None)),
         }
     }
+    if audit {
+        ids.push(AUDIT_ID);
+    }
+    check_budget(&params, quality, &ids, args.params.as_deref())?;
     Ok(Plan {
         params,
         ledger,
         variants,
         tasks,
-        audit: selected(AUDIT_ID),
+        audit,
         quality,
         out_dir,
         audit_dir,
@@ -234,11 +351,54 @@ pub fn run(args: &FiguresArgs) -> Result<FiguresReport, XtaskError> {
     execute(&plan(args)?)
 }
 
-/// Carry out a [`Plan`]: run its registry entries, then the audit, and
-/// write `manifest.json` (merged with the entries already in `out_dir`).
+/// Files under `root` (relative, `/`-separated) that a run may have
+/// produced: everything but temporaries, the lock and the manifest.
+fn present_files(root: &Path) -> std::collections::BTreeSet<String> {
+    fn walk(dir: &Path, rel: &str, out: &mut std::collections::BTreeSet<String>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let r = if rel.is_empty() {
+                name.clone()
+            } else {
+                format!("{rel}/{name}")
+            };
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                walk(&e.path(), &r, out);
+            } else if !name.starts_with(figures::TEMP_PREFIX)
+                && name != crate::lock::LOCK_NAME
+                && r != "manifest.json"
+            {
+                out.insert(r);
+            }
+        }
+    }
+    let mut out = std::collections::BTreeSet::new();
+    walk(root, "", &mut out);
+    out
+}
+
+/// After a task failed (or was cancelled) part-way: remove the files it
+/// created under `root` that the manifest does not list, so the manifest
+/// keeps describing exactly the artifacts present.
+fn remove_unlisted(root: &Path, before: &std::collections::BTreeSet<String>, manifest: &Manifest) {
+    for f in present_files(root).difference(before) {
+        if !manifest.artifacts.iter().any(|e| e.files.contains(f)) {
+            let _ = std::fs::remove_file(root.join(f));
+        }
+    }
+}
+
+/// Carry out a [`Plan`]: lock the output directories, run its registry
+/// entries, then the audit, updating `manifest.json` (merged with the
+/// entries already in `out_dir`) atomically after each artifact, so that
+/// after an interruption it lists exactly the artifacts present.
 ///
 /// # Errors
-/// The first figure that fails, naming it; the audit; the manifest.
+/// Another run holding an output directory; the first figure that fails,
+/// naming it; the audit; the manifest.
 pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
     let Plan {
         params,
@@ -252,8 +412,18 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
         pool,
     } = plan;
     let (params, quality) = (*params, *quality);
+    // held until this function returns, on every path
+    let _lock = crate::lock::OutLock::acquire(out_dir)?;
+    let _audit_lock = if *audit && audit_dir != out_dir {
+        Some(crate::lock::OutLock::acquire(audit_dir)?)
+    } else {
+        None
+    };
     let out = Output::new(out_dir);
     out.remove_stale_temporaries();
+    if *audit && audit_dir != out_dir {
+        Output::new(audit_dir).remove_stale_temporaries();
+    }
     let revision = git_revision(&paths::workspace_root());
     let progress = Progress::stderr();
     let cancel: &AtomicBool = crate::cancel::flag();
@@ -269,13 +439,15 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
     let evidence = figures::EvidenceStore::new();
     let overall = progress.bar(tasks.len() as u64, "figures");
     let mut produced = Vec::new();
-    // print one artifact's line and enter it in the manifest
+    // print one artifact's line, enter it in the manifest and write the
+    // manifest (atomically) at once
     let mut record = |id: &str,
                       variant: String,
                       reproduces: &str,
                       files: Vec<String>,
                       seconds: f64,
-                      summary: serde_json::Map<String, serde_json::Value>| {
+                      summary: serde_json::Map<String, serde_json::Value>|
+     -> Result<(), XtaskError> {
         progress.println(&format!(
             "{id:>8} {variant:<16} {} files, {seconds:.2} s",
             files.len()
@@ -292,11 +464,23 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             summary,
         };
         manifest.upsert(entry.clone());
+        manifest.sort();
+        out.write("manifest.json", manifest.to_json().as_bytes())
+            .map_err(XtaskError::Manifest)?;
         produced.push(entry);
+        Ok(())
     };
+    let mut written = false;
     let result = pool.install(|| -> Result<(), XtaskError> {
         for (spec, variant) in tasks {
             let variant_name = variant.map_or("all".to_string(), |v| v.name().to_string());
+            if cancel.load(std::sync::atomic::Ordering::SeqCst) {
+                return Err(XtaskError::Figure {
+                    id: spec.id.into(),
+                    variant: variant_name,
+                    error: figures::FigureError::Cancelled,
+                });
+            }
             overall.set_message(format!("{} {variant_name}", spec.id));
             let job = Job {
                 params: params.params,
@@ -310,12 +494,19 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 cancel,
                 evidence: &evidence,
             };
+            let before = present_files(out_dir);
             let start = Instant::now();
-            let made = (spec.run)(&job).map_err(|error| XtaskError::Figure {
-                id: spec.id.into(),
-                variant: variant_name.clone(),
-                error,
-            })?;
+            let made = match (spec.run)(&job) {
+                Ok(made) => made,
+                Err(error) => {
+                    remove_unlisted(out_dir, &before, &produced_manifest(out_dir));
+                    return Err(XtaskError::Figure {
+                        id: spec.id.into(),
+                        variant: variant_name,
+                        error,
+                    });
+                }
+            };
             let seconds = start.elapsed().as_secs_f64();
             record(
                 spec.id,
@@ -324,14 +515,19 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 made.files,
                 seconds,
                 made.summary,
-            );
+            )?;
+            written = true;
             overall.inc(1);
         }
         if *audit {
+            if cancel.load(std::sync::atomic::Ordering::SeqCst) {
+                return Err(XtaskError::Audit(figures::FigureError::Cancelled));
+            }
             overall.set_message("audit");
             // the figure variants of this run have their figures (and CSVs)
             // beside the audit; the others get evidence files
             let with_figures: Vec<Variant> = variants.to_vec();
+            let before = present_files(out_dir);
             let r = crate::audit_cmd::write_audit(
                 params,
                 ledger,
@@ -340,7 +536,8 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 &progress,
                 &evidence,
                 &with_figures,
-            )?;
+            )
+            .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();
             summary.insert("most_consistent_variant".into(), best.name().into());
@@ -352,19 +549,187 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 r.files.iter().map(|f| relative(out_dir, f)).collect(),
                 r.seconds,
                 summary,
-            );
+            )?;
+            written = true;
         }
         Ok(())
     });
     overall.finish_and_clear();
-    // The manifest records whatever was produced, even if a later figure failed.
-    manifest.sort();
-    out.write("manifest.json", manifest.to_json().as_bytes())
-        .map_err(XtaskError::Manifest)?;
     result?;
+    if !written {
+        manifest.sort();
+        out.write("manifest.json", manifest.to_json().as_bytes())
+            .map_err(XtaskError::Manifest)?;
+    }
     Ok(FiguresReport {
         out: out_dir.clone(),
         manifest,
         produced,
     })
+}
+
+/// The manifest as last written into `out_dir` (empty if none).
+fn produced_manifest(out_dir: &Path) -> Manifest {
+    std::fs::read_to_string(paths::manifest(out_dir))
+        .ok()
+        .and_then(|t| Manifest::parse(&t))
+        .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(extra: &[&str]) -> FiguresArgs {
+        use clap::Parser;
+        let mut argv = vec!["xtask", "figures", "--quick"];
+        argv.extend_from_slice(extra);
+        match crate::Cli::try_parse_from(argv).unwrap().command {
+            crate::Command::Figures(a) => a,
+            crate::Command::Audit(_) => unreachable!(),
+        }
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        std::env::temp_dir().join(format!("xtask-plan-{name}-{}", std::process::id()))
+    }
+
+    #[test]
+    fn threads_are_bounded_naming_value_and_bound() {
+        let msg = check_threads(100_000).unwrap_err().to_string();
+        let max = max_threads().to_string();
+        assert!(
+            msg.contains("--threads") && msg.contains("100000") && msg.contains(&max),
+            "{msg}"
+        );
+        assert!(check_threads(0).is_err());
+        check_threads(1).unwrap();
+        check_threads(max_threads()).unwrap();
+        assert!(check_threads(max_threads() + 1).is_err());
+    }
+
+    #[test]
+    fn only_and_variant_trim_and_variants_are_deduplicated_in_order() {
+        let out = scratch("trim");
+        let dir = out.to_str().unwrap();
+        let p = plan(&args(&[
+            "--out",
+            dir,
+            "--only",
+            " fig4, tables",
+            "--variant",
+            "double-well, printed,double-well,printed",
+        ]))
+        .unwrap();
+        assert_eq!(p.variants, vec![Variant::DoubleWell, Variant::Printed]);
+        let tasks: Vec<(&str, Option<Variant>)> = p.tasks.iter().map(|(s, v)| (s.id, *v)).collect();
+        assert_eq!(
+            tasks,
+            vec![
+                ("tables", None),
+                ("fig4", Some(Variant::DoubleWell)),
+                ("fig4", Some(Variant::Printed)),
+            ]
+        );
+        assert!(!p.audit);
+        assert!(!out.exists(), "planning writes nothing");
+    }
+
+    #[test]
+    fn an_out_that_is_a_file_fails_in_the_plan_before_the_params() {
+        let d = scratch("outfile");
+        std::fs::create_dir_all(&d).unwrap();
+        let file = d.join("not-a-dir");
+        std::fs::write(&file, "x").unwrap();
+        // a bad parameter file too: the output directory is checked first
+        let bad = d.join("bad.json");
+        std::fs::write(&bad, "{").unwrap();
+        for out in [file.clone(), file.join("sub")] {
+            let e = plan(&args(&[
+                "--out",
+                out.to_str().unwrap(),
+                "--params",
+                bad.to_str().unwrap(),
+            ]))
+            .err()
+            .expect("refused");
+            let msg = e.to_string();
+            assert!(
+                matches!(e, XtaskError::OutDir { .. }) && msg.contains("not-a-dir"),
+                "{msg}"
+            );
+        }
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+        std::fs::remove_dir_all(d).unwrap();
+    }
+
+    #[test]
+    fn a_ledger_the_audit_cannot_cover_is_refused_naming_the_claim() {
+        let text = std::fs::read_to_string(paths::claims()).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let claims = v["claims"].as_array_mut().unwrap();
+        claims[0]["id"] = "no.such.claim".into();
+        let ledger = figures::ledger::Ledger::parse(&v.to_string()).unwrap();
+        let msg = check_ledger_coverage(Path::new("claims.json"), &ledger)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("claims.json") && msg.contains("no.such.claim"),
+            "{msg}"
+        );
+        check_ledger_coverage(&paths::claims(), &load_ledger().unwrap()).unwrap();
+        // a file that does not parse names the file
+        let d = scratch("ledger");
+        std::fs::create_dir_all(&d).unwrap();
+        let bad = d.join("claims.json");
+        std::fs::write(&bad, "{\"claims\": [").unwrap();
+        let msg = load_ledger_from(&bad).err().unwrap().to_string();
+        assert!(msg.contains("claims.json"), "{msg}");
+        std::fs::remove_dir_all(d).unwrap();
+    }
+
+    #[test]
+    fn budget_errors_print_the_budget_message_and_name_the_source() {
+        let e = XtaskError::Budget(figures::FigureError::Budget {
+            parameter: "omega".into(),
+            value: "1e-9".into(),
+            source: "p.json".into(),
+            estimate: "6e11 steps".into(),
+            budget: "at most 1e9".into(),
+        });
+        assert_eq!(
+            e.to_string(),
+            "omega = 1e-9 in p.json: 6e11 steps (at most 1e9)"
+        );
+        assert_eq!(params_source(None), "Table 1");
+        assert_eq!(params_source(Some(Path::new("dir/p.json"))), "dir/p.json");
+        check_budget(&Inputs::PAPER, Quality::Quick, &["fig4", AUDIT_ID], None).unwrap();
+    }
+
+    #[test]
+    fn unlisted_files_of_a_failed_task_are_removed_and_listed_ones_kept() {
+        let d = scratch("unlisted");
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(d.join("printed")).unwrap();
+        std::fs::write(d.join("user.txt"), "mine").unwrap();
+        let before = present_files(&d);
+        std::fs::write(d.join("printed/fig5.png"), "half a figure").unwrap();
+        std::fs::write(d.join("printed/fig4.png"), "listed").unwrap();
+        let mut m = Manifest::default();
+        m.upsert(Entry {
+            id: "fig4".into(),
+            variant: "printed".into(),
+            reproduces: String::new(),
+            files: vec!["printed/fig4.png".into()],
+            parameters: serde_json::Value::Null,
+            quality: "quick".into(),
+            seconds: 0.0,
+            git_revision: "unknown".into(),
+            summary: serde_json::Map::new(),
+        });
+        remove_unlisted(&d, &before, &m);
+        assert!(d.join("user.txt").exists() && d.join("printed/fig4.png").exists());
+        assert!(!d.join("printed/fig5.png").exists());
+        std::fs::remove_dir_all(d).unwrap();
+    }
 }

@@ -5,7 +5,28 @@ use xtask::{Report, XtaskError};
 
 fn main() {
     xtask::cancel::install_handler();
-    match xtask::run(std::env::args_os()) {
+    let result = xtask::run(std::env::args_os());
+    // a SIGINT or SIGTERM ends the process with 128 + the signal, even if
+    // it arrived during the final writes and the run completed
+    if let Some(code) = xtask::cancel::exit_code() {
+        match &result {
+            Err(
+                XtaskError::Figure {
+                    error: FigureError::Cancelled,
+                    ..
+                }
+                | XtaskError::Audit(FigureError::Cancelled),
+            )
+            | Ok(_) => {}
+            Err(e) => eprintln!("error: {e}"),
+        }
+        eprintln!(
+            "cancelled: finished files were kept (and are listed in the manifest); \
+             nothing partial was written"
+        );
+        std::process::exit(code);
+    }
+    match result {
         Ok(Report::Figures(r)) => {
             eprintln!(
                 "wrote {} artifacts under {}",
