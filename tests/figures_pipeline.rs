@@ -1,6 +1,9 @@
 //! `cargo xtask figures --quick` end to end: files, manifest, atomicity and
 //! input errors, as a user would meet them.
 
+// results carry the xtask's own error type (see xtask/src/lib.rs)
+#![allow(clippy::result_large_err)]
+
 use end_to_end::{scratch_dir, xtask};
 use xtask::{Report, XtaskError};
 
@@ -228,6 +231,24 @@ fn bad_selections_are_named() {
         .unwrap_err()
         .to_string();
     assert!(msg.contains("--threads"), "{msg}");
+    // bounded: an absurd count is refused at once, naming value and bound
+    let start = std::time::Instant::now();
+    let msg = xtask(&[
+        "figures",
+        "--quick",
+        "--threads",
+        "100000",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .unwrap_err()
+    .to_string();
+    let max = xtask::figures_cmd::max_threads().to_string();
+    assert!(
+        msg.contains("--threads") && msg.contains("100000") && msg.contains(&max),
+        "{msg}"
+    );
+    assert!(start.elapsed().as_secs() < 5, "took {:?}", start.elapsed());
     let e = xtask(&["figures", "--frobnicate"]).unwrap_err();
     assert_eq!(e.exit_code(), 2);
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
@@ -236,6 +257,9 @@ fn bad_selections_are_named() {
 #[test]
 fn audit_command_writes_both_files_and_names_bad_input() {
     let out = scratch_dir("audit");
+    // a temporary left by an interrupted run is cleaned up, as by `figures`
+    std::fs::create_dir_all(out.join("evidence")).unwrap();
+    std::fs::write(out.join("evidence/.tmp-1-2-fig8.csv"), "junk").unwrap();
     let r = xtask(&[
         "audit",
         "--quick",
@@ -258,6 +282,11 @@ fn audit_command_writes_both_files_and_names_bad_input() {
         Some("variant,parameter,value,lambda1,lambda1_sigma,fig8_class")
     );
     assert!(out.join("evidence/hardening/fig8.csv").is_file());
+    assert!(
+        !out.join("evidence/.tmp-1-2-fig8.csv").exists(),
+        "stale temporary kept"
+    );
+    assert!(!out.join(".xtask-lock").exists(), "lock left behind");
     assert!(out.join("evidence/double-well-eq2/fig7a_f.csv").is_file());
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("audit.json")).unwrap()).unwrap();
@@ -317,4 +346,158 @@ fn check_refuses_options_that_change_the_run_before_any_work() {
         0,
         "nothing written"
     );
+}
+
+#[test]
+fn an_out_that_is_a_file_fails_first_and_before_any_work() {
+    let dir = scratch_dir("out-file");
+    let file = dir.join("not-a-dir");
+    std::fs::write(&file, "mine").unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"zeta": -0.5}"#).unwrap();
+    for out in [file.clone(), file.join("sub")] {
+        let start = std::time::Instant::now();
+        let e = run_quick(&out, &["--params", bad.to_str().unwrap()]).unwrap_err();
+        let msg = e.to_string();
+        // the output directory is checked before the parameters
+        assert!(
+            msg.contains("--out") && msg.contains("not-a-dir") && !msg.contains("zeta"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 1);
+        assert!(start.elapsed().as_secs() < 5, "computed first");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    let e = xtask(&["audit", "--quick", "--out", file.to_str().unwrap()]).unwrap_err();
+    assert!(e.to_string().contains("not-a-dir"), "{e}");
+}
+
+#[test]
+fn a_second_run_on_a_locked_directory_fails_at_once_and_a_stale_lock_is_taken_over() {
+    let out = scratch_dir("locked");
+    let lock = out.join(".xtask-lock");
+    // held by a live process (this one)
+    let me = std::process::id().to_string();
+    std::fs::write(&lock, format!("{me}\n")).unwrap();
+    std::fs::write(out.join(".tmp-9-9-inflight.png"), "in flight").unwrap();
+    let msg = run_quick(&out, &["--only", "tables"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains(&out.display().to_string()) && msg.contains(&me),
+        "{msg}"
+    );
+    assert!(
+        out.join(".tmp-9-9-inflight.png").exists(),
+        "the other run's in-flight file was deleted"
+    );
+    assert_eq!(std::fs::read_to_string(&lock).unwrap().trim(), me);
+    let msg = xtask(&["audit", "--quick", "--out", out.to_str().unwrap()])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains(&me), "{msg}");
+
+    // left by a process that no longer exists (pid_max is at most 2^22);
+    // `--only` trims like `--variant`
+    std::fs::write(&lock, "4999999\n").unwrap();
+    let r = run_quick(
+        &out,
+        &["--only", " tables", "--variant", "printed, printed"],
+    )
+    .expect("stale lock taken over");
+    assert_eq!(r.produced.len(), 1, "{:?}", r.produced);
+    assert!(!lock.exists(), "lock not released");
+    assert!(!out.join(".tmp-9-9-inflight.png").exists());
+}
+
+#[test]
+fn repeated_variants_run_once() {
+    let out = scratch_dir("dedupe");
+    let r = run_quick(&out, &["--only", "fig4", "--variant", "printed,printed"]).unwrap();
+    let ids: Vec<_> = r.produced.iter().map(|e| (&e.id, &e.variant)).collect();
+    assert_eq!(ids.len(), 1, "{ids:?}");
+}
+
+/// Files under `root` (relative) other than the manifest, the lock and
+/// temporaries; and whether any temporary is present.
+fn artifact_files(root: &std::path::Path) -> (std::collections::BTreeSet<String>, bool) {
+    fn walk(
+        dir: &std::path::Path,
+        rel: &str,
+        out: &mut std::collections::BTreeSet<String>,
+        tmp: &mut bool,
+    ) {
+        for e in std::fs::read_dir(dir).unwrap().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let r = if rel.is_empty() {
+                name.clone()
+            } else {
+                format!("{rel}/{name}")
+            };
+            if e.file_type().unwrap().is_dir() {
+                walk(&e.path(), &r, out, tmp);
+            } else if name.starts_with(".tmp-") {
+                *tmp = true;
+            } else if r != "manifest.json" && name != ".xtask-lock" {
+                out.insert(r);
+            }
+        }
+    }
+    let (mut files, mut tmp) = (std::collections::BTreeSet::new(), false);
+    walk(root, "", &mut files, &mut tmp);
+    (files, tmp)
+}
+
+/// The release xtask as a user runs it, stopped with SIGTERM (what
+/// `timeout` and CI send) once the first artifact is in the manifest: it
+/// exits 143 and leaves a manifest listing exactly the files present.
+#[cfg(unix)]
+#[test]
+fn sigterm_mid_run_exits_143_with_a_manifest_true_to_the_files() {
+    let out = scratch_dir("sigterm");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut child = std::process::Command::new(cargo)
+        .current_dir(end_to_end::workspace_root())
+        .args(["run", "--quiet", "--release", "-p", "xtask", "--"])
+        .args(["figures", "--quick", "--threads", "2", "--out"])
+        .arg(&*out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("cargo runs");
+    let manifest = out.join("manifest.json");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(1200);
+    while !manifest.exists() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("xtask ended before writing a manifest: {status}");
+        }
+        assert!(std::time::Instant::now() < deadline, "no manifest in time");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // `cargo run` execs the xtask on Unix, so the child's pid is the xtask's
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(143), "{status}");
+
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    let artifacts = m["artifacts"].as_array().unwrap();
+    assert!(!artifacts.is_empty());
+    assert!(
+        !artifacts.iter().any(|a| a["id"] == "audit"),
+        "the run was not stopped mid-way"
+    );
+    let listed: std::collections::BTreeSet<String> = artifacts
+        .iter()
+        .flat_map(|a| a["files"].as_array().unwrap())
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    let (present, tmp) = artifact_files(&out);
+    assert!(!tmp, "a temporary was left behind");
+    assert_eq!(listed, present, "manifest and files disagree");
+    assert!(!out.join(".xtask-lock").exists(), "lock left behind");
 }
