@@ -1,9 +1,6 @@
 //! `cargo xtask figures --quick` end to end: files, manifest, atomicity and
 //! input errors, as a user would meet them.
 
-// results carry the xtask's own error type (see xtask/src/lib.rs)
-#![allow(clippy::result_large_err)]
-
 use end_to_end::{scratch_dir, xtask};
 use xtask::{Report, XtaskError};
 

@@ -53,8 +53,6 @@ pub fn workspace_root() -> PathBuf {
 }
 
 /// Run `cargo xtask <args>` in-process.
-// the xtask's own error type, as its `run` returns it (see xtask/src/lib.rs)
-#[allow(clippy::result_large_err)]
 pub fn xtask(args: &[&str]) -> Result<xtask::Report, xtask::XtaskError> {
     let mut argv = vec!["xtask"];
     argv.extend_from_slice(args);

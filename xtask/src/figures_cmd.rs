@@ -690,13 +690,15 @@ mod tests {
 
     #[test]
     fn budget_errors_print_the_budget_message_and_name_the_source() {
-        let e = XtaskError::Budget(figures::FigureError::Budget {
-            parameter: "omega".into(),
-            value: "1e-9".into(),
-            source: "p.json".into(),
-            estimate: "6e11 steps".into(),
-            budget: "at most 1e9".into(),
-        });
+        let e = XtaskError::Budget(figures::FigureError::Budget(Box::new(
+            figures::BudgetExceeded {
+                parameter: "omega".into(),
+                value: "1e-9".into(),
+                source: "p.json".into(),
+                estimate: "6e11 steps".into(),
+                budget: "at most 1e9".into(),
+            },
+        )));
         assert_eq!(
             e.to_string(),
             "omega = 1e-9 in p.json: 6e11 steps (at most 1e9)"

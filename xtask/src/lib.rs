@@ -14,11 +14,6 @@
 //!
 //! Only this crate decides where files go ([`paths`]).
 
-// `XtaskError` carries `figures::FigureError` (whose `Budget` variant holds
-// five strings) by value so that callers can match on it (`Cancelled`);
-// errors are rare and never on a hot path, so their size does not matter.
-#![allow(clippy::result_large_err)]
-
 pub mod audit_cmd;
 pub mod cancel;
 pub mod check;

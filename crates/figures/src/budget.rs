@@ -25,7 +25,7 @@
 
 use model::{FuelSlosh, Inputs, Variant};
 
-use crate::error::FigureError;
+use crate::error::{BudgetExceeded, FigureError};
 use crate::job::Quality;
 use crate::settings;
 use crate::text::num;
@@ -65,12 +65,14 @@ pub fn check(
     }
     let s = settings::fig8::settings(quality);
     let omega = inputs.params.omega;
-    let refuse = |estimate: String, budget: String| FigureError::Budget {
-        parameter: "omega".into(),
-        value: num(omega, 6),
-        source: source.into(),
-        estimate,
-        budget,
+    let refuse = |estimate: String, budget: String| {
+        FigureError::Budget(Box::new(BudgetExceeded {
+            parameter: "omega".into(),
+            value: num(omega, 6),
+            source: source.into(),
+            estimate,
+            budget,
+        }))
     };
     let period = std::f64::consts::TAU / omega.abs();
     // NaN or infinite periods fail too (ω = 0 has no period)

@@ -43,20 +43,24 @@ pub enum FigureError {
     },
     /// The inputs would make a run exceed a budget (steps or points kept):
     /// refused before any work ([`crate::budget::check`]).
-    Budget {
-        /// The parameter responsible, as in a parameter file (`omega`).
-        parameter: String,
-        /// Its value, as text.
-        value: String,
-        /// Where it comes from (the parameter file, or `Table 1`).
-        source: String,
-        /// What it would cost, e.g. `the Figure 8 transient would need 6.3e11 steps`.
-        estimate: String,
-        /// The budget, e.g. `at most 1e9 steps per run`.
-        budget: String,
-    },
+    Budget(Box<BudgetExceeded>),
     /// The run was cancelled (Ctrl-C); nothing partial was written.
     Cancelled,
+}
+
+/// What [`FigureError::Budget`] reports.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BudgetExceeded {
+    /// The parameter responsible, as in a parameter file (`omega`).
+    pub parameter: String,
+    /// Its value, as text.
+    pub value: String,
+    /// Where it comes from (the parameter file, or `Table 1`).
+    pub source: String,
+    /// What it would cost, e.g. `a Figure 8 value would need 2.1e6 RK4 steps`.
+    pub estimate: String,
+    /// The budget, e.g. `at most 4×`.
+    pub budget: String,
 }
 
 impl std::fmt::Display for FigureError {
@@ -79,15 +83,10 @@ impl std::fmt::Display for FigureError {
                 evaluators_without_claim.join(", ")
             ),
             FigureError::Audit { what, message } => write!(f, "audit: {what}: {message}"),
-            FigureError::Budget {
-                parameter,
-                value,
-                source,
-                estimate,
-                budget,
-            } => write!(
+            FigureError::Budget(b) => write!(
                 f,
-                "{parameter} = {value} in {source}: {estimate} ({budget})"
+                "{} = {} in {}: {} ({})",
+                b.parameter, b.value, b.source, b.estimate, b.budget
             ),
             FigureError::Cancelled => write!(f, "cancelled"),
         }

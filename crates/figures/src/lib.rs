@@ -41,7 +41,7 @@ pub mod table_lyapunov;
 pub mod text;
 
 pub use artifact::{run, Artifact};
-pub use error::FigureError;
+pub use error::{BudgetExceeded, FigureError};
 pub use evidence::EvidenceStore;
 pub use job::{Job, Produced, Progress, Quality, Scope};
 pub use output::{Output, TEMP_PREFIX};
