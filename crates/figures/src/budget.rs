@@ -23,7 +23,9 @@
 //! is checked here (a run that escapes ends early, and cancellation is
 //! polled between values).
 
-use model::{FuelSlosh, Inputs, Variant};
+use model::Inputs;
+#[cfg(test)]
+use model::{FuelSlosh, Variant};
 
 use crate::error::{BudgetExceeded, FigureError};
 use crate::job::Quality;
@@ -35,15 +37,24 @@ pub const MAX_RUN_FACTOR: f64 = 4.0;
 
 /// The steps of one fresh orbit run of Figure 8 at forcing frequency
 /// `omega` (transient + recording window, both rounded up to whole
-/// periods), or why there is no such run.
-fn run_steps(inputs: &Inputs, omega: f64, s: &settings::fig8::Settings) -> Result<f64, String> {
-    let mut p = inputs.params;
-    p.omega = omega;
-    let sys = FuelSlosh::new(&p, Variant::Printed);
-    let opts = settings::fig8::classify(s).orbit;
-    analysis::orbit_grid(&sys, &opts)
-        .map(|g| (g.transient_steps + g.record_steps) as f64)
-        .map_err(|e| e.to_string())
+/// periods, as [`analysis::orbit_grid`] does), in floating point so that
+/// counts beyond any integer type are estimated too.
+fn run_steps(omega: f64, s: &settings::fig8::Settings) -> f64 {
+    let dt = settings::fig8::classify(s).orbit.dt;
+    let period = std::f64::consts::TAU / omega.abs();
+    let per_period = (period / dt).ceil().max(1.0);
+    let periods = |window: f64| (window / period * (1.0 - 1e-12)).ceil();
+    (periods(s.transient) + periods(s.record).max(1.0)) * per_period
+}
+
+/// A parameter value as a reader wrote it: plain for ordinary magnitudes,
+/// in exponent form otherwise (`1e-15`, not `0.000000000000001`).
+fn as_written(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// Check that a run of the artifacts `ids` (registry ids and `audit`) with
@@ -68,7 +79,7 @@ pub fn check(
     let refuse = |estimate: String, budget: String| {
         FigureError::Budget(Box::new(BudgetExceeded {
             parameter: "omega".into(),
-            value: num(omega, 6),
+            value: as_written(omega),
             source: source.into(),
             estimate,
             budget,
@@ -86,15 +97,10 @@ pub fn check(
             "a window must hold at least one forcing period".into(),
         ));
     }
-    let steps = run_steps(inputs, omega, &s).map_err(|e| {
-        refuse(
-            format!("a Figure 8 value has no valid step grid ({e})"),
-            "at most 2^53 steps".into(),
-        )
-    })?;
-    let reference = run_steps(&Inputs::PAPER, model::Params::default().omega, &s)
-        .expect("Table 1 has a valid grid");
-    if steps > MAX_RUN_FACTOR * reference {
+    let steps = run_steps(omega, &s);
+    let reference = run_steps(model::Params::default().omega, &s);
+    // NaN-safe: a count that is not a number is refused too
+    if steps.is_nan() || steps > MAX_RUN_FACTOR * reference {
         return Err(refuse(
             format!(
                 "a Figure 8 value would need {} RK4 steps, {}× its {} at Table 1's ω",
@@ -116,6 +122,28 @@ mod tests {
         let mut q = Inputs::PAPER;
         q.params.omega = omega;
         q
+    }
+
+    #[test]
+    fn the_estimate_is_the_grid_the_orbit_runs_on() {
+        let s = settings::fig8::settings(Quality::Publication);
+        for w in [1.1, 0.05, 3.0, 250.0, 2500.0] {
+            let p = model::Params {
+                omega: w,
+                ..Default::default()
+            };
+            let g = analysis::orbit_grid(
+                &FuelSlosh::new(&p, Variant::Printed),
+                &settings::fig8::classify(&s).orbit,
+            )
+            .unwrap();
+            let exact = (g.transient_steps + g.record_steps) as f64;
+            assert_eq!(run_steps(w, &s), exact, "ω = {w}");
+        }
+        assert_eq!(as_written(1e-15), "1e-15");
+        assert_eq!(as_written(0.001), "0.001");
+        assert_eq!(as_written(1.1), "1.1");
+        assert_eq!(as_written(1e43), "1e43");
     }
 
     #[test]
@@ -144,8 +172,8 @@ mod tests {
             (0.001, "longer than Figure 8's recording window"),
             (1e6, "RK4 steps"),
             (1e10, "RK4 steps"),
-            (1e43, "no valid step grid"),
-            (f64::MAX, "no valid step grid"),
+            (1e43, "RK4 steps"),
+            (f64::MAX, "RK4 steps"),
         ];
         for (w, fragment) in cases {
             let e = check(&with_omega(w), Quality::Quick, &["audit"], "p.json").unwrap_err();
@@ -155,6 +183,7 @@ mod tests {
                 "{msg}"
             );
             assert!(msg.contains(fragment), "{w}: {msg}");
+            assert!(!msg.contains("0.0000") && !msg.contains("NaN"), "{msg}");
         }
         // a period between the quick and the publication window
         assert!(check(&with_omega(0.05), Quality::Quick, &["fig8"], "x").is_err());
