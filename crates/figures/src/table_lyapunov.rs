@@ -28,7 +28,9 @@ use crate::artifact::Artifact;
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
 use crate::plot;
-use crate::text::{fixed, magnitude_bound, md_table, num, value_pm, MAX_DECIMALS};
+use crate::text::{
+    fixed, json_num, json_nums, magnitude_bound, md_table, num, value_pm, MAX_DECIMALS,
+};
 use analysis::kaplan_yorke_with_uncertainty;
 
 /// The two spectra of one variant.
@@ -232,29 +234,31 @@ fn spectrum_json(o: &LyapunovOutcome<4>) -> Value {
     match o {
         LyapunovOutcome::Completed(s) => {
             let (d, du) = kaplan_yorke_with_uncertainty(s);
+            // every number through `json_num`: a non-finite one is written as
+            // a missing value with its reason, never as `null`
             json!({
                 "outcome": "completed",
-                "exponents": s.exponents,
-                "uncertainty": s.uncertainty,
-                "batch_means": s.batch_means,
-                "sum": s.exponents.iter().sum::<f64>(),
-                "divergence": s.divergence,
-                "sum_minus_divergence": s.sum_minus_divergence,
-                "kaplan_yorke_dimension": d,
-                "kaplan_yorke_uncertainty": du,
-                "transient_time": s.transient_time,
-                "averaging_time": s.averaging_time,
+                "exponents": json_nums(&s.exponents),
+                "uncertainty": json_nums(&s.uncertainty),
+                "batch_means": s.batch_means.iter().map(|b| json_nums(b)).collect::<Vec<_>>(),
+                "sum": json_num(s.exponents.iter().sum::<f64>()),
+                "divergence": json_num(s.divergence),
+                "sum_minus_divergence": s.sum_minus_divergence.map(json_num),
+                "kaplan_yorke_dimension": json_num(d),
+                "kaplan_yorke_uncertainty": json_num(du),
+                "transient_time": json_num(s.transient_time),
+                "averaging_time": json_num(s.averaging_time),
             })
         }
         LyapunovOutcome::Escaped(e) => json!({
             "outcome": "escaped",
-            "escape_time": e.t,
+            "escape_time": json_num(e.t),
             "escape_reason": e.reason.to_string(),
-            "last_state": e.last_state,
+            "last_state": json_nums(&e.last_state),
         }),
         LyapunovOutcome::TangentBreakdown { t } => json!({
             "outcome": "tangent_breakdown",
-            "time": t,
+            "time": json_num(*t),
         }),
     }
 }
@@ -383,5 +387,30 @@ impl Artifact for LyapunovTable {
             .map(|r| (r.variant.name(), ForcedSummary::new(&r.forced)))
             .collect();
         Ok((files, summary))
+    }
+}
+
+#[cfg(test)]
+mod non_finite_tests {
+    use super::*;
+
+    #[test]
+    fn a_non_finite_number_is_written_as_missing_never_null() {
+        let s = analysis::LyapunovSpectrum::<4> {
+            exponents: vec![0.1, f64::NAN, -0.1, -0.2],
+            uncertainty: vec![0.01; 4],
+            batch_means: vec![vec![0.1, 0.0, -0.1, f64::INFINITY]; 2],
+            divergence: f64::INFINITY,
+            sum_minus_divergence: Some(f64::NAN),
+            history: Vec::new(),
+            transient_time: 1.0,
+            averaging_time: 10.0,
+            interval: 0.1,
+            end_time: 11.0,
+            end_state: [0.0; 4],
+        };
+        let text = spectrum_json(&LyapunovOutcome::Completed(s)).to_string();
+        assert!(!text.contains("null") && !text.contains("NaN"), "{text}");
+        assert!(text.contains("missing"), "{text}");
     }
 }

@@ -73,10 +73,25 @@ fn per_spectrum(
     ctx.spectra()?
         .iter()
         .map(|r| match r.forced.spectrum() {
+            Some(s) if !finite_spectrum(s) => Ok(Finding::of(
+                r.variant,
+                Verdict::NotCheckable,
+                "not finite",
+                "the spectrum has a value that is not finite (an exponent, its error or the averaged divergence overflowed): nothing to compare",
+            )),
             Some(s) => f(r.variant, s),
             None => Ok(no_spectrum(r.variant, &r.forced)),
         })
         .collect()
+}
+
+/// Whether every exponent, error and the averaged divergence is finite.
+fn finite_spectrum<const N: usize>(s: &LyapunovSpectrum<N>) -> bool {
+    s.exponents
+        .iter()
+        .chain(&s.uncertainty)
+        .chain(std::iter::once(&s.divergence))
+        .all(|x| x.is_finite())
 }
 
 /// `lyap.spectrum`: the four exponents against the reported ones.
@@ -816,4 +831,32 @@ pub fn matches_lyapunov(
             ))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spectrum(divergence: f64) -> LyapunovSpectrum<4> {
+        LyapunovSpectrum {
+            exponents: vec![0.1, 0.0, -0.1, -0.2],
+            uncertainty: vec![0.01; 4],
+            batch_means: vec![vec![0.1, 0.0, -0.1, -0.2]; 2],
+            divergence,
+            sum_minus_divergence: Some(0.0),
+            history: Vec::new(),
+            transient_time: 1.0,
+            averaging_time: 10.0,
+            interval: 0.1,
+            end_time: 11.0,
+            end_state: [0.0; 4],
+        }
+    }
+
+    #[test]
+    fn a_spectrum_with_a_non_finite_value_is_not_judged() {
+        assert!(finite_spectrum(&spectrum(-0.2)));
+        assert!(!finite_spectrum(&spectrum(f64::INFINITY)));
+        assert!(!finite_spectrum(&spectrum(f64::NAN)));
+    }
 }
