@@ -195,7 +195,7 @@ fn seeded_random_parameters() {
     let claims = eq_claims(&l);
     let mut rng = SplitMix64::new(20_240_611);
     let mut n = 0;
-    while n < 300 {
+    while n < 1000 {
         let mut p = Params::default();
         for (name, signed) in FIELDS {
             // each field: Table 1, a moderate value or a hostile one
