@@ -439,16 +439,10 @@ where
         .iter()
         .map(|b| (0..k).map(|j| b[j] / batch_time).collect())
         .collect();
-    let nb = batch_means.len() as f64;
     let uncertainty = (0..k)
         .map(|j| {
-            let mean = batch_means.iter().map(|b| b[j]).sum::<f64>() / nb;
-            let var = batch_means
-                .iter()
-                .map(|b| (b[j] - mean).powi(2))
-                .sum::<f64>()
-                / (nb - 1.0);
-            (var / nb).sqrt()
+            let b: Vec<f64> = batch_means.iter().map(|b| b[j]).collect();
+            mean_and_error(&b).1
         })
         .collect();
     let divergence = div_sum / n_avg as f64;
