@@ -3,11 +3,12 @@
 //! | group | modules | what |
 //! |---|---|---|
 //! | systems | [`system`] | capability traits: [`OdeSystem`] (right-hand side, forcing period, `sin`/`cos` fast path), [`Jacobian`] (and tangent map), [`TimeDerivative`]; the [`FiniteDifference`] adapter |
-//! | steppers | [`stepper`], [`rk4`](mod@rk4), [`dopri5`](mod@dopri5), [`tangent`] | one [`Stepper`] abstraction: fixed-step RK4, adaptive DOPRI5 with [`DenseOutput`], state + tangent vectors |
+//! | steppers | [`stepper`], [`rk4`](mod@rk4), [`dopri5`](mod@dopri5), [`tangent`], [`tangent_dopri5`] | one [`Stepper`] abstraction: fixed-step RK4, adaptive DOPRI5 with [`DenseOutput`], state + tangent vectors by RK4 or DOPRI5 |
 //! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
 //! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
 //! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
+//! | evidence | [`convergence`] | a quantity recomputed on a ladder of integrators (RK4 at h, h/2, h/4; DOPRI5 at three tolerances): observed order, Richardson error, agreement within errors, the widened error; exit times located to the integrator's order |
 //! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
@@ -33,6 +34,7 @@
 
 pub mod classify;
 pub mod control;
+pub mod convergence;
 pub mod divergence;
 pub mod dopri5;
 pub mod eigen;
@@ -55,6 +57,7 @@ pub mod stepper;
 pub mod sweep;
 pub mod system;
 pub mod tangent;
+pub mod tangent_dopri5;
 pub mod trajectory;
 mod vector;
 pub mod zero_one;
@@ -64,6 +67,10 @@ pub use classify::{
     ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Evidence, Lambda1, Undecided,
 };
 pub use control::{Cancelled, Control};
+pub use convergence::{
+    convergence_study, exit_time, Agreement, ConvergenceOptions, ConvergenceStudy, Estimate,
+    ExitTimeOptions, Integrator, QuantityConvergence, QuantityKind, observed_order,
+};
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
 pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};
@@ -76,7 +83,7 @@ pub use kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
 pub use lyapunov::{
     lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,
     lyapunov_spectrum_with, HistoryPoint, InitialBasis, LyapunovOptions, LyapunovOutcome,
-    LyapunovSpectrum,
+    LyapunovSpectrum, PrecisionTarget, TangentIntegrator, WindowStop,
 };
 pub use matching::match_distance;
 pub use orbit::{orbit, orbit_grid, Orbit, OrbitGrid, OrbitIntegrator, OrbitLabel, OrbitOptions};
@@ -89,6 +96,7 @@ pub use stepper::{steps_for, DenseOutput, Stepper};
 pub use sweep::{continuation, linspace, sweep, Direction};
 pub use system::{FiniteDifference, Jacobian, OdeSystem, TimeDerivative};
 pub use tangent::{Extended, TangentSpace, TangentStepper, Variational};
+pub use tangent_dopri5::Dopri5TangentStepper;
 pub use trajectory::Trajectory;
 pub use vector::mul_add;
 pub use zero_one::{zero_one_test, ZeroOne, ZeroOneOptions};

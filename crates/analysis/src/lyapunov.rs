@@ -87,7 +87,9 @@ use crate::escape::{Escape, EscapeBound, Outcome};
 use crate::random::{identity, random_orthonormal};
 use crate::stepper::Stepper;
 use crate::system::{Jacobian, TimeDerivative};
+use crate::dopri5::Dopri5Tolerances;
 use crate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
+use crate::tangent_dopri5::Dopri5TangentStepper;
 
 /// The tangent basis the computation starts from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -131,6 +133,13 @@ impl Default for InitialBasis {
 ///   over the averaging window (0 for none). Default `100`.
 /// * `escape` — when the trajectory counts as escaped. Default
 ///   [`EscapeBound::default`].
+/// * `integrator` — [`TangentIntegrator::Rk4`] (step `dt`, the default) or
+///   [`TangentIntegrator::Dopri5`] (adaptive, `dt` unused; the interval is
+///   then `reorth_interval` exactly).
+/// * `target` — `None` (default) averages over `averaging`; a
+///   [`PrecisionTarget`] goes on in batches until the exponents' half-width
+///   reaches the target or the window its limit (see
+///   [`LyapunovSpectrum::stop`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LyapunovOptions {
     /// RK4 step.
@@ -151,6 +160,83 @@ pub struct LyapunovOptions {
     pub history_points: usize,
     /// Escape bound.
     pub escape: EscapeBound,
+    /// The integrator of the state and tangent vectors.
+    pub integrator: TangentIntegrator,
+    /// Average to a target precision instead of over a fixed window.
+    pub target: Option<PrecisionTarget>,
+}
+
+/// The integrator of the state and tangent vectors of a spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum TangentIntegrator {
+    /// Classical RK4 with step [`LyapunovOptions::dt`] ([`TangentStepper`]):
+    /// the exponents of the discrete RK4 map.
+    #[default]
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) on state and tangent vectors
+    /// ([`Dopri5TangentStepper`]): the exponents of the flow to within the
+    /// tolerances.
+    Dopri5(Dopri5Tolerances),
+}
+
+impl TangentIntegrator {
+    /// A short description: `rk4 h=0.01`, `dopri5 rtol=1e-10`.
+    pub fn describe(&self, dt: f64) -> String {
+        match self {
+            TangentIntegrator::Rk4 => format!("rk4 h={dt}"),
+            TangentIntegrator::Dopri5(t) => format!("dopri5 rtol={:e} atol={:e}", t.rtol, t.atol),
+        }
+    }
+}
+
+/// Averaging to a target precision: the window grows batch by batch (each
+/// of the length a batch of the fixed window would have, `averaging /
+/// batches`) until `z σ_j ≤ half_width` for every computed exponent `j`
+/// (`σ_j` the batch-means standard error), or until the window would
+/// exceed `max_averaging`.
+///
+/// # Options
+/// * `half_width` — the target half-width of the interval `λ ± z σ`.
+/// * `z` — the normal quantile of the confidence level. Default `1.96`
+///   (95 %); the batch-means σ from ≥ 10 batches is close enough to normal
+///   that a Student-t quantile would widen it by at most 15 %.
+/// * `max_averaging` — the longest window allowed. Default `1e6`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrecisionTarget {
+    /// Target half-width of `λ ± z σ`.
+    pub half_width: f64,
+    /// Quantile of the confidence level.
+    pub z: f64,
+    /// Longest window allowed.
+    pub max_averaging: f64,
+}
+
+impl PrecisionTarget {
+    /// A 95 % target of `half_width`, window up to `1e6`.
+    pub fn new(half_width: f64) -> Self {
+        Self {
+            half_width,
+            z: 1.96,
+            max_averaging: 1e6,
+        }
+    }
+}
+
+/// How the averaging window of a spectrum was chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindowStop {
+    /// The fixed window [`LyapunovOptions::averaging`].
+    Fixed,
+    /// A [`PrecisionTarget`] was reached: the largest `z σ_j` at the end.
+    TargetReached {
+        /// Largest half-width `z σ_j` over the exponents.
+        half_width: f64,
+    },
+    /// The window hit [`PrecisionTarget::max_averaging`] first.
+    LimitReached {
+        /// Largest half-width `z σ_j` over the exponents at the limit.
+        half_width: f64,
+    },
 }
 
 impl Default for LyapunovOptions {
@@ -165,6 +251,8 @@ impl Default for LyapunovOptions {
             batches: 10,
             history_points: 100,
             escape: EscapeBound::default(),
+            integrator: TangentIntegrator::Rk4,
+            target: None,
         }
     }
 }
@@ -207,6 +295,8 @@ pub struct LyapunovSpectrum<const N: usize> {
     pub end_time: f64,
     /// State at the end of the run (useful to continue along a branch).
     pub end_state: [f64; N],
+    /// Whether the window was fixed or grown to a target precision.
+    pub stop: WindowStop,
 }
 
 impl<const N: usize> LyapunovSpectrum<N> {
@@ -305,6 +395,14 @@ fn validate(opts: &LyapunovOptions, m: usize, t0: f64) -> Result<usize, Analysis
             ">= 2 (the uncertainty needs a spread)",
         ));
     }
+    if let TangentIntegrator::Dopri5(tol) = &opts.integrator {
+        tol.validate()?;
+    }
+    if let Some(target) = &opts.target {
+        require_positive("target.half_width", target.half_width)?;
+        require_positive("target.z", target.z)?;
+        require_positive("target.max_averaging", target.max_averaging)?;
+    }
     let k = opts.k.unwrap_or(m);
     if k == 0 || k > m {
         return Err(AnalysisError::invalid(
@@ -334,6 +432,61 @@ fn fold<const M: usize>(prod: &mut [f64; M], logs: &mut [f64; M], k: usize) -> b
 /// Intervals between two looks at the cancel flag (cheap, but not free).
 const CANCEL_POLL: u64 = 1024;
 
+/// One Benettin interval of a state-and-tangent stepper: integrate one
+/// interval, re-orthonormalise, return the diagonal of `R`.
+trait Intervals<const N: usize, const M: usize> {
+    fn interval(&mut self, escape: &EscapeBound) -> Result<[f64; M], Escape<N>>;
+    fn time(&self) -> f64;
+    fn current(&self) -> &[f64; N];
+}
+
+/// RK4: a whole number of fixed steps per interval.
+struct Rk4Intervals<T, const N: usize, const M: usize> {
+    st: TangentStepper<T, N, M>,
+    steps: u64,
+}
+
+impl<T: TangentSpace<N, M>, const N: usize, const M: usize> Intervals<N, M>
+    for Rk4Intervals<T, N, M>
+{
+    #[inline(always)]
+    fn interval(&mut self, escape: &EscapeBound) -> Result<[f64; M], Escape<N>> {
+        self.st.run_interval(self.steps, escape)
+    }
+    #[inline(always)]
+    fn time(&self) -> f64 {
+        self.st.t()
+    }
+    #[inline(always)]
+    fn current(&self) -> &[f64; N] {
+        self.st.state()
+    }
+}
+
+/// DOPRI5: adaptive steps ending exactly at `t0 + m τ`.
+struct Dopri5Intervals<T, const N: usize, const M: usize> {
+    st: Dopri5TangentStepper<T, N, M>,
+    t0: f64,
+    tau: f64,
+    done: u64,
+}
+
+impl<T: TangentSpace<N, M>, const N: usize, const M: usize> Intervals<N, M>
+    for Dopri5Intervals<T, N, M>
+{
+    fn interval(&mut self, escape: &EscapeBound) -> Result<[f64; M], Escape<N>> {
+        self.done += 1;
+        let t_end = self.t0 + self.done as f64 * self.tau;
+        self.st.run_until(t_end, escape)
+    }
+    fn time(&self) -> f64 {
+        self.st.t()
+    }
+    fn current(&self) -> &[f64; N] {
+        self.st.state()
+    }
+}
+
 fn drive<S, T, const N: usize, const M: usize>(
     sys: &S,
     space: T,
@@ -348,8 +501,50 @@ where
 {
     let k = validate(opts, M, t0)?;
     require_finite_state(&x0)?;
-    let steps = ((opts.reorth_interval / opts.dt).round() as u64).max(1);
-    let tau = steps as f64 * opts.dt;
+    if let Some(reason) = opts.escape.check(&x0) {
+        return Ok(LyapunovOutcome::Escaped(Escape {
+            t: t0,
+            last_t: t0,
+            last_state: x0,
+            reason,
+        }));
+    }
+    let basis = initial_basis(opts.basis);
+    match opts.integrator {
+        TangentIntegrator::Rk4 => {
+            let steps = ((opts.reorth_interval / opts.dt).round() as u64).max(1);
+            let st = TangentStepper::<T, N, M>::new(space, t0, x0, opts.dt, basis, k);
+            average(sys, Rk4Intervals { st, steps }, steps as f64 * opts.dt, t0, k, opts, ctl)
+        }
+        TangentIntegrator::Dopri5(tol) => {
+            let tau = opts.reorth_interval;
+            let st = Dopri5TangentStepper::<T, N, M>::new(space, t0, x0, basis, k, tol);
+            let iv = Dopri5Intervals {
+                st,
+                t0,
+                tau,
+                done: 0,
+            };
+            average(sys, iv, tau, t0, k, opts, ctl)
+        }
+    }
+}
+
+/// The Benettin averaging over intervals of length `tau`, whatever the
+/// stepper.
+fn average<S, I, const N: usize, const M: usize>(
+    sys: &S,
+    mut st: I,
+    tau: f64,
+    t0: f64,
+    k: usize,
+    opts: &LyapunovOptions,
+    ctl: &Control<'_>,
+) -> Result<LyapunovOutcome<N>, AnalysisError>
+where
+    S: Jacobian<N> + ?Sized,
+    I: Intervals<N, M>,
+{
     let n_transient = (opts.transient / tau).round() as u64;
     let batches = opts.batches as u64;
     let per_batch = ((opts.averaging / tau).round() as u64)
@@ -360,31 +555,28 @@ where
         0 => u64::MAX,
         p => (n_avg / p as u64).max(1),
     };
-    if let Some(reason) = opts.escape.check(&x0) {
-        return Ok(LyapunovOutcome::Escaped(Escape {
-            t: t0,
-            last_t: t0,
-            last_state: x0,
-            reason,
-        }));
-    }
+    // with a target, batches go on up to the limit
+    let max_batches = match &opts.target {
+        None => batches,
+        Some(target) => {
+            (((target.max_averaging / tau).floor() as u64) / per_batch).max(batches)
+        }
+    };
 
-    let mut st =
-        TangentStepper::<T, N, M>::new(space, t0, x0, opts.dt, initial_basis(opts.basis), k);
     for i in 0..n_transient {
         if i % CANCEL_POLL == 0 {
             ctl.check()?;
         }
-        match st.run_interval(steps, &opts.escape) {
+        match st.interval(&opts.escape) {
             Err(e) => return Ok(LyapunovOutcome::Escaped(e)),
             Ok(r) => {
                 if !r[..k].iter().all(|v| *v > 0.0 && v.is_finite()) {
-                    return Ok(LyapunovOutcome::TangentBreakdown { t: st.t() });
+                    return Ok(LyapunovOutcome::TangentBreakdown { t: st.time() });
                 }
             }
         }
     }
-    let transient_time = st.t() - t0;
+    let transient_time = st.time() - t0;
 
     let mut batch_logs: Vec<[f64; M]> = Vec::with_capacity(opts.batches);
     let mut finished = [0.0; M]; // Σ ln R over finished batches
@@ -393,14 +585,25 @@ where
     let mut div_sum = 0.0;
     let mut history = Vec::with_capacity(opts.history_points.min(n_avg as usize));
     let mut done: u64 = 0;
-    for _ in 0..batches {
+    let batch_time = per_batch as f64 * tau;
+    let mut stop = WindowStop::Fixed;
+    for b in 0..max_batches {
+        if let Some(target) = &opts.target {
+            if b >= batches {
+                let w = half_width(&batch_logs, batch_time, k, target.z);
+                if w <= target.half_width {
+                    stop = WindowStop::TargetReached { half_width: w };
+                    break;
+                }
+            }
+        }
         for i in 0..per_batch {
             if i % CANCEL_POLL == 0 {
                 ctl.check()?;
             }
-            let jac = sys.jacobian(st.t(), st.state());
+            let jac = sys.jacobian(st.time(), st.current());
             div_sum += (0..N).map(|i| jac[i][i]).sum::<f64>();
-            let r = match st.run_interval(steps, &opts.escape) {
+            let r = match st.interval(&opts.escape) {
                 Ok(r) => r,
                 Err(e) => return Ok(LyapunovOutcome::Escaped(e)),
             };
@@ -412,18 +615,18 @@ where
             done += 1;
             let record = done % hist_every == 0;
             if (refold || record) && !fold(&mut prod, &mut logs, k) {
-                return Ok(LyapunovOutcome::TangentBreakdown { t: st.t() });
+                return Ok(LyapunovOutcome::TangentBreakdown { t: st.time() });
             }
             if record {
                 let elapsed = done as f64 * tau;
                 history.push(HistoryPoint {
-                    t: st.t(),
+                    t: st.time(),
                     exponents: (0..k).map(|j| (finished[j] + logs[j]) / elapsed).collect(),
                 });
             }
         }
         if !fold(&mut prod, &mut logs, k) {
-            return Ok(LyapunovOutcome::TangentBreakdown { t: st.t() });
+            return Ok(LyapunovOutcome::TangentBreakdown { t: st.time() });
         }
         for j in 0..k {
             finished[j] += logs[j];
@@ -431,9 +634,19 @@ where
         batch_logs.push(std::mem::replace(&mut logs, [0.0; M]));
         ctl.tick();
     }
+    if let Some(target) = &opts.target {
+        if stop == WindowStop::Fixed {
+            let w = half_width(&batch_logs, batch_time, k, target.z);
+            stop = if w <= target.half_width {
+                WindowStop::TargetReached { half_width: w }
+            } else {
+                WindowStop::LimitReached { half_width: w }
+            };
+        }
+    }
 
-    let averaging_time = n_avg as f64 * tau;
-    let batch_time = per_batch as f64 * tau;
+    let n_done = per_batch * batch_logs.len() as u64;
+    let averaging_time = n_done as f64 * tau;
     let exponents: Vec<f64> = (0..k).map(|j| finished[j] / averaging_time).collect();
     let batch_means: Vec<Vec<f64>> = batch_logs
         .iter()
@@ -445,7 +658,7 @@ where
             mean_and_error(&b).1
         })
         .collect();
-    let divergence = div_sum / n_avg as f64;
+    let divergence = div_sum / n_done as f64;
     let sum_minus_divergence = (k == M).then(|| exponents.iter().sum::<f64>() - divergence);
     Ok(LyapunovOutcome::Completed(LyapunovSpectrum {
         exponents,
@@ -457,9 +670,21 @@ where
         transient_time,
         averaging_time,
         interval: tau,
-        end_time: st.t(),
-        end_state: *st.state(),
+        end_time: st.time(),
+        end_state: *st.current(),
+        stop,
     }))
+}
+
+/// The largest `z σ_j` over the first `k` exponents, from the batches so
+/// far.
+fn half_width<const M: usize>(batch_logs: &[[f64; M]], batch_time: f64, k: usize, z: f64) -> f64 {
+    (0..k)
+        .map(|j| {
+            let b: Vec<f64> = batch_logs.iter().map(|l| l[j] / batch_time).collect();
+            z * mean_and_error(&b).1
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The Lyapunov spectrum of `ẋ = f(t, x)` from `(t0, x0)`: the `k` largest

@@ -118,6 +118,26 @@ impl<S: Jacobian<N> + TimeDerivative<N>, const N: usize, const M: usize> Tangent
     }
 }
 
+/// Modified Gram–Schmidt on the first `k` columns of `v`, then components
+/// below `1e-150` set to zero (see [`TangentStepper::reorthonormalise`]);
+/// returns the diagonal of `R`. Shared by every tangent stepper.
+#[inline(always)]
+pub(crate) fn reorthonormalise_basis<const M: usize>(v: &mut [[f64; M]; M], k: usize) -> [f64; M] {
+    let r = if k == M {
+        orthonormalise_columns(v, M)
+    } else {
+        orthonormalise_columns(v, k)
+    };
+    for row in v.iter_mut() {
+        for c in row.iter_mut() {
+            if c.abs() < 1e-150 {
+                *c = 0.0;
+            }
+        }
+    }
+    r
+}
+
 /// The state of a system and `k ≤ M` tangent vectors, advanced together by
 /// fixed-step RK4: the engine of [`lyapunov_spectrum`](crate::lyapunov_spectrum), public for
 /// benchmarks and for users who want their own averaging.
@@ -266,19 +286,7 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> TangentStepper<S, N,
     /// extension, whose phase components decay like `exp(−λ2 t)`).
     #[inline(always)]
     pub fn reorthonormalise(&mut self) -> [f64; M] {
-        let r = if self.k == M {
-            orthonormalise_columns(&mut self.v, M)
-        } else {
-            orthonormalise_columns(&mut self.v, self.k)
-        };
-        for row in self.v.iter_mut() {
-            for c in row.iter_mut() {
-                if c.abs() < 1e-150 {
-                    *c = 0.0;
-                }
-            }
-        }
-        r
+        reorthonormalise_basis(&mut self.v, self.k)
     }
 
     /// `steps` RK4 steps, checking the escape bound after each

@@ -11,7 +11,7 @@ use common::{BlowUp, Decay};
 use analysis::{
     kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, qr_mgs, sweep, Control,
     EscapeBound, EscapeReason, InitialBasis, Jacobian, LyapunovOptions, LyapunovOutcome,
-    LyapunovSpectrum, OdeSystem, TimeDerivative,
+    LyapunovSpectrum, OdeSystem, TangentIntegrator, TimeDerivative,
 };
 
 fn completed<const N: usize>(o: LyapunovOutcome<N>) -> LyapunovSpectrum<N> {
@@ -243,6 +243,8 @@ const DUFFING_OPTS: LyapunovOptions = LyapunovOptions {
     batches: 10,
     history_points: 100,
     escape: EscapeBound { max_norm: 1e6 },
+    integrator: TangentIntegrator::Rk4,
+    target: None,
 };
 
 #[test]

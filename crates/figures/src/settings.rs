@@ -2,7 +2,7 @@
 //! tables and the audit read their resolutions here, never from each
 //! other.
 
-use analysis::{ClassRule, EscapeBound, InitialBasis, LyapunovOptions};
+use analysis::{ClassRule, EscapeBound, InitialBasis, LyapunovOptions, TangentIntegrator};
 use model::ESCAPE_RADIUS;
 
 use crate::job::Quality;
@@ -29,6 +29,8 @@ pub fn lyapunov(quality: Quality) -> LyapunovOptions {
         batches: 10,
         history_points: 100,
         escape: EscapeBound::new(ESCAPE_RADIUS),
+        integrator: TangentIntegrator::Rk4,
+        target: None,
     }
 }
 

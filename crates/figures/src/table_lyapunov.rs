@@ -408,6 +408,7 @@ mod non_finite_tests {
             interval: 0.1,
             end_time: 11.0,
             end_state: [0.0; 4],
+            stop: analysis::WindowStop::Fixed,
         };
         let text = spectrum_json(&LyapunovOutcome::Completed(s)).to_string();
         assert!(!text.contains("null") && !text.contains("NaN"), "{text}");

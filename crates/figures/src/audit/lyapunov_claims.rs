@@ -850,6 +850,7 @@ mod tests {
             interval: 0.1,
             end_time: 11.0,
             end_state: [0.0; 4],
+            stop: analysis::WindowStop::Fixed,
         }
     }
 
