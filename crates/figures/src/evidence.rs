@@ -20,6 +20,7 @@ use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::output::Output;
+use crate::table_convergence::VariantConvergence;
 use crate::table_lyapunov::VariantSpectra;
 
 /// Figure 7, Figure 8 and Lyapunov-table data per variant, each set at
@@ -29,6 +30,7 @@ pub struct EvidenceStore {
     fig7: [OnceLock<Vec<PanelResult>>; 4],
     fig8: [OnceLock<Vec<Panel>>; 4],
     spectra: OnceLock<Vec<VariantSpectra>>,
+    convergence: OnceLock<Vec<VariantConvergence>>,
 }
 
 fn slot(v: Variant) -> usize {
@@ -109,6 +111,17 @@ impl EvidenceStore {
         f: impl FnOnce() -> Result<Vec<VariantSpectra>, FigureError>,
     ) -> Result<&[VariantSpectra], FigureError> {
         get_or_compute(&self.spectra, f).map(Vec::as_slice)
+    }
+
+    /// The convergence table's ladders, or `f()` kept.
+    ///
+    /// # Errors
+    /// `f`'s.
+    pub fn convergence_or(
+        &self,
+        f: impl FnOnce() -> Result<Vec<VariantConvergence>, FigureError>,
+    ) -> Result<&[VariantConvergence], FigureError> {
+        get_or_compute(&self.convergence, f).map(Vec::as_slice)
     }
 }
 

@@ -11,6 +11,7 @@
 //! | id | module | artifact | reproduces |
 //! |---|---|---|---|
 //! | `tables` | [`table_equilibria`] | [`EquilibriumTables`](table_equilibria::EquilibriumTables) | equilibrium section: equilibria, eigenvalues, stability, divergence |
+//! | `convergence` | [`table_convergence`] | [`ConvergenceTable`](table_convergence::ConvergenceTable) | beyond the paper: the Table 1 exponents and escape times on a ladder of integrators |
 //! | `lyapunov` | [`table_lyapunov`] | [`LyapunovTable`](table_lyapunov::LyapunovTable) | Lyapunov spectra and Kaplan–Yorke dimension, every variant |
 //! | `fig4` | [`fig4_time_series`] | [`Fig4`](fig4_time_series::Fig4) | Figure 4, time series |
 //! | `fig5` | [`fig5_phase_portraits`] | [`Fig5`](fig5_phase_portraits::Fig5) | Figure 5, the six phase portraits |
@@ -36,6 +37,7 @@ mod output;
 pub mod plot;
 mod registry;
 pub mod settings;
+pub mod table_convergence;
 pub mod table_equilibria;
 pub mod table_lyapunov;
 pub mod text;

@@ -6,6 +6,7 @@
 use crate::artifact::{run, Artifact};
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Scope};
+use crate::table_convergence::ConvergenceTable;
 use crate::table_equilibria::EquilibriumTables;
 use crate::table_lyapunov::LyapunovTable;
 use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
@@ -37,6 +38,7 @@ const fn entry<A: Artifact>(id: &'static str, scope: Scope) -> FigureSpec {
 /// Everything `cargo xtask figures` makes, in order.
 pub const FIGURES: &[FigureSpec] = &[
     entry::<EquilibriumTables>("tables", Scope::AllVariants),
+    entry::<ConvergenceTable>("convergence", Scope::AllVariants),
     entry::<LyapunovTable>("lyapunov", Scope::AllVariants),
     entry::<fig4_time_series::Fig4>("fig4", Scope::PerVariant),
     entry::<fig5_phase_portraits::Fig5>("fig5", Scope::PerVariant),

@@ -34,6 +34,22 @@ pub fn lyapunov(quality: Quality) -> LyapunovOptions {
     }
 }
 
+/// The convergence table (id `convergence`): the Lyapunov table's options
+/// on every rung, and the default ladder from its step: RK4 at `h`, `h/2`,
+/// `h/4`, DOPRI5 at `rtol = 1e-8, 1e-10, 1e-12` (`atol = rtol / 100`),
+/// agreement within 3 combined σ. The same at both qualities but for the
+/// Lyapunov windows.
+pub fn convergence(quality: Quality) -> crate::table_convergence::ConvergenceSettings {
+    let lyapunov = lyapunov(quality);
+    crate::table_convergence::ConvergenceSettings {
+        ladder: analysis::ConvergenceOptions {
+            h: lyapunov.dt,
+            ..Default::default()
+        },
+        lyapunov,
+    }
+}
+
 /// Figure 4, time series.
 pub mod fig4 {
     use super::Quality;

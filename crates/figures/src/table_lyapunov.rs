@@ -19,17 +19,19 @@
 use std::collections::BTreeMap;
 
 use analysis::{
-    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, Control, LyapunovOptions, LyapunovOutcome,
+    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, Agreement, Control, LyapunovOptions,
+    LyapunovOutcome, QuantityConvergence,
 };
 use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::artifact::Artifact;
+use crate::table_convergence::{self, VariantConvergence};
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
 use crate::plot;
 use crate::text::{
-    fixed, json_num, json_nums, magnitude_bound, md_table, num, value_pm, MAX_DECIMALS,
+    fixed, json_num, json_nums, magnitude_bound, md_table, num, sig, value_pm, MAX_DECIMALS,
 };
 use analysis::kaplan_yorke_with_uncertainty;
 
@@ -102,14 +104,19 @@ fn outcome_text(o: &LyapunovOutcome<4>) -> String {
     }
 }
 
-fn spectrum_cells(o: &LyapunovOutcome<4>, n: usize) -> Vec<String> {
+fn spectrum_cells(
+    o: &LyapunovOutcome<4>,
+    n: usize,
+    conv: Option<&VariantConvergence>,
+) -> Vec<String> {
     match o.spectrum() {
         Some(s) => {
             let mut cells: Vec<String> = s
                 .exponents
                 .iter()
                 .zip(&s.uncertainty)
-                .map(|(l, u)| value_pm(*l, *u))
+                .enumerate()
+                .map(|(j, (l, u))| widened(*l, *u, conv.map(|c| c.exponent(j))))
                 .collect();
             let sum: f64 = s.exponents.iter().sum();
             let smd = s.sum_minus_divergence.unwrap_or(f64::NAN);
@@ -130,13 +137,27 @@ fn spectrum_cells(o: &LyapunovOutcome<4>, n: usize) -> Vec<String> {
     }
 }
 
+/// `l ± u`, or `l ± widened†` when the convergence study of this exponent
+/// says its integrators disagree (the rule of [`analysis::convergence`]).
+fn widened(l: f64, u: f64, q: Option<&QuantityConvergence>) -> String {
+    match q {
+        Some(q) if q.agreement != Agreement::Agrees => match q.widened_error {
+            Some(w) if q.values[0].is_some_and(|v| v.value == l) => format!("{}†", value_pm(l, w)),
+            _ => value_pm(l, u),
+        },
+        _ => value_pm(l, u),
+    }
+}
+
 /// One Markdown table of `n` exponents per variant: header, rule, a row
-/// per variant with the spectrum `pick` chooses.
+/// per variant with the spectrum `pick` chooses (with `conv`, the forced
+/// exponents' errors widened where the integrators disagree).
 fn spectrum_table(
     md: &mut String,
     rows: &[VariantSpectra],
     n: usize,
     pick: fn(&VariantSpectra) -> &LyapunovOutcome<4>,
+    conv: Option<&[VariantConvergence]>,
 ) {
     let lambdas: Vec<String> = (1..=n).map(|i| format!("λ{i}")).collect();
     let header = format!(
@@ -146,17 +167,21 @@ fn spectrum_table(
     md.push_str(&md_table(&header, rows, |r| {
         let o = pick(r);
         let mut cells = vec![format!("`{}`", r.variant.name()), outcome_text(o)];
-        cells.extend(spectrum_cells(o, n));
+        let c = conv.and_then(|c| c.iter().find(|c| c.variant == r.variant));
+        cells.extend(spectrum_cells(o, n, c));
         cells
     }));
 }
 
-/// The table as Markdown.
+/// The table as Markdown; with `conv` (the convergence table's ladders),
+/// a forced exponent whose integrators disagree is shown with its widened
+/// error and `†`, and a section says how each variant fared.
 pub fn render_markdown(
     inputs: &Inputs,
     quality: Quality,
     opts: &LyapunovOptions,
     rows: &[VariantSpectra],
+    conv: Option<&[VariantConvergence]>,
 ) -> String {
     let mut md = String::new();
     let q = quality.name();
@@ -190,9 +215,12 @@ pub fn render_markdown(
     ));
 
     md.push_str("## The forced system, Eq. (1): four exponents\n\n");
-    spectrum_table(&mut md, rows, 4, |r| &r.forced);
+    spectrum_table(&mut md, rows, 4, |r| &r.forced, conv);
     md.push_str("\n## Autonomous extension (forcing phase as a fifth state): five exponents\n\n");
-    spectrum_table(&mut md, rows, 5, |r| &r.extended);
+    spectrum_table(&mut md, rows, 5, |r| &r.extended, None);
+    if let Some(conv) = conv {
+        md.push_str(&discretisation_section(conv));
+    }
 
     md.push_str("\n## Precision\n\n");
     md.push_str(&format!(
@@ -230,6 +258,42 @@ pub fn render_markdown(
     md
 }
 
+/// How the forced exponents fared on the convergence ladder.
+fn discretisation_section(conv: &[VariantConvergence]) -> String {
+    let mut md = String::from("\n## Discretisation\n\n");
+    md.push_str(&format!(
+        "Every forced exponent above was recomputed with RK4 at h/2 and h/4 and with DOPRI5 at \
+         three tolerances (`tables/convergence.md`). Rule: {}\n\n",
+        table_convergence::rule_text(
+            conv.first().map_or(3.0, |c| c.spectrum.z)
+        )
+    ));
+    for c in conv {
+        let qs = &c.spectrum.quantities[..4];
+        let line = if qs.iter().all(|q| q.values[0].is_none()) {
+            "no exponents on rung 1 (see the escape times in `tables/convergence.md`)".to_string()
+        } else {
+            let bad: Vec<String> = qs
+                .iter()
+                .enumerate()
+                .filter(|(_, q)| q.agreement != Agreement::Agrees)
+                .map(|(j, q)| format!("λ{} ({})", j + 1, q.agreement.name()))
+                .collect();
+            let spread = qs.iter().filter_map(|q| q.spread).fold(0.0, f64::max);
+            if bad.is_empty() {
+                format!(
+                    "every integrator agrees within the rule (largest spread {})",
+                    sig(spread, 2)
+                )
+            } else {
+                format!("† widened: {}", bad.join(", "))
+            }
+        };
+        md.push_str(&format!("* `{}`: {line}.\n", c.variant.name()));
+    }
+    md
+}
+
 fn spectrum_json(o: &LyapunovOutcome<4>) -> Value {
     match o {
         LyapunovOutcome::Completed(s) => {
@@ -263,12 +327,14 @@ fn spectrum_json(o: &LyapunovOutcome<4>) -> Value {
     }
 }
 
-/// The table as JSON (full precision).
+/// The table as JSON (full precision); with `conv`, each forced spectrum
+/// gains its discretisation spreads, agreements and reported errors.
 pub fn render_json(
     inputs: &Inputs,
     quality: Quality,
     opts: &LyapunovOptions,
     rows: &[VariantSpectra],
+    conv: Option<&[VariantConvergence]>,
 ) -> Value {
     json!({
         "table": "lyapunov",
@@ -286,11 +352,22 @@ pub fn render_json(
             "escape_radius": ESCAPE_RADIUS,
             "uncertainty": "standard error of batch means",
         },
-        "variants": rows.iter().map(|r| json!({
-            "variant": r.variant.name(),
-            "forced": spectrum_json(&r.forced),
-            "autonomous_extension": spectrum_json(&r.extended),
-        })).collect::<Vec<_>>(),
+        "variants": rows.iter().map(|r| {
+            let c = conv.and_then(|c| c.iter().find(|c| c.variant == r.variant));
+            json!({
+                "variant": r.variant.name(),
+                "forced": spectrum_json(&r.forced),
+                "forced_discretisation": c.map(|c| {
+                    let qs = &c.spectrum.quantities[..4];
+                    json!({
+                        "spread": qs.iter().map(|q| q.spread.map(json_num)).collect::<Vec<_>>(),
+                        "agreement": qs.iter().map(|q| q.agreement.name()).collect::<Vec<_>>(),
+                        "reported_uncertainty": qs.iter().map(|q| q.widened_error.map(json_num)).collect::<Vec<_>>(),
+                    })
+                }),
+                "autonomous_extension": spectrum_json(&r.extended),
+            })
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -345,7 +422,8 @@ impl ForcedSummary {
 impl Artifact for LyapunovTable {
     const REPRODUCES: &'static str = "Lyapunov spectrum, Σλ vs divergence and Kaplan–Yorke dimension at Table 1, every variant (\"Quantifying Chaos\")";
     type Settings = LyapunovOptions;
-    type Data = Vec<VariantSpectra>;
+    /// The spectra and the convergence ladders (from the run's store).
+    type Data = (Vec<VariantSpectra>, Vec<VariantConvergence>);
     /// The forced spectrum of each variant, keyed by its name.
     type Summary = BTreeMap<&'static str, ForcedSummary>;
 
@@ -364,17 +442,21 @@ impl Artifact for LyapunovTable {
         bar.finish_and_clear();
         let rows = rows?;
         job.evidence.keep_spectra(&rows);
-        Ok(rows)
+        let conv = job
+            .evidence
+            .convergence_or(|| table_convergence::compute_for(job))?
+            .to_vec();
+        Ok((rows, conv))
     }
 
     fn render(
         job: &Job<'_>,
         opts: &LyapunovOptions,
-        rows: &Self::Data,
+        (rows, conv): &Self::Data,
     ) -> Result<(Vec<String>, Self::Summary), FigureError> {
         let inputs = job.inputs();
-        let md = render_markdown(&inputs, job.quality, opts, rows);
-        let js = render_json(&inputs, job.quality, opts, rows);
+        let md = render_markdown(&inputs, job.quality, opts, rows, Some(conv));
+        let js = render_json(&inputs, job.quality, opts, rows, Some(conv));
         let files = vec![
             job.out.write("tables/lyapunov.md", md.as_bytes())?,
             job.out.write(

@@ -82,7 +82,7 @@ fn lyapunov_table_at_publication_settings() {
             );
         }
     }
-    let md = table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows);
+    let md = table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows, None);
     assert!(md.contains("escaped") && !md.contains("NaN"), "{md}");
 }
 

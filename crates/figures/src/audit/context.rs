@@ -17,6 +17,8 @@ use crate::job::{Progress, Quality};
 use crate::ledger::Ledger;
 use crate::settings;
 use crate::table_equilibria::{equilibria_table, VariantEquilibria};
+use crate::audit::criteria::Knobs;
+use crate::table_convergence::{self, VariantConvergence};
 use crate::table_lyapunov::{self, VariantSpectra};
 
 /// Inputs of an audit, and a cache of results several claims use.
@@ -216,6 +218,40 @@ impl<'a> Context<'a> {
             );
             bar.finish_and_clear();
             r
+        })
+    }
+
+    /// The convergence ladders of every variant: the convergence table's
+    /// of this run, else computed here with its settings.
+    ///
+    /// # Errors
+    /// Cancellation, or an analysis error.
+    pub fn convergence(&self) -> Result<&[VariantConvergence], FigureError> {
+        self.evidence.convergence_or(|| {
+            let s = settings::convergence(self.quality);
+            let n = (Variant::ALL.len() * s.ladder.ladder().len()) as u64;
+            let bar = self.progress.bar(n, "audit: convergence");
+            let tick = || bar.inc(1);
+            let r = table_convergence::compute(
+                &self.params,
+                self.initial.to_array(),
+                &s,
+                &self.control(&tick),
+            );
+            bar.finish_and_clear();
+            r
+        })
+    }
+
+    /// The forced spectrum of `v` at Table 1: the reported one, or, when
+    /// the knobs ask for a rung of the convergence ladder, that rung's.
+    ///
+    /// # Errors
+    /// As [`Context::spectra`] and [`Context::convergence`].
+    pub fn forced(&self, v: Variant, k: &Knobs) -> Result<&LyapunovOutcome<4>, FigureError> {
+        Ok(match k.rung() {
+            None => &self.spectra_of(v)?.forced,
+            Some(i) => &self.convergence()?[Self::slot(v)].spectra[i],
         })
     }
 

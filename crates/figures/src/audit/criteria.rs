@@ -56,6 +56,11 @@ pub struct Knobs {
     statistical: RefCell<bool>,
     /// The cut-offs that are counts (shown rounded).
     counts: RefCell<Vec<&'static str>>,
+    /// Spectra from this rung of the convergence ladder (index, name)
+    /// instead of the reported setting.
+    rung: Option<(usize, String)>,
+    /// Whether integrated data that has a ladder was asked for.
+    discretised: RefCell<bool>,
 }
 
 impl Knobs {
@@ -78,6 +83,28 @@ impl Knobs {
             halved: true,
             ..Self::default()
         }
+    }
+
+    /// Nominal cut-offs, the spectra of rung `index` (named `name`) of the
+    /// convergence ladder.
+    pub fn on_rung(index: usize, name: String) -> Self {
+        Self {
+            rung: Some((index, name)),
+            ..Self::default()
+        }
+    }
+
+    /// The rung of the convergence ladder to read spectra from (`None`:
+    /// the reported setting); asking marks the evaluation as depending on
+    /// the discretisation.
+    pub fn rung(&self) -> Option<usize> {
+        *self.discretised.borrow_mut() = true;
+        self.rung.as_ref().map(|(i, _)| *i)
+    }
+
+    /// Whether data with a convergence ladder was asked for.
+    pub fn is_discretised(&self) -> bool {
+        *self.discretised.borrow()
     }
 
     /// The value of the cut-off `name` (nominally `nominal`).
@@ -141,6 +168,9 @@ impl Knobs {
                 }
             }
             None if self.halved => "averaging windows halved".into(),
+            None if self.rung.is_some() => {
+                format!("integrator {}", self.rung.as_ref().map_or("", |(_, n)| n.as_str()))
+            }
             None => "nominal".into(),
         }
     }

@@ -68,19 +68,23 @@ fn no_spectrum(v: Variant, o: &LyapunovOutcome<4>) -> Finding {
 /// Per variant: the forced 4-exponent spectrum, or the escape rule.
 fn per_spectrum(
     ctx: &Context<'_>,
+    k: &Knobs,
     f: impl Fn(Variant, &LyapunovSpectrum<4>) -> Result<Finding, FigureError>,
 ) -> Result<Vec<Finding>, FigureError> {
-    ctx.spectra()?
+    Variant::ALL
         .iter()
-        .map(|r| match r.forced.spectrum() {
+        .map(|&v| Ok((v, ctx.forced(v, k)?)))
+        .collect::<Result<Vec<_>, FigureError>>()?
+        .into_iter()
+        .map(|(variant, forced)| match forced.spectrum() {
             Some(s) if !finite_spectrum(s) => Ok(Finding::of(
-                r.variant,
+                variant,
                 Verdict::NotCheckable,
                 "not finite",
                 "the spectrum has a value that is not finite (an exponent, its error or the averaged divergence overflowed): nothing to compare",
             )),
-            Some(s) => f(r.variant, s),
-            None => Ok(no_spectrum(r.variant, &r.forced)),
+            Some(s) => f(variant, s),
+            None => Ok(no_spectrum(variant, forced)),
         })
         .collect()
 }
@@ -101,7 +105,7 @@ pub fn spectrum(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Findi
         .vector::<4>(&claim.id)
         .map_err(FigureError::Ledger)?;
     let tol = k.cutoff("tolerance", tol);
-    per_spectrum(ctx, |v, s| {
+    per_spectrum(ctx, k, |v, s| {
         let e: Vec<(f64, f64, f64)> = (0..4).map(|j| exponent(s, j, k)).collect();
         let off: Vec<f64> = (0..4)
             .map(|j| (e[j].0 - reported[j]).abs() - tol - 2.0 * e[j].1)
@@ -135,7 +139,7 @@ pub fn positive_exponent(
 ) -> Result<Vec<Finding>, FigureError> {
     let starts = ctx.other_initial_conditions()?;
     let needed = k.count("min_other_starts", 1);
-    per_spectrum(ctx, |v, s| {
+    per_spectrum(ctx, k, |v, s| {
         let (l, u, t) = exponent(s, 0, k);
         let others = ctx.spectra_from_other_starts(v)?;
         let mut confirmed = 0;
@@ -236,7 +240,7 @@ pub fn sum_reported(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 /// time-averaged divergence.
 pub fn sum_computed(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let tol = k.cutoff("sum_tol", 1e-6);
-    per_spectrum(ctx, |v, s| {
+    per_spectrum(ctx, k, |v, s| {
         let d = s.sum_minus_divergence.unwrap_or(f64::INFINITY);
         Ok(Finding::of(
             v,
@@ -284,7 +288,7 @@ pub fn ky_dimension(
 ) -> Result<Vec<Finding>, FigureError> {
     let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
     let tol = k.cutoff("tolerance", tol);
-    per_spectrum(ctx, |v, s| {
+    per_spectrum(ctx, k, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
         let ext = ctx
             .spectra_of(v)?
@@ -310,7 +314,7 @@ pub fn ky_dimension(
 /// `ky.exceeds_3`.
 pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let z = class_rule(k).sigma_factor;
-    per_spectrum(ctx, |v, s| {
+    per_spectrum(ctx, k, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
         Ok(Finding::of(
             v,

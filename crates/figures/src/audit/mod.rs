@@ -627,7 +627,9 @@ pub fn run(ctx: &Context<'_>) -> Result<Audit, FigureError> {
 }
 
 /// One claim at the nominal knobs, then with each cut-off it used moved by
-/// [`criteria::MOVES`] and, if it read statistics, with the windows halved;
+/// [`criteria::MOVES`], if it read statistics with the windows halved, and
+/// if it read the Table 1 spectra with each other rung's of the
+/// convergence ladder ([`crate::table_convergence`]);
 /// a finding whose verdict changes under a move is marked fragile with the
 /// first such move.
 ///
@@ -648,6 +650,16 @@ fn evaluate_one(
         .collect();
     if statistical {
         moves.push(Knobs::halved_windows());
+    }
+    if nominal.is_discretised() {
+        let ladder = crate::settings::convergence(ctx.quality).ladder.ladder();
+        moves.extend(
+            ladder
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(i, r)| Knobs::on_rung(i, r.describe())),
+        );
     }
     for k in moves {
         let again = (ev.evaluate)(ctx, claim, &k)?;

@@ -395,7 +395,7 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding
             if let Some(e) = tw.escaped {
                 return Ok(criteria::escaped_at(v, e.t));
             }
-            let forced = &ctx.spectra_of(v)?.forced;
+            let forced = ctx.forced(v, k)?;
             let Some(s) = forced.spectrum() else {
                 let t = match forced {
                     analysis::LyapunovOutcome::Escaped(e) => e.t,
