@@ -48,10 +48,12 @@ pub mod matching;
 pub mod orbit;
 pub mod orbit_diagram;
 pub mod period;
+pub mod periodic_orbit;
 pub mod qr;
 pub mod random;
 pub mod rk4;
 pub mod stepper;
+pub mod strobe;
 pub mod sweep;
 pub mod system;
 pub mod tangent;
@@ -82,10 +84,15 @@ pub use matching::match_distance;
 pub use orbit::{orbit, orbit_grid, Orbit, OrbitGrid, OrbitIntegrator, OrbitLabel, OrbitOptions};
 pub use orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
 pub use period::{detect_period, label_runs, LabelRun};
+pub use periodic_orbit::{
+    floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
+    PeriodicOrbitOptions,
+};
 pub use qr::qr_mgs;
 pub use random::{random_orthonormal, SplitMix64};
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
 pub use stepper::{steps_for, DenseOutput, Stepper};
+pub use strobe::{monodromy, strobe_map, Monodromy, StrobeGrid, StrobeOptions};
 pub use sweep::{continuation, linspace, sweep, Direction};
 pub use system::{FiniteDifference, Jacobian, OdeSystem, TimeDerivative};
 pub use tangent::{Extended, TangentSpace, TangentStepper, Variational};
