@@ -31,7 +31,10 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bifurcation_points;
+pub mod cascade;
 pub mod classify;
+pub mod continuation;
 pub mod control;
 pub mod divergence;
 pub mod dopri5;
@@ -61,10 +64,15 @@ pub mod trajectory;
 mod vector;
 pub mod zero_one;
 
+pub use bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
+pub use cascade::{
+    period_doubling_cascade, switch_at_period_doubling, Cascade, CascadeOptions, CascadeStop,
+};
 pub use classify::{
     classified_orbit, classified_orbit_diagram, exponent_sign, AttractorClass, ClassRule,
     ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Evidence, Lambda1, Undecided,
 };
+pub use continuation::{continue_orbit, Branch, BranchPoint, ContinuationOptions, StopReason};
 pub use control::{Cancelled, Control};
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};

@@ -160,30 +160,44 @@ impl<const N: usize> From<AnalysisError> for PeriodicOrbitError<N> {
     }
 }
 
-/// The Liouville check of an orbit: `Π μ = det M` against
+/// The Liouville check of an orbit: `det M` (and `Π μ`) against
 /// `exp(∫ div f dt)` over `kT`.
+///
+/// `det M` is the product of the one-period determinants
+/// ([`Monodromy::det`](crate::Monodromy)); `Π μ` equals it only as well as
+/// the smallest multiplier is known, to about `ε · max|μ|` absolutely, so
+/// for a long or strongly contracting orbit (multipliers spanning more than
+/// ~8 orders of magnitude) `multiplier_rel_diff` measures the eigenvalue
+/// rounding, not the orbit. Both differences are the RK4 truncation error
+/// of the determinant otherwise, `O(kT h⁴)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Liouville {
+    /// `det M` (product of the one-period determinants).
+    pub det: f64,
     /// `Π μ` (real part; the imaginary part is rounding).
     pub product: f64,
     /// `exp(∫ div f dt)`.
     pub exp_div_integral: f64,
+    /// `|det M − exp(∫ div f dt)| / exp(∫ div f dt)`: the check.
+    pub rel_diff: f64,
     /// `|Π μ − exp(∫ div f dt)| / exp(∫ div f dt)` (the complex modulus of
     /// the difference).
-    pub rel_diff: f64,
+    pub multiplier_rel_diff: f64,
 }
 
 impl Liouville {
-    /// The check from the multipliers and `∫ div f dt`.
-    pub fn new(multipliers: &[Complex], div_integral: f64) -> Self {
+    /// The check from `det M`, the multipliers and `∫ div f dt`.
+    pub fn new(det: f64, multipliers: &[Complex], div_integral: f64) -> Self {
         let prod = multipliers.iter().fold(Complex::new(1.0, 0.0), |a, z| {
             Complex::new(a.re * z.re - a.im * z.im, a.re * z.im + a.im * z.re)
         });
         let e = div_integral.exp();
         Self {
+            det,
             product: prod.re,
             exp_div_integral: e,
-            rel_diff: (prod.re - e).hypot(prod.im) / e,
+            rel_diff: (det - e).abs() / e,
+            multiplier_rel_diff: (prod.re - e).hypot(prod.im) / e,
         }
     }
 }
@@ -229,7 +243,7 @@ impl<const N: usize> PeriodicOrbit<N> {
             points: m.points,
             monodromy: m.matrix,
             stable: multipliers.iter().all(|z| z.abs() < 1.0),
-            liouville: Liouville::new(&multipliers, m.div_integral),
+            liouville: Liouville::new(m.det, &multipliers, m.div_integral),
             multipliers,
             div_integral: m.div_integral,
             residual,

@@ -207,6 +207,10 @@ pub struct Monodromy<const N: usize> {
     /// `∫ div f dt` over the `k` periods (RK4 quadrature on the stage
     /// states).
     pub div_integral: f64,
+    /// `det DP^k(x0)` as the product of the `k` one-period determinants
+    /// (each by Gaussian elimination): accurate to rounding even when
+    /// `det` is far below the rounding level of the entries of `matrix`.
+    pub det: f64,
     /// The section points `x0, P(x0), …, P^{k−1}(x0)` (`k` of them).
     pub points: Vec<[f64; N]>,
 }
@@ -230,16 +234,22 @@ pub fn monodromy<S: Jacobian<N> + ?Sized, const N: usize>(
     let m = grid.steps_per_period;
     let mut st = MonodromyStepper::new(sys, grid, x0);
     let mut points = Vec::with_capacity(k);
+    let mut matrix = identity();
+    let mut det = 1.0;
     for _ in 0..k {
         points.push(st.x);
+        st.v = identity();
         for _ in 0..m {
             grid.escape.step(&mut st)?;
         }
+        det *= determinant(st.v);
+        matrix = mat_mul(&st.v, &matrix);
     }
     Ok(Monodromy {
         x: st.x,
-        matrix: st.v,
+        matrix,
         div_integral: st.div,
+        det,
         points,
     })
 }
@@ -257,18 +267,49 @@ struct MonodromyStepper<'a, S: ?Sized, const N: usize> {
 
 impl<'a, S: Jacobian<N> + ?Sized, const N: usize> MonodromyStepper<'a, S, N> {
     fn new(sys: &'a S, g: &StrobeGrid, x0: [f64; N]) -> Self {
-        let mut v = [[0.0; N]; N];
-        for (i, row) in v.iter_mut().enumerate() {
-            row[i] = 1.0;
-        }
         Self {
             sys,
             grid: Grid::new(sys.sin_cos_omega(), g.t0, g.h),
             x: x0,
-            v,
+            v: identity(),
             div: 0.0,
         }
     }
+}
+
+fn identity<const N: usize>() -> [[f64; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
+}
+
+/// `a b`.
+fn mat_mul<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[f64; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..N).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// `det a` by Gaussian elimination with partial pivoting.
+pub(crate) fn determinant<const N: usize>(mut a: [[f64; N]; N]) -> f64 {
+    let mut det = 1.0;
+    for col in 0..N {
+        let piv = (col..N)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap_or(col);
+        if a[piv][col] == 0.0 {
+            return 0.0;
+        }
+        if piv != col {
+            a.swap(col, piv);
+            det = -det;
+        }
+        det *= a[col][col];
+        for row in col + 1..N {
+            let m = a[row][col] / a[col][col];
+            #[allow(clippy::needless_range_loop)] // two rows indexed in step
+            for k in col..N {
+                a[row][k] -= m * a[col][k];
+            }
+        }
+    }
+    det
 }
 
 /// `J V` and `tr J` at `(t, x)`.
@@ -364,6 +405,8 @@ mod tests {
         let r = 1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0;
         assert!((m.matrix[0][0] - r.powi(300)).abs() < 1e-14);
         assert!((m.div_integral + 3.0).abs() < 1e-12);
+        assert!((m.det - r.powi(300)).abs() < 1e-14);
+        assert_eq!(determinant([[0.0, 2.0], [3.0, 1.0]]), -6.0);
         assert_eq!(m.points.len(), 3);
     }
 
