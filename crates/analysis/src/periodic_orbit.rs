@@ -22,7 +22,7 @@
 //! determinant, `O(h⁴)`).
 
 use crate::eigen::{eigenvalues, Complex, EigenError};
-use crate::error::{require_positive, AnalysisError};
+use crate::error::{require_finite_state, require_positive, AnalysisError};
 use crate::escape::Escape;
 use crate::linsolve::solve;
 use crate::strobe::{monodromy, Monodromy, StrobeGrid, StrobeOptions};
@@ -282,8 +282,8 @@ pub(crate) fn sub<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
 /// module docs for the method).
 ///
 /// # Errors
-/// [`PeriodicOrbitError::Invalid`] for bad options or a system without a
-/// forcing period; [`Escaped`](PeriodicOrbitError::Escaped) if the guess
+/// [`PeriodicOrbitError::Invalid`] for bad options, a guess that is not
+/// finite (`guess`) or a system without a forcing period; [`Escaped`](PeriodicOrbitError::Escaped) if the guess
 /// escapes (or every damped trial of a step does);
 /// [`Singular`](PeriodicOrbitError::Singular) if `I − M` is singular;
 /// [`NoConvergence`](PeriodicOrbitError::NoConvergence) with the last
@@ -311,6 +311,7 @@ pub fn periodic_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     opts: &PeriodicOrbitOptions,
 ) -> Result<PeriodicOrbit<N>, PeriodicOrbitError<N>> {
     opts.validate()?;
+    require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
     let grid = StrobeGrid::new(sys, &opts.strobe)?;
     let (x, m, iterations) = newton(sys, &grid, guess, opts)?;
     PeriodicOrbit::from_monodromy(m, x, opts.period, iterations, grid)
