@@ -83,7 +83,11 @@ fn forced_linear_oscillator_orbit_and_multipliers_are_exact() {
     assert!(orbit.iterations <= 2, "{} iterations", orbit.iterations);
     let exact = sys.exact_section_point();
     for i in 0..2 {
-        assert!((orbit.x()[i] - exact[i]).abs() < 1e-9, "{:?} vs {exact:?}", orbit.x());
+        assert!(
+            (orbit.x()[i] - exact[i]).abs() < 1e-9,
+            "{:?} vs {exact:?}",
+            orbit.x()
+        );
     }
     let (h, m) = (orbit.grid.h, orbit.grid.steps_per_period);
     let t = TAU / sys.omega;
@@ -113,7 +117,11 @@ fn forced_linear_oscillator_orbit_and_multipliers_are_exact() {
     let exact: Vec<String> = exact.iter().map(|v| sig(*v, 8)).collect();
     insta::assert_snapshot!(
         "forced_linear",
-        format!("exact x = ({})\n{}", exact.join(", "), check_orbit(&sys, &orbit))
+        format!(
+            "exact x = ({})\n{}",
+            exact.join(", "),
+            check_orbit(&sys, &orbit)
+        )
     );
 }
 
@@ -186,7 +194,10 @@ fn the_monodromy_matrix_is_the_derivative_of_the_map() {
         );
         for i in 0..2 {
             let fd = (pa[i] - pb[i]) / (2.0 * e);
-            assert!((fd - m.matrix[i][j]).abs() < 1e-7 * (1.0 + fd.abs()), "({i},{j})");
+            assert!(
+                (fd - m.matrix[i][j]).abs() < 1e-7 * (1.0 + fd.abs()),
+                "({i},{j})"
+            );
         }
     }
     // constant divergence −δ: the integral is −δ·2T to rounding
@@ -244,7 +255,9 @@ fn kind<const N: usize>(e: &PeriodicOrbitError<N>) -> String {
             format!("invalid option `{option}`")
         }
         PeriodicOrbitError::Invalid(other) => format!("invalid: {other}"),
-        PeriodicOrbitError::Escaped { iteration, .. } => format!("escaped at iteration {iteration}"),
+        PeriodicOrbitError::Escaped { iteration, .. } => {
+            format!("escaped at iteration {iteration}")
+        }
         PeriodicOrbitError::Singular { iteration, .. } => {
             format!("singular at iteration {iteration}")
         }
@@ -275,8 +288,12 @@ fn bad_options_and_newton_failures_are_typed() {
     };
     let cases: Vec<(&str, String, String)> = vec![
         {
-            let e = periodic_orbit(&duffing, [1.0, 0.0], &PeriodicOrbitOptions { period: 0, ..d })
-                .unwrap_err();
+            let e = periodic_orbit(
+                &duffing,
+                [1.0, 0.0],
+                &PeriodicOrbitOptions { period: 0, ..d },
+            )
+            .unwrap_err();
             ("period 0", kind(&e), e.to_string())
         },
         {
@@ -299,8 +316,12 @@ fn bad_options_and_newton_failures_are_typed() {
             ("dt < 0", kind(&e), e.to_string())
         },
         {
-            let e = periodic_orbit(&duffing, [1.0, 0.0], &PeriodicOrbitOptions { max_iter: 0, ..d })
-                .unwrap_err();
+            let e = periodic_orbit(
+                &duffing,
+                [1.0, 0.0],
+                &PeriodicOrbitOptions { max_iter: 0, ..d },
+            )
+            .unwrap_err();
             ("max_iter 0", kind(&e), e.to_string())
         },
         {

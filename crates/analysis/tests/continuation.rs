@@ -1,0 +1,426 @@
+//! Continuation of periodic orbits of forced systems and their
+//! bifurcations: a period doubling and its cascade on the two-well Duffing
+//! oscillator, the two folds of a hardening Duffing frequency response, a
+//! Neimark–Sacker point of the forced van der Pol oscillator whose location
+//! is known exactly, each checked against brute force where brute force
+//! sees it; the Liouville check on every orbit; bad options.
+
+mod common;
+mod forced;
+
+use std::f64::consts::TAU;
+
+use common::sig;
+use forced::Duffing;
+
+use analysis::{
+    continue_orbit, orbit_diagram, period_doubling_cascade, AnalysisError, BifurcationKind, Branch,
+    CascadeOptions, CascadeStop, Complex, ContinuationOptions, Control, Direction, Jacobian,
+    OdeSystem, OrbitDiagramOptions, OrbitLabel, OrbitOptions, PeriodicOrbitError,
+    PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
+};
+
+fn show(z: &Complex) -> String {
+    if z.im == 0.0 {
+        sig(z.re, 6)
+    } else {
+        format!(
+            "{} {} {}i",
+            sig(z.re, 6),
+            if z.im < 0.0 { '-' } else { '+' },
+            sig(z.im.abs(), 6)
+        )
+    }
+}
+
+/// Render a branch: its size, stop, the stability runs and the located
+/// bifurcations. Asserts the Liouville check (`< 1e-8`) at every point and
+/// every bifurcation.
+fn check_branch<const N: usize>(b: &Branch<N>) -> String {
+    for pt in &b.points {
+        assert!(
+            pt.orbit.liouville.rel_diff < 1e-8,
+            "p = {}: {:?}",
+            pt.p,
+            pt.orbit.liouville
+        );
+    }
+    let mut out = format!(
+        "period {}: {} points from p = {} to p = {}, stop: {}\n",
+        b.period,
+        b.points.len(),
+        sig(b.points[0].p, 6),
+        sig(b.points.last().unwrap().p, 6),
+        match &b.stop {
+            StopReason::RangeEnd { p } => format!("range end {}", sig(*p, 6)),
+            StopReason::Escaped(_) => "escaped".into(),
+            StopReason::NewtonFailed { .. } => "Newton failed".into(),
+            StopReason::StepLimit => "step limit".into(),
+            StopReason::Bifurcation(k) => format!("at the first {k}"),
+        }
+    );
+    // runs of stability along the branch
+    let mut runs: Vec<(bool, usize)> = Vec::new();
+    for pt in &b.points {
+        match runs.last_mut() {
+            Some((s, n)) if *s == pt.orbit.stable => *n += 1,
+            _ => runs.push((pt.orbit.stable, 1)),
+        }
+    }
+    let runs: Vec<String> = runs
+        .iter()
+        .map(|(s, n)| format!("{n} {}", if *s { "stable" } else { "unstable" }))
+        .collect();
+    out += &format!("  stability runs: {}\n", runs.join(", "));
+    for bif in &b.bifurcations {
+        assert!(
+            bif.orbit.liouville.rel_diff < 1e-8,
+            "{:?}",
+            bif.orbit.liouville
+        );
+        let x: Vec<String> = bif.orbit.x().iter().map(|v| sig(*v, 6)).collect();
+        out += &format!(
+            "  {} at p = {}  x = ({})  critical μ = {}\n",
+            bif.kind,
+            sig(bif.p, 9),
+            x.join(", "),
+            show(&bif.critical)
+        );
+    }
+    out
+}
+
+/// `x'' + 0.3x' − x + x³ = γ cos 1.2t`, the two-well Duffing oscillator of
+/// Guckenheimer & Holmes, *Nonlinear Oscillations, Dynamical Systems, and
+/// Bifurcations of Vector Fields* (1983), §2.2, whose period-1 orbit in a
+/// well period-doubles on the way to chaos as γ grows.
+fn two_well(gamma: f64) -> Duffing {
+    Duffing {
+        delta: 0.3,
+        alpha: -1.0,
+        beta: 1.0,
+        gamma,
+        omega: 1.2,
+    }
+}
+
+/// The period-1 orbit of the right well at γ = 0.2, from its orbit diagram.
+const TWO_WELL_START: [f64; 2] = [0.5683889646797948, 0.4127265977520008];
+
+/// The first period doubling of the two-well Duffing oscillator.
+///
+/// I found no published value of this doubling precise enough to test
+/// against (Guckenheimer & Holmes show the cascade only in figures), so the
+/// value is the code's own: located on the continued branch to 1e-8
+/// relative, and checked against brute force: the orbit diagram (forward
+/// continuation, γ step 0.002) changes its label from period 1 to period 2
+/// within one grid step of it.
+#[test]
+fn duffing_period_doubling_matches_the_orbit_diagram() {
+    let opts = ContinuationOptions::in_range(0.2, 0.3);
+    let b = continue_orbit(two_well, 0.2, TWO_WELL_START, &opts).unwrap();
+    let pd: Vec<_> = b
+        .bifurcations
+        .iter()
+        .filter(|x| x.kind == BifurcationKind::PeriodDoubling)
+        .collect();
+    assert_eq!(pd.len(), 1, "{:?}", b.bifurcations);
+    let p_pd = pd[0].p;
+    assert!((pd[0].critical.re + 1.0).abs() < 1e-6, "{}", pd[0].critical);
+    // brute force: labels of the forward orbit diagram
+    let step = 0.002;
+    let gammas: Vec<f64> = (0..=20).map(|i| 0.25 + step * i as f64).collect();
+    let diagram = orbit_diagram(
+        &gammas,
+        two_well,
+        0.0,
+        TWO_WELL_START,
+        &OrbitDiagramOptions {
+            orbit: OrbitOptions {
+                transient: 2000.0,
+                record: 200.0,
+                ..Default::default()
+            },
+            start: StartPolicy::Continuation(Direction::Forward),
+            continued_transient: Some(1000.0),
+        },
+        &Control::default(),
+    )
+    .unwrap();
+    let change = diagram
+        .iter()
+        .position(|o| o.label == OrbitLabel::Periodic { period: 2 })
+        .unwrap();
+    assert!(change > 0 && diagram[change - 1].label == OrbitLabel::Periodic { period: 1 });
+    let (lo, hi) = (gammas[change - 1], gammas[change]);
+    assert!(
+        p_pd > lo - step && p_pd < hi + step,
+        "PD at {p_pd}, label change between {lo} and {hi}"
+    );
+    insta::assert_snapshot!(
+        "duffing_period_doubling",
+        format!(
+            "{}orbit diagram: period 1 at γ = {}, period 2 at γ = {}\n",
+            check_branch(&b),
+            sig(lo, 4),
+            sig(hi, 4)
+        )
+    );
+}
+
+/// The cascade 1 → 2 → … → 64 of the two-well oscillator, by branch
+/// switching at every doubling, with `dt = 0.005` (the Liouville check of
+/// a period-32 orbit is 32 times that of one period: `O(kT h⁴)`). The
+/// ratios approach Feigenbaum's δ = 4.6692 (Feigenbaum 1978).
+#[test]
+fn duffing_cascade_to_period_64_gives_feigenbaum_ratios() {
+    let mut opts = CascadeOptions::default();
+    opts.continuation.p_min = 0.2;
+    opts.continuation.p_max = 0.3;
+    opts.continuation.orbit.strobe.dt = 0.005;
+    let c = period_doubling_cascade(two_well, 0.2, TWO_WELL_START, &opts).unwrap();
+    assert_eq!(c.stop, CascadeStop::MaxPeriod);
+    assert_eq!(c.doublings.len(), 6);
+    let mut out = String::new();
+    for b in &c.branches {
+        out += &check_branch(b);
+    }
+    for (n, d) in c.doublings.iter().enumerate() {
+        assert_eq!(d.orbit.period, 1 << n);
+        out += &format!(
+            "p_{} = {} (period {} → {})\n",
+            n + 1,
+            sig(d.p, 9),
+            d.orbit.period,
+            2 * d.orbit.period
+        );
+    }
+    for (n, delta) in c.feigenbaum.iter().enumerate() {
+        out += &format!("δ_{} = {}\n", n + 2, sig(*delta, 4));
+    }
+    for delta in &c.feigenbaum[1..] {
+        assert!((delta - 4.6692).abs() < 0.05, "{:?}", c.feigenbaum);
+    }
+    insta::assert_snapshot!("duffing_cascade", out);
+}
+
+/// `x'' + 0.2x' + x + x³ = 0.3 cos ωt`, a hardening Duffing oscillator: its
+/// frequency response bends to the right, with two folds bounding a
+/// stretch of three orbits (the middle one unstable). Brute force sees the
+/// folds as the jumps of the amplitude in orbit diagrams swept up (at the
+/// upper fold) and down (at the lower one) in ω, with step 0.005.
+#[test]
+fn hardening_duffing_frequency_response_has_two_folds() {
+    let hardening = |omega| Duffing {
+        delta: 0.2,
+        alpha: 1.0,
+        beta: 1.0,
+        gamma: 0.3,
+        omega,
+    };
+    let opts = ContinuationOptions {
+        ds_max: 0.05,
+        ..ContinuationOptions::in_range(0.5, 2.5)
+    };
+    let b = continue_orbit(hardening, 0.5, [0.36, 0.022], &opts).unwrap();
+    assert_eq!(b.stop, StopReason::RangeEnd { p: 2.5 });
+    assert_eq!(b.points.last().unwrap().p, 2.5);
+    let folds: Vec<f64> = b
+        .bifurcations
+        .iter()
+        .filter(|x| x.kind == BifurcationKind::Fold)
+        .map(|x| x.p)
+        .collect();
+    assert_eq!(folds.len(), 2, "{:?}", b.bifurcations);
+    let (upper, lower) = (folds[0], folds[1]);
+    assert!(upper > lower);
+    // brute force: where the amplitude (largest maximum of x) jumps
+    let step = 0.005;
+    let omegas: Vec<f64> = (0..=40).map(|i| 1.25 + step * i as f64).collect();
+    let amplitude = |direction| -> Vec<f64> {
+        orbit_diagram(
+            &omegas,
+            hardening,
+            0.0,
+            [0.5, 1.0],
+            &OrbitDiagramOptions {
+                orbit: OrbitOptions {
+                    transient: 600.0,
+                    record: 60.0,
+                    ..Default::default()
+                },
+                start: StartPolicy::Continuation(direction),
+                continued_transient: Some(300.0),
+            },
+            &Control::default(),
+        )
+        .unwrap()
+        .iter()
+        .map(|o| {
+            o.maxima
+                .iter()
+                .map(|m| m.value)
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect()
+    };
+    let jump = |a: &[f64]| -> usize {
+        (1..a.len())
+            .max_by(|&i, &j| (a[i] - a[i - 1]).abs().total_cmp(&(a[j] - a[j - 1]).abs()))
+            .unwrap()
+    };
+    let up = amplitude(Direction::Forward);
+    let down = amplitude(Direction::Backward);
+    let (ju, jd) = (jump(&up), jump(&down));
+    // in the order of ω both drop: the backward sweep jumps up as ω falls
+    assert!(
+        up[ju] < up[ju - 1] && down[jd] < down[jd - 1],
+        "{up:?} {down:?}"
+    );
+    let within = |p: f64, j: usize| p > omegas[j - 1] - step && p < omegas[j] + step;
+    assert!(
+        within(upper, ju),
+        "upper fold {upper}, jump at {}",
+        omegas[ju]
+    );
+    assert!(
+        within(lower, jd),
+        "lower fold {lower}, jump at {}",
+        omegas[jd]
+    );
+    insta::assert_snapshot!(
+        "hardening_duffing_folds",
+        format!(
+            "{}jump down sweeping up between ω = {} and {}\njump up sweeping down between ω = {} and {}\n",
+            check_branch(&b),
+            sig(omegas[ju - 1], 4),
+            sig(omegas[ju], 4),
+            sig(omegas[jd - 1], 4),
+            sig(omegas[jd], 4)
+        )
+    );
+}
+
+/// The forced van der Pol oscillator `x'' − μ(1 − x²)x' + x = 0.5 cos 2.5t`
+/// continued in μ. Its divergence is `μ(1 − x²)`, so by Liouville's
+/// formula `|μ_F|² = det M = exp(μ ∫(1 − x²) dt)` for a complex pair of
+/// multipliers `μ_F`: the small forced orbit (`|x| < 1`) loses stability
+/// through a Neimark–Sacker point at exactly μ = 0 (up to the RK4 map's own
+/// dissipation, `O(h⁵)` per step).
+#[test]
+fn forced_van_der_pol_has_a_neimark_sacker_point_at_zero() {
+    #[derive(Clone, Copy)]
+    struct ForcedVdP {
+        mu: f64,
+    }
+    impl OdeSystem<2> for ForcedVdP {
+        fn rhs(&self, t: f64, x: &[f64; 2]) -> [f64; 2] {
+            [
+                x[1],
+                self.mu * (1.0 - x[0] * x[0]) * x[1] - x[0] + 0.5 * (2.5 * t).cos(),
+            ]
+        }
+        fn forcing_period(&self) -> Option<f64> {
+            Some(TAU / 2.5)
+        }
+    }
+    impl Jacobian<2> for ForcedVdP {
+        fn jacobian(&self, _t: f64, x: &[f64; 2]) -> [[f64; 2]; 2] {
+            [
+                [0.0, 1.0],
+                [
+                    -2.0 * self.mu * x[0] * x[1] - 1.0,
+                    self.mu * (1.0 - x[0] * x[0]),
+                ],
+            ]
+        }
+    }
+    let opts = ContinuationOptions::in_range(-0.5, 0.5);
+    let b = continue_orbit(|mu| ForcedVdP { mu }, -0.5, [-0.1, 0.0], &opts).unwrap();
+    assert_eq!(b.bifurcations.len(), 1, "{:?}", b.bifurcations);
+    let ns = &b.bifurcations[0];
+    assert_eq!(ns.kind, BifurcationKind::NeimarkSacker);
+    assert!(ns.p.abs() < 1e-9, "{}", ns.p);
+    assert!((ns.critical.abs() - 1.0).abs() < 1e-8 && ns.critical.im > 0.0);
+    insta::assert_snapshot!(
+        "van_der_pol_neimark_sacker",
+        format!(
+            "{}|p_NS| < 1e-9: true\nrotation angle arg μ = {}\n",
+            check_branch(&b)
+                .lines()
+                .filter(|l| !l.contains("Neimark"))
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n",
+            sig(ns.critical.im.atan2(ns.critical.re), 6)
+        )
+    );
+}
+
+fn option_of<const N: usize>(e: &PeriodicOrbitError<N>) -> &'static str {
+    match e {
+        PeriodicOrbitError::Invalid(AnalysisError::InvalidOption { option, .. }) => option,
+        _ => "not an invalid option",
+    }
+}
+
+/// Bad options are named errors; a step limit and the range end are stop
+/// reasons, not errors.
+#[test]
+fn bad_options_are_named_and_stops_are_reasons() {
+    let d = ContinuationOptions::in_range(0.2, 0.3);
+    let bad = [
+        ContinuationOptions { p_max: 0.1, ..d },
+        ContinuationOptions {
+            p_min: f64::NAN,
+            ..d
+        },
+        ContinuationOptions { ds: 1.0, ..d },
+        ContinuationOptions { ds_min: 0.0, ..d },
+        ContinuationOptions { max_steps: 0, ..d },
+        ContinuationOptions { fd_step: -1.0, ..d },
+        ContinuationOptions {
+            locate_tol: f64::INFINITY,
+            ..d
+        },
+        ContinuationOptions {
+            orbit: PeriodicOrbitOptions {
+                strobe: StrobeOptions {
+                    t0: f64::NAN,
+                    ..Default::default()
+                },
+                ..Default::default()
+            },
+            ..d
+        },
+    ];
+    let mut out = String::new();
+    for o in &bad {
+        let e = continue_orbit(two_well, 0.25, TWO_WELL_START, o).unwrap_err();
+        out += &format!("{:<14} {e}\n", option_of(&e));
+    }
+    let e = continue_orbit(two_well, 0.1, TWO_WELL_START, &d).unwrap_err();
+    out += &format!("{:<14} {e}\n", option_of(&e));
+    let cascade = CascadeOptions {
+        max_period: 1,
+        ..Default::default()
+    };
+    let e = period_doubling_cascade(two_well, 0.2, TWO_WELL_START, &cascade).unwrap_err();
+    out += &format!("{:<14} {e}\n", option_of(&e));
+    insta::assert_snapshot!("bad_options", out);
+
+    let few = ContinuationOptions { max_steps: 2, ..d };
+    let b = continue_orbit(two_well, 0.2, TWO_WELL_START, &few).unwrap();
+    assert_eq!(b.stop, StopReason::StepLimit);
+    assert_eq!(b.points.len(), 3);
+    // a start that is not near an orbit: Newton's failure, typed
+    let tight = ContinuationOptions {
+        orbit: PeriodicOrbitOptions {
+            max_iter: 1,
+            ..Default::default()
+        },
+        ..d
+    };
+    let e = continue_orbit(two_well, 0.2, [-0.3, 0.9], &tight).unwrap_err();
+    assert!(matches!(e, PeriodicOrbitError::NoConvergence { .. }), "{e}");
+}
