@@ -1,5 +1,5 @@
 //! Codimension-one bifurcations of periodic orbits along a continued branch
-//! ([`crate::continuation`]): their test functions, and their location
+//! ([`crate::continuation`](mod@crate::continuation)): their test functions, and their location
 //! between two branch points.
 //!
 //! # Method

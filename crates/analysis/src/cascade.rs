@@ -13,7 +13,7 @@
 //! fixed point of `P^k` (`|P^k(x) − x| > 10⁻⁶ (1 + |x|)`).
 //!
 //! [`period_doubling_cascade`] continues the period-1 branch to its first
-//! period doubling ([`crate::continuation`] with `stop_at`), switches,
+//! period doubling ([`crate::continuation`](mod@crate::continuation) with `stop_at`), switches,
 //! continues the period-2 branch to its doubling, and so on. The `n`-th
 //! doubling is at `p_n`; `δ_n = (p_n − p_{n−1}) / (p_{n+1} − p_n)` tends to
 //! Feigenbaum's `δ = 4.6692…` (Feigenbaum 1978). After two doublings the

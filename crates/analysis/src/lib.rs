@@ -7,6 +7,7 @@
 //! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
 //! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
+//! | periodic orbits | [`strobe`], [`periodic_orbit`](mod@periodic_orbit), [`continuation`](mod@continuation), [`bifurcation_points`], [`cascade`] | stroboscopic map of a forced system with its monodromy matrix; Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check; pseudo-arclength continuation in a parameter with fold, period-doubling and Neimark–Sacker points located; branch switching and period-doubling cascades with Feigenbaum ratios |
 //! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
 //! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
 //!

@@ -1,8 +1,8 @@
 //! The stroboscopic (period) map of a periodically forced system, its
 //! derivative (the monodromy matrix) and the integral of the divergence
 //! along it: the building block of periodic orbits
-//! ([`crate::periodic_orbit`]) and their continuation
-//! ([`crate::continuation`]).
+//! ([`crate::periodic_orbit`](mod@crate::periodic_orbit)) and their continuation
+//! ([`crate::continuation`](mod@crate::continuation)).
 //!
 //! # Method
 //! For `ẋ = f(t, x)` with `f(t + T, x) = f(t, x)` the stroboscopic map is
@@ -25,7 +25,7 @@
 //! weights `h/6 (1, 2, 2, 1)` on the same stage states. By Liouville's
 //! formula `det DP^k = exp(∫ div f dt)` for the exact flow; for the RK4 map
 //! the two differ by the method's truncation error (`O(h⁴)` relative), which
-//! is what the Liouville check of [`crate::periodic_orbit`] reports.
+//! is what the Liouville check of [`crate::periodic_orbit`](mod@crate::periodic_orbit) reports.
 //!
 //! An escape of the state (checked after every step by
 //! [`EscapeBound::step`]) is returned as a typed [`Escape`], never as NaN.
