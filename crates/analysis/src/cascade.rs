@@ -22,7 +22,8 @@
 //! shrinking intervals are resolved.
 
 use crate::bifurcation_points::{BifurcationKind, BifurcationPoint};
-use crate::continuation::{continue_orbit, Branch, ContinuationOptions, StopReason};
+use crate::continuation::{continue_orbit_with, Branch, ContinuationOptions, StopReason};
+use crate::control::Control;
 use crate::error::{require_positive, AnalysisError};
 use crate::periodic_orbit::{newton, sub, PeriodicOrbit, PeriodicOrbitError};
 use crate::strobe::{strobe_map, StrobeGrid};
@@ -37,7 +38,7 @@ use crate::vector::norm_sq;
 /// first.
 ///
 /// # Errors
-/// [`PeriodicOrbitError::Invalid`] for bad options, a `dp` that is not
+/// [`PeriodicOrbitError::Analysis`] for bad options, a `dp` that is not
 /// finite and positive, or a bifurcation that is not a period doubling
 /// with an eigenvector; otherwise the last Newton failure
 /// ([`PeriodicOrbitError::NoConvergence`] if every Newton run converged
@@ -192,7 +193,7 @@ pub struct Cascade<const N: usize> {
 /// orbit near `guess` at `p0` (see the module docs).
 ///
 /// # Errors
-/// [`PeriodicOrbitError::Invalid`] for bad options; any failure of the
+/// [`PeriodicOrbitError::Analysis`] for bad options; any failure of the
 /// first branch's start ([`continue_orbit`]). Later failures end the
 /// cascade with a [`CascadeStop`].
 pub fn period_doubling_cascade<F, S, const N: usize>(
@@ -200,6 +201,27 @@ pub fn period_doubling_cascade<F, S, const N: usize>(
     p0: f64,
     guess: [f64; N],
     opts: &CascadeOptions,
+) -> Result<Cascade<N>, PeriodicOrbitError<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    period_doubling_cascade_with(make, p0, guess, opts, &Control::default())
+}
+
+/// [`period_doubling_cascade`] under a [`Control`] (polled and ticked by
+/// every continuation step, as in
+/// [`continue_orbit_with`](crate::continue_orbit_with)).
+///
+/// # Errors
+/// As [`period_doubling_cascade`], and [`PeriodicOrbitError::Analysis`]
+/// with [`AnalysisError::Cancelled`] once the flag is set.
+pub fn period_doubling_cascade_with<F, S, const N: usize>(
+    make: F,
+    p0: f64,
+    guess: [f64; N],
+    opts: &CascadeOptions,
+    ctl: &Control<'_>,
 ) -> Result<Cascade<N>, PeriodicOrbitError<N>>
 where
     F: Fn(f64) -> S,
@@ -213,8 +235,9 @@ where
     let (mut p, mut x) = (p0, guess);
     let stop = loop {
         let period = c.orbit.period;
-        let branch = match continue_orbit(&make, p, x, &c) {
+        let branch = match continue_orbit_with(&make, p, x, &c, ctl) {
             Ok(b) => b,
+            Err(PeriodicOrbitError::Analysis(e)) if e.is_cancelled() => return Err(e.into()),
             Err(error) if !branches.is_empty() => {
                 break CascadeStop::SwitchFailed {
                     period: period / 2,

@@ -33,6 +33,7 @@
 //! bifurcation of a given kind.
 
 use crate::bifurcation_points::{locate_between, BifurcationKind, BifurcationPoint, TestFunctions};
+use crate::control::Control;
 use crate::error::{require_positive, AnalysisError};
 use crate::escape::Escape;
 use crate::periodic_orbit::{newton, sub, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions};
@@ -130,7 +131,7 @@ impl ContinuationOptions {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.orbit.validate()?;
         if self.p_min.is_nan() || self.p_min == f64::INFINITY {
-            return Err(AnalysisError::invalid("p_min", self.p_min, "< +∞"));
+            return Err(AnalysisError::invalid("p_min", self.p_min, "a number < +∞"));
         }
         if self.p_max.is_nan() || self.p_max <= self.p_min {
             return Err(AnalysisError::invalid("p_max", self.p_max, "> p_min"));
@@ -397,7 +398,7 @@ pub(crate) fn solve_dyn(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64
 /// ([`crate::bifurcation_points`]).
 ///
 /// # Errors
-/// [`PeriodicOrbitError::Invalid`] for bad options, a `p0` outside the
+/// [`PeriodicOrbitError::Analysis`] for bad options, a `p0` outside the
 /// range, or a system without a forcing period; any failure of the Newton
 /// iteration at `p0` ([`PeriodicOrbitError`]), including a singular
 /// `[M − I | G_p]` at the start (a start on a fold).
@@ -406,6 +407,27 @@ pub fn continue_orbit<F, S, const N: usize>(
     p0: f64,
     guess: [f64; N],
     opts: &ContinuationOptions,
+) -> Result<Branch<N>, PeriodicOrbitError<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    continue_orbit_with(make, p0, guess, opts, &Control::default())
+}
+
+/// [`continue_orbit`] under a [`Control`]: the cancel flag is polled before
+/// every continuation step, and progress ticks once per step.
+///
+/// # Errors
+/// As [`continue_orbit`], and [`PeriodicOrbitError::Analysis`] with
+/// [`AnalysisError::Cancelled`] once the flag is set (nothing of the branch
+/// is returned).
+pub fn continue_orbit_with<F, S, const N: usize>(
+    make: F,
+    p0: f64,
+    guess: [f64; N],
+    opts: &ContinuationOptions,
+    ctl: &Control<'_>,
 ) -> Result<Branch<N>, PeriodicOrbitError<N>>
 where
     F: Fn(f64) -> S,
@@ -427,7 +449,7 @@ where
             residual,
             x,
         },
-        Fail::Invalid(e) => PeriodicOrbitError::Invalid(e),
+        Fail::Invalid(e) => PeriodicOrbitError::Analysis(e),
     };
     // the start: Newton at p0, then the tangent from (M − I) τx = −G_p
     let base = pb.grid_at(p0).map_err(|f| to_err(f, guess))?;
@@ -456,6 +478,7 @@ where
     let mut ds = opts.ds;
     let mut stop = StopReason::StepLimit;
     'steps: for _ in 0..opts.max_steps {
+        ctl.check().map_err(AnalysisError::from)?;
         // one step: shrink ds until the corrector converges
         let (next, base) = loop {
             let pred = (
@@ -549,6 +572,7 @@ where
         };
         tau = t;
         cur = next;
+        ctl.tick();
     }
     Ok(Branch {
         period: opts.orbit.period,

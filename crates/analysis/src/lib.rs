@@ -67,13 +67,16 @@ pub mod zero_one;
 
 pub use bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
 pub use cascade::{
-    period_doubling_cascade, switch_at_period_doubling, Cascade, CascadeOptions, CascadeStop,
+    period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,
+    CascadeOptions, CascadeStop,
 };
 pub use classify::{
     classified_orbit, classified_orbit_diagram, exponent_sign, AttractorClass, ClassRule,
     ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Evidence, Lambda1, Undecided,
 };
-pub use continuation::{continue_orbit, Branch, BranchPoint, ContinuationOptions, StopReason};
+pub use continuation::{
+    continue_orbit, continue_orbit_with, Branch, BranchPoint, ContinuationOptions, StopReason,
+};
 pub use control::{Cancelled, Control};
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};

@@ -88,8 +88,10 @@ impl PeriodicOrbitOptions {
 /// Why no periodic orbit was returned.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PeriodicOrbitError<const N: usize> {
-    /// Bad options, or a system without a forcing period.
-    Invalid(AnalysisError),
+    /// Bad options or a system without a forcing period
+    /// ([`AnalysisError::InvalidOption`]), or a cancelled continuation
+    /// ([`AnalysisError::Cancelled`]).
+    Analysis(AnalysisError),
     /// The trajectory from the current iterate escaped (at the guess, or at
     /// every damped trial of a step).
     Escaped {
@@ -122,7 +124,7 @@ pub enum PeriodicOrbitError<const N: usize> {
 impl<const N: usize> std::fmt::Display for PeriodicOrbitError<N> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::Invalid(e) => write!(f, "{e}"),
+            Self::Analysis(e) => write!(f, "{e}"),
             Self::Escaped { iteration, escape } => write!(
                 f,
                 "Newton iteration {iteration}: the trajectory escaped at t = {} ({})",
@@ -147,7 +149,7 @@ impl<const N: usize> std::fmt::Display for PeriodicOrbitError<N> {
 impl<const N: usize> std::error::Error for PeriodicOrbitError<N> {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            Self::Invalid(e) => Some(e),
+            Self::Analysis(e) => Some(e),
             Self::Eigen(e) => Some(e),
             _ => None,
         }
@@ -156,7 +158,7 @@ impl<const N: usize> std::error::Error for PeriodicOrbitError<N> {
 
 impl<const N: usize> From<AnalysisError> for PeriodicOrbitError<N> {
     fn from(e: AnalysisError) -> Self {
-        Self::Invalid(e)
+        Self::Analysis(e)
     }
 }
 
@@ -282,7 +284,7 @@ pub(crate) fn sub<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
 /// module docs for the method).
 ///
 /// # Errors
-/// [`PeriodicOrbitError::Invalid`] for bad options, a guess that is not
+/// [`PeriodicOrbitError::Analysis`] for bad options, a guess that is not
 /// finite (`guess`) or a system without a forcing period; [`Escaped`](PeriodicOrbitError::Escaped) if the guess
 /// escapes (or every damped trial of a step does);
 /// [`Singular`](PeriodicOrbitError::Singular) if `I − M` is singular;

@@ -14,7 +14,8 @@ use common::sig;
 use forced::Duffing;
 
 use analysis::{
-    continue_orbit, orbit_diagram, period_doubling_cascade, AnalysisError, BifurcationKind, Branch,
+    continue_orbit, continue_orbit_with, orbit_diagram, period_doubling_cascade,
+    period_doubling_cascade_with, AnalysisError, BifurcationKind, Branch, Cancelled,
     CascadeOptions, CascadeStop, Complex, ContinuationOptions, Control, Direction, Jacobian,
     OdeSystem, OrbitDiagramOptions, OrbitLabel, OrbitOptions, PeriodicOrbitError,
     PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
@@ -359,7 +360,7 @@ fn forced_van_der_pol_has_a_neimark_sacker_point_at_zero() {
 
 fn option_of<const N: usize>(e: &PeriodicOrbitError<N>) -> &'static str {
     match e {
-        PeriodicOrbitError::Invalid(AnalysisError::InvalidOption { option, .. }) => option,
+        PeriodicOrbitError::Analysis(AnalysisError::InvalidOption { option, .. }) => option,
         _ => "not an invalid option",
     }
 }
@@ -423,4 +424,39 @@ fn bad_options_are_named_and_stops_are_reasons() {
     };
     let e = continue_orbit(two_well, 0.2, [-0.3, 0.9], &tight).unwrap_err();
     assert!(matches!(e, PeriodicOrbitError::NoConvergence { .. }), "{e}");
+}
+
+/// A set cancel flag stops a continuation and a cascade with
+/// `Cancelled`, returning nothing; progress ticks once per step.
+#[test]
+fn continuation_is_cancellable_and_reports_progress() {
+    let d = ContinuationOptions::in_range(0.2, 0.3);
+    let flag = std::sync::atomic::AtomicBool::new(true);
+    let ctl = Control {
+        cancel: Some(&flag),
+        on_progress: None,
+    };
+    let cancelled = PeriodicOrbitError::Analysis(AnalysisError::Cancelled(Cancelled));
+    let e = continue_orbit_with(two_well, 0.2, TWO_WELL_START, &d, &ctl).unwrap_err();
+    assert_eq!(e, cancelled);
+    let e = period_doubling_cascade_with(
+        two_well,
+        0.2,
+        TWO_WELL_START,
+        &CascadeOptions::default(),
+        &ctl,
+    )
+    .unwrap_err();
+    assert_eq!(e, cancelled);
+    let n = std::sync::atomic::AtomicUsize::new(0);
+    let tick = || {
+        n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    };
+    let ctl = Control {
+        cancel: None,
+        on_progress: Some(&tick),
+    };
+    let b = continue_orbit_with(two_well, 0.2, TWO_WELL_START, &d, &ctl).unwrap();
+    // every step but the last (at the range end) ticks
+    assert_eq!(n.into_inner(), b.points.len() - 2);
 }

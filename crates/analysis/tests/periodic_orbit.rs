@@ -114,6 +114,28 @@ fn forced_linear_oscillator_orbit_and_multipliers_are_exact() {
         assert!(near(mu, &rk4) < 1e-13, "{mu} vs {rk4:?}");
         assert!(near(mu, &flow) < 1e-8, "{mu} vs {flow:?}");
     }
+    // a section at another phase: the exact solution at t0 = 1
+    let at_one = PeriodicOrbitOptions {
+        strobe: StrobeOptions {
+            t0: 1.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let shifted = periodic_orbit(&sys, [0.0, 0.0], &at_one).unwrap();
+    let [a, bw] = sys.exact_section_point();
+    let (w, b) = (sys.omega, bw / sys.omega);
+    let exact_one = [
+        a * w.cos() + b * w.sin(),
+        -a * w * w.sin() + b * w * w.cos(),
+    ];
+    for i in 0..2 {
+        assert!(
+            (shifted.x()[i] - exact_one[i]).abs() < 1e-9,
+            "{:?}",
+            shifted.x()
+        );
+    }
     let exact: Vec<String> = exact.iter().map(|v| sig(*v, 8)).collect();
     insta::assert_snapshot!(
         "forced_linear",
@@ -141,6 +163,8 @@ fn duffing_period_one_and_period_two_orbits() {
         omega: 1.2,
     };
     let p1 = periodic_orbit(&duffing(0.2), [1.0, 0.0], &PeriodicOrbitOptions::default()).unwrap();
+    // quadratic convergence: a handful of iterations from a rough guess
+    assert!(p1.iterations <= 8, "{} iterations", p1.iterations);
     let opts2 = PeriodicOrbitOptions {
         period: 2,
         ..Default::default()
@@ -251,10 +275,10 @@ impl Jacobian<1> for Free {
 
 fn kind<const N: usize>(e: &PeriodicOrbitError<N>) -> String {
     match e {
-        PeriodicOrbitError::Invalid(AnalysisError::InvalidOption { option, .. }) => {
+        PeriodicOrbitError::Analysis(AnalysisError::InvalidOption { option, .. }) => {
             format!("invalid option `{option}`")
         }
-        PeriodicOrbitError::Invalid(other) => format!("invalid: {other}"),
+        PeriodicOrbitError::Analysis(other) => format!("invalid: {other}"),
         PeriodicOrbitError::Escaped { iteration, .. } => {
             format!("escaped at iteration {iteration}")
         }
