@@ -194,7 +194,7 @@ pub struct Cascade<const N: usize> {
 ///
 /// # Errors
 /// [`PeriodicOrbitError::Analysis`] for bad options; any failure of the
-/// first branch's start ([`continue_orbit`]). Later failures end the
+/// first branch's start ([`continue_orbit`](crate::continue_orbit)). Later failures end the
 /// cascade with a [`CascadeStop`].
 pub fn period_doubling_cascade<F, S, const N: usize>(
     make: F,
@@ -211,7 +211,7 @@ where
 
 /// [`period_doubling_cascade`] under a [`Control`] (polled and ticked by
 /// every continuation step, as in
-/// [`continue_orbit_with`](crate::continue_orbit_with)).
+/// [`continue_orbit_with`]).
 ///
 /// # Errors
 /// As [`period_doubling_cascade`], and [`PeriodicOrbitError::Analysis`]

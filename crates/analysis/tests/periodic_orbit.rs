@@ -129,12 +129,8 @@ fn forced_linear_oscillator_orbit_and_multipliers_are_exact() {
         a * w.cos() + b * w.sin(),
         -a * w * w.sin() + b * w * w.cos(),
     ];
-    for i in 0..2 {
-        assert!(
-            (shifted.x()[i] - exact_one[i]).abs() < 1e-9,
-            "{:?}",
-            shifted.x()
-        );
+    for (got, want) in shifted.x().iter().zip(&exact_one) {
+        assert!((got - want).abs() < 1e-9, "{:?}", shifted.x());
     }
     let exact: Vec<String> = exact.iter().map(|v| sig(*v, 8)).collect();
     insta::assert_snapshot!(
