@@ -15,10 +15,10 @@ use forced::Duffing;
 
 use analysis::{
     continue_orbit, continue_orbit_with, orbit_diagram, period_doubling_cascade,
-    period_doubling_cascade_with, AnalysisError, BifurcationKind, Branch, Cancelled,
-    CascadeOptions, CascadeStop, Complex, ContinuationOptions, Control, Direction, Jacobian,
-    OdeSystem, OrbitDiagramOptions, OrbitLabel, OrbitOptions, PeriodicOrbitError,
-    PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
+    period_doubling_cascade_with, switch_at_period_doubling, AnalysisError, BifurcationKind,
+    Branch, Cancelled, CascadeOptions, CascadeStop, Complex, ContinuationOptions, Control,
+    Direction, EscapeBound, Jacobian, OdeSystem, OrbitDiagramOptions, OrbitLabel, OrbitOptions,
+    PeriodicOrbitError, PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
 };
 
 fn show(z: &Complex) -> String {
@@ -202,6 +202,18 @@ fn duffing_cascade_to_period_64_gives_feigenbaum_ratios() {
     for delta in &c.feigenbaum[1..] {
         assert!((delta - 4.6692).abs() < 0.05, "{:?}", c.feigenbaum);
     }
+    // every doubled orbit is a genuine one: its points differ from those
+    // half a period (k periods) on
+    for b in &c.branches[1..] {
+        let o = &b.points[0].orbit;
+        let half = o.period / 2;
+        assert!((o.points[0][0] - o.points[half][0]).abs() > 1e-4);
+    }
+    // switching needs a period doubling
+    let mut fold = c.doublings[0].clone();
+    fold.kind = BifurcationKind::Fold;
+    let e = switch_at_period_doubling(two_well, &fold, 1e-3, &opts.continuation).unwrap_err();
+    assert_eq!(option_of(&e), "bifurcation", "{e}");
     insta::assert_snapshot!("duffing_cascade", out);
 }
 
@@ -424,6 +436,39 @@ fn bad_options_are_named_and_stops_are_reasons() {
     };
     let e = continue_orbit(two_well, 0.2, [-0.3, 0.9], &tight).unwrap_err();
     assert!(matches!(e, PeriodicOrbitError::NoConvergence { .. }), "{e}");
+}
+
+/// `x' = p x² − 1 + 0.1 cos t`: the stable orbit near `x = −1/√p` grows
+/// without bound as `p → 0⁺`, so a continuation down in `p` with escape
+/// bound 10 stops with a typed escape, its last point inside the bound.
+#[test]
+fn a_branch_that_leaves_the_escape_bound_stops_with_an_escape() {
+    #[derive(Clone, Copy)]
+    struct Runaway {
+        p: f64,
+    }
+    impl OdeSystem<1> for Runaway {
+        fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] {
+            [self.p * x[0] * x[0] - 1.0 + 0.1 * t.cos()]
+        }
+        fn forcing_period(&self) -> Option<f64> {
+            Some(TAU)
+        }
+    }
+    impl Jacobian<1> for Runaway {
+        fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
+            [[2.0 * self.p * x[0]]]
+        }
+    }
+    let mut opts = ContinuationOptions::in_range(-1.0, 1.0);
+    opts.direction = Direction::Backward;
+    opts.ds_max = 1.0;
+    opts.orbit.strobe.escape = EscapeBound::new(10.0);
+    let b = continue_orbit(|p| Runaway { p }, 1.0, [-1.0], &opts).unwrap();
+    assert!(matches!(b.stop, StopReason::Escaped(_)), "{:?}", b.stop);
+    let last = b.points.last().unwrap();
+    assert!(last.orbit.stable && last.orbit.x()[0] < -1.0 && last.orbit.x()[0] > -10.0);
+    assert!(last.p > 0.0 && last.p < 0.05, "{}", last.p);
 }
 
 /// A set cancel flag stops a continuation and a cascade with

@@ -184,6 +184,61 @@ fn duffing_period_one_and_period_two_orbits() {
     );
 }
 
+/// Newton converges quadratically, because the monodromy matrix is the
+/// exact derivative of the RK4 map: the residual after n iterations (the
+/// last residual of a run stopped at `max_iter = n`) roughly squares.
+#[test]
+fn newton_converges_quadratically() {
+    let sys = Duffing {
+        delta: 0.3,
+        alpha: -1.0,
+        beta: 1.0,
+        gamma: 0.2,
+        omega: 1.2,
+    };
+    let guess = [0.7, 0.3];
+    let mut res = Vec::new();
+    for n in 1..=6 {
+        let o = PeriodicOrbitOptions {
+            max_iter: n,
+            residual_tol: 1e-15,
+            step_tol: 1e-300,
+            ..Default::default()
+        };
+        match periodic_orbit(&sys, guess, &o) {
+            Err(PeriodicOrbitError::NoConvergence { residual, .. }) => res.push(residual),
+            Ok(orbit) => {
+                res.push(orbit.residual);
+                break;
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+    // quadratic: r_{n+1} ≤ C r_n² while above rounding
+    for w in res.windows(2) {
+        if w[1] > 1e-13 {
+            assert!(w[1] < 10.0 * w[0] * w[0], "{res:?}");
+        }
+    }
+    assert!(*res.last().unwrap() < 1e-13, "{res:?}");
+    let text: Vec<String> = res
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            format!(
+                "{}: {}",
+                i + 1,
+                if *r < 1e-13 {
+                    "< 1e-13".into()
+                } else {
+                    sig(*r, 2)
+                }
+            )
+        })
+        .collect();
+    insta::assert_snapshot!("newton_residuals", text.join("\n"));
+}
+
 /// The monodromy matrix is the derivative of the map: central differences
 /// of `P²` agree with it to the differences' error, and the state of
 /// [`monodromy`] is the state-only map bit for bit.
