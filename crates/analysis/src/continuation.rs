@@ -453,7 +453,7 @@ where
     };
     // the start: Newton at p0, then the tangent from (M − I) τx = −G_p
     let base = pb.grid_at(p0).map_err(|f| to_err(f, guess))?;
-    let (x0, _, _) = newton(&make(p0), &base, guess, &opts.orbit)?;
+    let (x0, _, iterations) = newton(&make(p0), &base, guess, &opts.orbit)?;
     let sign = match opts.direction {
         Direction::Forward => 1.0,
         Direction::Backward => -1.0,
@@ -467,7 +467,7 @@ where
         a: bordered(&e, &seed),
         eval_mono: e.mono,
         grid: e.grid,
-        iterations: 0,
+        iterations,
     };
     let mut tau = pb.tangent(&start, &seed).map_err(|f| to_err(f, x0))?;
     let first = pb.branch_point(&start).map_err(|f| to_err(f, x0))?;

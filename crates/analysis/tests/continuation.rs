@@ -15,10 +15,10 @@ use forced::Duffing;
 
 use analysis::{
     continue_orbit, continue_orbit_with, orbit_diagram, period_doubling_cascade,
-    period_doubling_cascade_with, switch_at_period_doubling, AnalysisError, BifurcationKind,
-    Branch, Cancelled, CascadeOptions, CascadeStop, Complex, ContinuationOptions, Control,
-    Direction, EscapeBound, Jacobian, OdeSystem, OrbitDiagramOptions, OrbitLabel, OrbitOptions,
-    PeriodicOrbitError, PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
+    period_doubling_cascade_with, periodic_orbit, switch_at_period_doubling, AnalysisError,
+    BifurcationKind, Branch, Cancelled, CascadeOptions, CascadeStop, Complex, ContinuationOptions,
+    Control, Direction, EscapeBound, Jacobian, OdeSystem, OrbitDiagramOptions, OrbitLabel,
+    OrbitOptions, PeriodicOrbitError, PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
 };
 
 fn show(z: &Complex) -> String {
@@ -128,6 +128,22 @@ fn duffing_period_doubling_matches_the_orbit_diagram() {
     assert_eq!(pd.len(), 1, "{:?}", b.bifurcations);
     let p_pd = pd[0].p;
     assert!((pd[0].critical.re + 1.0).abs() < 1e-6, "{}", pd[0].critical);
+    // located to 1e-8 relative: 2e-8 to either side, the multiplier is on
+    // either side of −1
+    let near = |p: f64| {
+        let o = periodic_orbit(
+            &two_well(p),
+            pd[0].orbit.x(),
+            &PeriodicOrbitOptions::default(),
+        )
+        .unwrap();
+        o.multipliers
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (below, above) = (near(p_pd * (1.0 - 2e-8)), near(p_pd * (1.0 + 2e-8)));
+    assert!(below > -1.0 && above < -1.0, "{below} {above}");
     // brute force: labels of the forward orbit diagram
     let step = 0.002;
     let gammas: Vec<f64> = (0..=20).map(|i| 0.25 + step * i as f64).collect();
