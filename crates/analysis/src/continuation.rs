@@ -34,7 +34,7 @@
 
 use crate::bifurcation_points::{locate_between, BifurcationKind, BifurcationPoint, TestFunctions};
 use crate::control::Control;
-use crate::error::{require_positive, AnalysisError};
+use crate::error::{require_finite_state, require_positive, AnalysisError};
 use crate::escape::Escape;
 use crate::periodic_orbit::{newton, sub, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions};
 use crate::strobe::{monodromy, strobe_map, Monodromy, StrobeGrid};
@@ -399,9 +399,37 @@ pub(crate) fn solve_dyn(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64
 ///
 /// # Errors
 /// [`PeriodicOrbitError::Analysis`] for bad options, a `p0` outside the
-/// range, or a system without a forcing period; any failure of the Newton
+/// range, a guess that is not finite (`guess`), or a system without a forcing period; any failure of the Newton
 /// iteration at `p0` ([`PeriodicOrbitError`]), including a singular
 /// `[M − I | G_p]` at the start (a start on a fold).
+///
+/// ```
+/// use analysis::{continue_orbit, BifurcationKind, ContinuationOptions, Direction};
+/// use analysis::{Jacobian, OdeSystem, StopReason};
+///
+/// /// x' = p − x² + 0.1 cos t: stable orbits near √p, unstable ones near
+/// /// −√p, joined at a fold near p = 0.
+/// struct Saddle { p: f64 }
+/// impl OdeSystem<1> for Saddle {
+///     fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] { [self.p - x[0] * x[0] + 0.1 * t.cos()] }
+///     fn forcing_period(&self) -> Option<f64> { Some(std::f64::consts::TAU) }
+/// }
+/// impl Jacobian<1> for Saddle {
+///     fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] { [[-2.0 * x[0]]] }
+/// }
+///
+/// let opts = ContinuationOptions {
+///     direction: Direction::Backward,
+///     ..ContinuationOptions::in_range(-1.0, 1.0)
+/// };
+/// let branch = continue_orbit(|p| Saddle { p }, 1.0, [1.0], &opts).unwrap();
+/// let fold = &branch.bifurcations[0];
+/// assert_eq!(fold.kind, BifurcationKind::Fold);
+/// assert!(fold.p.abs() < 0.01);
+/// // back to p = 1 on the unstable branch
+/// assert_eq!(branch.stop, StopReason::RangeEnd { p: 1.0 });
+/// assert!(!branch.points.last().unwrap().orbit.stable);
+/// ```
 pub fn continue_orbit<F, S, const N: usize>(
     make: F,
     p0: f64,
@@ -434,6 +462,7 @@ where
     S: Jacobian<N>,
 {
     opts.validate()?;
+    require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
     if !(p0 >= opts.p_min && p0 <= opts.p_max) {
         return Err(AnalysisError::invalid("p0", p0, "in [p_min, p_max]").into());
     }
