@@ -12,8 +12,9 @@ use common::sig;
 use forced::{cpow, rk4_stability, Duffing, ForcedLinear};
 
 use analysis::{
-    monodromy, periodic_orbit, strobe_map, AnalysisError, Complex, Jacobian, OdeSystem,
-    PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, StrobeGrid, StrobeOptions,
+    monodromy, orbit, periodic_orbit, strobe_map, AnalysisError, Complex, Jacobian, OdeSystem,
+    OrbitOptions, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, StrobeGrid,
+    StrobeOptions,
 };
 
 fn show(z: &Complex) -> String {
@@ -161,6 +162,28 @@ fn duffing_period_one_and_period_two_orbits() {
     let p1 = periodic_orbit(&duffing(0.2), [1.0, 0.0], &PeriodicOrbitOptions::default()).unwrap();
     // quadratic convergence: a handful of iterations from a rough guess
     assert!(p1.iterations <= 8, "{} iterations", p1.iterations);
+    // the map is the orbit diagrams' own (same step grid): a long run lands
+    // on the Newton orbit to rounding, not to the O(h⁴) of another grid
+    let run = orbit(
+        &duffing(0.2),
+        0.0,
+        [1.0, 0.0],
+        &OrbitOptions {
+            transient: 2000.0,
+            record: 20.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(run.grid.steps_per_period, Some(p1.grid.steps_per_period));
+    for (a, b) in run.section[0].iter().zip(&p1.x()) {
+        assert!(
+            (a - b).abs() < 1e-13,
+            "{:?} vs {:?}",
+            run.section[0],
+            p1.x()
+        );
+    }
     let opts2 = PeriodicOrbitOptions {
         period: 2,
         ..Default::default()
