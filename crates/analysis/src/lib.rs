@@ -7,6 +7,7 @@
 //! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
 //! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
+//! | periodic orbits | [`strobe`], [`periodic_orbit`](mod@periodic_orbit), [`continuation`](mod@continuation), [`bifurcation_points`], [`cascade`] | stroboscopic map of a forced system with its monodromy matrix; Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check; pseudo-arclength continuation in a parameter with fold, period-doubling and Neimark–Sacker points located; branch switching and period-doubling cascades with Feigenbaum ratios |
 //! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
 //! | evidence | [`convergence`] | a quantity recomputed on a ladder of integrators (RK4 at h, h/2, h/4; DOPRI5 at three tolerances): observed order, Richardson error, agreement within errors, the widened error; exit times located to the integrator's order |
 //! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
@@ -32,7 +33,10 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bifurcation_points;
+pub mod cascade;
 pub mod classify;
+pub mod continuation;
 pub mod control;
 pub mod convergence;
 pub mod divergence;
@@ -50,10 +54,12 @@ pub mod matching;
 pub mod orbit;
 pub mod orbit_diagram;
 pub mod period;
+pub mod periodic_orbit;
 pub mod qr;
 pub mod random;
 pub mod rk4;
 pub mod stepper;
+pub mod strobe;
 pub mod sweep;
 pub mod system;
 pub mod tangent;
@@ -62,9 +68,17 @@ pub mod trajectory;
 mod vector;
 pub mod zero_one;
 
+pub use bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
+pub use cascade::{
+    period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,
+    CascadeOptions, CascadeStop,
+};
 pub use classify::{
     classified_orbit, classified_orbit_diagram, exponent_sign, AttractorClass, ClassRule,
     ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Evidence, Lambda1, Undecided,
+};
+pub use continuation::{
+    continue_orbit, continue_orbit_with, Branch, BranchPoint, ContinuationOptions, StopReason,
 };
 pub use control::{Cancelled, Control};
 pub use convergence::{
@@ -89,10 +103,15 @@ pub use matching::match_distance;
 pub use orbit::{orbit, orbit_grid, Orbit, OrbitGrid, OrbitIntegrator, OrbitLabel, OrbitOptions};
 pub use orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
 pub use period::{detect_period, label_runs, LabelRun};
+pub use periodic_orbit::{
+    floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
+    PeriodicOrbitOptions,
+};
 pub use qr::qr_mgs;
 pub use random::{random_orthonormal, SplitMix64};
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
 pub use stepper::{steps_for, DenseOutput, Stepper};
+pub use strobe::{monodromy, strobe_map, Monodromy, StrobeGrid, StrobeOptions};
 pub use sweep::{continuation, linspace, sweep, Direction};
 pub use system::{FiniteDifference, Jacobian, OdeSystem, TimeDerivative};
 pub use tangent::{Extended, TangentSpace, TangentStepper, Variational};
