@@ -543,7 +543,9 @@ pub fn exit_time<S: OdeSystem<N> + ?Sized, const N: usize>(
             Ok(stayed())
         }
         Integrator::Dopri5 { .. } => {
-            let tol = integrator.tolerances().expect("a DOPRI5 rung has tolerances");
+            let tol = integrator
+                .tolerances()
+                .expect("a DOPRI5 rung has tolerances");
             tol.validate()?;
             let bound = EscapeBound::new(opts.radius);
             let mut st = Dopri5Stepper::new(sys, t0, x0, tol);
@@ -558,7 +560,10 @@ pub fn exit_time<S: OdeSystem<N> + ?Sized, const N: usize>(
                 if let Err(e) = bound.step(&mut st) {
                     return Ok(match e.reason {
                         EscapeReason::NormExceeded { .. } => Ok(e.t),
-                        other => Err(format!("{other} at t = {} before |x| reached {}", e.t, opts.radius)),
+                        other => Err(format!(
+                            "{other} at t = {} before |x| reached {}",
+                            e.t, opts.radius
+                        )),
                     });
                 }
             }

@@ -82,8 +82,8 @@ pub use continuation::{
 };
 pub use control::{Cancelled, Control};
 pub use convergence::{
-    convergence_study, exit_time, Agreement, ConvergenceOptions, ConvergenceStudy, Estimate,
-    ExitTimeOptions, Integrator, QuantityConvergence, QuantityKind, observed_order,
+    convergence_study, exit_time, observed_order, Agreement, ConvergenceOptions, ConvergenceStudy,
+    Estimate, ExitTimeOptions, Integrator, QuantityConvergence, QuantityKind,
 };
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};

@@ -80,6 +80,7 @@
 //! uncertainty and batches stay aligned with them).
 
 use crate::control::Control;
+use crate::dopri5::Dopri5Tolerances;
 use crate::error::{
     require_finite, require_finite_state, require_non_negative, require_positive, AnalysisError,
 };
@@ -87,7 +88,6 @@ use crate::escape::{Escape, EscapeBound, Outcome};
 use crate::random::{identity, random_orthonormal};
 use crate::stepper::Stepper;
 use crate::system::{Jacobian, TimeDerivative};
-use crate::dopri5::Dopri5Tolerances;
 use crate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
 use crate::tangent_dopri5::Dopri5TangentStepper;
 
@@ -514,7 +514,15 @@ where
         TangentIntegrator::Rk4 => {
             let steps = ((opts.reorth_interval / opts.dt).round() as u64).max(1);
             let st = TangentStepper::<T, N, M>::new(space, t0, x0, opts.dt, basis, k);
-            average(sys, Rk4Intervals { st, steps }, steps as f64 * opts.dt, t0, k, opts, ctl)
+            average(
+                sys,
+                Rk4Intervals { st, steps },
+                steps as f64 * opts.dt,
+                t0,
+                k,
+                opts,
+                ctl,
+            )
         }
         TangentIntegrator::Dopri5(tol) => {
             let tau = opts.reorth_interval;
@@ -558,9 +566,7 @@ where
     // with a target, batches go on up to the limit
     let max_batches = match &opts.target {
         None => batches,
-        Some(target) => {
-            (((target.max_averaging / tau).floor() as u64) / per_batch).max(batches)
-        }
+        Some(target) => (((target.max_averaging / tau).floor() as u64) / per_batch).max(batches),
     };
 
     for i in 0..n_transient {

@@ -66,7 +66,9 @@ fn comb_v<const M: usize>(
     ks: &[&[[f64; M]; M]],
 ) -> [[f64; M]; M] {
     std::array::from_fn(|i| {
-        std::array::from_fn(|j| base[i][j] + h * c.iter().zip(ks).map(|(c, k)| c * k[i][j]).sum::<f64>())
+        std::array::from_fn(|j| {
+            base[i][j] + h * c.iter().zip(ks).map(|(c, k)| c * k[i][j]).sum::<f64>()
+        })
     })
 }
 

@@ -6,7 +6,7 @@ mod common;
 
 use analysis::{
     convergence_study, exit_time, lyapunov_spectrum, lyapunov_spectrum_extended, observed_order,
-    Agreement, ConvergenceOptions, Control, Dopri5Stepper, Dopri5Tolerances, Estimate,
+    Agreement, Control, ConvergenceOptions, Dopri5Stepper, Dopri5Tolerances, Estimate,
     ExitTimeOptions, Integrator, Jacobian, LyapunovOptions, LyapunovOutcome, LyapunovSpectrum,
     OdeSystem, PrecisionTarget, QuantityKind, Stepper, TangentIntegrator, TimeDerivative,
     WindowStop,
@@ -73,7 +73,12 @@ fn completed<const N: usize>(o: LyapunovOutcome<N>) -> LyapunovSpectrum<N> {
 
 /// DOPRI5 with a fixed step `h` (tolerances so loose that every step is
 /// accepted, `h_max = h`): the state at `t_end`.
-fn dopri5_fixed<S: OdeSystem<N>, const N: usize>(sys: S, x0: [f64; N], h: f64, t_end: f64) -> [f64; N] {
+fn dopri5_fixed<S: OdeSystem<N>, const N: usize>(
+    sys: S,
+    x0: [f64; N],
+    h: f64,
+    t_end: f64,
+) -> [f64; N] {
     let tol = Dopri5Tolerances {
         rtol: 1e6,
         atol: 1e6,
@@ -203,22 +208,28 @@ fn dopri5_tangent_exponents_are_the_flows_to_the_tolerance() {
         averaging: 2000.0,
         ..opts
     };
-    let s = completed(
-        lyapunov_spectrum_extended::<_, 2, 3>(&Forced, 0.0, [0.0, 0.0], &opts).unwrap(),
-    );
+    let s =
+        completed(lyapunov_spectrum_extended::<_, 2, 3>(&Forced, 0.0, [0.0, 0.0], &opts).unwrap());
     let mut e = s.exponents.clone();
     e.sort_by(|a, b| b.total_cmp(a));
-    assert!(e[0].abs() < 1e-3 && (e[1] + 0.1).abs() < 1e-2 && (e[2] + 0.1).abs() < 1e-2, "{e:?}");
+    assert!(
+        e[0].abs() < 1e-3 && (e[1] + 0.1).abs() < 1e-2 && (e[2] + 0.1).abs() < 1e-2,
+        "{e:?}"
+    );
     assert!(s.sum_minus_divergence.unwrap().abs() < 1e-8);
     let rk4 = LyapunovOptions {
         integrator: TangentIntegrator::Rk4,
         ..opts
     };
-    let r = completed(
-        lyapunov_spectrum_extended::<_, 2, 3>(&Forced, 0.0, [0.0, 0.0], &rk4).unwrap(),
-    );
+    let r =
+        completed(lyapunov_spectrum_extended::<_, 2, 3>(&Forced, 0.0, [0.0, 0.0], &rk4).unwrap());
     for (a, b) in s.exponents.iter().zip(&r.exponents) {
-        assert!((a - b).abs() < 1e-5, "dopri5 {:?} rk4 {:?}", s.exponents, r.exponents);
+        assert!(
+            (a - b).abs() < 1e-5,
+            "dopri5 {:?} rk4 {:?}",
+            s.exponents,
+            r.exponents
+        );
     }
 }
 
@@ -239,7 +250,8 @@ fn lorenz_lambda1_agrees_across_integrators_within_errors() {
         &conv,
         &[QuantityKind::Average],
         |rung| {
-            let o = lyapunov_spectrum(&Lorenz, 0.0, [1.0, 1.0, 1.0], &rung.lyapunov_options(&base))?;
+            let o =
+                lyapunov_spectrum(&Lorenz, 0.0, [1.0, 1.0, 1.0], &rung.lyapunov_options(&base))?;
             Ok(match o.spectrum() {
                 Some(s) => Ok(vec![Estimate {
                     value: s.exponents[0],
@@ -258,14 +270,23 @@ fn lorenz_lambda1_agrees_across_integrators_within_errors() {
         .zip(&q.values)
         .map(|(i, v)| {
             let v = v.unwrap();
-            format!("{}: {} ± {}", i.describe(), sig(v.value, 3), sig(v.error, 1))
+            format!(
+                "{}: {} ± {}",
+                i.describe(),
+                sig(v.value, 3),
+                sig(v.error, 1)
+            )
         })
         .collect();
     assert_eq!(q.agreement, Agreement::Agrees, "{}", text.join("\n"));
     assert_eq!(q.observed_order, None, "an average gets no order");
     for v in &q.values {
         let v = v.unwrap();
-        assert!((v.value - 0.9056).abs() < 3.0 * v.error + 0.01, "{}", text.join("\n"));
+        assert!(
+            (v.value - 0.9056).abs() < 3.0 * v.error + 0.01,
+            "{}",
+            text.join("\n")
+        );
     }
 }
 
@@ -289,10 +310,17 @@ fn a_target_precision_run_stops_at_its_target() {
     };
     assert!(half_width <= 0.02);
     assert!((half_width - 1.96 * s.uncertainty[0]).abs() < 1e-15);
-    assert!(s.averaging_time > 200.0, "the fixed window was too short: it grew");
+    assert!(
+        s.averaging_time > 200.0,
+        "the fixed window was too short: it grew"
+    );
     assert_eq!(s.batch_means.len() as f64 * 20.0, s.averaging_time.round());
     // the known exponent lies inside the interval (with the O(1/T) bias)
-    assert!((s.exponents[0] - 0.9056).abs() < 2.0 * half_width, "{}", s.exponents[0]);
+    assert!(
+        (s.exponents[0] - 0.9056).abs() < 2.0 * half_width,
+        "{}",
+        s.exponents[0]
+    );
 
     // a target out of reach stops at the limit and says so
     let opts = LyapunovOptions {
@@ -341,15 +369,24 @@ fn bad_options_are_named() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("`h`"), "{e}");
-    let e = exit_time(&BlowUp, 0.0, [1.0], &Integrator::Rk4 { h: 0.0 }, &ExitTimeOptions::default())
-        .unwrap_err()
-        .to_string();
+    let e = exit_time(
+        &BlowUp,
+        0.0,
+        [1.0],
+        &Integrator::Rk4 { h: 0.0 },
+        &ExitTimeOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("`h`"), "{e}");
 }
 
 /// The rule on made-up rungs: (value, error) per rung of the default
 /// ladder (6 rungs), or `None` for a rung without a value.
-fn check_rule(rows: &[(&str, [Option<(f64, f64)>; 6])]) -> String {
+/// (value, error) of each of the 6 rungs, `None` for a rung without one.
+type Rungs = [Option<(f64, f64)>; 6];
+
+fn check_rule(rows: &[(&str, Rungs)]) -> String {
     let mut out = Vec::new();
     for (name, rungs) in rows {
         let study = convergence_study(
@@ -371,7 +408,9 @@ fn check_rule(rows: &[(&str, [Option<(f64, f64)>; 6])]) -> String {
         let q = &study.quantities[0];
         let agreement = match &q.agreement {
             Agreement::Agrees => "agrees".to_string(),
-            Agreement::Disagrees { rung, ratio } => format!("disagrees at rung {rung} (ratio {ratio:.2})"),
+            Agreement::Disagrees { rung, ratio } => {
+                format!("disagrees at rung {rung} (ratio {ratio:.2})")
+            }
             Agreement::Missing { rung, reason } => format!("missing at rung {rung} ({reason})"),
         };
         out.push(format!(

@@ -26,10 +26,10 @@ use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::artifact::Artifact;
-use crate::table_convergence::{self, VariantConvergence};
 use crate::error::FigureError;
 use crate::job::{Job, Quality};
 use crate::plot;
+use crate::table_convergence::{self, VariantConvergence};
 use crate::text::{
     fixed, json_num, json_nums, magnitude_bound, md_table, num, sig, value_pm, MAX_DECIMALS,
 };
@@ -264,9 +264,7 @@ fn discretisation_section(conv: &[VariantConvergence]) -> String {
     md.push_str(&format!(
         "Every forced exponent above was recomputed with RK4 at h/2 and h/4 and with DOPRI5 at \
          three tolerances (`tables/convergence.md`). Rule: {}\n\n",
-        table_convergence::rule_text(
-            conv.first().map_or(3.0, |c| c.spectrum.z)
-        )
+        table_convergence::rule_text(conv.first().map_or(3.0, |c| c.spectrum.z))
     ));
     for c in conv {
         let qs = &c.spectrum.quantities[..4];
@@ -475,6 +473,46 @@ impl Artifact for LyapunovTable {
 #[cfg(test)]
 mod non_finite_tests {
     use super::*;
+
+    fn convergence(agreement: Agreement, reference: f64) -> QuantityConvergence {
+        QuantityConvergence {
+            kind: analysis::QuantityKind::Average,
+            values: vec![Some(analysis::Estimate {
+                value: reference,
+                error: 0.002,
+            })],
+            observed_order: None,
+            richardson_error: None,
+            spread: Some(0.01),
+            worst_ratio: Some(1.7),
+            widened_error: Some(0.002f64.hypot(0.01)),
+            agreement,
+        }
+    }
+
+    #[test]
+    fn an_exponent_whose_integrators_disagree_is_widened_and_marked() {
+        let agrees = convergence(Agreement::Agrees, 0.16);
+        let disagrees = convergence(
+            Agreement::Disagrees {
+                rung: 4,
+                ratio: 1.7,
+            },
+            0.16,
+        );
+        assert_eq!(widened(0.16, 0.002, None), "0.160 ± 0.002");
+        assert_eq!(widened(0.16, 0.002, Some(&agrees)), "0.160 ± 0.002");
+        assert_eq!(widened(0.16, 0.002, Some(&disagrees)), "0.16 ± 0.01†");
+        // a study of another spectrum (other settings) is not applied
+        let other = convergence(
+            Agreement::Disagrees {
+                rung: 4,
+                ratio: 1.7,
+            },
+            0.15,
+        );
+        assert_eq!(widened(0.16, 0.002, Some(&other)), "0.160 ± 0.002");
+    }
 
     #[test]
     fn a_non_finite_number_is_written_as_missing_never_null() {

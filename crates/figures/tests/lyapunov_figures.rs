@@ -82,7 +82,8 @@ fn lyapunov_table_at_publication_settings() {
             );
         }
     }
-    let md = table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows, None);
+    let md =
+        table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows, None);
     assert!(md.contains("escaped") && !md.contains("NaN"), "{md}");
 }
 

@@ -9,6 +9,7 @@ use analysis::{
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
+use crate::audit::criteria::Knobs;
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
@@ -16,9 +17,8 @@ use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::job::{Progress, Quality};
 use crate::ledger::Ledger;
 use crate::settings;
-use crate::table_equilibria::{equilibria_table, VariantEquilibria};
-use crate::audit::criteria::Knobs;
 use crate::table_convergence::{self, VariantConvergence};
+use crate::table_equilibria::{equilibria_table, VariantEquilibria};
 use crate::table_lyapunov::{self, VariantSpectra};
 
 /// Inputs of an audit, and a cache of results several claims use.

@@ -169,7 +169,10 @@ impl Knobs {
             }
             None if self.halved => "averaging windows halved".into(),
             None if self.rung.is_some() => {
-                format!("integrator {}", self.rung.as_ref().map_or("", |(_, n)| n.as_str()))
+                format!(
+                    "integrator {}",
+                    self.rung.as_ref().map_or("", |(_, n)| n.as_str())
+                )
             }
             None => "nominal".into(),
         }

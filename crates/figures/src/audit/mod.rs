@@ -523,6 +523,9 @@ pub struct ClaimResult {
     /// Whether it read averaged statistics (and was re-run with the
     /// windows halved).
     pub statistical: bool,
+    /// Whether it read integrated numbers that have a convergence ladder
+    /// (and was re-run on every other rung).
+    pub discretised: bool,
     /// Its findings.
     pub findings: Vec<Finding>,
 }
@@ -651,7 +654,8 @@ fn evaluate_one(
     if statistical {
         moves.push(Knobs::halved_windows());
     }
-    if nominal.is_discretised() {
+    let discretised = nominal.is_discretised();
+    if discretised {
         let ladder = crate::settings::convergence(ctx.quality).ladder.ladder();
         moves.extend(
             ladder
@@ -674,6 +678,7 @@ fn evaluate_one(
         rule: ev.rule,
         cutoffs,
         statistical,
+        discretised,
         findings,
     })
 }
@@ -725,6 +730,64 @@ mod tests {
             Finding::of(Variant::Printed, verdict_if(0.78 >= cut), "0.78", "hair"),
             Finding::of(Variant::DoubleWell, verdict_if(0.3 >= cut), "0.3", "margin"),
         ])
+    }
+
+    /// A claim that holds on every rung of the ladder but the finest
+    /// DOPRI5 one (index 5).
+    fn flips_on_the_last_rung(
+        _: &Context<'_>,
+        _: &Claim,
+        k: &Knobs,
+    ) -> Result<Vec<Finding>, FigureError> {
+        let holds = k.rung() != Some(5);
+        Ok(vec![Finding::of(
+            Variant::DoubleWell,
+            verdict_if(holds),
+            "x",
+            "rung",
+        )])
+    }
+
+    #[test]
+    fn a_verdict_that_moves_with_the_integrator_is_fragile() {
+        let ledger = Ledger::default();
+        let (progress, cancel) = (
+            crate::Progress::hidden(),
+            std::sync::atomic::AtomicBool::new(false),
+        );
+        let store = crate::EvidenceStore::new();
+        let ctx = Context::new(
+            model::Inputs::PAPER,
+            &ledger,
+            crate::Quality::Quick,
+            &progress,
+            &cancel,
+            &store,
+        );
+        let claim = Claim {
+            id: "test.rung".into(),
+            location: "here".into(),
+            kind: ClaimKind::Qualitative,
+            quote: "q".into(),
+            reported: None,
+            tolerance: None,
+            note: None,
+        };
+        let ev = Evaluator {
+            claim: "test.rung",
+            rule: "holds",
+            evaluate: flips_on_the_last_rung,
+        };
+        let r = evaluate_one(&ctx, &claim, &ev).unwrap();
+        assert!(r.discretised && !r.statistical);
+        assert_eq!(r.findings[0].verdict, Verdict::Reproduced);
+        assert_eq!(
+            r.findings[0].fragile,
+            Some((
+                "integrator dopri5 rtol=1e-12".to_string(),
+                Verdict::NotReproduced
+            ))
+        );
     }
 
     #[test]

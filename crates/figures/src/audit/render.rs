@@ -90,6 +90,9 @@ fn cutoffs_text(r: &super::ClaimResult) -> String {
     if r.statistical {
         parts.push("averaging windows (re-run halved)".into());
     }
+    if r.discretised {
+        parts.push("integrator (re-run on every rung of `tables/convergence.md`)".into());
+    }
     if parts.is_empty() {
         "none".into()
     } else {
@@ -111,7 +114,8 @@ pub fn to_markdown(a: &Audit) -> String {
     );
     s += "## Summary\n\n";
     s += "Robust verdicts only; a verdict that changes when one of its cut-offs moves by ±25 % (or its averaging \
-          window is halved) is counted under *fragile* instead.\n\n";
+          window is halved, or the Table 1 spectra it reads are taken from another integrator or step of \
+          `tables/convergence.md`) is counted under *fragile* instead.\n\n";
     s += "| variant | reproduced | not reproduced | inconsistent | not applicable | not checkable | fragile | reproduced, discriminating claims |\n|---|---|---|---|---|---|---|---|\n";
     let n_disc = a.discriminating().count();
     for v in Variant::ALL {
@@ -194,7 +198,7 @@ pub fn to_markdown(a: &Audit) -> String {
         s += "\n";
     }
     s += "Legend: ✓ reproduced, ✗ not reproduced, ≠ inconsistent (the paper disagrees with itself), n/a not applicable, \
-          — not checkable; * fragile (the verdict changes when a cut-off moves by ±25 % or the window is halved).\n\n";
+          — not checkable; * fragile (the verdict changes when a cut-off moves by ±25 %, the window is halved or another integrator's spectra are read).\n\n";
     s += "## Claims at a glance\n\n| claim | kind | location | paper |";
     for v in Variant::ALL {
         s += &format!(" `{}` |", v.name());
@@ -270,6 +274,7 @@ pub fn to_json(a: &Audit) -> Value {
             "rule": r.rule,
             "cutoffs": r.cutoffs.iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
             "statistical": r.statistical,
+            "discretised": r.discretised,
             "findings": r.findings.iter().map(|f| json!({
                 "variant": f.variant.map(|v| v.name()),
                 "reproduced": f.reproduced,
