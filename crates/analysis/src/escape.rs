@@ -96,7 +96,7 @@ impl EscapeBound {
 /// `crossing` if the stepper located it.
 #[cold]
 #[inline(never)]
-fn describe<const N: usize>(
+pub(crate) fn describe<const N: usize>(
     reason: EscapeReason,
     now: (f64, [f64; N]),
     prev: (f64, [f64; N]),

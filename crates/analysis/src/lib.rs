@@ -4,6 +4,7 @@
 //! |---|---|---|
 //! | systems | [`system`] | capability traits: [`OdeSystem`] (right-hand side, forcing period, `sin`/`cos` fast path), [`Jacobian`] (and tangent map), [`TimeDerivative`]; the [`FiniteDifference`] adapter |
 //! | steppers | [`stepper`], [`rk4`](mod@rk4), [`dopri5`](mod@dopri5), [`tangent`] | one [`Stepper`] abstraction: fixed-step RK4, adaptive DOPRI5 with [`DenseOutput`], state + tangent vectors |
+//! | ensembles | [`ensemble`] | `L` trajectories in SIMD lanes ([`LaneSystem`], [`LaneJacobian`], the [`PerLane`] adapter): [`Ensemble`] (state) and [`EnsembleTangent`] (state + one tangent vector, λ1), each lane bit for bit the scalar stepper, escapes per lane |
 //! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
 //! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
@@ -36,6 +37,7 @@ pub mod control;
 pub mod divergence;
 pub mod dopri5;
 pub mod eigen;
+pub mod ensemble;
 pub mod equilibria;
 mod error;
 pub mod escape;
@@ -67,6 +69,10 @@ pub use control::{Cancelled, Control};
 pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
 pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};
+pub use ensemble::{
+    from_lanes, to_lanes, Ensemble, EnsembleOptions, EnsembleTangent, LaneJacobian, LaneSystem,
+    Lanes, PerLane, ScalarTangent,
+};
 pub use equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
 pub use error::AnalysisError;
 pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};

@@ -346,7 +346,7 @@ pub(crate) struct VectorStepper<S, const N: usize> {
     sys: S,
     grid: Grid,
     x: [f64; N],
-    v: [f64; N],
+    pub(crate) v: [f64; N],
 }
 
 impl<S: Jacobian<N>, const N: usize> VectorStepper<S, N> {
