@@ -67,6 +67,34 @@ use crate::vector::mul_add;
 /// component `i` of lane `l`.
 pub type Lanes<const N: usize, const L: usize> = [[f64; L]; N];
 
+/// `[f(0), …, f(L − 1)]`: one operation on every lane, for writing
+/// [`LaneSystem`]s. A plain loop, always inlined, so that the compiler
+/// vectorises it (nested `std::array::from_fn` calls were left out of
+/// line in the step loop, which cost a third of a step).
+#[inline(always)]
+pub fn per_lane<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
+    let mut out = [0.0; L];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = f(l);
+    }
+    out
+}
+
+/// `out[i][l] = f(i, l)` for every component `i` and lane `l`, as
+/// [`per_lane`].
+#[inline(always)]
+pub fn per_component<const N: usize, const L: usize>(
+    f: impl Fn(usize, usize) -> f64,
+) -> Lanes<N, L> {
+    let mut out = [[0.0; L]; N];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (l, o) in row.iter_mut().enumerate() {
+            *o = f(i, l);
+        }
+    }
+    out
+}
+
 /// An `N`-dimensional ODE evaluated on `L` lanes at once, each lane with
 /// its own parameters: the capability [`Ensemble`] needs.
 ///
@@ -270,9 +298,9 @@ impl EnsembleOptions {
     }
 }
 
-/// `(sin ω_l t, cos ω_l t)` of every lane at the stage times of the current
-/// step: the lane form of the scalar phase clock of
-/// [`Rk4Stepper`](crate::Rk4Stepper), with the same arithmetic.
+/// The constants of the lane form of the scalar phase clock of
+/// [`Rk4Stepper`](crate::Rk4Stepper): `ω_l` and the rotation through
+/// `ω_l h/2`, with the same arithmetic.
 #[derive(Debug, Clone, Copy)]
 struct LaneClock<const L: usize> {
     omega: [f64; L],
@@ -280,27 +308,20 @@ struct LaneClock<const L: usize> {
     ch: [f64; L],
     /// `sin ω_l h/2`
     sh: [f64; L],
-    /// `sin ω_l t_n`
-    s: [f64; L],
-    /// `cos ω_l t_n`
-    c: [f64; L],
 }
 
+/// `(sin ω_l t, cos ω_l t)` of every lane.
 type Phase<const L: usize> = ([f64; L], [f64; L]);
 
 impl<const L: usize> LaneClock<L> {
-    fn new(omega: [f64; L], t0: &[f64; L], h: f64) -> Self {
+    fn new(omega: [f64; L], h: f64) -> Self {
         let mut k = Self {
             omega,
             ch: [0.0; L],
             sh: [0.0; L],
-            s: [0.0; L],
-            c: [0.0; L],
         };
-        #[allow(clippy::needless_range_loop)] // four arrays indexed by lane
-        for l in 0..L {
-            (k.sh[l], k.ch[l]) = (0.5 * omega[l] * h).sin_cos();
-            (k.s[l], k.c[l]) = (omega[l] * t0[l]).sin_cos();
+        for (l, w) in omega.iter().enumerate() {
+            (k.sh[l], k.ch[l]) = (0.5 * w * h).sin_cos();
         }
         k
     }
@@ -309,37 +330,23 @@ impl<const L: usize> LaneClock<L> {
     fn rotate(&self, p: &Phase<L>) -> Phase<L> {
         let (s, c) = p;
         (
-            std::array::from_fn(|l| s[l] * self.ch[l] + c[l] * self.sh[l]),
-            std::array::from_fn(|l| c[l] * self.ch[l] - s[l] * self.sh[l]),
+            per_lane(|l| s[l] * self.ch[l] + c[l] * self.sh[l]),
+            per_lane(|l| c[l] * self.ch[l] - s[l] * self.sh[l]),
         )
     }
 
-    /// Phases at the start, middle and end of the current step.
-    #[inline(always)]
-    fn stages(&self) -> [Phase<L>; 3] {
-        let now = (self.s, self.c);
-        let mid = self.rotate(&now);
-        let end = self.rotate(&mid);
-        [now, mid, end]
-    }
-
-    #[inline(always)]
-    fn advance(&mut self, end: Phase<L>, n_next: u64, t0: &[f64; L], h: f64) {
-        if n_next % PHASE_RESYNC_STEPS == 0 {
-            self.resync(n_next, t0, h);
-        } else {
-            (self.s, self.c) = end;
-        }
-    }
-
+    /// `sin_cos(ω_l t_l)` at `t_l = t0_l + n h` (the start, and every
+    /// re-synchronisation).
     #[cold]
     #[inline(never)]
-    fn resync(&mut self, n_next: u64, t0: &[f64; L], h: f64) {
+    fn exact(&self, n: u64, t0: &[f64; L], h: f64) -> Phase<L> {
+        let mut p = ([0.0; L], [0.0; L]);
         #[allow(clippy::needless_range_loop)] // four arrays indexed by lane
         for l in 0..L {
-            let t_next = t0[l] + n_next as f64 * h;
-            (self.s[l], self.c[l]) = (self.omega[l] * t_next).sin_cos();
+            let t = t0[l] + n as f64 * h;
+            (p.0[l], p.1[l]) = (self.omega[l] * t).sin_cos();
         }
+        p
     }
 }
 
@@ -349,7 +356,20 @@ fn axpy_lanes<const N: usize, const L: usize>(
     a: f64,
     k: &Lanes<N, L>,
 ) -> Lanes<N, L> {
-    std::array::from_fn(|i| std::array::from_fn(|l| mul_add(a, k[i][l], x[i][l])))
+    per_component(|i, l| mul_add(a, k[i][l], x[i][l]))
+}
+
+/// What changes at every step: the states, the step count and the phases.
+/// Copied into locals for a run of steps, so that it stays in registers.
+#[derive(Debug, Clone, Copy)]
+struct Hot<const N: usize, const L: usize> {
+    x: Lanes<N, L>,
+    n: u64,
+    /// `n as f64`, counted in floating point (exact below 2^53) to save a
+    /// conversion per step.
+    nf: f64,
+    /// `(sin ω_l t_n, cos ω_l t_n)` (unused without a clock).
+    phase: Phase<L>,
 }
 
 /// The step grid `t_l + n h` of every lane, its phase clock, and the lane
@@ -360,16 +380,16 @@ struct LaneCore<const N: usize, const L: usize> {
     h: f64,
     h2: f64,
     h6: f64,
-    n: u64,
     clock: Option<LaneClock<L>>,
     bound: EscapeBound,
-    /// `max_norm²`
-    m2: f64,
-    x: Lanes<N, L>,
+    /// `max_norm²` for an active lane, `+∞` for a frozen one.
+    m2: [f64; L],
+    hot: Hot<N, L>,
     escapes: [Option<Escape<N>>; L],
     any_frozen: bool,
     /// `true` for a lane still integrating.
     active: [bool; L],
+    n_active: usize,
 }
 
 /// Stage times `(t, t + h/2, t + h)` and stage states of one step.
@@ -387,44 +407,61 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
             require_finite("t0", *t)?;
         }
         let h = opts.dt;
-        let escapes: [Option<Escape<N>>; L] =
-            std::array::from_fn(|l| opts.escape.check_initial(t0[l], &x0[l]));
-        let mut x = to_lanes(x0);
-        for (l, e) in escapes.iter().enumerate() {
-            if let Some(e) = e {
-                set_lane(&mut x, l, &e.last_state);
-            }
-        }
-        Ok(Self {
+        let clock = omega.map(|w| LaneClock::new(w, h));
+        let phase = clock.map_or(([0.0; L], [0.0; L]), |c| c.exact(0, &t0, h));
+        let m2 = opts.escape.max_norm * opts.escape.max_norm;
+        let mut core = Self {
             t0,
             h,
             h2: 0.5 * h,
             h6: h / 6.0,
-            n: 0,
-            clock: omega.map(|w| LaneClock::new(w, &t0, h)),
+            clock,
             bound: opts.escape,
-            m2: opts.escape.max_norm * opts.escape.max_norm,
-            x,
-            any_frozen: escapes.iter().any(Option::is_some),
-            active: std::array::from_fn(|l| escapes[l].is_none()),
-            escapes,
-        })
+            m2: [m2; L],
+            hot: Hot {
+                x: to_lanes(x0),
+                n: 0,
+                nf: 0.0,
+                phase,
+            },
+            escapes: [None; L],
+            any_frozen: false,
+            active: [true; L],
+            n_active: L,
+        };
+        for (l, x) in x0.iter().enumerate() {
+            if let Some(e) = opts.escape.check_initial(t0[l], x) {
+                core.freeze_lane(l, e);
+            }
+        }
+        Ok(core)
     }
 
-    /// One RK4 step of every lane's state (frozen lanes included; the
-    /// caller discards them): the new states, the stage times and states.
+    /// One RK4 step of every lane's state from `hot` (frozen lanes
+    /// included; the caller discards them): the new states, the stage
+    /// times and states. Advances `hot.n` and `hot.phase`, not `hot.x`.
     #[inline(always)]
-    fn rk4<S: LaneSystem<N, L> + ?Sized>(&mut self, s: &S) -> (Lanes<N, L>, Stages<N, L>) {
-        let nf = self.n as f64;
+    fn rk4<S: LaneSystem<N, L> + ?Sized>(
+        &self,
+        s: &S,
+        hot: &mut Hot<N, L>,
+    ) -> (Lanes<N, L>, Stages<N, L>) {
+        let nf = hot.nf;
         let (h, h2, h6) = (self.h, self.h2, self.h6);
-        let t: [f64; L] = std::array::from_fn(|l| self.t0[l] + nf * h);
-        let tm: [f64; L] = std::array::from_fn(|l| t[l] + h2);
-        let te: [f64; L] = std::array::from_fn(|l| t[l] + h);
-        let x = self.x;
-        let (f1, f2, f3, f4, x2, x3, x4);
+        let times = || {
+            let t: [f64; L] = per_lane(|l| self.t0[l] + nf * h);
+            let tm: [f64; L] = per_lane(|l| t[l] + h2);
+            let te: [f64; L] = per_lane(|l| t[l] + h);
+            (t, tm, te)
+        };
+        let x = hot.x;
+        let (f1, f2, f3, f4, x2, x3, x4, t, tm, te);
         match self.clock {
-            Some(ref mut c) => {
-                let [p0, p1, p2] = c.stages();
+            Some(ref c) => {
+                (t, tm, te) = times();
+                let p0 = hot.phase;
+                let p1 = c.rotate(&p0);
+                let p2 = c.rotate(&p1);
                 f1 = s.rhs_at_phase_lanes(&t, &p0.0, &p0.1, &x);
                 x2 = axpy_lanes(&x, h2, &f1);
                 f2 = s.rhs_at_phase_lanes(&tm, &p1.0, &p1.1, &x2);
@@ -432,9 +469,15 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
                 f3 = s.rhs_at_phase_lanes(&tm, &p1.0, &p1.1, &x3);
                 x4 = axpy_lanes(&x, h, &f3);
                 f4 = s.rhs_at_phase_lanes(&te, &p2.0, &p2.1, &x4);
-                c.advance(p2, self.n + 1, &self.t0, h);
+                let n_next = hot.n + 1;
+                hot.phase = if n_next % PHASE_RESYNC_STEPS == 0 {
+                    c.exact(n_next, &self.t0, h)
+                } else {
+                    p2
+                };
             }
             None => {
+                (t, tm, te) = times();
                 f1 = s.rhs_lanes(&t, &x);
                 x2 = axpy_lanes(&x, h2, &f1);
                 f2 = s.rhs_lanes(&tm, &x2);
@@ -444,13 +487,12 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
                 f4 = s.rhs_lanes(&te, &x4);
             }
         }
-        self.n += 1;
+        hot.n += 1;
+        hot.nf += 1.0;
         // `combine` of rk4.rs, lane by lane
-        let new = std::array::from_fn(|i| {
-            std::array::from_fn(|l| {
-                let early = mul_add(2.0, f2[i][l] + f3[i][l], f1[i][l]);
-                mul_add(h6, f4[i][l], mul_add(h6, early, x[i][l]))
-            })
+        let new = per_component(|i, l| {
+            let early = mul_add(2.0, f2[i][l] + f3[i][l], f1[i][l]);
+            mul_add(h6, f4[i][l], mul_add(h6, early, x[i][l]))
         });
         (new, ([t, tm, te], [x, x2, x3, x4]))
     }
@@ -459,62 +501,90 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
     #[inline(always)]
     fn keep_frozen(&self, new: &mut Lanes<N, L>, old: &Lanes<N, L>) {
         if self.any_frozen {
-            for i in 0..N {
+            for (ni, oi) in new.iter_mut().zip(old) {
                 for l in 0..L {
                     if !self.active[l] {
-                        new[i][l] = old[i][l];
+                        ni[l] = oi[l];
                     }
                 }
             }
         }
     }
 
-    /// Store the new states (frozen lanes kept), then check every active
-    /// lane against the bound; returns whether a lane escaped at this step.
+    /// Whether an active lane of `x` is out of bounds: the comparison of
+    /// [`EscapeBound::check`] (`norm_sq` of vector.rs, the same sum in the
+    /// same order), on all lanes at once.
     #[inline(always)]
-    fn accept(&mut self, mut new: Lanes<N, L>, old: &Lanes<N, L>) -> bool {
-        self.keep_frozen(&mut new, old);
-        self.x = new;
-        // `norm_sq` of vector.rs (the same sum in the same order) per lane
-        let n2: [f64; L] = std::array::from_fn(|l| {
+    fn outside(&self, x: &Lanes<N, L>) -> bool {
+        let n2: [f64; L] = per_lane(|l| {
             let mut s = -0.0;
-            for xi in &self.x {
+            for xi in x {
                 s += xi[l] * xi[l];
             }
             s
         });
         let mut out = false;
-        for (n2, active) in n2.iter().zip(&self.active) {
+        for (n2, m2) in n2.iter().zip(&self.m2) {
             #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN norm counts as outside
-            let outside = !(*n2 <= self.m2);
-            out |= outside & active;
-        }
-        if out {
-            self.freeze(old);
+            let o = !(*n2 <= *m2);
+            out |= o;
         }
         out
     }
 
+    /// One step of the states in `hot`: new states (frozen lanes kept),
+    /// then the escape check; returns the states before and whether a lane
+    /// went out of bounds (the caller then calls [`freeze`](Self::freeze)).
+    #[inline(always)]
+    fn step<S: LaneSystem<N, L> + ?Sized>(
+        &self,
+        s: &S,
+        hot: &mut Hot<N, L>,
+    ) -> (Lanes<N, L>, Stages<N, L>, bool) {
+        let old = hot.x;
+        let (mut new, stages) = self.rk4(s, hot);
+        self.keep_frozen(&mut new, &old);
+        hot.x = new;
+        let out = self.outside(&hot.x);
+        (old, stages, out)
+    }
+
     /// Describe and freeze every active lane out of bounds, exactly as
-    /// [`EscapeBound::step`] describes a scalar escape.
+    /// [`EscapeBound::step`] describes a scalar escape (`self.hot` stands
+    /// after the step, `old` holds the states before).
     #[cold]
     #[inline(never)]
     fn freeze(&mut self, old: &Lanes<N, L>) {
+        let n = self.hot.n;
         for l in 0..L {
             if !self.active[l] {
                 continue;
             }
-            let now = lane(&self.x, l);
+            let now = lane(&self.hot.x, l);
             if let Some(reason) = self.bound.check(&now) {
-                let t = self.t0[l] + self.n as f64 * self.h;
-                let t_prev = self.t0[l] + self.n.saturating_sub(1) as f64 * self.h;
+                let t = self.t0[l] + n as f64 * self.h;
+                let t_prev = self.t0[l] + n.saturating_sub(1) as f64 * self.h;
                 let e = describe(reason, (t, now), (t_prev, lane(old, l)), None);
-                set_lane(&mut self.x, l, &e.last_state);
-                self.escapes[l] = Some(e);
-                self.active[l] = false;
-                self.any_frozen = true;
+                self.freeze_lane(l, e);
             }
         }
+    }
+
+    /// Lane `l` stops with `e`. Its entries hold `e.last_state` from now on
+    /// (zeros if that is not finite, so that the lane's discarded
+    /// arithmetic stays finite and its norm inside the bound).
+    fn freeze_lane(&mut self, l: usize, e: Escape<N>) {
+        let keep = if e.last_state.iter().all(|c| c.is_finite()) {
+            e.last_state
+        } else {
+            [0.0; N]
+        };
+        set_lane(&mut self.hot.x, l, &keep);
+        self.escapes[l] = Some(e);
+        self.active[l] = false;
+        self.m2[l] = f64::INFINITY;
+        self.any_frozen = true;
+        self.n_active -= 1;
     }
 
     fn outcome(&self, l: usize) -> Outcome<N> {
@@ -527,7 +597,14 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
     fn t(&self, l: usize) -> f64 {
         match self.escapes[l] {
             Some(e) => e.last_t,
-            None => self.t0[l] + self.n as f64 * self.h,
+            None => self.t0[l] + self.hot.n as f64 * self.h,
+        }
+    }
+
+    fn state(&self, l: usize) -> [f64; N] {
+        match self.escapes[l] {
+            Some(e) => e.last_state,
+            None => lane(&self.hot.x, l),
         }
     }
 }
@@ -537,7 +614,7 @@ macro_rules! lane_accessors {
         /// Steps taken by the ensemble (a frozen lane stopped earlier).
         #[inline]
         pub fn steps(&self) -> u64 {
-            self.core.n
+            self.core.hot.n
         }
 
         /// The step size.
@@ -550,22 +627,23 @@ macro_rules! lane_accessors {
             &self.sys
         }
 
-        /// All states as a structure of arrays (`states()[i][l]`: component
-        /// `i` of lane `l`); a frozen lane holds the `last_state` of its
-        /// [`Escape`].
+        /// All working states as a structure of arrays (`states()[i][l]`:
+        /// component `i` of lane `l`). A frozen lane's entries hold the
+        /// `last_state` of its [`Escape`] (zeros if that is not finite);
+        /// [`lane_state`](Self::lane_state) gives the escape's state itself.
         #[inline]
         pub fn states(&self) -> &Lanes<N, L> {
-            &self.core.x
+            &self.core.hot.x
         }
 
-        /// The state of lane `l` (`None` if `l >= L`); a frozen lane holds
+        /// The state of lane `l` (`None` if `l >= L`); for a frozen lane,
         /// the `last_state` of its [`Escape`].
         pub fn lane_state(&self, l: usize) -> Option<[f64; N]> {
-            (l < L).then(|| lane(&self.core.x, l))
+            (l < L).then(|| self.core.state(l))
         }
 
         /// The time of lane `l`: `t0_l + n h`, or for a frozen lane the
-        /// time of its last finite state (`None` if `l >= L`).
+        /// time of its last state (`None` if `l >= L`).
         pub fn lane_t(&self, l: usize) -> Option<f64> {
             (l < L).then(|| self.core.t(l))
         }
@@ -583,7 +661,7 @@ macro_rules! lane_accessors {
 
         /// Lanes still integrating.
         pub fn active(&self) -> usize {
-            self.core.active.iter().filter(|a| **a).count()
+            self.core.n_active
         }
     };
 }
@@ -635,21 +713,29 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
 
     /// One RK4 step of every active lane, then the escape check of every
     /// lane; returns `true` if a lane escaped at this step.
-    #[inline(always)]
     pub fn step(&mut self) -> bool {
-        let old = self.core.x;
-        let (new, _) = self.core.rk4(&self.sys);
-        self.core.accept(new, &old)
+        self.run(1) > 0
     }
 
-    /// `steps` steps ([`step`](Ensemble::step)), stopping early once every
-    /// lane has escaped.
-    pub fn run(&mut self, steps: u64) {
+    /// `steps` steps ([`step`](Ensemble::step) after step, the states kept
+    /// in registers in between), stopping early once every lane has
+    /// escaped. Returns how many lanes escaped.
+    pub fn run(&mut self, steps: u64) -> usize {
+        let before = self.core.n_active;
+        let mut hot = self.core.hot;
         for _ in 0..steps {
-            if self.step() && self.active() == 0 {
-                return;
+            let (old, _, out) = self.core.step(&self.sys, &mut hot);
+            if out {
+                self.core.hot = hot;
+                self.core.freeze(&old);
+                hot = self.core.hot;
+                if self.core.n_active == 0 {
+                    break;
+                }
             }
         }
+        self.core.hot = hot;
+        before - self.core.n_active
     }
 
     lane_accessors!();
@@ -744,42 +830,50 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
     /// escape check of every lane, and, every
     /// [`EnsembleOptions::renorm_steps`] steps, the renormalisation of the
     /// vectors; returns `true` if a lane escaped at this step.
-    #[inline(always)]
     pub fn step(&mut self) -> bool {
-        let old = self.core.x;
-        let (new, (ts, xs)) = self.core.rk4(&self.sys);
-        let (h, h2, h6) = (self.core.h, self.core.h2, self.core.h6);
-        let s = &self.sys;
-        let v = self.v;
-        // the tangent step of `VectorStepper`, lane by lane
-        let a1 = s.tangent_lanes(&ts[0], &xs[0], &v);
-        let a2 = s.tangent_lanes(&ts[1], &xs[1], &axpy_lanes(&v, h2, &a1));
-        let a3 = s.tangent_lanes(&ts[1], &xs[2], &axpy_lanes(&v, h2, &a2));
-        let a4 = s.tangent_lanes(&ts[2], &xs[3], &axpy_lanes(&v, h, &a3));
-        let mut vn: Lanes<N, L> = std::array::from_fn(|i| {
-            std::array::from_fn(|l| {
-                let acc = mul_add(2.0, a2[i][l] + a3[i][l], a1[i][l]) + a4[i][l];
-                mul_add(h6, acc, v[i][l])
-            })
-        });
-        self.core.keep_frozen(&mut vn, &v);
-        self.v = vn;
-        let escaped = self.core.accept(new, &old);
-        self.since += 1;
-        if self.since == self.renorm {
-            self.renormalise();
-        }
-        escaped
+        self.run(1) > 0
     }
 
-    /// `steps` steps ([`step`](EnsembleTangent::step)), stopping early once
-    /// every lane has escaped.
-    pub fn run(&mut self, steps: u64) {
+    /// `steps` steps ([`step`](EnsembleTangent::step) after step, states
+    /// and vectors kept in registers in between), stopping early once every
+    /// lane has escaped. Returns how many lanes escaped.
+    pub fn run(&mut self, steps: u64) -> usize {
+        let before = self.core.n_active;
+        let mut hot = self.core.hot;
+        let mut v = self.v;
+        let (h, h2, h6) = (self.core.h, self.core.h2, self.core.h6);
         for _ in 0..steps {
-            if self.step() && self.active() == 0 {
-                return;
+            let (old, (ts, xs), out) = self.core.step(&self.sys, &mut hot);
+            // the tangent step of `VectorStepper`, lane by lane
+            let s = &self.sys;
+            let a1 = s.tangent_lanes(&ts[0], &xs[0], &v);
+            let a2 = s.tangent_lanes(&ts[1], &xs[1], &axpy_lanes(&v, h2, &a1));
+            let a3 = s.tangent_lanes(&ts[1], &xs[2], &axpy_lanes(&v, h2, &a2));
+            let a4 = s.tangent_lanes(&ts[2], &xs[3], &axpy_lanes(&v, h, &a3));
+            let mut vn: Lanes<N, L> = per_component(|i, l| {
+                let acc = mul_add(2.0, a2[i][l] + a3[i][l], a1[i][l]) + a4[i][l];
+                mul_add(h6, acc, v[i][l])
+            });
+            // frozen before this step: kept; escaping at it: stepped, as
+            // the scalar stepper's vector is
+            self.core.keep_frozen(&mut vn, &v);
+            v = vn;
+            if out {
+                self.core.hot = hot;
+                self.core.freeze(&old);
+                hot = self.core.hot;
+            }
+            self.since += 1;
+            if self.since == self.renorm {
+                self.renormalise_lanes(&mut v);
+            }
+            if out && self.core.n_active == 0 {
+                break;
             }
         }
+        self.core.hot = hot;
+        self.v = v;
+        before - self.core.n_active
     }
 
     /// Normalise the vector of every active lane now and fold the log of
@@ -788,25 +882,41 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
     /// [`EnsembleOptions::renorm_steps`] steps later. Returns the lengths
     /// (0 for frozen lanes).
     pub fn renormalise(&mut self) -> [f64; L] {
-        let mut r = [0.0; L];
-        for (l, rl) in r.iter_mut().enumerate() {
-            if !self.core.active[l] {
-                continue;
-            }
-            // `VectorStepper::renormalise`, lane by lane
+        let mut v = self.v;
+        let r = self.renormalise_lanes(&mut v);
+        self.v = v;
+        r
+    }
+
+    #[inline]
+    fn renormalise_lanes(&mut self, v: &mut Lanes<N, L>) -> [f64; L] {
+        // `VectorStepper::renormalise`, lane by lane
+        let n: [f64; L] = per_lane(|l| {
             let mut n2 = -0.0;
-            for vi in &self.v {
+            for vi in v.iter() {
                 n2 += vi[l] * vi[l];
             }
-            let n = f64::sqrt(n2);
-            if n > 0.0 && n.is_finite() {
-                let inv = 1.0 / n;
-                for vi in self.v.iter_mut() {
-                    vi[l] *= inv;
-                }
+            f64::sqrt(n2)
+        });
+        let scale: [f64; L] = per_lane(|l| {
+            if self.core.active[l] && n[l] > 0.0 && n[l].is_finite() {
+                1.0 / n[l]
+            } else {
+                1.0
             }
-            self.growth.add(l, n, self.since);
-            *rl = n;
+        });
+        // `c *= inv`; `c * 1.0` is `c` exactly
+        for vi in v.iter_mut() {
+            for l in 0..L {
+                vi[l] *= scale[l];
+            }
+        }
+        let mut r = [0.0; L];
+        for l in 0..L {
+            if self.core.active[l] {
+                self.growth.add(l, n[l], self.since);
+                r[l] = n[l];
+            }
         }
         self.since = 0;
         r
@@ -938,5 +1048,4 @@ impl<S: Jacobian<N>, const N: usize> ScalarTangent<S, N> {
     pub fn lambda1(&self) -> Option<f64> {
         self.growth.lambda1(0, self.h)
     }
-
 }

@@ -70,8 +70,8 @@ pub use divergence::divergence;
 pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
 pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};
 pub use ensemble::{
-    from_lanes, to_lanes, Ensemble, EnsembleOptions, EnsembleTangent, LaneJacobian, LaneSystem,
-    Lanes, PerLane, ScalarTangent,
+    from_lanes, per_component, per_lane, to_lanes, Ensemble, EnsembleOptions, EnsembleTangent,
+    LaneJacobian, LaneSystem, Lanes, PerLane, ScalarTangent,
 };
 pub use equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
 pub use error::AnalysisError;

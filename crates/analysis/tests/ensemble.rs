@@ -26,11 +26,8 @@ impl Duffing {
     #[inline(always)]
     fn field(&self, x: &[f64; 2], cos_wt: f64) -> [f64; 2] {
         let [u, v] = *x;
-        let a = mul_add(
-            -self.delta,
-            v,
-            mul_add(-self.alpha, u, self.gamma * cos_wt),
-        ) - self.beta * u * u * u;
+        let a = mul_add(-self.delta, v, mul_add(-self.alpha, u, self.gamma * cos_wt))
+            - self.beta * u * u * u;
         [v, a]
     }
 }
@@ -222,7 +219,11 @@ where
         for (l, s) in st.iter_mut().enumerate() {
             s.step();
             let v: [f64; N] = std::array::from_fn(|i| e.vectors()[i][l]);
-            assert_eq!(bits(&e.lane_state(l).unwrap()), bits(&s.state()), "lane {l}, step {n}");
+            assert_eq!(
+                bits(&e.lane_state(l).unwrap()),
+                bits(&s.state()),
+                "lane {l}, step {n}"
+            );
             assert_eq!(bits(&v), bits(&s.vector()), "vector of lane {l}, step {n}");
             assert_eq!(e.log_growth()[l].to_bits(), s.log_growth().to_bits());
             assert_eq!(
@@ -293,9 +294,24 @@ fn mixed_fast_path_lanes_through_the_adapter() {
     let mut d = duffings::<4>(7, true);
     d[1].fast = false;
     d[3].fast = false;
-    state_matches(PerLane(d), d, [0.0; 4], starts(3, 1.0), &Default::default(), STEPS);
+    state_matches(
+        PerLane(d),
+        d,
+        [0.0; 4],
+        starts(3, 1.0),
+        &Default::default(),
+        STEPS,
+    );
     let v0 = unit(5);
-    tangent_matches(PerLane(d), d, [0.0; 4], starts(3, 1.0), v0, &Default::default(), STEPS);
+    tangent_matches(
+        PerLane(d),
+        d,
+        [0.0; 4],
+        starts(3, 1.0),
+        v0,
+        &Default::default(),
+        STEPS,
+    );
 }
 
 #[test]
@@ -331,7 +347,15 @@ fn duffing_tangent_lanes_are_scalar_runs_bit_for_bit() {
         tangent_matches(DuffingLanes(d), d, t0, x0, unit(seed), &opts, STEPS);
         tangent_matches(PerLane(d), d, t0, x0, unit(seed), &opts, STEPS);
         let d8 = duffings::<8>(seed, true);
-        tangent_matches(DuffingLanes(d8), d8, [0.0; 8], starts(seed, 1.0), unit(seed), &opts, 1500);
+        tangent_matches(
+            DuffingLanes(d8),
+            d8,
+            [0.0; 8],
+            starts(seed, 1.0),
+            unit(seed),
+            &opts,
+            1500,
+        );
     }
 }
 

@@ -22,11 +22,13 @@
 //! ```
 #![warn(missing_docs)]
 
+mod ensemble;
 mod equilibria;
 mod params;
 mod system;
 mod variant;
 
+pub use ensemble::FuelSloshLanes;
 pub use equilibria::{equilibria, Equilibria, Equilibrium, EquilibriumName};
 pub use params::{
     field, Constraint, Field, FieldKind, InitialState, Inputs, Params, ParamsError, FIELDS,

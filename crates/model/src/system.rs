@@ -49,18 +49,18 @@ use crate::variant::{SloshDrive, Variant};
 pub struct FuelSlosh {
     params: Params,
     variant: Variant,
-    lin: f64,
-    cub: f64,
-    damp: f64,
-    kc: f64,
-    f: f64,
-    omega: f64,
-    ws2: f64,
-    cs: f64,
+    pub(crate) lin: f64,
+    pub(crate) cub: f64,
+    pub(crate) damp: f64,
+    pub(crate) kc: f64,
+    pub(crate) f: f64,
+    pub(crate) omega: f64,
+    pub(crate) ws2: f64,
+    pub(crate) cs: f64,
     /// β for acceleration drive, else 0.
-    beta_acc: f64,
+    pub(crate) beta_acc: f64,
     /// β for displacement drive, else 0.
-    beta_disp: f64,
+    pub(crate) beta_disp: f64,
 }
 
 impl FuelSlosh {
