@@ -764,14 +764,24 @@ pub struct EnsembleTangent<S, const N: usize, const L: usize> {
     growth: Growth<L>,
 }
 
+/// Growth factors held back before their logarithms are taken: the `ln`
+/// calls are out-of-line library calls, and batching them keeps them (and
+/// the register spills around them) out of the step loop. The sums are the
+/// same, in the same order, bit for bit.
+const PENDING: usize = 16;
+
 /// The sums of `ln` growth factors of every lane.
 #[derive(Debug, Clone, Copy)]
 struct Growth<const L: usize> {
     logs: [f64; L],
-    /// Steps covered by `logs`.
+    /// Steps covered by `logs` and `pending`.
     steps: [u64; L],
     /// A growth factor was zero or not finite.
     broken: [bool; L],
+    /// Growth factors not yet in `logs`, oldest first (`1` for a frozen
+    /// lane: `ln 1 = 0` leaves its sum as it is).
+    pending: [[f64; L]; PENDING],
+    n_pending: usize,
 }
 
 impl<const L: usize> Growth<L> {
@@ -780,19 +790,54 @@ impl<const L: usize> Growth<L> {
             logs: [0.0; L],
             steps: [0; L],
             broken: [false; L],
+            pending: [[1.0; L]; PENDING],
+            n_pending: 0,
         }
     }
 
-    /// Fold in the growth factor `r` of lane `l` over `since` steps.
-    #[inline]
-    fn add(&mut self, l: usize, r: f64, since: u64) {
-        self.broken[l] |= !(r > 0.0 && r.is_finite());
-        self.logs[l] += r.ln();
-        self.steps[l] += since;
+    /// Fold in the growth factors `r` over `since` steps (`r = 1` for a
+    /// lane not `active`).
+    #[inline(always)]
+    fn push(&mut self, r: [f64; L], active: &[bool; L], since: u64) {
+        self.pending[self.n_pending] = r;
+        for (s, a) in self.steps.iter_mut().zip(active) {
+            if *a {
+                *s += since;
+            }
+        }
+        self.n_pending += 1;
+        if self.n_pending == PENDING {
+            self.flush();
+        }
     }
 
-    fn lambda1(&self, l: usize, h: f64) -> Option<f64> {
-        (!self.broken[l] && self.steps[l] > 0).then(|| self.logs[l] / (self.steps[l] as f64 * h))
+    /// `logs += ln r` for every pending factor, in order.
+    #[cold]
+    #[inline(never)]
+    fn flush(&mut self) {
+        let (logs, broken) = self.folded();
+        self.logs = logs;
+        self.broken = broken;
+        self.n_pending = 0;
+    }
+
+    /// `logs` and `broken` with the pending factors folded in.
+    fn folded(&self) -> ([f64; L], [bool; L]) {
+        let (mut logs, mut broken) = (self.logs, self.broken);
+        for r in &self.pending[..self.n_pending] {
+            for l in 0..L {
+                broken[l] |= !(r[l] > 0.0 && r[l].is_finite());
+                logs[l] += r[l].ln();
+            }
+        }
+        (logs, broken)
+    }
+
+    fn lambda1(&self, h: f64) -> [Option<f64>; L] {
+        let (logs, broken) = self.folded();
+        std::array::from_fn(|l| {
+            (!broken[l] && self.steps[l] > 0).then(|| logs[l] / (self.steps[l] as f64 * h))
+        })
     }
 }
 
@@ -888,7 +933,7 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
         r
     }
 
-    #[inline]
+    #[inline(always)]
     fn renormalise_lanes(&mut self, v: &mut Lanes<N, L>) -> [f64; L] {
         // `VectorStepper::renormalise`, lane by lane
         let n: [f64; L] = per_lane(|l| {
@@ -911,15 +956,14 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
                 vi[l] *= scale[l];
             }
         }
-        let mut r = [0.0; L];
-        for l in 0..L {
-            if self.core.active[l] {
-                self.growth.add(l, n[l], self.since);
-                r[l] = n[l];
-            }
-        }
+        let active = &self.core.active;
+        self.growth.push(
+            per_lane(|l| if active[l] { n[l] } else { 1.0 }),
+            active,
+            self.since,
+        );
         self.since = 0;
-        r
+        per_lane(|l| if active[l] { n[l] } else { 0.0 })
     }
 
     /// Forget the growth accumulated so far (e.g. at the end of a
@@ -936,14 +980,14 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
     /// Per lane, the sum of `ln` growth factors since the start (or
     /// [`reset_growth`](EnsembleTangent::reset_growth)).
     pub fn log_growth(&self) -> [f64; L] {
-        self.growth.logs
+        self.growth.folded().0
     }
 
     /// Per lane, `λ1 = log_growth / (steps renormalised × h)`: `None` before
     /// the first renormalisation, or if a growth factor was zero or not
     /// finite.
     pub fn lambda1(&self) -> [Option<f64>; L] {
-        std::array::from_fn(|l| self.growth.lambda1(l, self.core.h))
+        self.growth.lambda1(self.core.h)
     }
 
     lane_accessors!();
@@ -1016,7 +1060,7 @@ impl<S: Jacobian<N>, const N: usize> ScalarTangent<S, N> {
     /// Normalise the vector now; returns its length before.
     pub fn renormalise(&mut self) -> f64 {
         let r = self.st.renormalise();
-        self.growth.add(0, r, self.since);
+        self.growth.push([r], &[true], self.since);
         self.since = 0;
         r
     }
@@ -1041,11 +1085,11 @@ impl<S: Jacobian<N>, const N: usize> ScalarTangent<S, N> {
 
     /// The sum of `ln` growth factors.
     pub fn log_growth(&self) -> f64 {
-        self.growth.logs[0]
+        self.growth.folded().0[0]
     }
 
     /// `λ1` as [`EnsembleTangent::lambda1`] computes it.
     pub fn lambda1(&self) -> Option<f64> {
-        self.growth.lambda1(0, self.h)
+        self.growth.lambda1(self.h)[0]
     }
 }
