@@ -54,7 +54,7 @@ impl Jacobian<2> for Duffing {
 }
 
 /// The same Duffings written on lane arrays (fast path only).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct DuffingLanes<const L: usize>([Duffing; L]);
 
 impl<const L: usize> LaneSystem<2, L> for DuffingLanes<L> {
@@ -456,4 +456,54 @@ fn bad_options_are_errors_not_panics() {
     v0[2][1] = f64::NAN;
     let err = EnsembleTangent::new(DuffingLanes(d), [0.0; 4], x0, v0, &ok).unwrap_err();
     assert!(err.to_string().contains("v0"), "{err}");
+}
+
+#[test]
+fn run_is_step_after_step() {
+    // `run(n)` keeps the lanes in locals between steps; it must be `n`
+    // calls of `step`, escapes included
+    let mut d = duffings::<4>(4, true);
+    d[1] = blow_up(d[1]);
+    let mut x0 = starts::<2, 4>(6, 1.0);
+    x0[1] = [3.0, 0.0];
+    let opts = EnsembleOptions::default();
+    let mut a = Ensemble::new(DuffingLanes(d), [0.0; 4], x0, &opts).unwrap();
+    let mut b = a.clone();
+    assert_eq!(a.run(STEPS), 1);
+    for _ in 0..STEPS {
+        b.step();
+    }
+    assert_eq!(a.steps(), b.steps());
+    for l in 0..4 {
+        assert_eq!(
+            bits(&a.lane_state(l).unwrap()),
+            bits(&b.lane_state(l).unwrap())
+        );
+        assert_eq!(a.escape(l).map(escape_bits), b.escape(l).map(escape_bits));
+    }
+    let v0 = unit(2);
+    let mut a = EnsembleTangent::new(DuffingLanes(d), [0.0; 4], x0, v0, &opts).unwrap();
+    let mut b = a.clone();
+    a.run(STEPS);
+    for _ in 0..STEPS {
+        b.step();
+    }
+    for l in 0..4 {
+        assert_eq!(
+            bits(&a.lane_state(l).unwrap()),
+            bits(&b.lane_state(l).unwrap())
+        );
+        assert_eq!(a.log_growth()[l].to_bits(), b.log_growth()[l].to_bits());
+    }
+    assert_eq!(a.vectors(), b.vectors());
+    // and an explicit renormalisation agrees with the scalar one
+    let mut s = ScalarTangent::new(d[0], 0.0, x0[0], v0[0], &opts).unwrap();
+    for _ in 0..STEPS {
+        s.step();
+    }
+    assert_eq!(a.renormalise()[0].to_bits(), s.renormalise().to_bits());
+    assert_eq!(a.log_growth()[0].to_bits(), s.log_growth().to_bits());
+    a.reset_growth();
+    assert_eq!(a.log_growth(), [0.0; 4]);
+    assert_eq!(a.lambda1(), [None; 4]);
 }
