@@ -35,25 +35,44 @@
 //! cannot be skipped) and then discarded.
 //!
 //! # Design and cost
-//! A lane array (`[[f64; L]; N]`) that LLVM vectorises was chosen over a
-//! SIMD crate: it needs no dependency, works for any `L`, and reproduces
-//! the scalar arithmetic exactly because each lane *is* the scalar
-//! expression. Measured with `cargo bench -p fuel-slosh-model --bench
-//! ensemble` on the paper's model (2-core x86-64-v3 machine shared with
-//! other builds, ns per trajectory-step, escape check included):
+//! A lane array (`[[f64; L]; N]`, plain loops over the lanes that LLVM's
+//! vectoriser packs into AVX2/FMA instructions) was chosen over a SIMD
+//! crate or `std::arch` intrinsics: it needs no dependency and no
+//! `unsafe`, works for any `L` and any target, and keeps each lane's
+//! arithmetic *the scalar expression*, which is what makes the bitwise
+//! identity easy to keep. The compiled `L = 4` step loop is packed AVX2
+//! arithmetic with a few shuffles and spills, which is all hand-written
+//! SIMD could remove; the step costs about one scalar step for four
+//! trajectories (below). Two details matter (each measured): the step loop of
+//! [`Ensemble::run`] keeps the lanes in locals between steps (the escape
+//! path writes them back), and lane arithmetic is written as plain loops
+//! ([`per_lane`], [`per_component`]): nested `std::array::from_fn` was left
+//! out of line in the loop (10 → 6 ns at `L = 4`).
 //!
-//! | engine | scalar | L = 4 | L = 8 |
-//! |---|---|---|---|
-//! | state ([`Ensemble`]) | 21 | 5.4 | 3.2 |
-//! | state + 1 vector ([`EnsembleTangent`]) | 41 | 8.6 | 6.1 |
+//! Cost on the paper's model (`double-well`, every lane its own F), in ns
+//! per trajectory-step with the escape check of every step, and for the
+//! tangent a renormalisation every 0.1 time units (10 steps, the default
+//! of [`classified_orbit`](crate::classified_orbit)), on this project's
+//! 2-core x86-64-v3 machine while it was shared with other builds: the
+//! minimum of 40 repetitions from `cargo run --release -p fuel-slosh-model
+//! --example lane_timing` (the criterion means of `cargo bench -p
+//! fuel-slosh-model --bench ensemble` moved by up to 50 % with the load):
 //!
-//! An RK4 step is one long dependency chain (each stage needs the last),
-//! so the scalar step is bound by latency, not by arithmetic. With `L = 4`
-//! every component is one 256-bit register and the chain is as long as the
-//! scalar one, so the gain is about the lane count; with `L = 8` each
-//! component is two independent registers whose chains interleave and fill
-//! the FMA pipelines, which is why `L = 8` wins. Beyond that the lanes no
-//! longer fit the 16 vector registers.
+//! | engine | scalar | L = 2 | L = 4 | L = 8 | L = 16 |
+//! |---|---|---|---|---|---|
+//! | state ([`Ensemble`]) | 19.7 | 10.9 | **5.0** | 5.3 | 7.8 |
+//! | state + 1 vector ([`EnsembleTangent`]) | 24.6 | 14.5 | **10.2** | 10.9 | 14.1 |
+//!
+//! (With a renormalisation every time unit the tangent step at `L = 4` is
+//! 9.6 ns; the rest are the `ln` of the growth factors, which do not
+//! vectorise.) **`L = 4` wins**: an RK4 step is one long dependency chain,
+//! and at `L = 4` each component is one 256-bit register, so the ensemble
+//! step has the scalar step's chain and costs about one scalar step for
+//! four trajectories. `L = 8` could interleave two independent chains, but
+//! the step's working set (state, stage slopes, phases, parameters) then
+//! needs twice the 16 vector registers: the stack references of the
+//! compiled `run` grow from 227 to 403 (objdump) and the spills eat the
+//! gain; at `L = 16` it loses outright.
 
 use crate::error::{require_finite, require_positive, AnalysisError};
 use crate::escape::{describe, Escape, EscapeBound, Outcome};
