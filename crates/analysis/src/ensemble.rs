@@ -72,7 +72,11 @@
 //! the step's working set (state, stage slopes, phases, parameters) then
 //! needs twice the 16 vector registers: the stack references of the
 //! compiled `run` grow from 227 to 403 (objdump) and the spills eat the
-//! gain; at `L = 16` it loses outright.
+//! gain; at `L = 16` it loses outright. The spilled code is also fragile:
+//! in the criterion binary, where the loop is inlined differently, the
+//! `L = 8` state step measured 19 ns per trajectory-step (its hottest
+//! instructions stack reloads, the sign of failed store forwarding)
+//! against 7.5 ns for `L = 4` in the same run. Use `L = 4`.
 
 use crate::error::{require_finite, require_positive, AnalysisError};
 use crate::escape::{describe, Escape, EscapeBound, Outcome};
