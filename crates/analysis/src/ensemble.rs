@@ -16,7 +16,7 @@
 //! [`OdeSystem`]s, lane by lane (slow but correct).
 //!
 //! **Each lane is bit for bit the scalar integration.** The arithmetic is
-//! that of [`Rk4Stepper`](crate::Rk4Stepper) (state) and of the one-vector
+//! that of [`Rk4Stepper`] (state) and of the one-vector
 //! tangent stepper behind [`classified_orbit`](crate::classified_orbit)
 //! (state and vector), in the same order with the same fused
 //! multiply-adds ([`mul_add`]): times `t0 + n h` per lane; for a system
@@ -80,7 +80,7 @@
 
 use crate::error::{require_finite, require_positive, AnalysisError};
 use crate::escape::{describe, Escape, EscapeBound, Outcome};
-use crate::rk4::{Grid, PHASE_RESYNC_STEPS};
+use crate::rk4::{Grid, Rk4Stepper, PHASE_RESYNC_STEPS};
 use crate::stepper::Stepper;
 use crate::system::{Jacobian, OdeSystem};
 use crate::tangent::VectorStepper;
@@ -272,6 +272,14 @@ impl<S: LaneJacobian<N, L> + ?Sized, const N: usize, const L: usize> LaneJacobia
     }
 }
 
+/// The error for the first non-finite component of the tangent vectors.
+fn require_finite_vectors<'a>(mut v0: impl Iterator<Item = &'a f64>) -> Result<(), AnalysisError> {
+    match v0.find(|c| !c.is_finite()) {
+        Some(bad) => Err(AnalysisError::invalid("v0", bad, "finite components")),
+        None => Ok(()),
+    }
+}
+
 /// Options of [`Ensemble`] and [`EnsembleTangent`].
 ///
 /// # Options
@@ -322,7 +330,7 @@ impl EnsembleOptions {
 }
 
 /// The constants of the lane form of the scalar phase clock of
-/// [`Rk4Stepper`](crate::Rk4Stepper): `ω_l` and the rotation through
+/// [`Rk4Stepper`]: `ω_l` and the rotation through
 /// `ω_l h/2`, with the same arithmetic.
 #[derive(Debug, Clone, Copy)]
 struct LaneClock<const L: usize> {
@@ -690,7 +698,7 @@ macro_rules! lane_accessors {
 }
 
 /// `L` trajectories of a [`LaneSystem`] advanced together by fixed-step
-/// RK4, each lane bit for bit an [`Rk4Stepper`](crate::Rk4Stepper) run
+/// RK4, each lane bit for bit an [`Rk4Stepper`] run
 /// checked by [`EscapeBound::step`] (see the [module docs](mod@crate::ensemble)).
 ///
 /// Lane `l` starts at `(t0[l], x0[l])`; all lanes share the step `dt`.
@@ -759,6 +767,47 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
         }
         self.core.hot = hot;
         before - self.core.n_active
+    }
+
+    /// Go on from here with tangent vector `v0[l]` in lane `l`, on the
+    /// same step grid and phase clock, so that every lane's state goes on
+    /// bit for bit as this ensemble's would (the lane form of the hand-off
+    /// from [`Rk4Stepper`] to the one-vector stepper in
+    /// [`classified_orbit`](crate::classified_orbit): a transient without
+    /// tangent, then λ1; [`ScalarTangent::from_rk4`] is its scalar
+    /// counterpart). Frozen lanes stay frozen; the growth starts at zero.
+    ///
+    /// # Options
+    /// * `renorm_interval` — time between renormalisations of the vectors,
+    ///   as [`EnsembleOptions::renorm_interval`] (rounded to whole steps of
+    ///   this ensemble).
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidOption`] if `renorm_interval` is not finite
+    /// and positive or a component of `v0` is not finite.
+    pub fn with_tangent(
+        self,
+        v0: [[f64; N]; L],
+        renorm_interval: f64,
+    ) -> Result<EnsembleTangent<S, N, L>, AnalysisError>
+    where
+        S: LaneJacobian<N, L>,
+    {
+        let opts = EnsembleOptions {
+            dt: self.core.h,
+            escape: self.core.bound,
+            renorm_interval,
+        };
+        opts.validate()?;
+        require_finite_vectors(v0.iter().flatten())?;
+        Ok(EnsembleTangent {
+            sys: self.sys,
+            core: self.core,
+            v: to_lanes(&v0),
+            renorm: opts.renorm_steps(),
+            since: 0,
+            growth: Growth::new(),
+        })
     }
 
     lane_accessors!();
@@ -881,9 +930,7 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
         opts: &EnsembleOptions,
     ) -> Result<Self, AnalysisError> {
         let core = LaneCore::new(sys.sin_cos_omega_lanes(), t0, &x0, opts)?;
-        if let Some(bad) = v0.iter().flatten().find(|c| !c.is_finite()) {
-            return Err(AnalysisError::invalid("v0", bad, "finite components"));
-        }
+        require_finite_vectors(v0.iter().flatten())?;
         Ok(Self {
             sys,
             core,
@@ -1048,14 +1095,53 @@ impl<S: Jacobian<N>, const N: usize> ScalarTangent<S, N> {
     ) -> Result<Self, AnalysisError> {
         opts.validate()?;
         require_finite("t0", t0)?;
-        if let Some(bad) = v0.iter().find(|c| !c.is_finite()) {
-            return Err(AnalysisError::invalid("v0", bad, "finite components"));
-        }
+        require_finite_vectors(v0.iter())?;
         let grid = Grid::new(sys.sin_cos_omega(), t0, opts.dt);
         Ok(Self {
             escape: opts.escape.check_initial(t0, &x0),
             st: VectorStepper::on_grid(sys, grid, x0, v0),
             bound: opts.escape,
+            h: opts.dt,
+            renorm: opts.renorm_steps(),
+            since: 0,
+            growth: Growth::new(),
+        })
+    }
+
+    /// Go on from an [`Rk4Stepper`] with tangent vector `v0`, on its step
+    /// grid and phase clock: the hand-off of
+    /// [`classified_orbit`](crate::classified_orbit) (the state goes on
+    /// bit for bit as the stepper's would), and the scalar counterpart of
+    /// [`Ensemble::with_tangent`]. A state already out of `escape` is an
+    /// escape at the stepper's time.
+    ///
+    /// # Options
+    /// * `escape` — the escape bound of the steps from here.
+    /// * `renorm_interval` — as [`EnsembleOptions::renorm_interval`].
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidOption`] if the stepper's `dt`, the bound or
+    /// `renorm_interval` is not finite and positive, or a component of `v0`
+    /// is not finite.
+    pub fn from_rk4(
+        st: Rk4Stepper<S, N>,
+        v0: [f64; N],
+        escape: EscapeBound,
+        renorm_interval: f64,
+    ) -> Result<Self, AnalysisError> {
+        let opts = EnsembleOptions {
+            dt: st.h(),
+            escape,
+            renorm_interval,
+        };
+        opts.validate()?;
+        require_finite_vectors(v0.iter())?;
+        let first = escape.check_initial(st.t(), st.state());
+        let (sys, grid, x) = st.into_parts();
+        Ok(Self {
+            escape: first,
+            st: VectorStepper::on_grid(sys, grid, x, v0),
+            bound: escape,
             h: opts.dt,
             renorm: opts.renorm_steps(),
             since: 0,

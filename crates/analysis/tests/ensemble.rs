@@ -507,3 +507,45 @@ fn run_is_step_after_step() {
     assert_eq!(a.log_growth(), [0.0; 4]);
     assert_eq!(a.lambda1(), [None; 4]);
 }
+
+#[test]
+fn a_transient_then_the_tangent_is_the_scalar_hand_off() {
+    // state only through a transient, then one vector per lane on the same
+    // grid: lane by lane the `Rk4Stepper` -> one-vector stepper hand-off
+    let d = duffings::<4>(9, true);
+    let t0 = [0.0, 0.1, 0.2, 0.3];
+    let x0 = starts::<2, 4>(10, 1.0);
+    let opts = EnsembleOptions::default();
+    let transient = 3 * PHASE_RESYNC_STEPS + 77;
+    let mut e = Ensemble::new(DuffingLanes(d), t0, x0, &opts).unwrap();
+    e.run(transient);
+    let v0 = unit(11);
+    let mut t = e.with_tangent(v0, 0.05).unwrap();
+    let mut st: Vec<_> = (0..4)
+        .map(|l| {
+            let mut s = Rk4Stepper::new(&d[l], t0[l], x0[l], opts.dt);
+            for _ in 0..transient {
+                opts.escape.step(&mut s).unwrap();
+            }
+            ScalarTangent::from_rk4(s, v0[l], opts.escape, 0.05).unwrap()
+        })
+        .collect();
+    for n in 0..STEPS {
+        t.step();
+        for (l, s) in st.iter_mut().enumerate() {
+            s.step();
+            let v: [f64; 2] = std::array::from_fn(|i| t.vectors()[i][l]);
+            assert_eq!(bits(&t.lane_state(l).unwrap()), bits(&s.state()), "{l} {n}");
+            assert_eq!(bits(&v), bits(&s.vector()), "{l} {n}");
+            assert_eq!(t.log_growth()[l].to_bits(), s.log_growth().to_bits());
+        }
+    }
+    assert_eq!(t.steps(), transient + STEPS);
+    // bad hand-off options are errors
+    let e = Ensemble::new(DuffingLanes(d), t0, x0, &opts).unwrap();
+    assert!(e.clone().with_tangent(v0, 0.0).is_err());
+    assert!(e.with_tangent([[f64::NAN, 0.0]; 4], 0.1).is_err());
+    let s = Rk4Stepper::new(d[0], 0.0, x0[0], 0.01);
+    assert!(ScalarTangent::from_rk4(s.clone(), v0[0], EscapeBound::new(0.0), 0.1).is_err());
+    assert!(ScalarTangent::from_rk4(s, v0[0], opts.escape, -1.0).is_err());
+}
