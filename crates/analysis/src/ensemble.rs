@@ -64,8 +64,10 @@
 //! | state + 1 vector ([`EnsembleTangent`]) | 24.6 | 14.5 | **10.2** | 10.9 | 14.1 |
 //!
 //! (With a renormalisation every time unit the tangent step at `L = 4` is
-//! 9.6 ns; the rest are the `ln` of the growth factors, which do not
-//! vectorise.) **`L = 4` wins**: an RK4 step is one long dependency chain,
+//! 9.6 ns: most of the difference is the `ln` of the growth factors, a
+//! library call per lane that does not vectorise. The scalar tangent is the
+//! one-vector stepper; the 4-vector `TangentStepper` of the spectrum costs
+//! about 40 ns.) **`L = 4` wins**: an RK4 step is one long dependency chain,
 //! and at `L = 4` each component is one 256-bit register, so the ensemble
 //! step has the scalar step's chain and costs about one scalar step for
 //! four trajectories. `L = 8` could interleave two independent chains, but
