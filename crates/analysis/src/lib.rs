@@ -10,6 +10,7 @@
 //! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
 //! | periodic orbits | [`strobe`], [`periodic_orbit`](mod@periodic_orbit), [`continuation`](mod@continuation), [`bifurcation_points`], [`cascade`] | stroboscopic map of a forced system with its monodromy matrix; Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check; pseudo-arclength continuation in a parameter with fold, period-doubling and Neimark–Sacker points located; branch switching and period-doubling cascades with Feigenbaum ratios |
 //! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
+//! | maps | [`basins`](mod@basins), [`basin_measures`] | basins of attraction on a slice of initial states (attractors found and matched on the fly, capture by recurrence on occupancy cells, deterministic for any thread count); fractions with Wilson intervals, basin entropy, uncertainty exponent, integrity measures |
 //! | evidence | [`convergence`] | a quantity recomputed on a ladder of integrators (RK4 at h, h/2, h/4; DOPRI5 at three tolerances): observed order, Richardson error, agreement within errors, the widened error; exit times located to the integrator's order |
 //! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
 //!
@@ -34,6 +35,8 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod basin_measures;
+pub mod basins;
 pub mod bifurcation_points;
 pub mod cascade;
 pub mod classify;
@@ -70,6 +73,11 @@ pub mod trajectory;
 mod vector;
 pub mod zero_one;
 
+pub use basin_measures::{
+    basin_entropy, basin_fractions, distance_to_unsafe, fraction, integrity, uncertainty_exponent,
+    Fraction, Integrity, Uncertainty,
+};
+pub use basins::{basins, Attractor, Axis, BasinMap, BasinOptions, BasinPoint, Cell, Slice};
 pub use bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
 pub use cascade::{
     period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,

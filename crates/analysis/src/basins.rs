@@ -1,0 +1,625 @@
+//! Basins of attraction on a slice of initial states: which attractor each
+//! initial state reaches, or when it escapes.
+//!
+//! A [`Slice`] varies two state components on a grid, the others fixed,
+//! all started at `t0` (for a forced system, a stated forcing phase). Every
+//! point is followed on the stroboscopic map (the state every period `T`,
+//! integrated by RK4 on the orbit diagrams' grid: `⌈T/dt⌉` steps per
+//! period) until it is **captured** by a known attractor, escapes, or
+//! runs out of time.
+//!
+//! # Method
+//! Recurrence-based mapping on a coarse occupancy grid of the state space
+//! (Datseris & Wagemakers 2022, *Effortless estimation of basins of
+//! attraction*, Chaos 32, 023104 — the method of Attractors.jl), arranged
+//! so that every point's answer depends only on the slice and the options,
+//! never on the thread count, the order of work, or the shard:
+//!
+//! 1. **Discovery.** A fixed sub-grid of seeds (`seeds_per_axis²` points,
+//!    evenly spaced, corners included) is run for `discovery_periods`; each
+//!    bounded seed's last `record_periods` section points give a set of
+//!    occupied cells (cubes of side `cell`). The sets are merged in seed
+//!    order: two sets are one attractor when at least half the cells of each
+//!    lie within one cell (Chebyshev) of the other's (a periodic orbit's
+//!    few cells against a chaotic set's many stay apart).
+//! 2. **Capture.** Every grid point is iterated until `capture`
+//!    consecutive section points fall in the cells of one attractor or
+//!    their neighbours (a point converging onto a cell face alternates
+//!    between two cells; a cell next to two attractors captures for none)
+//!    (captured, at the time the streak began), or it escapes
+//!    ([`EscapeBound`], with its time), or `max_periods` pass.
+//! 3. **Late attractors.** A point still uncaptured keeps the cells of its
+//!    last `record_periods` section points; after the pass these sets are
+//!    merged, in grid order, into the attractors (new ids after the
+//!    discovered ones) by the rule of step 1, and each such point gets the
+//!    id of its set.
+//!
+//! Each attractor is described by its cells and a sample of its section
+//! points; classify it with [`classified_orbit`](crate::classified_orbit)
+//! from one of them. See [`crate::basin_measures`] for basin fractions,
+//! basin entropy, the uncertainty exponent and integrity measures.
+
+use std::collections::{HashMap, HashSet};
+
+use crate::control::Control;
+use crate::error::{require_finite, require_positive, AnalysisError};
+use crate::escape::EscapeBound;
+use crate::rk4::Rk4Stepper;
+use crate::stepper::Stepper;
+use crate::sweep::sweep;
+use crate::system::OdeSystem;
+
+/// One axis of a slice: state component `component` from `min` to `max`
+/// in `n` evenly spaced values (both ends included; `n = 1` is `min`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// Index of the state component.
+    pub component: usize,
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values.
+    pub n: usize,
+}
+
+impl Axis {
+    /// Value `i` of the axis.
+    pub fn value(&self, i: usize) -> f64 {
+        if self.n <= 1 {
+            self.min
+        } else {
+            self.min + (self.max - self.min) * i as f64 / (self.n - 1) as f64
+        }
+    }
+
+    /// The spacing of the grid (0 for one value).
+    pub fn step(&self) -> f64 {
+        if self.n <= 1 {
+            0.0
+        } else {
+            (self.max - self.min) / (self.n - 1) as f64
+        }
+    }
+}
+
+/// A slice of initial states: components `x.component` and `y.component`
+/// on a grid, the others as in `base`, every state started at `t0`.
+/// Points are numbered row by row: point `j · x.n + i` has `x` value `i`
+/// and `y` value `j`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slice<const N: usize> {
+    /// The fixed components (those of the axes are overwritten).
+    pub base: [f64; N],
+    /// The horizontal axis.
+    pub x: Axis,
+    /// The vertical axis.
+    pub y: Axis,
+    /// Start time (the forcing phase).
+    pub t0: f64,
+}
+
+impl<const N: usize> Slice<N> {
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.x.n * self.y.n
+    }
+
+    /// Whether the slice has no points.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The initial state of point `index`.
+    pub fn point(&self, index: usize) -> [f64; N] {
+        let (i, j) = (index % self.x.n, index / self.x.n);
+        let mut p = self.base;
+        p[self.x.component] = self.x.value(i);
+        p[self.y.component] = self.y.value(j);
+        p
+    }
+
+    fn validate(&self) -> Result<(), AnalysisError> {
+        for (name, a) in [("x", &self.x), ("y", &self.y)] {
+            if a.component >= N {
+                return Err(AnalysisError::invalid(
+                    if name == "x" {
+                        "x.component"
+                    } else {
+                        "y.component"
+                    },
+                    a.component,
+                    "a state component",
+                ));
+            }
+            if a.n == 0 || a.n > 1 << 16 {
+                return Err(AnalysisError::invalid(
+                    if name == "x" { "x.n" } else { "y.n" },
+                    a.n,
+                    "between 1 and 65536",
+                ));
+            }
+            require_finite(if name == "x" { "x.min" } else { "y.min" }, a.min)?;
+            require_finite(if name == "x" { "x.max" } else { "y.max" }, a.max)?;
+        }
+        if self.x.component == self.y.component {
+            return Err(AnalysisError::invalid(
+                "y.component",
+                self.y.component,
+                "different from x.component",
+            ));
+        }
+        require_finite("t0", self.t0)?;
+        crate::error::require_finite_state(&self.base)
+    }
+}
+
+/// Options of [`basins`].
+///
+/// # Options
+/// * `dt` — the RK4 step target; a period is `⌈T/dt⌉` steps. Default `0.01`.
+/// * `period` — the section period; `None` (default) takes the system's
+///   forcing period (an autonomous system must give one: it is then only
+///   the sampling interval).
+/// * `escape` — when a trajectory escapes. Default [`EscapeBound::default`].
+/// * `cell` — side of the occupancy cells. Default `0.05`.
+/// * `seeds_per_axis` — discovery seeds per axis (at least 1). Default `6`.
+/// * `discovery_periods` — length of a discovery run. Default `1500`.
+/// * `record_periods` — section points that define an attractor's cells.
+///   Default `300`.
+/// * `capture` — consecutive section points in one attractor's cells that
+///   capture a point. Default `30`.
+/// * `max_periods` — the longest a point is followed. Default `2000`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BasinOptions {
+    /// RK4 step target.
+    pub dt: f64,
+    /// Section period, or the forcing period.
+    pub period: Option<f64>,
+    /// Escape bound.
+    pub escape: EscapeBound,
+    /// Occupancy cell side.
+    pub cell: f64,
+    /// Discovery seeds per axis.
+    pub seeds_per_axis: usize,
+    /// Discovery run length (periods).
+    pub discovery_periods: u64,
+    /// Section points of an attractor.
+    pub record_periods: u64,
+    /// Consecutive points for capture.
+    pub capture: u64,
+    /// Longest run of a point (periods).
+    pub max_periods: u64,
+}
+
+impl Default for BasinOptions {
+    fn default() -> Self {
+        Self {
+            dt: 0.01,
+            period: None,
+            escape: EscapeBound::default(),
+            cell: 0.05,
+            seeds_per_axis: 6,
+            discovery_periods: 1500,
+            record_periods: 300,
+            capture: 30,
+            max_periods: 2000,
+        }
+    }
+}
+
+impl BasinOptions {
+    /// Check every field.
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidOption`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        require_positive("dt", self.dt)?;
+        if let Some(t) = self.period {
+            require_positive("period", t)?;
+        }
+        require_positive("escape.max_norm", self.escape.max_norm)?;
+        require_positive("cell", self.cell)?;
+        let at_least = |name: &'static str, v: u64, min: u64, req: &'static str| {
+            if v < min {
+                Err(AnalysisError::invalid(name, v, req))
+            } else {
+                Ok(())
+            }
+        };
+        at_least("seeds_per_axis", self.seeds_per_axis as u64, 1, ">= 1")?;
+        at_least("record_periods", self.record_periods, 1, ">= 1")?;
+        at_least("capture", self.capture, 1, ">= 1")?;
+        at_least(
+            "discovery_periods",
+            self.discovery_periods,
+            self.record_periods,
+            ">= record_periods",
+        )?;
+        at_least(
+            "max_periods",
+            self.max_periods,
+            self.record_periods.max(self.capture),
+            ">= record_periods and >= capture",
+        )?;
+        Ok(())
+    }
+}
+
+/// An occupancy cell: the integer coordinates of a cube of side `cell`.
+pub type Cell<const N: usize> = [i64; N];
+
+/// An attractor found on the slice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Attractor<const N: usize> {
+    /// Its id (index in [`BasinMap::attractors`]).
+    pub id: usize,
+    /// Its occupied cells, sorted.
+    pub cells: Vec<Cell<N>>,
+    /// Section points on it (from the run that found it, at most
+    /// `record_periods`).
+    pub sample: Vec<[f64; N]>,
+    /// The initial state of the run that found it.
+    pub found_from: [f64; N],
+    /// Whether discovery found it (else a point did, late).
+    pub discovered: bool,
+}
+
+/// What one point of the slice reaches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BasinPoint {
+    /// Captured by attractor `id`; `t` is when the capturing streak began
+    /// (for a late attractor, the end of the run).
+    Attractor {
+        /// Attractor id.
+        id: usize,
+        /// Capture time.
+        t: f64,
+    },
+    /// Escaped at `t`.
+    Escaped {
+        /// Escape time.
+        t: f64,
+    },
+}
+
+impl BasinPoint {
+    /// The label of the point: `Some(id)` for an attractor, `None` for an
+    /// escape.
+    pub fn label(&self) -> Option<usize> {
+        match self {
+            BasinPoint::Attractor { id, .. } => Some(*id),
+            BasinPoint::Escaped { .. } => None,
+        }
+    }
+}
+
+/// The basins of a slice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasinMap<const N: usize> {
+    /// The slice.
+    pub slice: Slice<N>,
+    /// The section period used.
+    pub period: f64,
+    /// RK4 steps per period.
+    pub steps_per_period: u64,
+    /// The attractors, discovered ones first.
+    pub attractors: Vec<Attractor<N>>,
+    /// Each point's outcome, in slice order.
+    pub points: Vec<BasinPoint>,
+}
+
+/// The section map: `steps` RK4 steps from `(t, x)`.
+struct Strobe<'s, S: ?Sized> {
+    sys: &'s S,
+    h: f64,
+    steps: u64,
+    escape: EscapeBound,
+}
+
+/// How a followed point ended.
+enum Followed<const N: usize> {
+    Captured {
+        id: usize,
+        t: f64,
+    },
+    Escaped {
+        t: f64,
+    },
+    /// Still free: the cells and section points of its last periods.
+    Free(Vec<[f64; N]>),
+}
+
+impl<S: ?Sized> Strobe<'_, S> {
+    /// Follow `x0` from `t0` for at most `periods`, calling `visit(k, x)` at
+    /// each section point `k = 1, 2, …`; `visit` returns `Some(done)` to
+    /// stop. The state of the stepper is the orbit diagrams' (one stepper
+    /// for the whole run).
+    fn follow<const N: usize, T>(
+        &self,
+        t0: f64,
+        x0: [f64; N],
+        periods: u64,
+        mut visit: impl FnMut(u64, f64, &[f64; N]) -> Option<T>,
+    ) -> Result<Option<T>, f64>
+    where
+        S: OdeSystem<N>,
+    {
+        if self.escape.check(&x0).is_some() {
+            return Err(t0);
+        }
+        let mut st = Rk4Stepper::new(self.sys, t0, x0, self.h);
+        for k in 1..=periods {
+            for _ in 0..self.steps {
+                if let Err(e) = self.escape.step(&mut st) {
+                    return Err(e.t);
+                }
+            }
+            if let Some(done) = visit(k, st.t(), st.state()) {
+                return Ok(Some(done));
+            }
+        }
+        Ok(None)
+    }
+}
+
+fn cell_of<const N: usize>(x: &[f64; N], side: f64) -> Cell<N> {
+    std::array::from_fn(|i| (x[i] / side).floor() as i64)
+}
+
+/// The `3^N` cells within one cell (Chebyshev) of `c`, `c` included.
+fn neighbours<const N: usize>(c: &Cell<N>) -> impl Iterator<Item = Cell<N>> + '_ {
+    (0..3usize.pow(N as u32)).map(move |code| {
+        let mut r = code;
+        std::array::from_fn(|i| {
+            let d = (r % 3) as i64 - 1;
+            r /= 3;
+            c[i] + d
+        })
+    })
+}
+
+/// The fraction of `a`'s cells that have a cell of `b` within one cell.
+fn near_fraction<const N: usize>(a: &[Cell<N>], b: &HashSet<Cell<N>>) -> f64 {
+    if a.is_empty() {
+        return 0.0;
+    }
+    let near = a
+        .iter()
+        .filter(|c| neighbours(c).any(|n| b.contains(&n)))
+        .count();
+    near as f64 / a.len() as f64
+}
+
+/// The rule of step 1: at least half of each within one cell of the other.
+fn same_attractor<const N: usize>(a: &[Cell<N>], b: &[Cell<N>]) -> bool {
+    let (sa, sb): (HashSet<Cell<N>>, HashSet<Cell<N>>) =
+        (a.iter().copied().collect(), b.iter().copied().collect());
+    near_fraction(a, &sb) >= 0.5 && near_fraction(b, &sa) >= 0.5
+}
+
+fn cells_of<const N: usize>(points: &[[f64; N]], side: f64) -> Vec<Cell<N>> {
+    let mut cells: Vec<Cell<N>> = points.iter().map(|p| cell_of(p, side)).collect();
+    cells.sort_unstable();
+    cells.dedup();
+    cells
+}
+
+/// Merge a candidate (section points, found from `x0`) into `attractors`;
+/// returns its id.
+fn merge<const N: usize>(
+    attractors: &mut Vec<Attractor<N>>,
+    points: Vec<[f64; N]>,
+    x0: [f64; N],
+    side: f64,
+    discovered: bool,
+) -> usize {
+    let cells = cells_of(&points, side);
+    if let Some(a) = attractors
+        .iter_mut()
+        .find(|a| same_attractor(&a.cells, &cells))
+    {
+        a.cells.extend(cells);
+        a.cells.sort_unstable();
+        a.cells.dedup();
+        return a.id;
+    }
+    let id = attractors.len();
+    attractors.push(Attractor {
+        id,
+        cells,
+        sample: points,
+        found_from: x0,
+        discovered,
+    });
+    id
+}
+
+/// The last `n` section points of a run (a ring kept in order).
+struct Tail<const N: usize> {
+    n: usize,
+    buf: Vec<[f64; N]>,
+    next: usize,
+}
+
+impl<const N: usize> Tail<N> {
+    fn new(n: u64) -> Self {
+        Self {
+            n: n as usize,
+            buf: Vec::with_capacity(n as usize),
+            next: 0,
+        }
+    }
+    fn push(&mut self, x: [f64; N]) {
+        if self.buf.len() < self.n {
+            self.buf.push(x);
+        } else {
+            self.buf[self.next] = x;
+        }
+        self.next = (self.next + 1) % self.n;
+    }
+    fn into_ordered(mut self) -> Vec<[f64; N]> {
+        if self.buf.len() == self.n {
+            self.buf.rotate_left(self.next);
+        }
+        self.buf
+    }
+}
+
+/// The basins of `slice` (see the [module docs](crate::basins) for the
+/// method). Deterministic: the same for any thread count.
+///
+/// # Errors
+/// [`AnalysisError::InvalidOption`] for bad options or slice, or a system
+/// without a period when `opts.period` is `None`;
+/// [`AnalysisError::Cancelled`].
+pub fn basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
+    sys: &S,
+    slice: &Slice<N>,
+    opts: &BasinOptions,
+    ctl: &Control<'_>,
+) -> Result<BasinMap<N>, AnalysisError> {
+    opts.validate()?;
+    slice.validate()?;
+    let period = match opts.period.or_else(|| sys.forcing_period()) {
+        Some(t) => {
+            require_positive("forcing_period", t)?;
+            t
+        }
+        None => {
+            return Err(AnalysisError::invalid(
+                "period",
+                "None",
+                "a section period (the system has no forcing period)",
+            ))
+        }
+    };
+    let steps = ((period / opts.dt * (1.0 - 1e-12)).ceil() as u64).max(1);
+    let strobe = Strobe {
+        sys,
+        h: period / steps as f64,
+        steps,
+        escape: opts.escape,
+    };
+
+    // 1. discovery on a fixed sub-grid of seeds
+    let pick = |a: &Axis, s: usize| -> Vec<usize> {
+        let s = s.min(a.n);
+        let mut v: Vec<usize> = (0..s)
+            .map(|k| {
+                if s == 1 {
+                    0
+                } else {
+                    (k * (a.n - 1) + (s - 1) / 2) / (s - 1)
+                }
+            })
+            .collect();
+        v.dedup();
+        v
+    };
+    let (sx, sy) = (
+        pick(&slice.x, opts.seeds_per_axis),
+        pick(&slice.y, opts.seeds_per_axis),
+    );
+    let seeds: Vec<usize> = sy
+        .iter()
+        .flat_map(|&j| sx.iter().map(move |&i| j * slice.x.n + i))
+        .collect();
+    let quiet = Control {
+        cancel: ctl.cancel,
+        on_progress: None,
+    };
+    let found = sweep(
+        &seeds,
+        |_, index| {
+            let x0 = slice.point(index);
+            let mut tail = Tail::new(opts.record_periods);
+            let skip = opts.discovery_periods - opts.record_periods;
+            match strobe.follow(slice.t0, x0, opts.discovery_periods, |k, _, x| {
+                if k > skip {
+                    tail.push(*x);
+                }
+                None::<()>
+            }) {
+                Ok(_) => Some((x0, tail.into_ordered())),
+                Err(_) => None,
+            }
+        },
+        &quiet,
+    )?;
+    let mut attractors: Vec<Attractor<N>> = Vec::new();
+    for (x0, points) in found.into_iter().flatten() {
+        merge(&mut attractors, points, x0, opts.cell, true);
+    }
+    // the cells of each attractor and their neighbours (a point converging
+    // onto a cell face alternates between two cells); a cell next to two
+    // attractors captures for neither
+    let mut lookup: HashMap<Cell<N>, Option<usize>> = HashMap::new();
+    for a in &attractors {
+        for c in &a.cells {
+            for n in neighbours(c) {
+                lookup
+                    .entry(n)
+                    .and_modify(|e| {
+                        if *e != Some(a.id) {
+                            *e = None;
+                        }
+                    })
+                    .or_insert(Some(a.id));
+            }
+        }
+    }
+
+    // 2. capture, every point on its own
+    let indices: Vec<usize> = (0..slice.len()).collect();
+    let followed = sweep(
+        &indices,
+        |_, index| {
+            let x0 = slice.point(index);
+            let mut tail = Tail::new(opts.record_periods);
+            let mut streak: Option<(usize, u64, f64)> = None; // id, length, start
+            let mut t_prev = slice.t0;
+            let r = strobe.follow(slice.t0, x0, opts.max_periods, |_, t, x| {
+                tail.push(*x);
+                let id = lookup.get(&cell_of(x, opts.cell)).copied().flatten();
+                streak = match (id, streak) {
+                    (Some(id), Some((s, n, t_start))) if s == id => Some((id, n + 1, t_start)),
+                    (Some(id), _) => Some((id, 1, t_prev)),
+                    (None, _) => None,
+                };
+                t_prev = t;
+                match streak {
+                    Some((id, n, t)) if n >= opts.capture => Some((id, t)),
+                    _ => None,
+                }
+            });
+            match r {
+                Ok(Some((id, t))) => Followed::Captured { id, t },
+                Ok(None) => Followed::Free(tail.into_ordered()),
+                Err(t) => Followed::Escaped { t },
+            }
+        },
+        ctl,
+    )?;
+
+    // 3. late attractors, in grid order
+    let t_end = slice.t0 + opts.max_periods as f64 * period;
+    let mut points = Vec::with_capacity(followed.len());
+    for (index, f) in followed.into_iter().enumerate() {
+        points.push(match f {
+            Followed::Captured { id, t } => BasinPoint::Attractor { id, t },
+            Followed::Escaped { t } => BasinPoint::Escaped { t },
+            Followed::Free(tail) => BasinPoint::Attractor {
+                id: merge(&mut attractors, tail, slice.point(index), opts.cell, false),
+                t: t_end,
+            },
+        });
+    }
+    Ok(BasinMap {
+        slice: *slice,
+        period,
+        steps_per_period: steps,
+        attractors,
+        points,
+    })
+}
