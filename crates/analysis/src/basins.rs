@@ -19,9 +19,15 @@
 //!    evenly spaced, corners included) is run for `discovery_periods`; each
 //!    bounded seed's last `record_periods` section points give a set of
 //!    occupied cells (cubes of side `cell`). The sets are merged in seed
-//!    order: two sets are one attractor when at least half the cells of each
-//!    lie within one cell (Chebyshev) of the other's (a periodic orbit's
-//!    few cells against a chaotic set's many stay apart).
+//!    order. With `near(A, B)` the fraction of `A`'s cells within one cell
+//!    (Chebyshev) of `B`'s, and a sample *saturated* when its cells were
+//!    visited four times each on average (it covers its support, as a
+//!    periodic orbit's does), two samples are one attractor when one is
+//!    near the other (≥ ½) and every saturated side is also near the
+//!    other: two periodic orbits must cover each other, an unsaturated
+//!    piece of a chaotic set joins the set it lies on, and a periodic orbit
+//!    inside a chaotic region stays apart from it. `cell` should be coarse
+//!    enough that a chaotic attractor's sample revisits its cells.
 //! 2. **Capture.** Every grid point is iterated until `capture`
 //!    consecutive section points fall in the cells of one attractor or
 //!    their neighbours (a point converging onto a cell face alternates
@@ -33,6 +39,15 @@
 //!    merged, in grid order, into the attractors (new ids after the
 //!    discovered ones) by the rule of step 1, and each such point gets the
 //!    id of its set.
+//!
+//! # Limits
+//! Occupancy matching needs samples that revisit their cells. A chaotic
+//! attractor of high dimension does not: on the fuel-slosh model's
+//! two-well reading at Table 1 (4-D state, Kaplan–Yorke dimension ≈ 3.5),
+//! a 1000-point sample occupies ~1000 distinct cells even at side 0.2, so
+//! the set is split into many "attractors" and most points run to
+//! `max_periods`. Matching such sets by features (the classification,
+//! extents) instead of cells is not implemented.
 //!
 //! Each attractor is described by its cells and a sample of its section
 //! points; classify it with [`classified_orbit`](crate::classified_orbit)
@@ -391,13 +406,6 @@ fn near_fraction<const N: usize>(a: &[Cell<N>], b: &HashSet<Cell<N>>) -> f64 {
     near as f64 / a.len() as f64
 }
 
-/// The rule of step 1: at least half of each within one cell of the other.
-fn same_attractor<const N: usize>(a: &[Cell<N>], b: &[Cell<N>]) -> bool {
-    let (sa, sb): (HashSet<Cell<N>>, HashSet<Cell<N>>) =
-        (a.iter().copied().collect(), b.iter().copied().collect());
-    near_fraction(a, &sb) >= 0.5 && near_fraction(b, &sa) >= 0.5
-}
-
 fn cells_of<const N: usize>(points: &[[f64; N]], side: f64) -> Vec<Cell<N>> {
     let mut cells: Vec<Cell<N>> = points.iter().map(|p| cell_of(p, side)).collect();
     cells.sort_unstable();
@@ -405,34 +413,109 @@ fn cells_of<const N: usize>(points: &[[f64; N]], side: f64) -> Vec<Cell<N>> {
     cells
 }
 
-/// Merge a candidate (section points, found from `x0`) into `attractors`;
-/// returns its id.
-fn merge<const N: usize>(
-    attractors: &mut Vec<Attractor<N>>,
-    points: Vec<[f64; N]>,
-    x0: [f64; N],
-    side: f64,
-    discovered: bool,
-) -> usize {
-    let cells = cells_of(&points, side);
-    if let Some(a) = attractors
-        .iter_mut()
-        .find(|a| same_attractor(&a.cells, &cells))
-    {
-        a.cells.extend(cells);
-        a.cells.sort_unstable();
-        a.cells.dedup();
-        return a.id;
+/// A set of cells with the number of section points that filled it.
+struct CellSet<const N: usize> {
+    cells: Vec<Cell<N>>,
+    set: HashSet<Cell<N>>,
+    points: usize,
+}
+
+impl<const N: usize> CellSet<N> {
+    fn new(cells: Vec<Cell<N>>, points: usize) -> Self {
+        let set = cells.iter().copied().collect();
+        Self { cells, set, points }
     }
-    let id = attractors.len();
-    attractors.push(Attractor {
-        id,
-        cells,
-        sample: points,
-        found_from: x0,
-        discovered,
-    });
-    id
+
+    /// Saturated: on average every cell was visited at least
+    /// [`SATURATION`] times, so the sample covers its support (a periodic
+    /// orbit's few cells); an unsaturated sample (a chaotic set seen for a
+    /// while) may be a part of a larger set.
+    fn saturated(&self) -> bool {
+        self.cells.len() * SATURATION <= self.points
+    }
+}
+
+/// Visits per cell above which a sample covers its support.
+const SATURATION: usize = 4;
+
+/// The rule of step 1 for samples `a` and `b`: with `near(A, B)` the
+/// fraction of `A`'s cells within one cell of `B`'s, they are one
+/// attractor when `near(a, b) ≥ ½` or `near(b, a) ≥ ½`, and each side that
+/// is saturated is also near the other (`near(a, b) ≥ ½` unless `b` is
+/// unsaturated, and the other way round). Two saturated samples must
+/// cover each other (two periodic orbits stay apart); an unsaturated
+/// sample joins a set it lies on (parts of one chaotic set), but a
+/// periodic orbit inside a chaotic region does not join it.
+fn same_attractor<const N: usize>(a: &CellSet<N>, b: &CellSet<N>) -> bool {
+    let ab = near_fraction(&a.cells, &b.set) >= 0.5;
+    let ba = near_fraction(&b.cells, &a.set) >= 0.5;
+    (ab || ba) && (ab || !b.saturated()) && (ba || !a.saturated())
+}
+
+/// The attractors found so far, with an index from cells to attractors.
+struct Registry<const N: usize> {
+    attractors: Vec<Attractor<N>>,
+    sets: Vec<CellSet<N>>,
+    owners: HashMap<Cell<N>, Vec<usize>>,
+}
+
+impl<const N: usize> Registry<N> {
+    fn new() -> Self {
+        Self {
+            attractors: Vec::new(),
+            sets: Vec::new(),
+            owners: HashMap::new(),
+        }
+    }
+
+    /// Merge a sample (section points, from `x0`) by the rule of step 1
+    /// ([`same_attractor`]);
+    /// returns its id. Only attractors with a cell near the sample's are
+    /// compared, lowest id first.
+    fn merge(&mut self, points: Vec<[f64; N]>, x0: [f64; N], side: f64, discovered: bool) -> usize {
+        let sample = CellSet::new(cells_of(&points, side), points.len());
+        let mut candidates: Vec<usize> = sample
+            .cells
+            .iter()
+            .flat_map(|c| neighbours(c))
+            .filter_map(|n| self.owners.get(&n))
+            .flatten()
+            .copied()
+            .collect();
+        candidates.sort_unstable();
+        candidates.dedup();
+        let id = match candidates
+            .into_iter()
+            .find(|&id| same_attractor(&self.sets[id], &sample))
+        {
+            Some(id) => {
+                let set = &mut self.sets[id];
+                for c in &sample.cells {
+                    if set.set.insert(*c) {
+                        set.cells.push(*c);
+                        self.owners.entry(*c).or_default().push(id);
+                    }
+                }
+                set.cells.sort_unstable();
+                set.points += sample.points;
+                self.attractors[id].cells = set.cells.clone();
+                return id;
+            }
+            None => self.attractors.len(),
+        };
+        for c in &sample.cells {
+            self.owners.entry(*c).or_default().push(id);
+        }
+        self.attractors.push(Attractor {
+            id,
+            cells: sample.cells.clone(),
+            sample: points,
+            found_from: x0,
+            discovered,
+        });
+        self.sets.push(sample);
+        id
+    }
 }
 
 /// The last `n` section points of a run (a ring kept in order).
@@ -547,15 +630,15 @@ pub fn basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
         },
         &quiet,
     )?;
-    let mut attractors: Vec<Attractor<N>> = Vec::new();
+    let mut registry = Registry::new();
     for (x0, points) in found.into_iter().flatten() {
-        merge(&mut attractors, points, x0, opts.cell, true);
+        registry.merge(points, x0, opts.cell, true);
     }
     // the cells of each attractor and their neighbours (a point converging
     // onto a cell face alternates between two cells); a cell next to two
     // attractors captures for neither
     let mut lookup: HashMap<Cell<N>, Option<usize>> = HashMap::new();
-    for a in &attractors {
+    for a in &registry.attractors {
         for c in &a.cells {
             for n in neighbours(c) {
                 lookup
@@ -610,7 +693,7 @@ pub fn basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
             Followed::Captured { id, t } => BasinPoint::Attractor { id, t },
             Followed::Escaped { t } => BasinPoint::Escaped { t },
             Followed::Free(tail) => BasinPoint::Attractor {
-                id: merge(&mut attractors, tail, slice.point(index), opts.cell, false),
+                id: registry.merge(tail, slice.point(index), opts.cell, false),
                 t: t_end,
             },
         });
@@ -619,7 +702,7 @@ pub fn basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
         slice: *slice,
         period,
         steps_per_period: steps,
-        attractors,
+        attractors: registry.attractors,
         points,
     })
 }
