@@ -449,7 +449,13 @@ const SATURATION: usize = 4;
 fn same_attractor<const N: usize>(a: &CellSet<N>, b: &CellSet<N>) -> bool {
     let ab = near_fraction(&a.cells, &b.set) >= 0.5;
     let ba = near_fraction(&b.cells, &a.set) >= 0.5;
-    (ab || ba) && (ab || !b.saturated()) && (ba || !a.saturated())
+    match (ab, ba) {
+        (true, true) => true,
+        // `a` lies on `b`, which does not cover `a`: a piece of it
+        (true, false) => !a.saturated(),
+        (false, true) => !b.saturated(),
+        (false, false) => false,
+    }
 }
 
 /// The attractors found so far, with an index from cells to attractors.
@@ -477,7 +483,7 @@ impl<const N: usize> Registry<N> {
         let mut candidates: Vec<usize> = sample
             .cells
             .iter()
-            .flat_map(|c| neighbours(c))
+            .flat_map(neighbours)
             .filter_map(|n| self.owners.get(&n))
             .flatten()
             .copied()
@@ -549,7 +555,7 @@ impl<const N: usize> Tail<N> {
     }
 }
 
-/// The basins of `slice` (see the [module docs](crate::basins) for the
+/// The basins of `slice` (see the [module docs](mod@crate::basins) for the
 /// method). Deterministic: the same for any thread count.
 ///
 /// # Errors
