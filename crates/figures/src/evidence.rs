@@ -16,6 +16,7 @@ use std::sync::OnceLock;
 
 use model::Variant;
 
+use crate::basins::BasinData;
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
@@ -31,6 +32,7 @@ pub struct EvidenceStore {
     fig8: [OnceLock<Vec<Panel>>; 4],
     spectra: OnceLock<Vec<VariantSpectra>>,
     convergence: OnceLock<Vec<VariantConvergence>>,
+    basins: OnceLock<BasinData>,
 }
 
 fn slot(v: Variant) -> usize {
@@ -111,6 +113,17 @@ impl EvidenceStore {
         f: impl FnOnce() -> Result<Vec<VariantSpectra>, FigureError>,
     ) -> Result<&[VariantSpectra], FigureError> {
         get_or_compute(&self.spectra, f).map(Vec::as_slice)
+    }
+
+    /// The basin maps of the printed equations, or `f()` kept.
+    ///
+    /// # Errors
+    /// `f`'s.
+    pub fn basins_or(
+        &self,
+        f: impl FnOnce() -> Result<BasinData, FigureError>,
+    ) -> Result<&BasinData, FigureError> {
+        get_or_compute(&self.basins, f)
     }
 
     /// The convergence table's ladders, or `f()` kept.

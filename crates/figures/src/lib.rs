@@ -18,10 +18,12 @@
 //! | `fig6` | [`fig6_sensitivity`] | [`Fig6`](fig6_sensitivity::Fig6) | Figure 6, sensitivity to initial conditions |
 //! | `fig7` | [`fig7_lyapunov_sweeps`] | [`Fig7`](fig7_lyapunov_sweeps::Fig7) | Figure 7, Lyapunov spectrum versus parameters |
 //! | `fig8` | [`fig8_bifurcation`] | [`Fig8`](fig8_bifurcation::Fig8) | Figure 8, bifurcation diagrams |
+//! | `basins` | [`basins`](mod@basins) | [`Basins`](basins::Basins) | beyond the paper: basins and safe-basin erosion of the printed equations |
 #![warn(missing_docs)]
 
 pub mod artifact;
 pub mod audit;
+pub mod basins;
 pub mod budget;
 pub mod csv;
 mod error;

@@ -268,3 +268,32 @@ pub mod audit {
         super::fig8::classify(&windows)
     }
 }
+
+/// The basin maps of the printed equations (id `basins`): the Table 1 map
+/// and the erosion curve's maps on the (θ0, q0) slice, occupancy cells of
+/// side 0.05, 4² discovery seeds run 600 periods (the last 200 define an
+/// attractor), capture after 30 periods, at most 600 periods per point.
+/// Publication: 100 × 100 at Table 1, 21 amplitudes F = 0, 0.05, …, 1 on
+/// 50 × 50. Quick: 20 × 20, six amplitudes on 12 × 12.
+pub fn basins(quality: Quality) -> crate::basins::BasinSettings {
+    let (n, erosion_n, f_count) = match quality {
+        Quality::Quick => (20, 12, 6),
+        Quality::Publication => (100, 50, 21),
+    };
+    crate::basins::BasinSettings {
+        n,
+        erosion_n,
+        f_max: 1.0,
+        f_count,
+        options: analysis::BasinOptions {
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+            cell: 0.05,
+            seeds_per_axis: 4,
+            discovery_periods: 600,
+            record_periods: 200,
+            capture: 30,
+            max_periods: 600,
+            ..Default::default()
+        },
+    }
+}

@@ -10,6 +10,7 @@ use analysis::{
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
 use crate::audit::criteria::Knobs;
+use crate::basins::BasinData;
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
@@ -240,6 +241,28 @@ impl<'a> Context<'a> {
             );
             bar.finish_and_clear();
             r
+        })
+    }
+
+    /// The basin maps of the printed equations: the basin artifact's of
+    /// this run, else computed here with its settings.
+    ///
+    /// # Errors
+    /// Cancellation, or an analysis error.
+    pub fn basins(&self) -> Result<&BasinData, FigureError> {
+        self.evidence.basins_or(|| {
+            let inputs = Inputs {
+                params: self.params,
+                initial: self.initial,
+            };
+            crate::basins::compute(
+                &inputs,
+                &settings::basins(self.quality),
+                &Control {
+                    cancel: Some(self.cancel),
+                    on_progress: None,
+                },
+            )
         })
     }
 

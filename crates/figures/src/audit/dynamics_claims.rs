@@ -18,11 +18,16 @@ const TRANSIENT: f64 = 100.0;
 /// `div.bounded`.
 pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
     let t_end = ctx.long_run_time();
-    Ok(Variant::ALL
+    Variant::ALL
         .iter()
         .map(|&v| {
             let run = ctx.long_run(v);
-            match run.outcome {
+            Ok(match run.outcome {
+                Outcome::Escaped(e) if v == Variant::Printed => {
+                    let mut f = criteria::escaped(v, &e);
+                    f.reason.push_str(&basin_context(ctx)?);
+                    f
+                }
                 Outcome::Escaped(e) => criteria::escaped(v, &e),
                 Outcome::Completed => {
                     let m = run.x.iter().map(|x| x.iter().map(|c| c * c).sum::<f64>().sqrt()).fold(0.0, f64::max);
@@ -33,9 +38,34 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>,
                         format!("bounded over t ∈ [0, {t_end}] from the stated initial condition (|x| ≤ {ESCAPE_RADIUS})"),
                     )
                 }
-            }
+            })
         })
-        .collect())
+        .collect()
+}
+
+/// What the basin maps of the printed equations add to an escape: whether
+/// a bounded attractor exists at Table 1 on the (θ0, q0) slice, and how
+/// much of the stated condition's neighbourhood is safe.
+fn basin_context(ctx: &Context<'_>) -> Result<String, FigureError> {
+    let d = ctx.basins()?;
+    let m = &d.table1;
+    let safe = m.points.iter().filter(|p| p.label().is_some()).count();
+    let centre = (ctx.initial.theta0, ctx.initial.q0);
+    let (near, n) = crate::basins::safe_near(d, centre, crate::basins::NEIGHBOURHOOD);
+    let attractors: Vec<String> = d.classes.iter().map(|c| c.to_string()).collect();
+    Ok(if m.attractors.is_empty() {
+        "; on the (θ0, q0) slice of `tables/basins.md` every point escapes: no bounded attractor is found at Table 1"
+            .to_string()
+    } else {
+        format!(
+            "; yet the printed equations have {} bounded attractor(s) at Table 1 ({}) whose basin is {} of the (θ0, q0) slice of `tables/basins.md`, and {} of the {n} grid points within {} of the stated condition are safe: the stated condition lies outside the basin, so this escape does not mean no bounded motion exists",
+            m.attractors.len(),
+            attractors.join(", "),
+            sig(safe as f64 / m.points.len() as f64, 2),
+            sig(near, 2),
+            crate::basins::NEIGHBOURHOOD
+        )
+    })
 }
 
 /// The switching rule on the long run of `v` after [`TRANSIENT`]: `(ok,

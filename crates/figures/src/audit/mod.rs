@@ -293,7 +293,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "div.bounded",
-        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius).",
+        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius); for the printed reading the reason adds what the basin map of `tables/basins.md` says: whether a bounded attractor exists at Table 1, its basin share, and the safe share of the stated condition's neighbourhood.",
         evaluate: dynamics_claims::bounded,
     },
     Evaluator {
