@@ -16,6 +16,7 @@ use std::sync::OnceLock;
 
 use model::Variant;
 
+use crate::branches::VariantBranches;
 use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
@@ -31,6 +32,7 @@ pub struct EvidenceStore {
     fig8: [OnceLock<Vec<Panel>>; 4],
     spectra: OnceLock<Vec<VariantSpectra>>,
     convergence: OnceLock<Vec<VariantConvergence>>,
+    branches: [OnceLock<VariantBranches>; 4],
 }
 
 fn slot(v: Variant) -> usize {
@@ -122,6 +124,21 @@ impl EvidenceStore {
         f: impl FnOnce() -> Result<Vec<VariantConvergence>, FigureError>,
     ) -> Result<&[VariantConvergence], FigureError> {
         get_or_compute(&self.convergence, f).map(Vec::as_slice)
+    }
+}
+
+impl EvidenceStore {
+    /// The continued branches of `v` (the `branches` figure, the
+    /// `bifurcations` table and the audit read the same), or `f()` kept.
+    ///
+    /// # Errors
+    /// `f`'s.
+    pub fn branches_or(
+        &self,
+        v: Variant,
+        f: impl FnOnce() -> Result<VariantBranches, FigureError>,
+    ) -> Result<&VariantBranches, FigureError> {
+        get_or_compute(&self.branches[slot(v)], f)
     }
 }
 

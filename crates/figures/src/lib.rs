@@ -18,10 +18,13 @@
 //! | `fig6` | [`fig6_sensitivity`] | [`Fig6`](fig6_sensitivity::Fig6) | Figure 6, sensitivity to initial conditions |
 //! | `fig7` | [`fig7_lyapunov_sweeps`] | [`Fig7`](fig7_lyapunov_sweeps::Fig7) | Figure 7, Lyapunov spectrum versus parameters |
 //! | `fig8` | [`fig8_bifurcation`] | [`Fig8`](fig8_bifurcation::Fig8) | Figure 8, bifurcation diagrams |
+//! | `branches` | [`branches`] | [`Branches`](branches::Branches) | beyond the paper: Figure 8's F and Kc panels with the continued periodic-orbit branches and their bifurcation points |
+//! | `bifurcations` | [`table_bifurcations`] | [`BifurcationTable`](table_bifurcations::BifurcationTable) | beyond the paper: every located bifurcation point of the branches, every variant |
 #![warn(missing_docs)]
 
 pub mod artifact;
 pub mod audit;
+pub mod branches;
 pub mod budget;
 pub mod csv;
 mod error;
@@ -37,6 +40,7 @@ mod output;
 pub mod plot;
 mod registry;
 pub mod settings;
+pub mod table_bifurcations;
 pub mod table_convergence;
 pub mod table_equilibria;
 pub mod table_lyapunov;

@@ -6,11 +6,12 @@
 use crate::artifact::{run, Artifact};
 use crate::error::FigureError;
 use crate::job::{Job, Produced, Scope};
+use crate::table_bifurcations::BifurcationTable;
 use crate::table_convergence::ConvergenceTable;
 use crate::table_equilibria::EquilibriumTables;
 use crate::table_lyapunov::LyapunovTable;
 use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
-use crate::{fig7_lyapunov_sweeps, fig8_bifurcation};
+use crate::{branches, fig7_lyapunov_sweeps, fig8_bifurcation};
 
 /// One entry of the registry.
 #[derive(Debug, Clone, Copy)]
@@ -45,6 +46,8 @@ pub const FIGURES: &[FigureSpec] = &[
     entry::<fig6_sensitivity::Fig6>("fig6", Scope::PerVariant),
     entry::<fig7_lyapunov_sweeps::Fig7>("fig7", Scope::PerVariant),
     entry::<fig8_bifurcation::Fig8>("fig8", Scope::PerVariant),
+    entry::<branches::Branches>("branches", Scope::PerVariant),
+    entry::<BifurcationTable>("bifurcations", Scope::AllVariants),
 ];
 
 /// Look an entry up by id.

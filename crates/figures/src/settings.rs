@@ -268,3 +268,63 @@ pub mod audit {
         super::fig8::classify(&windows)
     }
 }
+
+/// The continued branches over Figure 8 (id `branches`) and the table of
+/// their bifurcation points (id `bifurcations`).
+pub mod branches {
+    use super::Quality;
+
+    /// Resolution of the continuation of one variant's branches.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Settings {
+        /// The orbit diagrams the branches are drawn over, and whose grid
+        /// the seeds are taken on (Figure 8's own settings).
+        pub diagram: super::fig8::Settings,
+        /// The longest period a cascade is followed to.
+        pub max_period: usize,
+        /// Initial arclength step.
+        pub ds: f64,
+        /// Largest arclength step.
+        pub ds_max: f64,
+        /// Continuation steps per branch and direction.
+        pub max_steps: usize,
+        /// Newton / corrector residual tolerance `|P^k(x) − x|₂`.
+        pub residual_tol: f64,
+        /// Vertical bins per value of the drawn orbit-diagram cloud (its
+        /// points merged into runs of occupied bins, which keeps the SVG
+        /// small).
+        pub cloud_bins: usize,
+    }
+
+    /// Largest RK4 step of the period map (Figure 8's).
+    pub const DT: f64 = super::fig8::DT;
+
+    /// The settings at a quality. Both: the map on Figure 8's step grid,
+    /// `ds = 0.01`, residual `1e-9`. Quick: cascades to period 4, 150
+    /// steps, `ds_max = 0.05`, Figure 8's quick diagrams. Publication:
+    /// cascades to period 64, 600 steps, `ds_max = 0.02`, Figure 8's
+    /// publication diagrams.
+    pub fn settings(quality: Quality) -> Settings {
+        let diagram = super::fig8::settings(quality);
+        match quality {
+            Quality::Quick => Settings {
+                diagram,
+                max_period: 4,
+                ds: 0.01,
+                ds_max: 0.05,
+                max_steps: 150,
+                residual_tol: 1e-9,
+                cloud_bins: 150,
+            },
+            Quality::Publication => Settings {
+                diagram,
+                max_period: 64,
+                ds: 0.01,
+                ds_max: 0.02,
+                max_steps: 600,
+                residual_tol: 1e-9,
+                cloud_bins: 300,
+            },
+        }
+    }
+}

@@ -1,8 +1,12 @@
 //! Evaluators for the bifurcation discussion (Figure 8): each claim is a
 //! test on the per-value classes of Figure 8's own data (escaped,
 //! periodic n, quasi-periodic, chaotic, undecided — λ1 and the 0-1 test
-//! on the same window as the maxima) or, for statements about periods, on
-//! the section periods; fresh starts and forward/backward continuation.
+//! on the same window as the maxima), or, for the statements about how
+//! orbits lose stability (period doubling, cascades, the low-coupling
+//! cycle), on the continued periodic-orbit branches of the `branches`
+//! figure ([`crate::branches`]): Floquet multipliers, located folds,
+//! doublings and Neimark–Sacker points, cascades followed by branch
+//! switching. The orbit diagram's section periods are quoted beside them.
 
 use analysis::{label_runs, AttractorClass, ClassifiedOrbit, LabelRun};
 use model::Variant;
@@ -11,7 +15,9 @@ use super::criteria::{
     self, class_rule, class_runs, decided_runs, onset, periodic_windows, ClassRun,
 };
 use super::{verdict_if, Context, Finding, Knobs, Verdict};
+use crate::branches::{doubling_chains, PanelBranches, SeedSource, UNIT_MARGIN};
 use crate::error::FigureError;
+use crate::table_bifurcations::course_text;
 use crate::fig8_bifurcation::{Panel, PANELS};
 use crate::ledger::Claim;
 use crate::text::sig;
@@ -164,8 +170,89 @@ pub fn small_periodic(
         .collect()
 }
 
-/// `fig8a.period_doubling`: a 1 → 2 → 4 sequence beginning near the
-/// reported F in any sweep kind.
+/// The stability-losing doubling chains of a panel's cascades (the
+/// symmetric twins' identical chains once): `(first period, values)`.
+fn panel_chains(pb: &PanelBranches, margin: f64) -> Vec<(usize, Vec<f64>)> {
+    let mut out: Vec<(usize, Vec<f64>)> = Vec::new();
+    for c in &pb.cascades {
+        for ch in doubling_chains(&c.judged(margin)) {
+            let same = |o: &(usize, Vec<f64>)| {
+                o.0 == ch.0
+                    && o.1.len() == ch.1.len()
+                    && o.1.iter().zip(&ch.1).all(|(a, b)| (a - b).abs() <= 1e-6)
+            };
+            if !out.iter().any(same) {
+                out.push(ch);
+            }
+        }
+    }
+    out
+}
+
+/// "2 → 4 → 8 at F = 0.0762, 0.0774".
+fn chain_text(sym: &str, (k0, ps): &(usize, Vec<f64>)) -> String {
+    let periods: Vec<String> = (0..=ps.len()).map(|i| (k0 << i).to_string()).collect();
+    format!(
+        "{} at {sym} = {}",
+        periods.join(" → "),
+        ps.iter().map(|p| sig(*p, 4)).collect::<Vec<_>>().join(", ")
+    )
+}
+
+/// Every located doubling of a panel's cascades that is *not* a loss of
+/// stability (of an orbit already unstable), as text.
+fn saddle_doublings(pb: &PanelBranches, margin: f64, sym: &str) -> Vec<String> {
+    let mut seen: Vec<(usize, f64)> = Vec::new();
+    for c in &pb.cascades {
+        for (k, p, loses) in c.judged(margin) {
+            if !loses && !seen.iter().any(|(k2, p2)| *k2 == k && (p - p2).abs() <= 1e-6) {
+                seen.push((k, p));
+            }
+        }
+    }
+    seen.iter()
+        .map(|(k, p)| format!("{k} → {} at {sym} = {}", 2 * k, sig(*p, 4)))
+        .collect()
+}
+
+/// The course of the period-1 orbit from the stated initial condition
+/// (else the first seed), as text.
+fn period1_text(pb: &PanelBranches) -> String {
+    let sym = pb.symbol_unit().0;
+    pb.period1_course(Some(SeedSource::Initial))
+        .or_else(|| pb.period1_course(None))
+        .map_or_else(
+            || "no period-1 orbit found at the seed value".to_string(),
+            |c| course_text(&c, sym),
+        )
+}
+
+/// The orbit diagram's `p → 2p → 4p` label sequences of a panel, as text.
+fn label_doublings_text(p: &Panel) -> String {
+    let sym = model::field(p.name).map_or(p.name, |f| f.symbol);
+    let found = panel_doublings(p);
+    if found.is_empty() {
+        "none".into()
+    } else {
+        found
+            .iter()
+            .map(|(kind, base, a, b)| {
+                format!(
+                    "{base} → {} → {} over {sym} ∈ [{}, {}] ({kind})",
+                    2 * base,
+                    4 * base,
+                    sig(*a, 3),
+                    sig(*b, 3)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    }
+}
+
+/// `fig8a.period_doubling`: on the continued F branches, a chain of at
+/// least `min_doublings` stability-losing doublings from period 1 whose
+/// first doubling lies within `onset_window` of the printed F.
 pub fn period_doubling(
     ctx: &Context<'_>,
     claim: &Claim,
@@ -173,86 +260,119 @@ pub fn period_doubling(
 ) -> Result<Vec<Finding>, FigureError> {
     let (onset_f, _) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
     let window = k.cutoff("onset_window", 0.05);
-    per_panel(ctx, "f", |p| {
-        let found = panel_doublings(p);
-        let hit = found
-            .iter()
-            .find(|(_, base, a, _)| *base == 1 && (a - onset_f).abs() <= window);
-        let list = if found.is_empty() {
-            "no p → 2p → 4p sequence of periods in any sweep kind".to_string()
-        } else {
-            found
-                .iter()
-                .map(|(kind, base, a, b)| {
-                    format!(
-                        "{base} → {} → {} over F ∈ [{}, {}] ({kind})",
-                        2 * base,
-                        4 * base,
-                        sig(*a, 3),
-                        sig(*b, 3)
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join("; ")
-        };
-        (
-            hit.is_some(),
-            match hit {
-                Some((kind, _, a, _)) => format!("1 → 2 → 4 from F = {} ({kind})", sig(*a, 3)),
-                None => "no 1 → 2 → 4 near the reported onset".to_string(),
-            },
-            format!(
-                "section periods over {} values of F: {list}; needed: 1 → 2 → 4 with onset within ±{} of {}",
-                p.values.len(),
-                sig(window, 2),
-                sig(onset_f, 2)
-            ),
-        )
-    })
-}
-
-/// `concl.period_doubling`: a `p → 2p → 4p` sequence in any panel and any
-/// sweep kind of Figure 8.
-pub fn cascades(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let margin = k.cutoff("unit_margin", UNIT_MARGIN);
+    let min = k.count("min_doublings", 2).max(1);
     Variant::ALL
         .iter()
         .map(|&v| {
-            let panels = ctx.bifurcation(v)?;
-            if panels
-                .iter()
-                .flat_map(|p| p.sweeps.iter().flatten())
-                .all(|c| c.orbit.escape.is_some())
-            {
-                return Ok(Finding::of(
-                    v,
-                    Verdict::NotReproduced,
-                    "every value escapes",
-                    "every value of every panel escapes: no orbits to double",
+            let pb = ctx
+                .branches(v)?
+                .panel("f")
+                .expect("the F panel is continued");
+            let chains = panel_chains(pb, margin);
+            let hit = chains.iter().find(|(k0, ps)| {
+                *k0 == 1 && ps.len() >= min && (ps[0] - onset_f).abs() <= window
+            });
+            let listed = if chains.is_empty() {
+                "none".to_string()
+            } else {
+                chains
+                    .iter()
+                    .map(|c| chain_text("F", c))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            };
+            let saddles = saddle_doublings(pb, margin, "F");
+            let labels = label_doublings_text(panel(ctx.bifurcation(v)?, "f"));
+            Ok(Finding::of(
+                v,
+                verdict_if(hit.is_some()),
+                match hit {
+                    Some(c) => format!("cascade {}", chain_text("F", c)),
+                    None => "no cascade from period 1 near the reported onset".to_string(),
+                },
+                format!(
+                    "{}; stability-losing doubling chains: {listed}{}; needed: ≥ {min} successive doublings from period 1, each a loss of stability (other multipliers |μ| ≤ 1 − {}), the first within ±{} of F = {}; orbit-diagram labels: {labels}",
+                    period1_text(pb),
+                    if saddles.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" (doublings of unstable orbits: {})", saddles.join(", "))
+                    },
+                    sig(margin, 2),
+                    sig(window, 2),
+                    sig(onset_f, 2)
+                ),
+            ))
+        })
+        .collect()
+}
+
+/// `concl.period_doubling`: on the continued F and Kc branches, a chain of
+/// at least `min_doublings` stability-losing doublings (any first period).
+pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let margin = k.cutoff("unit_margin", UNIT_MARGIN);
+    let min = k.count("min_doublings", 2).max(1);
+    Variant::ALL
+        .iter()
+        .map(|&v| {
+            let b = ctx.branches(v)?;
+            let mut found = Vec::new();
+            let mut parts = Vec::new();
+            for pb in &b.panels {
+                let sym = pb.symbol_unit().0;
+                let chains = panel_chains(pb, margin);
+                found.extend(
+                    chains
+                        .iter()
+                        .filter(|c| c.1.len() >= min)
+                        .map(|c| chain_text(sym, c)),
+                );
+                let listed = chains
+                    .iter()
+                    .map(|c| chain_text(sym, c))
+                    .collect::<Vec<_>>()
+                    .join("; ");
+                let saddles = saddle_doublings(pb, margin, sym);
+                parts.push(format!(
+                    "{sym}: {} stability-losing chain(s){}{}",
+                    chains.len(),
+                    if chains.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({listed})")
+                    },
+                    if saddles.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", doublings of unstable orbits {}", saddles.join(", "))
+                    }
                 ));
             }
-            let mut found = Vec::new();
-            for p in panels {
-                let sym = model::field(p.name).map_or(p.name, |f| f.symbol);
-                for (kind, base, a, b) in panel_doublings(p) {
-                    found.push(format!(
-                        "{base} → {} → {} over {sym} ∈ [{}, {}] ({kind})",
-                        2 * base,
-                        4 * base,
-                        sig(a, 3),
-                        sig(b, 3)
-                    ));
-                }
-            }
+            let labels: Vec<String> = ctx
+                .bifurcation(v)?
+                .iter()
+                .filter(|p| p.name == "f" || p.name == "k_c")
+                .map(|p| {
+                    let sym = model::field(p.name).map_or(p.name, |f| f.symbol);
+                    format!("{sym}: {}", label_doublings_text(p))
+                })
+                .collect();
             Ok(Finding::of(
                 v,
                 verdict_if(!found.is_empty()),
-                format!("{} doubling sequences", found.len()),
                 if found.is_empty() {
-                    "no p → 2p → 4p sequence of section periods in any panel or sweep kind"
-                        .to_string()
+                    "no doubling cascade on the continued branches".to_string()
                 } else {
-                    found.join("; ")
+                    format!("cascade {}", found.join("; "))
                 },
+                format!(
+                    "continued branches of Fig. 8a and 8c, cascades followed to period {}: {}; needed: ≥ {min} successive doublings, each a loss of stability (other multipliers |μ| ≤ 1 − {}); orbit-diagram labels: {}",
+                    crate::settings::branches::settings(ctx.quality).max_period,
+                    parts.join("; "),
+                    sig(margin, 2),
+                    labels.join("; ")
+                ),
             ))
         })
         .collect()
@@ -287,38 +407,96 @@ pub fn dense_cloud(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findin
     })
 }
 
-/// `fig8c.low_Kc_cycle`: the fresh Kc sweep starts with a periodic run of
-/// at least `min_run` values.
+/// `fig8c.low_Kc_cycle`: on the continued Kc branches, the period-1 orbit
+/// reached from the stated initial condition at the lowest seeded Kc is
+/// stable (every `|μ| ≤ 1 − unit_margin`) and stays stable over at least
+/// `min_stable_share` of the Kc range.
 pub fn low_kc_cycle(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
-    let min_run = k.count("min_run", 2);
-    per_panel(ctx, "k_c", |p| {
-        let per_kind: Vec<String> = p
-            .sweeps
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let r = class_runs(&classes(s, k));
+    let margin = k.cutoff("unit_margin", UNIT_MARGIN);
+    let share = k.cutoff("min_stable_share", 0.05);
+    Variant::ALL
+        .iter()
+        .map(|&v| {
+            let pb = ctx
+                .branches(v)?
+                .panel("k_c")
+                .expect("the Kc panel is continued");
+            let width = pb.range.1 - pb.range.0;
+            let others: Vec<String> = pb
+                .seeds
+                .iter()
+                .filter(|s| s.source != SeedSource::Initial)
+                .map(|s| {
+                    format!(
+                        "from {}: {}stable",
+                        s.source.describe(),
+                        if s.orbit.stable { "" } else { "un" }
+                    )
+                })
+                .collect();
+            let Some(c) = pb.period1_course(Some(SeedSource::Initial)) else {
+                return Ok(Finding::of(
+                    v,
+                    Verdict::NotReproduced,
+                    "no cycle from the stated initial condition",
+                    format!(
+                        "no period-1 orbit reached from the stated initial condition at Kc = {} ({}); other period-1 orbits there: {}",
+                        sig(pb.seeds.first().map_or(pb.range.0 + pb.grid_step, |s| s.value), 3),
+                        pb.seed_failures.join("; "),
+                        if others.is_empty() { "none".into() } else { others.join(", ") }
+                    ),
+                ));
+            };
+            let seed = pb
+                .seeds
+                .iter()
+                .find(|s| s.source == SeedSource::Initial)
+                .expect("the course has its seed");
+            let top = seed.orbit.multipliers.first().map_or(f64::NAN, |z| z.abs());
+            let theta_max = pb
+                .seed_curves(SeedSource::Initial)
+                .first()
+                .and_then(|cv| cv.maxima.first())
+                .and_then(|m| m.first().copied());
+            let stable = top <= 1.0 - margin;
+            let end = c.lost.as_ref().map_or(c.p_max, |l| l.p);
+            let span = end - c.seed_value;
+            let ok = stable && span >= share * width;
+            let what = format!(
+                "a period-1 orbit locked to the forcing (period 2π/ω = {} s), max θ {} rad, largest |μ| {}",
+                sig(seed.orbit.grid.period, 4),
+                theta_max.map_or("—".into(), |t| sig(t, 3)),
+                sig(top, 3)
+            );
+            Ok(Finding::of(
+                v,
+                verdict_if(ok),
+                match (&c.lost, stable) {
+                    (_, false) => format!(
+                        "the low-Kc period-1 orbit is unstable (|μ| = {})",
+                        sig(top, 3)
+                    ),
+                    (Some(l), true) => format!(
+                        "stable period-1 orbit up to Kc = {} ({})",
+                        sig(l.p, 4),
+                        l.kind.map_or("not located", |k| k.name())
+                    ),
+                    (None, true) => format!(
+                        "stable period-1 orbit on the whole branch (to Kc = {})",
+                        sig(c.p_max, 3)
+                    ),
+                },
                 format!(
-                    "{}: {}",
-                    KINDS[i],
-                    r.first()
-                        .map_or("—".into(), |r0| describe(&p.values, &[*r0], 1))
-                )
-            })
-            .collect();
-        let r = class_runs(&classes(&p.sweeps[0], k));
-        let ok = r
-            .first()
-            .is_some_and(|r0| r0.class == "periodic" && r0.len() >= min_run);
-        (
-            ok,
-            r.first().map_or("—".into(), |r0| describe(&p.values, &[*r0], 1)),
-            format!(
-                "first class run of each sweep from Kc = 0: {} (needed: periodic, ≥ {min_run} values)",
-                per_kind.join("; ")
-            ),
-        )
-    })
+                    "{what}; {}; needed: stable at the seed (|μ| ≤ 1 − {}) and over ≥ {} of the Kc range ({} here, {} needed)",
+                    course_text(&c, "Kc"),
+                    sig(margin, 2),
+                    sig(share, 2),
+                    sig(span.max(0.0), 3),
+                    sig(share * width, 3)
+                ),
+            ))
+        })
+        .collect()
 }
 
 /// `fig8c.high_Kc_chaos`: beyond the low-Kc periodic run, at least

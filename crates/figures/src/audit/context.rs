@@ -166,6 +166,24 @@ impl<'a> Context<'a> {
         })
     }
 
+    /// The continued periodic-orbit branches of one variant (the
+    /// `branches` figure's and the `bifurcations` table's): those of this
+    /// run, else computed here with their function and settings.
+    ///
+    /// # Errors
+    /// Cancellation, or an invalid swept value.
+    pub fn branches(&self, v: Variant) -> Result<&crate::branches::VariantBranches, FigureError> {
+        self.evidence.branches_or(v, || {
+            crate::branches::compute(
+                self.params,
+                self.initial.to_array(),
+                v,
+                &settings::branches::settings(self.quality),
+                self.cancel,
+            )
+        })
+    }
+
     /// A result computed once (the error kept as text, so the cache can be
     /// shared); after Ctrl-C any error reads as [`FigureError::Cancelled`].
     fn cached<'s, T>(

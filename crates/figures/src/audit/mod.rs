@@ -433,7 +433,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig8a.period_doubling",
-        rule: "A 1 → 2 → 4 sequence of section periods in a Fig. 8a sweep whose period-2 run starts within `onset_window` of the printed F.",
+        rule: "On the continued Fig. 8a branches (period-1 orbits from the stated initial condition and the equilibria, both directions; cascades followed by branch switching): ≥ `min_doublings` successive period doublings from period 1, each a loss of stability (every other Floquet multiplier |μ| ≤ 1 − `unit_margin`), the first within `onset_window` of the printed F.",
         evaluate: bifurcation_claims::period_doubling,
     },
     Evaluator {
@@ -443,7 +443,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig8c.low_Kc_cycle",
-        rule: "The fresh Fig. 8c sweep starts with a run of ≥ `min_run` periodic values.",
+        rule: "On the continued Fig. 8c branches: the period-1 orbit reached from the stated initial condition at the lowest seeded Kc is stable (every |μ| ≤ 1 − `unit_margin`) and stays stable over ≥ `min_stable_share` of the Kc range (up to its first located loss of stability).",
         evaluate: bifurcation_claims::low_kc_cycle,
     },
     Evaluator {
@@ -463,7 +463,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "concl.period_doubling",
-        rule: "A p → 2p → 4p sequence of section periods in any panel and sweep kind of Fig. 8.",
+        rule: "On the continued Fig. 8a and 8c branches: ≥ `min_doublings` successive period doublings (any first period), each a loss of stability (every other Floquet multiplier |μ| ≤ 1 − `unit_margin`).",
         evaluate: bifurcation_claims::cascades,
     },
     Evaluator {
