@@ -15,7 +15,9 @@
 //! Theory*, §10.3). At every period doubling of a period-1 branch the
 //! doubled orbit is found ([`analysis::switch_at_period_doubling`]) and the
 //! cascade followed ([`analysis::period_doubling_cascade_with`]) up to
-//! [`Settings::max_period`](crate::settings::branches::Settings).
+//! [`Settings::max_period`](crate::settings::branches::Settings) (once per
+//! doubling value: the symmetric twin of an orbit of a double-well variant
+//! doubles at the same value, and its cascade is the mirror image).
 //!
 //! Every branch point carries the local maxima of θ over its `k` periods
 //! (from [`analysis::orbit()`] on the same step grid as Figure 8), so a
@@ -507,7 +509,18 @@ pub fn compute_panel(
         .map(|d| d.point.clone())
         .collect();
     let mut cascades = Vec::new();
+    let mut followed: Vec<f64> = Vec::new();
     for pd in doublings {
+        // a symmetric twin (double-well variants: θ → −θ half a period
+        // later) doubles at the same value with the same cascade; it is
+        // followed once
+        if followed
+            .iter()
+            .any(|q| (q - pd.p).abs() <= 1e-7 * pd.p.abs().max(1.0))
+        {
+            continue;
+        }
+        followed.push(pd.p);
         let index = cascades.len();
         let base = continuation_options(s, range, Direction::Forward);
         let dp = 1e-3 * pd.p.abs().max(1.0);

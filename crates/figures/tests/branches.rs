@@ -1,0 +1,322 @@
+//! The continued branches over Figure 8 (`figures::branches`): the
+//! Liouville check on every orbit they use, their located bifurcation
+//! points against the orbit diagram's label changes, and the audit's
+//! rules for doublings on made-up multipliers.
+
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use analysis::{BifurcationKind, Complex, PeriodicOrbit};
+use figures::branches::{self, doubling_chains, loses_stability, PanelBranches, VariantBranches};
+use figures::fig8_bifurcation::{self as fig8, Panel};
+use figures::settings;
+use figures::{Progress, Quality};
+use model::{InitialState, Params, Variant};
+
+/// The variants the committed figures are drawn for.
+const FIGURE_SET: [Variant; 2] = [Variant::Printed, Variant::DoubleWell];
+
+fn compute(v: Variant, q: Quality) -> VariantBranches {
+    branches::compute(
+        Params::default(),
+        InitialState::PAPER.to_array(),
+        v,
+        &settings::branches::settings(q),
+        &AtomicBool::new(false),
+    )
+    .unwrap()
+}
+
+/// The Liouville tolerance of a period-`k` orbit: `1e-8`, or for long
+/// orbits the growth the core documents (`O(kT h⁴)`: the truncation error
+/// of the determinant adds up over the `k` periods), `2.5e-9 k`.
+fn liouville_tol(k: usize) -> f64 {
+    (2.5e-9 * k as f64).max(1e-8)
+}
+
+fn check_orbit(what: &str, o: &PeriodicOrbit<4>) {
+    let tol = liouville_tol(o.period);
+    assert!(
+        o.liouville.rel_diff < tol,
+        "{what}: period {} Liouville rel. diff. {:e} ≥ {tol:e} (det {}, exp ∫div {})",
+        o.period,
+        o.liouville.rel_diff,
+        o.liouville.det,
+        o.liouville.exp_div_integral
+    );
+}
+
+/// Every orbit of the publication figures: seeds, branch points, located
+/// bifurcation points and cascade doublings. Also times the continuation
+/// of all branches of the F panel (the budget is 10 s on 2 cores).
+#[test]
+fn the_liouville_check_holds_on_every_orbit_the_figures_use() {
+    for v in FIGURE_SET {
+        let t = Instant::now();
+        let b = compute(v, Quality::Publication);
+        eprintln!(
+            "{}: both panels continued in {:.2} s",
+            v.name(),
+            t.elapsed().as_secs_f64()
+        );
+        let mut n = 0;
+        for pb in &b.panels {
+            for s in &pb.seeds {
+                check_orbit(&format!("{} {} seed", v.name(), pb.name), &s.orbit);
+                n += 1;
+            }
+            for c in &pb.curves {
+                for pt in &c.branch.points {
+                    check_orbit(
+                        &format!("{} {} at {}", v.name(), pb.name, pt.p),
+                        &pt.orbit,
+                    );
+                    n += 1;
+                }
+            }
+            for d in &pb.detected {
+                check_orbit(
+                    &format!("{} {} {} at {}", v.name(), pb.name, d.point.kind, d.point.p),
+                    &d.point.orbit,
+                );
+                n += 1;
+            }
+            for c in &pb.cascades {
+                for d in &c.points {
+                    check_orbit(&format!("{} {} doubling", v.name(), pb.name), &d.orbit);
+                }
+            }
+        }
+        assert!(n > 50, "{}: only {n} orbits", v.name());
+    }
+}
+
+#[test]
+fn continuing_every_branch_of_the_f_panel_is_within_budget() {
+    let s = settings::branches::settings(Quality::Publication);
+    for v in FIGURE_SET {
+        let t = Instant::now();
+        let pb = branches::compute_panel(
+            Params::default(),
+            InitialState::PAPER.to_array(),
+            v,
+            "f",
+            &s,
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        let secs = t.elapsed().as_secs_f64();
+        eprintln!(
+            "{}: F panel, {} branches (longest period {}), {secs:.2} s",
+            v.name(),
+            pb.curves.len(),
+            pb.curves.iter().map(|c| c.branch.period).max().unwrap_or(0)
+        );
+        // the budget is 10 s on 2 free cores (about 1 s measured); tests
+        // run side by side, so a loaded machine gets three times that
+        assert!(secs < 30.0, "{}: {secs:.1} s", v.name());
+    }
+}
+
+/// The continued stable period-`k` orbit within one grid step of `p`
+/// whose largest maximum of θ is the diagram's (`theta`, within 2 %):
+/// `(curve, point)`.
+fn followed_point(pb: &PanelBranches, k: usize, p: f64, theta: f64) -> Option<(usize, usize)> {
+    let h = pb.grid_step;
+    let mut best: Option<(f64, usize, usize)> = None;
+    for (ci, c) in pb.curves.iter().enumerate() {
+        if c.branch.period != k {
+            continue;
+        }
+        for (pi, (pt, m)) in c.branch.points.iter().zip(&c.maxima).enumerate() {
+            let Some(t) = m.first() else { continue };
+            let d = (t - theta).abs();
+            if pt.orbit.stable
+                && (pt.p - p).abs() <= h
+                && d <= 0.02 * (1.0 + theta.abs())
+                && best.is_none_or(|b| d < b.0)
+            {
+                best = Some((d, ci, pi));
+            }
+        }
+    }
+    best.map(|(_, c, p)| (c, p))
+}
+
+/// Whether the followed orbit (curve `ci` from point `pi`) becomes
+/// unstable before its parameter leaves `[lo, hi]`, walking along the
+/// curve either way.
+fn ceases(pb: &PanelBranches, (ci, pi): (usize, usize), lo: f64, hi: f64) -> bool {
+    let pts = &pb.curves[ci].branch.points;
+    let walk = |it: &mut dyn Iterator<Item = usize>| {
+        for i in it {
+            let pt = &pts[i];
+            if pt.p < lo || pt.p > hi {
+                return false;
+            }
+            if !pt.orbit.stable {
+                return true;
+            }
+        }
+        false
+    };
+    walk(&mut (pi..pts.len())) || walk(&mut (0..=pi).rev())
+}
+
+/// The losses of stability the orbit diagram sees: in a continuation
+/// sweep, a value labelled period `k` on a continued stable period-`k`
+/// orbit, the next value labelled otherwise, and the followed orbit
+/// unstable there (not a jump to another basin, nor a slow transient
+/// labelled as a period). Each such change must have a located
+/// bifurcation of a period-`k` orbit within one grid step of it.
+#[test]
+fn located_points_fall_within_one_grid_step_of_the_diagrams_label_changes() {
+    // Figure 8 at publication resolution (500 values, a step of 0.002 in
+    // F; with the quick windows of 100 s every label change is a slow
+    // transient of an orbit still stable) and the publication branches
+    let s = settings::branches::settings(Quality::Publication);
+    let mut checked = 0;
+    for v in FIGURE_SET {
+        let b = branches::compute(
+            Params::default(),
+            InitialState::PAPER.to_array(),
+            v,
+            &s,
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        let panels: Vec<Panel> = fig8::compute(
+            Params::default(),
+            InitialState::PAPER.to_array(),
+            v,
+            s.diagram,
+            &Progress::hidden(),
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        for pb in &b.panels {
+            let panel = panels.iter().find(|p| p.name == pb.name).unwrap();
+            let h = pb.grid_step;
+            // the forward (index 1) and backward (index 2) continuation sweeps
+            for (kind, sweep) in panel.sweeps.iter().enumerate().skip(1) {
+                let order: Vec<usize> = if kind == 1 {
+                    (0..panel.values.len()).collect()
+                } else {
+                    (0..panel.values.len()).rev().collect()
+                };
+                for w in order.windows(2) {
+                    let (i, j) = (w[0], w[1]);
+                    let (oi, oj) = (&sweep[i].orbit, &sweep[j].orbit);
+                    let Some(k) = oi.label.period() else {
+                        continue;
+                    };
+                    if oj.label.period() == Some(k) {
+                        continue;
+                    }
+                    let Some((_, top)) = oi.maxima_range() else {
+                        continue;
+                    };
+                    let (vi, vj) = (panel.values[i], panel.values[j]);
+                    let (lo, hi) = (vi.min(vj), vi.max(vj));
+                    let Some(at) = followed_point(pb, k, vi, top) else {
+                        continue;
+                    };
+                    if !ceases(pb, at, lo - h, hi + h) {
+                        continue;
+                    }
+                    checked += 1;
+                    let near: Vec<String> = pb
+                        .detected
+                        .iter()
+                        .filter(|d| {
+                            d.point.orbit.period == k
+                                && d.point.p >= lo - h
+                                && d.point.p <= hi + h
+                        })
+                        .map(|d| format!("{} at {}", d.point.kind, d.point.p))
+                        .collect();
+                    eprintln!(
+                        "{} {}: period {k} → {} between {lo} and {hi}: {near:?}",
+                        v.name(),
+                        pb.name,
+                        oj.label
+                    );
+                    assert!(
+                        !near.is_empty(),
+                        "{} {}: the diagram leaves the continued period-{k} orbit between {lo} and {hi} ({} next), no located bifurcation within one grid step {h}",
+                        v.name(),
+                        pb.name,
+                        oj.label
+                    );
+                }
+            }
+        }
+    }
+    eprintln!("{checked} label changes checked");
+    // the double-well F sweep leaves its period-1 orbit at the fold near
+    // F = 0.102: at least that one is seen
+    assert!(checked >= 1, "no label change on a followed orbit");
+}
+
+fn c(re: f64, im: f64) -> Complex {
+    Complex::new(re, im)
+}
+
+#[test]
+fn a_doubling_is_a_loss_of_stability_only_if_every_other_multiplier_is_inside() {
+    let pd = BifurcationKind::PeriodDoubling;
+    // a stable orbit reaching −1
+    assert!(loses_stability(
+        pd,
+        &c(-1.0, 0.0),
+        &[c(-1.0, 0.0), c(0.3, 0.5), c(0.3, -0.5), c(0.1, 0.0)],
+        1e-3
+    ));
+    // a saddle (one multiplier 1.06 outside) doubling: not a loss
+    assert!(!loses_stability(
+        pd,
+        &c(-1.0, 0.0),
+        &[c(1.06, 0.0), c(-1.0, 0.0), c(-0.8, 0.0), c(0.7, 0.0)],
+        1e-3
+    ));
+    // within the margin of the unit circle: not a loss either
+    assert!(!loses_stability(
+        pd,
+        &c(-1.0, 0.0),
+        &[c(-1.0, 0.0), c(0.9995, 0.0)],
+        1e-3
+    ));
+    // a Neimark–Sacker point skips the whole critical pair
+    assert!(loses_stability(
+        BifurcationKind::NeimarkSacker,
+        &c(0.6, 0.8),
+        &[c(0.6, 0.8), c(0.6, -0.8), c(0.2, 0.0), c(-0.1, 0.0)],
+        1e-3
+    ));
+}
+
+#[test]
+fn doubling_chains_are_runs_of_stability_losing_doublings_k_2k_4k() {
+    // the double-well pattern: a saddle doubling, then 2 → 4 → 8 losing,
+    // then a saddle doubling of period 8
+    let judged = [
+        (1, 0.058, false),
+        (2, 0.076, true),
+        (4, 0.077, true),
+        (8, 0.079, false),
+        (16, 0.080, true),
+    ];
+    assert_eq!(
+        doubling_chains(&judged),
+        vec![(2, vec![0.076, 0.077]), (16, vec![0.080])]
+    );
+    // a classic cascade from period 1
+    let classic = [(1, 0.25, true), (2, 0.30, true), (4, 0.31, true)];
+    assert_eq!(doubling_chains(&classic), vec![(1, vec![0.25, 0.30, 0.31])]);
+    // periods that do not double are separate chains
+    assert_eq!(
+        doubling_chains(&[(1, 0.1, true), (4, 0.2, true)]),
+        vec![(1, vec![0.1]), (4, vec![0.2])]
+    );
+    assert!(doubling_chains(&[]).is_empty());
+}
