@@ -861,8 +861,11 @@ fn caption(job: &Job<'_>, s: &Settings, pb: &PanelBranches) -> Vec<String> {
         .enumerate()
         .map(|(i, sd)| {
             format!(
-                "seed {i}: Newton from {} ({}stable)",
-                sd.source.describe(),
+                "{i}: from {} ({}stable)",
+                match sd.source {
+                    SeedSource::Initial => "x(0) after the transient".to_string(),
+                    SeedSource::Equilibrium(n) => n.label().to_string(),
+                },
                 if sd.orbit.stable { "" } else { "un" }
             )
         })
@@ -875,7 +878,7 @@ fn caption(job: &Job<'_>, s: &Settings, pb: &PanelBranches) -> Vec<String> {
             s.diagram.values
         ),
         format!(
-            "period-1 orbits at {sym} = {} by Newton on the stroboscopic map (RK4, h = T/⌈T/{DT}⌉, residual ≤ {}); {}",
+            "period-1 seeds at {sym} = {} by Newton on the stroboscopic map (RK4, h = T/⌈T/{DT}⌉, residual ≤ {}): {}",
             sig(pb.seeds.first().map_or(pb.range.0, |s| s.value), 4),
             sig(s.residual_tol, 2),
             if seeds.is_empty() { "no seed converged".to_string() } else { seeds.join("; ") }
@@ -887,20 +890,28 @@ fn caption(job: &Job<'_>, s: &Settings, pb: &PanelBranches) -> Vec<String> {
             s.max_period
         ),
     ];
-    let pts: Vec<String> = pb
-        .detected
-        .iter()
-        .map(|d| {
-            format!(
-                "{} (k = {}) at {sym} = {}",
-                d.point.kind,
-                d.point.orbit.period,
-                sig(d.point.p, 5)
-            )
-        })
-        .collect();
+    // one entry per (kind, period, value): a symmetric twin is listed once
+    let mut pts: Vec<String> = Vec::new();
+    for d in &pb.detected {
+        let t = format!(
+            "{} (k = {}) at {sym} = {}",
+            d.point.kind,
+            d.point.orbit.period,
+            sig(d.point.p, 5)
+        );
+        if !pts.contains(&t) {
+            pts.push(t);
+        }
+    }
+    const SHOWN: usize = 7;
     lines.push(if pts.is_empty() {
         "no bifurcation point located in the range".into()
+    } else if pts.len() > SHOWN {
+        format!(
+            "located: {}, … ({} in all, every one in the CSV)",
+            pts[..SHOWN].join(", "),
+            pts.len()
+        )
     } else {
         format!("located: {}", pts.join(", "))
     });

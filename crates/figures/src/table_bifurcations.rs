@@ -157,7 +157,10 @@ fn mus(m: &[Complex]) -> String {
 /// How the forward branch of a seed ended, as text.
 fn branch_end(c: &Period1Course, s: &str) -> String {
     match &c.stop {
-        StopReason::RangeEnd { p } => format!("continues to the range end {s} = {}", sig(*p, 4)),
+        StopReason::RangeEnd { p } => format!(
+            "continues to the range end {s} = {} (no escape of the branch)",
+            sig(*p, 4)
+        ),
         StopReason::Escaped(_) => format!(
             "ends where the corrector's trajectory escapes (after {s} = {})",
             sig(c.p_max, 5)
