@@ -11,7 +11,7 @@
 //! | periodic orbits | [`strobe`], [`periodic_orbit`](mod@periodic_orbit), [`continuation`](mod@continuation), [`bifurcation_points`], [`cascade`] | stroboscopic map of a forced system with its monodromy matrix; Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check; pseudo-arclength continuation in a parameter with fold, period-doubling and Neimark–Sacker points located; branch switching and period-doubling cascades with Feigenbaum ratios |
 //! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
 //! | evidence | [`convergence`] | a quantity recomputed on a ladder of integrators (RK4 at h, h/2, h/4; DOPRI5 at three tolerances): observed order, Richardson error, agreement within errors, the widened error; exit times located to the integrator's order |
-//! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
+//! | sweeps | [`sweep`](mod@sweep), [`random`], [`plane`](mod@plane), [`shard`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator; two-parameter planes of λ1 ± σ, class, period and escape time on ensemble lanes; shards `K/N` of a list of points and their merge |
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
 //! knows nothing about any particular model and never touches files. A
@@ -57,9 +57,11 @@ pub mod orbit;
 pub mod orbit_diagram;
 pub mod period;
 pub mod periodic_orbit;
+pub mod plane;
 pub mod qr;
 pub mod random;
 pub mod rk4;
+pub mod shard;
 pub mod stepper;
 pub mod strobe;
 pub mod sweep;
@@ -113,9 +115,11 @@ pub use periodic_orbit::{
     floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
     PeriodicOrbitOptions,
 };
+pub use plane::{plane_for_each, plane_points, validate_plane, Axis, PlaneGrid, PlanePoint};
 pub use qr::qr_mgs;
 pub use random::{random_orthonormal, SplitMix64};
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
+pub use shard::{Shard, ShardError, ShardPart};
 pub use stepper::{steps_for, DenseOutput, Stepper};
 pub use strobe::{monodromy, strobe_map, Monodromy, StrobeGrid, StrobeOptions};
 pub use sweep::{continuation, linspace, sweep, Direction};
