@@ -20,6 +20,7 @@ use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::output::Output;
+use crate::planes::PlaneData;
 use crate::table_convergence::VariantConvergence;
 use crate::table_lyapunov::VariantSpectra;
 
@@ -31,6 +32,7 @@ pub struct EvidenceStore {
     fig8: [OnceLock<Vec<Panel>>; 4],
     spectra: OnceLock<Vec<VariantSpectra>>,
     convergence: OnceLock<Vec<VariantConvergence>>,
+    planes: [OnceLock<Vec<PlaneData>>; 4],
 }
 
 fn slot(v: Variant) -> usize {
@@ -71,6 +73,23 @@ impl EvidenceStore {
     /// Keep the Lyapunov table's spectra (the first kept wins).
     pub fn keep_spectra(&self, data: &[VariantSpectra]) {
         let _ = self.spectra.set(data.to_vec());
+    }
+
+    /// Keep the planes of `v` (the first kept wins).
+    pub fn keep_planes(&self, v: Variant, data: &[PlaneData]) {
+        let _ = self.planes[slot(v)].set(data.to_vec());
+    }
+
+    /// The planes of `v`, or `f()` kept.
+    ///
+    /// # Errors
+    /// `f`'s.
+    pub fn planes_or(
+        &self,
+        v: Variant,
+        f: impl FnOnce() -> Result<Vec<PlaneData>, FigureError>,
+    ) -> Result<&[PlaneData], FigureError> {
+        get_or_compute(&self.planes[slot(v)], f).map(Vec::as_slice)
     }
 
     /// Whether Figure 7 of `v` was kept by a figure of this run.

@@ -18,6 +18,7 @@
 //! | `fig6` | [`fig6_sensitivity`] | [`Fig6`](fig6_sensitivity::Fig6) | Figure 6, sensitivity to initial conditions |
 //! | `fig7` | [`fig7_lyapunov_sweeps`] | [`Fig7`](fig7_lyapunov_sweeps::Fig7) | Figure 7, Lyapunov spectrum versus parameters |
 //! | `fig8` | [`fig8_bifurcation`] | [`Fig8`](fig8_bifurcation::Fig8) | Figure 8, bifurcation diagrams |
+//! | `planes` | [`planes`] | [`Planes`](planes::Planes) | beyond the paper: λ1, class, period and escape over the (F, ω) and (Kc, ωs) planes, with the Figure 7 and 8 slices |
 #![warn(missing_docs)]
 
 pub mod artifact;
@@ -34,6 +35,7 @@ pub mod fig8_bifurcation;
 mod job;
 pub mod ledger;
 mod output;
+pub mod planes;
 pub mod plot;
 mod registry;
 pub mod settings;

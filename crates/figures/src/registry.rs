@@ -10,7 +10,7 @@ use crate::table_convergence::ConvergenceTable;
 use crate::table_equilibria::EquilibriumTables;
 use crate::table_lyapunov::LyapunovTable;
 use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
-use crate::{fig7_lyapunov_sweeps, fig8_bifurcation};
+use crate::{fig7_lyapunov_sweeps, fig8_bifurcation, planes};
 
 /// One entry of the registry.
 #[derive(Debug, Clone, Copy)]
@@ -45,6 +45,7 @@ pub const FIGURES: &[FigureSpec] = &[
     entry::<fig6_sensitivity::Fig6>("fig6", Scope::PerVariant),
     entry::<fig7_lyapunov_sweeps::Fig7>("fig7", Scope::PerVariant),
     entry::<fig8_bifurcation::Fig8>("fig8", Scope::PerVariant),
+    entry::<planes::Planes>("planes", Scope::PerVariant),
 ];
 
 /// Look an entry up by id.

@@ -268,3 +268,64 @@ pub mod audit {
         super::fig8::classify(&windows)
     }
 }
+
+/// The two-parameter planes (id `planes`): λ1 ± σ, class and period, escape
+/// time on a grid of two parameters, by [`analysis::plane_for_each`] with
+/// Figure 8's classification ([`super::fig8::classify`]: the same step,
+/// alignment, 0-1 sampling and [`super::class_rule`]) on shorter windows.
+pub mod planes {
+    use analysis::ClassifyOptions;
+
+    use super::Quality;
+
+    /// Resolution of the planes.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Settings {
+        /// Values along x.
+        pub nx: usize,
+        /// Values along y.
+        pub ny: usize,
+        /// Transient (s), rounded up to whole forcing periods.
+        pub transient: f64,
+        /// Recording window (s), rounded up to whole forcing periods: λ1,
+        /// its batches, the section and the 0-1 samples.
+        pub record: f64,
+    }
+
+    /// The planes' settings at a quality.
+    ///
+    /// Publication: 80 × 80 points per plane, transient 300 s, window
+    /// 300 s: the four planes of the default variants take about 30 s on
+    /// the project's shared 2-core machine, and the audit's planes of the
+    /// two other variants about as much again, inside the 2 minutes the
+    /// planes may add to a publication run (96 × 96 took 43 s for the
+    /// four). `cargo xtask plane` makes a finer one. Quick: 6 × 6,
+    /// transient 40 s, window 60 s.
+    pub fn settings(quality: Quality) -> Settings {
+        match quality {
+            Quality::Quick => Settings {
+                nx: 6,
+                ny: 6,
+                transient: 40.0,
+                record: 60.0,
+            },
+            Quality::Publication => Settings {
+                nx: 80,
+                ny: 80,
+                transient: 300.0,
+                record: 300.0,
+            },
+        }
+    }
+
+    /// The classification of one point: Figure 8's with these windows (no
+    /// section points kept).
+    pub fn classify(s: &Settings) -> ClassifyOptions {
+        super::fig8::classify(&super::fig8::Settings {
+            values: 0,
+            transient: s.transient,
+            continued_transient: 0.0,
+            record: s.record,
+        })
+    }
+}
