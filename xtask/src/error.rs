@@ -93,6 +93,22 @@ pub enum XtaskError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A bad option of `plane` or `merge` (named).
+    PlaneInput {
+        /// The option, e.g. `--x`.
+        option: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// A plane file that cannot be read or is not one.
+    PlaneFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A set of shards that does not merge (missing, duplicated, mismatched).
+    Merge(analysis::ShardError),
     /// `--check`: the committed artifacts are not what the code produces.
     Stale {
         /// Every difference, in path order.
@@ -151,6 +167,11 @@ impl std::fmt::Display for XtaskError {
                 )
             }
             XtaskError::Budget(e) => write!(f, "{e}"),
+            XtaskError::PlaneInput { option, message } => write!(f, "{option}: {message}"),
+            XtaskError::PlaneFile { path, message } => {
+                write!(f, "plane file {}: {message}", path.display())
+            }
+            XtaskError::Merge(e) => write!(f, "merge: {e}"),
             XtaskError::CheckConflict(opts) => write!(
                 f,
                 "--check regenerates exactly what a plain `cargo xtask figures` writes; \
@@ -187,7 +208,7 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Usage(e) => e.exit_code(),
-            XtaskError::CheckConflict(_) => 2,
+            XtaskError::CheckConflict(_) | XtaskError::PlaneInput { .. } => 2,
             _ => 1,
         }
     }

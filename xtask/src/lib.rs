@@ -12,6 +12,12 @@
 //!   — evaluate every claim of `paper/claims.json` under every variant and
 //!   write `AUDIT.md` and `audit.json` (default `paper/`).
 //!
+//! * `cargo xtask plane --x f:0:1:400 --y omega:0.5:2:400 [--variant v]
+//!   [--shard K/N] [--out file] [--quick]` — one two-parameter plane, or one
+//!   shard of it ([`plane_cmd`]); `cargo xtask merge <files…> --out file` —
+//!   the shards assembled into the bytes of the unsharded run
+//!   ([`merge_cmd`]).
+//!
 //! Only this crate decides where files go ([`paths`]).
 
 pub mod audit_cmd;
@@ -21,7 +27,9 @@ pub mod error;
 pub mod figures_cmd;
 pub mod lock;
 pub mod manifest;
+pub mod merge_cmd;
 pub mod paths;
+pub mod plane_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -29,6 +37,8 @@ pub use audit_cmd::{AuditArgs, AuditReport};
 pub use check::CheckReport;
 pub use error::XtaskError;
 pub use figures_cmd::{FiguresArgs, FiguresReport};
+pub use merge_cmd::{MergeArgs, MergeReport};
+pub use plane_cmd::{PlaneArgs, PlaneReport};
 
 /// `cargo xtask`.
 #[derive(Debug, Parser)]
@@ -49,6 +59,10 @@ pub enum Command {
     Figures(FiguresArgs),
     /// Evaluate every claim of the paper: paper/AUDIT.md and paper/audit.json.
     Audit(AuditArgs),
+    /// One two-parameter plane of λ1, class, period and escape (or one shard of it).
+    Plane(PlaneArgs),
+    /// Assemble the shards of a plane into the file of the unsharded run.
+    Merge(MergeArgs),
 }
 
 /// What a command did.
@@ -60,6 +74,10 @@ pub enum Report {
     Audit(AuditReport),
     /// `figures --check`, when everything is fresh.
     Check(CheckReport),
+    /// `plane`.
+    Plane(PlaneReport),
+    /// `merge`.
+    Merge(MergeReport),
 }
 
 /// Parse `args` (including the program name), validate, plan and run the
@@ -77,5 +95,7 @@ where
         Command::Figures(a) if a.check => check::run(&a).map(Report::Check),
         Command::Figures(a) => figures_cmd::run(&a).map(Report::Figures),
         Command::Audit(a) => audit_cmd::run(&a).map(Report::Audit),
+        Command::Plane(a) => plane_cmd::run(&a).map(Report::Plane),
+        Command::Merge(a) => merge_cmd::run(&a).map(Report::Merge),
     }
 }

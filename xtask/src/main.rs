@@ -48,6 +48,23 @@ fn main() {
                 r.compared
             );
         }
+        Ok(Report::Plane(r)) => {
+            eprintln!(
+                "wrote shard {} ({} points) to {} in {:.1} s",
+                r.shard,
+                r.points,
+                r.out.display(),
+                r.seconds
+            );
+        }
+        Ok(Report::Merge(r)) => {
+            eprintln!(
+                "merged {} shard(s), {} points, into {}",
+                r.shards,
+                r.points,
+                r.out.display()
+            );
+        }
         Err(XtaskError::Usage(e)) => {
             // help and version are "errors" to clap; print them its way
             let code = e.exit_code();

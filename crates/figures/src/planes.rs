@@ -170,27 +170,45 @@ impl PlaneData {
 /// initial condition is not an axis).
 ///
 /// # Errors
-/// [`FigureError::Params`] with [`model::ParamsError::UnknownField`].
+/// [`FigureError::Params`] with [`model::ParamsError::UnknownField`], or
+/// [`FigureError::Analysis`] for a field of the initial condition.
 pub fn axis_field(name: &str) -> Result<&'static model::Field, FigureError> {
-    model::field(name)
-        .filter(|f| f.kind == FieldKind::Parameter)
-        .ok_or_else(|| {
-            FigureError::Params(model::ParamsError::UnknownField {
-                field: name.to_string(),
-            })
-        })
+    match model::field(name) {
+        Some(f) if f.kind == FieldKind::Parameter => Ok(f),
+        Some(_) => Err(analysis::AnalysisError::invalid(
+            "axis.name",
+            name,
+            "a parameter of Table 1 (the initial condition is not a plane axis)",
+        )
+        .into()),
+        None => Err(FigureError::Params(model::ParamsError::UnknownField {
+            field: name.to_string(),
+        })),
+    }
 }
 
-/// Check a plane's axes on `params` before any work: two different
-/// parameters, every value of each valid (e.g. a frequency > 0).
+/// Check one axis on `params`: a parameter of Table 1, every value valid
+/// (e.g. a frequency > 0).
 ///
 /// # Errors
-/// [`FigureError::Params`] naming the field and value, or
-/// [`FigureError::Audit`]-free plain messages for equal axes
-/// ([`FigureError::Analysis`] with option `axis.y`).
+/// [`FigureError::Params`] naming the field and value.
+pub fn validate_axis(params: &Params, a: &Axis) -> Result<(), FigureError> {
+    axis_field(&a.name)?;
+    for v in a.values() {
+        params.with(&a.name, v)?;
+    }
+    Ok(())
+}
+
+/// Check a plane's axes on `params` before any work: each as
+/// [`validate_axis`], and two different parameters.
+///
+/// # Errors
+/// As [`validate_axis`]; [`FigureError::Analysis`] (option `axis.y`) for
+/// the same parameter on both axes.
 pub fn validate_axes(params: &Params, grid: &PlaneGrid) -> Result<(), FigureError> {
-    axis_field(&grid.x.name)?;
-    axis_field(&grid.y.name)?;
+    validate_axis(params, &grid.x)?;
+    validate_axis(params, &grid.y)?;
     if grid.x.name == grid.y.name {
         return Err(analysis::AnalysisError::invalid(
             "axis.y",
@@ -198,11 +216,6 @@ pub fn validate_axes(params: &Params, grid: &PlaneGrid) -> Result<(), FigureErro
             "a parameter other than the x axis's",
         )
         .into());
-    }
-    for a in [&grid.x, &grid.y] {
-        for v in a.values() {
-            params.with(&a.name, v)?;
-        }
     }
     Ok(())
 }
@@ -408,7 +421,10 @@ impl PlaneHeader {
         for (k, v) in KEYS.iter().zip(self.fields()) {
             s += &format!("# {k}: {v}\n");
         }
-        s += &format!("# shard: {shard}\n# points: {}..{}\n{COLUMNS}\n", range.start, range.end);
+        s += &format!(
+            "# shard: {shard}\n# points: {}..{}\n{COLUMNS}\n",
+            range.start, range.end
+        );
         s
     }
 
@@ -455,7 +471,9 @@ pub struct PlaneFile {
 pub fn parse_file(text: &str) -> Result<PlaneFile, String> {
     let mut lines = text.lines();
     if lines.next() != Some(FORMAT) {
-        return Err(format!("not a plane file: its first line is not `{FORMAT}`"));
+        return Err(format!(
+            "not a plane file: its first line is not `{FORMAT}`"
+        ));
     }
     let mut value = |key: &str| -> Result<String, String> {
         let line = lines.next().unwrap_or("");
@@ -484,7 +502,12 @@ pub fn parse_file(text: &str) -> Result<PlaneFile, String> {
     };
     match lines.next() {
         Some(COLUMNS) => {}
-        other => return Err(format!("expected the column line, found `{}`", other.unwrap_or(""))),
+        other => {
+            return Err(format!(
+                "expected the column line, found `{}`",
+                other.unwrap_or("")
+            ))
+        }
     }
     let mut rows = Vec::with_capacity(range.len());
     for (j, line) in lines.enumerate() {
@@ -602,7 +625,11 @@ impl Artifact for Planes {
         for r in csv_rows {
             csv.row_cells(&r);
         }
-        files.push(crate::artifact::variant_csv(job, "planes.csv", &csv.into_string())?);
+        files.push(crate::artifact::variant_csv(
+            job,
+            "planes.csv",
+            &csv.into_string(),
+        )?);
         let o = classify(s);
         let caption = vec![
             plot::variant_line(job.variant),
@@ -629,7 +656,11 @@ impl Artifact for Planes {
                 params: job.params,
             },
         );
-        files.push(plot::render_png(job.out, &job.variant_file("planes.png"), &drawing)?);
+        files.push(plot::render_png(
+            job.out,
+            &job.variant_file("planes.png"),
+            &drawing,
+        )?);
         Ok((
             files,
             Summary {
@@ -898,7 +929,10 @@ where
     chart.draw_series((0..n).map(|i| {
         let a = -scale + 2.0 * scale * i as f64 / n as f64;
         let b = -scale + 2.0 * scale * (i + 1) as f64 / n as f64;
-        Rectangle::new([(0.0, a), (1.0, b)], lambda_color((a + b) / 2.0, scale).filled())
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            lambda_color((a + b) / 2.0, scale).filled(),
+        )
     }))?;
     for (i, (name, color)) in [("escaped", ESCAPE_COLOR), ("no exponent", NO_EXPONENT)]
         .iter()
@@ -959,6 +993,8 @@ mod tests {
             h.difference(&other).unwrap(),
             "its git_revision is `def`, not `abc`"
         );
-        assert!(parse_file("nonsense").unwrap_err().contains("not a plane file"));
+        assert!(parse_file("nonsense")
+            .unwrap_err()
+            .contains("not a plane file"));
     }
 }

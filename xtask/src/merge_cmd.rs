@@ -1,0 +1,109 @@
+//! `cargo xtask merge <files…> --out file`: assemble the shards of one
+//! plane (files of `cargo xtask plane --shard K/N`) into the plane file of
+//! the unsharded run, byte for byte. The set is checked before anything is
+//! written ([`analysis::shard::merge_with`]): every file must be a plane
+//! file of the same variant, axes, settings, inputs and git revision, of
+//! the same `N`, each shard once, none missing, each with exactly its
+//! points; every error names the file.
+
+use std::path::PathBuf;
+
+use analysis::shard::{merge_with, ShardPart};
+use analysis::Shard;
+use figures::planes::{parse_file, PlaneHeader};
+use figures::Output;
+
+use crate::error::XtaskError;
+use crate::paths;
+
+/// Options of `cargo xtask merge`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MergeArgs {
+    /// The shard files, in any order.
+    #[arg(required = true, num_args = 1..)]
+    pub files: Vec<PathBuf>,
+    /// The merged plane file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// What a merge did.
+#[derive(Debug, Clone)]
+pub struct MergeReport {
+    /// The file written.
+    pub out: PathBuf,
+    /// Shards merged.
+    pub shards: usize,
+    /// Points in the plane.
+    pub points: usize,
+}
+
+/// Read and check every shard, then write the merged file.
+///
+/// # Errors
+/// [`XtaskError::PlaneFile`] for a file that cannot be read or is not a
+/// plane file, [`XtaskError::Merge`] for a bad set (naming the files),
+/// [`XtaskError::PlaneInput`] for an `--out` that is a directory or one of
+/// the inputs.
+pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
+    let out = paths::from_cli(&args.out);
+    if out.is_dir() {
+        return Err(XtaskError::PlaneInput {
+            option: "--out",
+            message: format!("{} is a directory, not a file", out.display()),
+        });
+    }
+    let mut parts: Vec<ShardPart<PlaneHeader, String>> = Vec::new();
+    let mut n = None;
+    for f in &args.files {
+        let path = paths::from_cli(f);
+        if path == out {
+            return Err(XtaskError::PlaneInput {
+                option: "--out",
+                message: format!("{} is also an input", out.display()),
+            });
+        }
+        let label = f.display().to_string();
+        let file_err = |message: String| XtaskError::PlaneFile {
+            path: f.clone(),
+            message,
+        };
+        let text = std::fs::read_to_string(&path).map_err(|e| file_err(e.to_string()))?;
+        let pf = parse_file(&text).map_err(file_err)?;
+        if n.is_none() {
+            n = Some(pf.header.grid().map_err(file_err)?.len());
+        }
+        parts.push(ShardPart {
+            label,
+            header: pf.header,
+            shard: pf.shard,
+            range: pf.range,
+            points: pf.rows,
+        });
+    }
+    let shards = parts.len();
+    let n = n.unwrap_or(0);
+    let (header, rows) =
+        merge_with(parts, n, PlaneHeader::difference).map_err(XtaskError::Merge)?;
+    crate::lock::check_writable(out.parent().unwrap_or(std::path::Path::new(".")))?;
+    let mut text = header.text(Shard::WHOLE, &(0..n));
+    for r in &rows {
+        text += r;
+        text.push('\n');
+    }
+    let name = out
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "plane.csv".into());
+    let dir = out
+        .parent()
+        .map_or_else(|| PathBuf::from("."), PathBuf::from);
+    Output::new(&dir)
+        .write(&name, text.as_bytes())
+        .map_err(XtaskError::Manifest)?;
+    Ok(MergeReport {
+        out,
+        shards,
+        points: n,
+    })
+}

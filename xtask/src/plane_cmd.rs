@@ -1,0 +1,255 @@
+//! `cargo xtask plane --x f:0:1:400 --y omega:0.5:2:400 [--variant v]
+//! [--shard K/N] [--out file] [--quick] [--threads N] [--params file.json]`:
+//! one two-parameter plane (or shard `K` of `N` of it) as a plane file
+//! (the format of [`figures::planes`]: a `#` header naming the variant, the
+//! axes, the settings, the inputs, the git revision, the shard and its
+//! points, then one row per point). Parse → validate → plan → run, as
+//! `figures`: every input is checked before anything is integrated.
+//!
+//! The points of shard `K/N` are [`analysis::Shard::range`] of the
+//! `n_x · n_y` points in index order; each point's result depends only on
+//! its inputs, so `cargo xtask merge` of any sharding gives the bytes of
+//! the unsharded run.
+
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use analysis::{Axis, Control, PlaneGrid, Shard};
+use figures::planes::{for_each_point, settings_text, validate_axes, validate_axis, PlaneHeader};
+use figures::{Output, Quality};
+use model::{Inputs, Variant};
+
+use crate::error::XtaskError;
+use crate::figures_cmd::{load_params, parse_variants, thread_pool};
+use crate::paths;
+
+/// Options of `cargo xtask plane`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlaneArgs {
+    /// The x axis, `name:min:max:n` (a parameter file's key), e.g. `f:0:1:400`.
+    #[arg(long)]
+    pub x: String,
+    /// The y axis, e.g. `omega:0.5:2:400` (put a parameter that changes ω here:
+    /// the SIMD lanes run along x).
+    #[arg(long)]
+    pub y: String,
+    /// The model variant: printed, hardening, double-well, double-well-eq2.
+    #[arg(long, default_value = "printed")]
+    pub variant: String,
+    /// Compute only shard K of N (1-based), e.g. `3/8`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The plane file to write [default: target/planes/<variant>_<x>_<y>[_K-of-N].csv].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// The quick settings of the `planes` figure (short windows).
+    #[arg(long)]
+    pub quick: bool,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1 (partial).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+/// What a plane run did.
+#[derive(Debug, Clone)]
+pub struct PlaneReport {
+    /// The file written.
+    pub out: PathBuf,
+    /// Its shard.
+    pub shard: Shard,
+    /// Points computed.
+    pub points: usize,
+    /// Wall time (s).
+    pub seconds: f64,
+}
+
+/// A validated plane run, before any work.
+#[derive(Debug)]
+pub struct PlanePlan {
+    inputs: Inputs,
+    variant: Variant,
+    grid: PlaneGrid,
+    shard: Shard,
+    quality: Quality,
+    out: PathBuf,
+    pool: rayon::ThreadPool,
+}
+
+fn bad(option: &'static str, message: impl std::fmt::Display) -> XtaskError {
+    XtaskError::PlaneInput {
+        option,
+        message: message.to_string(),
+    }
+}
+
+/// Parse and validate everything; decide the output file.
+///
+/// # Errors
+/// [`XtaskError::PlaneInput`] naming the option (`--x`, `--y`, `--shard`,
+/// `--out`), parameter-file, variant and thread errors as `figures`.
+pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
+    let x = Axis::parse(&args.x).map_err(|e| bad("--x", e))?;
+    let y = Axis::parse(&args.y).map_err(|e| bad("--y", e))?;
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(|e| bad("--shard", e))?,
+        None => Shard::WHOLE,
+    };
+    let inputs = load_params(args.params.as_deref())?;
+    let variant = match parse_variants(std::slice::from_ref(&args.variant))?[..] {
+        [v] => v,
+        _ => return Err(bad("--variant", "exactly one variant")),
+    };
+    let grid = PlaneGrid { x, y };
+    validate_axis(&inputs.params, &grid.x).map_err(|e| bad("--x", e))?;
+    validate_axis(&inputs.params, &grid.y).map_err(|e| bad("--y", e))?;
+    validate_axes(&inputs.params, &grid).map_err(|e| bad("--y", e))?;
+    if shard.count > grid.len() {
+        return Err(bad(
+            "--shard",
+            format!(
+                "{shard}: more shards than the plane's {} points",
+                grid.len()
+            ),
+        ));
+    }
+    let out = match &args.out {
+        Some(p) => paths::from_cli(p),
+        None => {
+            let tag = if shard.is_whole() {
+                String::new()
+            } else {
+                format!("_{}-of-{}", shard.index, shard.count)
+            };
+            paths::workspace_root().join("target/planes").join(format!(
+                "{}_{}_{}{tag}.csv",
+                variant.name(),
+                grid.x.name,
+                grid.y.name
+            ))
+        }
+    };
+    if out.is_dir() {
+        return Err(bad(
+            "--out",
+            format!("{} is a directory, not a file", out.display()),
+        ));
+    }
+    let parent = out
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    crate::lock::check_writable(&parent)?;
+    let pool = thread_pool(args.threads)?;
+    let quality = if args.quick {
+        Quality::Quick
+    } else {
+        Quality::Publication
+    };
+    Ok(PlanePlan {
+        inputs,
+        variant,
+        grid,
+        shard,
+        quality,
+        out,
+        pool,
+    })
+}
+
+/// The header of a plane run of `plan` (the git revision of the workspace).
+fn header(plan: &PlanePlan) -> PlaneHeader {
+    let s = figures::settings::planes::settings(plan.quality);
+    let opts = figures::settings::planes::classify(&s);
+    PlaneHeader {
+        variant: plan.variant.name().to_string(),
+        x: plan.grid.x.to_string(),
+        y: plan.grid.y.to_string(),
+        settings: settings_text(plan.quality.name(), &opts),
+        inputs: serde_json::to_string(&plan.inputs).expect("inputs serialise"),
+        git_revision: crate::manifest::git_revision(&paths::workspace_root()),
+    }
+}
+
+/// Compute the plan's points and write the file (atomically: a stopped run
+/// leaves no partial file).
+///
+/// # Errors
+/// Computation errors, cancellation, file errors naming the file.
+pub fn execute(plan: &PlanePlan) -> Result<PlaneReport, XtaskError> {
+    let start = Instant::now();
+    let s = figures::settings::planes::settings(plan.quality);
+    let opts = figures::settings::planes::classify(&s);
+    let range = plan.shard.range(plan.grid.len());
+    let head = header(plan);
+    let name = plan
+        .out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "plane.csv".into());
+    let dir = plan
+        .out
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    let output = Output::new(&dir);
+    let figure_err = |error| XtaskError::Figure {
+        id: "plane".into(),
+        variant: plan.variant.name().into(),
+        error,
+    };
+    let ctl = Control {
+        cancel: Some(crate::cancel::flag()),
+        on_progress: None,
+    };
+    output
+        .write_with(&name, |tmp| {
+            let io = |source| figures::FigureError::Io {
+                path: plan.out.clone(),
+                source,
+            };
+            let file = std::fs::File::create(tmp).map_err(io)?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+            w.write_all(head.text(plan.shard, &range).as_bytes())
+                .map_err(io)?;
+            let mut failed = None;
+            plan.pool.install(|| {
+                for_each_point(
+                    &plan.inputs,
+                    plan.variant,
+                    &plan.grid,
+                    range.clone(),
+                    &opts,
+                    &ctl,
+                    |p| match writeln!(w, "{}", figures::planes::row(&plan.grid, &p)) {
+                        Ok(()) => ControlFlow::Continue(()),
+                        Err(e) => {
+                            failed = Some(e);
+                            ControlFlow::Break(())
+                        }
+                    },
+                )
+            })?;
+            if let Some(e) = failed {
+                return Err(io(e));
+            }
+            w.flush().map_err(io)
+        })
+        .map_err(figure_err)?;
+    Ok(PlaneReport {
+        out: plan.out.clone(),
+        shard: plan.shard,
+        points: range.len(),
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// `cargo xtask plane`: [`plan`], then [`execute`].
+///
+/// # Errors
+/// As [`plan`] and [`execute`].
+pub fn run(args: &PlaneArgs) -> Result<PlaneReport, XtaskError> {
+    execute(&plan(args)?)
+}

@@ -1,0 +1,177 @@
+//! End to end, in process: `cargo xtask plane` in 1, 3 and 7 shards merges
+//! to the bytes of the unsharded run, and every bad shard set (missing,
+//! duplicated, other settings, other revision, cut short, not a plane
+//! file) is refused naming the file.
+
+use std::path::{Path, PathBuf};
+
+use xtask::{Report, XtaskError};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("xtask-plane-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn xtask(args: &[&str]) -> Result<Report, XtaskError> {
+    let mut all = vec!["cargo-xtask"];
+    all.extend_from_slice(args);
+    xtask::run(all)
+}
+
+const AXES: [&str; 4] = ["--x", "f:0.2:0.8:7", "--y", "omega:0.9:1.3:5"];
+
+fn plane(out: &Path, extra: &[&str]) -> Result<Report, XtaskError> {
+    let o = out.to_str().unwrap();
+    let mut a = vec![
+        "plane",
+        "--quick",
+        "--variant",
+        "double-well",
+        "--out",
+        o,
+        "--threads",
+        "2",
+    ];
+    a.extend_from_slice(&AXES);
+    a.extend_from_slice(extra);
+    xtask(&a)
+}
+
+fn merge(files: &[&Path], out: &Path) -> Result<Report, XtaskError> {
+    let mut a = vec!["merge"];
+    a.extend(files.iter().map(|f| f.to_str().unwrap()));
+    a.extend(["--out", out.to_str().unwrap()]);
+    xtask(&a)
+}
+
+#[test]
+fn any_sharding_merges_to_the_bytes_of_the_unsharded_run() {
+    let d = scratch("bytes");
+    let whole = d.join("whole.csv");
+    plane(&whole, &[]).unwrap();
+    let expected = std::fs::read(&whole).unwrap();
+    let text = String::from_utf8(expected.clone()).unwrap();
+    assert!(text.starts_with("# fuel-slosh plane v1\n# variant: double-well\n"));
+    assert!(text.contains("# shard: 1/1\n# points: 0..35\n"));
+    assert_eq!(text.lines().count(), 10 + 35);
+    for count in [1usize, 3, 7] {
+        let files: Vec<PathBuf> = (1..=count)
+            .map(|k| {
+                let f = d.join(format!("s{k}of{count}.csv"));
+                let shard = format!("{k}/{count}");
+                plane(&f, &["--shard", &shard]).unwrap();
+                f
+            })
+            .collect();
+        let mut refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        refs.reverse(); // any order
+        let out = d.join(format!("merged{count}.csv"));
+        merge(&refs, &out).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), expected, "{count} shards");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn every_bad_shard_set_is_refused_naming_the_file() {
+    let d = scratch("bad");
+    let f: Vec<PathBuf> = (1..=3)
+        .map(|k| {
+            let f = d.join(format!("s{k}.csv"));
+            plane(&f, &["--shard", &format!("{k}/3")]).unwrap();
+            f
+        })
+        .collect();
+    let out = d.join("m.csv");
+    let err = |files: &[&Path]| merge(files, &out).unwrap_err().to_string();
+
+    assert_eq!(err(&[&f[0], &f[2]]), "merge: missing shard(s): 2/3");
+    assert!(err(&[&f[0], &f[1], &f[1], &f[2]]).contains("shard 2/3 given twice"));
+
+    // other settings: another parameter file
+    let params = d.join("p.json");
+    std::fs::write(&params, r#"{"zeta": 0.03}"#).unwrap();
+    let other = d.join("other.csv");
+    plane(
+        &other,
+        &["--shard", "2/3", "--params", params.to_str().unwrap()],
+    )
+    .unwrap();
+    let e = err(&[&f[0], &other, &f[2]]);
+    assert!(
+        e.contains("other.csv does not belong with") && e.contains("its inputs is"),
+        "{e}"
+    );
+
+    // another revision
+    let rev = d.join("rev.csv");
+    let text = std::fs::read_to_string(&f[1]).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("# git_revision: "))
+        .unwrap();
+    std::fs::write(&rev, text.replace(line, "# git_revision: 0123abc")).unwrap();
+    let e = err(&[&f[0], &rev, &f[2]]);
+    assert!(
+        e.contains("rev.csv") && e.contains("its git_revision is `0123abc`"),
+        "{e}"
+    );
+
+    // cut short
+    let cut = d.join("cut.csv");
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.pop();
+    std::fs::write(&cut, lines.join("\n") + "\n").unwrap();
+    let e = err(&[&f[0], &cut, &f[2]]);
+    assert!(
+        e.contains("cut.csv") && e.contains("points where its range has"),
+        "{e}"
+    );
+
+    // a shard of another split
+    let four = d.join("four.csv");
+    plane(&four, &["--shard", "2/4"]).unwrap();
+    let e = err(&[&f[0], &four, &f[2]]);
+    assert!(e.contains("four.csv is a shard of 4"), "{e}");
+
+    // not a plane file
+    let junk = d.join("junk.csv");
+    std::fs::write(&junk, "a,b\n1,2\n").unwrap();
+    let e = err(&[&f[0], &junk]);
+    assert!(
+        e.starts_with("plane file") && e.contains("junk.csv") && e.contains("not a plane file"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing written by a refused merge");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn bad_plane_input_fails_before_any_work_naming_the_option() {
+    let d = scratch("input");
+    let out = d.join("p.csv");
+    let o = out.to_str().unwrap();
+    let run = |args: &[&str]| {
+        let mut a = vec!["plane", "--quick", "--out", o];
+        a.extend_from_slice(args);
+        xtask(&a).unwrap_err().to_string()
+    };
+    assert!(run(&["--x", "f:0:1", "--y", "omega:1:2:3"]).starts_with("--x: "));
+    assert!(run(&["--x", "f:0:1:3", "--y", "omega:-1:2:3"]).starts_with("--y: "));
+    assert!(run(&["--x", "theta0:0:1:3", "--y", "omega:1:2:3"]).contains("initial condition"));
+    assert!(run(&["--x", "f:0:1:3", "--y", "f:1:2:3"]).starts_with("--y: "));
+    assert!(
+        run(&["--x", "f:0:1:3", "--y", "omega:1:2:3", "--shard", "0/3"]).starts_with("--shard: ")
+    );
+    assert!(
+        run(&["--x", "f:0:1:2", "--y", "omega:1:2:1", "--shard", "3/3"]).contains("more shards")
+    );
+    assert!(
+        run(&["--x", "f:0:1:3", "--y", "omega:1:2:3", "--variant", "nope"])
+            .starts_with("--variant")
+    );
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
