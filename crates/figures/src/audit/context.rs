@@ -16,6 +16,7 @@ use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::job::{Progress, Quality};
 use crate::ledger::Ledger;
+use crate::planes::{self, PlaneData};
 use crate::settings;
 use crate::table_convergence::{self, VariantConvergence};
 use crate::table_equilibria::{equilibria_table, VariantEquilibria};
@@ -319,6 +320,23 @@ impl<'a> Context<'a> {
             );
             bar.finish_and_clear();
             r
+        })
+    }
+
+    /// The two-parameter planes of `v` ([`crate::planes`], at the
+    /// figure's settings for the audit's quality): the run's, or computed
+    /// here with the same function and settings.
+    ///
+    /// # Errors
+    /// As [`planes::compute`].
+    pub fn planes(&self, v: Variant) -> Result<&[PlaneData], FigureError> {
+        self.evidence.planes_or(v, || {
+            let inputs = Inputs {
+                params: self.params,
+                initial: self.initial,
+            };
+            let s = settings::planes::settings(self.quality);
+            planes::compute(&inputs, v, &s, self.progress, self.cancel)
         })
     }
 

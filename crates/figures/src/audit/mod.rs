@@ -25,6 +25,7 @@ mod dynamics_claims;
 mod equilibrium_claims;
 mod lyapunov_claims;
 mod paper_claims;
+mod plane_claims;
 mod render;
 
 use model::Variant;
@@ -423,8 +424,8 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig7.robust",
-        rule: "λ1 positive (the sign rule) at ≥ `positive_share` of the values of each of the four Fig. 7 panels.",
-        evaluate: lyapunov_claims::robust,
+        rule: "On the two-parameter planes (F, ω) and (Kc, ωs) (id `planes`): chaotic (the class rule) on ≥ `chaotic_share` of the points of each plane; not applicable where every point escapes.",
+        evaluate: plane_claims::robust,
     },
     Evaluator {
         claim: "fig8.small_periodic",
