@@ -19,9 +19,10 @@ pub fn counts(plane: &PlaneData, k: &Knobs) -> ClassCounts {
     let rule = class_rule(k);
     let halved = k.halved();
     ClassCounts::of(
-        plane.points.iter().map(|p: &PlanePoint| {
-            rule.classify(if halved { &p.halved } else { &p.evidence })
-        }),
+        plane
+            .points
+            .iter()
+            .map(|p: &PlanePoint| rule.classify(if halved { &p.halved } else { &p.evidence })),
         plane.area(),
     )
 }
@@ -50,7 +51,11 @@ pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding
                 .iter()
                 .find(|f| f.variant == Some(v))
                 .map_or(String::new(), |f| {
-                    format!("; on the four Fig. 7 slices: {} ({})", f.reproduced, f.verdict.name())
+                    format!(
+                        "; on the four Fig. 7 slices: {} ({})",
+                        f.reproduced,
+                        f.verdict.name()
+                    )
                 });
             let all: Vec<ClassCounts> = planes.iter().map(|p| counts(p, k)).collect();
             if all.iter().all(|c| c.escaped == c.points) {

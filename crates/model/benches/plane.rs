@@ -1,0 +1,99 @@
+//! The cost of a plane point on the paper's model (`double-well`), with
+//! the publication settings of the `planes` figure (transient 300 s,
+//! window 300 s, h = T/⌈T/0.01⌉, λ1 with 10 batches, the 0-1 test where
+//! the section has no period).
+//!
+//! `cargo bench -p fuel-slosh-model --bench plane`
+//!
+//! * `plane_point_lanes` — four points of one row (F = 0.40 … 0.43 at
+//!   ω = 1.1) through `plane_points` on 4 lanes, per point.
+//! * `plane_point_scalar` — the same four points by `classified_orbit`
+//!   (the scalar engine), per point.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use analysis::{
+    classified_orbit, plane_points, Axis, ClassifyOptions, Control, EscapeBound, OrbitOptions,
+    PlaneGrid,
+};
+use criterion::{criterion_group, criterion_main, Criterion};
+use model::{FuelSlosh, FuelSloshLanes, InitialState, Params, Variant, ESCAPE_RADIUS};
+
+fn opts() -> ClassifyOptions {
+    ClassifyOptions {
+        orbit: OrbitOptions {
+            dt: 0.01,
+            transient: 300.0,
+            record: 300.0,
+            escape: EscapeBound::new(ESCAPE_RADIUS),
+            ..Default::default()
+        },
+        align: 50.0,
+        samples_per_period: 4,
+        keep_section: false,
+        ..Default::default()
+    }
+}
+
+fn make(f: f64, omega: f64) -> FuelSlosh {
+    let p = Params {
+        f,
+        omega,
+        ..Params::default()
+    };
+    FuelSlosh::new(&p, Variant::DoubleWell)
+}
+
+fn grid() -> PlaneGrid {
+    PlaneGrid {
+        x: Axis::new("f", 0.40, 0.43, 4).unwrap(),
+        y: Axis::new("omega", 1.1, 1.1, 1).unwrap(),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let o = opts();
+    let g = grid();
+    let x0 = InitialState::PAPER.to_array();
+    let mut group = c.benchmark_group("plane");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(8));
+    group.bench_function("plane_point_lanes", |b| {
+        b.iter_custom(|iters| {
+            let start = Instant::now();
+            for _ in 0..iters {
+                let p = plane_points::<_, _, _, _, 4, 4>(
+                    &g,
+                    0..4,
+                    make,
+                    FuelSloshLanes::new,
+                    0.0,
+                    x0,
+                    &o,
+                    &Control::default(),
+                )
+                .unwrap();
+                black_box(p);
+            }
+            start.elapsed() / 4
+        })
+    });
+    group.bench_function("plane_point_scalar", |b| {
+        b.iter_custom(|iters| {
+            let start = Instant::now();
+            for _ in 0..iters {
+                for i in 0..4 {
+                    let (f, w) = g.values(i);
+                    black_box(classified_orbit(&make(f, w), 0.0, x0, &o).unwrap());
+                }
+            }
+            start.elapsed() / 4
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
