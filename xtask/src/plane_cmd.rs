@@ -41,7 +41,7 @@ pub struct PlaneArgs {
     /// Compute only shard K of N (1-based), e.g. `3/8`.
     #[arg(long)]
     pub shard: Option<String>,
-    /// The plane file to write [default: target/planes/<variant>_<x>_<y>[_K-of-N].csv].
+    /// The plane file to write [default: target/planes/VARIANT_X_Y[_K-of-N].csv, X and Y the axis names].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The quick settings of the `planes` figure (short windows).

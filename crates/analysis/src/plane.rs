@@ -1,6 +1,6 @@
 //! Two-parameter planes: over a grid of `(p_x, p_y)`, per point the largest
 //! Lyapunov exponent λ1 with its batch-means error, the attractor class and
-//! period by the [`ClassRule`] of [`classify`](mod@crate::classify), and
+//! period by the [`ClassRule`](crate::ClassRule) of [`classify`](mod@crate::classify), and
 //! the escape time where the run escapes.
 //!
 //! # Method
@@ -21,7 +21,7 @@
 //! same logarithms (a few ulps; tested).
 //!
 //! **Lanes.** The points run [`LANES`]-at-a-time on an [`Ensemble`] /
-//! [`EnsembleTangent`], whose every lane is bit for bit the scalar
+//! [`EnsembleTangent`](crate::EnsembleTangent), whose every lane is bit for bit the scalar
 //! stepper: the points of a block are packed into groups of `L` that share
 //! the step grid (the forcing period fixes `h`, so put a parameter that
 //! changes ω on the y axis: the lanes run along x), and a group with fewer

@@ -271,8 +271,8 @@ pub mod audit {
 
 /// The two-parameter planes (id `planes`): λ1 ± σ, class and period, escape
 /// time on a grid of two parameters, by [`analysis::plane_for_each`] with
-/// Figure 8's classification ([`super::fig8::classify`]: the same step,
-/// alignment, 0-1 sampling and [`super::class_rule`]) on shorter windows.
+/// Figure 8's classification ([`fig8::classify`]: the same step,
+/// alignment, 0-1 sampling and [`class_rule`]) on shorter windows.
 pub mod planes {
     use analysis::ClassifyOptions;
 
