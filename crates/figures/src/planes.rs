@@ -964,6 +964,41 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::job::Scratch;
+
+    #[test]
+    fn the_quick_planes_write_their_files_and_keep_their_data() {
+        let scratch = Scratch::new("planes");
+        let produced = scratch.run::<Planes>(Variant::DoubleWell).unwrap();
+        assert_eq!(
+            produced.files,
+            [
+                "double-well/planes_f_omega_points.csv",
+                "double-well/planes_kc_omegas_points.csv",
+                "double-well/planes.csv",
+                "double-well/planes.png",
+            ]
+        );
+        let s = settings(Quality::Quick);
+        let points = scratch.read("double-well/planes_f_omega_points.csv");
+        assert!(points.starts_with(&format!("{COLUMNS}\n0,0,0,0.0,0.5,")));
+        assert_eq!(points.lines().count(), 1 + s.nx * s.ny);
+        assert!(!points.contains("NaN") && !points.contains("inf"));
+        let summary = scratch.read("double-well/planes.csv");
+        assert!(summary.starts_with("plane,x,y,points,chaotic,"));
+        assert!(summary.contains("\nf_omega,f:0.0:1.0:6,omega:0.5:2.0:6,36,"));
+        let kept = scratch
+            .evidence
+            .planes_or(Variant::DoubleWell, || panic!("the figure kept its planes"))
+            .unwrap();
+        assert_eq!(kept.len(), 2);
+        assert_eq!(kept[0].points.len(), s.nx * s.ny);
+        let planes = produced.summary["planes"].as_array().unwrap();
+        assert_eq!(planes[0]["points"], 36);
+        // the Table 1 point of the (F, ω) plane is the nearest grid point
+        let p = kept[0].nearest(0.4, 1.1).unwrap();
+        assert_eq!((p.x, p.y), (0.4, 1.1));
+    }
 
     #[test]
     fn the_diverging_scale_is_white_at_zero_and_saturates() {
