@@ -149,7 +149,9 @@ pub const EVIDENCE_DIR: &str = "evidence";
 
 /// Write the Figure 7 and Figure 8 data of `v` (kept in `store`) as
 /// `evidence/<variant>/fig7*.csv` and `evidence/<variant>/fig8.csv` under
-/// `out`, in the figures' own CSV formats; returns the files written.
+/// `out`, in the figures' own CSV formats, and the planes' summary
+/// `evidence/<variant>/planes.csv` if planes of `v` were kept; returns the
+/// files written.
 ///
 /// # Errors
 /// [`FigureError::Io`] naming the file; [`FigureError::Audit`] if the store
@@ -178,6 +180,13 @@ pub fn write_evidence(
         &format!("{dir}/fig8.csv"),
         fig8::summary_csv(panels).as_bytes(),
     )?);
+    // the planes' summary, where the audit computed them
+    if let Some(planes) = store.planes[slot(v)].get() {
+        files.push(out.write(
+            &format!("{dir}/planes.csv"),
+            crate::planes::summary_csv(planes).as_bytes(),
+        )?);
+    }
     Ok(files)
 }
 

@@ -582,53 +582,19 @@ impl Artifact for Planes {
     ) -> Result<(Vec<String>, Summary), FigureError> {
         let mut files = Vec::new();
         let mut rows = Vec::new();
-        let mut csv_rows: Vec<Vec<String>> = Vec::new();
         for d in data {
             files.push(write_points(job, d)?);
-            let c = d.counts();
-            let periods = period_counts(d);
-            csv_rows.push(vec![
-                d.spec.id.to_string(),
-                d.grid.x.to_string(),
-                d.grid.y.to_string(),
-                c.points.to_string(),
-                c.chaotic.to_string(),
-                c.periodic.to_string(),
-                c.quasi_periodic.to_string(),
-                c.undecided.to_string(),
-                c.escaped.to_string(),
-                format!("{:?}", c.chaotic_fraction),
-                format!("{:?}", c.chaotic_area),
-                periods,
-            ]);
             rows.push(PlaneSummary {
                 plane: d.spec.id,
                 x: d.grid.x.to_string(),
                 y: d.grid.y.to_string(),
-                counts: c,
+                counts: d.counts(),
             });
-        }
-        let mut csv = Csv::new(&[
-            "plane",
-            "x",
-            "y",
-            "points",
-            "chaotic",
-            "periodic",
-            "quasi_periodic",
-            "undecided",
-            "escaped",
-            "chaotic_fraction",
-            "chaotic_area",
-            "periods",
-        ]);
-        for r in csv_rows {
-            csv.row_cells(&r);
         }
         files.push(crate::artifact::variant_csv(
             job,
             "planes.csv",
-            &csv.into_string(),
+            &summary_csv(data),
         )?);
         let o = classify(s);
         let caption = vec![
@@ -672,6 +638,43 @@ impl Artifact for Planes {
             },
         ))
     }
+}
+
+/// `planes.csv`: one row per plane — its axes, the class counts, the
+/// chaotic fraction and area, and `period:count` for every period found.
+pub fn summary_csv(data: &[PlaneData]) -> String {
+    let mut csv = Csv::new(&[
+        "plane",
+        "x",
+        "y",
+        "points",
+        "chaotic",
+        "periodic",
+        "quasi_periodic",
+        "undecided",
+        "escaped",
+        "chaotic_fraction",
+        "chaotic_area",
+        "periods",
+    ]);
+    for d in data {
+        let c = d.counts();
+        csv.row_cells(&[
+            d.spec.id.to_string(),
+            d.grid.x.to_string(),
+            d.grid.y.to_string(),
+            c.points.to_string(),
+            c.chaotic.to_string(),
+            c.periodic.to_string(),
+            c.quasi_periodic.to_string(),
+            c.undecided.to_string(),
+            c.escaped.to_string(),
+            format!("{:?}", c.chaotic_fraction),
+            format!("{:?}", c.chaotic_area),
+            period_counts(d),
+        ]);
+    }
+    csv.into_string()
 }
 
 /// `period:count` for every period found, by period.
