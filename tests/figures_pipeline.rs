@@ -273,8 +273,9 @@ fn audit_command_writes_both_files_and_names_bad_input() {
     };
     // AUDIT.md, audit.json, the Fig. 7 / Fig. 8 disagreements, and the
     // evidence of the two variants without committed figures (four Fig. 7
-    // panels and Fig. 8 each)
-    assert_eq!(a.files.len(), 2 + 1 + 2 * 5, "{:?}", a.files);
+    // panels, Fig. 8 and the planes' summary each)
+    assert_eq!(a.files.len(), 2 + 1 + 2 * 6, "{:?}", a.files);
+    assert!(out.join("evidence/hardening/planes.csv").is_file());
     let off = std::fs::read_to_string(out.join("evidence/fig7_vs_fig8.csv")).unwrap();
     assert_eq!(
         off.lines().next(),
