@@ -383,7 +383,7 @@ pub fn integrity<const N: usize>(
     let factor = any_unsafe.then(|| dist.iter().copied().fold(0.0, f64::max));
     let local = match (centre, any_unsafe) {
         (Some((cx, cy)), true) => {
-            let near = |a: &crate::basins::Axis, c: f64| -> usize {
+            let near = |a: &crate::basins::SliceAxis, c: f64| -> usize {
                 if a.n <= 1 || a.step() == 0.0 {
                     0
                 } else {

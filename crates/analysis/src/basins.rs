@@ -67,7 +67,7 @@ use crate::system::OdeSystem;
 /// One axis of a slice: state component `component` from `min` to `max`
 /// in `n` evenly spaced values (both ends included; `n = 1` is `min`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Axis {
+pub struct SliceAxis {
     /// Index of the state component.
     pub component: usize,
     /// First value.
@@ -78,7 +78,7 @@ pub struct Axis {
     pub n: usize,
 }
 
-impl Axis {
+impl SliceAxis {
     /// Value `i` of the axis.
     pub fn value(&self, i: usize) -> f64 {
         if self.n <= 1 {
@@ -107,9 +107,9 @@ pub struct Slice<const N: usize> {
     /// The fixed components (those of the axes are overwritten).
     pub base: [f64; N],
     /// The horizontal axis.
-    pub x: Axis,
+    pub x: SliceAxis,
     /// The vertical axis.
-    pub y: Axis,
+    pub y: SliceAxis,
     /// Start time (the forcing phase).
     pub t0: f64,
 }
@@ -592,7 +592,7 @@ pub fn basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
     };
 
     // 1. discovery on a fixed sub-grid of seeds
-    let pick = |a: &Axis, s: usize| -> Vec<usize> {
+    let pick = |a: &SliceAxis, s: usize| -> Vec<usize> {
         let s = s.min(a.n);
         let mut v: Vec<usize> = (0..s)
             .map(|k| {

@@ -12,7 +12,7 @@
 //! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
 //! | maps | [`basins`](mod@basins), [`basin_measures`] | basins of attraction on a slice of initial states (attractors found and matched on the fly, capture by recurrence on occupancy cells, deterministic for any thread count); fractions with Wilson intervals, basin entropy, uncertainty exponent, integrity measures |
 //! | evidence | [`convergence`] | a quantity recomputed on a ladder of integrators (RK4 at h, h/2, h/4; DOPRI5 at three tolerances): observed order, Richardson error, agreement within errors, the widened error; exit times located to the integrator's order |
-//! | sweeps | [`sweep`](mod@sweep), [`random`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator |
+//! | sweeps | [`sweep`](mod@sweep), [`random`], [`plane`](mod@plane), [`shard`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator; two-parameter planes of λ1 ± σ, class, period and escape time on ensemble lanes; shards `K/N` of a list of points and their merge |
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
 //! knows nothing about any particular model and never touches files. A
@@ -60,9 +60,11 @@ pub mod orbit;
 pub mod orbit_diagram;
 pub mod period;
 pub mod periodic_orbit;
+pub mod plane;
 pub mod qr;
 pub mod random;
 pub mod rk4;
+pub mod shard;
 pub mod stepper;
 pub mod strobe;
 pub mod sweep;
@@ -77,7 +79,7 @@ pub use basin_measures::{
     basin_entropy, basin_fractions, distance_to_unsafe, fraction, integrity, uncertainty_exponent,
     Fraction, Integrity, Uncertainty,
 };
-pub use basins::{basins, Attractor, Axis, BasinMap, BasinOptions, BasinPoint, Cell, Slice};
+pub use basins::{basins, Attractor, BasinMap, BasinOptions, BasinPoint, Cell, Slice, SliceAxis};
 pub use bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
 pub use cascade::{
     period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,
@@ -121,9 +123,11 @@ pub use periodic_orbit::{
     floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
     PeriodicOrbitOptions,
 };
+pub use plane::{plane_for_each, plane_points, validate_plane, Axis, PlaneGrid, PlanePoint};
 pub use qr::qr_mgs;
 pub use random::{random_orthonormal, SplitMix64};
 pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
+pub use shard::{Shard, ShardError, ShardPart};
 pub use stepper::{steps_for, DenseOutput, Stepper};
 pub use strobe::{monodromy, strobe_map, Monodromy, StrobeGrid, StrobeOptions};
 pub use sweep::{continuation, linspace, sweep, Direction};

@@ -6,7 +6,7 @@ mod common;
 
 use analysis::{
     basin_entropy, basin_fractions, basins, distance_to_unsafe, fraction, integrity,
-    uncertainty_exponent, Axis, BasinMap, BasinOptions, BasinPoint, Control, OdeSystem, Slice,
+    uncertainty_exponent, BasinMap, BasinOptions, BasinPoint, Control, OdeSystem, Slice, SliceAxis,
     SplitMix64,
 };
 
@@ -47,13 +47,13 @@ impl OdeSystem<2> for Runaway {
 fn square(n: usize, half: f64) -> Slice<2> {
     Slice {
         base: [0.0; 2],
-        x: Axis {
+        x: SliceAxis {
             component: 0,
             min: -half,
             max: half,
             n,
         },
-        y: Axis {
+        y: SliceAxis {
             component: 1,
             min: -half,
             max: half,
@@ -280,13 +280,13 @@ fn integrity_of_a_safe_square_with_an_unsafe_rim_column() {
     // 11 × 11 over [0, 10]²: column x = 0 unsafe
     let slice = Slice {
         base: [0.0; 2],
-        x: Axis {
+        x: SliceAxis {
             component: 0,
             min: 0.0,
             max: 10.0,
             n: 11,
         },
-        y: Axis {
+        y: SliceAxis {
             component: 1,
             min: 0.0,
             max: 10.0,
@@ -343,13 +343,13 @@ impl OdeSystem<2> for Escape {
 fn escape_safe_fraction(f: f64) -> f64 {
     let slice = Slice {
         base: [0.0; 2],
-        x: Axis {
+        x: SliceAxis {
             component: 0,
             min: -0.8,
             max: 1.2,
             n: 40,
         },
-        y: Axis {
+        y: SliceAxis {
             component: 1,
             min: -0.8,
             max: 0.8,

@@ -19,8 +19,8 @@
 
 use analysis::{
     basin_entropy, basin_fractions, basins, classified_orbit, integrity, uncertainty_exponent,
-    AttractorClass, Axis, BasinMap, BasinOptions, BasinPoint, ClassifyOptions, Control,
-    EscapeBound, Fraction, OdeSystem, OrbitOptions, Slice,
+    AttractorClass, BasinMap, BasinOptions, BasinPoint, ClassifyOptions, Control, EscapeBound,
+    Fraction, OdeSystem, OrbitOptions, Slice, SliceAxis,
 };
 use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
 use plotters::coord::Shift;
@@ -83,7 +83,7 @@ pub struct BasinData {
 
 /// The (θ0, q0) slice through the stated initial condition.
 pub fn slice(inputs: &Inputs, n: usize) -> Slice<4> {
-    let axis = |component| Axis {
+    let axis = |component| SliceAxis {
         component,
         min: -HALF_WIDTH,
         max: HALF_WIDTH,

@@ -22,6 +22,7 @@ use crate::error::FigureError;
 use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
 use crate::fig8_bifurcation::{self as fig8, Panel};
 use crate::output::Output;
+use crate::planes::PlaneData;
 use crate::table_convergence::VariantConvergence;
 use crate::table_lyapunov::VariantSpectra;
 
@@ -35,6 +36,7 @@ pub struct EvidenceStore {
     convergence: OnceLock<Vec<VariantConvergence>>,
     basins: OnceLock<BasinData>,
     branches: [OnceLock<VariantBranches>; 4],
+    planes: [OnceLock<Vec<PlaneData>>; 4],
 }
 
 fn slot(v: Variant) -> usize {
@@ -75,6 +77,23 @@ impl EvidenceStore {
     /// Keep the Lyapunov table's spectra (the first kept wins).
     pub fn keep_spectra(&self, data: &[VariantSpectra]) {
         let _ = self.spectra.set(data.to_vec());
+    }
+
+    /// Keep the planes of `v` (the first kept wins).
+    pub fn keep_planes(&self, v: Variant, data: &[PlaneData]) {
+        let _ = self.planes[slot(v)].set(data.to_vec());
+    }
+
+    /// The planes of `v`, or `f()` kept.
+    ///
+    /// # Errors
+    /// `f`'s.
+    pub fn planes_or(
+        &self,
+        v: Variant,
+        f: impl FnOnce() -> Result<Vec<PlaneData>, FigureError>,
+    ) -> Result<&[PlaneData], FigureError> {
+        get_or_compute(&self.planes[slot(v)], f).map(Vec::as_slice)
     }
 
     /// Whether Figure 7 of `v` was kept by a figure of this run.
@@ -160,7 +179,9 @@ pub const EVIDENCE_DIR: &str = "evidence";
 
 /// Write the Figure 7 and Figure 8 data of `v` (kept in `store`) as
 /// `evidence/<variant>/fig7*.csv` and `evidence/<variant>/fig8.csv` under
-/// `out`, in the figures' own CSV formats; returns the files written.
+/// `out`, in the figures' own CSV formats, and the planes' summary
+/// `evidence/<variant>/planes.csv` if planes of `v` were kept; returns the
+/// files written.
 ///
 /// # Errors
 /// [`FigureError::Io`] naming the file; [`FigureError::Audit`] if the store
@@ -189,6 +210,13 @@ pub fn write_evidence(
         &format!("{dir}/fig8.csv"),
         fig8::summary_csv(panels).as_bytes(),
     )?);
+    // the planes' summary, where the audit computed them
+    if let Some(planes) = store.planes[slot(v)].get() {
+        files.push(out.write(
+            &format!("{dir}/planes.csv"),
+            crate::planes::summary_csv(planes).as_bytes(),
+        )?);
+    }
     Ok(files)
 }
 

@@ -21,6 +21,7 @@
 //! | `basins` | [`basins`](mod@basins) | [`Basins`](basins::Basins) | beyond the paper: basins and safe-basin erosion of the printed equations |
 //! | `branches` | [`branches`] | [`Branches`](branches::Branches) | beyond the paper: Figure 8's F and Kc panels with the continued periodic-orbit branches and their bifurcation points |
 //! | `bifurcations` | [`table_bifurcations`] | [`BifurcationTable`](table_bifurcations::BifurcationTable) | beyond the paper: every located bifurcation point of the branches, every variant |
+//! | `planes` | [`planes`] | [`Planes`](planes::Planes) | beyond the paper: λ1, class, period and escape over the (F, ω) and (Kc, ωs) planes, with the Figure 7 and 8 slices |
 #![warn(missing_docs)]
 
 pub mod artifact;
@@ -39,6 +40,7 @@ pub mod fig8_bifurcation;
 mod job;
 pub mod ledger;
 mod output;
+pub mod planes;
 pub mod plot;
 mod registry;
 pub mod settings;

@@ -10,7 +10,7 @@ use crate::table_bifurcations::BifurcationTable;
 use crate::table_convergence::ConvergenceTable;
 use crate::table_equilibria::EquilibriumTables;
 use crate::table_lyapunov::LyapunovTable;
-use crate::{basins, branches, fig7_lyapunov_sweeps, fig8_bifurcation};
+use crate::{basins, branches, fig7_lyapunov_sweeps, fig8_bifurcation, planes};
 use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
 
 /// One entry of the registry.
@@ -49,6 +49,7 @@ pub const FIGURES: &[FigureSpec] = &[
     entry::<basins::Basins>("basins", Scope::AllVariants),
     entry::<branches::Branches>("branches", Scope::PerVariant),
     entry::<BifurcationTable>("bifurcations", Scope::AllVariants),
+    entry::<planes::Planes>("planes", Scope::PerVariant),
 ];
 
 /// Look an entry up by id.
