@@ -149,6 +149,57 @@ impl Default for Dopri5Options {
     }
 }
 
+/// The first step from `(t0, x0)` with slope `f0`: `h_initial`, or Hairer's
+/// `hinit`, at most `h_max`.
+pub(crate) fn first_step<S: OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &S,
+    tol: &Dopri5Tolerances,
+    t0: f64,
+    x0: &[f64; N],
+    f0: &[f64; N],
+) -> f64 {
+    match tol.h_initial {
+        Some(h) => h,
+        None => initial_step(sys, t0, x0, f0, tol.rtol, tol.atol),
+    }
+    .min(tol.h_max)
+}
+
+/// The attempt `h` from `t` shortened to end at `t_stop` when it would pass
+/// it or leave a sliver of a last step: `(h, clipped)`; `None` when the
+/// step underflows (`h ≤ 1e-14 max(|t|, 1)`, with `h` as attempted).
+pub(crate) fn clip_step(h: f64, t: f64, t_stop: f64) -> Result<(f64, bool), f64> {
+    let remaining = t_stop - t;
+    let clipped = h >= remaining || remaining - h < 1e-12 * remaining.max(1.0);
+    let h = if clipped { remaining } else { h };
+    if h <= 1e-14 * t.abs().max(1.0) {
+        return Err(h);
+    }
+    Ok((h, clipped))
+}
+
+/// The step after an accepted one of error `err`: `0.9 err^(-1/5)`
+/// clamped to `[0.2, 10]`, not growing right after a rejection, at most
+/// `h_max`.
+pub(crate) fn step_after_accept(h: f64, err: f64, last_rejected: bool, h_max: f64) -> f64 {
+    let mut fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
+    if last_rejected {
+        fac = fac.min(1.0);
+    }
+    (h * fac).min(h_max)
+}
+
+/// The attempt after a rejected one of error `err` (0.2 for a non-finite
+/// error).
+pub(crate) fn step_after_reject(h: f64, err: f64) -> f64 {
+    let fac = if err.is_finite() {
+        (0.9 * err.powf(-0.2)).max(0.2)
+    } else {
+        0.2
+    };
+    h * fac
+}
+
 /// Dense-output polynomial of one accepted step on `[t, t + h]`.
 #[derive(Debug, Clone, Copy)]
 struct Dense<const N: usize> {
@@ -267,12 +318,7 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
 
     fn reset(&mut self, t0: f64, x0: [f64; N]) {
         let k1 = self.sys.rhs(t0, &x0);
-        let (rtol, atol) = (self.tol.rtol, self.tol.atol);
-        self.h = match self.tol.h_initial {
-            Some(h) => h,
-            None => initial_step(&self.sys, t0, &x0, &k1, rtol, atol),
-        }
-        .min(self.tol.h_max);
+        self.h = first_step(&self.sys, &self.tol, t0, &x0, &k1);
         self.t = t0;
         self.x = x0;
         self.k1 = k1;
@@ -296,16 +342,16 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
         let mut h = self.h;
         loop {
             self.attempts += 1;
-            let remaining = self.t_stop - t;
-            // avoid a sliver of a last step
-            let clipped = h >= remaining || remaining - h < 1e-12 * remaining.max(1.0);
-            if clipped {
-                h = remaining;
-            }
-            if h <= 1e-14 * t.abs().max(1.0) {
-                self.h = h;
-                return Err(EscapeReason::StepUnderflow);
-            }
+            let clipped = match clip_step(h, t, self.t_stop) {
+                Ok((hc, clipped)) => {
+                    h = hc;
+                    clipped
+                }
+                Err(hu) => {
+                    self.h = hu;
+                    return Err(EscapeReason::StepUnderflow);
+                }
+            };
             let st = |a: &[f64], ks: &[&[f64; N]]| -> [f64; N] {
                 std::array::from_fn(|i| {
                     x[i] + h * a.iter().zip(ks).map(|(c, k)| c * k[i]).sum::<f64>()
@@ -360,20 +406,11 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
                 self.x = xn;
                 self.k1 = k7;
                 self.accepted += 1;
-                let mut fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
-                if self.last_rejected {
-                    fac = fac.min(1.0);
-                }
+                self.h = step_after_accept(h, err, self.last_rejected, self.tol.h_max);
                 self.last_rejected = false;
-                self.h = (h * fac).min(self.tol.h_max);
                 return Ok(());
             }
-            let fac = if err.is_finite() {
-                (0.9 * err.powf(-0.2)).max(0.2)
-            } else {
-                0.2
-            };
-            h *= fac;
+            h = step_after_reject(h, err);
             self.last_rejected = true;
         }
     }

@@ -26,8 +26,9 @@
 //! converged, which is what a convergence study checks.
 
 use crate::dopri5::{
-    initial_step, Dopri5Tolerances, A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62,
-    A63, A64, A65, A71, A73, A74, A75, A76, C2, C3, C4, C5, E1, E3, E4, E5, E6, E7,
+    clip_step, first_step, step_after_accept, step_after_reject, Dopri5Tolerances, A21, A31, A32,
+    A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, A71, A73, A74, A75, A76, C2, C3,
+    C4, C5, E1, E3, E4, E5, E6, E7,
 };
 use crate::escape::{Escape, EscapeBound, EscapeReason};
 use crate::stepper::Stepper;
@@ -177,12 +178,7 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N>
     /// Back to `(t0, x0)`; the tangent vectors are kept.
     fn reset(&mut self, t0: f64, x0: [f64; N]) {
         let fx = self.sys.rhs(t0, &x0);
-        let (rtol, atol) = (self.tol.rtol, self.tol.atol);
-        self.h = match self.tol.h_initial {
-            Some(h) => h,
-            None => initial_step(&self.sys, t0, &x0, &fx, rtol, atol),
-        }
-        .min(self.tol.h_max);
+        self.h = first_step(&self.sys, &self.tol, t0, &x0, &fx);
         self.t = t0;
         self.x = x0;
         self.fx = fx;
@@ -202,15 +198,16 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N>
         let mut h = self.h;
         loop {
             self.attempts += 1;
-            let remaining = self.t_stop - t;
-            let clipped = h >= remaining || remaining - h < 1e-12 * remaining.max(1.0);
-            if clipped {
-                h = remaining;
-            }
-            if h <= 1e-14 * t.abs().max(1.0) {
-                self.h = h;
-                return Err(EscapeReason::StepUnderflow);
-            }
+            let clipped = match clip_step(h, t, self.t_stop) {
+                Ok((hc, clipped)) => {
+                    h = hc;
+                    clipped
+                }
+                Err(hu) => {
+                    self.h = hu;
+                    return Err(EscapeReason::StepUnderflow);
+                }
+            };
             let stage = |tc: f64, c: &[f64], kx: &[&[f64; N]], kv: &[&[[f64; M]; M]]| {
                 let xs = comb_x(&x, h, c, kx);
                 let vs = comb_v(&v, h, c, kv);
@@ -277,20 +274,11 @@ impl<S: TangentSpace<N, M>, const N: usize, const M: usize> Stepper<N>
                 self.fx = kx7;
                 self.fv = kv7;
                 self.accepted += 1;
-                let mut fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
-                if self.last_rejected {
-                    fac = fac.min(1.0);
-                }
+                self.h = step_after_accept(h, err, self.last_rejected, self.tol.h_max);
                 self.last_rejected = false;
-                self.h = (h * fac).min(self.tol.h_max);
                 return Ok(());
             }
-            let fac = if err.is_finite() {
-                (0.9 * err.powf(-0.2)).max(0.2)
-            } else {
-                0.2
-            };
-            h *= fac;
+            h = step_after_reject(h, err);
             self.last_rejected = true;
         }
     }

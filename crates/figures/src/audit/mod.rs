@@ -733,6 +733,39 @@ mod tests {
         ])
     }
 
+    /// `f` on a quick audit context at the paper's inputs with an empty
+    /// ledger.
+    fn with_quick_context<R>(f: impl FnOnce(&Context<'_>) -> R) -> R {
+        let ledger = Ledger::default();
+        let (progress, cancel) = (
+            crate::Progress::hidden(),
+            std::sync::atomic::AtomicBool::new(false),
+        );
+        let store = crate::EvidenceStore::new();
+        let ctx = Context::new(
+            model::Inputs::PAPER,
+            &ledger,
+            crate::Quality::Quick,
+            &progress,
+            &cancel,
+            &store,
+        );
+        f(&ctx)
+    }
+
+    /// A qualitative claim `id` of no consequence.
+    fn test_claim(id: &str) -> Claim {
+        Claim {
+            id: id.into(),
+            location: "here".into(),
+            kind: ClaimKind::Qualitative,
+            quote: "q".into(),
+            reported: None,
+            tolerance: None,
+            note: None,
+        }
+    }
+
     /// A claim that holds on every rung of the ladder but the finest
     /// DOPRI5 one (index 5).
     fn flips_on_the_last_rung(
@@ -751,101 +784,61 @@ mod tests {
 
     #[test]
     fn a_verdict_that_moves_with_the_integrator_is_fragile() {
-        let ledger = Ledger::default();
-        let (progress, cancel) = (
-            crate::Progress::hidden(),
-            std::sync::atomic::AtomicBool::new(false),
-        );
-        let store = crate::EvidenceStore::new();
-        let ctx = Context::new(
-            model::Inputs::PAPER,
-            &ledger,
-            crate::Quality::Quick,
-            &progress,
-            &cancel,
-            &store,
-        );
-        let claim = Claim {
-            id: "test.rung".into(),
-            location: "here".into(),
-            kind: ClaimKind::Qualitative,
-            quote: "q".into(),
-            reported: None,
-            tolerance: None,
-            note: None,
-        };
-        let ev = Evaluator {
-            claim: "test.rung",
-            rule: "holds",
-            evaluate: flips_on_the_last_rung,
-        };
-        let r = evaluate_one(&ctx, &claim, &ev).unwrap();
-        assert!(r.discretised && !r.statistical);
-        assert_eq!(r.findings[0].verdict, Verdict::Reproduced);
-        assert_eq!(
-            r.findings[0].fragile,
-            Some((
-                "integrator dopri5 rtol=1e-12".to_string(),
-                Verdict::NotReproduced
-            ))
-        );
+        with_quick_context(|ctx| {
+            let claim = test_claim("test.rung");
+            let ev = Evaluator {
+                claim: "test.rung",
+                rule: "holds",
+                evaluate: flips_on_the_last_rung,
+            };
+            let r = evaluate_one(ctx, &claim, &ev).unwrap();
+            assert!(r.discretised && !r.statistical);
+            assert_eq!(r.findings[0].verdict, Verdict::Reproduced);
+            assert_eq!(
+                r.findings[0].fragile,
+                Some((
+                    "integrator dopri5 rtol=1e-12".to_string(),
+                    Verdict::NotReproduced
+                ))
+            );
+        });
     }
 
     #[test]
     fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
-        let ledger = Ledger::default();
-        let (progress, cancel) = (
-            crate::Progress::hidden(),
-            std::sync::atomic::AtomicBool::new(false),
-        );
-        let store = crate::EvidenceStore::new();
-        let ctx = Context::new(
-            model::Inputs::PAPER,
-            &ledger,
-            crate::Quality::Quick,
-            &progress,
-            &cancel,
-            &store,
-        );
-        let claim = Claim {
-            id: "test.hair".into(),
-            location: "here".into(),
-            kind: ClaimKind::Qualitative,
-            quote: "q".into(),
-            reported: None,
-            tolerance: None,
-            note: None,
-        };
-        let ev = Evaluator {
-            claim: "test.hair",
-            rule: "share ≥ `share`",
-            evaluate: hair_and_margin,
-        };
-        let r = evaluate_one(&ctx, &claim, &ev).unwrap();
-        assert_eq!(r.cutoffs, vec![("share", 0.8)]);
-        assert!(!r.statistical);
-        let (hair, margin) = (&r.findings[0], &r.findings[1]);
-        assert_eq!(hair.verdict, Verdict::NotReproduced);
-        assert_eq!(
-            hair.fragile,
-            Some(("share 0.8 → 0.6".to_string(), Verdict::Reproduced))
-        );
-        assert_eq!(margin.fragile, None);
-        let audit = Audit {
-            quality: crate::Quality::Quick,
-            inputs: model::Inputs::PAPER,
-            results: vec![r],
-            bounded: vec![Variant::Printed, Variant::DoubleWell],
-        };
-        // fragile findings are not in the robust counts
-        assert_eq!(
-            audit.count(Some(Variant::Printed), Verdict::NotReproduced),
-            0
-        );
-        assert_eq!(audit.fragile(Some(Variant::Printed)), 1);
-        assert_eq!(
-            audit.count(Some(Variant::DoubleWell), Verdict::NotReproduced),
-            1
-        );
+        with_quick_context(|ctx| {
+            let claim = test_claim("test.hair");
+            let ev = Evaluator {
+                claim: "test.hair",
+                rule: "share ≥ `share`",
+                evaluate: hair_and_margin,
+            };
+            let r = evaluate_one(ctx, &claim, &ev).unwrap();
+            assert_eq!(r.cutoffs, vec![("share", 0.8)]);
+            assert!(!r.statistical);
+            let (hair, margin) = (&r.findings[0], &r.findings[1]);
+            assert_eq!(hair.verdict, Verdict::NotReproduced);
+            assert_eq!(
+                hair.fragile,
+                Some(("share 0.8 → 0.6".to_string(), Verdict::Reproduced))
+            );
+            assert_eq!(margin.fragile, None);
+            let audit = Audit {
+                quality: crate::Quality::Quick,
+                inputs: model::Inputs::PAPER,
+                results: vec![r],
+                bounded: vec![Variant::Printed, Variant::DoubleWell],
+            };
+            // fragile findings are not in the robust counts
+            assert_eq!(
+                audit.count(Some(Variant::Printed), Verdict::NotReproduced),
+                0
+            );
+            assert_eq!(audit.fragile(Some(Variant::Printed)), 1);
+            assert_eq!(
+                audit.count(Some(Variant::DoubleWell), Verdict::NotReproduced),
+                1
+            );
+        });
     }
 }
