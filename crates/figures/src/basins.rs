@@ -604,7 +604,7 @@ impl Panels for ErosionPanel<'_> {
         let axes = Axes::new(
             (0.0, f_max),
             (0.0, 1.05),
-            "F (forcing amplitude)",
+            "F (rad/s²)",
             "fraction of the slice (1)",
         );
         let mut chart = plot::chart(&areas[0], &FRAME, &axes)?;
