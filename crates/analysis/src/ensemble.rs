@@ -35,7 +35,15 @@
 //! exactly as [`EscapeBound::step`] would describe it for the scalar
 //! stepper (time, reason, last finite state) and frozen there, while the
 //! other lanes go on. A frozen lane's numbers are still computed (lanes
-//! cannot be skipped) and then discarded.
+//! cannot be skipped) and then discarded: its step sizes become zero, so
+//! it stands where it was frozen (`x + 0·k = x`) with no select in the step
+//! loop, and at the end of every run its entries are put back exactly
+//! (a zero's sign, or a field that is not finite there, could move them
+//! inside the run). Nor does the loop keep each step's starting states for
+//! the rare escape: [`EscapeBound::step`]'s description of an escape needs
+//! the states before it, and the escape path steps once more from the
+//! start of the run to get them (every lane's arithmetic is its own, so
+//! they come out bit for bit as they went).
 //!
 //! # Design and cost
 //! Lane arrays with explicit packed operations ([`lane_ops`]) were chosen
@@ -385,15 +393,24 @@ impl<const L: usize> LaneClock<L> {
 #[inline(always)]
 fn axpy_lanes<const N: usize, const L: usize>(
     x: &Lanes<N, L>,
-    a: f64,
+    a: &[f64; L],
     k: &Lanes<N, L>,
 ) -> Lanes<N, L> {
-    let a = [a; L];
     let mut out = [[0.0; L]; N];
     for i in 0..N {
-        out[i] = lane_ops::mul_add(&a, &k[i], &x[i]);
+        out[i] = lane_ops::mul_add(a, &k[i], &x[i]);
     }
     out
+}
+
+/// What a frozen lane's entries hold: the last state of its escape, or
+/// zeros if that is not finite.
+fn kept<const N: usize>(e: &Escape<N>) -> [f64; N] {
+    if e.last_state.iter().all(|c| c.is_finite()) {
+        e.last_state
+    } else {
+        [0.0; N]
+    }
 }
 
 /// What changes at every step: the states, the step count and the phases.
@@ -416,14 +433,16 @@ struct LaneCore<const N: usize, const L: usize> {
     t0: [f64; L],
     h: f64,
     h2: f64,
-    h6: f64,
+    /// The steps `h`, `h/2` and `h/6` of every lane: those of the grid for
+    /// an active lane, zeros for a frozen one, which so stays where it was
+    /// frozen (`x + 0·k = x`) without a select in the step loop.
+    steps: [[f64; L]; 3],
     clock: Option<LaneClock<L>>,
     bound: EscapeBound,
     /// `max_norm²` for an active lane, `+∞` for a frozen one.
     m2: [f64; L],
     hot: Hot<N, L>,
     escapes: [Option<Escape<N>>; L],
-    any_frozen: bool,
     /// `true` for a lane still integrating.
     active: [bool; L],
     n_active: usize,
@@ -451,7 +470,7 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
             t0,
             h,
             h2: 0.5 * h,
-            h6: h / 6.0,
+            steps: [[h; L], [0.5 * h; L], [h / 6.0; L]],
             clock,
             bound: opts.escape,
             m2: [m2; L],
@@ -462,7 +481,6 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
                 phase,
             },
             escapes: [None; L],
-            any_frozen: false,
             active: [true; L],
             n_active: L,
         };
@@ -478,13 +496,14 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
     /// included; the caller discards them): the new states, the stage
     /// times and states. Advances `hot.n` and `hot.phase`, not `hot.x`.
     #[inline(always)]
-    fn rk4<S: LaneSystem<N, L> + ?Sized>(
+    fn rk4<S: LaneSystem<N, L> + ?Sized, const CLOCK: bool>(
         &self,
         s: &S,
         hot: &mut Hot<N, L>,
     ) -> (Lanes<N, L>, Stages<N, L>) {
         let nf = hot.nf;
-        let (h, h2, h6) = (self.h, self.h2, self.h6);
+        let (h, h2) = (self.h, self.h2);
+        let [hl, h2l, h6l] = &self.steps;
         let times = || {
             let t: [f64; L] = per_lane(|l| self.t0[l] + nf * h);
             let tm: [f64; L] = per_lane(|l| t[l] + h2);
@@ -493,18 +512,18 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
         };
         let x = hot.x;
         let (f1, f2, f3, f4, x2, x3, x4, t, tm, te);
-        match self.clock {
-            Some(ref c) => {
+        match self.clock.as_ref().filter(|_| CLOCK) {
+            Some(c) => {
                 (t, tm, te) = times();
                 let p0 = hot.phase;
                 let p1 = c.rotate(&p0);
                 let p2 = c.rotate(&p1);
                 f1 = s.rhs_at_phase_lanes(&t, &p0.0, &p0.1, &x);
-                x2 = axpy_lanes(&x, h2, &f1);
+                x2 = axpy_lanes(&x, h2l, &f1);
                 f2 = s.rhs_at_phase_lanes(&tm, &p1.0, &p1.1, &x2);
-                x3 = axpy_lanes(&x, h2, &f2);
+                x3 = axpy_lanes(&x, h2l, &f2);
                 f3 = s.rhs_at_phase_lanes(&tm, &p1.0, &p1.1, &x3);
-                x4 = axpy_lanes(&x, h, &f3);
+                x4 = axpy_lanes(&x, hl, &f3);
                 f4 = s.rhs_at_phase_lanes(&te, &p2.0, &p2.1, &x4);
                 let n_next = hot.n + 1;
                 hot.phase = if n_next % PHASE_RESYNC_STEPS == 0 {
@@ -516,38 +535,24 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
             None => {
                 (t, tm, te) = times();
                 f1 = s.rhs_lanes(&t, &x);
-                x2 = axpy_lanes(&x, h2, &f1);
+                x2 = axpy_lanes(&x, h2l, &f1);
                 f2 = s.rhs_lanes(&tm, &x2);
-                x3 = axpy_lanes(&x, h2, &f2);
+                x3 = axpy_lanes(&x, h2l, &f2);
                 f3 = s.rhs_lanes(&tm, &x3);
-                x4 = axpy_lanes(&x, h, &f3);
+                x4 = axpy_lanes(&x, hl, &f3);
                 f4 = s.rhs_lanes(&te, &x4);
             }
         }
         hot.n += 1;
         hot.nf += 1.0;
         // `combine` of rk4.rs, lane by lane
-        let (two, h6) = ([2.0; L], [h6; L]);
+        let two = [2.0; L];
         let mut new = [[0.0; L]; N];
         for i in 0..N {
             let early = lane_ops::mul_add(&two, &lane_ops::add(&f2[i], &f3[i]), &f1[i]);
-            new[i] = lane_ops::mul_add(&h6, &f4[i], &lane_ops::mul_add(&h6, &early, &x[i]));
+            new[i] = lane_ops::mul_add(h6l, &f4[i], &lane_ops::mul_add(h6l, &early, &x[i]));
         }
         (new, ([t, tm, te], [x, x2, x3, x4]))
-    }
-
-    /// Keep the frozen lanes of `new` at their values in `old`.
-    #[inline(always)]
-    fn keep_frozen(&self, new: &mut Lanes<N, L>, old: &Lanes<N, L>) {
-        if self.any_frozen {
-            for (ni, oi) in new.iter_mut().zip(old) {
-                for l in 0..L {
-                    if !self.active[l] {
-                        ni[l] = oi[l];
-                    }
-                }
-            }
-        }
     }
 
     /// Whether an active lane of `x` is out of bounds: the comparison of
@@ -572,17 +577,36 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
     /// then the escape check; returns the states before and whether a lane
     /// went out of bounds (the caller then calls [`freeze`](Self::freeze)).
     #[inline(always)]
-    fn step<S: LaneSystem<N, L> + ?Sized>(
+    fn step<S: LaneSystem<N, L> + ?Sized, const CLOCK: bool>(
         &self,
         s: &S,
         hot: &mut Hot<N, L>,
-    ) -> (Lanes<N, L>, Stages<N, L>, bool) {
-        let old = hot.x;
-        let (mut new, stages) = self.rk4(s, hot);
-        self.keep_frozen(&mut new, &old);
+    ) -> (Stages<N, L>, bool) {
+        let (new, stages) = self.rk4::<S, CLOCK>(s, hot);
         hot.x = new;
         let out = self.outside(&hot.x);
-        (old, stages, out)
+        (stages, out)
+    }
+
+    /// The states one step before `self.hot`, stepped again from `from`
+    /// (taken at or before that step, with no lane frozen since): the step
+    /// loops then need not keep the states before each step for the rare
+    /// escape. Every active lane's arithmetic is its own, so its states
+    /// come out bit for bit as they went the first time.
+    #[cold]
+    #[inline(never)]
+    fn states_before<S: LaneSystem<N, L> + ?Sized>(&self, s: &S, from: &Hot<N, L>) -> Lanes<N, L> {
+        let mut hot = *from;
+        let target = self.hot.n - 1;
+        debug_assert!(hot.n <= target);
+        while hot.n < target {
+            hot.x = if self.clock.is_some() {
+                self.rk4::<S, true>(s, &mut hot).0
+            } else {
+                self.rk4::<S, false>(s, &mut hot).0
+            };
+        }
+        hot.x
     }
 
     /// Describe and freeze every active lane out of bounds, exactly as
@@ -590,14 +614,21 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
     /// after the step, `old` holds the states before).
     #[cold]
     #[inline(never)]
-    fn freeze(&mut self, old: &Lanes<N, L>) {
+    fn freeze<S: LaneSystem<N, L> + ?Sized>(&mut self, s: &S, from: &Hot<N, L>) {
         let n = self.hot.n;
+        let mut old = None;
         for l in 0..L {
             if !self.active[l] {
+                // a frozen lane whose field is not finite where it stands
+                // (so that `x + 0·k` is not `x`) waits at the origin
+                if (0..N).any(|i| !self.hot.x[i][l].is_finite()) {
+                    set_lane(&mut self.hot.x, l, &[0.0; N]);
+                }
                 continue;
             }
             let now = lane(&self.hot.x, l);
             if let Some(reason) = self.bound.check(&now) {
+                let old = old.get_or_insert_with(|| self.states_before(s, from));
                 let t = self.t0[l] + n as f64 * self.h;
                 let t_prev = self.t0[l] + n.saturating_sub(1) as f64 * self.h;
                 let e = describe(reason, (t, now), (t_prev, lane(old, l)), None);
@@ -610,17 +641,28 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
     /// (zeros if that is not finite, so that the lane's discarded
     /// arithmetic stays finite and its norm inside the bound).
     fn freeze_lane(&mut self, l: usize, e: Escape<N>) {
-        let keep = if e.last_state.iter().all(|c| c.is_finite()) {
-            e.last_state
-        } else {
-            [0.0; N]
-        };
-        set_lane(&mut self.hot.x, l, &keep);
+        set_lane(&mut self.hot.x, l, &kept(&e));
         self.escapes[l] = Some(e);
         self.active[l] = false;
         self.m2[l] = f64::INFINITY;
-        self.any_frozen = true;
+        for st in &mut self.steps {
+            st[l] = 0.0;
+        }
         self.n_active -= 1;
+    }
+
+    /// Put every frozen lane of `hot.x` back where it was frozen, at the
+    /// end of a run: stepping by zero keeps a finite lane where it is up
+    /// to the sign of a zero, and one whose field is not finite there
+    /// waits at the origin ([`freeze`](Self::freeze)).
+    #[cold]
+    fn restore_frozen(&mut self) {
+        for l in 0..L {
+            if let Some(e) = &self.escapes[l] {
+                let keep = kept(e);
+                set_lane(&mut self.hot.x, l, &keep);
+            }
+        }
     }
 
     fn outcome(&self, l: usize) -> Outcome<N> {
@@ -758,20 +800,35 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
     /// escaped. Returns how many lanes escaped.
     #[inline(never)]
     pub fn run(&mut self, steps: u64) -> usize {
+        if self.core.clock.is_some() {
+            self.run_with::<true>(steps)
+        } else {
+            self.run_with::<false>(steps)
+        }
+    }
+
+    #[inline(always)]
+    fn run_with<const CLOCK: bool>(&mut self, steps: u64) -> usize {
         let before = self.core.n_active;
         let mut hot = self.core.hot;
+        // where `freeze` steps again from, for the states before an escape
+        let mut from = hot;
         for _ in 0..steps {
-            let (old, _, out) = self.core.step(&self.sys, &mut hot);
+            let (_, out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
             if out {
                 self.core.hot = hot;
-                self.core.freeze(&old);
+                self.core.freeze(&self.sys, &from);
                 hot = self.core.hot;
+                from = hot;
                 if self.core.n_active == 0 {
                     break;
                 }
             }
         }
         self.core.hot = hot;
+        if self.core.n_active < L {
+            self.core.restore_frozen();
+        }
         before - self.core.n_active
     }
 
@@ -810,6 +867,7 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
             sys: self.sys,
             core: self.core,
             v: to_lanes(&v0),
+            frozen_v: to_lanes(&v0),
             renorm: opts.renorm_steps(),
             since: 0,
             growth: Growth::new(),
@@ -837,6 +895,9 @@ pub struct EnsembleTangent<S, const N: usize, const L: usize> {
     sys: S,
     core: LaneCore<N, L>,
     v: Lanes<N, L>,
+    /// The vector of each frozen lane as it was frozen (what
+    /// [`vectors`](Self::vectors) shows for it).
+    frozen_v: Lanes<N, L>,
     renorm: u64,
     since: u64,
     growth: Growth<L>,
@@ -941,6 +1002,7 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
             sys,
             core,
             v: to_lanes(&v0),
+            frozen_v: to_lanes(&v0),
             renorm: opts.renorm_steps(),
             since: 0,
             growth: Growth::new(),
@@ -960,32 +1022,51 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
     /// lane has escaped. Returns how many lanes escaped.
     #[inline(never)]
     pub fn run(&mut self, steps: u64) -> usize {
+        if self.core.clock.is_some() {
+            self.run_with::<true>(steps)
+        } else {
+            self.run_with::<false>(steps)
+        }
+    }
+
+    #[inline(always)]
+    fn run_with<const CLOCK: bool>(&mut self, steps: u64) -> usize {
         let before = self.core.n_active;
         let mut hot = self.core.hot;
+        let mut from = hot;
         let mut v = self.v;
-        let (h, h2, h6) = (self.core.h, self.core.h2, self.core.h6);
+        let mut steps_h = self.core.steps;
         for _ in 0..steps {
-            let (old, (ts, xs), out) = self.core.step(&self.sys, &mut hot);
-            // the tangent step of `VectorStepper`, lane by lane
+            let ((ts, xs), out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
+            // the tangent step of `VectorStepper`, lane by lane; a lane
+            // frozen before this step steps by zero (its vector stays), one
+            // escaping at it is stepped, as the scalar stepper's vector is
             let s = &self.sys;
+            let [hl, h2l, h6l] = &steps_h;
             let a1 = s.tangent_lanes(&ts[0], &xs[0], &v);
-            let a2 = s.tangent_lanes(&ts[1], &xs[1], &axpy_lanes(&v, h2, &a1));
-            let a3 = s.tangent_lanes(&ts[1], &xs[2], &axpy_lanes(&v, h2, &a2));
-            let a4 = s.tangent_lanes(&ts[2], &xs[3], &axpy_lanes(&v, h, &a3));
-            let (two, h6l) = ([2.0; L], [h6; L]);
+            let a2 = s.tangent_lanes(&ts[1], &xs[1], &axpy_lanes(&v, h2l, &a1));
+            let a3 = s.tangent_lanes(&ts[1], &xs[2], &axpy_lanes(&v, h2l, &a2));
+            let a4 = s.tangent_lanes(&ts[2], &xs[3], &axpy_lanes(&v, hl, &a3));
+            let two = [2.0; L];
             let mut vn: Lanes<N, L> = [[0.0; L]; N];
             for i in 0..N {
                 let early = lane_ops::mul_add(&two, &lane_ops::add(&a2[i], &a3[i]), &a1[i]);
-                vn[i] = lane_ops::mul_add(&h6l, &lane_ops::add(&early, &a4[i]), &v[i]);
+                vn[i] = lane_ops::mul_add(h6l, &lane_ops::add(&early, &a4[i]), &v[i]);
             }
-            // frozen before this step: kept; escaping at it: stepped, as
-            // the scalar stepper's vector is
-            self.core.keep_frozen(&mut vn, &v);
             v = vn;
             if out {
                 self.core.hot = hot;
-                self.core.freeze(&old);
+                let was = self.core.active;
+                self.core.freeze(&self.sys, &from);
                 hot = self.core.hot;
+                from = hot;
+                // the vectors of the lanes frozen now, as they end
+                for l in (0..L).filter(|&l| was[l] && !self.core.active[l]) {
+                    for (kept, vi) in self.frozen_v.iter_mut().zip(&v) {
+                        kept[l] = vi[l];
+                    }
+                }
+                steps_h = self.core.steps;
             }
             self.since += 1;
             if self.since == self.renorm {
@@ -997,7 +1078,22 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
         }
         self.core.hot = hot;
         self.v = v;
+        if self.core.n_active < L {
+            self.restore_frozen();
+        }
         before - self.core.n_active
+    }
+
+    /// Frozen lanes back where they were frozen, their vectors too (see
+    /// [`LaneCore::restore_frozen`]).
+    #[cold]
+    fn restore_frozen(&mut self) {
+        self.core.restore_frozen();
+        for l in (0..L).filter(|&l| !self.core.active[l]) {
+            for (vi, kept) in self.v.iter_mut().zip(&self.frozen_v) {
+                vi[l] = kept[l];
+            }
+        }
     }
 
     /// Normalise the vector of every active lane now and fold the log of

@@ -481,42 +481,66 @@ fn bad_options_are_errors_not_panics() {
 
 #[test]
 fn run_is_step_after_step() {
-    // `run(n)` keeps the lanes in locals between steps; it must be `n`
-    // calls of `step`, escapes included
+    // `run(n)` keeps the lanes in locals between steps (frozen lanes step
+    // by zero, and an escape steps again for the states before it); it
+    // must be `n` calls of `step`, escapes included: two at different
+    // steps of one run, and with a bound of 1e300 a lane whose field
+    // overflows where it is frozen
     let mut d = duffings::<4>(4, true);
     d[1] = blow_up(d[1]);
+    d[2] = blow_up(d[2]);
     let mut x0 = starts::<2, 4>(6, 1.0);
     x0[1] = [3.0, 0.0];
-    let opts = EnsembleOptions::default();
-    let mut a = Ensemble::new(DuffingLanes(d), [0.0; 4], x0, &opts).unwrap();
-    let mut b = a.clone();
-    assert_eq!(a.run(STEPS), 1);
-    for _ in 0..STEPS {
-        b.step();
-    }
-    assert_eq!(a.steps(), b.steps());
-    for l in 0..4 {
+    x0[2] = [2.5, 0.0];
+    for bound in [1e6, 1e300] {
+        let opts = EnsembleOptions {
+            escape: EscapeBound::new(bound),
+            ..Default::default()
+        };
+        let mut a = Ensemble::new(DuffingLanes(d), [0.0; 4], x0, &opts).unwrap();
+        let mut b = a.clone();
+        assert_eq!(a.run(STEPS), 2);
+        for _ in 0..STEPS {
+            b.step();
+        }
+        assert_eq!(a.steps(), b.steps());
+        let (t1, t2) = (a.escape(1).unwrap().t, a.escape(2).unwrap().t);
+        assert!(t1 != t2, "two escapes at different steps");
+        for l in 0..4 {
+            assert_eq!(
+                bits(&a.lane_state(l).unwrap()),
+                bits(&b.lane_state(l).unwrap())
+            );
+            assert_eq!(a.escape(l).map(escape_bits), b.escape(l).map(escape_bits));
+        }
         assert_eq!(
-            bits(&a.lane_state(l).unwrap()),
-            bits(&b.lane_state(l).unwrap())
+            a.states().map(|c| c.map(f64::to_bits)),
+            b.states().map(|c| c.map(f64::to_bits))
         );
-        assert_eq!(a.escape(l).map(escape_bits), b.escape(l).map(escape_bits));
+        let v0 = unit(2);
+        let mut a = EnsembleTangent::new(DuffingLanes(d), [0.0; 4], x0, v0, &opts).unwrap();
+        let mut b = a.clone();
+        a.run(STEPS);
+        for _ in 0..STEPS {
+            b.step();
+        }
+        for l in 0..4 {
+            assert_eq!(
+                bits(&a.lane_state(l).unwrap()),
+                bits(&b.lane_state(l).unwrap())
+            );
+            assert_eq!(a.escape(l).map(escape_bits), b.escape(l).map(escape_bits));
+            assert_eq!(a.log_growth()[l].to_bits(), b.log_growth()[l].to_bits());
+        }
+        assert_eq!(
+            a.vectors().map(|c| c.map(f64::to_bits)),
+            b.vectors().map(|c| c.map(f64::to_bits))
+        );
     }
+    let opts = EnsembleOptions::default();
     let v0 = unit(2);
     let mut a = EnsembleTangent::new(DuffingLanes(d), [0.0; 4], x0, v0, &opts).unwrap();
-    let mut b = a.clone();
     a.run(STEPS);
-    for _ in 0..STEPS {
-        b.step();
-    }
-    for l in 0..4 {
-        assert_eq!(
-            bits(&a.lane_state(l).unwrap()),
-            bits(&b.lane_state(l).unwrap())
-        );
-        assert_eq!(a.log_growth()[l].to_bits(), b.log_growth()[l].to_bits());
-    }
-    assert_eq!(a.vectors(), b.vectors());
     // and an explicit renormalisation agrees with the scalar one
     let mut s = ScalarTangent::new(d[0], 0.0, x0[0], v0[0], &opts).unwrap();
     for _ in 0..STEPS {
@@ -569,4 +593,78 @@ fn a_transient_then_the_tangent_is_the_scalar_hand_off() {
     let s = Rk4Stepper::new(d[0], 0.0, x0[0], 0.01);
     assert!(ScalarTangent::from_rk4(s.clone(), v0[0], EscapeBound::new(0.0), 0.1).is_err());
     assert!(ScalarTangent::from_rk4(s, v0[0], opts.escape, -1.0).is_err());
+}
+
+/// `ẋ = a x` up to `x = 30`, `ẋ = ∞` beyond: a field that is not finite
+/// where a norm escape at the bound 30 can leave the lane.
+#[derive(Debug, Clone, Copy)]
+struct Wall(f64);
+
+impl Wall {
+    fn field(&self, x: f64) -> f64 {
+        if x > 30.0 {
+            f64::INFINITY
+        } else {
+            self.0 * x
+        }
+    }
+}
+
+impl OdeSystem<1> for Wall {
+    fn rhs(&self, _t: f64, x: &[f64; 1]) -> [f64; 1] {
+        [self.field(x[0])]
+    }
+}
+
+impl Jacobian<1> for Wall {
+    fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] {
+        [[if x[0] > 30.0 { f64::INFINITY } else { self.0 }]]
+    }
+}
+
+#[test]
+fn a_lane_frozen_where_its_field_is_not_finite_stays_frozen() {
+    // lane 0 grows by R(ah) = R(4) = 34.3 a step (its stages reach 29 x),
+    // so its third step goes from about 1 to 34.3, past the bound and the
+    // wall at 30, where its field is infinite: stepping it by zero is then
+    // not standing still (`x + 0·∞` is NaN). The run must still be step
+    // after step, the lane's entries the escape's last state, the other
+    // lanes unaffected.
+    let sys = [Wall(400.0), Wall(1.0), Wall(-0.5), Wall(2.0)];
+    let x0 = [[1.0 / (34.333 * 34.333)], [1.0], [2.0], [0.5]];
+    let opts = EnsembleOptions {
+        escape: EscapeBound::new(30.0),
+        ..Default::default()
+    };
+    let out = state_matches(PerLane(sys), sys, [0.0; 4], x0, &opts, 200);
+    let e = out[0].escape().expect("lane 0 escapes");
+    let last = e.last_state[0];
+    assert!(
+        last.is_finite() && !sys[0].field(last).is_finite(),
+        "{last}"
+    );
+    assert!(out[1..].iter().all(Outcome::is_completed));
+    let mut a = Ensemble::new(PerLane(sys), [0.0; 4], x0, &opts).unwrap();
+    let mut b = a.clone();
+    a.run(200);
+    for _ in 0..200 {
+        b.step();
+    }
+    let bits_of = |x: &Lanes<1, 4>| x.map(|c| c.map(f64::to_bits));
+    assert_eq!(bits_of(a.states()), bits_of(b.states()));
+    assert_eq!(a.states()[0][0].to_bits(), last.to_bits());
+    let v0 = [[1.0]; 4];
+    let mut a = EnsembleTangent::new(PerLane(sys), [0.0; 4], x0, v0, &opts).unwrap();
+    let mut b = a.clone();
+    a.run(200);
+    for _ in 0..200 {
+        b.step();
+    }
+    assert_eq!(bits_of(a.states()), bits_of(b.states()));
+    assert_eq!(bits_of(a.vectors()), bits_of(b.vectors()));
+    assert_eq!(
+        a.log_growth().map(f64::to_bits),
+        b.log_growth().map(f64::to_bits)
+    );
+    tangent_matches(PerLane(sys), sys, [0.0; 4], x0, v0, &opts, 200);
 }
