@@ -54,26 +54,31 @@
 //! Before, the same arithmetic was plain per-lane loops ([`per_lane`],
 //! [`per_component`]) left to LLVM's vectoriser: it packed part of it into
 //! 128-bit halves and shuffled and spilled the rest, and `L = 8` (two
-//! registers per component) was no faster than `L = 4`. Two details
-//! matter (each measured): the step loop of [`Ensemble::run`] keeps the
-//! lanes in locals between steps (the escape path writes them back), and
-//! `run` is never inlined, so its code is the same in every binary (the
-//! criterion binary once inlined an `L = 8` loop into a 19 ns one).
+//! registers per component) was no faster than `L = 4`. Three details
+//! matter (each measured): the step loops keep the lanes in locals between
+//! steps (the escape path writes them back); nothing in them holds on to
+//! the states before a step or selects frozen lanes (see above: a frozen
+//! lane steps by zero, an escape steps again for the states before it),
+//! which at `L = 8` frees eight registers; and `run` is never inlined, so
+//! its code is much the same in every binary (the criterion binary once
+//! inlined an `L = 8` loop into a 19 ns one).
 //!
 //! Cost on the paper's model (`double-well`, every lane its own F), in ns
 //! per trajectory-step with the escape check of every step, and for the
 //! tangent a renormalisation every 0.1 time units (10 steps, the default
 //! of [`classified_orbit`](crate::classified_orbit)), on this project's
-//! 2-core machine (AMD EPYC, Zen 3, 2.45 GHz, shared): the minimum over
-//! five runs of the minimum of 40 repetitions of `cargo run --release -p
-//! fuel-slosh-model --example lane_timing` (the criterion means of `cargo
-//! bench -p fuel-slosh-model --bench ensemble` sit 10–35 % above these and
-//! move with the load):
+//! 2-core machine (AMD EPYC, Zen 3, 2.45 GHz nominal, about 3.2 GHz with
+//! one core busy; shared with other work): the minimum over five runs of
+//! the minimum of 40 repetitions of `cargo run --release -p
+//! fuel-slosh-model --example lane_timing`. The criterion samples of
+//! `cargo bench -p fuel-slosh-model --bench ensemble` have their median a
+//! few per cent above these; their mean moves with the machine's other
+//! load, by up to a third.
 //!
-//! | engine | scalar | L = 4, loops | L = 8, loops | L = 4, [`lane_ops`] | L = 8, [`lane_ops`] |
-//! |---|---|---|---|---|---|
-//! | state ([`Ensemble`]) | 25.9 | 6.24 | 6.27 | 6.63 | **4.97** |
-//! | state + 1 vector ([`EnsembleTangent`]) | 37.7 | 14.0 | 13.1 | 10.7 | **10.3** |
+//! | engine | scalar | L = 4, loops | L = 8, loops | L = 4, [`lane_ops`] | L = 8, [`lane_ops`] | L = 8, frozen lanes step by zero |
+//! |---|---|---|---|---|---|---|
+//! | state ([`Ensemble`]) | 25.9 | 6.24 | 6.27 | 6.63 | 4.97 | **4.65** |
+//! | state + 1 vector ([`EnsembleTangent`]) | 37.7 | 14.0 | 13.1 | 10.7 | 10.3 | **9.55** |
 //!
 //! **Use `L = 8`** ([`LANES`](crate::plane::LANES)): two independent
 //! register chains per operation, which an RK4 step (one long dependency
