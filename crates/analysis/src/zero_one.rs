@@ -85,6 +85,7 @@
 //! ```
 
 use crate::error::AnalysisError;
+use crate::lane_ops;
 use crate::random::SplitMix64;
 
 /// The shortest series accepted.
@@ -153,12 +154,7 @@ pub struct ZeroOne {
 pub fn zero_one_test(series: &[f64], opts: &ZeroOneOptions) -> Result<ZeroOne, AnalysisError> {
     let (n_cut, mean, c_values) = checked(series, opts)?;
     let windows = LagWindows::new(series, mean, n_cut);
-    let mut cos = vec![0.0; n_cut + 1];
-    let mut acc = vec![0.0; n_cut];
-    let k_values: Vec<f64> = c_values
-        .iter()
-        .map(|&c| windows.k_of_c(mean, c, &mut cos, &mut acc))
-        .collect();
+    let k_values = windows.k_values(mean, &c_values);
     Ok(ZeroOne {
         k: median(&k_values),
         k_values,
@@ -302,7 +298,9 @@ impl LagWindows {
 
     /// `d[n − 1] = D_c(n)` for `n = 1, …, n_cut`, and `cos[d] = cos(dc)`
     /// for `d = 0, …, n_cut` (`cos` of length `n_cut + 1`, `d` of length
-    /// `n_cut`).
+    /// `n_cut`): one frequency at a time, the reference of
+    /// [`k_values`](Self::k_values) in the tests.
+    #[cfg(test)]
     fn displacement(&self, c: f64, cos: &mut [f64], d: &mut [f64]) {
         let (n, n_cut) = (self.n, self.n_cut);
         cos_multiples(c, cos);
@@ -323,19 +321,88 @@ impl LagWindows {
         }
     }
 
-    /// `K_c` for one frequency; `cos` (length `n_cut + 1`) and `d`
-    /// (length `n_cut`) are scratch.
+    /// `K_c` for one frequency, one frequency at a time (the reference of
+    /// [`k_values`](Self::k_values) in the tests).
+    #[cfg(test)]
     fn k_of_c(&self, mean: f64, c: f64, cos: &mut [f64], d: &mut [f64]) -> f64 {
         self.displacement(c, cos, d);
-        // the scale of the constancy test: the largest |M_c(n)|, with
-        // M_c = D_c + V_osc
-        let one_minus_cos_c = 1.0 - cos[1];
-        let m_max = d.iter().enumerate().fold(0.0_f64, |m, (k, &dk)| {
-            let v_osc = mean * mean * (1.0 - cos[k + 1]) / one_minus_cos_c;
-            m.max((dk + v_osc).abs())
-        });
-        correlation_with_index(d, m_max)
+        k_of_displacement(mean, cos, d)
     }
+
+    /// `K_c` of every frequency `c`: the displacements of [`FREQ_BLOCK`]
+    /// frequencies at a time, side by side in the lanes of a register, a
+    /// block of [`ROW_BLOCK`] window lengths at a time in registers, each
+    /// sum `W_n(0) + 2 Σ_{l=1}^{n−1} cos(lc) W_n(l)` added from `0.0` in
+    /// order of increasing `l` (products rounded, then added: the
+    /// operations of the one-frequency form, so the same bits, tested).
+    /// Each window column is read once per block of frequencies instead of
+    /// once per frequency, and each partial sum stays in a register.
+    fn k_values(&self, mean: f64, c_values: &[f64]) -> Vec<f64> {
+        const F: usize = FREQ_BLOCK;
+        const R: usize = ROW_BLOCK;
+        let (n, n_cut) = (self.n, self.n_cut);
+        // column l with R − 1 zeros before it and zeros after, so that a
+        // block of rows reads R consecutive values at every lag: entry
+        // q = s − l + R − 1 for row s (zeros for s < l, whose terms are
+        // then `+ coef·0`, which leaves a sum started from +0.0 as it is)
+        let height = n_cut + 3 * R;
+        let mut padded = vec![0.0; n_cut * height];
+        for l in 0..n_cut {
+            let off = self.offset(l);
+            let col = &self.w[off..off + n_cut - l];
+            padded[l * height + R - 1..][..col.len()].copy_from_slice(col);
+        }
+        let mut cos: Vec<Vec<f64>> = vec![vec![0.0; n_cut + 1]; F];
+        let mut coef = vec![[0.0; F]; n_cut];
+        let mut d = vec![[0.0; F]; n_cut.div_ceil(R) * R];
+        let mut one = vec![0.0; n_cut];
+        let mut k_values = Vec::with_capacity(c_values.len());
+        for block in c_values.chunks(F) {
+            // lanes past the end of the last block repeat its first `c`
+            for (f, cf) in cos.iter_mut().enumerate() {
+                cos_multiples(block[f.min(block.len() - 1)], cf);
+            }
+            for (l, cl) in coef.iter_mut().enumerate() {
+                *cl = std::array::from_fn(|f| if l == 0 { 1.0 } else { 2.0 * cos[f][l] });
+            }
+            for s0 in (0..n_cut).step_by(R) {
+                let mut acc = [[0.0; F]; R];
+                for (l, cl) in coef.iter().enumerate().take((s0 + R).min(n_cut)) {
+                    let col = &padded[l * height + s0 + R - 1 - l..][..R];
+                    for (a, &g) in acc.iter_mut().zip(col) {
+                        *a = lane_ops::add(a, &lane_ops::mul(cl, &[g; F]));
+                    }
+                }
+                d[s0..s0 + R].copy_from_slice(&acc);
+            }
+            for (f, cf) in cos.iter().enumerate().take(block.len()) {
+                for (k, (o, dk)) in one.iter_mut().zip(&d).enumerate() {
+                    *o = dk[f] / (n - (k + 1)) as f64;
+                }
+                k_values.push(k_of_displacement(mean, cf, &one));
+            }
+        }
+        k_values
+    }
+}
+
+/// Frequencies per block of [`LagWindows::k_values`]: the lanes of a
+/// 256-bit register.
+const FREQ_BLOCK: usize = 4;
+/// Window lengths per block of [`LagWindows::k_values`], their partial
+/// sums held in registers.
+const ROW_BLOCK: usize = 8;
+
+/// `K_c` from the displacements `d[n − 1] = D_c(n)` and `cos[d] = cos(dc)`.
+fn k_of_displacement(mean: f64, cos: &[f64], d: &[f64]) -> f64 {
+    // the scale of the constancy test: the largest |M_c(n)|, with
+    // M_c = D_c + V_osc
+    let one_minus_cos_c = 1.0 - cos[1];
+    let m_max = d.iter().enumerate().fold(0.0_f64, |m, (k, &dk)| {
+        let v_osc = mean * mean * (1.0 - cos[k + 1]) / one_minus_cos_c;
+        m.max((dk + v_osc).abs())
+    });
+    correlation_with_index(d, m_max)
 }
 
 /// `out[d] = Σ_{i=1}^{N−1−d} ψ_i ψ_{i+d} + mean (ψ_i + ψ_{i+d})` for
@@ -614,6 +681,33 @@ mod tests {
             out.push((format!("constant, N = {len}"), vec![0.7; len]));
         }
         out
+    }
+
+    #[test]
+    fn blocks_of_frequencies_are_one_frequency_at_a_time_bit_for_bit() {
+        // every series case, and frequency counts that fill the blocks of
+        // four, leave one short, or are fewer than one block
+        for frequencies in [1, 3, 4, 5, 7, 100] {
+            let opts = ZeroOneOptions {
+                frequencies,
+                ..Default::default()
+            };
+            for (label, phi) in series_cases() {
+                let (n_cut, mean, c_values) = checked(&phi, &opts).unwrap();
+                let windows = LagWindows::new(&phi, mean, n_cut);
+                let (mut cos, mut d) = (vec![0.0; n_cut + 1], vec![0.0; n_cut]);
+                let one_at_a_time: Vec<u64> = c_values
+                    .iter()
+                    .map(|&c| windows.k_of_c(mean, c, &mut cos, &mut d).to_bits())
+                    .collect();
+                let blocked: Vec<u64> = windows
+                    .k_values(mean, &c_values)
+                    .iter()
+                    .map(|k| k.to_bits())
+                    .collect();
+                assert_eq!(blocked, one_at_a_time, "{label}, {frequencies} frequencies");
+            }
+        }
     }
 
     #[test]
