@@ -40,10 +40,13 @@
 //! loop, and at the end of every run its entries are put back exactly
 //! (a zero's sign, or a field that is not finite there, could move them
 //! inside the run). Nor does the loop keep each step's starting states for
-//! the rare escape: [`EscapeBound::step`]'s description of an escape needs
-//! the states before it, and the escape path steps once more from the
-//! start of the run to get them (every lane's arithmetic is its own, so
-//! they come out bit for bit as they went).
+//! the rare escape: an escape leaves the loop for a cold path that
+//! freezes the lane and runs the remaining steps, and since
+//! [`EscapeBound::step`]'s description of an escape needs the states
+//! before it, that path steps once more from the start of the run to get
+//! them (every lane's arithmetic is its own, so they come out bit for bit
+//! as they went). The loops run from one re-synchronisation of the phases
+//! to the next without testing for it at every step.
 //!
 //! # Design and cost
 //! Lane arrays with explicit packed operations ([`lane_ops`]) were chosen
@@ -75,10 +78,14 @@
 //! few per cent above these; their mean moves with the machine's other
 //! load, by up to a third.
 //!
-//! | engine | scalar | L = 4, loops | L = 8, loops | L = 4, [`lane_ops`] | L = 8, [`lane_ops`] | L = 8, frozen lanes step by zero |
-//! |---|---|---|---|---|---|---|
-//! | state ([`Ensemble`]) | 25.9 | 6.24 | 6.27 | 6.63 | 4.97 | **4.65** |
-//! | state + 1 vector ([`EnsembleTangent`]) | 37.7 | 14.0 | 13.1 | 10.7 | 10.3 | **9.55** |
+//! | engine | scalar | L = 4, loops | L = 8, loops | L = 4, [`lane_ops`] | L = 8, [`lane_ops`] | L = 8, frozen lanes step by zero | L = 8, escapes and re-synchronisations out of the loop |
+//! |---|---|---|---|---|---|---|---|
+//! | state ([`Ensemble`]) | 25.9 | 6.24 | 6.27 | 6.63 | 4.97 | 4.65 | **4.57** |
+//! | state + 1 vector ([`EnsembleTangent`]) | 37.7 | 14.0 | 13.1 | 10.7 | 10.3 | 9.55 | **9.43** |
+//!
+//! (Each column is an A/B run against the one before it, interleaved on
+//! the same machine; the machine's floor itself moves by a few per cent
+//! from one hour to the next.)
 //!
 //! **Use `L = 8`** ([`LANES`](crate::plane::LANES)): two independent
 //! register chains per operation, which an RK4 step (one long dependency
@@ -499,7 +506,8 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
 
     /// One RK4 step of every lane's state from `hot` (frozen lanes
     /// included; the caller discards them): the new states, the stage
-    /// times and states. Advances `hot.n` and `hot.phase`, not `hot.x`.
+    /// times and states. Advances `hot.n` and `hot.phase` (by the
+    /// rotation: [`resync`](Self::resync) after the step), not `hot.x`.
     #[inline(always)]
     fn rk4<S: LaneSystem<N, L> + ?Sized, const CLOCK: bool>(
         &self,
@@ -530,12 +538,7 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
                 f3 = s.rhs_at_phase_lanes(&tm, &p1.0, &p1.1, &x3);
                 x4 = axpy_lanes(&x, hl, &f3);
                 f4 = s.rhs_at_phase_lanes(&te, &p2.0, &p2.1, &x4);
-                let n_next = hot.n + 1;
-                hot.phase = if n_next % PHASE_RESYNC_STEPS == 0 {
-                    c.exact(n_next, &self.t0, h)
-                } else {
-                    p2
-                };
+                hot.phase = p2;
             }
             None => {
                 (t, tm, te) = times();
@@ -593,6 +596,25 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
         (stages, out)
     }
 
+    /// The phases of `hot` afresh from `sin_cos` when its step count is a
+    /// multiple of [`PHASE_RESYNC_STEPS`] (as [`Rk4Stepper`] does), after a
+    /// step.
+    #[inline(always)]
+    fn resync(&self, hot: &mut Hot<N, L>) {
+        if let Some(c) = &self.clock {
+            if hot.n % PHASE_RESYNC_STEPS == 0 {
+                hot.phase = c.exact(hot.n, &self.t0, self.h);
+            }
+        }
+    }
+
+    /// Steps from step count `n` up to the next [`resync`](Self::resync)
+    /// (at least 1): the step loops run that many steps without looking.
+    #[inline(always)]
+    fn to_resync(n: u64) -> u64 {
+        PHASE_RESYNC_STEPS - n % PHASE_RESYNC_STEPS
+    }
+
     /// The states one step before `self.hot`, stepped again from `from`
     /// (taken at or before that step, with no lane frozen since): the step
     /// loops then need not keep the states before each step for the rare
@@ -610,6 +632,7 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
             } else {
                 self.rk4::<S, false>(s, &mut hot).0
             };
+            self.resync(&mut hot);
         }
         hot.x
     }
@@ -816,25 +839,47 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
     fn run_with<const CLOCK: bool>(&mut self, steps: u64) -> usize {
         let before = self.core.n_active;
         let mut hot = self.core.hot;
-        // where `freeze` steps again from, for the states before an escape
-        let mut from = hot;
-        for _ in 0..steps {
-            let (_, out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
-            if out {
-                self.core.hot = hot;
-                self.core.freeze(&self.sys, &from);
-                hot = self.core.hot;
-                from = hot;
-                if self.core.n_active == 0 {
-                    break;
+        let mut left = steps;
+        while left > 0 {
+            // up to the next re-synchronisation of the phases
+            let m = if CLOCK {
+                left.min(LaneCore::<N, L>::to_resync(hot.n))
+            } else {
+                left
+            };
+            for i in 0..m {
+                let (_, out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
+                if out {
+                    self.core.resync(&mut hot);
+                    self.escaped(hot, left - i - 1);
+                    return before - self.core.n_active;
                 }
             }
+            left -= m;
+            self.core.resync(&mut hot);
         }
         self.core.hot = hot;
         if self.core.n_active < L {
             self.core.restore_frozen();
         }
         before - self.core.n_active
+    }
+
+    /// A lane went out of bounds at the step that left `hot`: freeze it,
+    /// then run the `left` steps that remain. Out of the step loop, so
+    /// that the loop keeps nothing for it: `self.core.hot` still holds the
+    /// start of the run, from which [`LaneCore::freeze`] steps again.
+    #[cold]
+    #[inline(never)]
+    fn escaped(&mut self, hot: Hot<N, L>, left: u64) {
+        let from = self.core.hot;
+        self.core.hot = hot;
+        self.core.freeze(&self.sys, &from);
+        if self.core.n_active > 0 && left > 0 {
+            self.run(left);
+        } else if self.core.n_active < L {
+            self.core.restore_frozen();
+        }
     }
 
     /// Go on from here with tangent vector `v0[l]` in lane `l`, on the
@@ -1038,48 +1083,47 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
     fn run_with<const CLOCK: bool>(&mut self, steps: u64) -> usize {
         let before = self.core.n_active;
         let mut hot = self.core.hot;
-        let mut from = hot;
         let mut v = self.v;
-        let mut steps_h = self.core.steps;
-        for _ in 0..steps {
-            let ((ts, xs), out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
-            // the tangent step of `VectorStepper`, lane by lane; a lane
-            // frozen before this step steps by zero (its vector stays), one
-            // escaping at it is stepped, as the scalar stepper's vector is
-            let s = &self.sys;
-            let [hl, h2l, h6l] = &steps_h;
-            let a1 = s.tangent_lanes(&ts[0], &xs[0], &v);
-            let a2 = s.tangent_lanes(&ts[1], &xs[1], &axpy_lanes(&v, h2l, &a1));
-            let a3 = s.tangent_lanes(&ts[1], &xs[2], &axpy_lanes(&v, h2l, &a2));
-            let a4 = s.tangent_lanes(&ts[2], &xs[3], &axpy_lanes(&v, hl, &a3));
-            let two = [2.0; L];
-            let mut vn: Lanes<N, L> = [[0.0; L]; N];
-            for i in 0..N {
-                let early = lane_ops::mul_add(&two, &lane_ops::add(&a2[i], &a3[i]), &a1[i]);
-                vn[i] = lane_ops::mul_add(h6l, &lane_ops::add(&early, &a4[i]), &v[i]);
-            }
-            v = vn;
-            if out {
-                self.core.hot = hot;
-                let was = self.core.active;
-                self.core.freeze(&self.sys, &from);
-                hot = self.core.hot;
-                from = hot;
-                // the vectors of the lanes frozen now, as they end
-                for l in (0..L).filter(|&l| was[l] && !self.core.active[l]) {
-                    for (kept, vi) in self.frozen_v.iter_mut().zip(&v) {
-                        kept[l] = vi[l];
-                    }
+        let [hl, h2l, h6l] = self.core.steps;
+        let mut left = steps;
+        while left > 0 {
+            // up to the next re-synchronisation of the phases
+            let m = if CLOCK {
+                left.min(LaneCore::<N, L>::to_resync(hot.n))
+            } else {
+                left
+            };
+            for i in 0..m {
+                let ((ts, xs), out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
+                // the tangent step of `VectorStepper`, lane by lane; a lane
+                // frozen before this step steps by zero (its vector
+                // stays), one escaping at it is stepped, as the scalar
+                // stepper's vector is
+                let s = &self.sys;
+                let a1 = s.tangent_lanes(&ts[0], &xs[0], &v);
+                let a2 = s.tangent_lanes(&ts[1], &xs[1], &axpy_lanes(&v, &h2l, &a1));
+                let a3 = s.tangent_lanes(&ts[1], &xs[2], &axpy_lanes(&v, &h2l, &a2));
+                let a4 = s.tangent_lanes(&ts[2], &xs[3], &axpy_lanes(&v, &hl, &a3));
+                let two = [2.0; L];
+                let mut vn: Lanes<N, L> = [[0.0; L]; N];
+                for i in 0..N {
+                    let early = lane_ops::mul_add(&two, &lane_ops::add(&a2[i], &a3[i]), &a1[i]);
+                    vn[i] = lane_ops::mul_add(&h6l, &lane_ops::add(&early, &a4[i]), &v[i]);
                 }
-                steps_h = self.core.steps;
+                v = vn;
+                if out {
+                    self.core.resync(&mut hot);
+                    self.v = v;
+                    self.escaped(hot, left - i - 1);
+                    return before - self.core.n_active;
+                }
+                self.since += 1;
+                if self.since == self.renorm {
+                    self.renormalise_lanes(&mut v);
+                }
             }
-            self.since += 1;
-            if self.since == self.renorm {
-                self.renormalise_lanes(&mut v);
-            }
-            if out && self.core.n_active == 0 {
-                break;
-            }
+            left -= m;
+            self.core.resync(&mut hot);
         }
         self.core.hot = hot;
         self.v = v;
@@ -1087,6 +1131,35 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
             self.restore_frozen();
         }
         before - self.core.n_active
+    }
+
+    /// A lane went out of bounds at the step that left `hot` (and
+    /// `self.v`): freeze it, keep its vector, renormalise if due, then run
+    /// the `left` steps that remain (as [`Ensemble`]'s escape path).
+    #[cold]
+    #[inline(never)]
+    fn escaped(&mut self, hot: Hot<N, L>, left: u64) {
+        let from = self.core.hot;
+        self.core.hot = hot;
+        let was = self.core.active;
+        self.core.freeze(&self.sys, &from);
+        // the vectors of the lanes frozen now, as they end
+        for l in (0..L).filter(|&l| was[l] && !self.core.active[l]) {
+            for (kept, vi) in self.frozen_v.iter_mut().zip(&self.v) {
+                kept[l] = vi[l];
+            }
+        }
+        self.since += 1;
+        if self.since == self.renorm {
+            let mut v = self.v;
+            self.renormalise_lanes(&mut v);
+            self.v = v;
+        }
+        if self.core.n_active > 0 && left > 0 {
+            self.run(left);
+        } else if self.core.n_active < L {
+            self.restore_frozen();
+        }
     }
 
     /// Frozen lanes back where they were frozen, their vectors too (see
