@@ -608,11 +608,16 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
         }
     }
 
-    /// Steps from step count `n` up to the next [`resync`](Self::resync)
-    /// (at least 1): the step loops run that many steps without looking.
+    /// Steps the step loops run without looking, from step count `n` with
+    /// `left` to go: up to the next [`resync`](Self::resync) of the phases
+    /// (at least 1) for a system with a clock.
     #[inline(always)]
-    fn to_resync(n: u64) -> u64 {
-        PHASE_RESYNC_STEPS - n % PHASE_RESYNC_STEPS
+    fn chunk<const CLOCK: bool>(left: u64, n: u64) -> u64 {
+        if CLOCK {
+            left.min(PHASE_RESYNC_STEPS - n % PHASE_RESYNC_STEPS)
+        } else {
+            left
+        }
     }
 
     /// The states one step before `self.hot`, stepped again from `from`
@@ -713,6 +718,18 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
             None => lane(&self.hot.x, l),
         }
     }
+}
+
+/// `run` of both engines: the step loop compiled with the phase clock or
+/// without it, so that the loop does not test for it at every step.
+macro_rules! run_by_clock {
+    ($engine:ident, $steps:ident) => {
+        if $engine.core.clock.is_some() {
+            $engine.run_with::<true>($steps)
+        } else {
+            $engine.run_with::<false>($steps)
+        }
+    };
 }
 
 macro_rules! lane_accessors {
@@ -828,11 +845,7 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
     /// escaped. Returns how many lanes escaped.
     #[inline(never)]
     pub fn run(&mut self, steps: u64) -> usize {
-        if self.core.clock.is_some() {
-            self.run_with::<true>(steps)
-        } else {
-            self.run_with::<false>(steps)
-        }
+        run_by_clock!(self, steps)
     }
 
     #[inline(always)]
@@ -841,12 +854,7 @@ impl<S: LaneSystem<N, L>, const N: usize, const L: usize> Ensemble<S, N, L> {
         let mut hot = self.core.hot;
         let mut left = steps;
         while left > 0 {
-            // up to the next re-synchronisation of the phases
-            let m = if CLOCK {
-                left.min(LaneCore::<N, L>::to_resync(hot.n))
-            } else {
-                left
-            };
+            let m = LaneCore::<N, L>::chunk::<CLOCK>(left, hot.n);
             for i in 0..m {
                 let (_, out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
                 if out {
@@ -1072,11 +1080,7 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
     /// lane has escaped. Returns how many lanes escaped.
     #[inline(never)]
     pub fn run(&mut self, steps: u64) -> usize {
-        if self.core.clock.is_some() {
-            self.run_with::<true>(steps)
-        } else {
-            self.run_with::<false>(steps)
-        }
+        run_by_clock!(self, steps)
     }
 
     #[inline(always)]
@@ -1087,12 +1091,7 @@ impl<S: LaneJacobian<N, L>, const N: usize, const L: usize> EnsembleTangent<S, N
         let [hl, h2l, h6l] = self.core.steps;
         let mut left = steps;
         while left > 0 {
-            // up to the next re-synchronisation of the phases
-            let m = if CLOCK {
-                left.min(LaneCore::<N, L>::to_resync(hot.n))
-            } else {
-                left
-            };
+            let m = LaneCore::<N, L>::chunk::<CLOCK>(left, hot.n);
             for i in 0..m {
                 let ((ts, xs), out) = self.core.step::<S, CLOCK>(&self.sys, &mut hot);
                 // the tangent step of `VectorStepper`, lane by lane; a lane
