@@ -260,8 +260,10 @@ struct LagWindows {
     n: usize,
     /// `n_cut`.
     n_cut: usize,
-    /// Column `d` (from [`LagWindows::offset`]`(d)`, `n_cut − d` values):
-    /// `W_{d+L}(d)` for `L = 1, …, n_cut − d`.
+    /// Column `d` (`n_cut − d` values):
+    /// `W_{d+L}(d)` for `L = 1, …, n_cut − d`, stored from
+    /// [`LagWindows::offset`]`(d)` with zeros before and after it (the
+    /// layout that [`LagWindows::k_values`] reads a block of rows from).
     w: Vec<f64>,
 }
 
@@ -281,7 +283,7 @@ impl LagWindows {
         let mut windows = LagWindows {
             n,
             n_cut,
-            w: vec![0.0; n_cut * (n_cut + 1) / 2],
+            w: vec![0.0; n_cut * Self::height(n_cut)],
         };
         // G(L) = Σ_{s=d+1}^{N−L} Σ_{k=s}^{s+L−1} a_d(k) (0-based k: the
         // window of the displacement from sample s − d − 1, of length
@@ -331,9 +333,27 @@ impl LagWindows {
         windows
     }
 
+    /// The stride of the columns in `w`: each column `d` has
+    /// [`ROW_BLOCK`]` − 1` zeros before it and zeros after it, so that a
+    /// block of rows of [`k_values`](Self::k_values) reads `ROW_BLOCK`
+    /// consecutive values at every lag (zeros for the rows `s < d`, whose
+    /// terms are then `+ coef·0`, which leaves a sum started from +0.0 as
+    /// it is). The last block reads up to `n_cut + 2 ROW_BLOCK − 2`.
+    fn height(n_cut: usize) -> usize {
+        n_cut + 3 * ROW_BLOCK
+    }
+
     /// Where column `d` starts in `w`.
     fn offset(&self, d: usize) -> usize {
-        d * self.n_cut - d * d.saturating_sub(1) / 2
+        d * Self::height(self.n_cut) + ROW_BLOCK - 1
+    }
+
+    /// Column `d`: `W_{d+L}(d)` for `L = 1, …, n_cut − d` (read by the
+    /// tests' one-frequency references; [`k_values`](Self::k_values) reads
+    /// the padded layout directly).
+    #[cfg(test)]
+    fn column(&self, d: usize) -> &[f64] {
+        &self.w[self.offset(d)..][..self.n_cut - d]
     }
 
     /// `d[n − 1] = D_c(n)` for `n = 1, …, n_cut`, and `cos[d] = cos(dc)`
@@ -350,9 +370,7 @@ impl LagWindows {
         d.fill(0.0);
         for l in 0..n_cut {
             let coef = if l == 0 { 1.0 } else { 2.0 * cos[l] };
-            let off = self.offset(l);
-            let col = &self.w[off..off + n_cut - l];
-            for (s, &g) in d[l..].iter_mut().zip(col) {
+            for (s, &g) in d[l..].iter_mut().zip(self.column(l)) {
                 *s += coef * g;
             }
         }
@@ -381,17 +399,7 @@ impl LagWindows {
         const F: usize = FREQ_BLOCK;
         const R: usize = ROW_BLOCK;
         let (n, n_cut) = (self.n, self.n_cut);
-        // column l with R − 1 zeros before it and zeros after, so that a
-        // block of rows reads R consecutive values at every lag: entry
-        // q = s − l + R − 1 for row s (zeros for s < l, whose terms are
-        // then `+ coef·0`, which leaves a sum started from +0.0 as it is)
-        let height = n_cut + 3 * R;
-        let mut padded = vec![0.0; n_cut * height];
-        for l in 0..n_cut {
-            let off = self.offset(l);
-            let col = &self.w[off..off + n_cut - l];
-            padded[l * height + R - 1..][..col.len()].copy_from_slice(col);
-        }
+        let height = Self::height(n_cut);
         let mut cos: Vec<Vec<f64>> = vec![vec![0.0; n_cut + 1]; F];
         let mut coef = vec![[0.0; F]; n_cut];
         let mut d = vec![[0.0; F]; n_cut.div_ceil(R) * R];
@@ -408,7 +416,8 @@ impl LagWindows {
             for s0 in (0..n_cut).step_by(R) {
                 let mut acc = [[0.0; F]; R];
                 for (l, cl) in coef.iter().enumerate().take((s0 + R).min(n_cut)) {
-                    let col = &padded[l * height + s0 + R - 1 - l..][..R];
+                    // row s of column l is entry s − l + R − 1 (see `height`)
+                    let col = &self.w[l * height + s0 + R - 1 - l..][..R];
                     for (a, &g) in acc.iter_mut().zip(col) {
                         *a = lane_ops::add(a, &lane_ops::mul(cl, &[g; F]));
                     }
@@ -746,6 +755,18 @@ mod tests {
         w
     }
 
+    /// The columns of [`LagWindows::new`] one after another, and a check
+    /// that its padding is zero.
+    fn lag_windows_column_by_column(phi: &[f64], mean: f64, n_cut: usize) -> Vec<f64> {
+        let windows = LagWindows::new(phi, mean, n_cut);
+        let columns: Vec<f64> = (0..n_cut)
+            .flat_map(|d| windows.column(d).to_vec())
+            .collect();
+        let nonzero = |v: &[f64]| v.iter().filter(|w| **w != 0.0).count();
+        assert_eq!(nonzero(&windows.w), nonzero(&columns), "padding not zero");
+        columns
+    }
+
     #[test]
     fn window_sums_four_lags_at_a_time_are_one_lag_at_a_time_bit_for_bit() {
         // n_cut from 2 (a block of two lags alone) through 200, blocks of
@@ -760,7 +781,7 @@ mod tests {
                 let (n_cut, mean, _) = checked(&phi, &opts).unwrap();
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(
-                    bits(&LagWindows::new(&phi, mean, n_cut).w),
+                    bits(&lag_windows_column_by_column(&phi, mean, n_cut)),
                     bits(&windows_one_lag_at_a_time(&phi, mean, n_cut)),
                     "{label}, n_cut = {n_cut}"
                 );
