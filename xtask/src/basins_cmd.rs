@@ -29,10 +29,10 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use analysis::shard::{merge_with, ShardPart};
 use analysis::{
     basin_shard_lanes, finish_basins, BasinMap, BasinOutcome, BasinPoint, Control, Shard,
 };
+use analysis::{merge_with, ShardPart};
 use figures::{FigureError, Output};
 use model::{FuelSlosh, FuelSloshLanes, Inputs, Variant};
 
@@ -539,7 +539,7 @@ fn file_error(path: &Path, message: String) -> XtaskError {
 }
 
 /// `cargo xtask merge` of basin shard files: read and check every shard
-/// (the set as [`analysis::shard::merge_with`]: same header, same `N`, each
+/// (the set as [`analysis::merge_with`]: same header, same `N`, each
 /// shard once, none missing, each with its points), check that this build
 /// has the shards' revision and settings (the merge runs discovery again),
 /// finish the map ([`finish_basins`]) and write the map file: the bytes of

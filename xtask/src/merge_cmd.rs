@@ -1,7 +1,7 @@
 //! `cargo xtask merge <files…> --out file`: assemble the shards of one
 //! plane (files of `cargo xtask plane --shard K/N`) into the plane file of
 //! the unsharded run, byte for byte. The set is checked before anything is
-//! written ([`analysis::shard::merge_with`]): every file must be a plane
+//! written ([`analysis::merge_with`]): every file must be a plane
 //! file of the same variant, axes, settings, inputs and git revision, of
 //! the same `N`, each shard once, none missing, each with exactly its
 //! points; every error names the file.
@@ -12,8 +12,8 @@
 
 use std::path::PathBuf;
 
-use analysis::shard::{merge_with, ShardPart};
 use analysis::Shard;
+use analysis::{merge_with, ShardPart};
 use figures::planes::{parse_file, PlaneHeader};
 use figures::Output;
 

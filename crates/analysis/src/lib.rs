@@ -1,18 +1,26 @@
 //! Generic tools for the numerical study of ODE systems `ẋ = f(t, x)`:
 //!
-//! | group | modules | what |
-//! |---|---|---|
-//! | systems | [`system`] | capability traits: [`OdeSystem`] (right-hand side, forcing period, `sin`/`cos` fast path), [`Jacobian`] (and tangent map), [`TimeDerivative`]; the [`FiniteDifference`] adapter |
-//! | steppers | [`stepper`], [`rk4`](mod@rk4), [`dopri5`](mod@dopri5), [`tangent`], [`tangent_dopri5`] | one [`Stepper`] abstraction: fixed-step RK4, adaptive DOPRI5 with [`DenseOutput`], state + tangent vectors by RK4 or DOPRI5 |
-//! | ensembles | [`ensemble`] | `L` trajectories in SIMD lanes ([`LaneSystem`], [`LaneJacobian`], the [`PerLane`] adapter): [`Ensemble`] (state) and [`EnsembleTangent`] (state + one tangent vector, λ1), each lane bit for bit the scalar stepper, escapes per lane |
-//! | outcomes | [`escape`], [`trajectory`], [`control`] | typed escapes (checked once, in [`EscapeBound::step`]); sampled trajectories; cancel and progress for any long run |
-//! | local | [`equilibria`], [`eigen`], [`divergence`](mod@divergence), [`matching`] | equilibria by Newton from a grid, faer eigenvalues with a deterministic order and classification, divergence, best matching of two lists |
-//! | orbits | [`orbit`](mod@orbit), [`extrema`], [`period`], [`orbit_diagram`](mod@orbit_diagram) | one run (maxima + stroboscopic section + label), Hermite maxima, period detection, parameter sweeps with start policies |
-//! | periodic orbits | [`strobe`], [`periodic_orbit`](mod@periodic_orbit), [`continuation`](mod@continuation), [`bifurcation_points`], [`cascade`] | stroboscopic map of a forced system with its monodromy matrix; Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check; pseudo-arclength continuation in a parameter with fold, period-doubling and Neimark–Sacker points located; branch switching and period-doubling cascades with Feigenbaum ratios |
-//! | chaos | [`lyapunov`], [`qr`], [`kaplan_yorke`], [`classify`](mod@classify), [`zero_one`] | Benettin/QR spectrum with batch-means uncertainty, autonomous extension, Kaplan–Yorke dimension with its uncertainty; the 0-1 test for chaos on a scalar series |
-//! | maps | [`basins`](mod@basins), [`basin_measures`] | basins of attraction on a slice of initial states (attractors found and matched on the fly, capture by recurrence on occupancy cells, deterministic for any thread count); fractions with Wilson intervals, basin entropy, uncertainty exponent, integrity measures |
-//! | evidence | [`convergence`] | a quantity recomputed on a ladder of integrators (RK4 at h, h/2, h/4; DOPRI5 at three tolerances): observed order, Richardson error, agreement within errors, the widened error; exit times located to the integrator's order |
-//! | sweeps | [`sweep`](mod@sweep), [`random`], [`plane`](mod@plane), [`shard`] | deterministic parallel sweeps over values of any `Copy` type, continuation; a seeded generator; two-parameter planes of λ1 ± σ, class, period and escape time on ensemble lanes; shards `K/N` of a list of points and their merge |
+//! The crate is built in families, one folder each, layered bottom to top:
+//! a family uses only the families above it in this table (checked by
+//! the workspace's `tests/layering.rs` against ARCHITECTURE.md).
+//!
+//! | family | what it holds |
+//! |---|---|
+//! | [`base`] | errors, cancel and progress ([`Control`]), deterministic parallel [`sweep`]s, a seeded generator, small dense linear algebra, packed lane arithmetic ([`lane_ops`]) |
+//! | [`system`] | capability traits: [`OdeSystem`] (right-hand side, forcing period, `sin`/`cos` fast path), [`Jacobian`] (and tangent map), [`TimeDerivative`]; the [`FiniteDifference`] adapter |
+//! | [`integrate`] | one [`Stepper`] abstraction: fixed-step [`rk4`](fn@rk4), adaptive [`dopri5`](fn@dopri5) with [`DenseOutput`], state + tangent vectors ([`TangentStepper`], [`Dopri5TangentStepper`]); `L` trajectories in SIMD lanes ([`Ensemble`], [`EnsembleTangent`]); typed escapes, detected once in [`EscapeBound::step`] |
+//! | [`local`] | [`find_equilibria`] by Newton from a grid, faer [`eigenvalues`] with a deterministic order and their classification, [`divergence`](fn@divergence), [`match_distance`] |
+//! | [`spectrum`] | Benettin/QR [`lyapunov_spectrum`] with batch-means uncertainty, autonomous extension, target precision; [`kaplan_yorke_dimension`] with its uncertainty; the [`zero_one_test`] for chaos |
+//! | [`orbits`] | one recorded run ([`orbit`](fn@orbit): maxima, stroboscopic section, label) on its step grid ([`orbit_grid`]); Hermite maxima; [`detect_period`] |
+//! | [`periodic`] | the stroboscopic map with its monodromy matrix ([`strobe_map`], [`monodromy`]); Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check ([`periodic_orbit`](fn@periodic_orbit)); pseudo-arclength [`continue_orbit`] with fold, period-doubling and Neimark–Sacker points located; branch switching along [`period_doubling_cascade`]s with Feigenbaum ratios |
+//! | [`classify`](mod@classify) | the class of one run with its evidence and the one [`ClassRule`] ([`classified_orbit`]) |
+//! | [`sweeps`] | [`orbit_diagram`](fn@orbit_diagram)s with start policies, the [`classified_orbit_diagram`], two-parameter planes ([`plane_for_each`]) on ensemble lanes, shards `K/N` and their [`merge`] |
+//! | [`basins`](mod@basins) | [`basins`](fn@basins) of attraction on a slice of initial states, with attractors matched on the fly ([`BasinMap`]); fractions, entropy, uncertainty exponent, integrity |
+//! | [`evidence`] | a quantity recomputed on a ladder of integrators ([`convergence_study`]): observed order, Richardson error, agreement within errors; [`exit_time`]s |
+//!
+//! Every public item is re-exported here at the root (`analysis::rk4`,
+//! `analysis::BasinMap`, ...): that is the API; the family paths are for
+//! reading.
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
 //! knows nothing about any particular model and never touches files. A
@@ -35,113 +43,91 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod basin_measures;
+pub mod base;
 pub mod basins;
-pub mod bifurcation_points;
-pub mod cascade;
 pub mod classify;
-pub mod continuation;
-pub mod control;
-pub mod convergence;
-pub mod divergence;
-pub mod dopri5;
-pub mod eigen;
-pub mod ensemble;
-pub mod equilibria;
-mod error;
-pub mod escape;
-pub mod extrema;
-mod finite_difference;
-pub mod kaplan_yorke;
-pub mod lane_ops;
-mod linsolve;
-pub mod lyapunov;
-pub mod matching;
-pub mod orbit;
-pub mod orbit_diagram;
-pub mod period;
-pub mod periodic_orbit;
-pub mod plane;
-pub mod qr;
-pub mod random;
-pub mod rk4;
-pub mod shard;
-pub mod stepper;
-pub mod strobe;
-pub mod sweep;
+pub mod evidence;
+pub mod integrate;
+pub mod local;
+pub mod orbits;
+pub mod periodic;
+pub mod spectrum;
+pub mod sweeps;
 pub mod system;
-pub mod tangent;
-pub mod tangent_dopri5;
-pub mod trajectory;
-mod vector;
-pub mod zero_one;
 
-pub use basin_measures::{
-    basin_entropy, basin_fractions, distance_to_unsafe, fraction, integrity, uncertainty_exponent,
-    Fraction, Integrity, Uncertainty,
-};
-pub use basins::{
+pub use base::control::{Cancelled, Control};
+pub use base::error::AnalysisError;
+pub use base::lane_ops;
+pub use base::qr::{orthonormalise_columns, qr_mgs};
+pub use base::random::{random_orthonormal, SplitMix64};
+pub use base::sweep::{continuation, linspace, sweep, Direction};
+pub use base::vector::mul_add;
+pub use basins::map::{
     basin_shard, basin_shard_lanes, basins, basins_lanes, features, finish_basins, Attractor,
     BasinMap, BasinOptions, BasinOutcome, BasinPoint, Cell, FeatureMatching, Slice, SliceAxis,
     BASIN_LANES,
 };
-pub use bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
-pub use cascade::{
-    period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,
-    CascadeOptions, CascadeStop,
+pub use basins::measures::{
+    basin_entropy, basin_fractions, distance_to_unsafe, fraction, integrity, uncertainty_exponent,
+    Fraction, Integrity, Uncertainty,
 };
-pub use classify::{
-    classified_orbit, classified_orbit_diagram, exponent_sign, AttractorClass, ClassRule,
-    ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Evidence, Lambda1, Undecided,
-};
-pub use continuation::{
-    continue_orbit, continue_orbit_with, relocate_bifurcation, Branch, BranchPoint,
-    ContinuationOptions, RelocateError, StopReason,
-};
-pub use control::{Cancelled, Control};
-pub use convergence::{
+pub use classify::classified_orbit::{classified_orbit, ClassifiedOrbit, ClassifyOptions};
+pub use classify::rule::{exponent_sign, AttractorClass, ClassRule, Evidence, Lambda1, Undecided};
+pub use evidence::convergence::{
     convergence_study, exit_time, observed_order, Agreement, ConvergenceOptions, ConvergenceStudy,
     Estimate, ExitTimeOptions, Integrator, QuantityConvergence, QuantityKind,
 };
-pub use divergence::divergence;
-pub use dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
-pub use eigen::{classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL};
-pub use ensemble::{
+pub use integrate::dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
+pub use integrate::ensemble::{
     from_lanes, per_component, per_lane, to_lanes, Ensemble, EnsembleOptions, EnsembleTangent,
     LaneJacobian, LaneSystem, Lanes, PerLane, ScalarTangent,
 };
-pub use equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
-pub use error::AnalysisError;
-pub use escape::{Escape, EscapeBound, EscapeReason, Outcome};
-pub use extrema::{locate_maximum, Maximum};
-pub use finite_difference::{jacobian_error, jacobian_fd};
-pub use kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
-pub use lyapunov::{
+pub use integrate::escape::EscapeBound;
+pub use integrate::outcome::{Escape, EscapeReason, Outcome};
+pub use integrate::rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
+pub use integrate::stepper::{steps_for, DenseOutput, Stepper};
+pub use integrate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
+pub use integrate::tangent_dopri5::Dopri5TangentStepper;
+pub use integrate::trajectory::Trajectory;
+pub use local::divergence::divergence;
+pub use local::eigen::{
+    classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL,
+};
+pub use local::equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
+pub use local::matching::match_distance;
+pub use orbits::extrema::{locate_maximum, Maximum};
+pub use orbits::grid::{orbit_grid, OrbitGrid, OrbitIntegrator, OrbitOptions, WindowUnit};
+pub use orbits::orbit::{orbit, Orbit};
+pub use orbits::period::{detect_period, label_runs, LabelRun, OrbitLabel};
+pub use periodic::bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
+pub use periodic::cascade::{
+    period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,
+    CascadeOptions, CascadeStop,
+};
+pub use periodic::continuation::branch::{Branch, BranchPoint, StopReason};
+pub use periodic::continuation::continue_orbit::{continue_orbit, continue_orbit_with};
+pub use periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
+pub use periodic::continuation::relocate::{relocate_bifurcation, RelocateError};
+pub use periodic::periodic_orbit::{
+    floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
+    PeriodicOrbitOptions,
+};
+pub use periodic::strobe::{
+    monodromy, strobe_map, Monodromy, StrobeGrid, StrobeIntegrator, StrobeOptions,
+};
+pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
+pub use spectrum::lyapunov::{
     lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,
     lyapunov_spectrum_with, HistoryPoint, InitialBasis, LyapunovOptions, LyapunovOutcome,
     LyapunovSpectrum, PrecisionTarget, TangentIntegrator, WindowStop,
 };
-pub use matching::match_distance;
-pub use orbit::{
-    orbit, orbit_grid, Orbit, OrbitGrid, OrbitIntegrator, OrbitLabel, OrbitOptions, WindowUnit,
+pub use spectrum::zero_one::{zero_one_test, zero_one_test_direct, ZeroOne, ZeroOneOptions};
+pub use sweeps::classified_diagram::{classified_orbit_diagram, ClassifiedDiagramOptions};
+pub use sweeps::orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
+pub use sweeps::plane::{
+    plane_for_each, plane_points, validate_plane, Axis, PlaneGrid, PlanePoint, LANES,
 };
-pub use orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
-pub use period::{detect_period, label_runs, LabelRun};
-pub use periodic_orbit::{
-    floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
-    PeriodicOrbitOptions,
-};
-pub use plane::{plane_for_each, plane_points, validate_plane, Axis, PlaneGrid, PlanePoint};
-pub use qr::qr_mgs;
-pub use random::{random_orthonormal, SplitMix64};
-pub use rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
-pub use shard::{Shard, ShardError, ShardPart};
-pub use stepper::{steps_for, DenseOutput, Stepper};
-pub use strobe::{monodromy, strobe_map, Monodromy, StrobeGrid, StrobeIntegrator, StrobeOptions};
-pub use sweep::{continuation, linspace, sweep, Direction};
-pub use system::{FiniteDifference, Jacobian, OdeSystem, TimeDerivative};
-pub use tangent::{Extended, TangentSpace, TangentStepper, Variational};
-pub use tangent_dopri5::Dopri5TangentStepper;
-pub use trajectory::Trajectory;
-pub use vector::mul_add;
-pub use zero_one::{zero_one_test, zero_one_test_direct, ZeroOne, ZeroOneOptions};
+pub use sweeps::shard::{merge, merge_with, Shard, ShardError, ShardPart};
+pub use system::finite_difference::FiniteDifference;
+pub use system::finite_difference::{jacobian_error, jacobian_fd};
+pub use system::traits::{Jacobian, OdeSystem, TimeDerivative};

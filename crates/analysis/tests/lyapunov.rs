@@ -330,7 +330,7 @@ fn modified_gram_schmidt_matches_faer_householder_qr() {
     // the hot-loop variant (in place, diagonal only) agrees
     let a4: [[f64; 4]; 4] = std::array::from_fn(|i| a5[i]);
     let mut b = a4;
-    let d = analysis::qr::orthonormalise_columns(&mut b, 4);
+    let d = analysis::orthonormalise_columns(&mut b, 4);
     let fr4 = Mat::<f64>::from_fn(4, 4, |i, j| a4[i][j]).qr();
     for (j, dj) in d.iter().enumerate() {
         assert!((dj - fr4.thin_R()[(j, j)].abs()).abs() < 1e-13);

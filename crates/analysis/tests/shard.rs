@@ -1,6 +1,6 @@
 //! Shard specs and the merge of shard results.
 
-use analysis::shard::{merge, Shard, ShardError, ShardPart};
+use analysis::{merge, Shard, ShardError, ShardPart};
 
 fn parts(n: usize, count: usize) -> Vec<ShardPart<&'static str, usize>> {
     (1..=count)

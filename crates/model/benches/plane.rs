@@ -14,7 +14,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use analysis::plane::LANES;
+use analysis::LANES;
 use analysis::{
     classified_orbit, plane_points, Axis, ClassifyOptions, Control, EscapeBound, OrbitOptions,
     PlaneGrid,

@@ -1,0 +1,232 @@
+//! The predictor-corrector loop: [`continue_orbit`] from a guess to a stop.
+
+use crate::base::control::Control;
+use crate::base::error::{require_finite_state, AnalysisError};
+use crate::base::sweep::Direction;
+use crate::periodic::bifurcation_points::TestFunctions;
+use crate::periodic::continuation::branch::{Branch, StopReason};
+use crate::periodic::continuation::corrector::{bordered, solve_at, Fail, Point, Problem};
+use crate::periodic::continuation::locate::locate_between;
+use crate::periodic::continuation::options::ContinuationOptions;
+use crate::periodic::periodic_orbit::{newton, PeriodicOrbitError};
+use crate::system::traits::Jacobian;
+
+/// Continue the period-`k` orbit (`k = opts.orbit.period`) of the family
+/// `make(p)` from the guess `guess` at `p0` (see the module docs for the
+/// method): Newton at `p0` first, then pseudo-arclength steps until a stop
+/// ([`StopReason`]), locating bifurcations on the way
+/// ([`crate::periodic::bifurcation_points`]).
+///
+/// # Errors
+/// [`PeriodicOrbitError::Analysis`] for bad options, a `p0` outside the
+/// range, a guess that is not finite (`guess`), or a system without a forcing period; any failure of the Newton
+/// iteration at `p0` ([`PeriodicOrbitError`]), including a singular
+/// `[M − I | G_p]` at the start (a start on a fold).
+///
+/// ```
+/// use analysis::{continue_orbit, BifurcationKind, ContinuationOptions, Direction};
+/// use analysis::{Jacobian, OdeSystem, StopReason};
+///
+/// /// x' = p − x² + 0.1 cos t: stable orbits near √p, unstable ones near
+/// /// −√p, joined at a fold near p = 0.
+/// struct Saddle { p: f64 }
+/// impl OdeSystem<1> for Saddle {
+///     fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] { [self.p - x[0] * x[0] + 0.1 * t.cos()] }
+///     fn forcing_period(&self) -> Option<f64> { Some(std::f64::consts::TAU) }
+/// }
+/// impl Jacobian<1> for Saddle {
+///     fn jacobian(&self, _t: f64, x: &[f64; 1]) -> [[f64; 1]; 1] { [[-2.0 * x[0]]] }
+/// }
+///
+/// let opts = ContinuationOptions {
+///     direction: Direction::Backward,
+///     ..ContinuationOptions::in_range(-1.0, 1.0)
+/// };
+/// let branch = continue_orbit(|p| Saddle { p }, 1.0, [1.0], &opts).unwrap();
+/// let fold = &branch.bifurcations[0];
+/// assert_eq!(fold.kind, BifurcationKind::Fold);
+/// assert!(fold.p.abs() < 0.01);
+/// // back to p = 1 on the unstable branch
+/// assert_eq!(branch.stop, StopReason::RangeEnd { p: 1.0 });
+/// assert!(!branch.points.last().unwrap().orbit.stable);
+/// ```
+pub fn continue_orbit<F, S, const N: usize>(
+    make: F,
+    p0: f64,
+    guess: [f64; N],
+    opts: &ContinuationOptions,
+) -> Result<Branch<N>, PeriodicOrbitError<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    continue_orbit_with(make, p0, guess, opts, &Control::default())
+}
+
+/// [`continue_orbit`] under a [`Control`]: the cancel flag is polled before
+/// every continuation step, and progress ticks once per step.
+///
+/// # Errors
+/// As [`continue_orbit`], and [`PeriodicOrbitError::Analysis`] with
+/// [`AnalysisError::Cancelled`] once the flag is set (nothing of the branch
+/// is returned).
+pub fn continue_orbit_with<F, S, const N: usize>(
+    make: F,
+    p0: f64,
+    guess: [f64; N],
+    opts: &ContinuationOptions,
+    ctl: &Control<'_>,
+) -> Result<Branch<N>, PeriodicOrbitError<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    opts.validate()?;
+    require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
+    if !(p0 >= opts.p_min && p0 <= opts.p_max) {
+        return Err(AnalysisError::invalid("p0", p0, "in [p_min, p_max]").into());
+    }
+    let pb = Problem { make: &make, opts };
+    let to_err = |f: Fail<N>, x: [f64; N]| match f {
+        Fail::Escaped(escape) => PeriodicOrbitError::Escaped {
+            iteration: 0,
+            escape,
+        },
+        Fail::Singular => PeriodicOrbitError::Singular { iteration: 0, x },
+        Fail::NoConvergence(residual) => PeriodicOrbitError::NoConvergence {
+            iterations: 0,
+            residual,
+            x,
+        },
+        Fail::Invalid(e) => PeriodicOrbitError::Analysis(e),
+    };
+    // the start: Newton at p0, then the tangent from (M − I) τx = −G_p
+    let base = pb.grid_at(p0).map_err(|f| to_err(f, guess))?;
+    let (x0, _, iterations) = newton(&make(p0), &base, guess, &opts.orbit)?;
+    let sign = match opts.direction {
+        Direction::Forward => 1.0,
+        Direction::Backward => -1.0,
+    };
+    let mut seed = vec![0.0; N + 1];
+    seed[N] = sign;
+    let e = pb.eval(&base, x0, p0).map_err(|f| to_err(f, x0))?;
+    let start = Point {
+        x: x0,
+        p: p0,
+        a: bordered(&e, &seed),
+        eval_mono: e.mono,
+        grid: e.grid,
+        iterations,
+    };
+    let mut tau = pb.tangent(&start, &seed).map_err(|f| to_err(f, x0))?;
+    let first = pb.branch_point(&start).map_err(|f| to_err(f, x0))?;
+    let mut tests = TestFunctions::of(&first.orbit.multipliers);
+    let mut points = vec![first];
+    let mut bifurcations = Vec::new();
+    let mut cur = start;
+    let mut ds = opts.ds;
+    let mut stop = StopReason::StepLimit;
+    'steps: for _ in 0..opts.max_steps {
+        ctl.check().map_err(AnalysisError::from)?;
+        // one step: shrink ds until the corrector converges
+        let (next, base) = loop {
+            let pred = (
+                std::array::from_fn(|i| cur.x[i] + ds * tau[i]),
+                cur.p + ds * tau[N],
+            );
+            let attempt = pb
+                .grid_at(pred.1)
+                .and_then(|base| pb.correct(&base, pred, &tau).map(|pt| (pt, base)));
+            match attempt {
+                Ok(ok) => break ok,
+                Err(f) => {
+                    if ds <= opts.ds_min {
+                        stop = match f {
+                            Fail::Escaped(e) => StopReason::Escaped(e),
+                            Fail::NoConvergence(residual) => {
+                                StopReason::NewtonFailed { p: cur.p, residual }
+                            }
+                            Fail::Singular | Fail::Invalid(_) => StopReason::NewtonFailed {
+                                p: cur.p,
+                                residual: f64::NAN,
+                            },
+                        };
+                        break 'steps;
+                    }
+                    ds = (0.5 * ds).max(opts.ds_min);
+                }
+            }
+        };
+        let outside = next.p < opts.p_min || next.p > opts.p_max;
+        let (next, base) = if outside {
+            let end = if next.p > opts.p_max {
+                opts.p_max
+            } else {
+                opts.p_min
+            };
+            match solve_at(&pb, &cur, &next, end) {
+                Some(r) => r,
+                None => {
+                    stop = StopReason::NewtonFailed {
+                        p: cur.p,
+                        residual: f64::NAN,
+                    };
+                    break 'steps;
+                }
+            }
+        } else {
+            (next, base)
+        };
+        let Ok(bp) = pb.branch_point(&next) else {
+            stop = StopReason::NewtonFailed {
+                p: cur.p,
+                residual: f64::NAN,
+            };
+            break 'steps;
+        };
+        let new_tests = TestFunctions::of(&bp.orbit.multipliers);
+        if opts.detect {
+            for kind in tests.changes(&new_tests) {
+                if let Some(b) = locate_between(&pb, &base, &cur, &tau, ds, &next, kind) {
+                    if b.p >= opts.p_min && b.p <= opts.p_max {
+                        bifurcations.push(b);
+                        if opts.stop_at == Some(kind) {
+                            points.push(bp);
+                            stop = StopReason::Bifurcation(kind);
+                            break 'steps;
+                        }
+                    }
+                }
+            }
+        }
+        tests = new_tests;
+        points.push(bp);
+        if outside {
+            stop = StopReason::RangeEnd { p: next.p };
+            break;
+        }
+        let Ok(t) = pb.tangent(&next, &tau) else {
+            stop = StopReason::NewtonFailed {
+                p: next.p,
+                residual: f64::NAN,
+            };
+            break;
+        };
+        ds = if next.iterations <= 3 {
+            (1.5 * ds).min(opts.ds_max)
+        } else if next.iterations >= 6 {
+            (0.5 * ds).max(opts.ds_min)
+        } else {
+            ds
+        };
+        tau = t;
+        cur = next;
+        ctl.tick();
+    }
+    Ok(Branch {
+        period: opts.orbit.period,
+        points,
+        bifurcations,
+        stop,
+    })
+}

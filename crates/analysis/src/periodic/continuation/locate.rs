@@ -1,0 +1,129 @@
+//! A bifurcation located between two branch points: the Illinois variant
+//! of regula falsi in arclength on a test function (see
+//! [`crate::periodic::bifurcation_points`]).
+
+use crate::periodic::bifurcation_points::{
+    flip_vector, mul, BifurcationKind, BifurcationPoint, TestFunctions,
+};
+use crate::periodic::continuation::corrector::{Point, Problem};
+use crate::periodic::periodic_orbit::PeriodicOrbit;
+use crate::periodic::strobe::StrobeGrid;
+use crate::system::traits::Jacobian;
+
+/// Locate a zero of the test function of `kind` on the step from `a`
+/// (tangent `tau`) to `b` of arclength about `ds`; `None` if a corrector
+/// failed or the zero is a neutral saddle.
+pub(crate) fn locate_between<F, S, const N: usize>(
+    pb: &Problem<'_, F, N>,
+    base: &StrobeGrid,
+    a: &Point<N>,
+    tau: &[f64],
+    ds: f64,
+    b: &Point<N>,
+    kind: BifurcationKind,
+) -> Option<BifurcationPoint<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    let tol = pb.opts.locate_tol;
+    // arclength of b along the predictor (ds for an ordinary step)
+    let s_b: f64 = (0..N).map(|i| tau[i] * (b.x[i] - a.x[i])).sum::<f64>() + tau[N] * (b.p - a.p);
+    let s_b = if s_b.is_finite() && s_b > 0.0 {
+        s_b
+    } else {
+        ds
+    };
+    let at = |s: f64| -> Option<(Point<N>, PeriodicOrbit<N>, f64)> {
+        let pred = (
+            std::array::from_fn(|i| a.x[i] + s * tau[i]),
+            a.p + s * tau[N],
+        );
+        let pt = pb.correct(base, pred, tau).ok()?;
+        let orbit = pb.branch_point(&pt).ok()?.orbit;
+        let psi = TestFunctions::of(&orbit.multipliers).get(kind);
+        Some((pt, orbit, psi))
+    };
+    let mut lo = (0.0, at(0.0)?);
+    let mut hi = (s_b, at(s_b)?);
+    if lo.1 .2 * hi.1 .2 > 0.0 {
+        return None;
+    }
+    let tau_p = tau[N].abs();
+    let mut side = 0i8;
+    for _ in 0..100 {
+        let w = hi.0 - lo.0;
+        let p_scale = lo.1 .0.p.abs().max(1e-12);
+        if w * (tau_p + w) <= tol * p_scale || lo.1 .2 == 0.0 || hi.1 .2 == 0.0 {
+            break;
+        }
+        let (fl, fh) = (lo.1 .2, hi.1 .2);
+        let mut s = lo.0 - fl * w / (fh - fl);
+        if !(s > lo.0 && s < hi.0) {
+            s = 0.5 * (lo.0 + hi.0);
+        }
+        let mid = at(s)?;
+        if mid.2 * fl > 0.0 {
+            lo = (s, mid);
+            if side == -1 {
+                hi.1 .2 *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = (s, mid);
+            if side == 1 {
+                lo.1 .2 *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    // the end with the smaller |ψ| (re-evaluated: Illinois halves the stored ones)
+    let (pt, orbit) = {
+        let (pl, ol, _) = lo.1;
+        let (ph, oh, _) = hi.1;
+        let psi = |o: &PeriodicOrbit<N>| TestFunctions::of(&o.multipliers).get(kind).abs();
+        if psi(&ol) <= psi(&oh) {
+            (pl, ol)
+        } else {
+            (ph, oh)
+        }
+    };
+    let mu = &orbit.multipliers;
+    let nearest_real = |target: f64| {
+        mu.iter()
+            .copied()
+            .filter(|z| z.im == 0.0)
+            .min_by(|x, y| (x.re - target).abs().total_cmp(&(y.re - target).abs()))
+    };
+    let (critical, eigenvector) = match kind {
+        BifurcationKind::Fold => (nearest_real(1.0)?, None),
+        BifurcationKind::PeriodDoubling => {
+            let c = nearest_real(-1.0)?;
+            (c, flip_vector(&orbit.monodromy, c.re))
+        }
+        BifurcationKind::NeimarkSacker => {
+            let mut best: Option<(f64, usize, usize)> = None;
+            for i in 0..mu.len() {
+                for j in i + 1..mu.len() {
+                    let m = mul(mu[i], mu[j]);
+                    let d = (m.re - 1.0).hypot(m.im);
+                    if best.is_none_or(|b| d < b.0) {
+                        best = Some((d, i, j));
+                    }
+                }
+            }
+            let (_, i, j) = best?;
+            if mu[i].im == 0.0 || mu[j].im == 0.0 {
+                return None; // a neutral saddle
+            }
+            (if mu[i].im > 0.0 { mu[i] } else { mu[j] }, None)
+        }
+    };
+    Some(BifurcationPoint {
+        kind,
+        p: pt.p,
+        critical,
+        eigenvector,
+        orbit,
+    })
+}

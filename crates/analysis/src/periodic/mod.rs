@@ -1,0 +1,17 @@
+//! Periodic orbits of forced systems, on their stroboscopic map: the period
+//! map `P^k` on the orbit diagrams' step grid with its monodromy matrix
+//! ([`strobe`]), Newton shooting for period-`k` orbits with Floquet
+//! multipliers and the Liouville check ([`periodic_orbit`](mod@periodic_orbit)),
+//! the fold, period-doubling and Neimark–Sacker test functions
+//! ([`bifurcation_points`]), pseudo-arclength continuation in one
+//! parameter with those points located ([`continuation`]), and branch
+//! switching along period-doubling cascades ([`cascade`]).
+//!
+//! **May use:** [`crate::base`], [`crate::system`], [`crate::integrate`],
+//! [`crate::local`], [`crate::spectrum`], [`crate::orbits`].
+
+pub mod bifurcation_points;
+pub mod cascade;
+pub mod continuation;
+pub mod periodic_orbit;
+pub mod strobe;

@@ -1,0 +1,400 @@
+//! Periodic orbits of a periodically forced system: fixed points of the
+//! `k`-fold stroboscopic map `P^k` ([`crate::periodic::strobe`]) found by Newton's
+//! method from a guess, with their Floquet multipliers, stability and the
+//! Liouville check.
+//!
+//! # Method
+//! Damped Newton iteration on `G(x) = P^k(x) − x` (Dennis & Schnabel,
+//! *Numerical Methods for Unconstrained Optimization and Nonlinear
+//! Equations*, 1983, §6.3): the step `Δ` solves `(M − I) Δ = −G(x)` with
+//! `M = DP^k(x)` the monodromy matrix of the RK4 map (exact derivative, so
+//! the convergence is quadratic), shortened by halving until `|G|` decreases
+//! by the Armijo factor `1 − 10⁻⁴ α` (a trial that escapes counts as no
+//! decrease). Single shooting: one trajectory of `k` periods.
+//!
+//! The Floquet multipliers are the eigenvalues of `M` at the orbit (faer,
+//! through [`eigenvalues`]), ordered by decreasing modulus, ties by
+//! increasing argument in `(−π, π]` ([`floquet_multipliers`]). The orbit is
+//! stable when every `|μ| < 1` (Kuznetsov, *Elements of Applied Bifurcation
+//! Theory*, §1.5). By Liouville's formula `Π μ = det M = exp(∫₀^{kT} div f
+//! dt)`; the relative difference of the two, both computed, is reported as
+//! a check of the whole computation (it is the RK4 truncation error of the
+//! determinant, `O(h⁴)`).
+
+use crate::base::error::{require_finite_state, require_positive, AnalysisError};
+use crate::base::linsolve::solve;
+use crate::base::vector::norm_sq;
+use crate::integrate::outcome::Escape;
+use crate::local::eigen::{eigenvalues, Complex, EigenError};
+use crate::periodic::strobe::{monodromy, Monodromy, StrobeGrid, StrobeOptions};
+use crate::system::traits::Jacobian;
+
+/// Options of [`periodic_orbit`].
+///
+/// # Options
+/// * `period` — `k`, the number of forcing periods of the orbit. Default `1`.
+/// * `strobe` — the phase, step and escape bound of the map. Default
+///   [`StrobeOptions::default`].
+/// * `residual_tol` — converged when `|P^k(x) − x|₂ ≤ residual_tol`.
+///   Default `1e-10`.
+/// * `step_tol` — or when the full Newton step is at most
+///   `step_tol · (1 + |x|₂)` (the step is then taken). Default `1e-10`.
+/// * `max_iter` — Newton iterations. Default `50`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicOrbitOptions {
+    /// Periods `k` of the orbit.
+    pub period: usize,
+    /// The stroboscopic map.
+    pub strobe: StrobeOptions,
+    /// Residual tolerance.
+    pub residual_tol: f64,
+    /// Relative step tolerance.
+    pub step_tol: f64,
+    /// Newton iterations.
+    pub max_iter: usize,
+}
+
+impl Default for PeriodicOrbitOptions {
+    fn default() -> Self {
+        Self {
+            period: 1,
+            strobe: StrobeOptions::default(),
+            residual_tol: 1e-10,
+            step_tol: 1e-10,
+            max_iter: 50,
+        }
+    }
+}
+
+impl PeriodicOrbitOptions {
+    /// Check every option.
+    ///
+    /// # Errors
+    /// [`AnalysisError::InvalidOption`] naming the first bad option.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        if self.period == 0 {
+            return Err(AnalysisError::invalid("period", 0, ">= 1"));
+        }
+        self.strobe.validate()?;
+        require_positive("residual_tol", self.residual_tol)?;
+        require_positive("step_tol", self.step_tol)?;
+        if self.max_iter == 0 {
+            return Err(AnalysisError::invalid("max_iter", 0, ">= 1"));
+        }
+        Ok(())
+    }
+}
+
+/// Why no periodic orbit was returned.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PeriodicOrbitError<const N: usize> {
+    /// Bad options or a system without a forcing period
+    /// ([`AnalysisError::InvalidOption`]), or a cancelled continuation
+    /// ([`AnalysisError::Cancelled`]).
+    Analysis(AnalysisError),
+    /// The trajectory from the current iterate escaped (at the guess, or at
+    /// every damped trial of a step).
+    Escaped {
+        /// Newton iteration (0: the guess).
+        iteration: usize,
+        /// The escape.
+        escape: Escape<N>,
+    },
+    /// `I − M` is singular to working precision at the iterate `x`.
+    Singular {
+        /// Newton iteration.
+        iteration: usize,
+        /// The iterate.
+        x: [f64; N],
+    },
+    /// No convergence within `max_iter` iterations, or no decrease along the
+    /// Newton direction: the last iterate and its residual.
+    NoConvergence {
+        /// Iterations done.
+        iterations: usize,
+        /// `|P^k(x) − x|₂` at the last iterate.
+        residual: f64,
+        /// The last iterate.
+        x: [f64; N],
+    },
+    /// The multipliers could not be computed.
+    Eigen(EigenError),
+}
+
+impl<const N: usize> std::fmt::Display for PeriodicOrbitError<N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Analysis(e) => write!(f, "{e}"),
+            Self::Escaped { iteration, escape } => write!(
+                f,
+                "Newton iteration {iteration}: the trajectory escaped at t = {} ({})",
+                escape.t, escape.reason
+            ),
+            Self::Singular { iteration, .. } => {
+                write!(f, "Newton iteration {iteration}: I − M is singular")
+            }
+            Self::NoConvergence {
+                iterations,
+                residual,
+                ..
+            } => write!(
+                f,
+                "Newton did not converge in {iterations} iterations (residual {residual:e})"
+            ),
+            Self::Eigen(e) => write!(f, "Floquet multipliers: {e}"),
+        }
+    }
+}
+
+impl<const N: usize> std::error::Error for PeriodicOrbitError<N> {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Analysis(e) => Some(e),
+            Self::Eigen(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl<const N: usize> From<AnalysisError> for PeriodicOrbitError<N> {
+    fn from(e: AnalysisError) -> Self {
+        Self::Analysis(e)
+    }
+}
+
+/// The Liouville check of an orbit: `det M` (and `Π μ`) against
+/// `exp(∫ div f dt)` over `kT`.
+///
+/// `det M` is the product of the one-period determinants
+/// ([`Monodromy::det`](crate::Monodromy)); `Π μ` equals it only as well as
+/// the smallest multiplier is known, to about `ε · max|μ|` absolutely, so
+/// for a long or strongly contracting orbit (multipliers spanning more than
+/// ~8 orders of magnitude) `multiplier_rel_diff` measures the eigenvalue
+/// rounding, not the orbit. Both differences are the RK4 truncation error
+/// of the determinant otherwise, `O(kT h⁴)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Liouville {
+    /// `det M` (product of the one-period determinants).
+    pub det: f64,
+    /// `Π μ` (real part; the imaginary part is rounding).
+    pub product: f64,
+    /// `exp(∫ div f dt)`.
+    pub exp_div_integral: f64,
+    /// `|det M − exp(∫ div f dt)| / exp(∫ div f dt)`: the check.
+    pub rel_diff: f64,
+    /// `|Π μ − exp(∫ div f dt)| / exp(∫ div f dt)` (the complex modulus of
+    /// the difference).
+    pub multiplier_rel_diff: f64,
+}
+
+impl Liouville {
+    /// The check from `det M`, the multipliers and `∫ div f dt`.
+    pub fn new(det: f64, multipliers: &[Complex], div_integral: f64) -> Self {
+        let prod = multipliers.iter().fold(Complex::new(1.0, 0.0), |a, z| {
+            Complex::new(a.re * z.re - a.im * z.im, a.re * z.im + a.im * z.re)
+        });
+        let e = div_integral.exp();
+        Self {
+            det,
+            product: prod.re,
+            exp_div_integral: e,
+            rel_diff: (det - e).abs() / e,
+            multiplier_rel_diff: (prod.re - e).hypot(prod.im) / e,
+        }
+    }
+}
+
+/// A periodic orbit of period `k` (a fixed point of `P^k`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicOrbit<const N: usize> {
+    /// `k`.
+    pub period: usize,
+    /// The `k` section points `x*, P(x*), …, P^{k−1}(x*)`.
+    pub points: Vec<[f64; N]>,
+    /// The monodromy matrix `DP^k(x*)`.
+    pub monodromy: [[f64; N]; N],
+    /// Floquet multipliers, by decreasing modulus ([`floquet_multipliers`]).
+    pub multipliers: Vec<Complex>,
+    /// Every `|μ| < 1`.
+    pub stable: bool,
+    /// `∫ div f dt` over `kT`.
+    pub div_integral: f64,
+    /// The Liouville check.
+    pub liouville: Liouville,
+    /// `|P^k(x*) − x*|₂`.
+    pub residual: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// The step grid of the map.
+    pub grid: StrobeGrid,
+}
+
+impl<const N: usize> PeriodicOrbit<N> {
+    /// The orbit at `x` from its monodromy data.
+    pub(crate) fn from_monodromy(
+        m: Monodromy<N>,
+        x: [f64; N],
+        period: usize,
+        iterations: usize,
+        grid: StrobeGrid,
+    ) -> Result<Self, EigenError> {
+        let multipliers = floquet_multipliers(&m.matrix)?;
+        let residual = norm_sq(&sub(&m.x, &x)).sqrt();
+        Ok(Self {
+            period,
+            points: m.points,
+            monodromy: m.matrix,
+            stable: multipliers.iter().all(|z| z.abs() < 1.0),
+            liouville: Liouville::new(m.det, &multipliers, m.div_integral),
+            multipliers,
+            div_integral: m.div_integral,
+            residual,
+            iterations,
+            grid,
+        })
+    }
+
+    /// The section point `x*` Newton converged to.
+    pub fn x(&self) -> [f64; N] {
+        self.points[0]
+    }
+}
+
+/// Eigenvalues of a monodromy matrix ordered by decreasing modulus, ties
+/// (equal moduli, as in a conjugate pair) by increasing argument in
+/// `(−π, π]`.
+///
+/// # Errors
+/// As [`eigenvalues`].
+pub fn floquet_multipliers<const N: usize>(m: &[[f64; N]; N]) -> Result<Vec<Complex>, EigenError> {
+    let mut ev = eigenvalues(m)?;
+    ev.sort_by(|a, b| {
+        b.abs()
+            .total_cmp(&a.abs())
+            .then(a.im.atan2(a.re).total_cmp(&b.im.atan2(b.re)))
+    });
+    Ok(ev)
+}
+
+pub(crate) fn sub<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+    std::array::from_fn(|i| a[i] - b[i])
+}
+
+/// Find a period-`k` orbit of `sys` by damped Newton from `guess` (see the
+/// module docs for the method).
+///
+/// # Errors
+/// [`PeriodicOrbitError::Analysis`] for bad options, a guess that is not
+/// finite (`guess`) or a system without a forcing period; [`Escaped`](PeriodicOrbitError::Escaped) if the guess
+/// escapes (or every damped trial of a step does);
+/// [`Singular`](PeriodicOrbitError::Singular) if `I − M` is singular;
+/// [`NoConvergence`](PeriodicOrbitError::NoConvergence) with the last
+/// residual; [`Eigen`](PeriodicOrbitError::Eigen) if the multipliers fail.
+///
+/// ```
+/// use analysis::{periodic_orbit, Jacobian, OdeSystem, PeriodicOrbitOptions};
+///
+/// /// x' = −x + cos t: the periodic solution is (cos t + sin t) / 2.
+/// struct Relax;
+/// impl OdeSystem<1> for Relax {
+///     fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] { [-x[0] + t.cos()] }
+///     fn forcing_period(&self) -> Option<f64> { Some(std::f64::consts::TAU) }
+/// }
+/// impl Jacobian<1> for Relax {
+///     fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] { [[-1.0]] }
+/// }
+/// let orbit = periodic_orbit(&Relax, [0.0], &PeriodicOrbitOptions::default()).unwrap();
+/// assert!((orbit.x()[0] - 0.5).abs() < 1e-9);
+/// assert!(orbit.stable && orbit.liouville.rel_diff < 1e-8);
+/// ```
+pub fn periodic_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
+    sys: &S,
+    guess: [f64; N],
+    opts: &PeriodicOrbitOptions,
+) -> Result<PeriodicOrbit<N>, PeriodicOrbitError<N>> {
+    opts.validate()?;
+    require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
+    let grid = StrobeGrid::new(sys, &opts.strobe)?;
+    let (x, m, iterations) = newton(sys, &grid, guess, opts)?;
+    PeriodicOrbit::from_monodromy(m, x, opts.period, iterations, grid)
+        .map_err(PeriodicOrbitError::Eigen)
+}
+
+/// Damped Newton on `P^k(x) = x` on a given grid: the fixed point, its
+/// monodromy data and the iterations used.
+pub(crate) fn newton<S: Jacobian<N> + ?Sized, const N: usize>(
+    sys: &S,
+    grid: &StrobeGrid,
+    mut x: [f64; N],
+    opts: &PeriodicOrbitOptions,
+) -> Result<([f64; N], Monodromy<N>, usize), PeriodicOrbitError<N>> {
+    let k = opts.period;
+    let mut m = monodromy(sys, grid, x, k).map_err(|escape| PeriodicOrbitError::Escaped {
+        iteration: 0,
+        escape,
+    })?;
+    let mut g = sub(&m.x, &x);
+    let mut r = norm_sq(&g).sqrt();
+    for it in 0..opts.max_iter {
+        if r <= opts.residual_tol {
+            return Ok((x, m, it));
+        }
+        let mut a = m.matrix;
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] -= 1.0;
+        }
+        let step =
+            solve(a, std::array::from_fn(|i| -g[i])).ok_or(PeriodicOrbitError::Singular {
+                iteration: it + 1,
+                x,
+            })?;
+        let small = norm_sq(&step).sqrt() <= opts.step_tol * (1.0 + norm_sq(&x).sqrt());
+        let mut alpha = 1.0;
+        // the last escape, while every trial so far escaped
+        let mut escaped: Option<Escape<N>> = None;
+        let mut all_escaped = true;
+        loop {
+            let trial: [f64; N] = std::array::from_fn(|i| x[i] + alpha * step[i]);
+            match monodromy(sys, grid, trial, k) {
+                Ok(mt) => {
+                    all_escaped = false;
+                    let gt = sub(&mt.x, &trial);
+                    let rt = norm_sq(&gt).sqrt();
+                    if small || rt <= (1.0 - 1e-4 * alpha) * r {
+                        x = trial;
+                        m = mt;
+                        g = gt;
+                        r = rt;
+                        break;
+                    }
+                }
+                Err(e) => escaped = Some(e),
+            }
+            alpha *= 0.5;
+            if alpha < 1e-6 {
+                return Err(match escaped {
+                    Some(escape) if all_escaped => PeriodicOrbitError::Escaped {
+                        iteration: it + 1,
+                        escape,
+                    },
+                    _ => PeriodicOrbitError::NoConvergence {
+                        iterations: it + 1,
+                        residual: r,
+                        x,
+                    },
+                });
+            }
+        }
+        if small {
+            return Ok((x, m, it + 1));
+        }
+    }
+    if r <= opts.residual_tol {
+        return Ok((x, m, opts.max_iter));
+    }
+    Err(PeriodicOrbitError::NoConvergence {
+        iterations: opts.max_iter,
+        residual: r,
+        x,
+    })
+}
