@@ -457,7 +457,11 @@ fn violations(root: &Path, dir: &str, layers: &[Vec<String>]) -> Vec<String> {
             }
             if let (Some(&lf), Some(&lt)) = (layer_of.get(f.as_str()), layer_of.get(t.as_str())) {
                 if lt >= lf {
-                    let why = if lt == lf { "its peer" } else { "a layer above" };
+                    let why = if lt == lf {
+                        "its peer"
+                    } else {
+                        "a layer above"
+                    };
                     bad.push(format!(
                         "{dir}: `{}` uses `{}`, {why}",
                         show(from),
@@ -489,7 +493,12 @@ fn every_crate_keeps_its_stated_layering_and_has_no_import_circle() {
         .iter()
         .flat_map(|(dir, layers)| violations(&root, dir, layers))
         .collect();
-    assert!(bad.is_empty(), "{} violations:\n{}", bad.len(), bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "{} violations:\n{}",
+        bad.len(),
+        bad.join("\n")
+    );
 }
 
 #[test]
@@ -500,7 +509,13 @@ fn the_checker_sees_groups_super_and_circles() {
     let p: Vec<String> = paths(&code).iter().map(|(_, p)| p.join("::")).collect();
     assert_eq!(
         p,
-        ["crate::a::b::C", "crate::a::d::E", "crate::a::d::F", "crate::a", "super::g::h"]
+        [
+            "crate::a::b::C",
+            "crate::a::d::E",
+            "crate::a::d::F",
+            "crate::a",
+            "super::g::h"
+        ]
     );
     let m = |s: &str| -> ModPath { s.split("::").map(String::from).collect() };
     let edges: BTreeMap<ModPath, BTreeSet<ModPath>> = [

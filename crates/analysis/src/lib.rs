@@ -62,15 +62,16 @@ pub use base::qr::{orthonormalise_columns, qr_mgs};
 pub use base::random::{random_orthonormal, SplitMix64};
 pub use base::sweep::{continuation, linspace, sweep, Direction};
 pub use base::vector::mul_add;
-pub use basins::map::{
-    basin_shard, basin_shard_lanes, basins, basins_lanes, features, finish_basins, Attractor,
-    BasinMap, BasinOptions, BasinOutcome, BasinPoint, Cell, FeatureMatching, Slice, SliceAxis,
-    BASIN_LANES,
-};
+pub use basins::attractor::{Attractor, BasinMap, BasinPoint, Cell, BASIN_LANES};
+pub use basins::capture::BasinOutcome;
+pub use basins::cells::features;
+pub use basins::map::{basin_shard, basin_shard_lanes, basins, basins_lanes, finish_basins};
 pub use basins::measures::{
     basin_entropy, basin_fractions, distance_to_unsafe, fraction, integrity, uncertainty_exponent,
     Fraction, Integrity, Uncertainty,
 };
+pub use basins::options::{BasinOptions, FeatureMatching};
+pub use basins::slice::{Slice, SliceAxis};
 pub use classify::classified_orbit::{classified_orbit, ClassifiedOrbit, ClassifyOptions};
 pub use classify::rule::{exponent_sign, AttractorClass, ClassRule, Evidence, Lambda1, Undecided};
 pub use evidence::convergence::{
@@ -78,10 +79,13 @@ pub use evidence::convergence::{
     Estimate, ExitTimeOptions, Integrator, QuantityConvergence, QuantityKind,
 };
 pub use integrate::dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
-pub use integrate::ensemble::{
-    from_lanes, per_component, per_lane, to_lanes, Ensemble, EnsembleOptions, EnsembleTangent,
-    LaneJacobian, LaneSystem, Lanes, PerLane, ScalarTangent,
+pub use integrate::ensemble::lanes::{
+    from_lanes, per_component, per_lane, to_lanes, LaneJacobian, LaneSystem, Lanes, PerLane,
 };
+pub use integrate::ensemble::options::EnsembleOptions;
+pub use integrate::ensemble::scalar_tangent::ScalarTangent;
+pub use integrate::ensemble::state::Ensemble;
+pub use integrate::ensemble::tangent::EnsembleTangent;
 pub use integrate::escape::EscapeBound;
 pub use integrate::outcome::{Escape, EscapeReason, Outcome};
 pub use integrate::rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
@@ -116,12 +120,17 @@ pub use periodic::strobe::{
     monodromy, strobe_map, Monodromy, StrobeGrid, StrobeIntegrator, StrobeOptions,
 };
 pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
-pub use spectrum::lyapunov::{
+pub use spectrum::lyapunov::benettin::{
     lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,
-    lyapunov_spectrum_with, HistoryPoint, InitialBasis, LyapunovOptions, LyapunovOutcome,
-    LyapunovSpectrum, PrecisionTarget, TangentIntegrator, WindowStop,
+    lyapunov_spectrum_with,
 };
-pub use spectrum::zero_one::{zero_one_test, zero_one_test_direct, ZeroOne, ZeroOneOptions};
+pub use spectrum::lyapunov::options::{
+    InitialBasis, LyapunovOptions, PrecisionTarget, TangentIntegrator, WindowStop,
+};
+pub use spectrum::lyapunov::spectrum::{HistoryPoint, LyapunovOutcome, LyapunovSpectrum};
+pub use spectrum::zero_one::statistic::{
+    zero_one_test, zero_one_test_direct, ZeroOne, ZeroOneOptions,
+};
 pub use sweeps::classified_diagram::{classified_orbit_diagram, ClassifiedDiagramOptions};
 pub use sweeps::orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
 pub use sweeps::plane::{

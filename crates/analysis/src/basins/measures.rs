@@ -36,14 +36,7 @@
 //!   as unknown, not unsafe.
 
 use crate::base::error::AnalysisError;
-use crate::basins::map::BasinMap;
-
-impl<const N: usize> BasinMap<N> {
-    /// The label of every point (`None` for an escape), in slice order.
-    pub fn labels(&self) -> Vec<Option<usize>> {
-        self.points.iter().map(|p| p.label()).collect()
-    }
-}
+use crate::basins::attractor::BasinMap;
 
 /// A proportion with its 95 % Wilson score interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -392,7 +385,7 @@ pub fn integrity<const N: usize>(
     let factor = any_unsafe.then(|| dist.iter().copied().fold(0.0, f64::max));
     let local = match (centre, any_unsafe) {
         (Some((cx, cy)), true) => {
-            let near = |a: &crate::basins::map::SliceAxis, c: f64| -> usize {
+            let near = |a: &crate::basins::slice::SliceAxis, c: f64| -> usize {
                 if a.n <= 1 || a.step() == 0.0 {
                     0
                 } else {

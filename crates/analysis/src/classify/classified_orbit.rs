@@ -8,8 +8,8 @@ use crate::integrate::stepper::Stepper;
 use crate::integrate::tangent::VectorStepper;
 use crate::orbits::grid::{orbit_grid, OrbitGrid, OrbitIntegrator, OrbitOptions};
 use crate::orbits::orbit::{escaped, record_rk4, Orbit};
-use crate::spectrum::lyapunov::mean_and_error;
-use crate::spectrum::zero_one::{zero_one_test, ZeroOneOptions};
+use crate::spectrum::statistics::mean_and_error;
+use crate::spectrum::zero_one::statistic::{zero_one_test, ZeroOneOptions};
 use crate::system::traits::Jacobian;
 
 use crate::classify::rule::{AttractorClass, ClassRule, Evidence, Lambda1};

@@ -2,7 +2,7 @@
 //! ([`ClassRule`]) and the classes it gives ([`AttractorClass`],
 //! [`Undecided`]).
 
-use crate::spectrum::lyapunov::mean_and_error;
+use crate::spectrum::statistics::mean_and_error;
 
 /// The rule that turns [`Evidence`] into an [`AttractorClass`] (see the
 /// [module docs](mod@crate::classify) for the table).

@@ -49,7 +49,7 @@ use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::EscapeReason;
 use crate::integrate::rk4::Rk4Stepper;
 use crate::integrate::stepper::Stepper;
-use crate::spectrum::lyapunov::{LyapunovOptions, TangentIntegrator};
+use crate::spectrum::lyapunov::options::{LyapunovOptions, TangentIntegrator};
 use crate::system::traits::OdeSystem;
 
 /// One rung of the ladder: an integrator with its step or tolerances.

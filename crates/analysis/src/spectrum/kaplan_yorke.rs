@@ -61,7 +61,7 @@ pub fn kaplan_yorke_dimension(exponents: &[f64]) -> Result<f64, AnalysisError> {
 /// nonlinearity of `D` in the exponents). An exponent list that is not
 /// finite counts as dimension 0.
 pub fn kaplan_yorke_with_uncertainty<const N: usize>(
-    s: &crate::spectrum::lyapunov::LyapunovSpectrum<N>,
+    s: &crate::spectrum::lyapunov::spectrum::LyapunovSpectrum<N>,
 ) -> (f64, f64) {
     let d = kaplan_yorke_dimension(&s.exponents).unwrap_or(0.0);
     let per: Vec<f64> = s

@@ -47,11 +47,13 @@ use crate::base::error::{require_finite, require_finite_state, AnalysisError};
 use crate::base::random::random_orthonormal;
 use crate::classify::classified_orbit::ClassifyOptions;
 use crate::classify::rule::{AttractorClass, Evidence};
-use crate::integrate::ensemble::{Ensemble, EnsembleOptions, LaneJacobian};
+use crate::integrate::ensemble::lanes::LaneJacobian;
+use crate::integrate::ensemble::options::EnsembleOptions;
+use crate::integrate::ensemble::state::Ensemble;
 use crate::orbits::grid::{orbit_grid, OrbitGrid};
 use crate::orbits::period::detect_period;
-use crate::spectrum::lyapunov::mean_and_error;
-use crate::spectrum::zero_one::zero_one_test;
+use crate::spectrum::statistics::mean_and_error;
+use crate::spectrum::zero_one::statistic::zero_one_test;
 use crate::system::traits::Jacobian;
 
 /// The lane count the planes are meant to run at (see
