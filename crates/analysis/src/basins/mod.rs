@@ -1,7 +1,7 @@
 //! Basins of attraction on a slice of initial states: which attractor
 //! each point reaches, or its escape, with attractors found and matched on
 //! the fly and capture by recurrence on occupancy cells. The family:
-//! [`slice`] (the grid of initial states), [`options`] (the options and
+//! [`slice`](mod@slice) (the grid of initial states), [`options`] (the options and
 //! feature matching), [`attractor`] (cells, attractors, what a point
 //! reaches, and the map [`BasinMap`](crate::BasinMap) with its
 //! [`labels`](crate::BasinMap::labels) and
