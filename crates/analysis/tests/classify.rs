@@ -3,7 +3,7 @@
 //! a forced periodic orbit, a limit cycle and Lorenz get their classes; the
 //! orbit behind a classification is bit for bit [`orbit`]'s.
 
-mod common;
+use crate::common;
 
 use analysis::{
     classified_orbit, classified_orbit_diagram, orbit, AttractorClass, ClassRule,

@@ -2,7 +2,7 @@
 //! a chaotic average agreeing across integrators, the target-precision
 //! run, the DOPRI5 tangent engine, and the rule as a table.
 
-mod common;
+use crate::common;
 
 use analysis::{
     convergence_study, exit_time, lyapunov_spectrum, lyapunov_spectrum_extended, observed_order,

@@ -6,7 +6,7 @@
 use std::error::Error;
 use std::sync::atomic::AtomicBool;
 
-mod common;
+use crate::common;
 use common::{BlowUp, Oscillator};
 
 use analysis::{

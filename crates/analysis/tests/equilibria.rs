@@ -1,7 +1,7 @@
 //! Equilibria, eigenvalues and classification on Lorenz, whose equilibria
 //! and characteristic polynomials are known in closed form.
 
-mod common;
+use crate::common;
 
 use common::sig;
 

@@ -1,6 +1,6 @@
 //! Integrator validation against problems with known solutions.
 
-mod common;
+use crate::common;
 use common::{BlowUp, Oscillator};
 
 use analysis::{

@@ -5,7 +5,7 @@
 //!
 //! Runtime: well under a second in the test profile (opt-level 3).
 
-mod common;
+use crate::common;
 use common::{BlowUp, Decay};
 
 use analysis::{

@@ -5,7 +5,7 @@
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::sync::atomic::AtomicBool;
 
-mod common;
+use crate::common;
 use common::{Decay, Oscillator};
 
 use analysis::{

@@ -3,8 +3,8 @@
 //! Duffing oscillator, the Liouville check on every orbit, and typed
 //! failures for bad options and failed Newton runs.
 
-mod common;
-mod forced;
+use crate::common;
+use crate::forced;
 
 use std::f64::consts::TAU;
 

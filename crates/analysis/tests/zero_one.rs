@@ -10,7 +10,7 @@
 //! densely (spacing 0.05: the 2000 samples span only 100 time units) gives
 //! a much lower `K`, as GM 2009 warn for oversampled flows.
 
-mod common;
+use crate::common;
 
 use common::{sig, Lorenz, VanDerPol};
 
