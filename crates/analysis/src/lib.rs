@@ -14,7 +14,7 @@
 //! | [`orbits`] | one recorded run ([`orbit`](fn@orbit): maxima, stroboscopic section, label) on its step grid ([`orbit_grid`]); Hermite maxima; [`detect_period`] |
 //! | [`periodic`] | the stroboscopic map with its monodromy matrix ([`strobe_map`], [`monodromy`]); Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check ([`periodic_orbit`](fn@periodic_orbit)); pseudo-arclength [`continue_orbit`] with fold, period-doubling and Neimark–Sacker points located; branch switching along [`period_doubling_cascade`]s with Feigenbaum ratios |
 //! | [`classify`](mod@classify) | the class of one run with its evidence and the one [`ClassRule`] ([`classified_orbit`]) |
-//! | [`sweeps`] | [`orbit_diagram`](fn@orbit_diagram)s with start policies, the [`classified_orbit_diagram`], two-parameter planes ([`plane_for_each`]) on ensemble lanes, shards `K/N` and their [`merge`] |
+//! | [`sweeps`] | [`orbit_diagram`](fn@orbit_diagram)s with start policies, the [`classified_orbit_diagram`], two-parameter planes ([`Plane`]) on ensemble lanes, shards `K/N` and their [`merge`] |
 //! | [`basins`](mod@basins) | [`basins`](fn@basins) of attraction on a slice of initial states, with attractors matched on the fly ([`BasinMap`]); fractions, entropy, uncertainty exponent, integrity |
 //! | [`evidence`] | a quantity recomputed on a ladder of integrators ([`convergence_study`]): observed order, Richardson error, agreement within errors; [`exit_time`]s |
 //!
@@ -112,12 +112,13 @@ pub use periodic::continuation::branch::{Branch, BranchPoint, StopReason};
 pub use periodic::continuation::continue_orbit::{continue_orbit, continue_orbit_with};
 pub use periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
 pub use periodic::continuation::relocate::{relocate_bifurcation, RelocateError};
+pub use periodic::monodromy::{monodromy, Monodromy};
 pub use periodic::periodic_orbit::{
     floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
     PeriodicOrbitOptions,
 };
 pub use periodic::strobe::{
-    monodromy, strobe_map, Monodromy, StrobeGrid, StrobeIntegrator, StrobeOptions,
+    advance_periods, strobe_map, Advanced, StrobeGrid, StrobeIntegrator, StrobeOptions,
 };
 pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
 pub use spectrum::lyapunov::benettin::{
@@ -133,9 +134,8 @@ pub use spectrum::zero_one::statistic::{
 };
 pub use sweeps::classified_diagram::{classified_orbit_diagram, ClassifiedDiagramOptions};
 pub use sweeps::orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
-pub use sweeps::plane::{
-    plane_for_each, plane_points, validate_plane, Axis, PlaneGrid, PlanePoint, LANES,
-};
+pub use sweeps::plane::{Plane, PlaneOptions, PlanePoint, BLOCK, LANES};
+pub use sweeps::plane_grid::{Axis, PlaneGrid};
 pub use sweeps::shard::{merge, merge_with, Shard, ShardError, ShardPart};
 pub use system::finite_difference::FiniteDifference;
 pub use system::finite_difference::{jacobian_error, jacobian_fd};

@@ -60,7 +60,7 @@ fn check_class<const N: usize>(name: &str, r: &ClassifiedOrbit<N>) -> String {
         f(e.lambda1),
         f(e.sigma),
         f(e.k),
-        e.period.map_or("-".to_string(), |p| p.to_string()),
+        e.return_period.map_or("-".to_string(), |p| p.to_string()),
         e.window
     )
 }
@@ -223,7 +223,7 @@ fn evidence(lambda1: f64, sigma: f64, k: f64, period: Option<usize>) -> Evidence
         lambda1: Some(lambda1),
         sigma: Some(sigma),
         k: Some(k),
-        period,
+        return_period: period,
         return_distance: None,
         forced: true,
         stationary: false,

@@ -6,8 +6,8 @@
 use std::f64::consts::TAU;
 
 use analysis::{
-    classified_orbit, plane_points, AttractorClass, Axis, ClassifyOptions, Control, EscapeBound,
-    Jacobian, OdeSystem, OrbitOptions, PerLane, PlaneGrid, PlanePoint, Shard,
+    classified_orbit, AttractorClass, Axis, ClassifyOptions, Control, EscapeBound, Jacobian,
+    OdeSystem, OrbitOptions, PerLane, Plane, PlaneGrid, PlaneOptions, PlanePoint, Shard,
 };
 
 /// Forced Duffing `x'' + δx' + αx + βx³ = γ cos ωt`.
@@ -78,8 +78,30 @@ fn grid() -> PlaneGrid {
 
 const X0: [f64; 2] = [0.5, 0.0];
 
+fn plane_options(o: &ClassifyOptions) -> PlaneOptions<2> {
+    PlaneOptions {
+        t0: 0.0,
+        x0: X0,
+        classify: *o,
+    }
+}
+
+/// The points of `range` at the default lane count ([`analysis::LANES`]).
 fn run(g: &PlaneGrid, range: std::ops::Range<usize>, o: &ClassifyOptions) -> Vec<PlanePoint> {
-    plane_points::<_, _, _, _, 2, 4>(g, range, duffing, PerLane, 0.0, X0, o, &Control::default())
+    Plane::new(g, duffing)
+        .points(range, &plane_options(o), &Control::default())
+        .unwrap()
+}
+
+/// The same at four lanes.
+fn run_at_four(
+    g: &PlaneGrid,
+    range: std::ops::Range<usize>,
+    o: &ClassifyOptions,
+) -> Vec<PlanePoint> {
+    Plane::new(g, duffing)
+        .with_lanes(PerLane::<_, 4>)
+        .points(range, &plane_options(o), &Control::default())
         .unwrap()
 }
 
@@ -101,7 +123,7 @@ fn a_point_is_what_classified_orbit_says_of_it() {
         assert_eq!((p.x, p.y), (x, y));
         let c = classified_orbit(&duffing(x, y), 0.0, X0, &o).unwrap();
         let (e, f) = (&p.evidence, &c.evidence);
-        assert_eq!(e.period, f.period, "{p:?}");
+        assert_eq!(e.return_period, f.return_period, "{p:?}");
         assert_eq!(e.return_distance, f.return_distance, "{p:?}");
         assert_eq!(e.k, f.k, "{p:?}");
         assert_eq!(p.halved.k, c.k_half, "{p:?}");
@@ -131,7 +153,8 @@ fn packing_ranges_shards_and_threads_never_change_a_point() {
     let g = grid();
     let o = opts(1e3);
     let whole = bits(&run(&g, 0..g.len(), &o));
-    // one point at a time: each padded to four lanes with copies of itself
+    assert_eq!(bits(&run_at_four(&g, 0..g.len(), &o)), whole, "four lanes");
+    // one point at a time: each padded to a group of lanes with copies of itself
     let single: Vec<String> = (0..g.len())
         .flat_map(|i| bits(&run(&g, i..i + 1, &o)))
         .collect();
@@ -194,17 +217,13 @@ fn bad_inputs_are_refused_before_any_work() {
     assert_eq!(a.values(), analysis::linspace(0.0, 1.0, 5));
 
     let g = grid();
-    let e = plane_points::<_, _, _, _, 2, 4>(
-        &g,
-        0..g.len() + 1,
-        duffing,
-        PerLane,
-        0.0,
-        X0,
-        &opts(1e3),
-        &Control::default(),
-    )
-    .unwrap_err();
+    let e = Plane::new(&g, duffing)
+        .points(
+            0..g.len() + 1,
+            &plane_options(&opts(1e3)),
+            &Control::default(),
+        )
+        .unwrap_err();
     assert!(e.to_string().contains("range"), "{e}");
 
     /// An autonomous system has no section.
@@ -220,16 +239,8 @@ fn bad_inputs_are_refused_before_any_work() {
             [[0.0, 1.0], [-1.0, 0.0]]
         }
     }
-    let e = plane_points::<_, _, _, _, 2, 4>(
-        &g,
-        0..3,
-        |_, _| Free,
-        PerLane,
-        0.0,
-        X0,
-        &opts(1e3),
-        &Control::default(),
-    )
-    .unwrap_err();
+    let e = Plane::new(&g, |_, _| Free)
+        .points(0..3, &plane_options(&opts(1e3)), &Control::default())
+        .unwrap_err();
     assert!(e.to_string().contains("forcing_period"), "{e}");
 }

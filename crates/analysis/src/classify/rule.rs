@@ -70,7 +70,7 @@ impl ClassRule {
         let chaotic_k = e.k.is_some_and(|k| k >= self.k_chaos);
         let regular_k = e.k.is_some_and(|k| k < self.k_chaos);
         if e.forced {
-            match e.period {
+            match e.return_period {
                 Some(period) if l < -self.sigma_factor * e.sigma.unwrap_or(0.0) => {
                     AttractorClass::Periodic { period }
                 }
@@ -88,7 +88,7 @@ impl ClassRule {
                 AttractorClass::Undecided(Undecided::PeriodicNotContracting)
             }
         } else {
-            match e.period {
+            match e.return_period {
                 Some(period) if zero => AttractorClass::Periodic { period },
                 Some(_) => AttractorClass::Undecided(Undecided::PeriodicNotContracting),
                 None if positive && chaotic_k => AttractorClass::Chaotic,
@@ -116,8 +116,10 @@ pub struct Evidence {
     /// The 0-1 statistic (`None`: too few samples, escaped, or not needed:
     /// a forced run whose section returns is classified by λ1 alone).
     pub k: Option<f64>,
-    /// The period of the section (forced) or of the maxima (autonomous).
-    pub period: Option<usize>,
+    /// The period after which the section (forced) or the sequence of maxima
+    /// (autonomous) returns within the tolerance, whatever the class: a
+    /// periodic *class* ([`AttractorClass::period`]) also needs λ1 to agree.
+    pub return_period: Option<usize>,
     /// The relative return distance behind `period` (see
     /// [`detect_period`](crate::detect_period)).
     pub return_distance: Option<f64>,

@@ -13,5 +13,6 @@
 pub mod bifurcation_points;
 pub mod cascade;
 pub mod continuation;
+pub mod monodromy;
 pub mod periodic_orbit;
 pub mod strobe;

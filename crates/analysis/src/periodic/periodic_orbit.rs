@@ -26,7 +26,8 @@ use crate::base::linsolve::solve;
 use crate::base::vector::norm_sq;
 use crate::integrate::outcome::Escape;
 use crate::local::eigen::{eigenvalues, Complex, EigenError};
-use crate::periodic::strobe::{monodromy, Monodromy, StrobeGrid, StrobeOptions};
+use crate::periodic::monodromy::{monodromy, Monodromy};
+use crate::periodic::strobe::{StrobeGrid, StrobeOptions};
 use crate::system::traits::Jacobian;
 
 /// Options of [`periodic_orbit`].

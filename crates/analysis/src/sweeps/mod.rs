@@ -11,4 +11,6 @@
 pub mod classified_diagram;
 pub mod orbit_diagram;
 pub mod plane;
+pub mod plane_grid;
+pub(crate) mod plane_group;
 pub mod shard;
