@@ -246,7 +246,7 @@ fn bad_selections_are_named() {
     ])
     .unwrap_err()
     .to_string();
-    let max = xtask::figures_cmd::max_threads().to_string();
+    let max = xtask::inputs::max_threads().to_string();
     assert!(
         msg.contains("--threads") && msg.contains("100000") && msg.contains(&max),
         "{msg}"

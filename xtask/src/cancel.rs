@@ -7,6 +7,8 @@
 
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
+use analysis::Control;
+
 static CANCELLED: AtomicBool = AtomicBool::new(false);
 static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
@@ -18,6 +20,15 @@ pub const SIGTERM: i32 = 15;
 /// The process-wide cancellation flag.
 pub fn flag() -> &'static AtomicBool {
     &CANCELLED
+}
+
+/// The [`Control`] of a computation that only polls [`flag`] (no progress
+/// callback).
+pub fn control() -> Control<'static> {
+    Control {
+        cancel: Some(flag()),
+        on_progress: None,
+    }
 }
 
 /// The first signal that cancelled the run, if any.

@@ -112,7 +112,7 @@ pub enum XtaskError {
     /// `--check`: the committed artifacts are not what the code produces.
     Stale {
         /// Every difference, in path order.
-        findings: Vec<crate::check::Finding>,
+        findings: Vec<crate::compare::Finding>,
         /// Where the regenerated tree is.
         scratch: PathBuf,
     },
@@ -136,7 +136,7 @@ impl std::fmt::Display for XtaskError {
             }
             XtaskError::UnknownFigure { id } => {
                 let mut known: Vec<&str> = figures::FIGURES.iter().map(|f| f.id).collect();
-                known.push(crate::figures_cmd::AUDIT_ID);
+                known.push(crate::cli::AUDIT_ID);
                 write!(
                     f,
                     "--only: unknown id `{id}`; known ids: {}",
@@ -204,6 +204,25 @@ impl std::fmt::Display for XtaskError {
 impl std::error::Error for XtaskError {}
 
 impl XtaskError {
+    /// A bad option value ([`XtaskError::PlaneInput`]): `option` and what
+    /// is wrong with it.
+    pub fn input(option: &'static str, message: impl std::fmt::Display) -> XtaskError {
+        XtaskError::PlaneInput {
+            option,
+            message: message.to_string(),
+        }
+    }
+
+    /// A failed computation or write of artifact `id` for `variant`
+    /// ([`XtaskError::Figure`]).
+    pub fn figure(id: &str, variant: &str, error: impl Into<figures::FigureError>) -> XtaskError {
+        XtaskError::Figure {
+            id: id.into(),
+            variant: variant.into(),
+            error: error.into(),
+        }
+    }
+
     /// Process exit code: 2 for usage errors (as clap), 1 otherwise.
     pub fn exit_code(&self) -> i32 {
         match self {

@@ -23,90 +23,40 @@
 //!   of the unsharded map.
 //!
 //! Only this crate decides where files go ([`paths`]).
+//!
+//! The modules form layers, bottom to top (ARCHITECTURE.md, "Layering"):
+//! [`paths`], [`cancel`], [`cli`], [`compare`] and [`basin_file`] use
+//! nothing of this crate; [`error`] and [`manifest`]; [`lock`] and
+//! [`inputs`]; [`outfile`] and [`audit_step`]; then one module per command
+//! ([`figures_cmd`], [`audit_cmd`], [`plane_cmd`], [`basins_cmd`],
+//! [`merge_cmd`]), peers that never use each other; [`check`], built on
+//! `figures`; and [`dispatch`], which parses and hands over.
 
 pub mod audit_cmd;
+pub mod audit_step;
+pub mod basin_file;
 pub mod basins_cmd;
 pub mod cancel;
 pub mod check;
+pub mod cli;
+pub mod compare;
+pub mod dispatch;
 pub mod error;
 pub mod figures_cmd;
+pub mod inputs;
 pub mod lock;
 pub mod manifest;
 pub mod merge_cmd;
+pub mod outfile;
 pub mod paths;
 pub mod plane_cmd;
 
-use clap::{Parser, Subcommand};
-
-pub use audit_cmd::{AuditArgs, AuditReport};
-pub use basins_cmd::{BasinsArgs, BasinsReport};
+pub use audit_step::AuditReport;
+pub use basins_cmd::BasinsReport;
 pub use check::CheckReport;
+pub use cli::{AuditArgs, BasinsArgs, Cli, Command, FiguresArgs, MergeArgs, PlaneArgs};
+pub use dispatch::{run, Report};
 pub use error::XtaskError;
-pub use figures_cmd::{FiguresArgs, FiguresReport};
-pub use merge_cmd::{MergeArgs, MergeReport};
-pub use plane_cmd::{PlaneArgs, PlaneReport};
-
-/// `cargo xtask`.
-#[derive(Debug, Parser)]
-#[command(
-    name = "cargo xtask",
-    about = "Regenerate the reproduction's figures, tables and audit"
-)]
-pub struct Cli {
-    /// The command.
-    #[command(subcommand)]
-    pub command: Command,
-}
-
-/// Commands.
-#[derive(Debug, Subcommand)]
-pub enum Command {
-    /// Regenerate every figure, its data and the tables, then the audit.
-    Figures(FiguresArgs),
-    /// Evaluate every claim of the paper: paper/AUDIT.md and paper/audit.json.
-    Audit(AuditArgs),
-    /// One two-parameter plane of λ1, class, period and escape (or one shard of it).
-    Plane(PlaneArgs),
-    /// The basin map of one variant on the (θ0, q0) slice (or one shard of it).
-    Basins(BasinsArgs),
-    /// Assemble the shards of a plane (or of a basin map) into the file of the unsharded run.
-    Merge(MergeArgs),
-}
-
-/// What a command did.
-#[derive(Debug)]
-pub enum Report {
-    /// `figures`.
-    Figures(FiguresReport),
-    /// `audit`.
-    Audit(AuditReport),
-    /// `figures --check`, when everything is fresh.
-    Check(CheckReport),
-    /// `plane`.
-    Plane(PlaneReport),
-    /// `basins`.
-    Basins(BasinsReport),
-    /// `merge`.
-    Merge(MergeReport),
-}
-
-/// Parse `args` (including the program name), validate, plan and run the
-/// command.
-///
-/// # Errors
-/// [`XtaskError`], naming what is wrong.
-pub fn run<I, T>(args: I) -> Result<Report, XtaskError>
-where
-    I: IntoIterator<Item = T>,
-    T: Into<std::ffi::OsString> + Clone,
-{
-    let cli = Cli::try_parse_from(args).map_err(XtaskError::Usage)?;
-    match cli.command {
-        Command::Figures(a) if a.check => check::run(&a).map(Report::Check),
-        Command::Figures(a) => figures_cmd::run(&a).map(Report::Figures),
-        Command::Audit(a) => audit_cmd::run(&a).map(Report::Audit),
-        Command::Plane(a) => plane_cmd::run(&a).map(Report::Plane),
-        Command::Basins(a) => basins_cmd::run(&a).map(Report::Basins),
-        Command::Merge(a) => merge_cmd::run(&a).map(Report::Merge),
-    }
-}
+pub use figures_cmd::FiguresReport;
+pub use merge_cmd::MergeReport;
+pub use plane_cmd::PlaneReport;

@@ -1,7 +1,10 @@
 //! `manifest.json`: one entry per artifact, tracing every file to the
-//! code revision, parameters and settings that made it.
+//! code revision, parameters and settings that made it; and the one-entry
+//! manifest beside a plane file ([`manifest_name`]).
 
 use serde::{Deserialize, Serialize};
+
+use crate::paths;
 
 /// The manifest of an output directory.
 #[derive(Debug, Clone, Default, Serialize, Deserialize, PartialEq)]
@@ -71,6 +74,20 @@ impl Manifest {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("manifest serialises") + "\n"
     }
+}
+
+/// The manifest beside plane file `name`: `NAME.manifest.json` (`NAME`
+/// without its extension).
+pub fn manifest_name(name: &str) -> String {
+    let stem = std::path::Path::new(name)
+        .file_stem()
+        .map_or_else(|| name.to_string(), |s| s.to_string_lossy().into_owned());
+    format!("{stem}.manifest.json")
+}
+
+/// [`git_revision`] of this workspace ([`paths::workspace_root`]).
+pub fn workspace_revision() -> String {
+    git_revision(&paths::workspace_root())
 }
 
 /// The git revision of the workspace, `-dirty` if tracked files changed.

@@ -1,14 +1,6 @@
-//! `cargo xtask merge <files…> --out file`: assemble the shards of one
-//! plane (files of `cargo xtask plane --shard K/N`) into the plane file of
-//! the unsharded run, byte for byte. The set is checked before anything is
-//! written ([`analysis::shard::merge_with`]): every file must be a plane
-//! file of the same variant, axes, settings, inputs and git revision, of
-//! the same `N`, each shard once, none missing, each with exactly its
-//! points; every error names the file.
-//!
-//! Basin shard files (of `cargo xtask basins --shard K/N`) are recognised
-//! by their first line and merged by [`crate::basins_cmd::merge`] into the
-//! map file of the unsharded run.
+//! Plane shards (files of `cargo xtask plane --shard K/N`) merged into the
+//! plane file of the unsharded run, byte for byte, with a manifest whose
+//! time is the shards' summed.
 
 use std::path::PathBuf;
 
@@ -17,19 +9,11 @@ use analysis::Shard;
 use figures::planes::{parse_file, PlaneHeader};
 use figures::Output;
 
+use crate::cli::MergeArgs;
 use crate::error::XtaskError;
+use crate::manifest::{manifest_name, Entry};
+use crate::outfile::OutFile;
 use crate::paths;
-
-/// Options of `cargo xtask merge`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct MergeArgs {
-    /// The shard files, in any order.
-    #[arg(required = true, num_args = 1..)]
-    pub files: Vec<PathBuf>,
-    /// The merged plane file.
-    #[arg(long)]
-    pub out: PathBuf,
-}
 
 /// What a merge did.
 #[derive(Debug, Clone)]
@@ -45,32 +29,17 @@ pub struct MergeReport {
     pub manifest: Result<PathBuf, String>,
 }
 
-/// Read and check every shard, then write the merged file.
+/// Read and check every plane shard, then write the merged file and its
+/// manifest.
 ///
 /// # Errors
 /// [`XtaskError::PlaneFile`] for a file that cannot be read or is not a
 /// plane file, [`XtaskError::Merge`] for a bad set (naming the files),
-/// [`XtaskError::PlaneInput`] for an `--out` that is a directory or one of
-/// the inputs.
-pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
-    let out = paths::from_cli(&args.out);
-    if out.is_dir() {
-        return Err(XtaskError::PlaneInput {
-            option: "--out",
-            message: format!("{} is a directory, not a file", out.display()),
-        });
-    }
-    for f in &args.files {
-        if paths::from_cli(f) == out {
-            return Err(XtaskError::PlaneInput {
-                option: "--out",
-                message: format!("{} is also an input", out.display()),
-            });
-        }
-    }
+/// [`XtaskError::OutDir`] for an `--out` whose directory cannot be written.
+pub fn merge(args: &MergeArgs, out: &OutFile) -> Result<MergeReport, XtaskError> {
     let mut parts: Vec<ShardPart<PlaneHeader, String>> = Vec::new();
     let mut n = None;
-    for (k, f) in args.files.iter().enumerate() {
+    for f in &args.files {
         let path = paths::from_cli(f);
         let label = f.display().to_string();
         let file_err = |message: String| XtaskError::PlaneFile {
@@ -78,9 +47,6 @@ pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
             message,
         };
         let text = std::fs::read_to_string(&path).map_err(|e| file_err(e.to_string()))?;
-        if k == 0 && crate::basins_cmd::is_basin_file(&text) {
-            return crate::basins_cmd::merge(args, &out);
-        }
         let pf = parse_file(&text).map_err(file_err)?;
         if n.is_none() {
             n = Some(pf.header.grid().map_err(file_err)?.len());
@@ -97,26 +63,21 @@ pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
     let n = n.unwrap_or(0);
     let (header, rows) =
         merge_with(parts, n, PlaneHeader::difference).map_err(XtaskError::Merge)?;
-    crate::lock::check_writable(out.parent().unwrap_or(std::path::Path::new(".")))?;
+    out.check_dir_writable()?;
     let mut text = header.text(Shard::WHOLE, &(0..n));
     for r in &rows {
         text += r;
         text.push('\n');
     }
-    let name = out
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "plane.csv".into());
-    let dir = out
-        .parent()
-        .map_or_else(|| PathBuf::from("."), PathBuf::from);
+    let name = out.name("plane.csv");
+    let dir = out.dir();
     let output = Output::new(&dir);
     output
         .write(&name, text.as_bytes())
         .map_err(XtaskError::Manifest)?;
     let manifest = match merged_manifest(&args.files, &header, &name, n) {
         Ok(entry) => {
-            let file = crate::plane_cmd::manifest_name(&name);
+            let file = manifest_name(&name);
             let json = serde_json::to_string_pretty(&entry).expect("an entry serialises") + "\n";
             output
                 .write(&file, json.as_bytes())
@@ -126,7 +87,7 @@ pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
         Err(missing) => Err(missing),
     };
     Ok(MergeReport {
-        out,
+        out: out.path().to_path_buf(),
         shards,
         points: n,
         manifest,
@@ -134,7 +95,7 @@ pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
 }
 
 /// The manifest of the merged plane from the shards' manifests (each
-/// [`crate::plane_cmd::manifest_name`] beside its shard file): the inputs
+/// [`manifest_name`] beside its shard file): the inputs
 /// and settings of the plane, `seconds` the **sum** of the shards' wall
 /// times (their compute time run one after another), and per shard its
 /// wall time, thread count and load. `Err` names the shard files whose
@@ -145,7 +106,7 @@ fn merged_manifest(
     header: &PlaneHeader,
     name: &str,
     n: usize,
-) -> Result<crate::manifest::Entry, String> {
+) -> Result<Entry, String> {
     let mut entries = Vec::new();
     let mut missing = Vec::new();
     for f in files {
@@ -153,10 +114,10 @@ fn merged_manifest(
         let file = path
             .file_name()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-        let m = path.with_file_name(crate::plane_cmd::manifest_name(&file));
+        let m = path.with_file_name(manifest_name(&file));
         match std::fs::read_to_string(&m)
             .ok()
-            .and_then(|t| serde_json::from_str::<crate::manifest::Entry>(&t).ok())
+            .and_then(|t| serde_json::from_str::<Entry>(&t).ok())
         {
             Some(e) => entries.push(e),
             None => missing.push(f.display().to_string()),
@@ -205,7 +166,7 @@ fn merged_manifest(
         })
         .collect();
     put("shards", shard_list.into());
-    Ok(crate::manifest::Entry {
+    Ok(Entry {
         files: vec![name.to_string()],
         seconds,
         git_revision: header.git_revision.clone(),

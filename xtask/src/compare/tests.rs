@@ -1,4 +1,6 @@
-//! Unit tests of the freshness check on small synthetic trees.
+//! The comparison on small synthetic trees.
+
+use std::path::PathBuf;
 
 use super::*;
 
@@ -226,46 +228,4 @@ fn manifest_entries_present_on_one_side_only_are_named() {
         vec!["entry tables (all) is regenerated but not committed"]
     );
     assert!(compare_manifests("{", &a)[0].contains("not valid JSON"));
-}
-
-#[test]
-fn check_rejects_options_that_change_the_run() {
-    let ok = FiguresArgs::publication(Some(2));
-    validate(&ok).unwrap();
-    let mut a = ok.clone();
-    a.quick = true;
-    a.out = Some("x".into());
-    let e = validate(&a).unwrap_err();
-    assert!(e.to_string().contains("--quick, --out"), "{e}");
-    assert_eq!(e.exit_code(), 2);
-    let mut a = ok.clone();
-    a.variants = vec!["printed".into()];
-    assert!(validate(&a).unwrap_err().to_string().contains("--variant"));
-}
-
-#[test]
-fn the_check_plans_exactly_a_plain_run_redirected() {
-    let scratch = Path::new("/nonexistent/scratch");
-    let check = plan(&FiguresArgs::publication(Some(1)), scratch).unwrap();
-    let plain = figures_cmd::plan(&FiguresArgs::publication(Some(1))).unwrap();
-    let ids = |p: &figures_cmd::Plan| -> Vec<(String, Option<model::Variant>)> {
-        p.tasks
-            .iter()
-            .map(|(s, v)| (s.id.to_string(), *v))
-            .collect()
-    };
-    assert_eq!(ids(&check), ids(&plain));
-    for f in figures::FIGURES {
-        assert!(ids(&check).iter().any(|(id, _)| id == f.id), "{}", f.id);
-    }
-    assert!(check.audit && plain.audit);
-    assert_eq!(check.quality, figures::Quality::Publication);
-    assert_eq!(check.quality, plain.quality);
-    assert_eq!(check.variants, plain.variants);
-    assert_eq!(check.params, plain.params);
-    assert_eq!(plain.out_dir, paths::figures_dir());
-    assert_eq!(plain.audit_dir, paths::paper_dir());
-    assert_eq!(check.out_dir, scratch.join("figures"));
-    assert_eq!(check.audit_dir, scratch.join("paper"));
-    assert!(!scratch.exists(), "planning writes nothing");
 }

@@ -1,0 +1,322 @@
+//! The two basin file formats of `cargo xtask basins` and `merge`, written
+//! and read back bit for bit (numbers in Rust's shortest round-trip form).
+//!
+//! The **map file**: a `#` header ([`BasinHeader`]: variant, points per
+//! axis, settings, inputs, git revision; then shard `1/1` and its points),
+//! one `# attractor …` line per attractor, then `theta0,q0,attractor,time`
+//! per point in grid order (`x` fastest; attractor `-1` for an escape; time
+//! the escape or capture time).
+//!
+//! The **shard file**: the same header (shard `K/N`, its points
+//! [`analysis::Shard::range`] of the `N²` points), then one [`BasinOutcome`]
+//! per point: `c,id,t` (captured), `e,t` (escaped), `f,v…` (not captured:
+//! the tail's section points, four components each), `g,v…` (matched by
+//! features: the eight features, then the last section point).
+
+use std::io::Write;
+use std::ops::Range;
+
+use analysis::{BasinMap, BasinOutcome, BasinPoint, Shard};
+use model::Variant;
+
+/// First line of a map file.
+pub const MAP_FORMAT: &str = "# fuel-slosh basins v1";
+/// First line of a shard file.
+pub const SHARD_FORMAT: &str = "# fuel-slosh basin shard v1";
+/// The column line of a map file.
+const MAP_COLUMNS: &str = "theta0,q0,attractor,time";
+/// The column line of a shard file.
+const SHARD_COLUMNS: &str = "outcome";
+
+/// The most points per axis (`N² = 10⁶` points): the map, and the merge of
+/// its shards, hold every point's outcome, and a point no attractor
+/// captured keeps its last `record_periods` section points for the late
+/// merge (9.6 kB each). Measured: 1000 × 1000 of `printed` at Table 1 peaks
+/// at 91 MB; 200 × 200 at F = 0.6 (where every bounded point is matched
+/// late) at 15 MB, about 250 MB at 1000 × 1000, inside the 300 MB bound.
+pub const MAX_N: usize = 1000;
+
+/// Everything the shards of one map must agree on.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BasinHeader {
+    /// Variant name.
+    pub variant: String,
+    /// Points per axis.
+    pub n: usize,
+    /// The basin options (their `Debug` text).
+    pub settings: String,
+    /// The parameters (F included) and initial condition, one-line JSON.
+    pub inputs: String,
+    /// The code's git revision.
+    pub git_revision: String,
+}
+
+const KEYS: [&str; 5] = ["variant", "n", "settings", "inputs", "git_revision"];
+
+impl BasinHeader {
+    fn fields(&self) -> [String; 5] {
+        [
+            self.variant.clone(),
+            self.n.to_string(),
+            self.settings.clone(),
+            self.inputs.clone(),
+            self.git_revision.clone(),
+        ]
+    }
+
+    /// The header lines of a file of `format` holding shard `shard`
+    /// (points `range`).
+    fn text(&self, format: &str, shard: Shard, range: &Range<usize>) -> String {
+        let mut s = format!("{format}\n");
+        for (k, v) in KEYS.iter().zip(self.fields()) {
+            s += &format!("# {k}: {v}\n");
+        }
+        s += &format!(
+            "# shard: {shard}\n# points: {}..{}\n",
+            range.start, range.end
+        );
+        s
+    }
+
+    /// What differs from `other` (the first differing key, both values),
+    /// or `None`.
+    pub fn difference(&self, other: &BasinHeader) -> Option<String> {
+        KEYS.iter()
+            .zip(self.fields().iter().zip(other.fields()))
+            .find(|(_, (a, b))| **a != *b)
+            .map(|(k, (a, b))| format!("its {k} is `{b}`, not `{a}`"))
+    }
+}
+
+/// The settings text of a variant's basin options (the header's
+/// `settings`).
+pub fn settings_text(variant: Variant) -> String {
+    format!("{:?}", figures::settings::basin_options(variant))
+}
+
+/// The whole map file of `map` under `head`.
+pub fn map_text(head: &BasinHeader, map: &BasinMap<4>) -> String {
+    let n = map.points.len();
+    let mut s = head.text(MAP_FORMAT, Shard::WHOLE, &(0..n));
+    s += &format!("# attractors: {}\n", map.attractors.len());
+    for a in &map.attractors {
+        let p = a.sample.last().copied().unwrap_or([f64::NAN; 4]);
+        s += &format!(
+            "# attractor {}: {}, {} cells, {}, last section point {} {} {} {}\n",
+            a.id,
+            if a.discovered { "discovered" } else { "late" },
+            a.cells.len(),
+            if a.features.is_some() {
+                "matched by features"
+            } else {
+                "matched by cells"
+            },
+            p[0],
+            p[1],
+            p[2],
+            p[3]
+        );
+    }
+    s += MAP_COLUMNS;
+    s.push('\n');
+    for (k, p) in map.points.iter().enumerate() {
+        let x = map.slice.point(k);
+        let (id, t) = match p {
+            BasinPoint::Attractor { id, t } => (*id as i64, *t),
+            BasinPoint::Escaped { t } => (-1, *t),
+        };
+        s += &format!("{},{},{id},{t}\n", x[0], x[1]);
+    }
+    s
+}
+
+fn values(v: &[f64]) -> String {
+    v.iter().map(|x| format!(",{x}")).collect()
+}
+
+/// One shard row.
+fn outcome_row(o: &BasinOutcome<4>) -> String {
+    match o {
+        BasinOutcome::Captured { id, t } => format!("c,{id},{t}"),
+        BasinOutcome::Escaped { t } => format!("e,{t}"),
+        BasinOutcome::Free { tail } => {
+            let flat: Vec<f64> = tail.iter().flatten().copied().collect();
+            format!("f{}", values(&flat))
+        }
+        BasinOutcome::Featured { features, last } => {
+            format!("g{}{}", values(features), values(last))
+        }
+    }
+}
+
+/// Parse one shard row.
+fn parse_outcome(line: &str) -> Result<BasinOutcome<4>, String> {
+    let mut parts = line.split(',');
+    let kind = parts.next().unwrap_or("");
+    let nums: Vec<f64> = parts
+        .map(|p| {
+            p.parse::<f64>()
+                .map_err(|_| format!("`{p}` is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    let point = |c: &[f64]| -> [f64; 4] { [c[0], c[1], c[2], c[3]] };
+    match (kind, nums.len()) {
+        ("c", 2) => {
+            let id = nums[0];
+            if id < 0.0 || id.fract() != 0.0 || id > u32::MAX as f64 {
+                return Err(format!("`{id}` is not an attractor id"));
+            }
+            Ok(BasinOutcome::Captured {
+                id: id as usize,
+                t: nums[1],
+            })
+        }
+        ("e", 1) => Ok(BasinOutcome::Escaped { t: nums[0] }),
+        ("f", k) if k > 0 && k % 4 == 0 => Ok(BasinOutcome::Free {
+            tail: nums.chunks(4).map(point).collect(),
+        }),
+        ("g", 12) => Ok(BasinOutcome::Featured {
+            features: nums[..8].to_vec(),
+            last: point(&nums[8..]),
+        }),
+        _ => Err(
+            "expected `c,id,t`, `e,t`, `f,` and section points of four values, or `g,` and 12 values"
+                .to_string(),
+        ),
+    }
+}
+
+/// A shard file read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShardFile {
+    /// The header.
+    pub header: BasinHeader,
+    /// The shard.
+    pub shard: Shard,
+    /// The points it covers.
+    pub range: Range<usize>,
+    /// One outcome per point.
+    pub outcomes: Vec<BasinOutcome<4>>,
+}
+
+/// Parse a shard file.
+///
+/// # Errors
+/// A message naming the line that is wrong.
+pub fn parse_shard(text: &str) -> Result<ShardFile, String> {
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, SHARD_FORMAT)) => {}
+        Some((_, MAP_FORMAT)) => return Err(
+            "a whole basin map, not a shard (write shards with `cargo xtask basins --shard K/N`)"
+                .into(),
+        ),
+        _ => {
+            return Err(format!(
+                "not a basin shard file: its first line is not `{SHARD_FORMAT}`"
+            ))
+        }
+    }
+    let mut value = |key: &str| -> Result<String, String> {
+        let (k, line) = lines.next().unwrap_or((0, ""));
+        line.strip_prefix(&format!("# {key}: "))
+            .map(str::to_string)
+            .ok_or_else(|| format!("line {}: expected `# {key}: …`, found `{line}`", k + 1))
+    };
+    let variant = value("variant")?;
+    let n_text = value("n")?;
+    let n = n_text
+        .parse::<usize>()
+        .map_err(|_| format!("`# n: {n_text}`: expected a whole number"))?;
+    let settings = value("settings")?;
+    let inputs = value("inputs")?;
+    let git_revision = value("git_revision")?;
+    let shard = Shard::parse(&value("shard")?).map_err(|e| e.to_string())?;
+    let points = value("points")?;
+    let range = points
+        .split_once("..")
+        .and_then(|(a, b)| Some(a.parse::<usize>().ok()?..b.parse::<usize>().ok()?))
+        .ok_or_else(|| format!("`# points: {points}`: expected a..b"))?;
+    match lines.next() {
+        Some((_, SHARD_COLUMNS)) => {}
+        other => {
+            return Err(format!(
+                "expected the column line `{SHARD_COLUMNS}`, found `{}`",
+                other.map_or("", |(_, l)| l)
+            ))
+        }
+    }
+    let outcomes = lines
+        .map(|(k, l)| parse_outcome(l).map_err(|e| format!("line {}: {e}", k + 1)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(ShardFile {
+        header: BasinHeader {
+            variant,
+            n,
+            settings,
+            inputs,
+            git_revision,
+        },
+        shard,
+        range,
+        outcomes,
+    })
+}
+
+/// Write shard file `shard` (points `range`, one outcome each) of the map
+/// `head` describes.
+///
+/// # Errors
+/// The writer's.
+pub fn write_shard(
+    w: &mut (dyn Write + Send),
+    head: &BasinHeader,
+    shard: Shard,
+    range: &Range<usize>,
+    outcomes: &[BasinOutcome<4>],
+) -> std::io::Result<()> {
+    w.write_all(head.text(SHARD_FORMAT, shard, range).as_bytes())?;
+    writeln!(w, "{SHARD_COLUMNS}")?;
+    for o in outcomes {
+        writeln!(w, "{}", outcome_row(o))?;
+    }
+    Ok(())
+}
+
+/// Whether `text` is a basin shard or map file (the merge's dispatch).
+pub fn is_basin_file(text: &str) -> bool {
+    matches!(text.lines().next(), Some(SHARD_FORMAT | MAP_FORMAT))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_outcome_reads_back_bit_for_bit() {
+        let outcomes = [
+            BasinOutcome::Captured {
+                id: 3,
+                t: 0.1 + 0.2,
+            },
+            BasinOutcome::Escaped { t: 1e-300 },
+            BasinOutcome::Free {
+                tail: vec![[1.0 / 3.0, -0.0, 5e-324, 1e300], [2.0, -1.5, 0.7, f64::MAX]],
+            },
+            BasinOutcome::Featured {
+                features: (0..8).map(|k| (k as f64).sqrt() / 7.0).collect(),
+                last: [-1.0 / 3.0, 0.25, 1e-17, -2.5],
+            },
+        ];
+        for o in &outcomes {
+            let back = parse_outcome(&outcome_row(o)).unwrap();
+            assert_eq!(format!("{back:?}"), format!("{o:?}"));
+            assert_eq!(&back, o);
+        }
+        for bad in [
+            "", "c,1", "c,-1,2", "c,1.5,2", "e", "f,1,2,3", "g,1", "x,1", "e,a",
+        ] {
+            assert!(parse_outcome(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! The command line: [`Cli`] and one options struct per command, parsed
+//! by clap. Nothing here validates beyond clap's own rules (types,
+//! conflicts, requirements); each command checks the values before any
+//! work.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use model::Variant;
+
+/// `cargo xtask`.
+#[derive(Debug, Parser)]
+#[command(
+    name = "cargo xtask",
+    about = "Regenerate the reproduction's figures, tables and audit"
+)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Regenerate every figure, its data and the tables, then the audit.
+    Figures(FiguresArgs),
+    /// Evaluate every claim of the paper: paper/AUDIT.md and paper/audit.json.
+    Audit(AuditArgs),
+    /// One two-parameter plane of λ1, class, period and escape (or one shard of it).
+    Plane(PlaneArgs),
+    /// The basin map of one variant on the (θ0, q0) slice (or one shard of it).
+    Basins(BasinsArgs),
+    /// Assemble the shards of a plane (or of a basin map) into the file of the unsharded run.
+    Merge(MergeArgs),
+}
+
+/// The variants a plain `cargo xtask figures` draws (the committed set).
+pub const DEFAULT_VARIANTS: &str = "printed,double-well";
+
+/// [`DEFAULT_VARIANTS`] as variants.
+pub fn default_variants() -> Vec<Variant> {
+    DEFAULT_VARIANTS
+        .split(',')
+        .filter_map(|n| Variant::ALL.iter().copied().find(|v| v.name() == n))
+        .collect()
+}
+
+/// The `--only` id of the audit, which `figures` runs after the registry
+/// (and the id of its manifest entry).
+pub const AUDIT_ID: &str = "audit";
+
+/// Options of `cargo xtask figures`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FiguresArgs {
+    /// Regenerate everything at publication resolution into a scratch
+    /// directory and compare with the committed figures/ and audit; fail
+    /// naming every file that differs.
+    #[arg(long, conflicts_with_all = ["quick", "only", "variants", "out", "params"])]
+    pub check: bool,
+    /// Low resolution (seconds in total); what the tests run.
+    #[arg(long)]
+    pub quick: bool,
+    /// Only these ids (comma-separated), e.g. `fig4,tables`.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// Model variants (comma-separated): printed, hardening, double-well, double-well-eq2.
+    #[arg(
+        long = "variant",
+        value_delimiter = ',',
+        default_value = DEFAULT_VARIANTS
+    )]
+    pub variants: Vec<String>,
+    /// Output directory [default: the workspace's figures/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1 (partial: only the keys it names).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+impl FiguresArgs {
+    /// The arguments of a plain `cargo xtask figures` (what the committed
+    /// outputs are made with), with `threads` workers.
+    pub fn publication(threads: Option<usize>) -> Self {
+        FiguresArgs {
+            check: false,
+            quick: false,
+            only: Vec::new(),
+            variants: DEFAULT_VARIANTS.split(',').map(String::from).collect(),
+            out: None,
+            threads,
+            params: None,
+        }
+    }
+}
+
+/// Options of `cargo xtask audit`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AuditArgs {
+    /// Low resolution for the statistical claims (seconds); what the tests run.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory [default: the workspace's paper/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+/// Options of `cargo xtask plane`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PlaneArgs {
+    /// The x axis, `name:min:max:n` (a parameter file's key), e.g. `f:0:1:400`.
+    #[arg(long)]
+    pub x: String,
+    /// The y axis, e.g. `omega:0.5:2:400` (put a parameter that changes ω here:
+    /// the SIMD lanes run along x).
+    #[arg(long)]
+    pub y: String,
+    /// The model variant: printed, hardening, double-well, double-well-eq2.
+    #[arg(long, default_value = "printed")]
+    pub variant: String,
+    /// Compute only shard K of N (1-based), e.g. `3/8`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The plane file to write [default: target/planes/VARIANT_X_Y[_K-of-N].csv, X and Y the axis names].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// The quick settings of the `planes` figure (short windows).
+    #[arg(long)]
+    pub quick: bool,
+    /// The transient of every point in seconds, rounded up to whole forcing
+    /// periods [default: the `planes` figure's, 300 s; quick 40 s].
+    #[arg(long)]
+    pub transient: Option<f64>,
+    /// The recording window (λ1 average, section, 0-1 samples) in seconds,
+    /// rounded up to whole forcing periods [default: the `planes` figure's,
+    /// 300 s; quick 60 s].
+    #[arg(long)]
+    pub record: Option<f64>,
+    /// Count `--transient` and `--record` in forcing periods (whole numbers)
+    /// instead of seconds: the same number of periods at every ω of the
+    /// plane, e.g. `--periods --transient 200 --record 500`.
+    #[arg(long, requires_all = ["transient", "record"])]
+    pub periods: bool,
+    /// The largest RK4 step; the step used is T/⌈T/dt⌉ for the forcing
+    /// period T [default: Figure 8's, 0.01].
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1 (partial).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+/// Options of `cargo xtask basins`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BasinsArgs {
+    /// The model variant: printed, hardening, double-well, double-well-eq2.
+    #[arg(long, default_value = "printed")]
+    pub variant: String,
+    /// The forcing amplitude F (rad/s²) [default: Table 1's or the parameter file's].
+    #[arg(long)]
+    pub f: Option<f64>,
+    /// Points per axis of the slice.
+    #[arg(long, default_value_t = 200)]
+    pub n: usize,
+    /// Compute only shard K of N (1-based), e.g. `3/8`: a shard file for `cargo xtask merge`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The file to write [default: target/basins/VARIANT_N[_K-of-N].csv].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// A JSON file of parameters overriding Table 1 (partial).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+/// Options of `cargo xtask merge`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MergeArgs {
+    /// The shard files, in any order.
+    #[arg(required = true, num_args = 1..)]
+    pub files: Vec<PathBuf>,
+    /// The merged plane file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
