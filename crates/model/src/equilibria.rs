@@ -140,7 +140,7 @@ mod tests {
     fn every_listed_point_is_a_zero_of_the_unforced_field() {
         let p = Params::default();
         for v in Variant::ALL {
-            let sys = crate::FuelSlosh::new(&p.unforced(), v);
+            let sys = crate::system::FuelSlosh::new(&p.unforced(), v);
             for e in equilibria(&p, v).points {
                 let f = sys.rhs(0.0, &e.x);
                 assert!(
