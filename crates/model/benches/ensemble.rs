@@ -17,35 +17,25 @@
 //! the time divided by `BATCH × L`: the steady-state cost of one
 //! trajectory-step. Every lane is a `double-well` model (bounded at
 //! Table 1) with its own forcing amplitude, so no lane escapes.
+//!
+//! The criterion means move by 50 % on a machine shared with other work;
+//! `cargo bench -p fuel-slosh-model --bench lane_timing` measures the same
+//! steps as a minimum over repetitions.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use analysis::{
-    Ensemble, EnsembleOptions, EnsembleTangent, EscapeBound, Rk4Stepper, ScalarTangent, Stepper,
-};
+use analysis::{Ensemble, EnsembleTangent, Rk4Stepper, ScalarTangent, Stepper};
 use criterion::{criterion_group, criterion_main, Criterion};
-use model::{FuelSlosh, FuelSloshLanes, InitialState, Params, Variant, ESCAPE_RADIUS};
+use model::{FuelSloshLanes, InitialState};
+
+mod common;
+use common::models;
 
 const BATCH: u64 = 1000;
 
-fn opts() -> EnsembleOptions {
-    EnsembleOptions {
-        dt: 0.01,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-        renorm_interval: 0.1,
-    }
-}
-
-fn models<const L: usize>() -> [FuelSlosh; L] {
-    let p = Params::default();
-    std::array::from_fn(|l| {
-        let q = Params {
-            f: p.f * (1.0 + 0.01 * l as f64),
-            ..p
-        };
-        FuelSlosh::new(&q, Variant::DoubleWell)
-    })
+fn opts() -> analysis::EnsembleOptions {
+    common::opts(0.1)
 }
 
 fn per_step(start: Instant, trajectories: u64) -> Duration {

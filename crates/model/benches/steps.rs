@@ -21,8 +21,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use analysis::tangent::Variational;
-use analysis::{Dopri5TangentStepper, Dopri5Tolerances, Rk4Stepper, Stepper};
+use analysis::{Dopri5TangentStepper, Dopri5Tolerances, Rk4Stepper, Stepper, Variational};
 use criterion::{criterion_group, criterion_main, Criterion};
 use model::{FuelSlosh, InitialState, Params, Variant};
 

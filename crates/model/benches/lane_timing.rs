@@ -3,7 +3,10 @@
 //! shared with other work, where the criterion means of
 //! `cargo bench -p fuel-slosh-model --bench ensemble` move by 50 %.
 //!
-//! `cargo run --release -p fuel-slosh-model --example lane_timing [L]`
+//! `cargo bench -p fuel-slosh-model --bench lane_timing [-- L]`
+//!
+//! (a bench target without criterion's harness, so that `cargo test`
+//! does not build it, as it would an example)
 //!
 //! Prints ns per trajectory-step (escape check included) for the scalar
 //! steppers and for `L` = 2, 4, 8, 16 (or only the given `L` of 4 or 8).
@@ -13,10 +16,11 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use analysis::{
-    Ensemble, EnsembleOptions, EnsembleTangent, EscapeBound, Rk4Stepper, ScalarTangent, Stepper,
-};
-use model::{FuelSlosh, FuelSloshLanes, InitialState, Params, Variant, ESCAPE_RADIUS};
+use analysis::{Ensemble, EnsembleOptions, EnsembleTangent, Rk4Stepper, ScalarTangent, Stepper};
+use model::{FuelSloshLanes, InitialState};
+
+mod common;
+use common::models;
 
 /// Steps per repetition.
 const STEPS: u64 = 20_000;
@@ -28,23 +32,7 @@ fn opts() -> EnsembleOptions {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0.1);
-    EnsembleOptions {
-        dt: 0.01,
-        escape: EscapeBound::new(ESCAPE_RADIUS),
-        renorm_interval: renorm,
-    }
-}
-
-/// `double-well` models (bounded at Table 1), each lane its own F.
-fn models<const L: usize>() -> [FuelSlosh; L] {
-    let p = Params::default();
-    std::array::from_fn(|l| {
-        let q = Params {
-            f: p.f * (1.0 + 0.01 * l as f64),
-            ..p
-        };
-        FuelSlosh::new(&q, Variant::DoubleWell)
-    })
+    common::opts(renorm)
 }
 
 fn best(name: &str, trajectories: u64, mut run: impl FnMut()) {
@@ -78,7 +66,9 @@ fn lanes<const L: usize>() {
 }
 
 fn main() {
-    match std::env::args().nth(1).as_deref() {
+    // `cargo bench` adds `--bench` (and passes what follows `--`)
+    let lanes_asked = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    match lanes_asked.as_deref() {
         Some("4") => return lanes::<4>(),
         Some("8") => return lanes::<8>(),
         _ => {}
