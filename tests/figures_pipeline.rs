@@ -1,5 +1,7 @@
 //! `cargo xtask figures --quick` end to end: files, manifest, atomicity and
-//! input errors, as a user would meet them.
+//! input errors, as a user would meet them. One test runs every artifact
+//! (the whole pipeline, figures handing their data to the audit); the
+//! others run the few artifacts what they check is about (`--only`).
 
 use end_to_end::{scratch_dir, xtask};
 use xtask::{Report, XtaskError};
@@ -129,26 +131,38 @@ fn quick_run_writes_every_file_and_a_manifest() {
     }
 }
 
+/// `--only` and `--variant` select (a subset of the registry, of a
+/// variant outside the default set), and a second run keeps the entries
+/// of the first: what selection does is the same for two cheap ids as for
+/// the whole registry.
 #[test]
 fn only_and_variant_select_and_the_manifest_keeps_other_entries() {
     let out = scratch_dir("select");
-    run_quick(&out, &["--variant", "hardening"]).unwrap();
+    run_quick(&out, &["--only", "fig4,tables", "--variant", "hardening"]).unwrap();
     run_quick(&out, &["--only", "fig4", "--variant", "double-well-eq2"]).unwrap();
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    let variants: Vec<&str> = manifest["artifacts"]
+    let entries: Vec<(&str, &str)> = manifest["artifacts"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|a| a["variant"].as_str().unwrap())
+        .map(|a| (a["id"].as_str().unwrap(), a["variant"].as_str().unwrap()))
         .collect();
-    assert!(
-        variants.contains(&"hardening") && variants.contains(&"double-well-eq2"),
-        "{variants:?}"
+    assert_eq!(
+        entries,
+        [
+            ("tables", "all"),
+            ("fig4", "double-well-eq2"),
+            ("fig4", "hardening")
+        ],
+        "only the selected ids and variants, the first run's kept"
     );
     assert!(out.join("double-well-eq2/fig4.png").exists());
+    assert!(out.join("hardening/fig4.png").exists());
 }
 
+/// A parameter file reaches every artifact of the run: a per-variant one
+/// (fig4) and one over all variants (tables) are enough to show it.
 #[test]
 fn a_partial_params_file_overrides_table_1() {
     let out = scratch_dir("params-ok");
@@ -156,16 +170,26 @@ fn a_partial_params_file_overrides_table_1() {
     std::fs::write(&file, r#"{"f": 0.0}"#).unwrap();
     let r = run_quick(
         &out,
-        &["--variant", "printed", "--params", file.to_str().unwrap()],
+        &[
+            "--only",
+            "fig4,tables",
+            "--variant",
+            "printed",
+            "--params",
+            file.to_str().unwrap(),
+        ],
     )
     .unwrap();
+    assert_eq!(r.produced.len(), 2, "{:?}", r.produced);
+    for e in &r.produced {
+        assert_eq!(e.parameters["f"], 0.0, "{}", e.id);
+        assert_eq!(e.parameters["zeta"], 0.02, "{}", e.id);
+    }
     let e = r
         .produced
         .iter()
         .find(|e| e.id == "fig4")
         .expect("fig4 produced");
-    assert_eq!(e.parameters["f"], 0.0);
-    assert_eq!(e.parameters["zeta"], 0.02);
     // unforced, the printed model decays to its stable origin instead of escaping
     assert_eq!(e.summary["outcome"], "completed");
 }
@@ -257,17 +281,29 @@ fn bad_selections_are_named() {
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
 }
 
+/// `cargo xtask audit` writes its files (every claim judged, the evidence
+/// of the variants without figures), cleans up and releases its lock.
+///
+/// What is checked is the command's, not the dynamics': under a slosh
+/// damping so large that every run escapes at its first step the audit
+/// writes the same files in under a second (at Table 1, 13 s). The audit
+/// at Table 1 runs in `quick_run_writes_every_file_and_a_manifest` (on the
+/// figures' data) and in the figures crate's tests (on its own).
 #[test]
 fn audit_command_writes_both_files_and_names_bad_input() {
     let out = scratch_dir("audit");
     // a temporary left by an interrupted run is cleaned up, as by `figures`
     std::fs::create_dir_all(out.join("evidence")).unwrap();
     std::fs::write(out.join("evidence/.tmp-1-2-fig8.csv"), "junk").unwrap();
+    let escaping = out.join("escaping.json");
+    std::fs::write(&escaping, r#"{"c_s": 1e300}"#).unwrap();
     let r = xtask(&[
         "audit",
         "--quick",
         "--threads",
         "2",
+        "--params",
+        escaping.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ])
@@ -424,140 +460,4 @@ fn repeated_variants_run_once() {
     let r = run_quick(&out, &["--only", "fig4", "--variant", "printed,printed"]).unwrap();
     let ids: Vec<_> = r.produced.iter().map(|e| (&e.id, &e.variant)).collect();
     assert_eq!(ids.len(), 1, "{ids:?}");
-}
-
-/// Files under `root` (relative) other than the manifest, the lock and
-/// temporaries; and whether any temporary is present.
-fn artifact_files(root: &std::path::Path) -> (std::collections::BTreeSet<String>, bool) {
-    fn walk(
-        dir: &std::path::Path,
-        rel: &str,
-        out: &mut std::collections::BTreeSet<String>,
-        tmp: &mut bool,
-    ) {
-        for e in std::fs::read_dir(dir).unwrap().flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let r = if rel.is_empty() {
-                name.clone()
-            } else {
-                format!("{rel}/{name}")
-            };
-            if e.file_type().unwrap().is_dir() {
-                walk(&e.path(), &r, out, tmp);
-            } else if name.starts_with(".tmp-") {
-                *tmp = true;
-            } else if r != "manifest.json" && name != ".xtask-lock" {
-                out.insert(r);
-            }
-        }
-    }
-    let (mut files, mut tmp) = (std::collections::BTreeSet::new(), false);
-    walk(root, "", &mut files, &mut tmp);
-    (files, tmp)
-}
-
-/// The longest a run may take to stop after SIGINT or SIGTERM: every long
-/// computation polls the cancel flag at most ~10 ms of work apart.
-const STOP_WITHIN: std::time::Duration = std::time::Duration::from_secs(1);
-
-/// The release xtask as a user runs it (`figures --quick`), sent `signal`
-/// (`INT` or `TERM`) as soon as the manifest lists artifact `after`, so
-/// that the next artifact is running; returns the exit status and the time
-/// from the signal to the exit. Checks that the manifest lists exactly the
-/// files present, with no temporary and no lock left.
-#[cfg(unix)]
-fn stop_mid_run(signal: &str, after: &str) -> (std::process::ExitStatus, std::time::Duration) {
-    let out = scratch_dir(&format!("sig{signal}-{after}"));
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut child = std::process::Command::new(cargo)
-        .current_dir(end_to_end::workspace_root())
-        .args(["run", "--quiet", "--release", "-p", "xtask", "--"])
-        .args(["figures", "--quick", "--threads", "2", "--out"])
-        .arg(&*out)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("cargo runs");
-    let manifest = out.join("manifest.json");
-    let lists = |id: &str| {
-        std::fs::read_to_string(&manifest)
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .and_then(|m| {
-                m["artifacts"]
-                    .as_array()
-                    .map(|a| a.iter().any(|e| e["id"] == id))
-            })
-            .unwrap_or(false)
-    };
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(1200);
-    while !lists(after) {
-        if let Some(status) = child.try_wait().unwrap() {
-            panic!("xtask ended before `{after}` was in the manifest: {status}");
-        }
-        assert!(std::time::Instant::now() < deadline, "no `{after}` in time");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    // `cargo run` execs the xtask on Unix, so the child's pid is the xtask's
-    let sent = std::time::Instant::now();
-    let killed = std::process::Command::new("kill")
-        .args([&format!("-{signal}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let status = child.wait().unwrap();
-    let took = sent.elapsed();
-
-    let m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
-    let artifacts = m["artifacts"].as_array().unwrap();
-    assert!(
-        !artifacts.iter().any(|a| a["id"] == "audit"),
-        "{signal} after {after}: the run was not stopped mid-way"
-    );
-    let listed: std::collections::BTreeSet<String> = artifacts
-        .iter()
-        .flat_map(|a| a["files"].as_array().unwrap())
-        .map(|f| f.as_str().unwrap().to_string())
-        .collect();
-    let (present, tmp) = artifact_files(&out);
-    assert!(!tmp, "{signal} after {after}: a temporary was left behind");
-    assert_eq!(
-        listed, present,
-        "{signal} after {after}: manifest and files disagree"
-    );
-    assert!(
-        !out.join(".xtask-lock").exists(),
-        "{signal} after {after}: lock left behind"
-    );
-    (status, took)
-}
-
-/// SIGINT and SIGTERM (what `timeout` and CI send) stop a run within
-/// [`STOP_WITHIN`] in each long artifact — the convergence ladder's
-/// Lyapunov runs, Figure 8's classified orbits, the continuation of the
-/// bifurcation table, the audit — with exit 130 / 143, leaving a manifest
-/// true to the files present.
-#[cfg(unix)]
-#[test]
-fn sigint_and_sigterm_mid_run_stop_within_a_second_with_complete_files() {
-    // (signal, the artifact after which it is sent: the next one is running)
-    let cases = [
-        ("INT", "tables", 130),   // convergence
-        ("TERM", "fig7", 143),    // fig8
-        ("INT", "branches", 130), // bifurcations
-        ("TERM", "planes", 143),  // audit
-    ];
-    for (signal, after, code) in cases {
-        let (status, took) = stop_mid_run(signal, after);
-        assert_eq!(
-            status.code(),
-            Some(code),
-            "{signal} after {after}: {status}"
-        );
-        assert!(
-            took <= STOP_WITHIN,
-            "{signal} after {after}: stopped {took:?} after the signal"
-        );
-    }
 }

@@ -1,24 +1,15 @@
-//! End to end, in process: `cargo xtask plane` in 1, 3 and 7 shards merges
-//! to the bytes of the unsharded run, and every bad shard set (missing,
-//! duplicated, other settings, other revision, cut short, not a plane
-//! file) is refused naming the file.
+//! `cargo xtask plane` in 1, 3 and 7 shards merges to the bytes of the
+//! unsharded run, and every bad shard set (missing, duplicated, other
+//! settings, other revision, cut short, not a plane file) is refused
+//! naming the file.
 
 use std::path::{Path, PathBuf};
 
 use xtask::{Report, XtaskError};
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("xtask-plane-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn xtask(args: &[&str]) -> Result<Report, XtaskError> {
-    let mut all = vec!["cargo-xtask"];
-    all.extend_from_slice(args);
-    xtask::run(all)
-}
+use super::shards::{
+    any_sharding_merges_to, merge, refuses_the_common_bad_sets, scratch, shards, xtask,
+};
 
 const AXES: [&str; 4] = ["--x", "f:0.2:0.8:7", "--y", "omega:0.9:1.3:5"];
 
@@ -39,28 +30,14 @@ fn plane(out: &Path, extra: &[&str]) -> Result<Report, XtaskError> {
     xtask(&a)
 }
 
-/// Shards `1/count … count/count` of the test plane, written to
-/// `d/{stem}{k}of{count}.csv`.
-fn shards(d: &Path, stem: &str, count: usize) -> Vec<PathBuf> {
-    (1..=count)
-        .map(|k| {
-            let f = d.join(format!("{stem}{k}of{count}.csv"));
-            plane(&f, &["--shard", &format!("{k}/{count}")]).unwrap();
-            f
-        })
-        .collect()
-}
-
-fn merge(files: &[&Path], out: &Path) -> Result<Report, XtaskError> {
-    let mut a = vec!["merge"];
-    a.extend(files.iter().map(|f| f.to_str().unwrap()));
-    a.extend(["--out", out.to_str().unwrap()]);
-    xtask(&a)
+/// Shard `k/n` of the test plane into `out`.
+fn plane_shard(out: &Path, shard: &str) {
+    plane(out, &["--shard", shard]).unwrap();
 }
 
 #[test]
 fn any_sharding_merges_to_the_bytes_of_the_unsharded_run() {
-    let d = scratch("bytes");
+    let d = scratch("plane-bytes");
     let whole = d.join("whole.csv");
     plane(&whole, &[]).unwrap();
     let expected = std::fs::read(&whole).unwrap();
@@ -68,26 +45,17 @@ fn any_sharding_merges_to_the_bytes_of_the_unsharded_run() {
     assert!(text.starts_with("# fuel-slosh plane v1\n# variant: double-well\n"));
     assert!(text.contains("# shard: 1/1\n# points: 0..35\n"));
     assert_eq!(text.lines().count(), 10 + 35);
-    for count in [1usize, 3, 7] {
-        let files = shards(&d, "s", count);
-        let mut refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-        refs.reverse(); // any order
-        let out = d.join(format!("merged{count}.csv"));
-        merge(&refs, &out).unwrap();
-        assert_eq!(std::fs::read(&out).unwrap(), expected, "{count} shards");
-    }
+    any_sharding_merges_to(&d, "s", &expected, &plane_shard);
     let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
 fn every_bad_shard_set_is_refused_naming_the_file() {
-    let d = scratch("bad");
-    let f = shards(&d, "s", 3);
+    let d = scratch("plane-bad");
+    let f = shards(&d, "s", 3, &plane_shard);
+    refuses_the_common_bad_sets(&d, &f, &plane_shard);
     let out = d.join("m.csv");
     let err = |files: &[&Path]| merge(files, &out).unwrap_err().to_string();
-
-    assert_eq!(err(&[&f[0], &f[2]]), "merge: missing shard(s): 2/3");
-    assert!(err(&[&f[0], &f[1], &f[1], &f[2]]).contains("shard 2/3 given twice"));
 
     // other settings: another parameter file
     let params = d.join("p.json");
@@ -104,37 +72,6 @@ fn every_bad_shard_set_is_refused_naming_the_file() {
         "{e}"
     );
 
-    // another revision
-    let rev = d.join("rev.csv");
-    let text = std::fs::read_to_string(&f[1]).unwrap();
-    let line = text
-        .lines()
-        .find(|l| l.starts_with("# git_revision: "))
-        .unwrap();
-    std::fs::write(&rev, text.replace(line, "# git_revision: 0123abc")).unwrap();
-    let e = err(&[&f[0], &rev, &f[2]]);
-    assert!(
-        e.contains("rev.csv") && e.contains("its git_revision is `0123abc`"),
-        "{e}"
-    );
-
-    // cut short
-    let cut = d.join("cut.csv");
-    let mut lines: Vec<&str> = text.lines().collect();
-    lines.pop();
-    std::fs::write(&cut, lines.join("\n") + "\n").unwrap();
-    let e = err(&[&f[0], &cut, &f[2]]);
-    assert!(
-        e.contains("cut.csv") && e.contains("points where its range has"),
-        "{e}"
-    );
-
-    // a shard of another split
-    let four = d.join("four.csv");
-    plane(&four, &["--shard", "2/4"]).unwrap();
-    let e = err(&[&f[0], &four, &f[2]]);
-    assert!(e.contains("four.csv is a shard of 4"), "{e}");
-
     // not a plane file
     let junk = d.join("junk.csv");
     std::fs::write(&junk, "a,b\n1,2\n").unwrap();
@@ -149,7 +86,7 @@ fn every_bad_shard_set_is_refused_naming_the_file() {
 
 #[test]
 fn bad_plane_input_fails_before_any_work_naming_the_option() {
-    let d = scratch("input");
+    let d = scratch("plane-input");
     let out = d.join("p.csv");
     let o = out.to_str().unwrap();
     let run = |args: &[&str]| {
@@ -198,7 +135,7 @@ fn bad_plane_input_fails_before_any_work_naming_the_option() {
 
 #[test]
 fn a_plane_in_forcing_periods_says_so_and_records_its_time_in_a_manifest() {
-    let d = scratch("periods");
+    let d = scratch("plane-periods");
     let out = d.join("periods.csv");
     let Report::Plane(r) = plane(
         &out,
@@ -250,7 +187,7 @@ fn a_plane_in_forcing_periods_says_so_and_records_its_time_in_a_manifest() {
 
 #[test]
 fn bad_windows_and_steps_are_refused_naming_the_option() {
-    let d = scratch("windows");
+    let d = scratch("plane-windows");
     let out = d.join("w.csv");
     let err = |extra: &[&str]| plane(&out, extra).unwrap_err().to_string();
     let e = err(&["--periods", "--transient", "2.5", "--record", "3"]);
@@ -280,8 +217,8 @@ fn bad_windows_and_steps_are_refused_naming_the_option() {
 
 #[test]
 fn a_merged_plane_gets_a_manifest_with_the_shard_times_summed() {
-    let d = scratch("merged-manifest");
-    let files = shards(&d, "part", 3);
+    let d = scratch("plane-merged-manifest");
+    let files = shards(&d, "part", 3, &plane_shard);
     let read = |p: &Path| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
     };

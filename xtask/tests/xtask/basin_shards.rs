@@ -1,25 +1,16 @@
-//! End to end, in process: `cargo xtask basins` in 1, 3 and 7 shards
-//! merges (`cargo xtask merge`) to the bytes of the unsharded map, and
-//! every bad shard set (missing, duplicated, other settings, other
-//! revision, cut short, another split, a whole map, not a shard file) is
-//! refused naming the file; bad input fails before any work.
+//! `cargo xtask basins` in 1, 3 and 7 shards merges (`cargo xtask merge`)
+//! to the bytes of the unsharded map, and every bad shard set (missing,
+//! duplicated, other settings, other revision, cut short, another split,
+//! a whole map, not a shard file) is refused naming the file; bad input
+//! fails before any work.
 
 use std::path::{Path, PathBuf};
 
 use xtask::{Report, XtaskError};
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("xtask-basins-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn xtask(args: &[&str]) -> Result<Report, XtaskError> {
-    let mut all = vec!["cargo-xtask"];
-    all.extend_from_slice(args);
-    xtask::run(all)
-}
+use super::shards::{
+    any_sharding_merges_to, at_revision, merge, refuses_the_common_bad_sets, scratch, shards, xtask,
+};
 
 fn basins(out: &Path, extra: &[&str]) -> Result<Report, XtaskError> {
     let mut a = vec!["basins", "--out", out.to_str().unwrap(), "--threads", "2"];
@@ -27,19 +18,12 @@ fn basins(out: &Path, extra: &[&str]) -> Result<Report, XtaskError> {
     xtask(&a)
 }
 
-fn merge(files: &[&Path], out: &Path) -> Result<Report, XtaskError> {
-    let mut a = vec!["merge"];
-    a.extend(files.iter().map(|f| f.to_str().unwrap()));
-    a.extend(["--out", out.to_str().unwrap()]);
-    xtask(&a)
-}
-
 #[test]
 fn any_sharding_merges_to_the_bytes_of_the_unsharded_map() {
-    let d = scratch("bytes");
+    let d = scratch("basins-bytes");
     // the printed reading (escapes and a captured period-1 orbit) and the
-    // double-well reading (a chaotic attractor: points that are never
-    // captured, merged late)
+    // double-well reading (a chaotic attractor: points matched late, by
+    // their features)
     for (variant, n) in [("printed", "12"), ("double-well", "6")] {
         let args = ["--variant", variant, "--n", n];
         let whole = d.join(format!("{variant}.csv"));
@@ -56,46 +40,26 @@ fn any_sharding_merges_to_the_bytes_of_the_unsharded_map() {
             text.lines().skip_while(|l| l.starts_with('#')).count(),
             1 + n * n
         );
-        for count in [1usize, 3, 7] {
-            let files: Vec<PathBuf> = (1..=count)
-                .map(|k| {
-                    let f = d.join(format!("{variant}-s{k}of{count}.csv"));
-                    let shard = format!("{k}/{count}");
-                    let mut a = args.to_vec();
-                    a.extend(["--shard", &shard]);
-                    basins(&f, &a).unwrap();
-                    f
-                })
-                .collect();
-            let mut refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-            refs.reverse(); // any order
-            let out = d.join(format!("{variant}-merged{count}.csv"));
-            merge(&refs, &out).unwrap();
-            assert_eq!(
-                std::fs::read(&out).unwrap(),
-                expected,
-                "{variant}, {count} shards"
-            );
-        }
+        let shard = |f: &Path, k: &str| {
+            let mut a = args.to_vec();
+            a.extend(["--shard", k]);
+            basins(f, &a).unwrap();
+        };
+        any_sharding_merges_to(&d, variant, &expected, &shard);
     }
     let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
 fn every_bad_basin_shard_set_is_refused_naming_the_file() {
-    let d = scratch("bad");
-    let f: Vec<PathBuf> = (1..=3)
-        .map(|k| {
-            let f = d.join(format!("s{k}.csv"));
-            basins(&f, &["--n", "8", "--shard", &format!("{k}/3")]).unwrap();
-            f
-        })
-        .collect();
+    let d = scratch("basins-bad");
+    let shard = |f: &Path, k: &str| {
+        basins(f, &["--n", "8", "--shard", k]).unwrap();
+    };
+    let f = shards(&d, "s", 3, &shard);
+    refuses_the_common_bad_sets(&d, &f, &shard);
     let out = d.join("m.csv");
     let err = |files: &[&Path]| merge(files, &out).unwrap_err().to_string();
-
-    assert_eq!(err(&[&f[0], &f[2]]), "merge: missing shard(s): 2/3");
-    assert!(err(&[&f[0], &f[1], &f[1], &f[2]]).contains("shard 2/3 given twice"));
 
     // other settings: another amplitude
     let other = d.join("other.csv");
@@ -111,19 +75,6 @@ fn every_bad_basin_shard_set_is_refused_naming_the_file() {
     let e = err(&[&f[0], &grid, &f[2]]);
     assert!(e.contains("grid.csv") && e.contains("its n is `9`"), "{e}");
 
-    // another revision
-    let text = std::fs::read_to_string(&f[1]).unwrap();
-    let line = text
-        .lines()
-        .find(|l| l.starts_with("# git_revision: "))
-        .unwrap();
-    let rev = d.join("rev.csv");
-    std::fs::write(&rev, text.replace(line, "# git_revision: 0123abc")).unwrap();
-    let e = err(&[&f[0], &rev, &f[2]]);
-    assert!(
-        e.contains("rev.csv") && e.contains("its git_revision is `0123abc`"),
-        "{e}"
-    );
     // every shard of another revision than this build's
     let revs: Vec<PathBuf> = f
         .iter()
@@ -131,7 +82,7 @@ fn every_bad_basin_shard_set_is_refused_naming_the_file() {
         .map(|(k, p)| {
             let t = std::fs::read_to_string(p).unwrap();
             let r = d.join(format!("rev{k}.csv"));
-            std::fs::write(&r, t.replace(line, "# git_revision: 0123abc")).unwrap();
+            std::fs::write(&r, at_revision(&t, "0123abc")).unwrap();
             r
         })
         .collect();
@@ -141,16 +92,7 @@ fn every_bad_basin_shard_set_is_refused_naming_the_file() {
         "{e}"
     );
 
-    // cut short
-    let cut = d.join("cut.csv");
-    let mut lines: Vec<&str> = text.lines().collect();
-    lines.pop();
-    std::fs::write(&cut, lines.join("\n") + "\n").unwrap();
-    let e = err(&[&f[0], &cut, &f[2]]);
-    assert!(
-        e.contains("cut.csv") && e.contains("points where its range has"),
-        "{e}"
-    );
+    let text = std::fs::read_to_string(&f[1]).unwrap();
     // a garbled row
     let garbled = d.join("garbled.csv");
     std::fs::write(&garbled, text.replacen("\ne,", "\ne,x", 1)).unwrap();
@@ -159,12 +101,6 @@ fn every_bad_basin_shard_set_is_refused_naming_the_file() {
         e.contains("garbled.csv") && e.contains("is not a number"),
         "{e}"
     );
-
-    // a shard of another split
-    let four = d.join("four.csv");
-    basins(&four, &["--n", "8", "--shard", "2/4"]).unwrap();
-    let e = err(&[&f[0], &four, &f[2]]);
-    assert!(e.contains("four.csv is a shard of 4"), "{e}");
 
     // a whole map is not a shard
     let whole = d.join("whole.csv");
@@ -188,7 +124,7 @@ fn every_bad_basin_shard_set_is_refused_naming_the_file() {
 
 #[test]
 fn bad_basin_input_fails_before_any_work_naming_the_option() {
-    let d = scratch("input");
+    let d = scratch("basins-input");
     let out = d.join("b.csv");
     let run = |args: &[&str]| basins(&out, args).unwrap_err().to_string();
     assert!(run(&["--n", "1"]).starts_with("--n: "));

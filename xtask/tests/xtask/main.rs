@@ -1,0 +1,10 @@
+//! The xtask as a user runs it, one test binary (each file in `tests/`
+//! would be a binary of its own, compiled and linked apart): planes and
+//! basin maps in shards merged to the bytes of the unsharded run, every
+//! bad shard set and bad input refused naming what is wrong, and a run
+//! stopped by a signal.
+
+mod basin_shards;
+mod plane_shards;
+mod shards;
+mod signals;
