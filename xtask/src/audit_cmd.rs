@@ -20,11 +20,7 @@ use crate::paths;
 /// the cost budget; then another run holding the directory; then
 /// evaluation and file errors.
 pub fn run(args: &AuditArgs) -> Result<AuditReport, XtaskError> {
-    let out = args
-        .out
-        .as_deref()
-        .map(paths::from_cli)
-        .unwrap_or_else(paths::paper_dir);
+    let out = paths::given_or(args.out.as_deref(), paths::paper_dir);
     check_writable(&out)?;
     let ledger = ledger_for(true)?;
     let params = load_params(args.params.as_deref())?;

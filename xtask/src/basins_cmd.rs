@@ -63,7 +63,7 @@ pub struct BasinsPlan {
 /// `--out`), parameter-file, variant and thread errors as `figures`.
 pub fn plan(args: &BasinsArgs) -> Result<BasinsPlan, XtaskError> {
     let shard = shard(args.shard.as_deref())?;
-    let mut inputs = load_params(args.params.as_deref())?;
+    let mut inputs = load_params(args.run.params.as_deref())?;
     let variant = one_variant(&args.variant)?;
     if let Some(f) = args.f {
         if !f.is_finite() {
@@ -99,7 +99,7 @@ pub fn plan(args: &BasinsArgs) -> Result<BasinsPlan, XtaskError> {
     let stem = format!("{}_{}", variant.name(), args.n);
     let out = OutFile::given_or(args.out.as_deref(), "basins", &stem, shard);
     out.check()?;
-    let pool = thread_pool(args.threads)?;
+    let pool = thread_pool(args.run.threads)?;
     Ok(BasinsPlan {
         inputs,
         variant,

@@ -155,12 +155,9 @@ pub struct PlaneArgs {
     /// period T [default: Figure 8's, 0.01].
     #[arg(long)]
     pub dt: Option<f64>,
-    /// Worker threads [default: all cores].
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// A JSON file of parameters overriding Table 1 (partial).
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// Threads and parameters.
+    #[command(flatten)]
+    pub run: RunArgs,
 }
 
 /// Options of `cargo xtask basins`.
@@ -181,6 +178,15 @@ pub struct BasinsArgs {
     /// The file to write [default: target/basins/VARIANT_N[_K-of-N].csv].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Threads and parameters.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// The last options of `plane` and `basins`: the worker threads and the
+/// parameter file of the one computation they run.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
     /// Worker threads [default: all cores].
     #[arg(long)]
     pub threads: Option<usize>,

@@ -54,7 +54,7 @@ pub mod plane_cmd;
 pub use audit_step::AuditReport;
 pub use basins_cmd::BasinsReport;
 pub use check::CheckReport;
-pub use cli::{AuditArgs, BasinsArgs, Cli, Command, FiguresArgs, MergeArgs, PlaneArgs};
+pub use cli::{AuditArgs, BasinsArgs, Cli, Command, FiguresArgs, MergeArgs, PlaneArgs, RunArgs};
 pub use dispatch::{run, Report};
 pub use error::XtaskError;
 pub use figures_cmd::FiguresReport;

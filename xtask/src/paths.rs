@@ -29,6 +29,11 @@ pub fn manifest(out: &Path) -> PathBuf {
     out.join("manifest.json")
 }
 
+/// `--out` as given ([`from_cli`]), or `default()`.
+pub fn given_or(out: Option<&Path>, default: fn() -> PathBuf) -> PathBuf {
+    out.map(from_cli).unwrap_or_else(default)
+}
+
 /// A user-given path, relative to the caller's working directory.
 pub fn from_cli(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())

@@ -66,7 +66,7 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let x = Axis::parse(&args.x).map_err(|e| XtaskError::input("--x", e))?;
     let y = Axis::parse(&args.y).map_err(|e| XtaskError::input("--y", e))?;
     let shard = shard(args.shard.as_deref())?.unwrap_or(Shard::WHOLE);
-    let inputs = load_params(args.params.as_deref())?;
+    let inputs = load_params(args.run.params.as_deref())?;
     let variant = one_variant(&args.variant)?;
     let grid = PlaneGrid { x, y };
     validate_axis(&inputs.params, &grid.x).map_err(|e| XtaskError::input("--x", e))?;
@@ -89,7 +89,7 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
         }
     }
     if !omega_axis {
-        check_budget(&inputs, quality, &["planes"], args.params.as_deref())?;
+        check_budget(&inputs, quality, &["planes"], args.run.params.as_deref())?;
     }
     if shard.count > grid.len() {
         return Err(XtaskError::input(
@@ -104,7 +104,7 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let tag = Some(shard).filter(|s| !s.is_whole());
     let out = OutFile::given_or(args.out.as_deref(), "planes", &stem, tag);
     out.check()?;
-    let pool = thread_pool(args.threads)?;
+    let pool = thread_pool(args.run.threads)?;
     let mut settings = figures::settings::planes::settings(quality);
     if args.periods {
         settings.windows = analysis::WindowUnit::Periods;

@@ -38,8 +38,18 @@ fn opts() -> analysis::EnsembleOptions {
     common::opts(0.1)
 }
 
-fn per_step(start: Instant, trajectories: u64) -> Duration {
-    Duration::from_secs_f64(start.elapsed().as_secs_f64() / (BATCH * trajectories) as f64)
+/// Benchmark `name`: each iteration is `batch` ([`BATCH`] steps of
+/// `trajectories` trajectories), reported per trajectory-step.
+fn bench(c: &mut Criterion, name: &str, trajectories: u64, mut batch: impl FnMut()) {
+    c.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let start = Instant::now();
+            for _ in 0..iters {
+                batch();
+            }
+            Duration::from_secs_f64(start.elapsed().as_secs_f64() / (BATCH * trajectories) as f64)
+        })
+    });
 }
 
 fn scalar(c: &mut Criterion) {
@@ -47,61 +57,37 @@ fn scalar(c: &mut Criterion) {
     let sys = models::<1>()[0];
     let x0 = InitialState::PAPER.to_array();
     let mut st = Rk4Stepper::new(sys, 0.0, x0, o.dt);
-    c.bench_function("scalar_state_step", |b| {
-        b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                for _ in 0..BATCH {
-                    o.escape.step(&mut st).expect("double-well stays bounded");
-                }
-                black_box(st.state());
-            }
-            per_step(start, 1)
-        })
+    bench(c, "scalar_state_step", 1, || {
+        for _ in 0..BATCH {
+            o.escape.step(&mut st).expect("double-well stays bounded");
+        }
+        black_box(st.state());
     });
     let mut tg = ScalarTangent::new(sys, 0.0, x0, [1.0, 0.0, 0.0, 0.0], &o).unwrap();
-    c.bench_function("scalar_tangent_step", |b| {
-        b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                for _ in 0..BATCH {
-                    tg.step();
-                }
-                black_box(tg.vector());
-            }
-            assert!(tg.escape().is_none());
-            per_step(start, 1)
-        })
+    bench(c, "scalar_tangent_step", 1, || {
+        for _ in 0..BATCH {
+            tg.step();
+        }
+        black_box(tg.vector());
     });
+    assert!(tg.escape().is_none());
 }
 
 fn lanes<const L: usize>(c: &mut Criterion) {
     let o = opts();
     let x0 = [InitialState::PAPER.to_array(); L];
     let mut e = Ensemble::new(FuelSloshLanes::new(models::<L>()), [0.0; L], x0, &o).unwrap();
-    c.bench_function(&format!("ensemble_state_step/{L}"), |b| {
-        b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                e.run(BATCH);
-                black_box(e.states());
-            }
-            per_step(start, L as u64)
-        })
+    bench(c, &format!("ensemble_state_step/{L}"), L as u64, || {
+        e.run(BATCH);
+        black_box(e.states());
     });
     assert_eq!(e.active(), L);
     let v0 = [[1.0, 0.0, 0.0, 0.0]; L];
     let mut t =
         EnsembleTangent::new(FuelSloshLanes::new(models::<L>()), [0.0; L], x0, v0, &o).unwrap();
-    c.bench_function(&format!("ensemble_tangent_step/{L}"), |b| {
-        b.iter_custom(|iters| {
-            let start = Instant::now();
-            for _ in 0..iters {
-                t.run(BATCH);
-                black_box(t.vectors());
-            }
-            per_step(start, L as u64)
-        })
+    bench(c, &format!("ensemble_tangent_step/{L}"), L as u64, || {
+        t.run(BATCH);
+        black_box(t.vectors());
     });
     assert_eq!(t.active(), L);
 }

@@ -41,11 +41,7 @@ pub struct Plan {
 /// Output directory, ledger, parameter file, `--only`, `--variant`,
 /// `--threads` and budget errors, in that order.
 pub fn plan(args: &FiguresArgs) -> Result<Plan, XtaskError> {
-    let out_dir = args
-        .out
-        .as_deref()
-        .map(paths::from_cli)
-        .unwrap_or_else(paths::figures_dir);
+    let out_dir = paths::given_or(args.out.as_deref(), paths::figures_dir);
     // the audit goes to paper/ for the committed outputs, beside the
     // figures for any other --out (so test runs never touch paper/)
     let audit_dir = if args.out.is_some() {
