@@ -5,8 +5,9 @@
 
 use std::path::Path;
 
-use analysis::shard::{merge_with, ShardPart};
-use analysis::{finish_basins, BasinOutcome};
+// to become `analysis::merge_with` with the analysis families
+use analysis::shard::merge_with;
+use analysis::{finish_basins, BasinOutcome, ShardPart};
 use figures::FigureError;
 use model::{FuelSlosh, Inputs, Variant};
 
@@ -27,11 +28,11 @@ fn file_error(path: &Path, message: String) -> XtaskError {
 }
 
 /// `cargo xtask merge` of basin shard files: read and check every shard
-/// (the set as [`analysis::shard::merge_with`]: same header, same `N`, each
-/// shard once, none missing, each with its points), check that this build
-/// has the shards' revision and settings (the merge runs discovery again),
-/// finish the map ([`finish_basins`]) and write the map file: the bytes of
-/// the unsharded run.
+/// (the set as `merge_with` of `analysis` checks it: same header, same `N`,
+/// each shard once, none missing, each with its points), check that this
+/// build has the shards' revision and settings (the merge runs discovery
+/// again), finish the map ([`finish_basins`]) and write the map file: the
+/// bytes of the unsharded run.
 ///
 /// # Errors
 /// A file that cannot be read or is not a shard file (named), a bad set

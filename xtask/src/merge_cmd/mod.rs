@@ -1,9 +1,9 @@
 //! `cargo xtask merge <files…> --out file`: assemble the shards of one
-//! plane (files of `cargo xtask plane --shard K/N`, [`planes`]) or of one
-//! basin map (of `cargo xtask basins --shard K/N`, [`basins`], recognised
+//! plane (files of `cargo xtask plane --shard K/N`, `planes.rs`) or of one
+//! basin map (of `cargo xtask basins --shard K/N`, `basins.rs`, recognised
 //! by the first file's first line) into the file of the unsharded run,
 //! byte for byte. The set is checked before anything is written
-//! ([`analysis::shard::merge_with`]): every file must be a shard of the
+//! (`merge_with` of `analysis`): every file must be a shard of the
 //! same run (variant, axes or points per axis, settings, inputs and git
 //! revision), of the same `N`, each shard once, none missing, each with
 //! exactly its points; every error names the file.
@@ -25,7 +25,7 @@ use crate::paths;
 /// # Errors
 /// [`XtaskError::PlaneInput`] for an `--out` that is a directory or one of
 /// the inputs; [`XtaskError::PlaneFile`] for a first file that cannot be
-/// read; then those of [`planes::merge`] or [`basins::merge`].
+/// read; then those of the plane or the basin merge.
 pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
     let out = OutFile::given(&args.out);
     out.check_not_dir()?;

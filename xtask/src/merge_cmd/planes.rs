@@ -4,8 +4,9 @@
 
 use std::path::PathBuf;
 
-use analysis::shard::{merge_with, ShardPart};
-use analysis::Shard;
+// to become `analysis::merge_with` with the analysis families
+use analysis::shard::merge_with;
+use analysis::{Shard, ShardPart};
 use figures::planes::{parse_file, PlaneHeader};
 use figures::Output;
 
