@@ -5,7 +5,7 @@
 //! claim that chaos persists across the parameter ranges
 //! ([`crate::audit`], `fig7.robust`).
 //!
-//! Each point is one run of [`analysis::plane_for_each`] (ensemble lanes,
+//! Each point is one run of [`analysis::Plane::for_each`] (ensemble lanes,
 //! Figure 8's classification: λ1 ± σ, the 0-1 test, the section period,
 //! the class rule) from the stated initial condition, at the resolution of
 //! [`crate::settings::planes`].
@@ -26,8 +26,8 @@ use std::io::Write;
 use std::ops::{ControlFlow, Range};
 
 use analysis::{
-    plane_for_each, AttractorClass, Axis, ClassifyOptions, Control, PlaneGrid, PlanePoint,
-    WindowUnit,
+    AttractorClass, Axis, ClassifyOptions, Control, Plane, PlaneGrid, PlaneOptions, PlanePoint,
+    WindowUnit, LANES,
 };
 use model::{FieldKind, FuelSlosh, FuelSloshLanes, Inputs, Params, Variant};
 use plotters::coord::Shift;
@@ -222,11 +222,11 @@ pub fn validate_axes(params: &Params, grid: &PlaneGrid) -> Result<(), FigureErro
 }
 
 /// The points of `range` of the plane `grid` for `inputs` and `variant`,
-/// handed to `sink` in index order (see [`analysis::plane_for_each`]; the
-/// model on 4 lanes).
+/// handed to `sink` in index order (see [`analysis::Plane::for_each`]; the
+/// model on [`LANES`] lanes).
 ///
 /// # Errors
-/// As [`validate_axes`] and [`analysis::plane_for_each`].
+/// As [`validate_axes`] and [`analysis::Plane::for_each`].
 #[allow(clippy::too_many_arguments)]
 pub fn for_each_point(
     inputs: &Inputs,
@@ -246,17 +246,14 @@ pub fn for_each_point(
         (fy.set)(&mut q, y);
         FuelSlosh::new(&q.params, variant)
     };
-    plane_for_each::<_, _, _, _, 4, 4>(
-        grid,
-        range,
-        make,
-        FuelSloshLanes::new,
-        0.0,
-        inputs.initial.to_array(),
-        opts,
-        ctl,
-        sink,
-    )?;
+    let start = PlaneOptions {
+        t0: 0.0,
+        x0: inputs.initial.to_array(),
+        classify: *opts,
+    };
+    Plane::new(grid, make)
+        .with_lanes(FuelSloshLanes::<LANES>::new)
+        .for_each(range, &start, ctl, sink)?;
     Ok(())
 }
 
@@ -693,7 +690,7 @@ pub fn summary_csv(data: &[PlaneData]) -> String {
 fn period_counts(d: &PlaneData) -> String {
     let mut m = std::collections::BTreeMap::new();
     for p in &d.points {
-        if let Some(n) = p.period() {
+        if let Some(n) = p.class_period() {
             *m.entry(n).or_insert(0usize) += 1;
         }
     }

@@ -6,7 +6,7 @@
 //! `cargo bench -p fuel-slosh-model --bench plane`
 //!
 //! * `plane_point_lanes` — [`LANES`] points of one row (F = 0.40 … 0.47
-//!   at ω = 1.1) through `plane_points` on [`LANES`] lanes (the planes'
+//!   at ω = 1.1) through `Plane::points` on [`LANES`] lanes (the planes'
 //!   width), per point.
 //! * `plane_point_scalar` — the same points by `classified_orbit` (the
 //!   scalar engine), per point.
@@ -14,10 +14,9 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use analysis::LANES;
 use analysis::{
-    classified_orbit, plane_points, Axis, ClassifyOptions, Control, EscapeBound, OrbitOptions,
-    PlaneGrid,
+    classified_orbit, Axis, ClassifyOptions, Control, EscapeBound, OrbitOptions, Plane, PlaneGrid,
+    PlaneOptions, LANES,
 };
 use criterion::{criterion_group, criterion_main, Criterion};
 use model::{FuelSlosh, FuelSloshLanes, InitialState, Params, Variant, ESCAPE_RADIUS};
@@ -66,17 +65,15 @@ fn bench(c: &mut Criterion) {
         b.iter_custom(|iters| {
             let start = Instant::now();
             for _ in 0..iters {
-                let p = plane_points::<_, _, _, _, 4, LANES>(
-                    &g,
-                    0..LANES,
-                    make,
-                    FuelSloshLanes::new,
-                    0.0,
+                let start = PlaneOptions {
+                    t0: 0.0,
                     x0,
-                    &o,
-                    &Control::default(),
-                )
-                .unwrap();
+                    classify: o,
+                };
+                let p = Plane::new(&g, make)
+                    .with_lanes(FuelSloshLanes::<LANES>::new)
+                    .points(0..LANES, &start, &Control::default())
+                    .unwrap();
                 black_box(p);
             }
             start.elapsed() / LANES as u32

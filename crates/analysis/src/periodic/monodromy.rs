@@ -235,8 +235,8 @@ impl<S: Jacobian<N> + ?Sized, const N: usize> Stepper<N> for MonodromyStepper<'_
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::periodic::strobe::{strobe_map, StrobeOptions};
     use crate::base::error::AnalysisError;
+    use crate::periodic::strobe::{strobe_map, StrobeOptions};
     use crate::system::traits::OdeSystem;
 
     /// `x'' + x = cos t`-free linear decay `x' = −x`, "forced" with period 1.

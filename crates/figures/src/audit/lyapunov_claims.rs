@@ -346,7 +346,7 @@ pub(super) fn class_at_table1(
         f(e.lambda1),
         f(e.sigma),
         f(e.k),
-        e.period
+        e.return_period
             .map_or("without period".to_string(), |p| format!("period {p}")),
         sig(e.window, 4)
     );

@@ -1,17 +1,36 @@
-//! A corpus of malformed parameter files: each must be rejected with a
-//! message containing its expected fragment.
+//! Test support shared by the crates that read files from users: a corpus
+//! of malformed inputs, each of which must be rejected with a message that
+//! contains its expected fragment.
 //!
-//! `tests/corpus/params/expected.txt` lists `file<TAB>fragment`, one file a
-//! line (`#` starts a comment). Every `*.json` in the directory must be
-//! listed there and every listed file must exist, so that adding a file
-//! without its expectation fails.
+//! A corpus is a directory of `*.json` files and an `expected.txt` that
+//! lists `file<TAB>fragment`, one file a line (`#` starts a comment).
+//! Every `*.json` in the directory must be listed there and every listed
+//! file must exist, so that adding a file without its expectation fails.
+//!
+//! ```no_run
+//! corpus::assert_rejected(std::path::Path::new("tests/corpus/params"), 30, |text| {
+//!     text.parse::<f64>()
+//! });
+//! ```
+#![warn(missing_docs)]
 
 use std::collections::BTreeSet;
+use std::fmt::{Debug, Display};
 use std::path::Path;
 
-#[test]
-fn every_malformed_parameter_file_is_rejected_with_its_message() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/params");
+/// Check the corpus in `dir` against `parse`: every listed file is
+/// rejected with a message containing its fragment, every `*.json` is
+/// listed, and there are at least `min_files`.
+///
+/// # Panics
+/// On any file accepted, any message without its fragment, an unlisted or
+/// twice-listed file, a missing file, or a corpus smaller than `min_files`,
+/// naming each.
+pub fn assert_rejected<T: Debug, E: Display>(
+    dir: &Path,
+    min_files: usize,
+    parse: impl Fn(&str) -> Result<T, E>,
+) {
     let expected = std::fs::read_to_string(dir.join("expected.txt")).unwrap();
     let mut listed = BTreeSet::new();
     let mut failures = Vec::new();
@@ -25,7 +44,7 @@ fn every_malformed_parameter_file_is_rejected_with_its_message() {
         assert!(listed.insert(file.to_string()), "{file} listed twice");
         let text =
             std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
-        match model::Inputs::from_json(&text) {
+        match parse(&text) {
             Ok(p) => failures.push(format!("{file}: accepted as {p:?}")),
             Err(e) => {
                 let message = e.to_string();
@@ -35,7 +54,7 @@ fn every_malformed_parameter_file_is_rejected_with_its_message() {
             }
         }
     }
-    let on_disk: BTreeSet<String> = std::fs::read_dir(&dir)
+    let on_disk: BTreeSet<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .filter(|n| n.ends_with(".json"))
@@ -45,6 +64,6 @@ fn every_malformed_parameter_file_is_rejected_with_its_message() {
         unlisted.is_empty(),
         "files not in expected.txt: {unlisted:?}"
     );
-    assert!(listed.len() >= 30, "only {} files", listed.len());
+    assert!(listed.len() >= min_files, "only {} files", listed.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
