@@ -20,7 +20,9 @@
 //!
 //! Every public item is re-exported here at the root (`analysis::rk4`,
 //! `analysis::BasinMap`, ...): that is the API; the family paths are for
-//! reading.
+//! reading. One example per family, each a doc test, is in the
+//! workspace's `docs/analysis.md`; how code written against an earlier
+//! version moves is in `CHANGELOG.md`.
 //!
 //! Everything here is generic over the traits of [`system`]; this crate
 //! knows nothing about any particular model and never touches files. A
@@ -42,6 +44,12 @@
 //! assert!((x[0] - t.cos()).abs() < 1e-9); // x(t) = cos t
 //! ```
 #![warn(missing_docs)]
+
+/// The examples of `docs/analysis.md`, one per family, compiled and run as
+/// doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/analysis.md")]
+pub struct DocsAnalysisExamples;
 
 pub mod base;
 pub mod basins;
