@@ -7,7 +7,7 @@
 //!   four tangent vectors at rtol = atol = 1e-10, re-orthonormalised every
 //!   0.1 s as in the Lyapunov spectrum: the cost behind the DOPRI5 rungs of
 //!   the convergence tables (about 690 ns before the stage sums were
-//!   unrolled, 300 ns after, on the 2-core workplace VM).
+//!   unrolled, 300 ns after, on the 2-core workplace VM, 2026-12-17).
 //!
 //! Each benchmark iteration runs a batch of [`BATCH`] consecutive steps and
 //! reports the time divided by the batch, i.e. the steady-state cost of one

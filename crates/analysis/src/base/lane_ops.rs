@@ -31,7 +31,8 @@
 //! component) the result is no faster than `L = 4`. One call per operation
 //! on whole lane arrays leaves nothing to guess: on the paper's model, at
 //! `L = 8`, the state step went from 6.3 to 5.0 ns per trajectory-step and
-//! the state-plus-tangent step from 13.1 to 10.3 ns (see
+//! the state-plus-tangent step from 13.1 to 10.3 ns (2026-12-17, this
+//! project's 2-core machine; see
 //! [`ensemble`](mod@crate::integrate::ensemble) for the measurements).
 
 #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]

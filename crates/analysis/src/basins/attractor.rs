@@ -79,6 +79,7 @@ impl<const N: usize> BasinMap<N> {
 
 /// The lane count of [`basins_lanes`](crate::basins_lanes) (eight lanes: two 256-bit
 /// registers per component, the fastest width of [`Ensemble`](crate::Ensemble); a 100²
-/// map of the paper's model took 4.7 s here against 6.1 s at four lanes,
-/// though a finished lane idles longer in a wider group).
+/// map of the paper's model took 4.7 s against 6.1 s at four lanes on this
+/// project's 2-core machine on 2026-12-17, though a finished lane idles
+/// longer in a wider group).
 pub const BASIN_LANES: usize = 8;

@@ -261,7 +261,7 @@ impl<S: OdeSystem<N>, const N: usize> Rk4Stepper<S, N> {
     /// out because the state-only loop does not need the stage states:
     /// going through the shared stage code costs 12 more instructions per step
     /// (136 → 148 per step on the paper's model, counted with callgrind),
-    /// about 1 ns of a 20 ns step.
+    /// about 1 ns of a 20 ns step (2026-12-13, this project's 2-core machine).
     #[inline(always)]
     pub fn advance(&mut self) {
         let g = &mut self.grid;

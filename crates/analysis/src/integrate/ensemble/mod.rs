@@ -64,16 +64,17 @@
 //! lane steps by zero, an escape steps again for the states before it),
 //! which at `L = 8` frees eight registers; and `run` is never inlined, so
 //! its code is much the same in every binary (the criterion binary once
-//! inlined an `L = 8` loop into a 19 ns one).
+//! inlined an `L = 8` loop into a 19 ns one, 2026-12-17).
 //!
 //! Cost on the paper's model (`double-well`, every lane its own F), in ns
 //! per trajectory-step with the escape check of every step, and for the
 //! tangent a renormalisation every 0.1 time units (10 steps, the default
-//! of [`classified_orbit`](crate::classified_orbit)), on this project's
-//! 2-core machine (AMD EPYC, Zen 3, 2.45 GHz nominal, about 3.2 GHz with
-//! one core busy; shared with other work): the minimum over five runs of
-//! the minimum of 40 repetitions of `cargo run --release -p
-//! fuel-slosh-model --example lane_timing`. The criterion samples of
+//! of [`classified_orbit`](crate::classified_orbit)), measured from 2026-12-13 to
+//! 2026-12-18 (the last column on 2026-12-18) on this project's 2-core
+//! machine (AMD EPYC, Zen 3, 2.45 GHz nominal, about 3.2 GHz with one core
+//! busy; shared with other work) under the LTO release build of that time:
+//! the minimum over five runs of the minimum of 40 repetitions of what is
+//! now `cargo bench -p fuel-slosh-model --bench lane_timing`. The criterion samples of
 //! `cargo bench -p fuel-slosh-model --bench ensemble` have their median a
 //! few per cent above these; their mean moves with the machine's other
 //! load, by up to a third.

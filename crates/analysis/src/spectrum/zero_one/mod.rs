@@ -70,9 +70,9 @@
 //! lengths at a time held in registers. Every lane does its own sum's
 //! operations in its own order, so the blocks give the bits of one lag and
 //! one frequency at a time (tested). One test of 100 frequencies on
-//! `N = 2000` samples (a plane point's 500 forcing periods) takes 0.39 ms
-//! on this project's machine (`cargo bench -p chaos-analysis --bench
-//! zero_one`; 0.62 ms one frequency at a time). [`zero_one_test_direct`](crate::zero_one_test_direct)
+//! `N = 2000` samples (a plane point's 500 forcing periods) took 0.39 ms
+//! on this project's 2-core machine on 2026-12-18 (`cargo bench -p
+//! chaos-analysis --bench zero_one`; 0.62 ms one frequency at a time). [`zero_one_test_direct`](crate::zero_one_test_direct)
 //! is that direct form, kept as the reference: the two agree to rounding
 //! (tested: `M_c(n)` to 1e-9 of its largest value over `n`, measured at
 //! most 4e-12; `K_c` and `K` to 1e-9).
