@@ -12,8 +12,8 @@
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
-use analysis::{monodromy, strobe_map, Jacobian, OdeSystem, StrobeGrid, StrobeOptions};
-use criterion::{criterion_group, criterion_main, Criterion};
+use analysis::{Jacobian, OdeSystem, StrobeGrid, StrobeOptions, monodromy, strobe_map};
+use criterion::{Criterion, criterion_group, criterion_main};
 
 struct Duffing {
     delta: f64,

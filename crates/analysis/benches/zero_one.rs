@@ -12,8 +12,8 @@
 
 use std::hint::black_box;
 
-use analysis::{zero_one_test, zero_one_test_direct, ZeroOneOptions};
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use analysis::{ZeroOneOptions, zero_one_test, zero_one_test_direct};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 fn logistic(len: usize) -> Vec<f64> {
     let mut x = 0.3;

@@ -6,8 +6,8 @@
 //! `cargo run --release -p chaos-analysis --example lorenz`
 
 use analysis::{
-    dopri5, kaplan_yorke_dimension, lyapunov_spectrum, rk4, Dopri5Options, FiniteDifference,
-    LyapunovOptions, OdeSystem, Rk4Options,
+    Dopri5Options, FiniteDifference, LyapunovOptions, OdeSystem, Rk4Options, dopri5,
+    kaplan_yorke_dimension, lyapunov_spectrum, rk4,
 };
 
 struct Lorenz {

@@ -67,28 +67,28 @@ pub use base::control::{Cancelled, Control};
 pub use base::error::AnalysisError;
 pub use base::lane_ops;
 pub use base::qr::{orthonormalise_columns, qr_mgs};
-pub use base::random::{random_orthonormal, SplitMix64};
-pub use base::sweep::{continuation, linspace, sweep, Direction};
+pub use base::random::{SplitMix64, random_orthonormal};
+pub use base::sweep::{Direction, continuation, linspace, sweep};
 pub use base::vector::mul_add;
-pub use basins::attractor::{Attractor, BasinMap, BasinPoint, Cell, BASIN_LANES};
+pub use basins::attractor::{Attractor, BASIN_LANES, BasinMap, BasinPoint, Cell};
 pub use basins::capture::BasinOutcome;
 pub use basins::cells::features;
 pub use basins::map::{basin_shard, basin_shard_lanes, basins, basins_lanes, finish_basins};
 pub use basins::measures::{
-    basin_entropy, basin_fractions, distance_to_unsafe, fraction, integrity, uncertainty_exponent,
-    Fraction, Integrity, Uncertainty,
+    Fraction, Integrity, Uncertainty, basin_entropy, basin_fractions, distance_to_unsafe, fraction,
+    integrity, uncertainty_exponent,
 };
 pub use basins::options::{BasinOptions, FeatureMatching};
 pub use basins::slice::{Slice, SliceAxis};
-pub use classify::classified_orbit::{classified_orbit, ClassifiedOrbit, ClassifyOptions};
-pub use classify::rule::{exponent_sign, AttractorClass, ClassRule, Evidence, Lambda1, Undecided};
+pub use classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, classified_orbit};
+pub use classify::rule::{AttractorClass, ClassRule, Evidence, Lambda1, Undecided, exponent_sign};
 pub use evidence::convergence::{
-    convergence_study, exit_time, observed_order, Agreement, ConvergenceOptions, ConvergenceStudy,
-    Estimate, ExitTimeOptions, Integrator, QuantityConvergence, QuantityKind,
+    Agreement, ConvergenceOptions, ConvergenceStudy, Estimate, ExitTimeOptions, Integrator,
+    QuantityConvergence, QuantityKind, convergence_study, exit_time, observed_order,
 };
-pub use integrate::dopri5::{dopri5, Dopri5Options, Dopri5Stepper, Dopri5Tolerances};
+pub use integrate::dopri5::{Dopri5Options, Dopri5Stepper, Dopri5Tolerances, dopri5};
 pub use integrate::ensemble::lanes::{
-    from_lanes, per_component, per_lane, to_lanes, LaneJacobian, LaneSystem, Lanes, PerLane,
+    LaneJacobian, LaneSystem, Lanes, PerLane, from_lanes, per_component, per_lane, to_lanes,
 };
 pub use integrate::ensemble::options::EnsembleOptions;
 pub use integrate::ensemble::scalar_tangent::ScalarTangent;
@@ -96,37 +96,37 @@ pub use integrate::ensemble::state::Ensemble;
 pub use integrate::ensemble::tangent::EnsembleTangent;
 pub use integrate::escape::EscapeBound;
 pub use integrate::outcome::{Escape, EscapeReason, Outcome};
-pub use integrate::rk4::{rk4, rk4_step, Rk4Options, Rk4Stepper, PHASE_RESYNC_STEPS};
-pub use integrate::stepper::{steps_for, DenseOutput, Stepper};
+pub use integrate::rk4::{PHASE_RESYNC_STEPS, Rk4Options, Rk4Stepper, rk4, rk4_step};
+pub use integrate::stepper::{DenseOutput, Stepper, steps_for};
 pub use integrate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
 pub use integrate::tangent_dopri5::Dopri5TangentStepper;
 pub use integrate::trajectory::Trajectory;
 pub use local::divergence::divergence;
 pub use local::eigen::{
-    classify, eigenvalues, Classification, Complex, EigenError, Kind, ZERO_TOL,
+    Classification, Complex, EigenError, Kind, ZERO_TOL, classify, eigenvalues,
 };
-pub use local::equilibria::{find_equilibria, EquilibriumOptions, FoundEquilibrium};
+pub use local::equilibria::{EquilibriumOptions, FoundEquilibrium, find_equilibria};
 pub use local::matching::match_distance;
-pub use orbits::extrema::{locate_maximum, Maximum};
-pub use orbits::grid::{orbit_grid, OrbitGrid, OrbitIntegrator, OrbitOptions, WindowUnit};
-pub use orbits::orbit::{orbit, Orbit};
-pub use orbits::period::{detect_period, label_runs, LabelRun, OrbitLabel};
+pub use orbits::extrema::{Maximum, locate_maximum};
+pub use orbits::grid::{OrbitGrid, OrbitIntegrator, OrbitOptions, WindowUnit, orbit_grid};
+pub use orbits::orbit::{Orbit, orbit};
+pub use orbits::period::{LabelRun, OrbitLabel, detect_period, label_runs};
 pub use periodic::bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
 pub use periodic::cascade::{
-    period_doubling_cascade, period_doubling_cascade_with, switch_at_period_doubling, Cascade,
-    CascadeOptions, CascadeStop,
+    Cascade, CascadeOptions, CascadeStop, period_doubling_cascade, period_doubling_cascade_with,
+    switch_at_period_doubling,
 };
 pub use periodic::continuation::branch::{Branch, BranchPoint, StopReason};
 pub use periodic::continuation::continue_orbit::{continue_orbit, continue_orbit_with};
 pub use periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
-pub use periodic::continuation::relocate::{relocate_bifurcation, RelocateError};
-pub use periodic::monodromy::{monodromy, Monodromy};
+pub use periodic::continuation::relocate::{RelocateError, relocate_bifurcation};
+pub use periodic::monodromy::{Monodromy, monodromy};
 pub use periodic::periodic_orbit::{
-    floquet_multipliers, periodic_orbit, Liouville, PeriodicOrbit, PeriodicOrbitError,
-    PeriodicOrbitOptions,
+    Liouville, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, floquet_multipliers,
+    periodic_orbit,
 };
 pub use periodic::strobe::{
-    advance_periods, strobe_map, Advanced, StrobeGrid, StrobeIntegrator, StrobeOptions,
+    Advanced, StrobeGrid, StrobeIntegrator, StrobeOptions, advance_periods, strobe_map,
 };
 pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
 pub use spectrum::lyapunov::benettin::{
@@ -138,13 +138,13 @@ pub use spectrum::lyapunov::options::{
 };
 pub use spectrum::lyapunov::spectrum::{HistoryPoint, LyapunovOutcome, LyapunovSpectrum};
 pub use spectrum::zero_one::statistic::{
-    zero_one_test, zero_one_test_direct, ZeroOne, ZeroOneOptions,
+    ZeroOne, ZeroOneOptions, zero_one_test, zero_one_test_direct,
 };
-pub use sweeps::classified_diagram::{classified_orbit_diagram, ClassifiedDiagramOptions};
-pub use sweeps::orbit_diagram::{orbit_diagram, OrbitDiagramOptions, StartPolicy};
-pub use sweeps::plane::{Plane, PlaneOptions, PlanePoint, BLOCK, LANES};
+pub use sweeps::classified_diagram::{ClassifiedDiagramOptions, classified_orbit_diagram};
+pub use sweeps::orbit_diagram::{OrbitDiagramOptions, StartPolicy, orbit_diagram};
+pub use sweeps::plane::{BLOCK, LANES, Plane, PlaneOptions, PlanePoint};
 pub use sweeps::plane_grid::{Axis, PlaneGrid};
-pub use sweeps::shard::{merge, merge_with, Shard, ShardError, ShardPart};
+pub use sweeps::shard::{Shard, ShardError, ShardPart, merge, merge_with};
 pub use system::finite_difference::FiniteDifference;
 pub use system::finite_difference::{jacobian_error, jacobian_fd};
 pub use system::traits::{Jacobian, OdeSystem, TimeDerivative};

@@ -6,9 +6,9 @@
 use crate::common;
 
 use analysis::{
-    classified_orbit, classified_orbit_diagram, orbit, AttractorClass, ClassRule,
-    ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Control, Evidence,
-    FiniteDifference, Jacobian, OdeSystem, OrbitOptions, StartPolicy, Undecided,
+    AttractorClass, ClassRule, ClassifiedDiagramOptions, ClassifiedOrbit, ClassifyOptions, Control,
+    Evidence, FiniteDifference, Jacobian, OdeSystem, OrbitOptions, StartPolicy, Undecided,
+    classified_orbit, classified_orbit_diagram, orbit,
 };
 use common::{BlowUp, Lorenz, VanDerPol};
 

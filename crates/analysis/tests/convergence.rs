@@ -5,13 +5,13 @@
 use crate::common;
 
 use analysis::{
-    convergence_study, exit_time, lyapunov_spectrum, lyapunov_spectrum_extended, observed_order,
     Agreement, Control, ConvergenceOptions, Dopri5Stepper, Dopri5Tolerances, Estimate,
     ExitTimeOptions, Integrator, Jacobian, LyapunovOptions, LyapunovOutcome, LyapunovSpectrum,
     OdeSystem, PrecisionTarget, QuantityKind, Stepper, TangentIntegrator, TimeDerivative,
-    WindowStop,
+    WindowStop, convergence_study, exit_time, lyapunov_spectrum, lyapunov_spectrum_extended,
+    observed_order,
 };
-use common::{sig, BlowUp};
+use common::{BlowUp, sig};
 
 /// Lorenz (σ = 10, ρ = 28, β = 8/3) with its Jacobian.
 struct Lorenz;

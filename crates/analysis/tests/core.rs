@@ -10,9 +10,9 @@ use crate::common;
 use common::{BlowUp, Oscillator};
 
 use analysis::{
-    jacobian_error, lyapunov_spectrum_with, sweep, AnalysisError, Cancelled, Control, DenseOutput,
-    Dopri5Stepper, Dopri5Tolerances, EscapeBound, EscapeReason, FiniteDifference, Jacobian,
-    LyapunovOptions, OdeSystem, Rk4Stepper, Stepper, TangentStepper,
+    AnalysisError, Cancelled, Control, DenseOutput, Dopri5Stepper, Dopri5Tolerances, EscapeBound,
+    EscapeReason, FiniteDifference, Jacobian, LyapunovOptions, OdeSystem, Rk4Stepper, Stepper,
+    TangentStepper, jacobian_error, lyapunov_spectrum_with, sweep,
 };
 
 /// Run any stepper to `t_end` and return its state: the trait is all the

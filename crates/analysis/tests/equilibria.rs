@@ -6,8 +6,8 @@ use crate::common;
 use common::sig;
 
 use analysis::{
-    classify, divergence, eigenvalues, find_equilibria, Complex, EquilibriumOptions, Jacobian,
-    Kind, OdeSystem, ZERO_TOL,
+    Complex, EquilibriumOptions, Jacobian, Kind, OdeSystem, ZERO_TOL, classify, divergence,
+    eigenvalues, find_equilibria,
 };
 
 struct Lorenz {
@@ -203,8 +203,10 @@ fn bad_boxes_are_named_errors() {
         grid: 0,
         ..EquilibriumOptions::in_box([0.0; 3], [1.0; 3])
     };
-    assert!(find_equilibria(&LORENZ, &opts)
-        .unwrap_err()
-        .to_string()
-        .contains("`grid`"));
+    assert!(
+        find_equilibria(&LORENZ, &opts)
+            .unwrap_err()
+            .to_string()
+            .contains("`grid`")
+    );
 }

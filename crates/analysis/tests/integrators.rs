@@ -4,8 +4,8 @@ use crate::common;
 use common::{BlowUp, Oscillator};
 
 use analysis::{
-    dopri5, rk4, Dopri5Options, Dopri5Tolerances, EscapeBound, EscapeReason, Jacobian, OdeSystem,
-    Outcome, Rk4Options,
+    Dopri5Options, Dopri5Tolerances, EscapeBound, EscapeReason, Jacobian, OdeSystem, Outcome,
+    Rk4Options, dopri5, rk4,
 };
 
 /// x' = -x + sin t, x(0) = 0; exact x(t) = (sin t - cos t + e^{-t}) / 2.
@@ -210,10 +210,10 @@ fn escape_is_a_typed_outcome_with_its_time() {
         panic!("dopri5 did not report the escape")
     };
     assert!((e.t - exact_t).abs() < 1e-7, "dopri5 escape at {}", e.t);
-    assert!(d
-        .x
-        .iter()
-        .all(|x| x[0].is_finite() && x[0].abs() <= 1e3 * (1.0 + 1e-9)));
+    assert!(
+        d.x.iter()
+            .all(|x| x[0].is_finite() && x[0].abs() <= 1e3 * (1.0 + 1e-9))
+    );
 }
 
 #[test]

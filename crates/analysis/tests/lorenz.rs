@@ -4,8 +4,8 @@
 //! *Chaos and Time-Series Analysis*, 2003, table A.1).
 
 use analysis::{
-    dopri5, lyapunov_spectrum, rk4, Dopri5Options, FiniteDifference, LyapunovOptions, OdeSystem,
-    Rk4Options,
+    Dopri5Options, FiniteDifference, LyapunovOptions, OdeSystem, Rk4Options, dopri5,
+    lyapunov_spectrum, rk4,
 };
 
 struct Lorenz;

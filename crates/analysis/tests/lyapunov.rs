@@ -9,9 +9,9 @@ use crate::common;
 use common::{BlowUp, Decay};
 
 use analysis::{
-    kaplan_yorke_dimension, lyapunov_spectrum, lyapunov_spectrum_extended, qr_mgs, sweep, Control,
-    EscapeBound, EscapeReason, InitialBasis, Jacobian, LyapunovOptions, LyapunovOutcome,
-    LyapunovSpectrum, OdeSystem, TangentIntegrator, TimeDerivative,
+    Control, EscapeBound, EscapeReason, InitialBasis, Jacobian, LyapunovOptions, LyapunovOutcome,
+    LyapunovSpectrum, OdeSystem, TangentIntegrator, TimeDerivative, kaplan_yorke_dimension,
+    lyapunov_spectrum, lyapunov_spectrum_extended, qr_mgs, sweep,
 };
 
 fn completed<const N: usize>(o: LyapunovOutcome<N>) -> LyapunovSpectrum<N> {

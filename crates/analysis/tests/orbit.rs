@@ -9,9 +9,9 @@ use crate::common;
 use common::{Decay, Oscillator};
 
 use analysis::{
-    detect_period, linspace, locate_maximum, orbit, orbit_diagram, orbit_grid, AnalysisError,
-    Cancelled, Control, Direction, Dopri5Tolerances, Jacobian, OdeSystem, Orbit,
+    AnalysisError, Cancelled, Control, Direction, Dopri5Tolerances, Jacobian, OdeSystem, Orbit,
     OrbitDiagramOptions, OrbitIntegrator, OrbitLabel, OrbitOptions, StartPolicy, WindowUnit,
+    detect_period, linspace, locate_maximum, orbit, orbit_diagram, orbit_grid,
 };
 
 /// `x'' + 2ζω0 x' + ω0² x = F1 sin(ωt) + F2 sin(ωt/2)`. With `F2 = 0` it is
@@ -316,10 +316,11 @@ fn fresh_and_continuation_agree_where_the_attractor_is_unique() {
             Direction::Forward => 0,
             Direction::Backward => omegas.len() - 1,
         };
-        assert!(cont
-            .iter()
-            .enumerate()
-            .all(|(i, o)| o.continued == (i != first)));
+        assert!(
+            cont.iter()
+                .enumerate()
+                .all(|(i, o)| o.continued == (i != first))
+        );
         assert!(cont[first].grid.transient_time() >= 150.0 - 1e-9);
         let other = if first == 0 { 1 } else { first - 1 };
         assert!(cont[other].grid.transient_time() < 110.0);

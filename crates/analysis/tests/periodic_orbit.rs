@@ -9,12 +9,11 @@ use crate::forced;
 use std::f64::consts::TAU;
 
 use common::sig;
-use forced::{cpow, rk4_stability, Duffing, ForcedLinear};
+use forced::{Duffing, ForcedLinear, cpow, rk4_stability};
 
 use analysis::{
-    monodromy, orbit, periodic_orbit, strobe_map, AnalysisError, Complex, Jacobian, OdeSystem,
-    OrbitOptions, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, StrobeGrid,
-    StrobeOptions,
+    AnalysisError, Complex, Jacobian, OdeSystem, OrbitOptions, PeriodicOrbit, PeriodicOrbitError,
+    PeriodicOrbitOptions, StrobeGrid, StrobeOptions, monodromy, orbit, periodic_orbit, strobe_map,
 };
 
 fn show(z: &Complex) -> String {

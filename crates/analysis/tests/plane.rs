@@ -6,8 +6,8 @@
 use std::f64::consts::TAU;
 
 use analysis::{
-    classified_orbit, AttractorClass, Axis, ClassifyOptions, Control, EscapeBound, Jacobian,
-    OdeSystem, OrbitOptions, PerLane, Plane, PlaneGrid, PlaneOptions, PlanePoint, Shard,
+    AttractorClass, Axis, ClassifyOptions, Control, EscapeBound, Jacobian, OdeSystem, OrbitOptions,
+    PerLane, Plane, PlaneGrid, PlaneOptions, PlanePoint, Shard, classified_orbit,
 };
 
 /// Forced Duffing `x'' + δx' + αx + βx³ = γ cos ωt`.

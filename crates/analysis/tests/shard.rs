@@ -1,6 +1,6 @@
 //! Shard specs and the merge of shard results.
 
-use analysis::{merge, Shard, ShardError, ShardPart};
+use analysis::{Shard, ShardError, ShardPart, merge};
 
 fn parts(n: usize, count: usize) -> Vec<ShardPart<&'static str, usize>> {
     (1..=count)
@@ -56,10 +56,12 @@ fn parse_accepts_k_of_n_and_names_bad_text() {
         ShardError::IndexOutOfRange { index: 5, count: 4 }
     );
     assert_eq!(Shard::parse("1/0").unwrap_err(), ShardError::ZeroCount);
-    assert!(Shard::parse("5/4")
-        .unwrap_err()
-        .to_string()
-        .contains("1..=4"));
+    assert!(
+        Shard::parse("5/4")
+            .unwrap_err()
+            .to_string()
+            .contains("1..=4")
+    );
 }
 
 #[test]

@@ -12,10 +12,10 @@
 
 use crate::common;
 
-use common::{sig, Lorenz, VanDerPol};
+use common::{Lorenz, VanDerPol, sig};
 
 use analysis::{
-    rk4, zero_one_test, zero_one_test_direct, OdeSystem, Rk4Options, ZeroOne, ZeroOneOptions,
+    OdeSystem, Rk4Options, ZeroOne, ZeroOneOptions, rk4, zero_one_test, zero_one_test_direct,
 };
 
 /// `N = 2000` iterates of the logistic map `x ↦ r x (1 − x)` from 0.3,

@@ -1,7 +1,7 @@
 //! The passes of a basin map: the section map, the discovery of attractors
 //! from seed points, and the capture of every point by recurrence.
 
-use crate::basins::attractor::{BasinMap, BasinPoint, Cell, BASIN_LANES};
+use crate::basins::attractor::{BASIN_LANES, BasinMap, BasinPoint, Cell};
 use crate::basins::cells::{cell_of, features, neighbours, recurrent};
 use crate::basins::options::BasinOptions;
 use crate::basins::registry::Registry;
@@ -9,7 +9,7 @@ use crate::basins::slice::{Slice, SliceAxis};
 use std::collections::{HashMap, HashSet};
 
 use crate::base::control::Control;
-use crate::base::error::{require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_positive};
 use crate::base::sweep::sweep;
 use crate::integrate::ensemble::lanes::LaneSystem;
 use crate::integrate::ensemble::options::EnsembleOptions;
@@ -150,7 +150,7 @@ pub(crate) fn discover<'s, S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
                 "period",
                 "None",
                 "a section period (the system has no forcing period)",
-            ))
+            ));
         }
     };
     let steps = ((period / opts.dt * (1.0 - 1e-12)).ceil() as u64).max(1);

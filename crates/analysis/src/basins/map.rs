@@ -83,8 +83,8 @@
 //! from one of them. See [`crate::basins::measures`] for basin fractions,
 //! basin entropy, the uncertainty exponent and integrity measures.
 
-use crate::basins::attractor::{BasinMap, BASIN_LANES};
-use crate::basins::capture::{discover, BasinOutcome};
+use crate::basins::attractor::{BASIN_LANES, BasinMap};
+use crate::basins::capture::{BasinOutcome, discover};
 use crate::basins::options::BasinOptions;
 use crate::basins::slice::Slice;
 

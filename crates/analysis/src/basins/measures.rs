@@ -102,7 +102,7 @@ pub fn basin_fractions(
                     "labels",
                     id,
                     "an attractor id below n_attractors",
-                ))
+                ));
             }
             None => escaped += 1,
         }

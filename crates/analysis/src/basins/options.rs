@@ -1,7 +1,7 @@
 //! The options of a basin map ([`BasinOptions`]) and the feature
 //! matching of attractors that occupancy cells cannot tell apart.
 
-use crate::base::error::{require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_positive};
 use crate::integrate::escape::EscapeBound;
 
 /// Options of [`basins`](crate::basins()).

@@ -1,7 +1,7 @@
 //! The attractors found so far, with an index from cells to attractors.
 
 use crate::basins::attractor::{Attractor, Cell};
-use crate::basins::cells::{cells_of, features, neighbours, recurrent, same_attractor, CellSet};
+use crate::basins::cells::{CellSet, cells_of, features, neighbours, recurrent, same_attractor};
 use crate::basins::options::FeatureMatching;
 use std::collections::HashMap;
 

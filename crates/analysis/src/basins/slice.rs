@@ -1,7 +1,7 @@
 //! The slice of initial states a basin map covers: two state components
 //! on a grid, the others fixed.
 
-use crate::base::error::{require_finite, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite};
 
 /// One axis of a slice: state component `component` from `min` to `max`
 /// in `n` evenly spaced values (both ends included; `n = 1` is `min`).

@@ -1,15 +1,15 @@
 //! One run measured and classified: [`classified_orbit`], the orbit of
 //! [`crate::orbits`] with λ1 ± σ and the 0-1 statistic on its own window.
 
-use crate::base::error::{require_finite, require_finite_state, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_finite_state, require_positive};
 use crate::base::random::random_orthonormal;
 use crate::integrate::rk4::Rk4Stepper;
 use crate::integrate::stepper::Stepper;
 use crate::integrate::tangent::VectorStepper;
-use crate::orbits::grid::{orbit_grid, OrbitGrid, OrbitIntegrator, OrbitOptions};
-use crate::orbits::orbit::{escaped, record_rk4, Orbit};
+use crate::orbits::grid::{OrbitGrid, OrbitIntegrator, OrbitOptions, orbit_grid};
+use crate::orbits::orbit::{Orbit, escaped, record_rk4};
 use crate::spectrum::statistics::mean_and_error;
-use crate::spectrum::zero_one::statistic::{zero_one_test, ZeroOneOptions};
+use crate::spectrum::zero_one::statistic::{ZeroOneOptions, zero_one_test};
 use crate::system::traits::Jacobian;
 
 use crate::classify::rule::{AttractorClass, ClassRule, Evidence, Lambda1};
@@ -273,7 +273,7 @@ pub(crate) fn run_classified<S: Jacobian<N> + ?Sized, const N: usize>(
         let means: Vec<f64> = logs
             .iter()
             .zip(&batch_steps)
-            .filter(|(_, &n)| n > 0)
+            .filter(|&(_, &n)| n > 0)
             .map(|(l, &n)| l / (n as f64 * h))
             .collect();
         let (_, sigma) = mean_and_error(&means);

@@ -40,7 +40,7 @@
 //! own kind ([`Agreement::Missing`]).
 
 use crate::base::control::Control;
-use crate::base::error::{require_finite, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_positive};
 use crate::base::sweep::sweep;
 use crate::base::vector::norm_sq;
 use crate::integrate::dopri5::Dopri5Stepper;

@@ -17,7 +17,7 @@
 //! dense output, so the reported escape time is not quantised to the step
 //! size.
 
-use crate::base::error::{require_finite, require_non_negative, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_non_negative, require_positive};
 use crate::base::vector::norm_sq;
 use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::{EscapeReason, Outcome};
@@ -577,9 +577,5 @@ pub(crate) fn initial_step<S: OdeSystem<N> + ?Sized, const N: usize>(
         (0.01 / m).powf(0.2)
     };
     let h = (100.0 * h0).min(h1);
-    if h.is_finite() && h > 0.0 {
-        h
-    } else {
-        1e-6
-    }
+    if h.is_finite() && h > 0.0 { h } else { 1e-6 }
 }

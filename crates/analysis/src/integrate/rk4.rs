@@ -20,11 +20,11 @@
 //! `ωh/2` and re-synchronised with `f64::sin_cos` every
 //! [`PHASE_RESYNC_STEPS`] steps, which removes three `sin` calls per step.
 
-use crate::base::error::{require_finite, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_positive};
 use crate::base::vector::{axpy, mul_add};
 use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::{EscapeReason, Outcome};
-use crate::integrate::stepper::{steps_for, Stepper};
+use crate::integrate::stepper::{Stepper, steps_for};
 use crate::integrate::trajectory::Trajectory;
 use crate::system::traits::OdeSystem;
 

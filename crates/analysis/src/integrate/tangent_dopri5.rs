@@ -26,14 +26,14 @@
 //! converged, which is what a convergence study checks.
 
 use crate::integrate::dopri5::{
-    clip_step, comb_x, first_step, step_after_accept, step_after_reject, Dopri5Tolerances, A21,
-    A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, A71, A73, A74, A75, A76,
-    C2, C3, C4, C5, E1, E3, E4, E5, E6, E7,
+    A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65, A71, A73, A74, A75,
+    A76, C2, C3, C4, C5, Dopri5Tolerances, E1, E3, E4, E5, E6, E7, clip_step, comb_x, first_step,
+    step_after_accept, step_after_reject,
 };
 use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::{Escape, EscapeReason};
 use crate::integrate::stepper::Stepper;
-use crate::integrate::tangent::{reorthonormalise_basis, TangentSpace};
+use crate::integrate::tangent::{TangentSpace, reorthonormalise_basis};
 
 /// The state and `k ≤ M` tangent vectors of a [`TangentSpace`], advanced by
 /// adaptive Dormand–Prince 5(4), one accepted step per [`Stepper::step`].

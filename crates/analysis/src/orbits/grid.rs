@@ -4,7 +4,7 @@
 //! period, `h = T / M`, windows rounded up to whole periods), the one place
 //! a window becomes steps.
 
-use crate::base::error::{require_non_negative, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_non_negative, require_positive};
 use crate::integrate::dopri5::Dopri5Tolerances;
 use crate::integrate::escape::EscapeBound;
 use crate::system::traits::OdeSystem;
@@ -242,7 +242,7 @@ pub fn orbit_grid<S: OdeSystem<N> + ?Sized, const N: usize>(
                 "windows",
                 "periods",
                 "a section period (`period`, or a forced system)",
-            ))
+            ));
         }
         None => OrbitGrid {
             h: opts.dt,

@@ -30,15 +30,15 @@
 //!   bound is [`OrbitLabel::Escaped`] (its time in [`Orbit::escape`]); its maxima and section
 //!   are empty, so an escaped value is never plotted as points.
 
-use crate::base::error::{require_finite, require_finite_state, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_finite_state};
 use crate::integrate::dopri5::{Dopri5Stepper, Dopri5Tolerances};
 use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::{Escape, Outcome};
 use crate::integrate::rk4::Rk4Stepper;
 use crate::integrate::stepper::{DenseOutput, Stepper};
-use crate::orbits::extrema::{locate_maximum, refine, Maximum};
-use crate::orbits::grid::{orbit_grid, OrbitGrid, OrbitIntegrator, OrbitOptions};
-use crate::orbits::period::{detect_period, OrbitLabel};
+use crate::orbits::extrema::{Maximum, locate_maximum, refine};
+use crate::orbits::grid::{OrbitGrid, OrbitIntegrator, OrbitOptions, orbit_grid};
+use crate::orbits::period::{OrbitLabel, detect_period};
 use crate::system::traits::OdeSystem;
 
 /// What [`orbit`] found for one parameter value.

@@ -37,7 +37,7 @@
 //! shrinking intervals are resolved.
 
 use crate::base::control::Control;
-use crate::base::error::{require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_positive};
 use crate::base::sweep::Direction;
 use crate::base::vector::norm_sq;
 use crate::periodic::bifurcation_points::{BifurcationKind, BifurcationPoint};
@@ -45,8 +45,8 @@ use crate::periodic::continuation::branch::{Branch, StopReason};
 use crate::periodic::continuation::continue_orbit::continue_orbit_with;
 use crate::periodic::continuation::corrector::{Fail, Problem};
 use crate::periodic::continuation::options::ContinuationOptions;
-use crate::periodic::periodic_orbit::{newton, sub, PeriodicOrbit, PeriodicOrbitError};
-use crate::periodic::strobe::{strobe_map, StrobeGrid};
+use crate::periodic::periodic_orbit::{PeriodicOrbit, PeriodicOrbitError, newton, sub};
+use crate::periodic::strobe::{StrobeGrid, strobe_map};
 use crate::system::traits::Jacobian;
 
 /// The period-`2k` orbit next to a period doubling of a period-`k` orbit
@@ -319,7 +319,7 @@ where
                 break CascadeStop::SwitchFailed {
                     period: period / 2,
                     error,
-                }
+                };
             }
             Err(e) => return Err(e),
         };

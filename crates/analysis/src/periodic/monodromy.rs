@@ -236,7 +236,7 @@ impl<S: Jacobian<N> + ?Sized, const N: usize> Stepper<N> for MonodromyStepper<'_
 mod tests {
     use super::*;
     use crate::base::error::AnalysisError;
-    use crate::periodic::strobe::{strobe_map, StrobeOptions};
+    use crate::periodic::strobe::{StrobeOptions, strobe_map};
     use crate::system::traits::OdeSystem;
 
     /// `x'' + x = cos t`-free linear decay `x' = −x`, "forced" with period 1.

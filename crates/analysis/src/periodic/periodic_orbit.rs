@@ -21,12 +21,12 @@
 //! a check of the whole computation (it is the RK4 truncation error of the
 //! determinant, `O(h⁴)`).
 
-use crate::base::error::{require_finite_state, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite_state, require_positive};
 use crate::base::linsolve::solve;
 use crate::base::vector::norm_sq;
 use crate::integrate::outcome::Escape;
-use crate::local::eigen::{eigenvalues, Complex, EigenError};
-use crate::periodic::monodromy::{monodromy, Monodromy};
+use crate::local::eigen::{Complex, EigenError, eigenvalues};
+use crate::periodic::monodromy::{Monodromy, monodromy};
 use crate::periodic::strobe::{StrobeGrid, StrobeOptions};
 use crate::system::traits::Jacobian;
 

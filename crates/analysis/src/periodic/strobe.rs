@@ -42,7 +42,7 @@
 //! bifurcation value computed on the RK4 grid can be checked against an
 //! integrator of another order ([`crate::evidence::convergence`]).
 
-use crate::base::error::{require_finite, require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_positive};
 use crate::integrate::dopri5::{Dopri5Stepper, Dopri5Tolerances};
 use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::Escape;

@@ -4,10 +4,10 @@
 use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::orbits::grid::orbit_grid;
-use crate::sweeps::orbit_diagram::{diagram, StartPolicy};
+use crate::sweeps::orbit_diagram::{StartPolicy, diagram};
 use crate::system::traits::Jacobian;
 
-use crate::classify::classified_orbit::{run_classified, ClassifiedOrbit, ClassifyOptions};
+use crate::classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, run_classified};
 /// Options of [`classified_orbit_diagram`]: those of one value, the start
 /// policy and the transient of continued values (as in
 /// [`OrbitDiagramOptions`](crate::OrbitDiagramOptions)).

@@ -12,10 +12,10 @@
 //! orbits nor tell a slow transient from a long period.
 
 use crate::base::control::Control;
-use crate::base::error::{require_finite, require_finite_state, AnalysisError};
-use crate::base::sweep::{continuation, sweep, Direction};
-use crate::orbits::grid::{orbit_grid, OrbitOptions};
-use crate::orbits::orbit::{run, Orbit};
+use crate::base::error::{AnalysisError, require_finite, require_finite_state};
+use crate::base::sweep::{Direction, continuation, sweep};
+use crate::orbits::grid::{OrbitOptions, orbit_grid};
+use crate::orbits::orbit::{Orbit, run};
 use crate::system::traits::OdeSystem;
 
 /// Where each parameter value of an [`orbit_diagram`] starts.

@@ -83,11 +83,11 @@ use std::ops::{ControlFlow, Range};
 use rayon::prelude::*;
 
 use crate::base::control::{Cancelled, Control};
-use crate::base::error::{require_finite, require_finite_state, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite, require_finite_state};
 use crate::classify::classified_orbit::ClassifyOptions;
 use crate::classify::rule::{AttractorClass, Evidence};
 use crate::integrate::ensemble::lanes::{LaneJacobian, PerLane};
-use crate::orbits::grid::{orbit_grid, OrbitGrid};
+use crate::orbits::grid::{OrbitGrid, orbit_grid};
 use crate::sweeps::plane_grid::PlaneGrid;
 use crate::sweeps::plane_group::run_group;
 use crate::system::traits::Jacobian;

@@ -1,7 +1,7 @@
 //! The grid of a two-parameter plane: two named axes ([`Axis`],
 //! `name:min:max:n`) and the index order of its points ([`PlaneGrid`]).
 
-use crate::base::error::{require_finite, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite};
 
 /// One axis of a plane: `n` values of the parameter `name` from `min` to
 /// `max`, as [`linspace`](crate::linspace) spaces them.

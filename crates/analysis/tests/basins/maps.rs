@@ -47,10 +47,11 @@ fn a_slice_where_everything_escapes() {
     )
     .unwrap();
     assert!(map.attractors.is_empty());
-    assert!(map
-        .points
-        .iter()
-        .all(|p| matches!(p, BasinPoint::Escaped { t } if *t > 0.0)));
+    assert!(
+        map.points
+            .iter()
+            .all(|p| matches!(p, BasinPoint::Escaped { t } if *t > 0.0))
+    );
     let (fr, escaped) = basin_fractions(&map.labels(), 0).unwrap();
     assert!(fr.is_empty());
     assert_eq!((escaped.count, escaped.value), (100, 1.0));
@@ -178,10 +179,12 @@ fn a_small_safe_basin_the_seeds_miss_is_found_by_refining_them() {
     // the same points stay, now captured before max_periods
     assert_eq!(coarse.labels(), refined.labels());
     let t_max = 300.0;
-    assert!(refined
-        .points
-        .iter()
-        .all(|p| !matches!(p, BasinPoint::Attractor { t, .. } if *t >= t_max)));
+    assert!(
+        refined
+            .points
+            .iter()
+            .all(|p| !matches!(p, BasinPoint::Attractor { t, .. } if *t >= t_max))
+    );
     let bounded = refined.labels().iter().filter(|l| l.is_some()).count();
     assert!(bounded > 0 && bounded < 21 * 21 / 4, "{bounded}");
 }

@@ -67,9 +67,11 @@ fn the_distance_transform_is_the_brute_force_distance() {
             );
         }
     }
-    assert!(distance_to_unsafe(&[false; 6], 3, 2, 1.0, 1.0)
-        .iter()
-        .all(|d| d.is_infinite()));
+    assert!(
+        distance_to_unsafe(&[false; 6], 3, 2, 1.0, 1.0)
+            .iter()
+            .all(|d| d.is_infinite())
+    );
 }
 
 #[test]

@@ -5,10 +5,10 @@
 use crate::common;
 
 use analysis::{
-    basin_entropy, basin_fractions, basin_shard, basin_shard_lanes, basins, basins_lanes,
-    distance_to_unsafe, finish_basins, fraction, integrity, uncertainty_exponent, BasinMap,
-    BasinOptions, BasinOutcome, BasinPoint, Control, FeatureMatching, OdeSystem, PerLane, Shard,
-    Slice, SliceAxis, SplitMix64, BASIN_LANES,
+    BASIN_LANES, BasinMap, BasinOptions, BasinOutcome, BasinPoint, Control, FeatureMatching,
+    OdeSystem, PerLane, Shard, Slice, SliceAxis, SplitMix64, basin_entropy, basin_fractions,
+    basin_shard, basin_shard_lanes, basins, basins_lanes, distance_to_unsafe, finish_basins,
+    fraction, integrity, uncertainty_exponent,
 };
 
 /// The unforced damped double well `x'' + 0.5 x' − x + x³ = 0`: stable

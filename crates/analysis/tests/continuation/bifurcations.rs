@@ -239,7 +239,7 @@ fn forced_van_der_pol_has_a_neimark_sacker_point_at_zero() {
 /// (exactly so where the period does not move with the parameter).
 #[test]
 fn bifurcation_values_converge_with_the_order_of_the_map() {
-    use analysis::{observed_order, relocate_bifurcation, Dopri5Tolerances, StrobeIntegrator};
+    use analysis::{Dopri5Tolerances, StrobeIntegrator, observed_order, relocate_bifurcation};
     let hardening = |omega| Duffing {
         delta: 0.2,
         alpha: 1.0,

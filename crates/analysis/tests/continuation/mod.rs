@@ -14,11 +14,11 @@ use common::sig;
 use forced::Duffing;
 
 use analysis::{
-    continue_orbit, continue_orbit_with, orbit_diagram, period_doubling_cascade,
-    period_doubling_cascade_with, periodic_orbit, switch_at_period_doubling, AnalysisError,
-    BifurcationKind, Branch, Cancelled, CascadeOptions, CascadeStop, Complex, ContinuationOptions,
-    Control, Direction, EscapeBound, Jacobian, OdeSystem, OrbitDiagramOptions, OrbitLabel,
-    OrbitOptions, PeriodicOrbitError, PeriodicOrbitOptions, StartPolicy, StopReason, StrobeOptions,
+    AnalysisError, BifurcationKind, Branch, Cancelled, CascadeOptions, CascadeStop, Complex,
+    ContinuationOptions, Control, Direction, EscapeBound, Jacobian, OdeSystem, OrbitDiagramOptions,
+    OrbitLabel, OrbitOptions, PeriodicOrbitError, PeriodicOrbitOptions, StartPolicy, StopReason,
+    StrobeOptions, continue_orbit, continue_orbit_with, orbit_diagram, period_doubling_cascade,
+    period_doubling_cascade_with, periodic_orbit, switch_at_period_doubling,
 };
 
 fn show(z: &Complex) -> String {

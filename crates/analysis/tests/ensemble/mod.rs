@@ -5,9 +5,9 @@
 //! per-lane escapes; on a hand-written lane system and through `PerLane`.
 
 use analysis::{
-    mul_add, Ensemble, EnsembleOptions, EnsembleTangent, Escape, EscapeBound, Jacobian,
-    LaneJacobian, LaneSystem, Lanes, OdeSystem, Outcome, PerLane, Rk4Stepper, ScalarTangent,
-    SplitMix64, Stepper, PHASE_RESYNC_STEPS,
+    Ensemble, EnsembleOptions, EnsembleTangent, Escape, EscapeBound, Jacobian, LaneJacobian,
+    LaneSystem, Lanes, OdeSystem, Outcome, PHASE_RESYNC_STEPS, PerLane, Rk4Stepper, ScalarTangent,
+    SplitMix64, Stepper, mul_add,
 };
 
 /// Forced Duffing `x'' + δx' + αx + βx³ = γ cos ωt`, with or without the
@@ -282,11 +282,7 @@ struct Wall(f64);
 
 impl Wall {
     fn field(&self, x: f64) -> f64 {
-        if x > 30.0 {
-            f64::INFINITY
-        } else {
-            self.0 * x
-        }
+        if x > 30.0 { f64::INFINITY } else { self.0 * x }
     }
 }
 

@@ -1,12 +1,12 @@
 //! The step engine both ensembles share: the lanes' step grid, phase
 //! clock, escapes and frozen lanes, and the RK4 stages on whole lane arrays.
 
-use crate::base::error::{require_finite, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite};
 use crate::base::lane_ops;
 use crate::integrate::ensemble::clock::{LaneClock, Phase};
-use crate::integrate::ensemble::lanes::{lane, per_lane, set_lane, to_lanes, LaneSystem, Lanes};
+use crate::integrate::ensemble::lanes::{LaneSystem, Lanes, lane, per_lane, set_lane, to_lanes};
 use crate::integrate::ensemble::options::EnsembleOptions;
-use crate::integrate::escape::{describe, EscapeBound};
+use crate::integrate::escape::{EscapeBound, describe};
 use crate::integrate::outcome::{Escape, Outcome};
 use crate::integrate::rk4::PHASE_RESYNC_STEPS;
 

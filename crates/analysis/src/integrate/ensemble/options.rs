@@ -1,7 +1,7 @@
 //! The options of [`Ensemble`](crate::Ensemble) and
 //! [`EnsembleTangent`](crate::EnsembleTangent).
 
-use crate::base::error::{require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_positive};
 use crate::integrate::escape::EscapeBound;
 
 /// Options of [`Ensemble`](crate::Ensemble) and [`EnsembleTangent`](crate::EnsembleTangent).

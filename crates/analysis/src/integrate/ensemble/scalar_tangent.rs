@@ -1,9 +1,9 @@
 //! [`ScalarTangent`]: the scalar reference of one
 //! [`EnsembleTangent`](crate::EnsembleTangent) lane.
 
-use crate::base::error::{require_finite, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite};
 use crate::integrate::ensemble::options::EnsembleOptions;
-use crate::integrate::ensemble::tangent::{require_finite_vectors, Growth};
+use crate::integrate::ensemble::tangent::{Growth, require_finite_vectors};
 use crate::integrate::escape::EscapeBound;
 use crate::integrate::outcome::Escape;
 use crate::integrate::rk4::{Grid, Rk4Stepper};

@@ -1,7 +1,7 @@
 //! [`Ensemble`]: `L` states stepped together by RK4.
 
 use crate::base::error::AnalysisError;
-use crate::integrate::ensemble::engine::{lane_accessors, run_by_clock, Hot, LaneCore};
+use crate::integrate::ensemble::engine::{Hot, LaneCore, lane_accessors, run_by_clock};
 use crate::integrate::ensemble::lanes::{LaneSystem, Lanes};
 use crate::integrate::ensemble::options::EnsembleOptions;
 use crate::integrate::outcome::{Escape, Outcome};

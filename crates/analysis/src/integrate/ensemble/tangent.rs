@@ -2,8 +2,8 @@
 
 use crate::base::error::AnalysisError;
 use crate::base::lane_ops;
-use crate::integrate::ensemble::engine::{axpy_lanes, lane_accessors, run_by_clock, Hot, LaneCore};
-use crate::integrate::ensemble::lanes::{per_lane, to_lanes, LaneJacobian, LaneSystem, Lanes};
+use crate::integrate::ensemble::engine::{Hot, LaneCore, axpy_lanes, lane_accessors, run_by_clock};
+use crate::integrate::ensemble::lanes::{LaneJacobian, LaneSystem, Lanes, per_lane, to_lanes};
 use crate::integrate::ensemble::options::EnsembleOptions;
 use crate::integrate::ensemble::state::Ensemble;
 use crate::integrate::outcome::{Escape, Outcome};

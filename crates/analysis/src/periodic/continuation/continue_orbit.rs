@@ -1,14 +1,14 @@
 //! The predictor-corrector loop: [`continue_orbit`] from a guess to a stop.
 
 use crate::base::control::Control;
-use crate::base::error::{require_finite_state, AnalysisError};
+use crate::base::error::{AnalysisError, require_finite_state};
 use crate::base::sweep::Direction;
 use crate::periodic::bifurcation_points::TestFunctions;
 use crate::periodic::continuation::branch::{Branch, StopReason};
-use crate::periodic::continuation::corrector::{bordered, solve_at, Fail, Point, Problem};
+use crate::periodic::continuation::corrector::{Fail, Point, Problem, bordered, solve_at};
 use crate::periodic::continuation::locate::locate_between;
 use crate::periodic::continuation::options::ContinuationOptions;
-use crate::periodic::periodic_orbit::{newton, PeriodicOrbitError};
+use crate::periodic::periodic_orbit::{PeriodicOrbitError, newton};
 use crate::system::traits::Jacobian;
 
 /// Continue the period-`k` orbit (`k = opts.orbit.period`) of the family

@@ -8,9 +8,9 @@ use crate::base::vector::norm_sq;
 use crate::integrate::outcome::Escape;
 use crate::periodic::continuation::branch::BranchPoint;
 use crate::periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
-use crate::periodic::monodromy::{monodromy, Monodromy};
-use crate::periodic::periodic_orbit::{newton, sub, PeriodicOrbit};
-use crate::periodic::strobe::{strobe_map, StrobeGrid, StrobeIntegrator};
+use crate::periodic::monodromy::{Monodromy, monodromy};
+use crate::periodic::periodic_orbit::{PeriodicOrbit, newton, sub};
+use crate::periodic::strobe::{StrobeGrid, StrobeIntegrator, strobe_map};
 use crate::system::traits::Jacobian;
 
 /// A failure of one corrector or evaluation.

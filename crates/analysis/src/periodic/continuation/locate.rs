@@ -3,7 +3,7 @@
 //! [`crate::periodic::bifurcation_points`]).
 
 use crate::periodic::bifurcation_points::{
-    flip_vector, mul, BifurcationKind, BifurcationPoint, TestFunctions,
+    BifurcationKind, BifurcationPoint, TestFunctions, flip_vector, mul,
 };
 use crate::periodic::continuation::corrector::{Point, Problem};
 use crate::periodic::periodic_orbit::PeriodicOrbit;
@@ -46,18 +46,18 @@ where
     };
     let mut lo = (0.0, at(0.0)?);
     let mut hi = (s_b, at(s_b)?);
-    if lo.1 .2 * hi.1 .2 > 0.0 {
+    if lo.1.2 * hi.1.2 > 0.0 {
         return None;
     }
     let tau_p = tau[N].abs();
     let mut side = 0i8;
     for _ in 0..100 {
         let w = hi.0 - lo.0;
-        let p_scale = lo.1 .0.p.abs().max(1e-12);
-        if w * (tau_p + w) <= tol * p_scale || lo.1 .2 == 0.0 || hi.1 .2 == 0.0 {
+        let p_scale = lo.1.0.p.abs().max(1e-12);
+        if w * (tau_p + w) <= tol * p_scale || lo.1.2 == 0.0 || hi.1.2 == 0.0 {
             break;
         }
-        let (fl, fh) = (lo.1 .2, hi.1 .2);
+        let (fl, fh) = (lo.1.2, hi.1.2);
         let mut s = lo.0 - fl * w / (fh - fl);
         if !(s > lo.0 && s < hi.0) {
             s = 0.5 * (lo.0 + hi.0);
@@ -66,13 +66,13 @@ where
         if mid.2 * fl > 0.0 {
             lo = (s, mid);
             if side == -1 {
-                hi.1 .2 *= 0.5;
+                hi.1.2 *= 0.5;
             }
             side = -1;
         } else {
             hi = (s, mid);
             if side == 1 {
-                lo.1 .2 *= 0.5;
+                lo.1.2 *= 0.5;
             }
             side = 1;
         }

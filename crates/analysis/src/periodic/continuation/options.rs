@@ -1,7 +1,7 @@
 //! The options of a continuation ([`ContinuationOptions`]) and their
 //! defaults.
 
-use crate::base::error::{require_positive, AnalysisError};
+use crate::base::error::{AnalysisError, require_positive};
 use crate::base::sweep::Direction;
 use crate::periodic::bifurcation_points::BifurcationKind;
 use crate::periodic::periodic_orbit::PeriodicOrbitOptions;

@@ -8,7 +8,7 @@ use crate::periodic::bifurcation_points::BifurcationPoint;
 use crate::periodic::continuation::branch::{Branch, BranchPoint, StopReason};
 use crate::periodic::continuation::continue_orbit::continue_orbit_with;
 use crate::periodic::continuation::options::ContinuationOptions;
-use crate::periodic::periodic_orbit::{sub, PeriodicOrbitError};
+use crate::periodic::periodic_orbit::{PeriodicOrbitError, sub};
 use crate::system::traits::Jacobian;
 
 /// Why [`relocate_bifurcation`] found no point.

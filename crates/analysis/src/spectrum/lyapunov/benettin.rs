@@ -3,13 +3,13 @@
 
 use crate::base::control::Control;
 use crate::base::error::{
-    require_finite, require_finite_state, require_non_negative, require_positive, AnalysisError,
+    AnalysisError, require_finite, require_finite_state, require_non_negative, require_positive,
 };
 use crate::base::random::{identity, random_orthonormal};
 use crate::integrate::outcome::Escape;
 use crate::integrate::tangent::{Extended, TangentSpace, TangentStepper, Variational};
 use crate::integrate::tangent_dopri5::Dopri5TangentStepper;
-use crate::spectrum::lyapunov::intervals::{fold, Dopri5Intervals, Intervals, Rk4Intervals, Stop};
+use crate::spectrum::lyapunov::intervals::{Dopri5Intervals, Intervals, Rk4Intervals, Stop, fold};
 use crate::spectrum::lyapunov::options::{
     InitialBasis, LyapunovOptions, TangentIntegrator, WindowStop,
 };
@@ -150,7 +150,7 @@ where
         match st.interval(&opts.escape) {
             Err(Stop::Escape(e)) => return Ok(LyapunovOutcome::Escaped(e)),
             Err(Stop::Budget { max_steps, t }) => {
-                return Err(AnalysisError::TooManySteps { max_steps, t })
+                return Err(AnalysisError::TooManySteps { max_steps, t });
             }
             Ok(r) => {
                 if !r[..k].iter().all(|v| *v > 0.0 && v.is_finite()) {
@@ -190,7 +190,7 @@ where
                 Ok(r) => r,
                 Err(Stop::Escape(e)) => return Ok(LyapunovOutcome::Escaped(e)),
                 Err(Stop::Budget { max_steps, t }) => {
-                    return Err(AnalysisError::TooManySteps { max_steps, t })
+                    return Err(AnalysisError::TooManySteps { max_steps, t });
                 }
             };
             let mut refold = false;
