@@ -45,8 +45,7 @@ use model::Inputs;
 use model::{FuelSlosh, Variant};
 
 use crate::error::{BudgetExceeded, FigureError};
-use crate::job::Quality;
-use crate::settings;
+use crate::settings::{self, Quality};
 use crate::text::num;
 
 /// An orbit run may cost at most this many times its cost at Table 1's ω.
@@ -66,6 +65,20 @@ pub fn dopri5_attempts(opts: &analysis::LyapunovOptions) -> u64 {
     let window = opts.transient + opts.averaging;
     // saturating: a window beyond u64 steps is capped at u64::MAX
     (window * MAX_DOPRI5_ATTEMPTS_PER_SECOND).ceil() as u64
+}
+
+/// The Lyapunov options of `base` on the ladder's `rung`, a DOPRI5 rung
+/// capped at [`dopri5_attempts`] of `base`'s windows (the convergence
+/// table's and Figure 7's spots' runs).
+pub fn rung_options(
+    rung: &analysis::Integrator,
+    base: &analysis::LyapunovOptions,
+) -> analysis::LyapunovOptions {
+    let mut opts = rung.lyapunov_options(base);
+    if let analysis::TangentIntegrator::Dopri5(tol) = &mut opts.integrator {
+        tol.max_attempts = dopri5_attempts(base);
+    }
+    opts
 }
 
 /// The steps of one fresh orbit run of Figure 8 at forcing frequency

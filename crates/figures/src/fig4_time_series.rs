@@ -14,9 +14,10 @@ use plotters::prelude::*;
 use crate::artifact::{page, rk4_caption, rk4_integrator, states_csv, variant_csv};
 use crate::artifact::{Artifact, Ended};
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
 use crate::plot::{self, Axes, DrawResult, Layout, Panels, ESCAPE_COLOR, PALETTE, TIME_FRAME};
 use crate::settings::fig4::{horizon, DT};
+use crate::settings::Quality;
 
 /// Title, size and panel grid of the page.
 const LAYOUT: Layout = Layout::new(

@@ -23,9 +23,10 @@ use plotters::prelude::*;
 use crate::artifact::{page, rk4_caption, rk4_integrator, states_csv, variant_csv};
 use crate::artifact::{Artifact, Ended};
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
 use crate::settings::fig5::{horizon, DT};
+use crate::settings::Quality;
 use crate::text::num;
 
 /// Title, size and panel grid of the page.
@@ -296,7 +297,8 @@ impl Panels for Portraits<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::job::{Quality, Scratch};
+    use crate::artifact::Scratch;
+    use crate::settings::Quality;
     use model::Variant;
 
     #[test]

@@ -30,9 +30,10 @@ use plotters::prelude::*;
 use crate::artifact::{page, rk4_integrator, variant_csv, Artifact, Ended};
 use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
 use crate::plot::{self, Axes, DrawResult, Layout, Panels, PALETTE, TIME_FRAME};
 use crate::settings::fig6::{horizon, DT};
+use crate::settings::Quality;
 use crate::text::num;
 
 /// Title, size and panel grid of the page.

@@ -17,244 +17,19 @@
 //!
 //! Files: `tables/fig7_convergence.md` and `tables/fig7_convergence.json`.
 
-use analysis::{
-    convergence_study, lyapunov_spectrum_with, sweep, Agreement, AnalysisError, Control,
-    ConvergenceStudy, Estimate, Integrator, LyapunovOutcome, QuantityKind, TangentIntegrator,
-};
-use model::{FuelSlosh, Inputs, Params, Variant};
+use analysis::Integrator;
+use model::{Inputs, Variant};
 use serde_json::{json, Value};
 
-use crate::artifact::Artifact;
+use crate::artifact::{table_files, Artifact};
+use crate::compute::convergence::agreement_with_integrator;
+use crate::compute::spots::{self, Spot, SIGN_Z, SPOTS};
+use crate::compute::sweeps::PANELS;
 use crate::error::FigureError;
-use crate::fig7_lyapunov_sweeps::{Panel, Point, PANELS};
-use crate::job::{Job, Quality};
-use crate::table_convergence::ConvergenceSettings;
+use crate::job::Job;
+use crate::settings::fig7::Ladder as Settings;
+use crate::settings::Quality;
 use crate::text::{json_num, md_table, num, sig};
-
-/// Spot values per panel.
-pub const SPOTS: usize = 3;
-
-/// The factor of the sign rule (as the audit's: `+` above `z σ`).
-pub const SIGN_Z: f64 = 3.0;
-
-/// The settings: Figure 7's values per panel and options, and the ladder
-/// of the convergence table.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Settings {
-    /// Figure 7's values per panel (the spots are points of its grid).
-    pub values: usize,
-    /// The ladder, with Figure 7's Lyapunov options as rung 0.
-    pub ladder: ConvergenceSettings,
-}
-
-/// The settings at a quality: Figure 7's sweeps
-/// ([`crate::settings::fig7::sweeps`]) on the convergence table's ladder
-/// ([`crate::settings::convergence`]).
-pub fn settings(quality: Quality) -> Settings {
-    let (values, lyapunov) = crate::settings::fig7::sweeps(quality);
-    let mut ladder = crate::settings::convergence(quality);
-    ladder.lyapunov = lyapunov;
-    Settings { values, ladder }
-}
-
-/// The grid indices of the spots of a sweep of `n` values: both ends and the
-/// middle (fewer when `n < SPOTS`).
-pub fn spot_indices(n: usize) -> Vec<usize> {
-    let mut v: Vec<usize> = (0..SPOTS)
-        .map(|i| (i * n.saturating_sub(1) + (SPOTS - 1) / 2) / (SPOTS - 1))
-        .collect();
-    v.dedup();
-    v.retain(|&i| i < n);
-    v
-}
-
-/// One spot on the ladder.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Spot {
-    /// The variant.
-    pub variant: Variant,
-    /// The panel.
-    pub panel: Panel,
-    /// The parameter value (a point of Figure 7's grid).
-    pub value: f64,
-    /// λ1 on every rung.
-    pub study: ConvergenceStudy,
-    /// The escape time on every rung where the run escaped.
-    pub escapes: Vec<Option<f64>>,
-}
-
-impl Spot {
-    /// The sign of λ1 on every rung (`None` where the rung has no value).
-    pub fn signs(&self) -> Vec<Option<char>> {
-        self.study.quantities[0]
-            .values
-            .iter()
-            .map(|v| v.map(|e| sign(e.value, e.error)))
-            .collect()
-    }
-
-    /// Whether the trajectory escapes on every rung (the outcome Figure 7
-    /// reports there: no exponent).
-    pub fn escapes_everywhere(&self) -> bool {
-        self.study
-            .rungs
-            .iter()
-            .all(|r| matches!(r, Err(why) if why.starts_with("escaped")))
-    }
-
-    /// Whether the rungs agree by the rule, or all escape.
-    pub fn settled(&self) -> bool {
-        self.escapes_everywhere() || self.study.quantities[0].agreement == Agreement::Agrees
-    }
-
-    /// Figure 7's point `reported` as rung `i` has it: λ1 and its σ from
-    /// the rung, an escape where the rung escaped, and `reported` itself
-    /// where the rung has no value for another reason (a stiff-step limit:
-    /// nothing to judge by). The spots record λ1 only, and the Figure 7
-    /// rules read only λ1 on a rung: λ2..λ4 and the half-window λ1 stay the
-    /// reported run's, or, where the reported run has no spectrum (it
-    /// escaped), are 0 and the rung's λ1. Such a point is never written out.
-    pub fn point_on(&self, i: usize, reported: &Point) -> Point {
-        if let Some(Some(t)) = self.escapes.get(i) {
-            return Point::Escaped { t: *t };
-        }
-        let Some(Some(e)) = self.study.quantities[0].values.get(i) else {
-            return reported.clone();
-        };
-        match reported {
-            Point::Spectrum {
-                exponents,
-                uncertainty,
-                lambda1_half,
-            } => {
-                let (mut exponents, mut uncertainty) = (*exponents, *uncertainty);
-                exponents[0] = e.value;
-                uncertainty[0] = e.error;
-                Point::Spectrum {
-                    exponents,
-                    uncertainty,
-                    lambda1_half: *lambda1_half,
-                }
-            }
-            _ => Point::Spectrum {
-                exponents: [e.value, 0.0, 0.0, 0.0],
-                uncertainty: [e.error, 0.0, 0.0, 0.0],
-                lambda1_half: [e.value, e.error],
-            },
-        }
-    }
-
-    /// Whether the sign is the same on every rung that has a value.
-    pub fn sign_stable(&self) -> bool {
-        let s: Vec<char> = self.signs().into_iter().flatten().collect();
-        s.windows(2).all(|w| w[0] == w[1])
-    }
-}
-
-/// `+`, `−` or `0`: λ1 above `SIGN_Z σ`, below `−SIGN_Z σ`, or between.
-pub fn sign(value: f64, sigma: f64) -> char {
-    if value > SIGN_Z * sigma {
-        '+'
-    } else if value < -SIGN_Z * sigma {
-        '−'
-    } else {
-        '0'
-    }
-}
-
-/// λ1 of one run as an estimate, or why there is none.
-fn lambda1(o: &LyapunovOutcome<4>) -> Result<Vec<Estimate>, String> {
-    match o {
-        LyapunovOutcome::Completed(sp) => Ok(vec![Estimate {
-            value: sp.exponents[0],
-            error: sp.uncertainty[0],
-        }]),
-        LyapunovOutcome::Escaped(e) => Err(format!("escaped at t = {}", num(e.t, 4))),
-        LyapunovOutcome::TangentBreakdown { t } => {
-            Err(format!("tangent breakdown at t = {}", num(*t, 4)))
-        }
-    }
-}
-
-/// Every spot of every variant on the ladder (in parallel over spots and
-/// rungs; results in order: variant, panel, spot).
-///
-/// # Errors
-/// [`FigureError::Params`] for a swept value the model rejects,
-/// cancellation, analysis errors for bad options.
-pub fn compute(
-    params: &Params,
-    x0: [f64; 4],
-    s: &Settings,
-    ctl: &Control<'_>,
-) -> Result<Vec<Spot>, FigureError> {
-    let mut jobs = Vec::new();
-    for v in Variant::ALL {
-        for panel in PANELS {
-            let grid = analysis::linspace(panel.range.0, panel.range.1, s.values);
-            for i in spot_indices(grid.len()) {
-                // validated before any work
-                let p = params.with(panel.field, grid[i])?;
-                jobs.push((v, panel, grid[i], p));
-            }
-        }
-    }
-    let inner = Control {
-        cancel: ctl.cancel,
-        on_progress: None,
-    };
-    // a stiff input makes DOPRI5's step shrink without bound: capped
-    let attempts = crate::budget::dopri5_attempts(&s.ladder.lyapunov);
-    let rungs = s.ladder.ladder.ladder();
-    let studies = sweep(
-        &jobs.iter().collect::<Vec<_>>(),
-        |_, (v, _, _, p)| {
-            let sys = FuelSlosh::new(p, *v);
-            // the escape time of each rung that escapes, beside its reason
-            let escapes = std::sync::Mutex::new(vec![None; rungs.len()]);
-            let study = convergence_study(
-                &s.ladder.ladder,
-                &[QuantityKind::Average],
-                |rung: &Integrator| {
-                    let mut opts = rung.lyapunov_options(&s.ladder.lyapunov);
-                    if let TangentIntegrator::Dopri5(tol) = &mut opts.integrator {
-                        tol.max_attempts = attempts;
-                    }
-                    match lyapunov_spectrum_with(&sys, 0.0, x0, &opts, &inner) {
-                        Ok(o) => {
-                            if let LyapunovOutcome::Escaped(e) = &o {
-                                let i = rungs.iter().position(|r| r == rung).expect("a rung");
-                                escapes.lock().expect("not poisoned")[i] = Some(e.t);
-                            }
-                            Ok(lambda1(&o))
-                        }
-                        Err(AnalysisError::TooManySteps { max_steps, t }) => Ok(Err(format!(
-                            "more than {max_steps} DOPRI5 steps by t = {} s (the system is stiff)",
-                            num(t, 3)
-                        ))),
-                        Err(e) => Err(e),
-                    }
-                },
-                &inner,
-            );
-            (study, escapes.into_inner().expect("not poisoned"))
-        },
-        ctl,
-    )
-    .map_err(|_| FigureError::Cancelled)?;
-    jobs.iter()
-        .zip(studies)
-        .map(|((v, panel, value, _), (study, escapes))| {
-            Ok(Spot {
-                variant: *v,
-                panel: *panel,
-                value: *value,
-                study: study?,
-                escapes,
-            })
-        })
-        .collect()
-}
 
 /// The table (registry id `fig7_convergence`).
 #[derive(Debug, Clone, Copy)]
@@ -278,24 +53,18 @@ impl Artifact for Fig7Convergence {
     type Summary = Summary;
 
     fn settings(quality: Quality) -> Settings {
-        settings(quality)
+        crate::settings::fig7::ladder(quality)
     }
 
     fn compute(job: &Job<'_>, s: &Settings) -> Result<Vec<Spot>, FigureError> {
         let n = (Variant::ALL.len() * PANELS.len() * SPOTS) as u64;
-        let bar = job.progress.bar(n, "fig7 ladder");
-        let tick = || bar.inc(1);
-        let ctl = Control {
-            cancel: Some(job.cancel),
-            on_progress: Some(&tick),
-        };
         // the audit reads the same spots ([`crate::audit::Context::lyapunov_sweeps_as`])
-        let r = job
-            .evidence
-            .fig7_ladder_or(|| compute(&job.params, job.initial.to_array(), s, &ctl))
-            .map(<[_]>::to_vec);
-        bar.finish_and_clear();
-        r
+        job.progress.run(n, "fig7 ladder", job.cancel, |ctl| {
+            job.evidence
+                .spots
+                .or(|| spots::compute(&job.params, job.initial.to_array(), s, ctl))
+                .cloned()
+        })
     }
 
     fn render(
@@ -306,13 +75,7 @@ impl Artifact for Fig7Convergence {
         let inputs = job.inputs();
         let md = render_markdown(&inputs, job.quality, s, spots);
         let js = render_json(&inputs, job.quality, s, spots);
-        let files = vec![
-            job.out.write("tables/fig7_convergence.md", md.as_bytes())?,
-            job.out.write(
-                "tables/fig7_convergence.json",
-                (serde_json::to_string_pretty(&js).expect("json serialises") + "\n").as_bytes(),
-            )?,
-        ];
+        let files = table_files(job, "fig7_convergence", &md, &js)?;
         let count = |f: &dyn Fn(&Spot) -> bool| {
             Variant::ALL
                 .iter()
@@ -338,7 +101,7 @@ fn agreement_text(x: &Spot) -> String {
     if x.escapes_everywhere() {
         return "escapes on every rung".into();
     }
-    crate::table_convergence::agreement_with_integrator(&x.study, 0)
+    agreement_with_integrator(&x.study, 0)
 }
 
 /// `tables/fig7_convergence.md`.
@@ -444,7 +207,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, spots: &[Spo
                         "integrator": i.describe(),
                         "lambda1": json_num(e.value),
                         "sigma": json_num(e.error),
-                        "sign": sign(e.value, e.error).to_string(),
+                        "sign": spots::sign(e.value, e.error).to_string(),
                     }),
                     None => json!({
                         "integrator": i.describe(),
@@ -474,25 +237,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, spots: &[Spo
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::job::Scratch;
-
-    #[test]
-    fn spots_are_the_ends_and_the_middle() {
-        assert_eq!(spot_indices(201), [0, 100, 200]);
-        assert_eq!(spot_indices(21), [0, 10, 20]);
-        assert_eq!(spot_indices(3), [0, 1, 2]);
-        assert_eq!(spot_indices(2), [0, 1]);
-        assert_eq!(spot_indices(1), [0]);
-        assert!(spot_indices(0).is_empty());
-    }
-
-    #[test]
-    fn the_sign_rule_has_a_zero_band() {
-        assert_eq!(sign(0.1, 0.01), '+');
-        assert_eq!(sign(-0.1, 0.01), '−');
-        assert_eq!(sign(0.02, 0.01), '0');
-        assert_eq!(sign(0.0, 0.0), '0');
-    }
+    use crate::artifact::Scratch;
 
     #[test]
     fn quick_table_lists_every_variant_on_six_rungs() {

@@ -21,23 +21,19 @@
 //! theta_max; large, regenerated, git-ignored).
 
 use std::collections::BTreeMap;
-use std::io::Write;
 
-use analysis::{
-    classified_orbit_diagram, linspace, AnalysisError, AttractorClass, Cancelled,
-    ClassifiedDiagramOptions, ClassifiedOrbit, Control, OrbitOptions, StartPolicy,
-};
-use model::{FuelSlosh, InitialState, Inputs, Params, ESCAPE_RADIUS};
+use analysis::{AttractorClass, ClassifiedOrbit, OrbitOptions, StartPolicy};
+use model::ESCAPE_RADIUS;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use rayon::prelude::*;
 
 use crate::artifact::{variant_csv, Artifact};
-use crate::csv::Csv;
+use crate::compute::diagrams::{self, Panel};
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, ESCAPE_COLOR, FONT, PALETTE};
-use crate::settings::fig8::{classify, settings, Settings, DT};
+use crate::settings::fig8::{settings, Settings, DT};
+use crate::settings::Quality;
 use crate::text::num;
 
 /// Title, size and panel grid of the page.
@@ -49,116 +45,6 @@ const LAYOUT: Layout = Layout::new(
 
 /// The frame of the four panels.
 const FRAME: Frame = Frame::new(10, Some(24), (48, 72), 240, (15, 17));
-
-/// The swept parameters: JSON name and range.
-pub const PANELS: [(&str, f64, f64); 4] = [
-    ("f", 0.0, 1.0),
-    ("omega", 0.5, 2.0),
-    ("k_c", 0.0, 1.5),
-    ("c_s", 0.0, 0.3),
-];
-
-/// One panel's three sweeps, in [`StartPolicy::ALL`] order.
-#[derive(Debug, Clone)]
-pub struct Panel {
-    /// JSON name of the swept parameter.
-    pub name: &'static str,
-    /// Its values.
-    pub values: Vec<f64>,
-    /// One classified orbit per value, for each start policy of
-    /// [`StartPolicy::ALL`].
-    pub sweeps: Vec<Vec<ClassifiedOrbit<4>>>,
-}
-
-fn symbol_unit(name: &str) -> (&'static str, &'static str) {
-    model::field(name).map_or(("?", ""), |f| (f.symbol, f.unit))
-}
-
-/// The 12 sweeps of one variant (4 panels × [`StartPolicy::ALL`]) at
-/// resolution `s`, every value classified ([`classify`]), run in parallel
-/// on the current rayon pool. The audit reads these same panels.
-///
-/// # Errors
-/// An invalid swept parameter value (e.g. a `--params` file that makes
-/// one invalid), or cancellation.
-pub fn compute(
-    p: Params,
-    x0: [f64; 4],
-    variant: model::Variant,
-    s: Settings,
-    progress: &crate::job::Progress,
-    cancel: &std::sync::atomic::AtomicBool,
-) -> Result<Vec<Panel>, FigureError> {
-    // validate every swept value before computing anything
-    let mut axes = Vec::new();
-    for (name, a, b) in PANELS {
-        let values = linspace(a, b, s.values);
-        for &v in &values {
-            p.with(name, v)?;
-        }
-        let field = model::field(name).ok_or_else(|| {
-            FigureError::Params(model::ParamsError::UnknownField { field: name.into() })
-        })?;
-        axes.push((name, field, values));
-    }
-    let opts = |start| ClassifiedDiagramOptions {
-        classify: classify(&s),
-        start,
-        continued_transient: Some(s.continued_transient),
-    };
-
-    let bar = progress.bar(
-        (PANELS.len() * StartPolicy::ALL.len() * s.values) as u64,
-        &format!("fig8 {}", variant.name()),
-    );
-    let tick = || bar.inc(1);
-    let ctl = Control {
-        cancel: Some(cancel),
-        on_progress: Some(&tick),
-    };
-    // 4 panels × 3 policies; fresh sweeps are parallel inside, continuations
-    // sequential, so running all 12 on the pool keeps every core busy.
-    // Results depend only on the inputs, never on the scheduling.
-    let tasks: Vec<(usize, StartPolicy)> = (0..axes.len())
-        .flat_map(|i| StartPolicy::ALL.map(|st| (i, st)))
-        .collect();
-    let results: Vec<Result<Vec<ClassifiedOrbit<4>>, AnalysisError>> = tasks
-        .par_iter()
-        .map(|&(i, start)| {
-            let (_, field, values) = &axes[i];
-            let set = field.set;
-            let make = |v: f64| {
-                let mut q = Inputs {
-                    params: p,
-                    initial: InitialState::PAPER,
-                };
-                set(&mut q, v);
-                FuelSlosh::new(&q.params, variant)
-            };
-            classified_orbit_diagram(values, make, 0.0, x0, &opts(start), &ctl)
-        })
-        .collect();
-    bar.finish_and_clear();
-    let mut results = results.into_iter();
-    let mut panels = Vec::new();
-    for (name, _, values) in axes {
-        let sweeps = StartPolicy::ALL
-            .iter()
-            .map(|_| {
-                results
-                    .next()
-                    .unwrap_or(Err(AnalysisError::Cancelled(Cancelled)))
-                    .map_err(FigureError::from)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        panels.push(Panel {
-            name,
-            values,
-            sweeps,
-        });
-    }
-    Ok(panels)
-}
 
 /// Figure 8 (registry id `fig8`).
 #[derive(Debug, Clone, Copy)]
@@ -232,9 +118,9 @@ impl Artifact for Fig8 {
         settings(quality)
     }
 
-    /// The 12 sweeps ([`compute`]), kept for the audit.
+    /// The 12 sweeps ([`diagrams::compute`]), kept for the audit.
     fn compute(job: &Job<'_>, s: &Settings) -> Result<Vec<Panel>, FigureError> {
-        let panels = compute(
+        let panels = diagrams::compute(
             job.params,
             job.initial.to_array(),
             job.variant,
@@ -242,7 +128,7 @@ impl Artifact for Fig8 {
             job.progress,
             job.cancel,
         )?;
-        job.evidence.keep_fig8(job.variant, &panels);
+        job.evidence.diagrams.of(job.variant).keep(panels.clone());
         Ok(panels)
     }
 
@@ -254,7 +140,11 @@ impl Artifact for Fig8 {
     ) -> Result<(Vec<String>, Summary), FigureError> {
         let (p, variant, x0) = (job.params, job.variant, job.initial.to_array());
         let orbit_defaults = OrbitOptions::default();
-        let mut files = vec![variant_csv(job, "fig8.csv", &summary_csv(panels))?];
+        let mut files = vec![variant_csv(
+            job,
+            "fig8.csv",
+            &diagrams::summary_csv(panels),
+        )?];
         files.push(write_points(job, panels)?);
 
         let grid_h = panels
@@ -344,89 +234,26 @@ fn class_counts_text(sweep: &[ClassifiedOrbit<4>]) -> String {
     )
 }
 
-/// `fig8.csv`: one row per parameter value and sweep kind (label, class,
-/// λ1, K, range of maxima).
-pub fn summary_csv(panels: &[Panel]) -> String {
-    let mut csv = Csv::new(&[
-        "parameter",
-        "value",
-        "sweep",
-        "start",
-        "label",
-        "period",
-        "escape_time",
-        "transient",
-        "return_distance",
-        "n_maxima",
-        "maxima_min",
-        "maxima_max",
-        "lambda1",
-        "lambda1_sigma",
-        "k01",
-        "class",
-        "undecided_because",
-    ]);
-    let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-    let sci = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.4e}"));
-    for pn in panels {
-        for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
-            for (v, c) in pn.values.iter().zip(sw) {
-                let o = &c.orbit;
-                let range = o.maxima_range();
-                let escape = o.escape_time();
-                let lambda = c.lambda1.as_ref();
-                csv.row_cells(&[
-                    pn.name.to_string(),
-                    v.to_string(),
-                    start.name().to_string(),
-                    if o.continued { "previous" } else { "x0" }.to_string(),
-                    o.label.name().to_string(),
-                    o.label.period().map_or(String::new(), |n| n.to_string()),
-                    opt(escape),
-                    o.grid.transient_time().to_string(),
-                    o.return_distance
-                        .map_or(String::new(), |d| format!("{d:.3e}")),
-                    o.maxima.len().to_string(),
-                    opt(range.map(|r| r.0)),
-                    opt(range.map(|r| r.1)),
-                    sci(lambda.map(|l| l.value)),
-                    sci(lambda.map(|l| l.sigma)),
-                    c.k.map_or(String::new(), |k| format!("{k:.3}")),
-                    c.class.name().to_string(),
-                    match c.class {
-                        AttractorClass::Undecided(u) => u.name().to_string(),
-                        _ => String::new(),
-                    },
-                ]);
-            }
-        }
-    }
-    csv.into_string()
-}
-
 /// `fig8_points.csv`, streamed (it has ~10⁶ rows at publication resolution).
 fn write_points(job: &Job<'_>, panels: &[Panel]) -> Result<String, FigureError> {
-    let rel = job.variant_file("fig8_points.csv");
-    let dest = job.out.path(&rel);
-    job.out.write_with(&rel, |tmp| {
-        let io = |source| FigureError::Io {
-            path: dest.clone(),
-            source,
-        };
-        let file = std::fs::File::create(tmp).map_err(io)?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-        writeln!(w, "parameter,value,sweep,theta_max").map_err(io)?;
-        for pn in panels {
-            for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
-                for (v, c) in pn.values.iter().zip(sw) {
-                    for m in &c.orbit.maxima {
-                        writeln!(w, "{},{v},{},{}", pn.name, start.name(), m.value).map_err(io)?;
-                    }
-                }
-            }
-        }
-        w.flush().map_err(io)
-    })
+    let rows = panels.iter().flat_map(|pn| {
+        StartPolicy::ALL
+            .iter()
+            .zip(&pn.sweeps)
+            .flat_map(move |(start, sw)| {
+                pn.values.iter().zip(sw).flat_map(move |(v, c)| {
+                    c.orbit
+                        .maxima
+                        .iter()
+                        .map(move |m| format!("{},{v},{},{}", pn.name, start.name(), m.value))
+                })
+            })
+    });
+    let header = "parameter,value,sweep,theta_max".to_string();
+    job.out.write_lines(
+        &job.variant_file("fig8_points.csv"),
+        std::iter::once(header).chain(rows),
+    )
 }
 
 /// Colours of the sweep kinds: fresh, forward, backward.
@@ -470,7 +297,7 @@ fn draw_panel<DB: DrawingBackend>(pn: &Panel, k: usize, area: &DrawingArea<DB, S
 where
     DB::ErrorType: 'static,
 {
-    let (symbol, unit) = symbol_unit(pn.name);
+    let (symbol, unit) = plot::symbol_unit(pn.name);
     let letter = (b'a' + k as u8) as char;
     let (head, plot_area) = area.split_vertically(50);
     head.draw(&Text::new(
@@ -597,7 +424,8 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::job::{Quality, Scratch};
+    use crate::artifact::Scratch;
+    use crate::settings::Quality;
 
     #[test]
     fn quick_run_writes_summary_points_and_png() {

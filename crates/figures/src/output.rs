@@ -5,6 +5,7 @@
 //! leaves a truncated figure, table or data file: a reader sees the old
 //! file or the new one.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -79,6 +80,28 @@ impl Output {
             let _ = std::fs::remove_file(&tmp);
         }
         result.map(|()| rel.to_string())
+    }
+
+    /// Write `lines` to `rel` atomically, each followed by a newline,
+    /// streamed through a buffer (for data files of millions of rows).
+    /// Returns `rel`.
+    ///
+    /// # Errors
+    /// [`FigureError::Io`] naming the file.
+    pub fn write_lines<L: std::fmt::Display>(
+        &self,
+        rel: &str,
+        lines: impl IntoIterator<Item = L>,
+    ) -> Result<String, FigureError> {
+        let dest = self.path(rel);
+        self.write_with(rel, |tmp| {
+            let file = std::fs::File::create(tmp).map_err(io_err(&dest))?;
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+            for line in lines {
+                writeln!(w, "{line}").map_err(io_err(&dest))?;
+            }
+            w.flush().map_err(io_err(&dest))
+        })
     }
 
     /// Delete temporaries left by interrupted runs anywhere under the root.

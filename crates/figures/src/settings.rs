@@ -5,7 +5,25 @@
 use analysis::{ClassRule, EscapeBound, InitialBasis, LyapunovOptions, TangentIntegrator};
 use model::ESCAPE_RADIUS;
 
-use crate::job::Quality;
+/// Resolution of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Quality {
+    /// Low resolution, seconds in total; used by tests.
+    Quick,
+    /// The resolution the committed figures are made at.
+    Publication,
+}
+
+impl Quality {
+    /// Lower-case name, as in captions, tables and the manifest.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Quick => "quick",
+            Quality::Publication => "publication",
+        }
+    }
+}
 
 /// The Lyapunov settings of the Lyapunov table (id `lyapunov`), of
 /// Figure 6's λ1 and of the audit's spectra, at a quality.
@@ -34,14 +52,24 @@ pub fn lyapunov(quality: Quality) -> LyapunovOptions {
     }
 }
 
+/// The settings of the convergence table: the Lyapunov table's options
+/// (every rung uses them, only the integrator changes) and the ladder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvergenceSettings {
+    /// The Lyapunov table's options (rung 0 is its setting).
+    pub lyapunov: LyapunovOptions,
+    /// The ladder and the rule's factor.
+    pub ladder: analysis::ConvergenceOptions,
+}
+
 /// The convergence table (id `convergence`): the Lyapunov table's options
 /// on every rung, and the default ladder from its step: RK4 at `h`, `h/2`,
 /// `h/4`, DOPRI5 at `rtol = 1e-8, 1e-10, 1e-12` (`atol = rtol / 100`),
 /// agreement within 3 combined σ. The same at both qualities but for the
 /// Lyapunov windows.
-pub fn convergence(quality: Quality) -> crate::table_convergence::ConvergenceSettings {
+pub fn convergence(quality: Quality) -> ConvergenceSettings {
     let lyapunov = lyapunov(quality);
-    crate::table_convergence::ConvergenceSettings {
+    ConvergenceSettings {
         ladder: analysis::ConvergenceOptions {
             h: lyapunov.dt,
             ..Default::default()
@@ -129,6 +157,26 @@ pub mod fig7 {
                 ..base
             },
         )
+    }
+
+    /// The settings of Figure 7's spots on the convergence ladder (id
+    /// `fig7_convergence`): Figure 7's values per panel and options, and
+    /// the ladder of the convergence table.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct Ladder {
+        /// Figure 7's values per panel (the spots are points of its grid).
+        pub values: usize,
+        /// The ladder, with Figure 7's Lyapunov options as rung 0.
+        pub ladder: super::ConvergenceSettings,
+    }
+
+    /// [`Ladder`] at a quality: Figure 7's sweeps ([`sweeps`]) on the
+    /// convergence table's ladder ([`super::convergence`]).
+    pub fn ladder(quality: Quality) -> Ladder {
+        let (values, lyapunov) = sweeps(quality);
+        let mut ladder = super::convergence(quality);
+        ladder.lyapunov = lyapunov;
+        Ladder { values, ladder }
     }
 }
 
@@ -269,6 +317,25 @@ pub mod audit {
     }
 }
 
+/// Settings of the basin maps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BasinSettings {
+    /// Points per axis of the Table 1 map.
+    pub n: usize,
+    /// Points per axis of each erosion map.
+    pub erosion_n: usize,
+    /// Forcing amplitudes of the erosion curve, evenly from 0 to this.
+    pub f_max: f64,
+    /// Number of amplitudes (the figure's safe-basin panels are among them).
+    pub f_count: usize,
+    /// The basin options (printed reading).
+    pub options: analysis::BasinOptions,
+    /// Points per axis of the double-well map at Table 1 (0: not mapped).
+    pub double_well_n: usize,
+    /// Its basin options (feature matching on).
+    pub double_well_options: analysis::BasinOptions,
+}
+
 /// The basin maps (id `basins`): the printed equations' Table 1 map and
 /// the erosion curve's maps on the (θ0, q0) slice, and the two-well
 /// (`double-well`) map at Table 1, each with [`basin_options`] of its
@@ -276,12 +343,12 @@ pub mod audit {
 /// …, 1 on 50 × 50, the double well on 40 × 40 (its chaotic points run
 /// every period: about 7 ms each). Quick: 20 × 20, six amplitudes on
 /// 12 × 12, the double well on 8 × 8.
-pub fn basins(quality: Quality) -> crate::basins::BasinSettings {
+pub fn basins(quality: Quality) -> BasinSettings {
     let (n, erosion_n, f_count, double_well_n) = match quality {
         Quality::Quick => (20, 12, 6, 8),
         Quality::Publication => (100, 50, 21, 40),
     };
-    crate::basins::BasinSettings {
+    BasinSettings {
         n,
         erosion_n,
         f_max: 1.0,

@@ -15,216 +15,18 @@
 use std::collections::BTreeMap;
 
 use analysis::{
-    convergence_study, exit_time, kaplan_yorke_with_uncertainty, lyapunov_spectrum_with, sweep,
-    Agreement, AnalysisError, Control, ConvergenceOptions, ConvergenceStudy, Estimate,
-    ExitTimeOptions, Integrator, LyapunovOptions, LyapunovOutcome, QuantityConvergence,
-    QuantityKind, TangentIntegrator,
+    Agreement, ConvergenceStudy, Estimate, Integrator, LyapunovOutcome, QuantityConvergence,
 };
-use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
+use model::{Inputs, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
-use crate::artifact::Artifact;
+use crate::artifact::{table_files, Artifact};
+use crate::compute::convergence::{self, rule_text, VariantConvergence, SPECTRUM_QUANTITIES};
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
 use crate::plot;
+use crate::settings::{ConvergenceSettings, Quality};
 use crate::text::{json_num, md_table, num, sig, value_pm};
-
-/// The quantities of the spectrum study, in order.
-pub const SPECTRUM_QUANTITIES: [&str; 5] = ["λ1", "λ2", "λ3", "λ4", "D_KY"];
-
-/// The settings: the Lyapunov table's options (every rung uses them,
-/// only the integrator changes) and the ladder.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ConvergenceSettings {
-    /// The Lyapunov table's options (rung 0 is its setting).
-    pub lyapunov: LyapunovOptions,
-    /// The ladder and the rule's factor.
-    pub ladder: ConvergenceOptions,
-}
-
-/// The convergence evidence of one variant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct VariantConvergence {
-    /// The variant.
-    pub variant: Variant,
-    /// The forced spectrum at every rung (rung 0 is the Lyapunov table's),
-    /// or why a rung has none: a DOPRI5 rung that reached its attempt cap
-    /// ([`crate::budget::dopri5_attempts`]).
-    pub spectra: Vec<Result<LyapunovOutcome<4>, String>>,
-    /// λ1 … λ4 and D_KY over the ladder.
-    pub spectrum: ConvergenceStudy,
-    /// The escape time over the ladder, for a variant whose reference run
-    /// escapes: located on the sphere `|x| = ESCAPE_RADIUS`.
-    pub escape: Option<ConvergenceStudy>,
-}
-
-impl VariantConvergence {
-    /// The convergence of exponent `j` of the forced spectrum.
-    pub fn exponent(&self, j: usize) -> &QuantityConvergence {
-        &self.spectrum.quantities[j]
-    }
-}
-
-/// The settings at a quality: the Lyapunov table's, and the default
-/// ladder from its step ([`crate::settings::convergence`]).
-pub fn settings(quality: Quality) -> ConvergenceSettings {
-    crate::settings::convergence(quality)
-}
-
-/// The ladder of every variant: the forced spectrum on every rung (in
-/// parallel over variants and rungs, results in order), then the studies.
-///
-/// # Errors
-/// [`FigureError::Cancelled`], analysis errors for invalid options.
-pub fn compute(
-    params: &Params,
-    x0: [f64; 4],
-    s: &ConvergenceSettings,
-    ctl: &Control<'_>,
-) -> Result<Vec<VariantConvergence>, FigureError> {
-    let ladder = s.ladder.ladder();
-    let jobs: Vec<(Variant, Integrator)> = Variant::ALL
-        .iter()
-        .flat_map(|&v| ladder.iter().map(move |&r| (v, r)))
-        .collect();
-    // the cancel flag reaches into every run; progress ticks per run
-    let inner = Control {
-        cancel: ctl.cancel,
-        on_progress: None,
-    };
-    let runs = sweep(
-        &jobs,
-        |_, (variant, rung)| {
-            let sys = FuelSlosh::new(params, variant);
-            let mut opts = rung.lyapunov_options(&s.lyapunov);
-            if let TangentIntegrator::Dopri5(tol) = &mut opts.integrator {
-                tol.max_attempts = crate::budget::dopri5_attempts(&s.lyapunov);
-            }
-            match lyapunov_spectrum_with(&sys, 0.0, x0, &opts, &inner) {
-                Err(AnalysisError::TooManySteps { max_steps, t }) => Ok(Err(format!(
-                    "more than {max_steps} DOPRI5 steps by t = {} s (at most {} per second: \
-                     the system is stiff)",
-                    num(t, 3),
-                    num(crate::budget::MAX_DOPRI5_ATTEMPTS_PER_SECOND, 3)
-                ))),
-                r => r.map(Ok),
-            }
-        },
-        ctl,
-    )
-    .map_err(|_| FigureError::Cancelled)?;
-    let mut runs = runs.into_iter();
-    let quiet = Control::default();
-    let mut out = Vec::new();
-    for variant in Variant::ALL {
-        let spectra = (0..ladder.len())
-            .map(|_| runs.next().expect("one run per rung"))
-            .collect::<Result<Vec<_>, _>>()?;
-        let kinds = [QuantityKind::Average; 5];
-        let spectrum = convergence_study(
-            &s.ladder,
-            &kinds,
-            |rung| {
-                let i = ladder.iter().position(|r| r == rung).expect("a rung");
-                Ok(match &spectra[i] {
-                    Ok(o) => spectrum_estimates(o),
-                    Err(reason) => Err(reason.clone()),
-                })
-            },
-            &quiet,
-        )?;
-        let escape = match &spectra[0] {
-            Ok(LyapunovOutcome::Escaped(_)) => Some(escape_study(params, variant, x0, s, ctl)?),
-            _ => None,
-        };
-        out.push(VariantConvergence {
-            variant,
-            spectra,
-            spectrum,
-            escape,
-        });
-    }
-    Ok(out)
-}
-
-/// λ1 … λ4 and D_KY with their batch-means errors, or why there are none.
-fn spectrum_estimates(o: &LyapunovOutcome<4>) -> Result<Vec<Estimate>, String> {
-    match o {
-        LyapunovOutcome::Completed(sp) => {
-            let mut v: Vec<Estimate> = sp
-                .exponents
-                .iter()
-                .zip(&sp.uncertainty)
-                .map(|(&value, &error)| Estimate { value, error })
-                .collect();
-            let (d, du) = kaplan_yorke_with_uncertainty(sp);
-            v.push(Estimate {
-                value: d,
-                error: du,
-            });
-            Ok(v)
-        }
-        LyapunovOutcome::Escaped(e) => Err(format!("escaped at t = {}", num(e.t, 4))),
-        LyapunovOutcome::TangentBreakdown { t } => {
-            Err(format!("tangent breakdown at t = {}", num(*t, 4)))
-        }
-    }
-}
-
-/// The escape time of `variant` from `x0` on every rung, located on the
-/// sphere. The reference's stated error is its step (the escape times
-/// reported elsewhere are the end of the step that crossed); the other
-/// rungs' are zero, so the rule allows `3 h`.
-fn escape_study(
-    params: &Params,
-    variant: Variant,
-    x0: [f64; 4],
-    s: &ConvergenceSettings,
-    ctl: &Control<'_>,
-) -> Result<ConvergenceStudy, FigureError> {
-    let sys = FuelSlosh::new(params, variant);
-    let opts = ExitTimeOptions {
-        radius: ESCAPE_RADIUS,
-        duration: s.lyapunov.transient + s.lyapunov.averaging,
-        max_steps: crate::budget::dopri5_attempts(&s.lyapunov),
-    };
-    let h_ref = s.ladder.h;
-    Ok(convergence_study(
-        &s.ladder,
-        &[QuantityKind::Deterministic],
-        |rung| {
-            let error = match rung {
-                Integrator::Rk4 { h } if *h == h_ref => h_ref,
-                _ => 0.0,
-            };
-            match exit_time(&sys, 0.0, x0, rung, &opts) {
-                Err(AnalysisError::TooManySteps { max_steps, t }) => Ok(Err(format!(
-                    "more than {max_steps} steps by t = {} s (the system is stiff)",
-                    num(t, 3)
-                ))),
-                r => Ok(r?.map(|t| vec![Estimate { value: t, error }])),
-            }
-        },
-        ctl,
-    )?)
-}
-
-/// The agreement of quantity `q` of `study` by the rule, naming the rung
-/// by its integrator (the ladders of `tables/bifurcations.md` and
-/// `tables/fig7_convergence.md`).
-pub fn agreement_with_integrator(study: &ConvergenceStudy, q: usize) -> String {
-    match &study.quantities[q].agreement {
-        Agreement::Agrees => "agrees".into(),
-        Agreement::Disagrees { rung, ratio } => format!(
-            "disagrees ({}: {}× the allowed)",
-            study.ladder[*rung].describe(),
-            sig(*ratio, 2)
-        ),
-        Agreement::Missing { rung, reason } => {
-            format!("missing at {}: {reason}", study.ladder[*rung].describe())
-        }
-    }
-}
 
 fn verdict_text(q: &QuantityConvergence) -> String {
     match &q.agreement {
@@ -248,18 +50,6 @@ fn cell(e: &Option<Estimate>, average: bool) -> String {
         Some(e) if average => value_pm(e.value, e.error),
         Some(e) => num(e.value, 10),
     }
-}
-
-/// The rule, as printed beside every verdict.
-pub fn rule_text(z: f64) -> String {
-    format!(
-        "rung i agrees with the reference (rung 1) when |q_i − q_ref| ≤ {z} √(σ_ref² + σ_i²), \
-         σ the stated 1σ error (batch-means standard error of an average; for an escape time \
-         the reference's step, since reported escape times are the end of the step that \
-         crossed). A quantity agrees when every rung does; δ = max |q_i − q_ref| is its \
-         discretisation spread. A quantity that does not agree is reported with the widened \
-         error √(σ_ref² + δ²), never with its statistical error alone."
-    )
 }
 
 /// The table as Markdown.
@@ -476,13 +266,24 @@ impl Artifact for ConvergenceTable {
     type Summary = BTreeMap<&'static str, BTreeMap<&'static str, &'static str>>;
 
     fn settings(quality: Quality) -> ConvergenceSettings {
-        settings(quality)
+        crate::settings::convergence(quality)
     }
 
     fn compute(job: &Job<'_>, _: &ConvergenceSettings) -> Result<Self::Data, FigureError> {
+        let x0 = job.initial.to_array();
         job.evidence
-            .convergence_or(|| compute_for(job))
-            .map(<[_]>::to_vec)
+            .convergence
+            .or(|| {
+                convergence::compute_at(
+                    &job.params,
+                    x0,
+                    job.quality,
+                    job.progress,
+                    "convergence",
+                    job.cancel,
+                )
+            })
+            .cloned()
     }
 
     fn render(
@@ -493,13 +294,7 @@ impl Artifact for ConvergenceTable {
         let inputs = job.inputs();
         let md = render_markdown(&inputs, job.quality, s, rows);
         let js = render_json(&inputs, job.quality, s, rows);
-        let files = vec![
-            job.out.write("tables/convergence.md", md.as_bytes())?,
-            job.out.write(
-                "tables/convergence.json",
-                (serde_json::to_string_pretty(&js).expect("json serialises") + "\n").as_bytes(),
-            )?,
-        ];
+        let files = table_files(job, "convergence", &md, &js)?;
         let summary = rows
             .iter()
             .map(|r| {
@@ -516,22 +311,4 @@ impl Artifact for ConvergenceTable {
             .collect();
         Ok((files, summary))
     }
-}
-
-/// The study of a job's inputs at its quality, with a progress bar.
-///
-/// # Errors
-/// As [`compute`].
-pub fn compute_for(job: &Job<'_>) -> Result<Vec<VariantConvergence>, FigureError> {
-    let s = settings(job.quality);
-    let n = (Variant::ALL.len() * s.ladder.ladder().len()) as u64;
-    let bar = job.progress.bar(n, "convergence");
-    let tick = || bar.inc(1);
-    let ctl = Control {
-        cancel: Some(job.cancel),
-        on_progress: Some(&tick),
-    };
-    let r = compute(&job.params, job.initial.to_array(), &s, &ctl);
-    bar.finish_and_clear();
-    r
 }

@@ -19,78 +19,21 @@
 use std::collections::BTreeMap;
 
 use analysis::{
-    lyapunov_spectrum, lyapunov_spectrum_extended, sweep, Agreement, Control, LyapunovOptions,
-    LyapunovOutcome, QuantityConvergence,
+    kaplan_yorke_with_uncertainty, Agreement, LyapunovOptions, LyapunovOutcome, QuantityConvergence,
 };
-use model::{FuelSlosh, Inputs, Params, Variant, ESCAPE_RADIUS};
+use model::{Inputs, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
-use crate::artifact::Artifact;
+use crate::artifact::{table_files, Artifact};
+use crate::compute::convergence::{self, rule_text, VariantConvergence};
+use crate::compute::spectra::{self, VariantSpectra};
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
 use crate::plot;
-use crate::table_convergence::{self, VariantConvergence};
+use crate::settings::Quality;
 use crate::text::{
     fixed, json_num, json_nums, magnitude_bound, md_table, num, sig, value_pm, MAX_DECIMALS,
 };
-use analysis::kaplan_yorke_with_uncertainty;
-
-/// The two spectra of one variant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct VariantSpectra {
-    /// The variant.
-    pub variant: Variant,
-    /// The 4 exponents of the forced system, Eq. (1).
-    pub forced: LyapunovOutcome<4>,
-    /// The 5 exponents of its autonomous extension.
-    pub extended: LyapunovOutcome<4>,
-}
-
-/// Compute both spectra of every variant from `params` (its initial
-/// condition included), in parallel on the current rayon pool; results in
-/// [`Variant::ALL`] order, identical for any thread count.
-///
-/// # Errors
-/// [`FigureError::Cancelled`] if `ctl` was cancelled, analysis errors for
-/// invalid options.
-pub fn compute(
-    params: &Params,
-    x0: [f64; 4],
-    opts: &LyapunovOptions,
-    ctl: &Control<'_>,
-) -> Result<Vec<VariantSpectra>, FigureError> {
-    // (variant, extended?): the forced and the extended spectrum of each
-    let jobs: Vec<(Variant, bool)> = Variant::ALL
-        .iter()
-        .flat_map(|&v| [(v, false), (v, true)])
-        .collect();
-    let runs = sweep(
-        &jobs,
-        |_, (variant, extended)| {
-            let sys = FuelSlosh::new(params, variant);
-            if extended {
-                lyapunov_spectrum_extended::<_, 4, 5>(&sys, 0.0, x0, opts)
-            } else {
-                lyapunov_spectrum(&sys, 0.0, x0, opts)
-            }
-        },
-        ctl,
-    )
-    .map_err(|_| FigureError::Cancelled)?;
-    let mut runs = runs.into_iter();
-    Variant::ALL
-        .iter()
-        .map(|&variant| {
-            let forced = runs.next().expect("two runs per variant")?;
-            let extended = runs.next().expect("two runs per variant")?;
-            Ok(VariantSpectra {
-                variant,
-                forced,
-                extended,
-            })
-        })
-        .collect()
-}
 
 fn outcome_text(o: &LyapunovOutcome<4>) -> String {
     match o {
@@ -264,7 +207,7 @@ fn discretisation_section(conv: &[VariantConvergence]) -> String {
     md.push_str(&format!(
         "Every forced exponent above was recomputed with RK4 at h/2 and h/4 and with DOPRI5 at \
          three tolerances (`tables/convergence.md`). Rule: {}\n\n",
-        table_convergence::rule_text(conv.first().map_or(3.0, |c| c.spectrum.z))
+        rule_text(conv.first().map_or(3.0, |c| c.spectrum.z))
     ));
     for c in conv {
         let qs = &c.spectrum.quantities[..4];
@@ -430,20 +373,26 @@ impl Artifact for LyapunovTable {
     }
 
     fn compute(job: &Job<'_>, opts: &LyapunovOptions) -> Result<Self::Data, FigureError> {
-        let bar = job.progress.bar(2 * Variant::ALL.len() as u64, "lyapunov");
-        let tick = || bar.inc(1);
-        let ctl = Control {
-            cancel: Some(job.cancel),
-            on_progress: Some(&tick),
-        };
-        let rows = compute(&job.params, job.initial.to_array(), opts, &ctl);
-        bar.finish_and_clear();
-        let rows = rows?;
-        job.evidence.keep_spectra(&rows);
+        let x0 = job.initial.to_array();
+        let n = 2 * Variant::ALL.len() as u64;
+        let rows = job.progress.run(n, "lyapunov", job.cancel, |ctl| {
+            spectra::compute(&job.params, x0, opts, ctl)
+        })?;
+        job.evidence.spectra.keep(rows.clone());
         let conv = job
             .evidence
-            .convergence_or(|| table_convergence::compute_for(job))?
-            .to_vec();
+            .convergence
+            .or(|| {
+                convergence::compute_at(
+                    &job.params,
+                    x0,
+                    job.quality,
+                    job.progress,
+                    "convergence",
+                    job.cancel,
+                )
+            })?
+            .clone();
         Ok((rows, conv))
     }
 
@@ -455,13 +404,7 @@ impl Artifact for LyapunovTable {
         let inputs = job.inputs();
         let md = render_markdown(&inputs, job.quality, opts, rows, Some(conv));
         let js = render_json(&inputs, job.quality, opts, rows, Some(conv));
-        let files = vec![
-            job.out.write("tables/lyapunov.md", md.as_bytes())?,
-            job.out.write(
-                "tables/lyapunov.json",
-                (serde_json::to_string_pretty(&js).expect("json serialises") + "\n").as_bytes(),
-            )?,
-        ];
+        let files = table_files(job, "lyapunov", &md, &js)?;
         let summary = rows
             .iter()
             .map(|r| (r.variant.name(), ForcedSummary::new(&r.forced)))

@@ -7,8 +7,9 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use analysis::{BifurcationKind, Complex, PeriodicOrbit};
-use figures::branches::{self, doubling_chains, loses_stability, PanelBranches, VariantBranches};
-use figures::fig8_bifurcation::{self as fig8, Panel};
+use figures::compute::branches::VariantBranches;
+use figures::compute::branches::{self, doubling_chains, loses_stability, PanelBranches};
+use figures::compute::diagrams::{self as fig8, Panel};
 use figures::settings;
 use figures::{Progress, Quality};
 use model::{InitialState, Params, Variant};

@@ -6,6 +6,7 @@
 use std::sync::atomic::AtomicBool;
 
 use analysis::Control;
+use figures::compute::{spectra, sweeps};
 use figures::{
     fig6_sensitivity, fig7_lyapunov_sweeps as fig7, table_lyapunov, FigureError, Job, Output,
     Progress, Quality,
@@ -55,7 +56,7 @@ static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
 fn lyapunov_table_at_publication_settings() {
     let p = Params::default();
     let opts = figures::settings::lyapunov(Quality::Publication);
-    let rows = table_lyapunov::compute(
+    let rows = spectra::compute(
         &p,
         InitialState::PAPER.to_array(),
         &opts,
@@ -157,7 +158,7 @@ fn fig7_marks_escapes_and_never_writes_them_as_numbers() {
     assert_eq!(made.files.len(), 6);
     let (n, _) = figures::settings::fig7::sweeps(Quality::Quick);
     let mut escaped = 0;
-    for panel in fig7::PANELS {
+    for panel in sweeps::PANELS {
         let name = format!("printed/fig7{}_{}.csv", panel.letter, panel.field);
         let csv = std::fs::read_to_string(root.join(name)).unwrap();
         let rows: Vec<&str> = csv.lines().skip(1).collect();
@@ -196,7 +197,7 @@ fn fig7_sweep_is_bitwise_identical_for_any_thread_count() {
             .build()
             .unwrap()
             .install(|| {
-                fig7::compute(
+                sweeps::compute(
                     &Params::default(),
                     InitialState::PAPER.to_array(),
                     Variant::DoubleWell,

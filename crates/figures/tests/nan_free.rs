@@ -236,9 +236,10 @@ fn seeded_random_parameters() {
 /// inf. Short windows keep the cap (and the test) small.
 #[test]
 fn a_stiff_system_gives_missing_dopri5_rungs_not_a_hang() {
-    use figures::table_convergence::{compute, render_json, render_markdown, settings};
+    use figures::compute::convergence::compute;
+    use figures::table_convergence::{render_json, render_markdown};
     let inputs = inputs(r#"{"c_s": 1e6, "zeta": 3}"#);
-    let mut s = settings(Quality::Quick);
+    let mut s = figures::settings::convergence(Quality::Quick);
     s.lyapunov.transient = 2.0;
     s.lyapunov.averaging = 8.0;
     let cap = figures::budget::dopri5_attempts(&s.lyapunov);

@@ -11,15 +11,17 @@
 use analysis::{label_runs, AttractorClass, ClassifiedOrbit, LabelRun};
 use model::Variant;
 
+use super::context::Context;
+use super::criteria::Knobs;
 use super::criteria::{
     self, class_rule, class_runs, decided_runs, onset, periodic_windows, ClassRun,
 };
-use super::{verdict_if, Context, Finding, Knobs, Verdict};
-use crate::branches::{doubling_chains, PanelBranches, SeedSource, UNIT_MARGIN};
+use super::verdict::{verdict_if, Finding, Verdict};
+use crate::compute::branches::UNIT_MARGIN;
+use crate::compute::branches::{course_text, doubling_chains, PanelBranches, SeedSource};
+use crate::compute::diagrams::{Panel, PANELS};
 use crate::error::FigureError;
-use crate::fig8_bifurcation::{Panel, PANELS};
 use crate::ledger::Claim;
-use crate::table_bifurcations::course_text;
 use crate::text::sig;
 
 /// The panel of a swept parameter.

@@ -9,19 +9,22 @@ use analysis::{
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
-use crate::audit::criteria::Knobs;
-use crate::basins::BasinData;
+use super::criteria::Knobs;
+use crate::compute::basin_maps::{self, BasinData};
+use crate::compute::branches::{self, VariantBranches};
+use crate::compute::convergence::{self, VariantConvergence};
+use crate::compute::diagrams::{self, Panel};
+use crate::compute::planes::{self, PlaneData};
+use crate::compute::point_ladders::{self, PointLadder};
+use crate::compute::spectra::{self, VariantSpectra};
+use crate::compute::spots::{self, Spot, SPOTS};
+use crate::compute::sweeps::{self, PanelResult};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
-use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
-use crate::fig8_bifurcation::{self as fig8, Panel};
-use crate::job::{Progress, Quality};
 use crate::ledger::Ledger;
-use crate::planes::{self, PlaneData};
-use crate::settings;
-use crate::table_convergence::{self, VariantConvergence};
+use crate::progress::Progress;
+use crate::settings::{self, Quality};
 use crate::table_equilibria::{equilibria_table, VariantEquilibria};
-use crate::table_lyapunov::{self, VariantSpectra};
 
 /// The rung of the convergence ladder on which the audit re-reads the
 /// planes ([`Context::planes_as`]): its first halving, RK4 at `h/2`.
@@ -97,6 +100,14 @@ impl<'a> Context<'a> {
         }
     }
 
+    /// The parameters and the initial condition together.
+    pub fn inputs(&self) -> Inputs {
+        Inputs {
+            params: self.params,
+            initial: self.initial,
+        }
+    }
+
     /// The equilibrium table of every variant (as in `tables/`).
     ///
     /// # Errors
@@ -160,16 +171,20 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an invalid swept value.
     pub fn bifurcation(&self, v: Variant) -> Result<&[Panel], FigureError> {
-        self.evidence.fig8_or(v, || {
-            fig8::compute(
-                self.params,
-                self.initial.to_array(),
-                v,
-                self.bifurcation_settings(),
-                self.progress,
-                self.cancel,
-            )
-        })
+        self.evidence
+            .diagrams
+            .of(v)
+            .or(|| {
+                diagrams::compute(
+                    self.params,
+                    self.initial.to_array(),
+                    v,
+                    self.bifurcation_settings(),
+                    self.progress,
+                    self.cancel,
+                )
+            })
+            .map(Vec::as_slice)
     }
 
     /// The continued periodic-orbit branches of one variant (the
@@ -178,9 +193,9 @@ impl<'a> Context<'a> {
     ///
     /// # Errors
     /// Cancellation, or an invalid swept value.
-    pub fn branches(&self, v: Variant) -> Result<&crate::branches::VariantBranches, FigureError> {
-        self.evidence.branches_or(v, || {
-            crate::branches::compute(
+    pub fn branches(&self, v: Variant) -> Result<&VariantBranches, FigureError> {
+        self.evidence.branches.of(v).or(|| {
+            branches::compute(
                 self.params,
                 self.initial.to_array(),
                 v,
@@ -196,25 +211,26 @@ impl<'a> Context<'a> {
     ///
     /// # Errors
     /// Cancellation, or an invalid swept value.
-    pub fn bifurcation_ladders(
-        &self,
-    ) -> Result<&[crate::table_bifurcations::PointLadder], FigureError> {
-        self.evidence.bifurcation_ladders_or(|| {
-            let variants = Variant::ALL
-                .iter()
-                .map(|&v| self.branches(v).cloned())
-                .collect::<Result<Vec<_>, _>>()?;
-            let ctl = analysis::Control {
-                cancel: Some(self.cancel),
-                on_progress: None,
-            };
-            crate::table_bifurcations::ladders(
-                self.params,
-                &variants,
-                &settings::branches::settings(self.quality),
-                &ctl,
-            )
-        })
+    pub fn bifurcation_ladders(&self) -> Result<&[PointLadder], FigureError> {
+        self.evidence
+            .point_ladders
+            .or(|| {
+                let variants = Variant::ALL
+                    .iter()
+                    .map(|&v| self.branches(v).cloned())
+                    .collect::<Result<Vec<_>, _>>()?;
+                let ctl = analysis::Control {
+                    cancel: Some(self.cancel),
+                    on_progress: None,
+                };
+                point_ladders::ladders(
+                    self.params,
+                    &variants,
+                    &settings::branches::settings(self.quality),
+                    &ctl,
+                )
+            })
+            .map(Vec::as_slice)
     }
 
     /// A located bifurcation value `p` of `v` on panel `name` as the
@@ -284,20 +300,16 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn spectra(&self) -> Result<&[VariantSpectra], FigureError> {
-        self.evidence.spectra_or(|| {
-            let bar = self
-                .progress
-                .bar(2 * Variant::ALL.len() as u64, "audit: spectra");
-            let tick = || bar.inc(1);
-            let r = table_lyapunov::compute(
-                &self.params,
-                self.initial.to_array(),
-                &self.spectrum_options(),
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+        let n = 2 * Variant::ALL.len() as u64;
+        let x0 = self.initial.to_array();
+        self.evidence
+            .spectra
+            .or(|| {
+                self.progress.run(n, "audit: spectra", self.cancel, |ctl| {
+                    spectra::compute(&self.params, x0, &self.spectrum_options(), ctl)
+                })
+            })
+            .map(Vec::as_slice)
     }
 
     /// The convergence ladders of every variant: the convergence table's
@@ -306,20 +318,20 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn convergence(&self) -> Result<&[VariantConvergence], FigureError> {
-        self.evidence.convergence_or(|| {
-            let s = settings::convergence(self.quality);
-            let n = (Variant::ALL.len() * s.ladder.ladder().len()) as u64;
-            let bar = self.progress.bar(n, "audit: convergence");
-            let tick = || bar.inc(1);
-            let r = table_convergence::compute(
-                &self.params,
-                self.initial.to_array(),
-                &s,
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+        let x0 = self.initial.to_array();
+        self.evidence
+            .convergence
+            .or(|| {
+                convergence::compute_at(
+                    &self.params,
+                    x0,
+                    self.quality,
+                    self.progress,
+                    "audit: convergence",
+                    self.cancel,
+                )
+            })
+            .map(Vec::as_slice)
     }
 
     /// The basin maps of the printed equations: the basin artifact's of
@@ -328,13 +340,9 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn basins(&self) -> Result<&BasinData, FigureError> {
-        self.evidence.basins_or(|| {
-            let inputs = Inputs {
-                params: self.params,
-                initial: self.initial,
-            };
-            crate::basins::compute(
-                &inputs,
+        self.evidence.basin_maps.or(|| {
+            basin_maps::compute(
+                &self.inputs(),
                 &settings::basins(self.quality),
                 &Control {
                     cancel: Some(self.cancel),
@@ -408,24 +416,19 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an invalid swept value.
     pub fn lyapunov_sweeps(&self, v: Variant) -> Result<&[PanelResult], FigureError> {
-        self.evidence.fig7_or(v, || {
-            let (n, opts) = self.sweep_settings();
-            let bar = self.progress.bar(
-                (fig7::PANELS.len() * n) as u64,
-                &format!("audit: fig7 {}", v.name()),
-            );
-            let tick = || bar.inc(1);
-            let r = fig7::compute(
-                &self.params,
-                self.initial.to_array(),
-                v,
-                n,
-                &opts,
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+        let (n, opts) = self.sweep_settings();
+        let x0 = self.initial.to_array();
+        let label = format!("audit: fig7 {}", v.name());
+        self.evidence
+            .sweeps
+            .of(v)
+            .or(|| {
+                let len = (sweeps::PANELS.len() * n) as u64;
+                self.progress.run(len, &label, self.cancel, |ctl| {
+                    sweeps::compute(&self.params, x0, v, n, &opts, ctl)
+                })
+            })
+            .map(Vec::as_slice)
     }
 
     /// Figure 7's spot values on the convergence ladder, every variant:
@@ -434,29 +437,26 @@ impl<'a> Context<'a> {
     ///
     /// # Errors
     /// Cancellation, or an invalid swept value.
-    pub fn fig7_ladder(&self) -> Result<&[crate::fig7_convergence::Spot], FigureError> {
-        self.evidence.fig7_ladder_or(|| {
-            use crate::fig7_convergence as f7c;
-            let s = f7c::settings(self.quality);
-            let n = (Variant::ALL.len() * fig7::PANELS.len() * f7c::SPOTS) as u64;
-            let bar = self.progress.bar(n, "audit: fig7 ladder");
-            let tick = || bar.inc(1);
-            let r = f7c::compute(
-                &self.params,
-                self.initial.to_array(),
-                &s,
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+    pub fn fig7_ladder(&self) -> Result<&[Spot], FigureError> {
+        let s = settings::fig7::ladder(self.quality);
+        let n = (Variant::ALL.len() * sweeps::PANELS.len() * SPOTS) as u64;
+        let x0 = self.initial.to_array();
+        self.evidence
+            .spots
+            .or(|| {
+                self.progress
+                    .run(n, "audit: fig7 ladder", self.cancel, |ctl| {
+                        spots::compute(&self.params, x0, &s, ctl)
+                    })
+            })
+            .map(Vec::as_slice)
     }
 
     /// Figure 7's sweeps of `v` as the knobs ask: the reported ones, or,
     /// on a rung of the convergence ladder, the same sweeps with the spot
-    /// values ([`crate::fig7_convergence`]: both ends and the middle of
+    /// values ([`crate::compute::spots`]: both ends and the middle of
     /// each panel) as that rung computes them
-    /// ([`Spot::point_on`](crate::fig7_convergence::Spot::point_on)). The
+    /// ([`Spot::point_on`]). The
     /// other values have no rung of their own: they stay as reported, so a
     /// verdict that moves on a rung moved with a spot.
     ///
@@ -502,32 +502,32 @@ impl<'a> Context<'a> {
         if k.rung() != Some(PLANE_RUNG) {
             return self.planes(v);
         }
-        self.evidence.planes_half_step_or(v, || {
-            let inputs = Inputs {
-                params: self.params,
-                initial: self.initial,
-            };
-            let mut s = settings::planes::settings(self.quality);
-            s.dt /= 2.0;
-            planes::compute(&inputs, v, &s, self.progress, self.cancel)
-        })
+        self.evidence
+            .planes_half_step
+            .of(v)
+            .or(|| {
+                let mut s = settings::planes::settings(self.quality);
+                s.dt /= 2.0;
+                planes::compute(&self.inputs(), v, &s, self.progress, self.cancel)
+            })
+            .map(Vec::as_slice)
     }
 
-    /// The two-parameter planes of `v` ([`crate::planes`], at the
+    /// The two-parameter planes of `v` ([`crate::compute::planes`], at the
     /// figure's settings for the audit's quality): the run's, or computed
     /// here with the same function and settings.
     ///
     /// # Errors
     /// As [`planes::compute`].
     pub fn planes(&self, v: Variant) -> Result<&[PlaneData], FigureError> {
-        self.evidence.planes_or(v, || {
-            let inputs = Inputs {
-                params: self.params,
-                initial: self.initial,
-            };
-            let s = settings::planes::settings(self.quality);
-            planes::compute(&inputs, v, &s, self.progress, self.cancel)
-        })
+        self.evidence
+            .planes
+            .of(v)
+            .or(|| {
+                let s = settings::planes::settings(self.quality);
+                planes::compute(&self.inputs(), v, &s, self.progress, self.cancel)
+            })
+            .map(Vec::as_slice)
     }
 
     /// Initial conditions besides the stated one, for chaos verdicts that

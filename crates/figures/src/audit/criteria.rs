@@ -36,7 +36,7 @@ use std::cmp::Ordering;
 use analysis::{AttractorClass, ClassRule, Escape};
 use model::{Variant, ESCAPE_RADIUS};
 
-use super::{Finding, Verdict};
+use super::verdict::{Finding, Verdict};
 use crate::text::{num, sig};
 
 /// The moves of every cut-off in the sensitivity check: −25 % and +25 %.

@@ -5,11 +5,14 @@ use analysis::Stepper;
 use analysis::{Outcome, Rk4Options, Rk4Stepper};
 use model::{FuelSlosh, Variant, ESCAPE_RADIUS};
 
+use super::context::Context;
 use super::criteria;
-use super::{verdict_if, Context, Finding, Knobs, Verdict};
+use super::criteria::Knobs;
+use super::verdict::{verdict_if, Finding, Verdict};
+use crate::compute::basin_maps;
 use crate::error::FigureError;
-use crate::job::Quality;
 use crate::ledger::Claim;
+use crate::settings::Quality;
 use crate::text::sig;
 
 /// Time discarded before statistics of the long run.
@@ -61,7 +64,7 @@ fn basin_context(ctx: &Context<'_>) -> Result<String, FigureError> {
     let m = &d.table1;
     let safe = m.points.iter().filter(|p| p.label().is_some()).count();
     let centre = (ctx.initial.theta0, ctx.initial.q0);
-    let (near, n) = crate::basins::safe_near(d, centre, crate::basins::NEIGHBOURHOOD);
+    let (near, n) = basin_maps::safe_near(d, centre, basin_maps::NEIGHBOURHOOD);
     let attractors: Vec<String> = d.classes.iter().map(|c| c.to_string()).collect();
     Ok(if m.attractors.is_empty() {
         "; on the (θ0, q0) slice of `tables/basins.md` every point escapes: no bounded attractor is found at Table 1"
@@ -73,7 +76,7 @@ fn basin_context(ctx: &Context<'_>) -> Result<String, FigureError> {
             attractors.join(", "),
             sig(safe as f64 / m.points.len() as f64, 2),
             sig(near, 2),
-            crate::basins::NEIGHBOURHOOD
+            basin_maps::NEIGHBOURHOOD
         )
     })
 }
@@ -92,7 +95,7 @@ fn double_well_context(ctx: &Context<'_>) -> Result<String, FigureError> {
         params: ctx.params,
         initial: ctx.initial,
     };
-    let (safe, near, n) = crate::basins::double_well_safety(&inputs, dw);
+    let (safe, near, n) = basin_maps::double_well_safety(&inputs, dw);
     let classes: Vec<String> = dw.classes.iter().map(|c| c.to_string()).collect();
     Ok(if dw.map.attractors.is_empty() {
         "; on the (θ0, q0) slice of `tables/basins.md` every point escapes: no bounded attractor is found at Table 1".to_string()
@@ -102,8 +105,8 @@ fn double_well_context(ctx: &Context<'_>) -> Result<String, FigureError> {
             dw.map.attractors.len(),
             classes.join(", "),
             sig(safe, 2),
-            crate::basins::double_well_stated(dw),
-            crate::basins::neighbourhood_text(near, n)
+            basin_maps::double_well_stated(dw),
+            basin_maps::neighbourhood_text(near, n)
         )
     })
 }

@@ -6,7 +6,9 @@ use analysis::{
 };
 use model::{FuelSlosh, Params, Variant};
 
-use super::{verdict_if, Context, Finding, Knobs, Verdict};
+use super::context::Context;
+use super::criteria::Knobs;
+use super::verdict::{verdict_if, Finding, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::table_equilibria::VariantEquilibria;

@@ -13,9 +13,11 @@
 use analysis::{OdeSystem, Outcome};
 use model::{FuelSlosh, Variant};
 
+use super::context::Context;
 use super::criteria;
+use super::criteria::Knobs;
 use super::equilibrium_claims::{eq2_residual, eq2_solutions, PROBE_STATES};
-use super::{verdict_if, Context, Finding, Knobs, Verdict};
+use super::verdict::{verdict_if, Finding, Verdict};
 use crate::error::FigureError;
 use crate::fig6_sensitivity::{twins, Twins, D_FIT_END};
 use crate::ledger::Claim;

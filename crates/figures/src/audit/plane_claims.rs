@@ -6,11 +6,12 @@
 use analysis::PlanePoint;
 use model::Variant;
 
+use super::context::Context;
 use super::criteria::{class_rule, Knobs};
-use super::{verdict_if, Context, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Verdict};
+use crate::compute::planes::{ClassCounts, PlaneData};
 use crate::error::FigureError;
 use crate::ledger::Claim;
-use crate::planes::{ClassCounts, PlaneData};
 use crate::text::sig;
 
 /// The counts of `plane` with every point re-classified by the class rule
@@ -42,7 +43,7 @@ pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding
     let share = k.cutoff("chaotic_share", 0.5);
     // the former evaluation on the four Fig. 7 slices, shown beside the
     // planes' verdict (it does not decide it)
-    let slices = super::lyapunov_claims::robust(ctx, claim, k)?;
+    let slices = super::sweep_claims::robust(ctx, claim, k)?;
     Variant::ALL
         .iter()
         .map(|&v| {

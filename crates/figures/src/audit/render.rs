@@ -3,7 +3,8 @@
 use model::Variant;
 use serde_json::{json, Value};
 
-use super::{Audit, Finding, Verdict};
+use super::results::{Audit, ClaimResult};
+use super::verdict::{Finding, Verdict};
 use crate::ledger::{Claim, ClaimKind, Reported};
 use crate::plot::params_caption;
 use crate::text::sig;
@@ -81,7 +82,7 @@ fn robustness(f: &Finding) -> String {
 }
 
 /// The cut-offs of a rule: "`k_chaos` = 0.5, `sigma_factor` = 3".
-fn cutoffs_text(r: &super::ClaimResult) -> String {
+fn cutoffs_text(r: &ClaimResult) -> String {
     let mut parts: Vec<String> = r
         .cutoffs
         .iter()

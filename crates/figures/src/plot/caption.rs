@@ -15,6 +15,12 @@ pub fn variant_line(variant: model::Variant) -> String {
     format!("variant `{}`: {}", spec.name, spec.summary)
 }
 
+/// The symbol and unit of the parameter `name` (its JSON name), for axis
+/// labels and captions; `("?", "")` for a name that is no field.
+pub fn symbol_unit(name: &str) -> (&'static str, &'static str) {
+    model::field(name).map_or(("?", ""), |f| (f.symbol, f.unit))
+}
+
 /// One caption line listing every Table 1 parameter by its symbol.
 pub fn params_caption(p: &model::Params) -> String {
     let inputs = model::Inputs {

@@ -33,7 +33,8 @@ use serde_json::Value;
 
 use crate::artifact::Artifact;
 use crate::error::FigureError;
-use crate::job::{Job, Quality};
+use crate::job::Job;
+use crate::settings::Quality;
 use crate::text::nan_aware_max;
 
 /// Significant figures in the rendered tables.

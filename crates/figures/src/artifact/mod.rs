@@ -1,19 +1,28 @@
 //! The one interface of every registry entry: an [`Artifact`] has settings
 //! per [`Quality`], computes typed data from a [`Job`], and renders that
 //! data to files and a typed summary; [`run`] composes the three into what
-//! the registry calls. The helpers below write what several artifacts
-//! write alike: a per-variant CSV ([`variant_csv`]), a page as PNG + SVG
-//! ([`page`]), and the outcome of one integration in a summary
-//! ([`Ended`]).
+//! the registry calls. `pieces.rs` holds what several artifacts write
+//! alike: a per-variant CSV ([`variant_csv`]), a page as PNG + SVG
+//! ([`page`]), a table as Markdown + JSON ([`table_files`]), and the
+//! outcome of one integration in a summary ([`Ended`]); `scratch.rs` the
+//! unit tests' output directory and quick job.
+//!
+//! The family uses the job, the plotting kit, the CSV writer and the
+//! number formats below it; every figure and table module uses it.
 
-use analysis::Escape;
+mod pieces;
+#[cfg(test)]
+mod scratch;
+
+pub use pieces::{page, rk4_caption, rk4_integrator, states_csv, table_files, variant_csv, Ended};
+#[cfg(test)]
+pub(crate) use scratch::Scratch;
+
 use serde::Serialize;
 
-use crate::csv::Csv;
 use crate::error::FigureError;
-use crate::job::{Job, Produced, Quality};
-use crate::plot::{self, Layout, Panels};
-use crate::text::num;
+use crate::job::{Job, Produced};
+use crate::settings::Quality;
 
 /// A figure or table: what it reproduces, its settings, its computation
 /// and its drawing, apart.
@@ -69,107 +78,22 @@ pub fn run<A: Artifact>(job: &Job<'_>) -> Result<Produced, FigureError> {
     }
 }
 
-/// Write `text` as the per-variant file `name`; returns its name.
-///
-/// # Errors
-/// File errors, naming the file.
-pub fn variant_csv(job: &Job<'_>, name: &str, text: &str) -> Result<String, FigureError> {
-    job.out.write(&job.variant_file(name), text.as_bytes())
-}
-
-/// Draw a page of `layout` with `caption` and `panels` to the per-variant
-/// `<stem>.png` and `<stem>.svg`; returns both names.
-///
-/// # Errors
-/// As [`plot::render_pair`].
-pub fn page<P: Panels>(
-    job: &Job<'_>,
-    stem: &str,
-    layout: &Layout,
-    caption: Vec<String>,
-    panels: P,
-) -> Result<Vec<String>, FigureError> {
-    let drawing = plot::Figure::new(layout, caption, panels);
-    plot::render_pair(job.out, &job.variant_file(stem), &drawing)
-}
-
-/// The CSV `t,theta,q,phi,psi` of state samples.
-pub fn states_csv<'a>(samples: impl IntoIterator<Item = (f64, &'a [f64; 4])>) -> String {
-    let mut csv = Csv::new(&["t", "theta", "q", "phi", "psi"]);
-    for (t, x) in samples {
-        csv.row(&[t, x[0], x[1], x[2], x[3]]);
-    }
-    csv.into_string()
-}
-
-/// The caption lines of one RK4 run of step `dt` from the job's initial
-/// condition, plotted every `every` steps: variant, parameters, and the
-/// initial condition with the integrator (`span` follows the step, e.g.
-/// `", t ∈ [0, 300] s"`).
-pub fn rk4_caption(job: &Job<'_>, dt: f64, every: usize, span: &str) -> Vec<String> {
-    vec![
-        plot::variant_line(job.variant),
-        plot::params_caption(&job.params),
-        format!(
-            "{};  classical RK4, h = {dt} s{span}, plotted every {} s",
-            plot::initial_caption(&job.initial.to_array()),
-            num(dt * every as f64, 3)
-        ),
-    ]
-}
-
-/// How an integration ended, as summaries record it: `outcome`
-/// (`completed` or `escaped`) and, for an escape, its time and (where the
-/// figure records it) its reason.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Ended {
-    /// `completed` or `escaped`.
-    pub outcome: &'static str,
-    /// Escape time.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub escape_time: Option<f64>,
-    /// Why it escaped.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub escape_reason: Option<String>,
-}
-
-impl Ended {
-    /// From an escape, if any, with its reason.
-    pub fn new(escape: Option<&Escape<4>>) -> Self {
-        match escape {
-            None => Self {
-                outcome: "completed",
-                escape_time: None,
-                escape_reason: None,
-            },
-            Some(e) => Self {
-                outcome: "escaped",
-                escape_time: Some(e.t),
-                escape_reason: Some(e.reason.to_string()),
-            },
-        }
-    }
-
-    /// As [`Ended::new`] without the reason.
-    pub fn without_reason(escape: Option<&Escape<4>>) -> Self {
-        Self {
-            escape_reason: None,
-            ..Self::new(escape)
-        }
-    }
-}
-
-/// The `integrator` of a summary for RK4 at a fixed step `dt`.
-pub fn rk4_integrator(dt: f64) -> String {
-    format!("rk4 h={dt}")
-}
-
 #[cfg(test)]
 mod tests {
-    use analysis::EscapeReason;
+    use analysis::{Escape, EscapeReason};
 
     use super::*;
-    use crate::fig4_time_series::Summary;
+
+    /// A summary such as Figure 4's: a string, a float, a count and an
+    /// outcome flattened into it.
+    #[derive(Serialize)]
+    struct Summary {
+        integrator: String,
+        t_end: f64,
+        samples: usize,
+        #[serde(flatten)]
+        ended: Ended,
+    }
 
     /// A summary as the manifest records it: through a JSON object.
     fn manifest_json(summary: &Summary) -> String {

@@ -1,0 +1,322 @@
+//! The audit's own tests: the sensitivity pass on made-up evaluators, and
+//! the context's readings of the figures' data (kept by the figures, on a
+//! rung of the ladder, with the step halved).
+
+use model::Variant;
+
+use super::context::{Context, PLANE_RUNG};
+use super::criteria::Knobs;
+use super::evaluators::{evaluator, Evaluator};
+use super::results::Audit;
+use super::sensitivity::evaluate_one;
+use super::verdict::{verdict_if, Finding, Verdict};
+use crate::artifact::Scratch;
+use crate::compute::planes;
+use crate::compute::spots::SPOTS;
+use crate::error::FigureError;
+use crate::evidence::{write_evidence, EvidenceStore};
+use crate::fig7_lyapunov_sweeps::Fig7;
+use crate::fig8_bifurcation::Fig8;
+use crate::ledger::{Claim, ClaimKind, Ledger};
+use crate::progress::Progress;
+use crate::settings::{self, Quality};
+
+/// A claim decided by a hair (0.78 against 0.8) and one by a margin
+/// (0.3 against 0.8) under the same cut-off.
+fn hair_and_margin(_: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+    let cut = k.cutoff("share", 0.8);
+    Ok(vec![
+        Finding::of(Variant::Printed, verdict_if(0.78 >= cut), "0.78", "hair"),
+        Finding::of(Variant::DoubleWell, verdict_if(0.3 >= cut), "0.3", "margin"),
+    ])
+}
+
+/// `f` on a quick audit context at the paper's inputs with an empty
+/// ledger.
+fn with_quick_context<R>(f: impl FnOnce(&Context<'_>) -> R) -> R {
+    with_quick_context_and_store(|ctx, _| f(ctx))
+}
+
+/// As [`with_quick_context`], with the context's evidence store.
+fn with_quick_context_and_store<R>(f: impl FnOnce(&Context<'_>, &EvidenceStore) -> R) -> R {
+    let ledger = Ledger::default();
+    let (progress, cancel) = (
+        Progress::hidden(),
+        std::sync::atomic::AtomicBool::new(false),
+    );
+    let store = EvidenceStore::new();
+    let ctx = Context::new(
+        model::Inputs::PAPER,
+        &ledger,
+        Quality::Quick,
+        &progress,
+        &cancel,
+        &store,
+    );
+    f(&ctx, &store)
+}
+
+/// A qualitative claim `id` of no consequence.
+fn test_claim(id: &str) -> Claim {
+    Claim {
+        id: id.into(),
+        location: "here".into(),
+        kind: ClaimKind::Qualitative,
+        quote: "q".into(),
+        reported: None,
+        tolerance: None,
+        note: None,
+    }
+}
+
+/// A claim that holds on every rung of the ladder but the finest
+/// DOPRI5 one (index 5).
+fn flips_on_the_last_rung(
+    _: &Context<'_>,
+    _: &Claim,
+    k: &Knobs,
+) -> Result<Vec<Finding>, FigureError> {
+    let holds = k.rung() != Some(5);
+    Ok(vec![Finding::of(
+        Variant::DoubleWell,
+        verdict_if(holds),
+        "x",
+        "rung",
+    )])
+}
+
+#[test]
+fn a_verdict_that_moves_with_the_integrator_is_fragile() {
+    with_quick_context(|ctx| {
+        let claim = test_claim("test.rung");
+        let ev = Evaluator {
+            claim: "test.rung",
+            rule: "holds",
+            evaluate: flips_on_the_last_rung,
+        };
+        let r = evaluate_one(ctx, &claim, &ev).unwrap();
+        assert!(r.discretised && !r.statistical);
+        assert_eq!(r.findings[0].verdict, Verdict::Reproduced);
+        assert_eq!(
+            r.findings[0].fragile,
+            Some((
+                "integrator dopri5 rtol=1e-12".to_string(),
+                Verdict::NotReproduced
+            ))
+        );
+    });
+}
+
+#[test]
+fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
+    with_quick_context(|ctx| {
+        let claim = test_claim("test.hair");
+        let ev = Evaluator {
+            claim: "test.hair",
+            rule: "share ≥ `share`",
+            evaluate: hair_and_margin,
+        };
+        let r = evaluate_one(ctx, &claim, &ev).unwrap();
+        assert_eq!(r.cutoffs, vec![("share", 0.8)]);
+        assert!(!r.statistical);
+        let (hair, margin) = (&r.findings[0], &r.findings[1]);
+        assert_eq!(hair.verdict, Verdict::NotReproduced);
+        assert_eq!(
+            hair.fragile,
+            Some(("share 0.8 → 0.6".to_string(), Verdict::Reproduced))
+        );
+        assert_eq!(margin.fragile, None);
+        let audit = Audit {
+            quality: Quality::Quick,
+            inputs: model::Inputs::PAPER,
+            results: vec![r],
+            bounded: vec![Variant::Printed, Variant::DoubleWell],
+        };
+        // fragile findings are not in the robust counts
+        assert_eq!(
+            audit.count(Some(Variant::Printed), Verdict::NotReproduced),
+            0
+        );
+        assert_eq!(audit.fragile(Some(Variant::Printed)), 1);
+        assert_eq!(
+            audit.count(Some(Variant::DoubleWell), Verdict::NotReproduced),
+            1
+        );
+    });
+}
+
+#[test]
+fn figure_7_on_a_rung_reads_that_rungs_spot_values() {
+    with_quick_context(|ctx| {
+        let v = Variant::DoubleWell;
+        let reported = ctx.lyapunov_sweeps(v).unwrap();
+        // nominal: the reported sweeps themselves
+        let nominal = ctx.lyapunov_sweeps_as(v, &Knobs::nominal()).unwrap();
+        assert!(std::ptr::eq(&*nominal, reported));
+        let spots: Vec<_> = ctx
+            .fig7_ladder()
+            .unwrap()
+            .iter()
+            .filter(|x| x.variant == v)
+            .collect();
+        assert_eq!(spots.len(), 4 * SPOTS);
+        let mut moved = 0;
+        for i in 1..6 {
+            let on = ctx
+                .lyapunov_sweeps_as(v, &Knobs::on_rung(i, format!("rung {i}")))
+                .unwrap();
+            for (p, q) in reported.iter().zip(on.iter()) {
+                let mine: Vec<_> = spots
+                    .iter()
+                    .filter(|x| x.panel.field == p.panel.field)
+                    .collect();
+                for (j, (a, b)) in p.points.iter().zip(&q.points).enumerate() {
+                    match mine.iter().find(|x| x.value == p.values[j]) {
+                        // a spot: the rung's point
+                        Some(x) => {
+                            assert_eq!(*b, x.point_on(i, a));
+                            moved += usize::from(a != b);
+                        }
+                        // every other value as reported
+                        None => assert_eq!(a, b),
+                    }
+                }
+            }
+        }
+        // the rungs' λ1 are other numbers than the reported ones
+        assert!(moved > 0);
+    });
+}
+
+#[test]
+fn the_planes_are_re_read_with_the_step_halved_on_their_rung() {
+    // the rung the planes use is the ladder's first halving
+    let ladder = settings::convergence(Quality::Quick).ladder.ladder();
+    match (ladder[0], ladder[PLANE_RUNG]) {
+        (analysis::Integrator::Rk4 { h }, analysis::Integrator::Rk4 { h: half }) => {
+            assert_eq!(half, h / 2.0)
+        }
+        other => panic!("not two RK4 rungs: {other:?}"),
+    }
+    with_quick_context_and_store(|ctx, store| {
+        let v = Variant::DoubleWell;
+        let reported = ctx.planes(v).unwrap();
+        for i in 0..6 {
+            let k = Knobs::on_rung(i, format!("rung {i}"));
+            let on = ctx.planes_as(v, &k).unwrap();
+            assert!(k.is_discretised());
+            if i != PLANE_RUNG {
+                assert!(std::ptr::eq(on, reported), "rung {i}: the reported planes");
+                continue;
+            }
+            // the same grids, computed again at h/2: the same as
+            // `planes::compute` with the step bound halved
+            let mut s = settings::planes::settings(Quality::Quick);
+            s.dt /= 2.0;
+            let fresh = planes::compute(
+                &model::Inputs::PAPER,
+                v,
+                &s,
+                &Progress::hidden(),
+                &std::sync::atomic::AtomicBool::new(false),
+            )
+            .unwrap();
+            assert_eq!(on.len(), reported.len());
+            for ((a, b), c) in on.iter().zip(reported).zip(&fresh) {
+                assert_eq!(a.grid, b.grid);
+                assert_eq!(a.points, c.points);
+            }
+            // other numbers than the reported step's
+            assert!(on.iter().zip(reported).any(|(a, b)| a
+                .points
+                .iter()
+                .zip(&b.points)
+                .any(|(p, q)| p.evidence != q.evidence)));
+        }
+        let csv = store.planes_half_step_csv().unwrap();
+        assert!(csv.starts_with("variant,plane,x,y,points,"), "{csv}");
+        assert!(
+            csv.lines().skip(1).all(|l| l.starts_with("double-well,")),
+            "{csv}"
+        );
+    });
+}
+
+#[test]
+fn the_plane_claim_is_re_run_on_the_ladder() {
+    with_quick_context(|ctx| {
+        let claim = test_claim("fig7.robust");
+        let ev = evaluator("fig7.robust").unwrap();
+        let r = evaluate_one(ctx, &claim, ev).unwrap();
+        assert!(r.discretised);
+    });
+}
+
+#[test]
+fn a_figure_7_claim_is_re_run_on_the_ladder() {
+    with_quick_context(|ctx| {
+        let claim = test_claim("fig7a.F_onset");
+        let ev = evaluator("fig7a.F_onset").unwrap();
+        let r = evaluate_one(ctx, &claim, ev).unwrap();
+        assert!(r.discretised && r.statistical);
+    });
+}
+
+#[test]
+fn the_audit_reads_what_the_figures_kept_and_writes_it_as_evidence() {
+    let scratch = Scratch::new("evidence");
+    let v = Variant::DoubleWellEq2;
+    scratch.run::<Fig7>(v).unwrap();
+    scratch.run::<Fig8>(v).unwrap();
+    let store = &scratch.evidence;
+    assert!(store.has_figures(v));
+    // kept: asking again computes nothing
+    let kept7 = store
+        .sweeps
+        .of(v)
+        .or(|| panic!("Figure 7 recomputed"))
+        .unwrap();
+    let kept8 = store
+        .diagrams
+        .of(v)
+        .or(|| panic!("Figure 8 recomputed"))
+        .unwrap();
+    // the audit's context reads the same data (same memory), not a copy
+    let ledger = Ledger::default();
+    let ctx = Context::new(
+        model::Inputs::PAPER,
+        &ledger,
+        Quality::Quick,
+        &scratch.progress,
+        &scratch.cancel,
+        store,
+    );
+    assert!(std::ptr::eq(
+        ctx.lyapunov_sweeps(v).unwrap(),
+        kept7.as_slice()
+    ));
+    assert!(std::ptr::eq(ctx.bifurcation(v).unwrap(), kept8.as_slice()));
+    // the evidence files are the figures' own CSVs
+    let files = write_evidence(&scratch.out, v, store).unwrap();
+    assert_eq!(
+        files,
+        [
+            "evidence/double-well-eq2/fig7a_f.csv",
+            "evidence/double-well-eq2/fig7b_zeta.csv",
+            "evidence/double-well-eq2/fig7c_k_c.csv",
+            "evidence/double-well-eq2/fig7d_omega_s.csv",
+            "evidence/double-well-eq2/fig8.csv",
+        ]
+    );
+    assert_eq!(
+        scratch.read("evidence/double-well-eq2/fig8.csv"),
+        scratch.read("double-well-eq2/fig8.csv")
+    );
+    assert_eq!(
+        scratch.read("evidence/double-well-eq2/fig7a_f.csv"),
+        scratch.read("double-well-eq2/fig7a_f.csv")
+    );
+    // a variant nothing was kept for is an error naming it
+    let err = write_evidence(&scratch.out, Variant::Hardening, store).unwrap_err();
+    assert!(err.to_string().contains("hardening"), "{err}");
+}

@@ -1,0 +1,66 @@
+//! The Lyapunov table's data: the spectrum at the parameters of every
+//! variant, of the forced system (Eq. 1, four exponents) and of its
+//! autonomous extension (the forcing phase as a fifth state).
+
+use analysis::LyapunovOutcome;
+use analysis::{lyapunov_spectrum, lyapunov_spectrum_extended, sweep, Control, LyapunovOptions};
+use model::{FuelSlosh, Params, Variant};
+
+use crate::error::FigureError;
+
+/// The two spectra of one variant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariantSpectra {
+    /// The variant.
+    pub variant: Variant,
+    /// The 4 exponents of the forced system, Eq. (1).
+    pub forced: LyapunovOutcome<4>,
+    /// The 5 exponents of its autonomous extension.
+    pub extended: LyapunovOutcome<4>,
+}
+
+/// Compute both spectra of every variant from `params` (its initial
+/// condition included), in parallel on the current rayon pool; results in
+/// [`Variant::ALL`] order, identical for any thread count.
+///
+/// # Errors
+/// [`FigureError::Cancelled`] if `ctl` was cancelled, analysis errors for
+/// invalid options.
+pub fn compute(
+    params: &Params,
+    x0: [f64; 4],
+    opts: &LyapunovOptions,
+    ctl: &Control<'_>,
+) -> Result<Vec<VariantSpectra>, FigureError> {
+    // (variant, extended?): the forced and the extended spectrum of each
+    let jobs: Vec<(Variant, bool)> = Variant::ALL
+        .iter()
+        .flat_map(|&v| [(v, false), (v, true)])
+        .collect();
+    let runs = sweep(
+        &jobs,
+        |_, (variant, extended)| {
+            let sys = FuelSlosh::new(params, variant);
+            if extended {
+                lyapunov_spectrum_extended::<_, 4, 5>(&sys, 0.0, x0, opts)
+            } else {
+                lyapunov_spectrum(&sys, 0.0, x0, opts)
+            }
+        },
+        ctl,
+    )
+    .map_err(|_| FigureError::Cancelled)?;
+    let mut runs = runs.into_iter();
+    Variant::ALL
+        .iter()
+        .map(|&variant| {
+            let forced = runs.next().expect("two runs per variant")?;
+            let extended = runs.next().expect("two runs per variant")?;
+            Ok(VariantSpectra {
+                variant,
+                forced,
+                extended,
+            })
+        })
+        .collect()
+}

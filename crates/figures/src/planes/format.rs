@@ -1,0 +1,254 @@
+//! The plane file of `cargo xtask plane` and of the planes' point data: a
+//! `#` header ([`PlaneHeader`]: variant, axes, settings, inputs, revision,
+//! shard and range), the column line [`COLUMNS`], then one row per point in
+//! index order; [`parse_file`] reads one back for `cargo xtask merge`.
+
+use std::ops::Range;
+
+use analysis::{AttractorClass, Axis, ClassifyOptions, PlaneGrid, PlanePoint};
+
+/// First line of a plane file.
+pub const FORMAT: &str = "# fuel-slosh plane v1";
+
+/// The columns of a point row (empty cells for absent values): index,
+/// `(ix, iy)`, `(x, y)`, class, period, why undecided, λ1, σ, K, return
+/// distance, escape time, and λ1, σ, K of the halved window.
+pub const COLUMNS: &str = "index,ix,iy,x,y,class,period,undecided,lambda1,sigma,k,\
+                           return_distance,escape_time,lambda1_half,sigma_half,k_half";
+
+/// A value as its shortest exact text (`{:?}` of `f64`), or empty.
+fn cell(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| format!("{v:?}"))
+}
+
+/// The row of a point (no newline).
+pub fn row(grid: &PlaneGrid, p: &PlanePoint) -> String {
+    let (ix, iy) = grid.coords(p.index);
+    let e = &p.evidence;
+    let undecided = match p.class {
+        AttractorClass::Undecided(u) => u.name(),
+        _ => "",
+    };
+    format!(
+        "{},{ix},{iy},{:?},{:?},{},{},{undecided},{},{},{},{},{},{},{},{}",
+        p.index,
+        p.x,
+        p.y,
+        p.class.name(),
+        p.class.period().map_or(String::new(), |n| n.to_string()),
+        cell(e.lambda1),
+        cell(e.sigma),
+        cell(e.k),
+        cell(e.return_distance),
+        cell(e.escape_time),
+        cell(p.halved.lambda1),
+        cell(p.halved.sigma),
+        cell(p.halved.k),
+    )
+}
+
+/// The settings of a plane run as one line of text (every option that
+/// changes a point's result).
+pub fn settings_text(quality: &str, o: &ClassifyOptions) -> String {
+    format!(
+        "quality={quality} dt={:?} windows={} transient={:?} record={:?} align={:?} reorth={:?} \
+         batches={} seed={} samples_per_period={} component={} period_tol={:?} max_period={} \
+         escape={:?} sigma_factor={:?} resolution={:?} k_chaos={:?} zero_one={:?}",
+        o.orbit.dt,
+        o.orbit.windows.name(),
+        o.orbit.transient,
+        o.orbit.record,
+        o.align,
+        o.reorth_interval,
+        o.batches,
+        o.seed,
+        o.samples_per_period,
+        o.zero_one_component,
+        o.orbit.period_tol,
+        o.orbit.max_period,
+        o.orbit.escape.max_norm,
+        o.rule.sigma_factor,
+        o.rule.resolution,
+        o.rule.k_chaos,
+        o.zero_one,
+    )
+}
+
+/// What every shard of one plane shares: the header of a plane file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlaneHeader {
+    /// Variant name.
+    pub variant: String,
+    /// x axis (`name:min:max:n`).
+    pub x: String,
+    /// y axis.
+    pub y: String,
+    /// [`settings_text`].
+    pub settings: String,
+    /// The parameters and initial condition (one-line JSON).
+    pub inputs: String,
+    /// The code's git revision.
+    pub git_revision: String,
+}
+
+/// The keys of a header, in file order (then `shard` and `points`).
+const KEYS: [&str; 6] = ["variant", "x", "y", "settings", "inputs", "git_revision"];
+
+impl PlaneHeader {
+    fn fields(&self) -> [&str; 6] {
+        [
+            &self.variant,
+            &self.x,
+            &self.y,
+            &self.settings,
+            &self.inputs,
+            &self.git_revision,
+        ]
+    }
+
+    /// The header lines of a file holding shard `shard` (points `range`),
+    /// ending with the column line.
+    pub fn text(&self, shard: analysis::Shard, range: &Range<usize>) -> String {
+        let mut s = format!("{FORMAT}\n");
+        for (k, v) in KEYS.iter().zip(self.fields()) {
+            s += &format!("# {k}: {v}\n");
+        }
+        s += &format!(
+            "# shard: {shard}\n# points: {}..{}\n{COLUMNS}\n",
+            range.start, range.end
+        );
+        s
+    }
+
+    /// What differs from `other` (the first differing key, both values),
+    /// or `None`.
+    pub fn difference(&self, other: &PlaneHeader) -> Option<String> {
+        KEYS.iter()
+            .zip(self.fields().iter().zip(other.fields()))
+            .find(|(_, (a, b))| *a != b)
+            .map(|(k, (a, b))| format!("its {k} is `{b}`, not `{a}`"))
+    }
+
+    /// The grid the header's axes describe.
+    ///
+    /// # Errors
+    /// A message for an axis that does not parse.
+    pub fn grid(&self) -> Result<PlaneGrid, String> {
+        let axis = |t: &str| Axis::parse(t).map_err(|e| e.to_string());
+        Ok(PlaneGrid {
+            x: axis(&self.x)?,
+            y: axis(&self.y)?,
+        })
+    }
+}
+
+/// A plane file read back: its header, shard, range and point rows (as
+/// text, each checked to carry its index).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaneFile {
+    /// The header.
+    pub header: PlaneHeader,
+    /// The shard.
+    pub shard: analysis::Shard,
+    /// The points it covers.
+    pub range: Range<usize>,
+    /// The point rows, without newlines.
+    pub rows: Vec<String>,
+}
+
+/// Parse a plane file.
+///
+/// # Errors
+/// A message naming the line that is wrong.
+pub fn parse_file(text: &str) -> Result<PlaneFile, String> {
+    let mut lines = text.lines();
+    if lines.next() != Some(FORMAT) {
+        return Err(format!(
+            "not a plane file: its first line is not `{FORMAT}`"
+        ));
+    }
+    let mut value = |key: &str| -> Result<String, String> {
+        let line = lines.next().unwrap_or("");
+        line.strip_prefix(&format!("# {key}: "))
+            .map(str::to_string)
+            .ok_or_else(|| format!("expected the header line `# {key}: …`, found `{line}`"))
+    };
+    let mut f = [(); 6].map(|_| String::new());
+    for (slot, k) in f.iter_mut().zip(KEYS) {
+        *slot = value(k)?;
+    }
+    let shard = analysis::Shard::parse(&value("shard")?).map_err(|e| e.to_string())?;
+    let points = value("points")?;
+    let range = points
+        .split_once("..")
+        .and_then(|(a, b)| Some(a.parse::<usize>().ok()?..b.parse::<usize>().ok()?))
+        .ok_or_else(|| format!("`# points: {points}`: expected a..b"))?;
+    let [variant, x, y, settings, inputs, git_revision] = f;
+    let header = PlaneHeader {
+        variant,
+        x,
+        y,
+        settings,
+        inputs,
+        git_revision,
+    };
+    match lines.next() {
+        Some(COLUMNS) => {}
+        other => {
+            return Err(format!(
+                "expected the column line, found `{}`",
+                other.unwrap_or("")
+            ))
+        }
+    }
+    let mut rows = Vec::with_capacity(range.len());
+    for (j, line) in lines.enumerate() {
+        let want = range.start + j;
+        let index = line.split(',').next().and_then(|s| s.parse::<usize>().ok());
+        if index != Some(want) {
+            return Err(format!(
+                "data row {} is not point {want}: `{}`",
+                j + 1,
+                line.chars().take(40).collect::<String>()
+            ));
+        }
+        rows.push(line.to_string());
+    }
+    Ok(PlaneFile {
+        header,
+        shard,
+        range,
+        rows,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_header_round_trips_and_names_what_differs() {
+        let h = PlaneHeader {
+            variant: "printed".into(),
+            x: "f:0.0:1.0:3".into(),
+            y: "omega:0.5:2.0:2".into(),
+            settings: "quality=quick".into(),
+            inputs: "{}".into(),
+            git_revision: "abc".into(),
+        };
+        let text = h.text(analysis::Shard::WHOLE, &(0..0));
+        let f = parse_file(&text).unwrap();
+        assert_eq!(f.header, h);
+        let other = PlaneHeader {
+            git_revision: "def".into(),
+            ..h.clone()
+        };
+        assert_eq!(
+            h.difference(&other).unwrap(),
+            "its git_revision is `def`, not `abc`"
+        );
+        assert!(parse_file("nonsense")
+            .unwrap_err()
+            .contains("not a plane file"));
+    }
+}
