@@ -20,7 +20,7 @@ use crate::compute::diagrams::{self, Panel};
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::Job;
-use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, FONT, PALETTE};
+use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, PALETTE};
 use crate::settings::branches::{settings, Settings, DT};
 use crate::settings::Quality;
 use crate::text::{num, sig};
@@ -498,11 +498,8 @@ where
         .label("Neimark–Sacker (|μ| = 1, complex pair)")
         .legend(|(x, y)| Cross::new((x + 10, y), 6, RGBColor(120, 0, 160).stroke_width(3)));
     if pb.curves.is_empty() {
-        chart.draw_series(std::iter::once(Text::new(
-            "no periodic orbit found to continue",
-            (x_lo + 0.3 * (x_hi - x_lo), lo + 0.5 * (hi - lo)),
-            (FONT, 18).into_font(),
-        )))?;
+        let what = "no periodic orbit found to continue";
+        plot::nothing_to_plot(&mut chart, what, (x_lo, x_hi), (lo, hi))?;
     }
     plot::legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
     Ok(())

@@ -122,6 +122,12 @@ impl From<analysis::AnalysisError> for FigureError {
     }
 }
 
+impl From<crate::ledger::LedgerError> for FigureError {
+    fn from(e: crate::ledger::LedgerError) -> Self {
+        FigureError::Ledger(e)
+    }
+}
+
 impl From<model::ParamsError> for FigureError {
     fn from(e: model::ParamsError) -> Self {
         FigureError::Params(e)

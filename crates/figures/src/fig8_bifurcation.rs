@@ -411,11 +411,8 @@ where
         .flatten()
         .all(|o| o.orbit.maxima.is_empty())
     {
-        chart.draw_series(std::iter::once(Text::new(
-            "no bounded value: nothing to plot",
-            (x_lo + 0.3 * (x_hi - x_lo), lo + 0.5 * span),
-            (FONT, 18).into_font(),
-        )))?;
+        let what = "no bounded value: nothing to plot";
+        plot::nothing_to_plot(&mut chart, what, (x_lo, x_hi), (lo, hi))?;
     }
     plot::legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)?;
     Ok(())

@@ -14,7 +14,10 @@ mod pieces;
 #[cfg(test)]
 mod scratch;
 
-pub use pieces::{page, rk4_caption, rk4_integrator, states_csv, table_files, variant_csv, Ended};
+pub use pieces::{
+    generated_by, initial_item, page, parameters_item, rk4_caption, rk4_integrator, states_csv,
+    table_files, variant_csv, Ended,
+};
 #[cfg(test)]
 pub(crate) use scratch::Scratch;
 

@@ -16,7 +16,7 @@ use super::criteria::Knobs;
 use super::criteria::{
     self, class_rule, class_runs, decided_runs, onset, periodic_windows, ClassRun,
 };
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::branches::UNIT_MARGIN;
 use crate::compute::branches::{course_text, doubling_chains, PanelBranches, SeedSource};
 use crate::compute::diagrams::{Panel, PANELS};
@@ -112,7 +112,7 @@ fn per_panel(
     ctx: &Context<'_>,
     name: &str,
     f: impl Fn(&Panel) -> (bool, String, String),
-) -> Result<Vec<Finding>, FigureError> {
+) -> Findings {
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -133,11 +133,7 @@ fn per_panel(
 
 /// `fig8.small_periodic`: the first value of each fresh sweep is periodic
 /// of period 1 in at least `min_panels` panels.
-pub fn small_periodic(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn small_periodic(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let needed = k.count("min_panels", 3);
     Variant::ALL
         .iter()
@@ -259,12 +255,8 @@ fn label_doublings_text(p: &Panel) -> String {
 /// `fig8a.period_doubling`: on the continued F branches, a chain of at
 /// least `min_doublings` stability-losing doublings from period 1 whose
 /// first doubling lies within `onset_window` of the printed F.
-pub fn period_doubling(
-    ctx: &Context<'_>,
-    claim: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
-    let (onset_f, _) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
+pub fn period_doubling(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
+    let (onset_f, _) = ctx.ledger.scalar(&claim.id)?;
     let window = k.cutoff("onset_window", 0.05);
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let min = k.count("min_doublings", 2).max(1);
@@ -326,7 +318,7 @@ pub fn period_doubling(
 
 /// `concl.period_doubling`: on the continued F and Kc branches, a chain of
 /// at least `min_doublings` stability-losing doublings (any first period).
-pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let min = k.count("min_doublings", 2).max(1);
     Variant::ALL
@@ -396,7 +388,7 @@ pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>,
 
 /// `fig8a.dense_cloud`: the onset rule on the fresh F sweep: periodic
 /// values, then a chaotic run of at least `min_run_share` of the values.
-pub fn dense_cloud(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn dense_cloud(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let share = k.cutoff("min_run_share", 0.05);
     let classes_of = |p: &Panel| classes(&p.sweeps[0], k);
     per_panel(ctx, "f", |p| {
@@ -427,7 +419,7 @@ pub fn dense_cloud(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findin
 /// reached from the stated initial condition at the lowest seeded Kc is
 /// stable (every `|μ| ≤ 1 − unit_margin`) and stays stable over at least
 /// `min_stable_share` of the Kc range.
-pub fn low_kc_cycle(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn low_kc_cycle(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let share = k.cutoff("min_stable_share", 0.05);
     Variant::ALL
@@ -522,7 +514,7 @@ pub fn low_kc_cycle(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 /// `fig8c.high_Kc_chaos`: beyond the low-Kc periodic run, at least
 /// `min_chaotic` chaotic values whose maxima reach higher than on the
 /// periodic run.
-pub fn high_kc_chaos(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn high_kc_chaos(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let min_chaotic = k.count("min_chaotic", 3);
     per_panel(ctx, "k_c", |p| {
         let fresh = &p.sweeps[0];
@@ -568,7 +560,7 @@ pub fn high_kc_chaos(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Find
 }
 
 /// `fig8b.windows`: the periodic-window rule on the fresh ω sweep.
-pub fn windows(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn windows(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     per_panel(ctx, "omega", |p| {
         let c = classes(&p.sweeps[0], k);
         let found: Vec<String> = periodic_windows(&c)

@@ -538,10 +538,7 @@ impl<'a> Context<'a> {
     /// # Errors
     /// [`FigureError::Ledger`] if the Fig. 6 condition is missing.
     pub fn other_initial_conditions(&self) -> Result<Vec<[f64; 4]>, FigureError> {
-        let (fig6, _) = self
-            .ledger
-            .vector::<4>("ic.fig6_vs_stated")
-            .map_err(FigureError::Ledger)?;
+        let (fig6, _) = self.ledger.vector::<4>("ic.fig6_vs_stated")?;
         let x0 = self.initial.to_array();
         Ok(vec![fig6, x0.map(|c| -c), [0.5, 0.0, -0.1, 0.0]])
     }

@@ -8,7 +8,7 @@ use model::{FuelSlosh, Variant, ESCAPE_RADIUS};
 use super::context::Context;
 use super::criteria;
 use super::criteria::Knobs;
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::basin_maps;
 use crate::error::FigureError;
 use crate::ledger::Claim;
@@ -19,7 +19,7 @@ use crate::text::sig;
 const TRANSIENT: f64 = 100.0;
 
 /// `div.bounded`.
-pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     let t_end = ctx.long_run_time();
     Variant::ALL
         .iter()
@@ -148,7 +148,7 @@ fn switching_of(
 
 /// `fig5.butterfly`: E± stable foci, the origin a saddle, and the
 /// switching rule.
-pub fn butterfly(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn butterfly(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     use analysis::Kind;
     Variant::ALL
         .iter()
@@ -185,7 +185,7 @@ pub fn butterfly(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>
 }
 
 /// `fig4.switching`: the switching rule.
-pub fn switching(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn switching(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -207,16 +207,9 @@ pub fn switching(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>
 }
 
 /// `fig6.divergence`: twin trajectories from the Fig. 6 initial condition.
-pub fn twin_divergence(
-    ctx: &Context<'_>,
-    claim: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
-    let (x1, _) = ctx
-        .ledger
-        .vector::<4>("ic.fig6_vs_stated")
-        .map_err(FigureError::Ledger)?;
-    let (delta, _) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
+pub fn twin_divergence(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
+    let (x1, _) = ctx.ledger.vector::<4>("ic.fig6_vs_stated")?;
+    let (delta, _) = ctx.ledger.scalar(&claim.id)?;
     let t_end = match ctx.quality {
         Quality::Quick => 300.0,
         Quality::Publication => 1000.0,

@@ -4,12 +4,11 @@
 
 use super::context::Context;
 use super::criteria::Knobs;
-use super::verdict::Finding;
+use super::verdict::Findings;
 use super::{
-    bifurcation_claims, dynamics_claims, equilibrium_claims, fig7_vs_fig8, paper_claims,
-    plane_claims, spectrum_claims, sweep_claims,
+    bifurcation_claims, dynamics_claims, equilibrium_claims, fig7_vs_fig8, linearisation_claims,
+    paper_claims, plane_claims, spectrum_claims, sweep_claims,
 };
-use crate::error::FigureError;
 use crate::ledger::{Claim, Ledger};
 
 /// Evaluates one claim.
@@ -21,7 +20,7 @@ pub struct Evaluator {
     /// `AUDIT.md`); named cut-offs in backticks.
     pub rule: &'static str,
     /// The computation, with the cut-offs and windows of `Knobs`.
-    pub evaluate: fn(&Context<'_>, &Claim, &Knobs) -> Result<Vec<Finding>, FigureError>,
+    pub evaluate: fn(&Context<'_>, &Claim, &Knobs) -> Findings,
 }
 
 impl std::fmt::Debug for Evaluator {
@@ -42,7 +41,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     Evaluator {
         claim: "model.jacobian_formula",
         rule: "Reproduced if the variant's analytic Jacobian equals the printed formula within `jacobian_tol` at every probe state.",
-        evaluate: equilibrium_claims::jacobian_formula,
+        evaluate: linearisation_claims::jacobian_formula,
     },
     Evaluator {
         claim: "model.nonlinear_pendulum",
@@ -102,37 +101,37 @@ pub const EVALUATORS: &[Evaluator] = &[
     Evaluator {
         claim: "eq.J_E_plus",
         rule: "Reproduced if the variant's Jacobian at its own E+ matches the printed matrix within `tolerance`; inconsistent if it matches only another reading's formula or point.",
-        evaluate: equilibrium_claims::j_e_plus,
+        evaluate: linearisation_claims::j_e_plus,
     },
     Evaluator {
         claim: "eq.eigenvalues_E_plus",
         rule: "Reproduced if the eigenvalues of the variant's J(E+) match the printed ones within `tolerance`.",
-        evaluate: equilibrium_claims::eigenvalues_e_plus,
+        evaluate: linearisation_claims::eigenvalues_e_plus,
     },
     Evaluator {
         claim: "eq.J_vs_eigenvalues",
         rule: "Inconsistent if the eigenvalues of the printed matrix differ from the printed eigenvalues by more than `tolerance`.",
-        evaluate: equilibrium_claims::j_vs_eigenvalues,
+        evaluate: linearisation_claims::j_vs_eigenvalues,
     },
     Evaluator {
         claim: "eq.stable_foci",
         rule: "Reproduced if E± are both stable foci (every eigenvalue with negative real part, complex pairs).",
-        evaluate: equilibrium_claims::stable_foci,
+        evaluate: linearisation_claims::stable_foci,
     },
     Evaluator {
         claim: "eq.uncoupled_eigenvalues",
         rule: "Reproduced if the printed uncoupled eigenvalue formula matches the eigenvalues of the variant's uncoupled Jacobian within `zero_tol` (and is a number).",
-        evaluate: equilibrium_claims::uncoupled,
+        evaluate: linearisation_claims::uncoupled,
     },
     Evaluator {
         claim: "div.closed_form",
         rule: "Reproduced if ∇·f = −2ζωn − cs within `zero_tol` at every probe state.",
-        evaluate: equilibrium_claims::divergence_closed_form,
+        evaluate: linearisation_claims::divergence_closed_form,
     },
     Evaluator {
         claim: "div.value",
         rule: "Reproduced if the computed divergence equals the printed value within `tolerance`.",
-        evaluate: equilibrium_claims::divergence_value,
+        evaluate: linearisation_claims::divergence_value,
     },
     Evaluator {
         claim: "div.bounded",

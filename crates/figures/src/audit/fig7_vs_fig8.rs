@@ -11,7 +11,7 @@ use model::Variant;
 use super::context::Context;
 use super::criteria::{class_rule, Knobs};
 use super::sweep_claims::{lambda1, sweep_panel};
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::ledger::Claim;
@@ -102,11 +102,7 @@ pub fn fig7_vs_fig8(ctx: &Context<'_>, v: Variant, k: &Knobs) -> Result<Comparis
 
 /// `fig8.matches_lyapunov`: on the parameters both figures sweep (F, Kc),
 /// the sign of λ1 in Figure 7 and the class in Figure 8 agree.
-pub fn matches_lyapunov(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let needed = k.cutoff("agree_fraction", 0.8);
     Variant::ALL
         .iter()

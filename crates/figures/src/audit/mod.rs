@@ -22,7 +22,7 @@
 //! (the criteria written once, and the [`Knobs`] that name every
 //! cut-off), `context.rs` (the inputs, the run's evidence store and the
 //! audit's own runs), one module per group of claims
-//! (`equilibrium_claims.rs`, `dynamics_claims.rs`, `spectrum_claims.rs`,
+//! (`equilibrium_claims.rs`, `linearisation_claims.rs`, `dynamics_claims.rs`, `spectrum_claims.rs`,
 //! `sweep_claims.rs` and `fig7_vs_fig8.rs` for Figure 7,
 //! `bifurcation_claims.rs`, `plane_claims.rs`, `paper_claims.rs` for the
 //! paper against itself), `evaluators.rs` (the evaluator list, one per
@@ -41,6 +41,7 @@ mod dynamics_claims;
 mod equilibrium_claims;
 mod evaluators;
 mod fig7_vs_fig8;
+mod linearisation_claims;
 mod paper_claims;
 mod plane_claims;
 mod render;
@@ -58,7 +59,7 @@ pub use evaluators::{coverage, evaluator, Coverage, Evaluator, EVALUATORS};
 pub use fig7_vs_fig8::{disagreements_csv, fig7_vs_fig8, Comparison, Disagreement};
 pub use render::{to_json, to_markdown};
 pub use results::{Audit, ClaimResult};
-pub use verdict::{verdict_if, Finding, Verdict};
+pub use verdict::{verdict_if, Finding, Findings, Verdict};
 
 use model::Variant;
 

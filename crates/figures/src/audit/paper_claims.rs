@@ -17,7 +17,7 @@ use super::context::Context;
 use super::criteria;
 use super::criteria::Knobs;
 use super::equilibrium_claims::{eq2_residual, eq2_solutions, PROBE_STATES};
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::error::FigureError;
 use crate::fig6_sensitivity::{twins, Twins, D_FIT_END};
 use crate::ledger::Claim;
@@ -55,10 +55,6 @@ const INDISTINGUISHABLE: f64 = 1e-3;
 
 /// "The first few cycles": this many forcing periods 2π/ω.
 const FEW_CYCLES: f64 = 3.0;
-
-fn ledger_err(e: crate::ledger::LedgerError) -> FigureError {
-    FigureError::Ledger(e)
-}
 
 /// `label = v`, or `label < floor` at round-off level.
 fn measured(label: &str, v: f64, floor: f64) -> String {
@@ -134,11 +130,8 @@ fn max_theta_gap(tw: &Twins, t_end: f64) -> f64 {
 /// The twin trajectories of Figure 6 (its initial condition and δ from the
 /// ledger, its horizon and sampling) for `v`.
 fn fig6_twins(ctx: &Context<'_>, v: Variant) -> Result<Twins, FigureError> {
-    let (x1, _) = ctx
-        .ledger
-        .vector::<4>("ic.fig6_vs_stated")
-        .map_err(ledger_err)?;
-    let (delta, _) = ctx.ledger.scalar("fig6.divergence").map_err(ledger_err)?;
+    let (x1, _) = ctx.ledger.vector::<4>("ic.fig6_vs_stated")?;
+    let (delta, _) = ctx.ledger.scalar("fig6.divergence")?;
     let (t_end, every) = crate::settings::fig6::horizon(ctx.quality);
     twins(&FuelSlosh::new(&ctx.params, v), x1, delta, t_end, every)
 }
@@ -146,11 +139,7 @@ fn fig6_twins(ctx: &Context<'_>, v: Variant) -> Result<Twins, FigureError> {
 /// `model.nonlinear_pendulum`: inconsistent if the printed model's slosh
 /// acceleration ψ̇ is affine in (φ, ψ) (every second difference below
 /// [`AFFINE_TOL`] at the probe states), reproduced otherwise.
-pub fn nonlinear_pendulum(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn nonlinear_pendulum(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let affine_tol = k.cutoff("affine_tol", AFFINE_TOL);
     let sys = FuelSlosh::new(&ctx.params, Variant::Printed);
     let d = max_second_difference(&sys, 3, &[2, 3], &PROBE_STATES, 0.7, AFFINE_STEP);
@@ -181,11 +170,7 @@ pub fn nonlinear_pendulum(
 /// `model.mass_ratio_length`: not checkable if no field of the model
 /// ([`model::FIELDS`]) is a mass ratio or a pendulum length, reproduced if
 /// one is.
-pub fn mass_ratio_length(
-    _: &Context<'_>,
-    _: &Claim,
-    _k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn mass_ratio_length(_: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     let is_it = |f: &model::Field| {
         let m = f.meaning.to_lowercase();
         ["ms/mb", "ms", "mb", "l"].contains(&f.symbol) || m.contains("mass") || m.contains("length")
@@ -216,11 +201,7 @@ pub fn mass_ratio_length(
 
 /// `text.dimensionless_rad_s`: inconsistent if any of Table 1's frequencies
 /// (ωn, ωs, ω) has a unit other than 1 in [`model::FIELDS`].
-pub fn dimensionless_rad_s(
-    _: &Context<'_>,
-    _: &Claim,
-    _k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn dimensionless_rad_s(_: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     let with_units: Vec<String> = ["omega_n", "omega_s", "omega"]
         .iter()
         .filter_map(|n| model::field(n))
@@ -248,7 +229,7 @@ pub fn dimensionless_rad_s(
 /// `eq.eq2_vs_eq1`: inconsistent if Eq. (2) has a residual of at least
 /// [`EQ2_RESIDUAL_TOL`] at an equilibrium of Eq. (1) as printed (variant
 /// printed), or Eq. (1) at a solution of Eq. (2); reproduced otherwise.
-pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let eq2_residual_tol = k.cutoff("eq2_residual_tol", EQ2_RESIDUAL_TOL);
     let p = ctx.params;
     let ve = ctx.equilibria_of(Variant::Printed)?;
@@ -303,7 +284,7 @@ pub fn eq2_vs_eq1(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding
 /// `text.psi_dot_rate`: inconsistent if φ̇ = ψ (|φ̇ − ψ| below
 /// [`RATE_TOL`] at the probe states in every variant), so that ψ, not ψ̇,
 /// is the slosh rate.
-pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let rate_tol = k.cutoff("rate_tol", RATE_TOL);
     let d = Variant::ALL
         .iter()
@@ -338,7 +319,7 @@ pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 /// `fig5.correlation`: reproduced if the Pearson correlation of θ and φ
 /// over the long run (after a transient of [`CORRELATION_TRANSIENT`] of it)
 /// has |r| ≥ [`HIGH_CORRELATION`].
-pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let high_correlation = k.cutoff("high_correlation", HIGH_CORRELATION);
     let t_end = ctx.long_run_time();
     let t0 = CORRELATION_TRANSIENT * t_end;
@@ -387,7 +368,7 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findin
 /// `fig6.growth_law`: reproduced if λ1 of the Lyapunov table exceeds
 /// [`LAMBDA_SIGMAS`] standard errors and the fitted growth rate of the
 /// Fig. 6 twin distance is within [`GROWTH_REL_TOL`]·λ1 of it.
-pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let growth_rel_tol = k.cutoff("growth_rel_tol", GROWTH_REL_TOL);
     let lambda_sigmas = k.cutoff("lambda_sigmas", LAMBDA_SIGMAS);
     Variant::ALL
@@ -461,7 +442,7 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding
 /// `fig6.first_cycles`: reproduced if the Fig. 6 twin pitch angles differ
 /// by less than [`INDISTINGUISHABLE`] rad over the first [`FEW_CYCLES`]
 /// forcing periods 2π/ω.
-pub fn first_cycles(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn first_cycles(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let indistinguishable = k.cutoff("indistinguishable", INDISTINGUISHABLE);
     let few_cycles = k.cutoff("few_cycles", FEW_CYCLES);
     Variant::ALL
@@ -493,11 +474,7 @@ pub fn first_cycles(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 
 /// `concl.definitive_proof`: not checkable — numerical Lyapunov exponents
 /// are evidence, and the paper gives no computer-assisted proof to verify.
-pub fn definitive_proof(
-    _: &Context<'_>,
-    _: &Claim,
-    _k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn definitive_proof(_: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     Ok(vec![Finding::paper(
         Verdict::NotCheckable,
         "—",
@@ -508,11 +485,7 @@ pub fn definitive_proof(
 /// `text.section_3_7`: inconsistent — the paper refers to a "Section 3.7"
 /// while its sections are unnumbered (the evidence is the ledger's quote
 /// and note).
-pub fn section_3_7(
-    _: &Context<'_>,
-    claim: &Claim,
-    _k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn section_3_7(_: &Context<'_>, claim: &Claim, _k: &Knobs) -> Findings {
     let refs = claim.quote.matches("Section 3.7").count();
     Ok(vec![Finding::paper(
         Verdict::Inconsistent,

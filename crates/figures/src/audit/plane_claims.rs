@@ -8,9 +8,8 @@ use model::Variant;
 
 use super::context::Context;
 use super::criteria::{class_rule, Knobs};
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::planes::{ClassCounts, PlaneData};
-use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::text::sig;
 
@@ -39,7 +38,7 @@ fn symbol(name: &str) -> &'static str {
 /// `fig7.robust`: chaotic (the class rule) on at least `chaotic_share` of
 /// the points of each plane, (F, ω) and (Kc, ωs); a variant whose every
 /// point escapes has no attractor to be robust (not applicable).
-pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     let share = k.cutoff("chaotic_share", 0.5);
     // the former evaluation on the four Fig. 7 slices, shown beside the
     // planes' verdict (it does not decide it)

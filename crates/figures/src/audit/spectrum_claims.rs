@@ -19,7 +19,7 @@ use model::{FuelSlosh, Variant};
 use super::context::Context;
 use super::criteria::Knobs;
 use super::criteria::{self, class_rule, sign};
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::text::sig;
@@ -71,7 +71,7 @@ fn per_spectrum(
     ctx: &Context<'_>,
     k: &Knobs,
     f: impl Fn(Variant, &LyapunovSpectrum<4>) -> Result<Finding, FigureError>,
-) -> Result<Vec<Finding>, FigureError> {
+) -> Findings {
     Variant::ALL
         .iter()
         .map(|&v| Ok((v, ctx.forced(v, k)?)))
@@ -100,11 +100,8 @@ fn finite_spectrum<const N: usize>(s: &LyapunovSpectrum<N>) -> bool {
 }
 
 /// `lyap.spectrum`: the four exponents against the reported ones.
-pub fn spectrum(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
-    let (reported, tol) = ctx
-        .ledger
-        .vector::<4>(&claim.id)
-        .map_err(FigureError::Ledger)?;
+pub fn spectrum(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
+    let (reported, tol) = ctx.ledger.vector::<4>(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
     per_spectrum(ctx, k, |v, s| {
         let e: Vec<(f64, f64, f64)> = (0..4).map(|j| exponent(s, j, k)).collect();
@@ -133,11 +130,7 @@ pub fn spectrum(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Findi
 /// from at least `min_other_starts` of the other starts
 /// ([`Context::other_initial_conditions`]); starts that reach another
 /// attractor or escape are listed (coexisting attractors).
-pub fn positive_exponent(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn positive_exponent(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let starts = ctx.other_initial_conditions()?;
     let needed = k.count("min_other_starts", 1);
     per_spectrum(ctx, k, |v, s| {
@@ -180,7 +173,7 @@ pub fn positive_exponent(
 
 /// `lyap.lambda2_zero`: the autonomous extension's λ2 (the spectrum in
 /// which a zero exponent is expected) is zero and is the phase exponent.
-pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     ctx.spectra()?
         .iter()
         .map(|r| {
@@ -211,11 +204,8 @@ pub fn lambda2_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 }
 
 /// `lyap.sum_reported`: the paper's spectrum against its divergence.
-pub fn sum_reported(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
-    let (reported, tol) = ctx
-        .ledger
-        .vector::<4>("lyap.spectrum")
-        .map_err(FigureError::Ledger)?;
+pub fn sum_reported(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
+    let (reported, tol) = ctx.ledger.vector::<4>("lyap.spectrum")?;
     let tol = k.cutoff("tolerance", tol);
     let sum: f64 = reported.iter().sum();
     let div = analysis::divergence(
@@ -239,7 +229,7 @@ pub fn sum_reported(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 
 /// `lyap.sum_computed`: the computed spectrum against the computed
 /// time-averaged divergence.
-pub fn sum_computed(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn sum_computed(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let tol = k.cutoff("sum_tol", 1e-6);
     per_spectrum(ctx, k, |v, s| {
         let d = s.sum_minus_divergence.unwrap_or(f64::INFINITY);
@@ -257,16 +247,9 @@ pub fn sum_computed(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 }
 
 /// `ky.from_reported`: Kaplan–Yorke of the paper's own spectrum.
-pub fn ky_from_reported(
-    ctx: &Context<'_>,
-    claim: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
-    let (spectrum, _) = ctx
-        .ledger
-        .vector::<4>("lyap.spectrum")
-        .map_err(FigureError::Ledger)?;
-    let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
+pub fn ky_from_reported(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
+    let (spectrum, _) = ctx.ledger.vector::<4>("lyap.spectrum")?;
+    let (reported, tol) = ctx.ledger.scalar(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
     let d = kaplan_yorke_dimension(&spectrum).map_err(FigureError::Analysis)?;
     let ok = (d - reported).abs() <= tol;
@@ -282,12 +265,8 @@ pub fn ky_from_reported(
 }
 
 /// `ky.dimension`.
-pub fn ky_dimension(
-    ctx: &Context<'_>,
-    claim: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
-    let (reported, tol) = ctx.ledger.scalar(&claim.id).map_err(FigureError::Ledger)?;
+pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
+    let (reported, tol) = ctx.ledger.scalar(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
     per_spectrum(ctx, k, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
@@ -313,7 +292,7 @@ pub fn ky_dimension(
 }
 
 /// `ky.exceeds_3`.
-pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let z = class_rule(k).sigma_factor;
     per_spectrum(ctx, k, |v, s| {
         let (d, u) = kaplan_yorke_with_uncertainty(s);
@@ -356,11 +335,7 @@ pub(super) fn class_at_table1(
 
 /// Per variant, whether the class of the long run passes `test`; an
 /// escaping run by the escape rule.
-fn by_class(
-    ctx: &Context<'_>,
-    k: &Knobs,
-    test: impl Fn(&AttractorClass) -> bool,
-) -> Result<Vec<Finding>, FigureError> {
+fn by_class(ctx: &Context<'_>, k: &Knobs, test: impl Fn(&AttractorClass) -> bool) -> Findings {
     Variant::ALL
         .iter()
         .map(|&v| {
@@ -379,17 +354,13 @@ fn by_class(
 }
 
 /// `fig4.chaotic`: the long run is chaotic by the class rule.
-pub fn chaotic_time_series(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn chaotic_time_series(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     by_class(ctx, k, AttractorClass::is_chaotic)
 }
 
 /// `fig5.not_periodic`: neither a limit cycle nor a torus — by the one
 /// chaos criterion (undecided is neither).
-pub fn not_periodic(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn not_periodic(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     by_class(ctx, k, AttractorClass::is_chaotic)
 }
 
@@ -398,20 +369,7 @@ mod tests {
     use super::*;
 
     fn spectrum(divergence: f64) -> LyapunovSpectrum<4> {
-        LyapunovSpectrum {
-            exponents: vec![0.1, 0.0, -0.1, -0.2],
-            uncertainty: vec![0.01; 4],
-            batch_means: vec![vec![0.1, 0.0, -0.1, -0.2]; 2],
-            divergence,
-            sum_minus_divergence: Some(0.0),
-            history: Vec::new(),
-            transient_time: 1.0,
-            averaging_time: 10.0,
-            interval: 0.1,
-            end_time: 11.0,
-            end_state: [0.0; 4],
-            stop: analysis::WindowStop::Fixed,
-        }
+        crate::compute::spectra::made_up([0.1, 0.0, -0.1, -0.2], divergence, 0.0)
     }
 
     #[test]

@@ -11,7 +11,7 @@ use model::Variant;
 use super::context::Context;
 use super::criteria::{self, class_rule, sign, Knobs};
 use super::spectrum_claims::class_at_table1;
-use super::verdict::{verdict_if, Finding};
+use super::verdict::{verdict_if, Finding, Findings};
 use crate::compute::sweeps::{PanelResult, Point};
 use crate::error::FigureError;
 use crate::ledger::Claim;
@@ -62,7 +62,7 @@ fn per_panel(
     field: &str,
     k: &Knobs,
     f: impl Fn(Variant, &PanelResult, &Lambdas) -> Result<(bool, String, String), FigureError>,
-) -> Result<Vec<Finding>, FigureError> {
+) -> Findings {
     let t = ctx.sweep_settings().1.averaging;
     Variant::ALL
         .iter()
@@ -110,7 +110,7 @@ fn at(x: Option<(f64, f64, Ordering)>) -> String {
 }
 
 /// `fig7a.F_onset`: not chaotic at F = 0, chaotic for some larger F.
-pub fn f_onset(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn f_onset(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     per_panel(ctx, "f", k, |_, p, l| {
         let onset = (0..l.len()).find(|&i| positive_at(l, i));
         let ok = !positive_at(l, 0) && l[0].is_some() && onset.is_some();
@@ -130,7 +130,7 @@ pub fn f_onset(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, 
 }
 
 /// `fig7b.zeta_collapse`: chaotic at some ζ, not at the largest ζ.
-pub fn zeta_collapse(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn zeta_collapse(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     per_panel(ctx, "zeta", k, |_, p, l| {
         let last_pos = (0..l.len()).rev().find(|&i| positive_at(l, i));
         let end = l.len() - 1;
@@ -148,7 +148,7 @@ pub fn zeta_collapse(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Find
 
 /// `fig4.low_damping`: at Table 1 the long run is not periodic, and the
 /// largest ζ of Fig. 7b settles onto a periodic orbit (λ1 negative).
-pub fn low_damping(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn low_damping(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     per_panel(ctx, "zeta", k, |v, p, l| {
         let (class, text) = class_at_table1(ctx, v, k)?;
         let unsettled = matches!(
@@ -171,7 +171,7 @@ pub fn low_damping(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findin
 
 /// `fig7c.Kc_rise_fall`: λ1 largest at an interior Kc, clearly below that
 /// at both ends.
-pub fn kc_rise_fall(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn kc_rise_fall(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let z = class_rule(k).sigma_factor;
     per_panel(ctx, "k_c", k, |_, p, l| {
         let Some((i, m, u)) = argmax(l) else {
@@ -200,11 +200,7 @@ pub fn kc_rise_fall(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Findi
 
 /// `fig7c.excessive_coupling`: λ1 negative over most of the top of the
 /// Kc range, where the Fig. 8c maxima are larger than at Table 1's Kc.
-pub fn excessive_coupling(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn excessive_coupling(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let top = k.cutoff("top_share", 0.2);
     let share = k.cutoff("min_share", 0.5);
     let kc0 = ctx.params.k_c;
@@ -259,11 +255,7 @@ pub fn excessive_coupling(
 
 /// `fig7d.omega_s_competition`: the largest λ1 away from ωs = ω and
 /// ωs = ωn.
-pub fn omega_s_competition(
-    ctx: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+pub fn omega_s_competition(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let (w, wn) = (ctx.params.omega, ctx.params.omega_n);
     per_panel(ctx, "omega_s", k, |_, p, l| {
         let Some((i, m, u)) = argmax(l) else {
@@ -290,7 +282,7 @@ pub fn omega_s_competition(
 /// values or more (periodic windows inside a chaotic range are allowed: the
 /// paper itself reports them); the longest run of consecutive positive
 /// values is shown beside.
-pub fn robust(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn robust(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let t = ctx.sweep_settings().1.averaging;
     let share = k.cutoff("positive_share", 0.5);
     Variant::ALL

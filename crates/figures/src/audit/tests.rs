@@ -9,11 +9,10 @@ use super::criteria::Knobs;
 use super::evaluators::{evaluator, Evaluator};
 use super::results::Audit;
 use super::sensitivity::evaluate_one;
-use super::verdict::{verdict_if, Finding, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::artifact::Scratch;
 use crate::compute::planes;
 use crate::compute::spots::SPOTS;
-use crate::error::FigureError;
 use crate::evidence::{write_evidence, EvidenceStore};
 use crate::fig7_lyapunov_sweeps::Fig7;
 use crate::fig8_bifurcation::Fig8;
@@ -23,7 +22,7 @@ use crate::settings::{self, Quality};
 
 /// A claim decided by a hair (0.78 against 0.8) and one by a margin
 /// (0.3 against 0.8) under the same cut-off.
-fn hair_and_margin(_: &Context<'_>, _: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+fn hair_and_margin(_: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let cut = k.cutoff("share", 0.8);
     Ok(vec![
         Finding::of(Variant::Printed, verdict_if(0.78 >= cut), "0.78", "hair"),
@@ -71,11 +70,7 @@ fn test_claim(id: &str) -> Claim {
 
 /// A claim that holds on every rung of the ladder but the finest
 /// DOPRI5 one (index 5).
-fn flips_on_the_last_rung(
-    _: &Context<'_>,
-    _: &Claim,
-    k: &Knobs,
-) -> Result<Vec<Finding>, FigureError> {
+fn flips_on_the_last_rung(_: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let holds = k.rung() != Some(5);
     Ok(vec![Finding::of(
         Variant::DoubleWell,

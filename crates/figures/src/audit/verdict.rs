@@ -95,6 +95,10 @@ impl Finding {
     }
 }
 
+/// What an evaluator returns: its findings, or the error of a
+/// computation it needed.
+pub type Findings = Result<Vec<Finding>, crate::error::FigureError>;
+
 /// `Reproduced` if `ok`, else `NotReproduced`.
 pub fn verdict_if(ok: bool) -> Verdict {
     if ok {

@@ -64,3 +64,28 @@ pub fn compute(
         })
         .collect()
 }
+
+/// A made-up completed spectrum for tests: `exponents` with σ 0.01 from two
+/// equal batches, the averaged divergence `divergence` and the sum check
+/// `sum_minus_divergence`, averaged over 10 s after a 1 s transient.
+#[cfg(test)]
+pub(crate) fn made_up(
+    exponents: [f64; 4],
+    divergence: f64,
+    sum_minus_divergence: f64,
+) -> analysis::LyapunovSpectrum<4> {
+    analysis::LyapunovSpectrum {
+        exponents: exponents.to_vec(),
+        uncertainty: vec![0.01; 4],
+        batch_means: vec![exponents.to_vec(); 2],
+        divergence,
+        sum_minus_divergence: Some(sum_minus_divergence),
+        history: Vec::new(),
+        transient_time: 1.0,
+        averaging_time: 10.0,
+        interval: 0.1,
+        end_time: 11.0,
+        end_state: [0.0; 4],
+        stop: analysis::WindowStop::Fixed,
+    }
+}

@@ -171,6 +171,28 @@ where
     Ok(())
 }
 
+/// A note across a chart with nothing to plot, `text` at 30 % of the x
+/// range `x` and half the y range `y`.
+///
+/// # Errors
+/// Drawing errors of the backend.
+pub fn nothing_to_plot<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    text: &str,
+    (x_lo, x_hi): (f64, f64),
+    (lo, hi): (f64, f64),
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    chart.draw_series(std::iter::once(Text::new(
+        text.to_string(),
+        (x_lo + 0.3 * (x_hi - x_lo), lo + 0.5 * (hi - lo)),
+        (FONT, 18).into_font(),
+    )))?;
+    Ok(())
+}
+
 /// The legend key of a line series: a 20 px line of `color`, `width` px.
 pub fn line_key(color: RGBColor, width: u32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
     move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))

@@ -12,7 +12,9 @@ pub mod clip;
 pub use caption::{
     draw_caption, escape_caption, initial_caption, params_caption, symbol_unit, variant_line,
 };
-pub use chart::{chart, escape_line, legend, line_key, pieces, Axes, Chart, Frame, TIME_FRAME};
+pub use chart::{
+    chart, escape_line, legend, line_key, nothing_to_plot, pieces, Axes, Chart, Frame, TIME_FRAME,
+};
 pub use clip::{clip_polyline, clip_polyline_2d, padded_range};
 
 use std::sync::Once;

@@ -8,7 +8,7 @@ use model::{equilibria, EquilibriumName, FuelSlosh, Params, Variant};
 
 use super::{all_finite, dist, max_abs_diff, spectrum};
 use crate::error::FigureError;
-use crate::ledger::{Ledger, LedgerError};
+use crate::ledger::Ledger;
 use crate::text::nan_aware_max;
 use analysis::match_distance;
 
@@ -142,26 +142,18 @@ pub fn uncoupled_formula(q: &Params) -> (Vec<Complex>, Option<String>) {
     (formula, problem)
 }
 
-fn ledger_err(e: LedgerError) -> FigureError {
-    FigureError::Ledger(e)
-}
-
 /// Evaluate the paper's printed equilibrium-section values.
 ///
 /// # Errors
 /// [`FigureError::Ledger`] if a needed claim is missing or malformed.
 pub fn paper_check(params: &Params, ledger: &Ledger) -> Result<PaperCheck, FigureError> {
     let p = params.unforced();
-    let (e_plus, points_tolerance) = ledger.vector::<4>("eq.E_pm").map_err(ledger_err)?;
+    let (e_plus, points_tolerance) = ledger.vector::<4>("eq.E_pm")?;
     let e_minus = e_plus.map(|c| -c);
-    let (printed_j, j_tolerance) = ledger.matrix::<4>("eq.J_E_plus").map_err(ledger_err)?;
-    let (reported_eigenvalues, eigen_tolerance) = ledger
-        .complex("eq.eigenvalues_E_plus")
-        .map_err(ledger_err)?;
-    ledger
-        .claim("eq.uncoupled_eigenvalues")
-        .map_err(ledger_err)?;
-    let (reported_div, divergence_tolerance) = ledger.scalar("div.value").map_err(ledger_err)?;
+    let (printed_j, j_tolerance) = ledger.matrix::<4>("eq.J_E_plus")?;
+    let (reported_eigenvalues, eigen_tolerance) = ledger.complex("eq.eigenvalues_E_plus")?;
+    ledger.claim("eq.uncoupled_eigenvalues")?;
+    let (reported_div, divergence_tolerance) = ledger.scalar("div.value")?;
 
     let mut points = Vec::new();
     let mut j_sources = Vec::new();
