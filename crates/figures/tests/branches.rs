@@ -1,31 +1,46 @@
-//! The continued branches over Figure 8 (`figures::branches`): the
-//! Liouville check on every orbit they use, their located bifurcation
-//! points against the orbit diagram's label changes, and the audit's
-//! rules for doublings on made-up multipliers.
+//! The continued branches over Figure 8 (`figures::compute::branches`):
+//! the Liouville check on every orbit they use, their located bifurcation
+//! points against the orbit diagram's label changes, the cost of the F
+//! panel, and the audit's rules for doublings on made-up multipliers.
 
 use std::sync::atomic::AtomicBool;
+use std::sync::OnceLock;
 use std::time::Instant;
 
-use analysis::{BifurcationKind, Complex, PeriodicOrbit};
-use figures::compute::branches::VariantBranches;
+use analysis::{
+    linspace, BifurcationKind, Complex, Control, Direction, PeriodicOrbit, StartPolicy,
+};
 use figures::compute::branches::{self, doubling_chains, loses_stability, PanelBranches};
-use figures::compute::diagrams::{self as fig8, Panel};
+use figures::compute::diagrams::{self, PANELS};
+use figures::compute::family::family;
 use figures::settings;
-use figures::{Progress, Quality};
+use figures::Quality;
 use model::{InitialState, Params, Variant};
 
 /// The variants the committed figures are drawn for.
 const FIGURE_SET: [Variant; 2] = [Variant::Printed, Variant::DoubleWell];
 
-fn compute(v: Variant, q: Quality) -> VariantBranches {
-    branches::compute(
-        Params::default(),
-        InitialState::PAPER.to_array(),
-        v,
-        &settings::branches::settings(q),
-        &AtomicBool::new(false),
-    )
-    .unwrap()
+/// The publication F panel of a variant of the figure set, continued once
+/// per test binary, and the seconds it took.
+fn f_panel(v: Variant) -> &'static (PanelBranches, f64) {
+    static PANELS: [OnceLock<(PanelBranches, f64)>; 2] = [OnceLock::new(), OnceLock::new()];
+    let i = FIGURE_SET
+        .iter()
+        .position(|&w| w == v)
+        .expect("a figure variant");
+    PANELS[i].get_or_init(|| {
+        let t = Instant::now();
+        let pb = branches::compute_panel(
+            Params::default(),
+            InitialState::PAPER.to_array(),
+            v,
+            "f",
+            &settings::branches::settings(Quality::Publication),
+            &AtomicBool::new(false),
+        )
+        .unwrap();
+        (pb, t.elapsed().as_secs_f64())
+    })
 }
 
 /// The Liouville tolerance of a period-`k` orbit: `1e-8`, or for long
@@ -47,21 +62,29 @@ fn check_orbit(what: &str, o: &PeriodicOrbit<4>) {
     );
 }
 
-/// Every orbit of the publication figures: seeds, branch points, located
-/// bifurcation points and cascade doublings. Also times the continuation
-/// of all branches of the F panel (the budget is 10 s on 2 cores).
+/// Every orbit the figures use: seeds, branch points, located bifurcation
+/// points and cascade doublings, of the publication F panels (the double
+/// well's cascade to period 32 among them, where the tolerance grows with
+/// `k`) and of the Kc panels at quick resolution (their publication
+/// branches are checked by value in `cargo xtask figures --check`:
+/// `branches_k_c.csv` has the `liouville_rel_diff` of every orbit). A
+/// Liouville check that breaks (a wrong monodromy determinant or divergence
+/// integral) fails on the first seed already.
 #[test]
 fn the_liouville_check_holds_on_every_orbit_the_figures_use() {
+    let quick = settings::branches::settings(Quality::Quick);
     for v in FIGURE_SET {
-        let t = Instant::now();
-        let b = compute(v, Quality::Publication);
-        eprintln!(
-            "{}: both panels continued in {:.2} s",
-            v.name(),
-            t.elapsed().as_secs_f64()
-        );
+        let k_c = branches::compute_panel(
+            Params::default(),
+            InitialState::PAPER.to_array(),
+            v,
+            "k_c",
+            &quick,
+            &AtomicBool::new(false),
+        )
+        .unwrap();
         let mut n = 0;
-        for pb in &b.panels {
+        for pb in [&f_panel(v).0, &k_c] {
             for s in &pb.seeds {
                 check_orbit(&format!("{} {} seed", v.name(), pb.name), &s.orbit);
                 n += 1;
@@ -91,19 +114,8 @@ fn the_liouville_check_holds_on_every_orbit_the_figures_use() {
 
 #[test]
 fn continuing_every_branch_of_the_f_panel_is_within_budget() {
-    let s = settings::branches::settings(Quality::Publication);
     for v in FIGURE_SET {
-        let t = Instant::now();
-        let pb = branches::compute_panel(
-            Params::default(),
-            InitialState::PAPER.to_array(),
-            v,
-            "f",
-            &s,
-            &AtomicBool::new(false),
-        )
-        .unwrap();
-        let secs = t.elapsed().as_secs_f64();
+        let (pb, secs) = f_panel(v);
         eprintln!(
             "{}: F panel, {} branches (longest period {}), {secs:.2} s",
             v.name(),
@@ -113,7 +125,7 @@ fn continuing_every_branch_of_the_f_panel_is_within_budget() {
         // the budget is 10 s on 2 free cores (about 2.5 s measured with
         // the period-32 branch and its 32 → 64 doubling, load 1.2); tests
         // run side by side, so a loaded machine gets three times that
-        assert!(secs < 30.0, "{}: {secs:.1} s", v.name());
+        assert!(*secs < 30.0, "{}: {secs:.1} s", v.name());
     }
 }
 
@@ -168,85 +180,75 @@ fn ceases(pb: &PanelBranches, (ci, pi): (usize, usize), lo: f64, hi: f64) -> boo
 /// unstable there (not a jump to another basin, nor a slow transient
 /// labelled as a period). Each such change must have a located
 /// bifurcation of a period-`k` orbit within one grid step of it.
+///
+/// The diagram is Figure 8's forward continuation of the F panel at
+/// publication resolution (500 values, a step of 0.002 in F; with the quick
+/// windows of 100 s every label change is a slow transient of an orbit
+/// still stable) over its first fifth, F ≤ 0.2: a forward continuation is
+/// the same run value by value whatever comes after, and the one loss of
+/// stability the whole publication diagrams of the figure set show (of
+/// both variants, both panels, both directions) is the double well's fold
+/// near F = 0.102. Without the located fold (e.g. folds not detected, or
+/// located a step away) the test fails.
 #[test]
 fn located_points_fall_within_one_grid_step_of_the_diagrams_label_changes() {
-    // Figure 8 at publication resolution (500 values, a step of 0.002 in
-    // F; with the quick windows of 100 s every label change is a slow
-    // transient of an orbit still stable) and the publication branches
-    let s = settings::branches::settings(Quality::Publication);
+    let s = settings::fig8::settings(Quality::Publication);
+    let (_, a, b) = PANELS[0];
+    let grid = linspace(a, b, s.values);
+    let values = &grid[..s.values / 5 + 1];
     let mut checked = 0;
     for v in FIGURE_SET {
-        let b = branches::compute(
-            Params::default(),
-            InitialState::PAPER.to_array(),
-            v,
+        let (pb, _) = f_panel(v);
+        let make = family(Params::default(), v, "f").unwrap();
+        let x0 = InitialState::PAPER.to_array();
+        let sweep = diagrams::sweep(
+            make,
+            x0,
+            values,
+            StartPolicy::Continuation(Direction::Forward),
             &s,
-            &AtomicBool::new(false),
+            &Control::default(),
         )
         .unwrap();
-        let panels: Vec<Panel> = fig8::compute(
-            Params::default(),
-            InitialState::PAPER.to_array(),
-            v,
-            s.diagram,
-            &Progress::hidden(),
-            &AtomicBool::new(false),
-        )
-        .unwrap();
-        for pb in &b.panels {
-            let panel = panels.iter().find(|p| p.name == pb.name).unwrap();
-            let h = pb.grid_step;
-            // the forward (index 1) and backward (index 2) continuation sweeps
-            for (kind, sweep) in panel.sweeps.iter().enumerate().skip(1) {
-                let order: Vec<usize> = if kind == 1 {
-                    (0..panel.values.len()).collect()
-                } else {
-                    (0..panel.values.len()).rev().collect()
-                };
-                for w in order.windows(2) {
-                    let (i, j) = (w[0], w[1]);
-                    let (oi, oj) = (&sweep[i].orbit, &sweep[j].orbit);
-                    let Some(k) = oi.label.period() else {
-                        continue;
-                    };
-                    if oj.label.period() == Some(k) {
-                        continue;
-                    }
-                    let Some((_, top)) = oi.maxima_range() else {
-                        continue;
-                    };
-                    let (vi, vj) = (panel.values[i], panel.values[j]);
-                    let (lo, hi) = (vi.min(vj), vi.max(vj));
-                    let Some(at) = followed_point(pb, k, vi, top) else {
-                        continue;
-                    };
-                    if !ceases(pb, at, lo - h, hi + h) {
-                        continue;
-                    }
-                    checked += 1;
-                    let near: Vec<String> = pb
-                        .detected
-                        .iter()
-                        .filter(|d| {
-                            d.point.orbit.period == k && d.point.p >= lo - h && d.point.p <= hi + h
-                        })
-                        .map(|d| format!("{} at {}", d.point.kind, d.point.p))
-                        .collect();
-                    eprintln!(
-                        "{} {}: period {k} → {} between {lo} and {hi}: {near:?}",
-                        v.name(),
-                        pb.name,
-                        oj.label
-                    );
-                    assert!(
-                        !near.is_empty(),
-                        "{} {}: the diagram leaves the continued period-{k} orbit between {lo} and {hi} ({} next), no located bifurcation within one grid step {h}",
-                        v.name(),
-                        pb.name,
-                        oj.label
-                    );
-                }
+        let h = pb.grid_step;
+        for (i, j) in (0..values.len()).zip(1..values.len()) {
+            let (oi, oj) = (&sweep[i].orbit, &sweep[j].orbit);
+            let Some(k) = oi.label.period() else {
+                continue;
+            };
+            if oj.label.period() == Some(k) {
+                continue;
             }
+            let Some((_, top)) = oi.maxima_range() else {
+                continue;
+            };
+            let (lo, hi) = (values[i], values[j]);
+            let Some(at) = followed_point(pb, k, lo, top) else {
+                continue;
+            };
+            if !ceases(pb, at, lo - h, hi + h) {
+                continue;
+            }
+            checked += 1;
+            let near: Vec<String> = pb
+                .detected
+                .iter()
+                .filter(|d| d.point.orbit.period == k && d.point.p >= lo - h && d.point.p <= hi + h)
+                .map(|d| format!("{} at {}", d.point.kind, d.point.p))
+                .collect();
+            eprintln!(
+                "{} {}: period {k} → {} between {lo} and {hi}: {near:?}",
+                v.name(),
+                pb.name,
+                oj.label
+            );
+            assert!(
+                !near.is_empty(),
+                "{} {}: the diagram leaves the continued period-{k} orbit between {lo} and {hi} ({} next), no located bifurcation within one grid step {h}",
+                v.name(),
+                pb.name,
+                oj.label
+            );
         }
     }
     eprintln!("{checked} label changes checked");

@@ -8,9 +8,9 @@ use std::sync::atomic::AtomicBool;
 
 use analysis::{
     classified_orbit_diagram, linspace, AnalysisError, AttractorClass, Cancelled,
-    ClassifiedDiagramOptions, ClassifiedOrbit, StartPolicy,
+    ClassifiedDiagramOptions, ClassifiedOrbit, Control, StartPolicy,
 };
-use model::{Params, Variant};
+use model::{FuelSlosh, Params, Variant};
 use rayon::prelude::*;
 
 use crate::compute::family::family;
@@ -54,38 +54,16 @@ pub fn compute(
     progress: &Progress,
     cancel: &AtomicBool,
 ) -> Result<Vec<Panel>, FigureError> {
-    compute_panels(p, x0, variant, &PANELS, s, progress, cancel)
-}
-
-/// [`compute`] for the given panels (JSON name and range), each on
-/// `s.values` values.
-///
-/// # Errors
-/// As [`compute`].
-pub fn compute_panels(
-    p: Params,
-    x0: [f64; 4],
-    variant: Variant,
-    panels: &[(&'static str, f64, f64)],
-    s: Settings,
-    progress: &Progress,
-    cancel: &AtomicBool,
-) -> Result<Vec<Panel>, FigureError> {
     // validate every swept value before computing anything
     let mut axes = Vec::new();
-    for &(name, a, b) in panels {
+    for (name, a, b) in PANELS {
         let values = linspace(a, b, s.values);
         for &v in &values {
             p.with(name, v)?;
         }
         axes.push((name, family(p, variant, name)?, values));
     }
-    let opts = |start| ClassifiedDiagramOptions {
-        classify: classify(&s),
-        start,
-        continued_transient: Some(s.continued_transient),
-    };
-    let total = (panels.len() * StartPolicy::ALL.len() * s.values) as u64;
+    let total = (PANELS.len() * StartPolicy::ALL.len() * s.values) as u64;
     let label = format!("fig8 {}", variant.name());
     // 4 panels × 3 policies; fresh sweeps are parallel inside, continuations
     // sequential, so running all 12 on the pool keeps every core busy.
@@ -99,7 +77,7 @@ pub fn compute_panels(
                 .par_iter()
                 .map(|&(i, start)| {
                     let (_, make, values) = &axes[i];
-                    classified_orbit_diagram(values, *make, 0.0, x0, &opts(start), ctl)
+                    sweep(*make, x0, values, start, &s, ctl)
                 })
                 .collect()
         });
@@ -122,6 +100,28 @@ pub fn compute_panels(
         });
     }
     Ok(out)
+}
+
+/// One sweep of a panel: the family `make` over `values` from `x0` with
+/// the start policy `start`, every value classified ([`classify`]) with the
+/// windows of `s` (a continued value with the shorter transient).
+///
+/// # Errors
+/// Cancellation, invalid options.
+pub fn sweep(
+    make: impl Fn(f64) -> FuelSlosh + Sync,
+    x0: [f64; 4],
+    values: &[f64],
+    start: StartPolicy,
+    s: &Settings,
+    ctl: &Control<'_>,
+) -> Result<Vec<ClassifiedOrbit<4>>, AnalysisError> {
+    let opts = ClassifiedDiagramOptions {
+        classify: classify(s),
+        start,
+        continued_transient: Some(s.continued_transient),
+    };
+    classified_orbit_diagram(values, make, 0.0, x0, &opts, ctl)
 }
 
 /// `fig8.csv`: one row per parameter value and sweep kind (label, class,
