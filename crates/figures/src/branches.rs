@@ -515,7 +515,18 @@ mod tests {
     #[test]
     fn quick_run_writes_both_panels_with_their_csvs() {
         let scratch = Scratch::new("branches");
-        let made = scratch.run::<Branches>(Variant::DoubleWell).unwrap();
+        // Figure 8's cloud on 10 values per panel instead of the quick 80:
+        // the pages and CSVs are the same files, drawn over a sparser cloud
+        let v = Variant::DoubleWell;
+        let sparse = crate::settings::fig8::Settings {
+            values: 10,
+            ..crate::settings::fig8::settings(Quality::Quick)
+        };
+        let x0 = model::InitialState::PAPER.to_array();
+        let (params, progress) = (model::Params::default(), &scratch.progress);
+        let cloud = diagrams::compute(params, x0, v, sparse, progress, &scratch.cancel);
+        scratch.evidence.diagrams.of(v).keep(cloud.unwrap());
+        let made = scratch.run::<Branches>(v).unwrap();
         assert_eq!(
             made.files,
             [

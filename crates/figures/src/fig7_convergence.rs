@@ -62,7 +62,10 @@ impl Artifact for Fig7Convergence {
         job.progress.run(n, "fig7 ladder", job.cancel, |ctl| {
             job.evidence
                 .spots
-                .or(|| spots::compute(&job.params, job.initial.to_array(), s, ctl))
+                .or(|| {
+                    let x0 = job.initial.to_array();
+                    spots::compute(&job.params, x0, &Variant::ALL, s, ctl)
+                })
                 .cloned()
         })
     }
@@ -242,6 +245,19 @@ mod tests {
     #[test]
     fn quick_table_lists_every_variant_on_six_rungs() {
         let scratch = Scratch::new("fig7-convergence");
+        // the spots at a tenth of the quick windows (transient 5 s,
+        // averaging 30 s): the table's rows and rungs do not depend on
+        // the windows, and its runs cost a tenth
+        let mut short = crate::settings::fig7::ladder(Quality::Quick);
+        short.ladder.lyapunov.transient = 5.0;
+        short.ladder.lyapunov.averaging = 30.0;
+        let (params, x0) = (
+            model::Params::default(),
+            model::InitialState::PAPER.to_array(),
+        );
+        let ctl = analysis::Control::default();
+        let spots = spots::compute(&params, x0, &Variant::ALL, &short, &ctl).unwrap();
+        scratch.evidence.spots.keep(spots);
         let made = scratch.run::<Fig7Convergence>(Variant::Printed).unwrap();
         assert_eq!(
             made.files,

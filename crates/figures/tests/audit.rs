@@ -3,8 +3,9 @@
 //! verdict or value shows up in review.
 
 use std::sync::atomic::AtomicBool;
+use std::sync::OnceLock;
 
-use figures::audit::{self, Context, Verdict};
+use figures::audit::{self, Audit, Context, Verdict};
 use figures::ledger::Ledger;
 use figures::EvidenceStore;
 use figures::{Progress, Quality};
@@ -12,6 +13,19 @@ use model::{Inputs, Variant};
 
 fn ledger() -> Ledger {
     Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
+}
+
+/// The quick audit of the paper's inputs, run once per test binary and
+/// read by the tests that judge a whole audit.
+fn quick_audit() -> &'static Audit {
+    static AUDIT: OnceLock<Audit> = OnceLock::new();
+    AUDIT.get_or_init(|| {
+        let l = ledger();
+        let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
+        let store = EvidenceStore::new();
+        let ctx = Context::new(Inputs::PAPER, &l, Quality::Quick, &p, &cancel, &store);
+        audit::run(&ctx).unwrap()
+    })
 }
 
 #[test]
@@ -58,17 +72,7 @@ fn an_unevaluated_claim_stops_the_audit_with_its_id() {
 /// the paper itself, and every finding carries a reason.
 #[test]
 fn findings_are_complete_and_explained() {
-    let l = ledger();
-    let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
-    let a = audit::run(&Context::new(
-        Inputs::PAPER,
-        &l,
-        Quality::Quick,
-        &p,
-        &cancel,
-        &EvidenceStore::new(),
-    ))
-    .unwrap();
+    let a = quick_audit();
     for r in &a.results {
         assert!(!r.findings.is_empty(), "{} has no finding", r.claim.id);
         let per_variant = r.findings.iter().filter(|f| f.variant.is_some()).count();
@@ -131,18 +135,8 @@ fn findings_are_complete_and_explained() {
 /// committed at publication resolution in `paper/AUDIT.md`.
 #[test]
 fn audit_table_quick() {
-    let l = ledger();
-    let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
-    let a = audit::run(&Context::new(
-        Inputs::PAPER,
-        &l,
-        Quality::Quick,
-        &p,
-        &cancel,
-        &EvidenceStore::new(),
-    ))
-    .unwrap();
-    let md = audit::to_markdown(&a);
+    let a = quick_audit();
+    let md = audit::to_markdown(a);
     let verdicts = md.split("## Claim by claim").next().unwrap();
     insta::assert_snapshot!("audit_quick", verdicts);
 }

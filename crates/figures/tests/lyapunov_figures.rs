@@ -48,14 +48,19 @@ static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
     claims: Vec::new(),
 };
 
-/// The table at publication settings: what it must contain. The rendered
-/// table itself (values rounded to their batch-means uncertainty) is the
-/// committed `figures/tables/lyapunov.md`, which `cargo xtask figures
-/// --check` regenerates and compares byte for byte.
+/// The table: what it must contain. At the quick windows (2000 s of
+/// averaging against the publication's 50 000): the printed model escapes
+/// in the transient, at the same time whatever the windows, and the sum
+/// check Σλ = ⟨div f⟩ holds at every window length or not at all (it is
+/// the QR method's identity, broken by a wrong tangent map or
+/// re-orthonormalisation). The table at publication settings (values
+/// rounded to their batch-means uncertainty) is the committed
+/// `figures/tables/lyapunov.md`, which `cargo xtask figures --check`
+/// regenerates and compares byte for byte.
 #[test]
-fn lyapunov_table_at_publication_settings() {
+fn lyapunov_table_lists_every_variant_with_its_sum_check() {
     let p = Params::default();
-    let opts = figures::settings::lyapunov(Quality::Publication);
+    let opts = figures::settings::lyapunov(Quality::Quick);
     let rows = spectra::compute(
         &p,
         InitialState::PAPER.to_array(),
@@ -83,8 +88,7 @@ fn lyapunov_table_at_publication_settings() {
             );
         }
     }
-    let md =
-        table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows, None);
+    let md = table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Quick, &opts, &rows, None);
     assert!(md.contains("escaped") && !md.contains("NaN"), "{md}");
 }
 

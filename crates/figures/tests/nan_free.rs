@@ -10,8 +10,8 @@ use analysis::SplitMix64;
 use figures::audit::{self, Context, Verdict};
 use figures::ledger::Ledger;
 use figures::table_equilibria::{
-    equilibria_json, equilibria_markdown, equilibria_table, paper_check, paper_check_json,
-    paper_check_markdown, uncoupled_formula,
+    equilibria_json, equilibria_markdown, paper_check, paper_check_json, paper_check_markdown,
+    uncoupled_formula,
 };
 use figures::EvidenceStore;
 use figures::{Progress, Quality};
@@ -79,10 +79,14 @@ fn null_path(v: &Value, path: &str) -> Option<String> {
 
 fn check(label: &str, inputs: Inputs, l: &Ledger, claims: &[figures::ledger::Claim]) {
     let p = inputs.params;
-    let table = equilibria_table(&p).unwrap_or_else(|e| panic!("{label}: {e}"));
+    let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
+    let store = EvidenceStore::new();
+    let ctx = Context::new(inputs, l, Quality::Quick, &progress, &cancel, &store);
+    // the table the audit reads (`equilibria_table`, computed once)
+    let table = ctx.equilibria().unwrap_or_else(|e| panic!("{label}: {e}"));
     let pc = paper_check(&p, l).unwrap_or_else(|e| panic!("{label}: {e}"));
     let texts = [
-        ("equilibria.md", equilibria_markdown(&p, &table)),
+        ("equilibria.md", equilibria_markdown(&p, table)),
         ("paper_equilibrium_check.md", paper_check_markdown(&p, &pc)),
     ];
     for (name, md) in &texts {
@@ -93,7 +97,7 @@ fn check(label: &str, inputs: Inputs, l: &Ledger, claims: &[figures::ledger::Cla
         );
     }
     for (name, js) in [
-        ("equilibria.json", equilibria_json(&inputs, &table)),
+        ("equilibria.json", equilibria_json(&inputs, table)),
         (
             "paper_equilibrium_check.json",
             paper_check_json(&inputs, &pc),
@@ -106,9 +110,6 @@ fn check(label: &str, inputs: Inputs, l: &Ledger, claims: &[figures::ledger::Cla
         assert!(bad_token(&text).is_none(), "{label}: {name}: {text}");
     }
 
-    let (progress, cancel) = (Progress::hidden(), AtomicBool::new(false));
-    let store = EvidenceStore::new();
-    let ctx = Context::new(inputs, l, Quality::Quick, &progress, &cancel, &store);
     let a = audit::evaluate(&ctx, claims).unwrap_or_else(|e| panic!("{label}: {e}"));
     let md = audit::to_markdown(&a);
     assert!(

@@ -4,8 +4,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 use analysis::{
-    classified_orbit, lyapunov_spectrum, rk4, sweep, ClassifiedOrbit, ClassifyOptions, Control,
-    EscapeBound, LyapunovOptions, LyapunovOutcome, Rk4Options, Trajectory,
+    classified_orbit, find_equilibria, lyapunov_spectrum, rk4, sweep, AnalysisError,
+    ClassifiedOrbit, ClassifyOptions, Control, EquilibriumOptions, EscapeBound, FoundEquilibrium,
+    LyapunovOptions, LyapunovOutcome, Rk4Options, Trajectory,
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
@@ -52,6 +53,7 @@ pub struct Context<'a> {
     long_runs: [OnceLock<Trajectory<4>>; 4],
     classified: [OnceLock<Result<ClassifiedOrbit<4>, String>>; 4],
     other_starts: OnceLock<Result<Vec<Vec<LyapunovOutcome<4>>>, String>>,
+    newton: [OnceLock<Result<Vec<FoundEquilibrium<4>>, AnalysisError>>; 4],
 }
 
 impl std::fmt::Debug for Context<'_> {
@@ -85,6 +87,7 @@ impl<'a> Context<'a> {
             long_runs: Default::default(),
             classified: Default::default(),
             other_starts: OnceLock::new(),
+            newton: Default::default(),
         }
     }
 
@@ -129,6 +132,24 @@ impl<'a> Context<'a> {
             .iter()
             .find(|e| e.variant == v)
             .expect("every variant is tabulated"))
+    }
+
+    /// The equilibria of the unforced system of `v` that the generic
+    /// finder locates by Newton from a grid in `[-3, 3]⁴`.
+    ///
+    /// # Errors
+    /// The finder's.
+    pub fn newton_equilibria(&self, v: Variant) -> Result<&[FoundEquilibrium<4>], FigureError> {
+        let found = self.newton[Self::slot(v)].get_or_init(|| {
+            find_equilibria(
+                &FuelSlosh::new(&self.params.unforced(), v),
+                &EquilibriumOptions::in_box([-3.0; 4], [3.0; 4]),
+            )
+        });
+        match found {
+            Ok(f) => Ok(f),
+            Err(e) => Err(e.clone().into()),
+        }
     }
 
     /// Length of the long run from the stated initial condition
@@ -446,7 +467,7 @@ impl<'a> Context<'a> {
             .or(|| {
                 self.progress
                     .run(n, "audit: fig7 ladder", self.cancel, |ctl| {
-                        spots::compute(&self.params, x0, &s, ctl)
+                        spots::compute(&self.params, x0, &Variant::ALL, &s, ctl)
                     })
             })
             .map(Vec::as_slice)

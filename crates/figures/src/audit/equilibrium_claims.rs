@@ -2,7 +2,7 @@
 //! equilibrium section: where they are, how many, their symmetry, and the
 //! printed point E±; with the helpers the linearisation claims share.
 
-use analysis::{find_equilibria, EquilibriumOptions, OdeSystem};
+use analysis::OdeSystem;
 use model::{FuelSlosh, Params, Variant};
 
 use super::context::Context;
@@ -107,10 +107,7 @@ pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     Variant::ALL
         .iter()
         .map(|&v| {
-            let found = find_equilibria(
-                &unforced(ctx, v),
-                &EquilibriumOptions::in_box([-3.0; 4], [3.0; 4]),
-            )?;
+            let found = ctx.newton_equilibria(v)?;
             let worst = nan_aware_max(
                 found
                     .iter()

@@ -2,6 +2,7 @@
 //! the context's readings of the figures' data (kept by the figures, on a
 //! rung of the ladder, with the step halved).
 
+use analysis::Control;
 use model::Variant;
 
 use super::context::{Context, PLANE_RUNG};
@@ -12,7 +13,7 @@ use super::sensitivity::evaluate_one;
 use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::artifact::Scratch;
 use crate::compute::planes;
-use crate::compute::spots::SPOTS;
+use crate::compute::spots::{self, SPOTS};
 use crate::evidence::{write_evidence, EvidenceStore};
 use crate::fig7_lyapunov_sweeps::Fig7;
 use crate::fig8_bifurcation::Fig8;
@@ -142,8 +143,16 @@ fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
 
 #[test]
 fn figure_7_on_a_rung_reads_that_rungs_spot_values() {
-    with_quick_context(|ctx| {
+    with_quick_context_and_store(|ctx, store| {
         let v = Variant::DoubleWell;
+        // the ladder of the one variant read here (the context reads the
+        // store's; every variant's would cost four times as much)
+        let s = settings::fig7::ladder(Quality::Quick);
+        let x0 = model::InitialState::PAPER.to_array();
+        let params = model::Params::default();
+        store
+            .spots
+            .keep(spots::compute(&params, x0, &[v], &s, &Control::default()).unwrap());
         let reported = ctx.lyapunov_sweeps(v).unwrap();
         // nominal: the reported sweeps themselves
         let nominal = ctx.lyapunov_sweeps_as(v, &Knobs::nominal()).unwrap();
@@ -237,9 +246,19 @@ fn the_planes_are_re_read_with_the_step_halved_on_their_rung() {
     });
 }
 
+/// An evaluator that reads Figure 7 through the knobs is re-run on every
+/// rung whatever the spot values are: the store holds none here (every
+/// value reads as reported on every rung), which spares computing them.
+fn without_spots<R>(f: impl FnOnce(&Context<'_>) -> R) -> R {
+    with_quick_context_and_store(|ctx, store| {
+        store.spots.keep(Vec::new());
+        f(ctx)
+    })
+}
+
 #[test]
 fn the_plane_claim_is_re_run_on_the_ladder() {
-    with_quick_context(|ctx| {
+    without_spots(|ctx| {
         let claim = test_claim("fig7.robust");
         let ev = evaluator("fig7.robust").unwrap();
         let r = evaluate_one(ctx, &claim, ev).unwrap();
@@ -249,7 +268,7 @@ fn the_plane_claim_is_re_run_on_the_ladder() {
 
 #[test]
 fn a_figure_7_claim_is_re_run_on_the_ladder() {
-    with_quick_context(|ctx| {
+    without_spots(|ctx| {
         let claim = test_claim("fig7a.F_onset");
         let ev = evaluator("fig7a.F_onset").unwrap();
         let r = evaluate_one(ctx, &claim, ev).unwrap();

@@ -138,8 +138,8 @@ fn lambda1(o: &LyapunovOutcome<4>) -> Result<Vec<Estimate>, String> {
     })
 }
 
-/// Every spot of every variant on the ladder (in parallel over spots and
-/// rungs; results in order: variant, panel, spot).
+/// Every spot of each of `variants` on the ladder (in parallel over spots
+/// and rungs; results in order: variant, panel, spot).
 ///
 /// # Errors
 /// [`FigureError::Params`] for a swept value the model rejects,
@@ -147,11 +147,12 @@ fn lambda1(o: &LyapunovOutcome<4>) -> Result<Vec<Estimate>, String> {
 pub fn compute(
     params: &Params,
     x0: [f64; 4],
+    variants: &[Variant],
     s: &Ladder,
     ctl: &Control<'_>,
 ) -> Result<Vec<Spot>, FigureError> {
     let mut jobs = Vec::new();
-    for v in Variant::ALL {
+    for &v in variants {
         for panel in PANELS {
             let grid = analysis::linspace(panel.range.0, panel.range.1, s.values);
             for i in spot_indices(grid.len()) {

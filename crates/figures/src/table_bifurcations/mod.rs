@@ -177,6 +177,19 @@ mod tests {
     #[test]
     fn quick_table_lists_every_variant_and_the_printed_statement() {
         let scratch = Scratch::new("bifurcations");
+        // the branches continued 20 steps where the quick settings take
+        // 150: they still locate points to put on the ladder (a fold and
+        // doublings), at a fraction of the points to locate again; the
+        // table's layout does not depend on how far the branches reach
+        let short = Settings {
+            max_steps: 20,
+            ..settings(Quality::Quick)
+        };
+        let x0 = model::InitialState::PAPER.to_array();
+        for v in Variant::ALL {
+            let b = branches::compute(model::Params::default(), x0, v, &short, &scratch.cancel);
+            scratch.evidence.branches.of(v).keep(b.unwrap());
+        }
         let made = scratch.run::<BifurcationTable>(Variant::Printed).unwrap();
         assert_eq!(
             made.files,
