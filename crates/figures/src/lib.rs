@@ -8,6 +8,22 @@
 //! beside a PNG (and SVG where sensible) through [`Output`], whose writes
 //! are atomic, and returns what it wrote for the manifest.
 //!
+//! The modules form layers, each using only those below it (stated in
+//! ARCHITECTURE.md and checked by the workspace's layering test):
+//!
+//! 1. [`text`], [`csv`], [`ledger`], [`settings`] and the progress bars:
+//!    number formats, data files, the paper's claims, every resolution;
+//! 2. the error type; then [`budget`] and the atomic [`Output`]; then the
+//!    plotting kit [`plot`];
+//! 3. [`compute`]: the computations figures and the audit share, each data
+//!    set with its types, its one function and its CSV;
+//! 4. [`evidence`]: the run's [`EvidenceStore`] of that data;
+//! 5. the [`Job`] an entry runs with, and [`artifact`]: the interface and
+//!    the pieces artifacts write alike;
+//! 6. the figure and table modules below, none of which imports another;
+//! 7. [`audit`], which judges the paper's claims on the same data;
+//! 8. the registry [`FIGURES`].
+//!
 //! | id | module | artifact | reproduces |
 //! |---|---|---|---|
 //! | `tables` | [`table_equilibria`] | [`EquilibriumTables`](table_equilibria::EquilibriumTables) | equilibrium section: equilibria, eigenvalues, stability, divergence |

@@ -10,7 +10,6 @@ use analysis::{
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
-use super::criteria::Knobs;
 use crate::compute::basin_maps::{self, BasinData};
 use crate::compute::branches::{self, VariantBranches};
 use crate::compute::convergence::{self, VariantConvergence};
@@ -26,10 +25,6 @@ use crate::ledger::Ledger;
 use crate::progress::Progress;
 use crate::settings::{self, Quality};
 use crate::table_equilibria::{equilibria_table, VariantEquilibria};
-
-/// The rung of the convergence ladder on which the audit re-reads the
-/// planes ([`Context::planes_as`]): its first halving, RK4 at `h/2`.
-pub const PLANE_RUNG: usize = 1;
 
 /// Inputs of an audit, and a cache of results several claims use.
 pub struct Context<'a> {
@@ -173,7 +168,7 @@ impl<'a> Context<'a> {
         })
     }
 
-    fn slot(v: Variant) -> usize {
+    pub(super) fn slot(v: Variant) -> usize {
         Variant::ALL
             .iter()
             .position(|&w| w == v)
@@ -252,34 +247,6 @@ impl<'a> Context<'a> {
                 )
             })
             .map(Vec::as_slice)
-    }
-
-    /// A located bifurcation value `p` of `v` on panel `name` as the
-    /// knobs ask: `p` itself, or, on a rung of the convergence ladder, the
-    /// value that rung locates for the same point (`p` if that rung has
-    /// none, or `p` is not a located point).
-    ///
-    /// # Errors
-    /// As [`Context::bifurcation_ladders`].
-    pub fn located(&self, v: Variant, name: &str, p: f64, k: &Knobs) -> Result<f64, FigureError> {
-        let Some(i) = k.rung() else {
-            return Ok(p);
-        };
-        let branches = self.branches(v)?;
-        let Some(pb) = branches.panel(name) else {
-            return Ok(p);
-        };
-        Ok(self
-            .bifurcation_ladders()?
-            .iter()
-            .filter(|l| l.variant == v && l.parameter == pb.name)
-            .filter_map(|l| Some((l, (pb.detected.get(l.index)?.point.p - p).abs())))
-            // the same point located twice (a cascade's copy, a twin)
-            // differs by the location tolerance, 1e-8 relative
-            .filter(|(_, d)| *d <= 1e-7 * p.abs().max(1e-3))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .and_then(|(l, _)| l.study.quantities[0].values.get(i).copied().flatten())
-            .map_or(p, |e| e.value))
     }
 
     /// A result computed once (the error kept as text, so the cache can be
@@ -373,23 +340,6 @@ impl<'a> Context<'a> {
         })
     }
 
-    /// The forced spectrum of `v` at Table 1: the reported one, or, when
-    /// the knobs ask for a rung of the convergence ladder, that rung's.
-    ///
-    /// # Errors
-    /// As [`Context::spectra`] and [`Context::convergence`].
-    pub fn forced(&self, v: Variant, k: &Knobs) -> Result<&LyapunovOutcome<4>, FigureError> {
-        Ok(match k.rung() {
-            None => &self.spectra_of(v)?.forced,
-            // a rung without a spectrum (it reached its step cap) cannot
-            // move a verdict: the reported spectrum stands for it
-            Some(i) => match &self.convergence()?[Self::slot(v)].spectra[i] {
-                Ok(o) => o,
-                Err(_) => &self.spectra_of(v)?.forced,
-            },
-        })
-    }
-
     /// The spectra of one variant.
     ///
     /// # Errors
@@ -469,67 +419,6 @@ impl<'a> Context<'a> {
                     .run(n, "audit: fig7 ladder", self.cancel, |ctl| {
                         spots::compute(&self.params, x0, &Variant::ALL, &s, ctl)
                     })
-            })
-            .map(Vec::as_slice)
-    }
-
-    /// Figure 7's sweeps of `v` as the knobs ask: the reported ones, or,
-    /// on a rung of the convergence ladder, the same sweeps with the spot
-    /// values ([`crate::compute::spots`]: both ends and the middle of
-    /// each panel) as that rung computes them
-    /// ([`Spot::point_on`]). The
-    /// other values have no rung of their own: they stay as reported, so a
-    /// verdict that moves on a rung moved with a spot.
-    ///
-    /// # Errors
-    /// As [`Context::lyapunov_sweeps`] and [`Context::fig7_ladder`].
-    pub fn lyapunov_sweeps_as(
-        &self,
-        v: Variant,
-        k: &Knobs,
-    ) -> Result<std::borrow::Cow<'_, [PanelResult]>, FigureError> {
-        let reported = self.lyapunov_sweeps(v)?;
-        let Some(i) = k.rung() else {
-            return Ok(std::borrow::Cow::Borrowed(reported));
-        };
-        let mut panels = reported.to_vec();
-        for spot in self.fig7_ladder()?.iter().filter(|x| x.variant == v) {
-            let Some(p) = panels
-                .iter_mut()
-                .find(|p| p.panel.field == spot.panel.field)
-            else {
-                continue;
-            };
-            // the spots are points of the figure's own grid
-            if let Some(j) = p.values.iter().position(|&x| x == spot.value) {
-                p.points[j] = spot.point_on(i, &p.points[j]);
-            }
-        }
-        Ok(std::borrow::Cow::Owned(panels))
-    }
-
-    /// The planes of `v` as the knobs ask: the reported ones
-    /// ([`Context::planes`]), or, on the first halving of the convergence
-    /// ladder ([`PLANE_RUNG`], RK4 at `h/2`), the same planes with their
-    /// RK4 step bound halved (`dt/2`: `h = T/⌈2T/dt⌉` at each point's
-    /// forcing period `T`). The other rungs have no planes of their own
-    /// (RK4 at `h/4` would quadruple their cost, and the lane engine is
-    /// RK4 only): they read the reported planes, so a verdict that moves on
-    /// the ladder moved at `h/2`.
-    ///
-    /// # Errors
-    /// As [`Context::planes`].
-    pub fn planes_as(&self, v: Variant, k: &Knobs) -> Result<&[PlaneData], FigureError> {
-        if k.rung() != Some(PLANE_RUNG) {
-            return self.planes(v);
-        }
-        self.evidence
-            .planes_half_step
-            .of(v)
-            .or(|| {
-                let mut s = settings::planes::settings(self.quality);
-                s.dt /= 2.0;
-                planes::compute(&self.inputs(), v, &s, self.progress, self.cancel)
             })
             .map(Vec::as_slice)
     }

@@ -21,7 +21,8 @@
 //! The rooms: `verdict.rs` (the verdicts and findings), `criteria.rs`
 //! (the criteria written once, and the [`Knobs`] that name every
 //! cut-off), `context.rs` (the inputs, the run's evidence store and the
-//! audit's own runs), one module per group of claims
+//! audit's own runs), `rungs.rs` (its data as the knobs ask: reported or
+//! a rung's), one module per group of claims
 //! (`equilibrium_claims.rs`, `linearisation_claims.rs`, `dynamics_claims.rs`, `spectrum_claims.rs`,
 //! `sweep_claims.rs` and `fig7_vs_fig8.rs` for Figure 7,
 //! `bifurcation_claims.rs`, `plane_claims.rs`, `paper_claims.rs` for the
@@ -46,6 +47,7 @@ mod paper_claims;
 mod plane_claims;
 mod render;
 mod results;
+mod rungs;
 mod sensitivity;
 mod spectrum_claims;
 mod sweep_claims;
@@ -53,12 +55,13 @@ mod sweep_claims;
 mod tests;
 mod verdict;
 
-pub use context::{Context, PLANE_RUNG};
+pub use context::Context;
 pub use criteria::Knobs;
 pub use evaluators::{coverage, evaluator, Coverage, Evaluator, EVALUATORS};
 pub use fig7_vs_fig8::{disagreements_csv, fig7_vs_fig8, Comparison, Disagreement};
 pub use render::{to_json, to_markdown};
 pub use results::{Audit, ClaimResult};
+pub use rungs::PLANE_RUNG;
 pub use verdict::{verdict_if, Finding, Findings, Verdict};
 
 use model::Variant;

@@ -5,10 +5,11 @@
 use analysis::Control;
 use model::Variant;
 
-use super::context::{Context, PLANE_RUNG};
+use super::context::Context;
 use super::criteria::Knobs;
 use super::evaluators::{evaluator, Evaluator};
 use super::results::Audit;
+use super::rungs::PLANE_RUNG;
 use super::sensitivity::evaluate_one;
 use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::artifact::Scratch;

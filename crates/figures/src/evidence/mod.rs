@@ -13,8 +13,9 @@
 //! committed figures as compact files, so that every verdict has data a
 //! reader can open; `kept.rs` is the once-per-run cell.
 //!
-//! The family holds the types of [`crate::compute`] and writes through
-//! [`crate::output`]; the job, every figure and the audit use it.
+//! The family holds the types of [`crate::compute`] and writes through the
+//! atomic [`Output`](crate::Output); the job, every figure and the audit
+//! use it.
 
 mod files;
 mod kept;
