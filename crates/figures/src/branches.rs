@@ -15,8 +15,8 @@ use plotters::prelude::*;
 
 use crate::artifact::{page, variant_csv, Artifact};
 use crate::compute::branches::VariantBranches;
-use crate::compute::branches::{self, Curve, Detected, Origin, PanelBranches, SeedSource};
-use crate::compute::diagrams::{self, Panel};
+use crate::compute::branches::{Curve, Detected, Origin, PanelBranches, SeedSource};
+use crate::compute::diagrams::Panel;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::Job;
@@ -63,30 +63,9 @@ impl Artifact for Branches {
     /// The branches (kept for the table and the audit) and Figure 8's
     /// panels (from the run's store, or computed with Figure 8's function
     /// and settings).
-    fn compute(job: &Job<'_>, s: &Settings) -> Result<Self::Data, FigureError> {
-        let x0 = job.initial.to_array();
-        let b = job
-            .evidence
-            .branches
-            .of(job.variant)
-            .or(|| branches::compute(job.params, x0, job.variant, s, job.cancel))?
-            .clone();
-        let panels = job
-            .evidence
-            .diagrams
-            .of(job.variant)
-            .or(|| {
-                diagrams::compute(
-                    job.params,
-                    x0,
-                    job.variant,
-                    s.diagram,
-                    job.progress,
-                    job.cancel,
-                )
-            })?
-            .clone();
-        Ok((b, panels))
+    fn compute(job: &Job<'_>, _: &Settings) -> Result<Self::Data, FigureError> {
+        let b = job.branches(job.variant)?.clone();
+        Ok((b, job.diagrams(job.variant)?.clone()))
     }
 
     fn render(
@@ -524,7 +503,8 @@ mod tests {
         };
         let x0 = model::InitialState::PAPER.to_array();
         let (params, progress) = (model::Params::default(), &scratch.progress);
-        let cloud = diagrams::compute(params, x0, v, sparse, progress, &scratch.cancel);
+        let cloud =
+            crate::compute::diagrams::compute(params, x0, v, sparse, progress, &scratch.cancel);
         scratch.evidence.diagrams.of(v).keep(cloud.unwrap());
         let made = scratch.run::<Branches>(v).unwrap();
         assert_eq!(

@@ -6,12 +6,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use model::{InitialState, Params, Variant};
 
+use crate::compute::branches::{self, VariantBranches};
+use crate::compute::convergence::{self, VariantConvergence};
+use crate::compute::diagrams::{self, Panel};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::ledger::Ledger;
 use crate::output::Output;
 use crate::progress::Progress;
-use crate::settings::Quality;
+use crate::settings::{self, Quality};
 
 /// Whether an entry is run once per selected variant or once for all.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,6 +77,54 @@ impl Job<'_> {
     /// `<variant>/<name>` for per-variant files.
     pub fn variant_file(&self, name: &str) -> String {
         format!("{}/{name}", self.variant.name())
+    }
+}
+
+/// The data sets one figure or table reads from another's computation:
+/// the run's, or computed with the owner's function and settings and kept
+/// (so the numbers are the owner's either way).
+impl Job<'_> {
+    /// Figure 8's panels of `v`.
+    ///
+    /// # Errors
+    /// As [`diagrams::compute`].
+    pub fn diagrams(&self, v: Variant) -> Result<&Vec<Panel>, FigureError> {
+        let s = settings::fig8::settings(self.quality);
+        self.evidence.diagrams.of(v).or(|| {
+            let x0 = self.initial.to_array();
+            diagrams::compute(self.params, x0, v, s, self.progress, self.cancel)
+        })
+    }
+
+    /// The continued branches of `v` (the `branches` figure's).
+    ///
+    /// # Errors
+    /// As [`branches::compute`].
+    pub fn branches(&self, v: Variant) -> Result<&VariantBranches, FigureError> {
+        let s = settings::branches::settings(self.quality);
+        self.evidence
+            .branches
+            .of(v)
+            .or(|| branches::compute(self.params, self.initial.to_array(), v, &s, self.cancel))
+    }
+
+    /// The convergence ladders of every variant (the convergence table's).
+    ///
+    /// # Errors
+    /// As [`convergence::compute_at`].
+    pub fn convergence(&self) -> Result<&Vec<VariantConvergence>, FigureError> {
+        let x0 = self.initial.to_array();
+        self.evidence.convergence.or(|| {
+            let label = "convergence";
+            convergence::compute_at(
+                &self.params,
+                x0,
+                self.quality,
+                self.progress,
+                label,
+                self.cancel,
+            )
+        })
     }
 }
 

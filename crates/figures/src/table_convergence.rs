@@ -21,7 +21,7 @@ use model::{Inputs, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::artifact::{generated_by, initial_item, parameters_item, table_files, Artifact};
-use crate::compute::convergence::{self, rule_text, VariantConvergence, SPECTRUM_QUANTITIES};
+use crate::compute::convergence::{rule_text, VariantConvergence, SPECTRUM_QUANTITIES};
 use crate::error::FigureError;
 use crate::job::Job;
 use crate::settings::{ConvergenceSettings, Quality};
@@ -259,20 +259,7 @@ impl Artifact for ConvergenceTable {
     }
 
     fn compute(job: &Job<'_>, _: &ConvergenceSettings) -> Result<Self::Data, FigureError> {
-        let x0 = job.initial.to_array();
-        job.evidence
-            .convergence
-            .or(|| {
-                convergence::compute_at(
-                    &job.params,
-                    x0,
-                    job.quality,
-                    job.progress,
-                    "convergence",
-                    job.cancel,
-                )
-            })
-            .cloned()
+        job.convergence().cloned()
     }
 
     fn render(

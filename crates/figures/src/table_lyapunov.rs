@@ -25,7 +25,7 @@ use model::{Inputs, Variant, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
 use crate::artifact::{generated_by, initial_item, parameters_item, table_files, Artifact};
-use crate::compute::convergence::{self, rule_text, VariantConvergence};
+use crate::compute::convergence::{rule_text, VariantConvergence};
 use crate::compute::spectra::{self, VariantSpectra};
 use crate::error::FigureError;
 use crate::job::Job;
@@ -371,20 +371,7 @@ impl Artifact for LyapunovTable {
             spectra::compute(&job.params, x0, opts, ctl)
         })?;
         job.evidence.spectra.keep(rows.clone());
-        let conv = job
-            .evidence
-            .convergence
-            .or(|| {
-                convergence::compute_at(
-                    &job.params,
-                    x0,
-                    job.quality,
-                    job.progress,
-                    "convergence",
-                    job.cancel,
-                )
-            })?
-            .clone();
+        let conv = job.convergence()?.clone();
         Ok((rows, conv))
     }
 

@@ -6,7 +6,8 @@
 use analysis::Kind;
 use figures::ledger::Ledger;
 use figures::table_equilibria::{
-    equilibria_markdown, equilibria_table, paper_check, paper_check_markdown, RESIDUAL_FLOOR,
+    equilibria_markdown, equilibria_table, paper_check, paper_check_markdown, VariantEquilibria,
+    RESIDUAL_FLOOR,
 };
 use model::{Params, Variant};
 
@@ -68,6 +69,14 @@ fn divergence_is_the_closed_form_everywhere() {
     }
 }
 
+/// The rows of `double-well-eq2`, the reading whose E± can vanish.
+fn eq2_of(table: &[VariantEquilibria]) -> &VariantEquilibria {
+    table
+        .iter()
+        .find(|v| v.variant == Variant::DoubleWellEq2)
+        .unwrap()
+}
+
 #[test]
 fn no_nontrivial_pair_is_a_row_note_not_a_failure() {
     // double-well-eq2 loses E± when Kc β / ωs² > ωn²
@@ -76,10 +85,7 @@ fn no_nontrivial_pair_is_a_row_note_not_a_failure() {
         ..Params::default()
     };
     let table = equilibria_table(&p).unwrap();
-    let eq2 = table
-        .iter()
-        .find(|v| v.variant == Variant::DoubleWellEq2)
-        .unwrap();
+    let eq2 = eq2_of(&table);
     assert_eq!(eq2.rows.len(), 1);
     assert!(eq2.note.as_deref().unwrap().contains("no nontrivial"));
     let md = equilibria_markdown(&p, &table);
@@ -100,10 +106,7 @@ fn a_singular_jacobian_is_reported_as_such() {
         ..Params::default()
     };
     let table = equilibria_table(&p).unwrap();
-    let eq2 = table
-        .iter()
-        .find(|v| v.variant == Variant::DoubleWellEq2)
-        .unwrap();
+    let eq2 = eq2_of(&table);
     assert_eq!(eq2.rows[0].classification.unwrap().kind, Kind::Singular);
     assert!(eq2.note.as_deref().unwrap().contains("triple root"));
     let md = equilibria_markdown(&p, &table);

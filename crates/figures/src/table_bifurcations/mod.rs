@@ -26,8 +26,8 @@ use analysis::Control;
 use model::Variant;
 
 use crate::artifact::{table_files, Artifact};
-use crate::compute::branches::{self, VariantBranches};
-use crate::compute::diagrams::{self, Panel};
+use crate::compute::branches::VariantBranches;
+use crate::compute::diagrams::Panel;
 use crate::compute::point_ladders::{ladders, PointLadder};
 use crate::error::FigureError;
 use crate::job::Job;
@@ -99,28 +99,12 @@ impl Artifact for BifurcationTable {
     /// The branches of every variant (from the run's store, or computed and
     /// kept) and the printed variant's Figure 8 panels (likewise).
     fn compute(job: &Job<'_>, s: &Settings) -> Result<TableData, FigureError> {
-        let x0 = job.initial.to_array();
         let mut variants = Vec::new();
         for v in Variant::ALL {
             job.check_cancelled()?;
-            variants.push(
-                job.evidence
-                    .branches
-                    .of(v)
-                    .or(|| branches::compute(job.params, x0, v, s, job.cancel))?
-                    .clone(),
-            );
+            variants.push(job.branches(v)?.clone());
         }
-        let printed = job.evidence.diagrams.of(Variant::Printed).or(|| {
-            diagrams::compute(
-                job.params,
-                x0,
-                Variant::Printed,
-                s.diagram,
-                job.progress,
-                job.cancel,
-            )
-        })?;
+        let printed = job.diagrams(Variant::Printed)?;
         let printed_first_escape = printed
             .iter()
             .find(|p| p.name == "f")
@@ -187,7 +171,13 @@ mod tests {
         };
         let x0 = model::InitialState::PAPER.to_array();
         for v in Variant::ALL {
-            let b = branches::compute(model::Params::default(), x0, v, &short, &scratch.cancel);
+            let b = crate::compute::branches::compute(
+                model::Params::default(),
+                x0,
+                v,
+                &short,
+                &scratch.cancel,
+            );
             scratch.evidence.branches.of(v).keep(b.unwrap());
         }
         let made = scratch.run::<BifurcationTable>(Variant::Printed).unwrap();
