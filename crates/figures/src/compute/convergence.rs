@@ -1,7 +1,7 @@
 //! The convergence table's data: the forced spectrum of every variant on
 //! every rung of the integrator ladder (RK4 at h, h/2, h/4; DOPRI5 at three
 //! tolerances) and the escape time of every variant that escapes, each
-//! judged by the one rule of [`analysis::convergence`].
+//! judged by the one rule of [`analysis::convergence_study`].
 
 use std::sync::atomic::AtomicBool;
 
