@@ -6,6 +6,7 @@
 use std::sync::atomic::AtomicBool;
 
 use analysis::Control;
+use figures::compute::{spectra, sweeps};
 use figures::{
     fig6_sensitivity, fig7_lyapunov_sweeps as fig7, table_lyapunov, FigureError, Job, Output,
     Progress, Quality,
@@ -47,15 +48,20 @@ static LEDGER: figures::ledger::Ledger = figures::ledger::Ledger {
     claims: Vec::new(),
 };
 
-/// The table at publication settings: what it must contain. The rendered
-/// table itself (values rounded to their batch-means uncertainty) is the
-/// committed `figures/tables/lyapunov.md`, which `cargo xtask figures
-/// --check` regenerates and compares byte for byte.
+/// The table: what it must contain. At the quick windows (2000 s of
+/// averaging against the publication's 50 000): the printed model escapes
+/// in the transient, at the same time whatever the windows, and the sum
+/// check Σλ = ⟨div f⟩ holds at every window length or not at all (it is
+/// the QR method's identity, broken by a wrong tangent map or
+/// re-orthonormalisation). The table at publication settings (values
+/// rounded to their batch-means uncertainty) is the committed
+/// `figures/tables/lyapunov.md`, which `cargo xtask figures --check`
+/// regenerates and compares byte for byte.
 #[test]
-fn lyapunov_table_at_publication_settings() {
+fn lyapunov_table_lists_every_variant_with_its_sum_check() {
     let p = Params::default();
-    let opts = figures::settings::lyapunov(Quality::Publication);
-    let rows = table_lyapunov::compute(
+    let opts = figures::settings::lyapunov(Quality::Quick);
+    let rows = spectra::compute(
         &p,
         InitialState::PAPER.to_array(),
         &opts,
@@ -82,8 +88,7 @@ fn lyapunov_table_at_publication_settings() {
             );
         }
     }
-    let md =
-        table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Publication, &opts, &rows, None);
+    let md = table_lyapunov::render_markdown(&Inputs::PAPER, Quality::Quick, &opts, &rows, None);
     assert!(md.contains("escaped") && !md.contains("NaN"), "{md}");
 }
 
@@ -157,7 +162,7 @@ fn fig7_marks_escapes_and_never_writes_them_as_numbers() {
     assert_eq!(made.files.len(), 6);
     let (n, _) = figures::settings::fig7::sweeps(Quality::Quick);
     let mut escaped = 0;
-    for panel in fig7::PANELS {
+    for panel in sweeps::PANELS {
         let name = format!("printed/fig7{}_{}.csv", panel.letter, panel.field);
         let csv = std::fs::read_to_string(root.join(name)).unwrap();
         let rows: Vec<&str> = csv.lines().skip(1).collect();
@@ -196,7 +201,7 @@ fn fig7_sweep_is_bitwise_identical_for_any_thread_count() {
             .build()
             .unwrap()
             .install(|| {
-                fig7::compute(
+                sweeps::compute(
                     &Params::default(),
                     InitialState::PAPER.to_array(),
                     Variant::DoubleWell,

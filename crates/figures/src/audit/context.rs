@@ -4,28 +4,27 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 use analysis::{
-    classified_orbit, lyapunov_spectrum, rk4, sweep, ClassifiedOrbit, ClassifyOptions, Control,
-    EscapeBound, LyapunovOptions, LyapunovOutcome, Rk4Options, Trajectory,
+    classified_orbit, find_equilibria, lyapunov_spectrum, rk4, sweep, AnalysisError,
+    ClassifiedOrbit, ClassifyOptions, Control, EquilibriumOptions, EscapeBound, FoundEquilibrium,
+    LyapunovOptions, LyapunovOutcome, Rk4Options, Trajectory,
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
 
-use crate::audit::criteria::Knobs;
-use crate::basins::BasinData;
+use crate::compute::basin_maps::{self, BasinData};
+use crate::compute::branches::{self, VariantBranches};
+use crate::compute::convergence::{self, VariantConvergence};
+use crate::compute::diagrams::{self, Panel};
+use crate::compute::planes::{self, PlaneData};
+use crate::compute::point_ladders::{self, PointLadder};
+use crate::compute::spectra::{self, VariantSpectra};
+use crate::compute::spots::{self, Spot, SPOTS};
+use crate::compute::sweeps::{self, PanelResult};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
-use crate::fig7_lyapunov_sweeps::{self as fig7, PanelResult};
-use crate::fig8_bifurcation::{self as fig8, Panel};
-use crate::job::{Progress, Quality};
 use crate::ledger::Ledger;
-use crate::planes::{self, PlaneData};
-use crate::settings;
-use crate::table_convergence::{self, VariantConvergence};
+use crate::progress::Progress;
+use crate::settings::{self, Quality};
 use crate::table_equilibria::{equilibria_table, VariantEquilibria};
-use crate::table_lyapunov::{self, VariantSpectra};
-
-/// The rung of the convergence ladder on which the audit re-reads the
-/// planes ([`Context::planes_as`]): its first halving, RK4 at `h/2`.
-pub const PLANE_RUNG: usize = 1;
 
 /// Inputs of an audit, and a cache of results several claims use.
 pub struct Context<'a> {
@@ -49,6 +48,7 @@ pub struct Context<'a> {
     long_runs: [OnceLock<Trajectory<4>>; 4],
     classified: [OnceLock<Result<ClassifiedOrbit<4>, String>>; 4],
     other_starts: OnceLock<Result<Vec<Vec<LyapunovOutcome<4>>>, String>>,
+    newton: [OnceLock<Result<Vec<FoundEquilibrium<4>>, AnalysisError>>; 4],
 }
 
 impl std::fmt::Debug for Context<'_> {
@@ -82,6 +82,7 @@ impl<'a> Context<'a> {
             long_runs: Default::default(),
             classified: Default::default(),
             other_starts: OnceLock::new(),
+            newton: Default::default(),
         }
     }
 
@@ -94,6 +95,14 @@ impl<'a> Context<'a> {
             Err(FigureError::Cancelled)
         } else {
             Ok(())
+        }
+    }
+
+    /// The parameters and the initial condition together.
+    pub fn inputs(&self) -> Inputs {
+        Inputs {
+            params: self.params,
+            initial: self.initial,
         }
     }
 
@@ -120,6 +129,24 @@ impl<'a> Context<'a> {
             .expect("every variant is tabulated"))
     }
 
+    /// The equilibria of the unforced system of `v` that the generic
+    /// finder locates by Newton from a grid in `[-3, 3]⁴`.
+    ///
+    /// # Errors
+    /// The finder's.
+    pub fn newton_equilibria(&self, v: Variant) -> Result<&[FoundEquilibrium<4>], FigureError> {
+        let found = self.newton[Self::slot(v)].get_or_init(|| {
+            find_equilibria(
+                &FuelSlosh::new(&self.params.unforced(), v),
+                &EquilibriumOptions::in_box([-3.0; 4], [3.0; 4]),
+            )
+        });
+        match found {
+            Ok(f) => Ok(f),
+            Err(e) => Err(e.clone().into()),
+        }
+    }
+
     /// Length of the long run from the stated initial condition
     /// ([`settings::audit::long_run_time`]).
     pub fn long_run_time(&self) -> f64 {
@@ -141,7 +168,7 @@ impl<'a> Context<'a> {
         })
     }
 
-    fn slot(v: Variant) -> usize {
+    pub(super) fn slot(v: Variant) -> usize {
         Variant::ALL
             .iter()
             .position(|&w| w == v)
@@ -160,16 +187,20 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an invalid swept value.
     pub fn bifurcation(&self, v: Variant) -> Result<&[Panel], FigureError> {
-        self.evidence.fig8_or(v, || {
-            fig8::compute(
-                self.params,
-                self.initial.to_array(),
-                v,
-                self.bifurcation_settings(),
-                self.progress,
-                self.cancel,
-            )
-        })
+        self.evidence
+            .diagrams
+            .of(v)
+            .or(|| {
+                diagrams::compute(
+                    self.params,
+                    self.initial.to_array(),
+                    v,
+                    self.bifurcation_settings(),
+                    self.progress,
+                    self.cancel,
+                )
+            })
+            .map(Vec::as_slice)
     }
 
     /// The continued periodic-orbit branches of one variant (the
@@ -178,9 +209,9 @@ impl<'a> Context<'a> {
     ///
     /// # Errors
     /// Cancellation, or an invalid swept value.
-    pub fn branches(&self, v: Variant) -> Result<&crate::branches::VariantBranches, FigureError> {
-        self.evidence.branches_or(v, || {
-            crate::branches::compute(
+    pub fn branches(&self, v: Variant) -> Result<&VariantBranches, FigureError> {
+        self.evidence.branches.of(v).or(|| {
+            branches::compute(
                 self.params,
                 self.initial.to_array(),
                 v,
@@ -196,53 +227,26 @@ impl<'a> Context<'a> {
     ///
     /// # Errors
     /// Cancellation, or an invalid swept value.
-    pub fn bifurcation_ladders(
-        &self,
-    ) -> Result<&[crate::table_bifurcations::PointLadder], FigureError> {
-        self.evidence.bifurcation_ladders_or(|| {
-            let variants = Variant::ALL
-                .iter()
-                .map(|&v| self.branches(v).cloned())
-                .collect::<Result<Vec<_>, _>>()?;
-            let ctl = analysis::Control {
-                cancel: Some(self.cancel),
-                on_progress: None,
-            };
-            crate::table_bifurcations::ladders(
-                self.params,
-                &variants,
-                &settings::branches::settings(self.quality),
-                &ctl,
-            )
-        })
-    }
-
-    /// A located bifurcation value `p` of `v` on panel `name` as the
-    /// knobs ask: `p` itself, or, on a rung of the convergence ladder, the
-    /// value that rung locates for the same point (`p` if that rung has
-    /// none, or `p` is not a located point).
-    ///
-    /// # Errors
-    /// As [`Context::bifurcation_ladders`].
-    pub fn located(&self, v: Variant, name: &str, p: f64, k: &Knobs) -> Result<f64, FigureError> {
-        let Some(i) = k.rung() else {
-            return Ok(p);
-        };
-        let branches = self.branches(v)?;
-        let Some(pb) = branches.panel(name) else {
-            return Ok(p);
-        };
-        Ok(self
-            .bifurcation_ladders()?
-            .iter()
-            .filter(|l| l.variant == v && l.parameter == pb.name)
-            .filter_map(|l| Some((l, (pb.detected.get(l.index)?.point.p - p).abs())))
-            // the same point located twice (a cascade's copy, a twin)
-            // differs by the location tolerance, 1e-8 relative
-            .filter(|(_, d)| *d <= 1e-7 * p.abs().max(1e-3))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .and_then(|(l, _)| l.study.quantities[0].values.get(i).copied().flatten())
-            .map_or(p, |e| e.value))
+    pub fn bifurcation_ladders(&self) -> Result<&[PointLadder], FigureError> {
+        self.evidence
+            .point_ladders
+            .or(|| {
+                let variants = Variant::ALL
+                    .iter()
+                    .map(|&v| self.branches(v).cloned())
+                    .collect::<Result<Vec<_>, _>>()?;
+                let ctl = analysis::Control {
+                    cancel: Some(self.cancel),
+                    on_progress: None,
+                };
+                point_ladders::ladders(
+                    self.params,
+                    &variants,
+                    &settings::branches::settings(self.quality),
+                    &ctl,
+                )
+            })
+            .map(Vec::as_slice)
     }
 
     /// A result computed once (the error kept as text, so the cache can be
@@ -284,20 +288,16 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn spectra(&self) -> Result<&[VariantSpectra], FigureError> {
-        self.evidence.spectra_or(|| {
-            let bar = self
-                .progress
-                .bar(2 * Variant::ALL.len() as u64, "audit: spectra");
-            let tick = || bar.inc(1);
-            let r = table_lyapunov::compute(
-                &self.params,
-                self.initial.to_array(),
-                &self.spectrum_options(),
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+        let n = 2 * Variant::ALL.len() as u64;
+        let x0 = self.initial.to_array();
+        self.evidence
+            .spectra
+            .or(|| {
+                self.progress.run(n, "audit: spectra", self.cancel, |ctl| {
+                    spectra::compute(&self.params, x0, &self.spectrum_options(), ctl)
+                })
+            })
+            .map(Vec::as_slice)
     }
 
     /// The convergence ladders of every variant: the convergence table's
@@ -306,20 +306,20 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn convergence(&self) -> Result<&[VariantConvergence], FigureError> {
-        self.evidence.convergence_or(|| {
-            let s = settings::convergence(self.quality);
-            let n = (Variant::ALL.len() * s.ladder.ladder().len()) as u64;
-            let bar = self.progress.bar(n, "audit: convergence");
-            let tick = || bar.inc(1);
-            let r = table_convergence::compute(
-                &self.params,
-                self.initial.to_array(),
-                &s,
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+        let x0 = self.initial.to_array();
+        self.evidence
+            .convergence
+            .or(|| {
+                convergence::compute_at(
+                    &self.params,
+                    x0,
+                    self.quality,
+                    self.progress,
+                    "audit: convergence",
+                    self.cancel,
+                )
+            })
+            .map(Vec::as_slice)
     }
 
     /// The basin maps of the printed equations: the basin artifact's of
@@ -328,36 +328,15 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn basins(&self) -> Result<&BasinData, FigureError> {
-        self.evidence.basins_or(|| {
-            let inputs = Inputs {
-                params: self.params,
-                initial: self.initial,
-            };
-            crate::basins::compute(
-                &inputs,
+        self.evidence.basin_maps.or(|| {
+            basin_maps::compute(
+                &self.inputs(),
                 &settings::basins(self.quality),
                 &Control {
                     cancel: Some(self.cancel),
                     on_progress: None,
                 },
             )
-        })
-    }
-
-    /// The forced spectrum of `v` at Table 1: the reported one, or, when
-    /// the knobs ask for a rung of the convergence ladder, that rung's.
-    ///
-    /// # Errors
-    /// As [`Context::spectra`] and [`Context::convergence`].
-    pub fn forced(&self, v: Variant, k: &Knobs) -> Result<&LyapunovOutcome<4>, FigureError> {
-        Ok(match k.rung() {
-            None => &self.spectra_of(v)?.forced,
-            // a rung without a spectrum (it reached its step cap) cannot
-            // move a verdict: the reported spectrum stands for it
-            Some(i) => match &self.convergence()?[Self::slot(v)].spectra[i] {
-                Ok(o) => o,
-                Err(_) => &self.spectra_of(v)?.forced,
-            },
         })
     }
 
@@ -408,24 +387,19 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an invalid swept value.
     pub fn lyapunov_sweeps(&self, v: Variant) -> Result<&[PanelResult], FigureError> {
-        self.evidence.fig7_or(v, || {
-            let (n, opts) = self.sweep_settings();
-            let bar = self.progress.bar(
-                (fig7::PANELS.len() * n) as u64,
-                &format!("audit: fig7 {}", v.name()),
-            );
-            let tick = || bar.inc(1);
-            let r = fig7::compute(
-                &self.params,
-                self.initial.to_array(),
-                v,
-                n,
-                &opts,
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+        let (n, opts) = self.sweep_settings();
+        let x0 = self.initial.to_array();
+        let label = format!("audit: fig7 {}", v.name());
+        self.evidence
+            .sweeps
+            .of(v)
+            .or(|| {
+                let len = (sweeps::PANELS.len() * n) as u64;
+                self.progress.run(len, &label, self.cancel, |ctl| {
+                    sweeps::compute(&self.params, x0, v, n, &opts, ctl)
+                })
+            })
+            .map(Vec::as_slice)
     }
 
     /// Figure 7's spot values on the convergence ladder, every variant:
@@ -434,100 +408,36 @@ impl<'a> Context<'a> {
     ///
     /// # Errors
     /// Cancellation, or an invalid swept value.
-    pub fn fig7_ladder(&self) -> Result<&[crate::fig7_convergence::Spot], FigureError> {
-        self.evidence.fig7_ladder_or(|| {
-            use crate::fig7_convergence as f7c;
-            let s = f7c::settings(self.quality);
-            let n = (Variant::ALL.len() * fig7::PANELS.len() * f7c::SPOTS) as u64;
-            let bar = self.progress.bar(n, "audit: fig7 ladder");
-            let tick = || bar.inc(1);
-            let r = f7c::compute(
-                &self.params,
-                self.initial.to_array(),
-                &s,
-                &self.control(&tick),
-            );
-            bar.finish_and_clear();
-            r
-        })
+    pub fn fig7_ladder(&self) -> Result<&[Spot], FigureError> {
+        let s = settings::fig7::ladder(self.quality);
+        let n = (Variant::ALL.len() * sweeps::PANELS.len() * SPOTS) as u64;
+        let x0 = self.initial.to_array();
+        self.evidence
+            .spots
+            .or(|| {
+                self.progress
+                    .run(n, "audit: fig7 ladder", self.cancel, |ctl| {
+                        spots::compute(&self.params, x0, &Variant::ALL, &s, ctl)
+                    })
+            })
+            .map(Vec::as_slice)
     }
 
-    /// Figure 7's sweeps of `v` as the knobs ask: the reported ones, or,
-    /// on a rung of the convergence ladder, the same sweeps with the spot
-    /// values ([`crate::fig7_convergence`]: both ends and the middle of
-    /// each panel) as that rung computes them
-    /// ([`Spot::point_on`](crate::fig7_convergence::Spot::point_on)). The
-    /// other values have no rung of their own: they stay as reported, so a
-    /// verdict that moves on a rung moved with a spot.
-    ///
-    /// # Errors
-    /// As [`Context::lyapunov_sweeps`] and [`Context::fig7_ladder`].
-    pub fn lyapunov_sweeps_as(
-        &self,
-        v: Variant,
-        k: &Knobs,
-    ) -> Result<std::borrow::Cow<'_, [PanelResult]>, FigureError> {
-        let reported = self.lyapunov_sweeps(v)?;
-        let Some(i) = k.rung() else {
-            return Ok(std::borrow::Cow::Borrowed(reported));
-        };
-        let mut panels = reported.to_vec();
-        for spot in self.fig7_ladder()?.iter().filter(|x| x.variant == v) {
-            let Some(p) = panels
-                .iter_mut()
-                .find(|p| p.panel.field == spot.panel.field)
-            else {
-                continue;
-            };
-            // the spots are points of the figure's own grid
-            if let Some(j) = p.values.iter().position(|&x| x == spot.value) {
-                p.points[j] = spot.point_on(i, &p.points[j]);
-            }
-        }
-        Ok(std::borrow::Cow::Owned(panels))
-    }
-
-    /// The planes of `v` as the knobs ask: the reported ones
-    /// ([`Context::planes`]), or, on the first halving of the convergence
-    /// ladder ([`PLANE_RUNG`], RK4 at `h/2`), the same planes with their
-    /// RK4 step bound halved (`dt/2`: `h = T/⌈2T/dt⌉` at each point's
-    /// forcing period `T`). The other rungs have no planes of their own
-    /// (RK4 at `h/4` would quadruple their cost, and the lane engine is
-    /// RK4 only): they read the reported planes, so a verdict that moves on
-    /// the ladder moved at `h/2`.
-    ///
-    /// # Errors
-    /// As [`Context::planes`].
-    pub fn planes_as(&self, v: Variant, k: &Knobs) -> Result<&[PlaneData], FigureError> {
-        if k.rung() != Some(PLANE_RUNG) {
-            return self.planes(v);
-        }
-        self.evidence.planes_half_step_or(v, || {
-            let inputs = Inputs {
-                params: self.params,
-                initial: self.initial,
-            };
-            let mut s = settings::planes::settings(self.quality);
-            s.dt /= 2.0;
-            planes::compute(&inputs, v, &s, self.progress, self.cancel)
-        })
-    }
-
-    /// The two-parameter planes of `v` ([`crate::planes`], at the
+    /// The two-parameter planes of `v` ([`crate::compute::planes`], at the
     /// figure's settings for the audit's quality): the run's, or computed
     /// here with the same function and settings.
     ///
     /// # Errors
     /// As [`planes::compute`].
     pub fn planes(&self, v: Variant) -> Result<&[PlaneData], FigureError> {
-        self.evidence.planes_or(v, || {
-            let inputs = Inputs {
-                params: self.params,
-                initial: self.initial,
-            };
-            let s = settings::planes::settings(self.quality);
-            planes::compute(&inputs, v, &s, self.progress, self.cancel)
-        })
+        self.evidence
+            .planes
+            .of(v)
+            .or(|| {
+                let s = settings::planes::settings(self.quality);
+                planes::compute(&self.inputs(), v, &s, self.progress, self.cancel)
+            })
+            .map(Vec::as_slice)
     }
 
     /// Initial conditions besides the stated one, for chaos verdicts that
@@ -538,10 +448,7 @@ impl<'a> Context<'a> {
     /// # Errors
     /// [`FigureError::Ledger`] if the Fig. 6 condition is missing.
     pub fn other_initial_conditions(&self) -> Result<Vec<[f64; 4]>, FigureError> {
-        let (fig6, _) = self
-            .ledger
-            .vector::<4>("ic.fig6_vs_stated")
-            .map_err(FigureError::Ledger)?;
+        let (fig6, _) = self.ledger.vector::<4>("ic.fig6_vs_stated")?;
         let x0 = self.initial.to_array();
         Ok(vec![fig6, x0.map(|c| -c), [0.5, 0.0, -0.1, 0.0]])
     }

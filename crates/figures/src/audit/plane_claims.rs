@@ -6,11 +6,11 @@
 use analysis::PlanePoint;
 use model::Variant;
 
+use super::context::Context;
 use super::criteria::{class_rule, Knobs};
-use super::{verdict_if, Context, Finding, Verdict};
-use crate::error::FigureError;
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
+use crate::compute::planes::{ClassCounts, PlaneData};
 use crate::ledger::Claim;
-use crate::planes::{ClassCounts, PlaneData};
 use crate::text::sig;
 
 /// The counts of `plane` with every point re-classified by the class rule
@@ -38,11 +38,11 @@ fn symbol(name: &str) -> &'static str {
 /// `fig7.robust`: chaotic (the class rule) on at least `chaotic_share` of
 /// the points of each plane, (F, ω) and (Kc, ωs); a variant whose every
 /// point escapes has no attractor to be robust (not applicable).
-pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Result<Vec<Finding>, FigureError> {
+pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     let share = k.cutoff("chaotic_share", 0.5);
     // the former evaluation on the four Fig. 7 slices, shown beside the
     // planes' verdict (it does not decide it)
-    let slices = super::lyapunov_claims::robust(ctx, claim, k)?;
+    let slices = super::sweep_claims::robust(ctx, claim, k)?;
     Variant::ALL
         .iter()
         .map(|&v| {
