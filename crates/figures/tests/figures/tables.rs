@@ -11,16 +11,12 @@ use figures::table_equilibria::{
 };
 use model::{Params, Variant};
 
-fn ledger() -> Ledger {
-    Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
-}
-
 #[test]
 fn both_tables_render_at_table_1() {
     let p = Params::default();
     let md = equilibria_markdown(&p, &equilibria_table(&p).unwrap());
     assert!(md.starts_with("# Equilibria") && md.contains("double-well-eq2"));
-    let md = paper_check_markdown(&p, &paper_check(&p, &ledger()).unwrap());
+    let md = paper_check_markdown(&p, &paper_check(&p, &crate::ledger()).unwrap());
     assert!(!md.contains("NaN"), "{md}");
 }
 
@@ -45,7 +41,7 @@ fn every_row_is_an_equilibrium_found_by_both_methods() {
 /// double-well ones, whose origin is a saddle.
 #[test]
 fn uncoupled_formulas_hold_for_restoring_stiffness() {
-    let c = paper_check(&Params::default(), &ledger()).unwrap();
+    let c = paper_check(&Params::default(), &crate::ledger()).unwrap();
     for r in &c.uncoupled {
         let restoring = matches!(r.variant, Variant::Printed | Variant::Hardening);
         assert_eq!(
@@ -60,7 +56,7 @@ fn uncoupled_formulas_hold_for_restoring_stiffness() {
 
 #[test]
 fn divergence_is_the_closed_form_everywhere() {
-    let c = paper_check(&Params::default(), &ledger()).unwrap();
+    let c = paper_check(&Params::default(), &crate::ledger()).unwrap();
     for r in &c.divergence {
         assert!(
             r.trace_spread < 1e-15 && (r.trace - r.closed_form).abs() < 1e-15,
@@ -115,8 +111,7 @@ fn a_singular_jacobian_is_reported_as_such() {
 
 #[test]
 fn a_ledger_without_a_needed_claim_is_a_named_error() {
-    let text =
-        include_str!("../../../paper/claims.json").replace("\"eq.J_E_plus\"", "\"eq.J_renamed\"");
+    let text = crate::CLAIMS.replace("\"eq.J_E_plus\"", "\"eq.J_renamed\"");
     let e = paper_check(&Params::default(), &Ledger::parse(&text).unwrap()).unwrap_err();
     assert!(e.to_string().contains("eq.J_E_plus"), "{e}");
 }

@@ -18,10 +18,6 @@ use figures::{Progress, Quality};
 use model::{InitialState, Inputs, Params};
 use serde_json::Value;
 
-fn ledger() -> Ledger {
-    Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
-}
-
 /// The claims whose evaluators read only the equilibrium section (cheap).
 const EQ_CLAIMS: &[&str] = &[
     "model.jacobian_formula",
@@ -157,7 +153,7 @@ fn inputs(json: &str) -> Inputs {
 
 #[test]
 fn the_reported_inputs() {
-    let l = ledger();
+    let l = crate::ledger();
     let claims = eq_claims(&l);
     for json in [
         r#"{"zeta": 1.5, "c_s": 4}"#,
@@ -192,7 +188,7 @@ fn hostile(rng: &mut SplitMix64, signed: bool) -> f64 {
 
 #[test]
 fn seeded_random_parameters() {
-    let l = ledger();
+    let l = crate::ledger();
     let claims = eq_claims(&l);
     let mut rng = SplitMix64::new(20_240_611);
     let mut n = 0;

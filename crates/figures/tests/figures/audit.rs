@@ -11,16 +11,12 @@ use figures::EvidenceStore;
 use figures::{Progress, Quality};
 use model::{Inputs, Variant};
 
-fn ledger() -> Ledger {
-    Ledger::parse(include_str!("../../../paper/claims.json")).expect("ledger parses")
-}
-
 /// The quick audit of the paper's inputs, run once per test binary and
 /// read by the tests that judge a whole audit.
 fn quick_audit() -> &'static Audit {
     static AUDIT: OnceLock<Audit> = OnceLock::new();
     AUDIT.get_or_init(|| {
-        let l = ledger();
+        let l = crate::ledger();
         let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
         let store = EvidenceStore::new();
         let ctx = Context::new(Inputs::PAPER, &l, Quality::Quick, &p, &cancel, &store);
@@ -30,7 +26,7 @@ fn quick_audit() -> &'static Audit {
 
 #[test]
 fn every_claim_has_an_evaluator_and_every_evaluator_a_claim() {
-    let cov = audit::coverage(&ledger());
+    let cov = audit::coverage(&crate::ledger());
     assert!(cov.is_complete(), "{cov:?}");
     // one evaluator per id
     let mut ids: Vec<&str> = audit::EVALUATORS.iter().map(|e| e.claim).collect();
@@ -45,11 +41,7 @@ fn every_claim_has_an_evaluator_and_every_evaluator_a_claim() {
 
 #[test]
 fn an_unevaluated_claim_stops_the_audit_with_its_id() {
-    let text = include_str!("../../../paper/claims.json").replacen(
-        "\"id\": \"eq.origin\"",
-        "\"id\": \"eq.origin_renamed\"",
-        1,
-    );
+    let text = crate::CLAIMS.replacen("\"id\": \"eq.origin\"", "\"id\": \"eq.origin_renamed\"", 1);
     let l = Ledger::parse(&text).unwrap();
     let (p, cancel) = (Progress::hidden(), AtomicBool::new(false));
     let e = audit::run(&Context::new(
