@@ -8,7 +8,7 @@
 //! publication), so three values per panel — both ends and the middle of
 //! the sweep's grid, the same grid points as the figure's — are recomputed on the ladder of `tables/convergence.md`
 //! (RK4 at h, h/2, h/4; DOPRI5 at rtol 1e-8, 1e-10, 1e-12) with Figure 7's
-//! own windows, and judged by the one rule of [`analysis::convergence`]:
+//! own windows, and judged by the one rule of [`analysis::evidence::convergence`]:
 //! agreement within `3 √(σ_ref² + σ_i²)`, else the widened error
 //! `√(σ² + δ²)`. Beside it, the sign of λ1 on every rung by the sign rule
 //! the audit uses for Figure 7 (`+` above `z σ`, `−` below `−z σ`, `0`

@@ -6,7 +6,7 @@
 //! Each panel shows the four exponents of the forced system (Eq. 1) as
 //! lines and marks λ = 0. (The autonomous extension would add an exactly
 //! zero fifth exponent at every parameter value; it carries no information
-//! and is not drawn — see [`analysis::lyapunov`].) Every parameter value
+//! and is not drawn — see [`analysis::spectrum::lyapunov`].) Every parameter value
 //! starts afresh from the stated initial condition of `job.params`; a value
 //! whose trajectory escapes has no exponents: it is marked as escaped below
 //! the curves, the lines break there, and its CSV row says `escaped` with

@@ -3,7 +3,7 @@
 //! `tables/lyapunov.md`, and the escape time of every variant that
 //! escapes, recomputed on a ladder of integrators (RK4 at h, h/2, h/4;
 //! DOPRI5 at three tolerances) and judged by the one rule of
-//! [`analysis::convergence`]. Beyond the paper, which reports every number
+//! [`analysis::evidence::convergence`]. Beyond the paper, which reports every number
 //! from one integrator at one step.
 //!
 //! Files: `tables/convergence.md` and `tables/convergence.json`. The

@@ -13,7 +13,7 @@
 //! # Precision
 //! Each exponent is rounded to the decimal place of the first significant
 //! figure of its uncertainty (the batch-means standard error; see
-//! [`analysis::lyapunov`]), never finer than [`MAX_DECIMALS`]; see
+//! [`analysis::spectrum::lyapunov`]), never finer than [`MAX_DECIMALS`]; see
 //! [`value_pm`].
 
 use std::collections::BTreeMap;
@@ -80,7 +80,7 @@ fn spectrum_cells(
 }
 
 /// `l ± u`, or `l ± widened†` when the convergence study of this exponent
-/// says its integrators disagree (the rule of [`analysis::convergence`]).
+/// says its integrators disagree (the rule of [`analysis::evidence::convergence`]).
 fn widened(l: f64, u: f64, q: Option<&QuantityConvergence>) -> String {
     match q {
         Some(q) if q.agreement != Agreement::Agrees => match q.widened_error {
