@@ -120,7 +120,7 @@ pub struct Evidence {
     /// (autonomous) returns within the tolerance, whatever the class: a
     /// periodic *class* ([`AttractorClass::period`]) also needs λ1 to agree.
     pub return_period: Option<usize>,
-    /// The relative return distance behind `period` (see
+    /// The relative return distance behind `return_period` (see
     /// [`detect_period`](crate::detect_period)).
     pub return_distance: Option<f64>,
     /// True for a forced system (a section at the forcing period).
