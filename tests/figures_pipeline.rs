@@ -22,7 +22,8 @@ fn run_quick(out: &std::path::Path, extra: &[&str]) -> Result<xtask::FiguresRepo
         | Report::Check(_)
         | Report::Plane(_)
         | Report::Basins(_)
-        | Report::Merge(_) => {
+        | Report::Merge(_)
+        | Report::Classify(_) => {
             unreachable!("`figures` reports figures")
         }
     })

@@ -33,6 +33,8 @@ pub enum Command {
     Basins(BasinsArgs),
     /// Assemble the shards of a plane (or of a basin map) into the file of the unsharded run.
     Merge(MergeArgs),
+    /// One parameter set's certified class (periodic, chaotic, quasi-periodic, undecided) with its certificate.
+    Classify(ClassifyArgs),
 }
 
 /// The variants a plain `cargo xtask figures` draws (the committed set).
@@ -193,6 +195,34 @@ pub struct RunArgs {
     /// A JSON file of parameters overriding Table 1 (partial).
     #[arg(long)]
     pub params: Option<PathBuf>,
+}
+
+/// Options of `cargo xtask classify`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ClassifyArgs {
+    /// The model variant: printed, hardening, double-well, double-well-eq2.
+    #[arg(long, default_value = "printed")]
+    pub variant: String,
+    /// A JSON file of parameters overriding Table 1 (partial).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// One parameter or initial value, `name=value` (a parameter file's
+    /// key), e.g. `--set f=0.5 --set omega=1.3`; after `--params`.
+    #[arg(long)]
+    pub set: Vec<String>,
+    /// The transient in seconds, rounded up to whole forcing periods
+    /// [default: the `planes` figure's, 300 s].
+    #[arg(long)]
+    pub transient: Option<f64>,
+    /// The recording window in seconds [default: the `planes` figure's, 300 s].
+    #[arg(long)]
+    pub record: Option<f64>,
+    /// Count `--transient` and `--record` in forcing periods.
+    #[arg(long, requires_all = ["transient", "record"])]
+    pub periods: bool,
+    /// The largest RK4 step [default: Figure 8's, 0.01].
+    #[arg(long)]
+    pub dt: Option<f64>,
 }
 
 /// Options of `cargo xtask merge`.

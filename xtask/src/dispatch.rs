@@ -6,12 +6,13 @@ use clap::Parser;
 use crate::audit_step::AuditReport;
 use crate::basins_cmd::BasinsReport;
 use crate::check::CheckReport;
+use crate::classify_cmd::ClassifyReport;
 use crate::cli::{Cli, Command};
 use crate::error::XtaskError;
 use crate::figures_cmd::FiguresReport;
 use crate::merge_cmd::MergeReport;
 use crate::plane_cmd::PlaneReport;
-use crate::{audit_cmd, basins_cmd, check, figures_cmd, merge_cmd, plane_cmd};
+use crate::{audit_cmd, basins_cmd, check, classify_cmd, figures_cmd, merge_cmd, plane_cmd};
 
 /// What a command did.
 #[derive(Debug)]
@@ -28,6 +29,8 @@ pub enum Report {
     Basins(BasinsReport),
     /// `merge`.
     Merge(MergeReport),
+    /// `classify`.
+    Classify(ClassifyReport),
 }
 
 /// Parse `args` (including the program name), validate, plan and run the
@@ -48,5 +51,6 @@ where
         Command::Plane(a) => plane_cmd::run(&a).map(Report::Plane),
         Command::Basins(a) => basins_cmd::run(&a).map(Report::Basins),
         Command::Merge(a) => merge_cmd::run(&a).map(Report::Merge),
+        Command::Classify(a) => classify_cmd::run(&a).map(Report::Classify),
     }
 }

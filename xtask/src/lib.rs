@@ -29,7 +29,7 @@
 //! nothing of this crate; [`error`] and [`manifest`]; [`lock`] and
 //! [`inputs`]; [`outfile`] and [`audit_step`]; then one module per command
 //! ([`figures_cmd`], [`audit_cmd`], [`plane_cmd`], [`basins_cmd`],
-//! [`merge_cmd`]), peers that never use each other; [`check`], built on
+//! [`merge_cmd`], [`classify_cmd`]), peers that never use each other; [`check`], built on
 //! `figures`; and [`dispatch`], which parses and hands over.
 
 pub mod audit_cmd;
@@ -38,6 +38,7 @@ pub mod basin_file;
 pub mod basins_cmd;
 pub mod cancel;
 pub mod check;
+pub mod classify_cmd;
 pub mod cli;
 pub mod compare;
 pub mod dispatch;

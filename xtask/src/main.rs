@@ -83,6 +83,7 @@ fn main() {
                 Err(why) => eprintln!("{why}"),
             }
         }
+        Ok(Report::Classify(r)) => println!("{}", r.text),
         Err(XtaskError::Usage(e)) => {
             // help and version are "errors" to clap; print them its way
             let code = e.exit_code();

@@ -53,6 +53,7 @@ pub struct DocsAnalysisExamples;
 
 pub mod base;
 pub mod basins;
+pub mod certify;
 pub mod classify;
 pub mod evidence;
 pub mod integrate;
@@ -80,6 +81,15 @@ pub use basins::measures::{
 };
 pub use basins::options::{BasinOptions, FeatureMatching};
 pub use basins::slice::{Slice, SliceAxis};
+pub use certify::certified_orbit::{
+    CertifiedClass, CertifiedOrbit, ChaosCertificate, Disagreement, TorusCertificate, Uncertain,
+    certified_orbit,
+};
+pub use certify::options::{CertifyOptions, PeriodicCertifyOptions, TorusOptions};
+pub use certify::periodic_certificate::{
+    NotPeriodic, PeriodicCertificate, certify_periodic, propose_periods,
+};
+pub use certify::torus::{TorusEvidence, torus_evidence};
 pub use classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, classified_orbit};
 pub use classify::rule::{AttractorClass, ClassRule, Evidence, Lambda1, Undecided, exponent_sign};
 pub use evidence::convergence::{

@@ -123,9 +123,11 @@ pub(super) mod tests {
         argv.extend_from_slice(extra);
         match Cli::try_parse_from(argv).unwrap().command {
             Command::Figures(a) => a,
-            Command::Audit(_) | Command::Plane(_) | Command::Basins(_) | Command::Merge(_) => {
-                unreachable!()
-            }
+            Command::Audit(_)
+            | Command::Plane(_)
+            | Command::Basins(_)
+            | Command::Merge(_)
+            | Command::Classify(_) => unreachable!(),
         }
     }
 

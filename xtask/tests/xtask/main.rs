@@ -5,6 +5,7 @@
 //! stopped by a signal.
 
 mod basin_shards;
+mod classify;
 mod plane_shards;
 mod shards;
 mod signals;
