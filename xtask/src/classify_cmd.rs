@@ -10,14 +10,14 @@
 //! unless `--transient`/`--record` say otherwise, from the parameter set's
 //! initial condition.
 
-use analysis::{certified_orbit, CertifiedClass, CertifiedOrbit, CertifyOptions, WindowUnit};
+use analysis::{certified_orbit, CertifiedClass, CertifiedOrbit, CertifyOptions};
 use figures::text::sig;
 use figures::Quality;
 use model::{FuelSlosh, Inputs, Variant};
 
 use crate::cli::ClassifyArgs;
 use crate::error::XtaskError;
-use crate::inputs::{load_params, one_variant};
+use crate::inputs::{load_params, one_variant, windows};
 
 /// What a classify run found: the text it prints.
 #[derive(Debug, Clone)]
@@ -59,9 +59,9 @@ fn apply_set(inputs: &mut Inputs, text: &str) -> Result<(), XtaskError> {
 /// Parse and validate everything.
 ///
 /// # Errors
-/// [`XtaskError::PlaneInput`] naming the option (`--set`, `--transient`,
-/// `--record`, `--dt`) and the text as written; parameter-file and variant
-/// errors as `figures`.
+/// [`XtaskError::PlaneInput`] naming the option (`--set` with the text as
+/// written; `--transient`, `--record`, `--dt` as `plane`'s); parameter-file
+/// and variant errors as `figures`.
 pub fn plan(args: &ClassifyArgs) -> Result<ClassifyPlan, XtaskError> {
     let mut inputs = load_params(args.params.as_deref())?;
     for s in &args.set {
@@ -71,26 +71,10 @@ pub fn plan(args: &ClassifyArgs) -> Result<ClassifyPlan, XtaskError> {
         .validate()
         .map_err(|e| XtaskError::input("--set", e))?;
     let variant = one_variant(&args.variant)?;
-    let mut settings = figures::settings::planes::settings(Quality::Publication);
-    for (flag, given, slot) in [
-        ("--transient", args.transient, &mut settings.transient),
-        ("--record", args.record, &mut settings.record),
-        ("--dt", args.dt, &mut settings.dt),
-    ] {
-        if let Some(v) = given {
-            let ok = v.is_finite() && (v > 0.0 || (flag == "--transient" && v == 0.0));
-            if !ok {
-                return Err(XtaskError::input(
-                    flag,
-                    format!("{v}: a finite positive number"),
-                ));
-            }
-            *slot = v;
-        }
-    }
-    if args.periods {
-        settings.windows = WindowUnit::Periods;
-    }
+    let settings = windows(
+        figures::settings::planes::settings(Quality::Publication),
+        &args.windows,
+    )?;
     let opts = CertifyOptions {
         classify: figures::settings::planes::classify(&settings),
         ..CertifyOptions::default()

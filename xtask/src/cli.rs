@@ -139,24 +139,9 @@ pub struct PlaneArgs {
     /// The quick settings of the `planes` figure (short windows).
     #[arg(long)]
     pub quick: bool,
-    /// The transient of every point in seconds, rounded up to whole forcing
-    /// periods [default: the `planes` figure's, 300 s; quick 40 s].
-    #[arg(long)]
-    pub transient: Option<f64>,
-    /// The recording window (λ1 average, section, 0-1 samples) in seconds,
-    /// rounded up to whole forcing periods [default: the `planes` figure's,
-    /// 300 s; quick 60 s].
-    #[arg(long)]
-    pub record: Option<f64>,
-    /// Count `--transient` and `--record` in forcing periods (whole numbers)
-    /// instead of seconds: the same number of periods at every ω of the
-    /// plane, e.g. `--periods --transient 200 --record 500`.
-    #[arg(long, requires_all = ["transient", "record"])]
-    pub periods: bool,
-    /// The largest RK4 step; the step used is T/⌈T/dt⌉ for the forcing
-    /// period T [default: Figure 8's, 0.01].
-    #[arg(long)]
-    pub dt: Option<f64>,
+    /// The windows and the step of every point.
+    #[command(flatten)]
+    pub windows: WindowArgs,
     /// Threads and parameters.
     #[command(flatten)]
     pub run: RunArgs,
@@ -185,6 +170,29 @@ pub struct BasinsArgs {
     pub run: RunArgs,
 }
 
+/// The windows and the step of a plane's points (`plane`, `classify`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct WindowArgs {
+    /// The transient of every point in seconds, rounded up to whole forcing
+    /// periods [default: the `planes` figure's, 300 s; quick 40 s].
+    #[arg(long)]
+    pub transient: Option<f64>,
+    /// The recording window (λ1 average, section, 0-1 samples) in seconds,
+    /// rounded up to whole forcing periods [default: the `planes` figure's,
+    /// 300 s; quick 60 s].
+    #[arg(long)]
+    pub record: Option<f64>,
+    /// Count `--transient` and `--record` in forcing periods (whole numbers)
+    /// instead of seconds: the same number of periods at every ω of the
+    /// plane, e.g. `--periods --transient 200 --record 500`.
+    #[arg(long, requires_all = ["transient", "record"])]
+    pub periods: bool,
+    /// The largest RK4 step; the step used is T/⌈T/dt⌉ for the forcing
+    /// period T [default: Figure 8's, 0.01].
+    #[arg(long)]
+    pub dt: Option<f64>,
+}
+
 /// The last options of `plane` and `basins`: the worker threads and the
 /// parameter file of the one computation they run.
 #[derive(Debug, Clone, clap::Args)]
@@ -210,19 +218,9 @@ pub struct ClassifyArgs {
     /// key), e.g. `--set f=0.5 --set omega=1.3`; after `--params`.
     #[arg(long)]
     pub set: Vec<String>,
-    /// The transient in seconds, rounded up to whole forcing periods
-    /// [default: the `planes` figure's, 300 s].
-    #[arg(long)]
-    pub transient: Option<f64>,
-    /// The recording window in seconds [default: the `planes` figure's, 300 s].
-    #[arg(long)]
-    pub record: Option<f64>,
-    /// Count `--transient` and `--record` in forcing periods.
-    #[arg(long, requires_all = ["transient", "record"])]
-    pub periods: bool,
-    /// The largest RK4 step [default: Figure 8's, 0.01].
-    #[arg(long)]
-    pub dt: Option<f64>,
+    /// The windows and the step.
+    #[command(flatten)]
+    pub windows: WindowArgs,
 }
 
 /// Options of `cargo xtask merge`.

@@ -11,6 +11,7 @@ use figures::ledger::Ledger;
 use figures::Quality;
 use model::{Inputs, Variant};
 
+use crate::cli::WindowArgs;
 use crate::error::XtaskError;
 use crate::paths;
 
@@ -183,6 +184,60 @@ pub fn check_ledger_coverage(path: &Path, ledger: &Ledger) -> Result<(), XtaskEr
             },
         })
     }
+}
+
+/// The planes' `settings` with the windows and step of `w` (`plane`,
+/// `classify`), checked by the orbit options' own rule (finite, positive,
+/// whole periods with `--periods`) and named by their flags.
+///
+/// # Errors
+/// [`XtaskError::PlaneInput`] naming `--transient`, `--record` or `--dt`
+/// and the value.
+pub fn windows(
+    mut settings: figures::settings::planes::Settings,
+    w: &WindowArgs,
+) -> Result<figures::settings::planes::Settings, XtaskError> {
+    if w.periods {
+        settings.windows = analysis::WindowUnit::Periods;
+    }
+    if let Some(t) = w.transient {
+        settings.transient = t;
+    }
+    if let Some(r) = w.record {
+        settings.record = r;
+    }
+    if let Some(dt) = w.dt {
+        // the CLI's own bound: a step past 1 s is no plane anyone means
+        if dt > 1.0 {
+            return Err(XtaskError::input(
+                "--dt",
+                format!("{dt}: not a step in (0, 1] s"),
+            ));
+        }
+        settings.dt = dt;
+    }
+    // the windows' and the step's rule is the orbit options' own (finite,
+    // positive, whole periods with `--periods`), named by its flag
+    figures::settings::planes::classify(&settings)
+        .orbit
+        .validate(4)
+        .map_err(|e| match e {
+            analysis::AnalysisError::InvalidOption {
+                option,
+                value,
+                requirement,
+            } => {
+                let flag = match option {
+                    "transient" => "--transient",
+                    "record" => "--record",
+                    "dt" => "--dt",
+                    _ => "--quick",
+                };
+                XtaskError::input(flag, format!("{value}: must be {requirement}"))
+            }
+            other => XtaskError::input("--transient", other),
+        })?;
+    Ok(settings)
 }
 
 #[cfg(test)]

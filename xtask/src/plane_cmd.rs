@@ -24,7 +24,7 @@ use model::{Inputs, Variant};
 use crate::cancel;
 use crate::cli::PlaneArgs;
 use crate::error::XtaskError;
-use crate::inputs::{check_budget, load_params, one_variant, quality, shard, thread_pool};
+use crate::inputs::{check_budget, load_params, one_variant, quality, shard, thread_pool, windows};
 use crate::manifest::{manifest_name, workspace_revision, Entry};
 use crate::outfile::OutFile;
 
@@ -105,47 +105,7 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let out = OutFile::given_or(args.out.as_deref(), "planes", &stem, tag);
     out.check()?;
     let pool = thread_pool(args.run.threads)?;
-    let mut settings = figures::settings::planes::settings(quality);
-    if args.periods {
-        settings.windows = analysis::WindowUnit::Periods;
-    }
-    if let Some(t) = args.transient {
-        settings.transient = t;
-    }
-    if let Some(r) = args.record {
-        settings.record = r;
-    }
-    if let Some(dt) = args.dt {
-        // the CLI's own bound: a step past 1 s is no plane anyone means
-        if dt > 1.0 {
-            return Err(XtaskError::input(
-                "--dt",
-                format!("{dt}: not a step in (0, 1] s"),
-            ));
-        }
-        settings.dt = dt;
-    }
-    // the windows' and the step's rule is the orbit options' own (finite,
-    // positive, whole periods with `--periods`), named by its flag
-    figures::settings::planes::classify(&settings)
-        .orbit
-        .validate(4)
-        .map_err(|e| match e {
-            analysis::AnalysisError::InvalidOption {
-                option,
-                value,
-                requirement,
-            } => {
-                let flag = match option {
-                    "transient" => "--transient",
-                    "record" => "--record",
-                    "dt" => "--dt",
-                    _ => "--quick",
-                };
-                XtaskError::input(flag, format!("{value}: must be {requirement}"))
-            }
-            other => XtaskError::input("--transient", other),
-        })?;
+    let settings = windows(figures::settings::planes::settings(quality), &args.windows)?;
     Ok(PlanePlan {
         inputs,
         variant,
