@@ -9,47 +9,13 @@
 //!   the 2 × 2 variational matrix and the divergence integral.
 //! * `period_map_state_only` — `strobe_map(sys, grid, x, 1)`, for scale.
 
-use std::f64::consts::TAU;
 use std::hint::black_box;
 
-use analysis::{Jacobian, OdeSystem, StrobeGrid, StrobeOptions, monodromy, strobe_map};
+use analysis::{StrobeGrid, StrobeOptions, monodromy, strobe_map};
 use criterion::{Criterion, criterion_group, criterion_main};
 
-struct Duffing {
-    delta: f64,
-    alpha: f64,
-    beta: f64,
-    gamma: f64,
-    omega: f64,
-}
-
-impl OdeSystem<2> for Duffing {
-    fn rhs(&self, t: f64, x: &[f64; 2]) -> [f64; 2] {
-        self.rhs_at_phase(t, (self.omega * t).sin_cos(), x)
-    }
-    fn forcing_period(&self) -> Option<f64> {
-        Some(TAU / self.omega)
-    }
-    fn sin_cos_omega(&self) -> Option<f64> {
-        Some(self.omega)
-    }
-    fn rhs_at_phase(&self, _t: f64, (_s, c): (f64, f64), x: &[f64; 2]) -> [f64; 2] {
-        let [q, v] = *x;
-        [
-            v,
-            -self.delta * v - self.alpha * q - self.beta * q * q * q + self.gamma * c,
-        ]
-    }
-}
-
-impl Jacobian<2> for Duffing {
-    fn jacobian(&self, _t: f64, x: &[f64; 2]) -> [[f64; 2]; 2] {
-        [
-            [0.0, 1.0],
-            [-self.alpha - 3.0 * self.beta * x[0] * x[0], -self.delta],
-        ]
-    }
-}
+mod common;
+use common::Duffing;
 
 fn period_map(c: &mut Criterion) {
     let sys = Duffing {

@@ -9,8 +9,8 @@
 //! | class | certificate |
 //! |---|---|
 //! | escaped | the escape time |
+//! | chaotic | `λ1 − zσ > res` and `K ≥ K*` (checked first: such an exponent excludes a stable orbit, so Newton is not tried) |
 //! | periodic k | [`certify_periodic`] passed, and the measured λ1 within `tol` of the λ1 the multipliers imply |
-//! | chaotic | `λ1 − zσ > res` and `K ≥ K*` |
 //! | quasi-periodic | `|λ1| ≤ tol`, `K < K*`, [`torus_evidence`] found a torus, and a two-exponent run from the end state has `λ2 + zσ₂ < 0` |
 //! | undecided | one [`Uncertain`] reason |
 
@@ -222,6 +222,25 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     };
     let tol = rule.tolerance(sigma, window);
     let z = rule.sigma_factor;
+    // a positive exponent beyond its resolution excludes a stable periodic
+    // orbit (whose λ1 is negative), so Newton is not tried
+    let k = run.k;
+    let chaotic_k = k.is_some_and(|k| k >= rule.k_chaos);
+    if l1 - z * sigma > resolution {
+        let class = match k {
+            Some(k) if chaotic_k => CertifiedClass::Chaotic(ChaosCertificate {
+                lambda1: l1,
+                sigma,
+                lower_bound: l1 - z * sigma,
+                resolution,
+                k,
+            }),
+            _ => CertifiedClass::Undecided(Uncertain::TestsDisagree(
+                Disagreement::ExponentWithoutZeroOne,
+            )),
+        };
+        return Ok(done(class));
+    }
     let orbit_opts = &classify.orbit;
     let periodic = certify_periodic(
         sys,
@@ -245,23 +264,6 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
         }
         Err(why) => why,
     };
-    let k = run.k;
-    let chaotic_k = k.is_some_and(|k| k >= rule.k_chaos);
-    if l1 - z * sigma > resolution {
-        let class = match k {
-            Some(k) if chaotic_k => CertifiedClass::Chaotic(ChaosCertificate {
-                lambda1: l1,
-                sigma,
-                lower_bound: l1 - z * sigma,
-                resolution,
-                k,
-            }),
-            _ => CertifiedClass::Undecided(Uncertain::TestsDisagree(
-                Disagreement::ExponentWithoutZeroOne,
-            )),
-        };
-        return Ok(done(class));
-    }
     if l1 < -tol {
         return Ok(done(CertifiedClass::Undecided(
             Uncertain::TransientShrinking(not_periodic),

@@ -19,7 +19,10 @@ use crate::classify::classified_orbit::ClassifyOptions;
 /// * `residual_tol` — Newton converged when `|P^k(x) − x|₂ ≤ residual_tol ·
 ///   max(1, |x|₂)`. Default `1e-10` (rounding level of the RK4 map over
 ///   tens of periods).
-/// * `max_iter` — Newton iterations. Default `30`.
+/// * `max_iter` — Newton iterations. Default `12`: from a point of the
+///   trajectory near a stable orbit Newton converges quadratically in a
+///   handful; a failing candidate costs at most `max_iter · 21 · k` periods
+///   (each iteration's damped line search halves at most 20 times).
 /// * `minimal_tol` — `k` is minimal when no proper divisor `d` has
 ///   `|P^d(x*) − x*| ≤ minimal_tol · max(1, |x*|)`. Default `1e-6`.
 /// * `approach_periods` — how many periods `k` back the trajectory's
@@ -62,7 +65,7 @@ impl Default for PeriodicCertifyOptions {
             recurrence_tol: 0.25,
             candidates: 3,
             residual_tol: 1e-10,
-            max_iter: 30,
+            max_iter: 12,
             minimal_tol: 1e-6,
             approach_periods: 256,
             rate_tol: 0.5,

@@ -5,8 +5,9 @@
 //! # Method
 //! 1. **Propose.** With `P_0, …, P_m` the section points (one per forcing
 //!    period, on the RK4 grid of the run) and `s = max(1, max_j |P_j|)`,
-//!    every `k ≤ max_period` with `|P_m − P_{m−k}|₂ ≤ recurrence_tol · s` is
-//!    a candidate; the `candidates` closest returns are tried in order (a
+//!    every `k ≤ max_period` whose last two returns are close, `|P_m −
+//!    P_{m−k}|₂` and `|P_{m−k} − P_{m−2k}|₂` (where `m ≥ 2k`) both `≤
+//!    recurrence_tol · s`, is a candidate; the `candidates` closest returns are tried in order (a
 //!    multiple `k` of the true period converges to the orbit of period `d`,
 //!    which is then certified at `d`).
 //! 2. **Newton** on `G(x) = P^k(x) − x` from `P_m` with the exact
@@ -144,8 +145,10 @@ impl NotPeriodic {
 }
 
 /// The periods a section proposes: every `k ≤ max_period` whose return
-/// distance `|P_m − P_{m−k}| / s` is within `tol`, closest return first
-/// (ties: shorter first), with the smallest distance over all `k` tried
+/// distance `max(|P_m − P_{m−k}|, |P_{m−k} − P_{m−2k}|) / s` (the second
+/// where `m ≥ 2k`) is within `tol`, closest return first
+/// (ties, and all returns below `1e-9`, which is rounding level: shorter
+/// first), with the smallest distance over all `k` tried
 /// (`None` for fewer than two points).
 pub fn propose_periods<const N: usize>(
     section: &[[f64; N]],
@@ -163,13 +166,20 @@ pub fn propose_periods<const N: usize>(
     let mut best: Option<f64> = None;
     let mut out = Vec::new();
     for k in 1..=max_period.min(m) {
-        let d = distance(last, &section[m - k]) / s;
+        // a returning orbit returns again: the return before this one too,
+        // where the section is long enough
+        let mut d = distance(last, &section[m - k]) / s;
+        if m >= 2 * k {
+            d = d.max(distance(&section[m - k], &section[m - 2 * k]) / s);
+        }
         best = Some(best.map_or(d, |b| b.min(d)));
         if d <= tol {
             out.push((d, k));
         }
     }
-    out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // returns at rounding level are ties: the shorter period first
+    let key = |d: f64| d.max(1e-9);
+    out.sort_by(|a, b| key(a.0).total_cmp(&key(b.0)).then(a.1.cmp(&b.1)));
     (out.into_iter().map(|(_, k)| k).collect(), best)
 }
 
