@@ -14,8 +14,10 @@ use std::hint::black_box;
 use analysis::{StrobeGrid, StrobeOptions, monodromy, strobe_map};
 use criterion::{Criterion, criterion_group, criterion_main};
 
-mod common;
-use common::Duffing;
+// the tests' forced systems (the Duffing oscillator with its fast path)
+#[path = "../tests/forced/mod.rs"]
+mod forced;
+use forced::Duffing;
 
 fn period_map(c: &mut Criterion) {
     let sys = Duffing {
