@@ -1,5 +1,5 @@
 //! `cargo xtask classify [--variant v] [--params file.json] [--set name=value
-//! ...] [--transient T --record R [--periods]] [--dt DT]`: one parameter
+//! ...] [--transient T --record R [--periods]] [--dt DT] [--max-record M]`: one parameter
 //! set's certified class ([`analysis::certified_orbit`]) with its
 //! certificate, printed; nothing is written. Parse
 //! ([`crate::cli::ClassifyArgs`]) → validate and plan ([`plan`]: every value
@@ -77,10 +77,17 @@ pub fn plan(args: &ClassifyArgs) -> Result<ClassifyPlan, XtaskError> {
     )?;
     let opts = CertifyOptions {
         classify: figures::settings::planes::classify(&settings),
+        max_record: args.max_record,
         ..CertifyOptions::default()
     };
-    opts.validate(4)
-        .map_err(|e| XtaskError::input("--transient/--record/--dt", e))?;
+    opts.validate(4).map_err(|e| match e {
+        analysis::AnalysisError::InvalidOption {
+            option: "max_record",
+            value,
+            requirement,
+        } => XtaskError::input("--max-record", format!("{value}: must be {requirement}")),
+        other => XtaskError::input("--transient/--record/--dt", other),
+    })?;
     Ok(ClassifyPlan {
         inputs,
         variant,
@@ -159,5 +166,12 @@ pub fn describe(r: &CertifiedOrbit<4>, variant: Variant) -> String {
         lines.push(format!("k01 (window): {}", sig(k, 3)));
     }
     lines.push(format!("window: {} s", sig(e.window, 4)));
+    if r.rounds > 1 {
+        lines.push(format!(
+            "rounds: {} (windows doubled; {} s integrated in all)",
+            r.rounds,
+            sig(r.integrated, 4)
+        ));
+    }
     lines.join("\n")
 }

@@ -221,6 +221,11 @@ pub struct ClassifyArgs {
     /// The windows and the step.
     #[command(flatten)]
     pub windows: WindowArgs,
+    /// While the class is undecided, go on from the end state with the
+    /// window doubled, up to this window (the unit of `--record`)
+    /// [default: one window].
+    #[arg(long)]
+    pub max_record: Option<f64>,
 }
 
 /// Options of `cargo xtask merge`.

@@ -404,6 +404,13 @@ fn bad_options_are_named_before_any_work() {
         },
         "second_exponent_window",
     );
+    bad(
+        CertifyOptions {
+            max_record: Some(10.0),
+            ..Default::default()
+        },
+        "max_record",
+    );
     // an autonomous system has no stroboscopic map
     let e = certified_orbit(
         &crate::common::Decay,
@@ -461,4 +468,47 @@ fn a_transient_that_does_not_contract_at_the_multipliers_rate_is_not_certified()
         .unwrap()
         .unwrap();
     assert!(rel(c.implied_lambda1, -0.001) < 1e-6);
+}
+
+#[test]
+fn an_undecided_run_goes_on_with_doubled_windows_up_to_its_limit() {
+    let sys = Cubic { eps: 0.001 };
+    let one = certified_orbit(&sys, 0.0, [3.0], &options(0.0, 300.0)).unwrap();
+    assert!(
+        matches!(one.class, CertifiedClass::Undecided(_)),
+        "{:?}",
+        one.class
+    );
+    assert_eq!(one.rounds, 1);
+    // with a limit the transient dies into the linear regime and the sink
+    // is certified; the window it needed is reported
+    let grown = CertifyOptions {
+        max_record: Some(9600.0),
+        ..options(0.0, 300.0)
+    };
+    let r = certified_orbit(&sys, 0.0, [3.0], &grown).unwrap();
+    let CertifiedClass::Periodic(c) = &r.class else {
+        panic!("{:?}", r.class)
+    };
+    assert!(rel(c.implied_lambda1, -0.001) < 1e-6);
+    assert!(r.rounds > 1 && r.rounds <= 6, "{} rounds", r.rounds);
+    let window = r.run.evidence.window;
+    assert!(window > 300.0 && window <= 9600.0 + TAU, "{window}");
+    assert!(r.integrated > window);
+    // a run certified at once makes one round whatever the limit
+    let linear = ForcedLinear {
+        zeta: 0.1,
+        f: 1.0,
+        omega: 1.3,
+    };
+    let first = CertifyOptions {
+        max_record: Some(9600.0),
+        ..options(200.0, 300.0)
+    };
+    assert_eq!(
+        certified_orbit(&linear, 0.0, [1.0, 0.0], &first)
+            .unwrap()
+            .rounds,
+        1
+    );
 }

@@ -84,4 +84,5 @@ fn bad_values_are_named_with_the_text_as_written() {
     bad(&["--record", "0"], &["--record", "0"]);
     bad(&["--dt", "nan"], &["--dt", "NaN"]);
     bad(&["--variant", "upside-down"], &["upside-down"]);
+    bad(&["--max-record", "10"], &["--max-record", "10"]);
 }

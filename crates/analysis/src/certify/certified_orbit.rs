@@ -13,12 +13,17 @@
 //! | periodic k | [`certify_periodic`] passed, and the measured λ1 within `tol` of the λ1 the multipliers imply |
 //! | quasi-periodic | `|λ1| ≤ tol`, `K < K*`, [`torus_evidence`] found a torus, and a two-exponent run from the end state has `λ2 + zσ₂ < 0` |
 //! | undecided | one [`Uncertain`] reason |
+//!
+//! With [`CertifyOptions::max_record`] an undecided run goes on from its
+//! end state with the window doubled (and `align` as its transient) until
+//! it is certified or the window reaches the limit; [`CertifiedOrbit`]
+//! says how many rounds it took and how long was integrated.
 
 use crate::base::error::{AnalysisError, require_finite, require_finite_state};
 use crate::certify::options::CertifyOptions;
 use crate::certify::periodic_certificate::{NotPeriodic, PeriodicCertificate, certify_periodic};
 use crate::certify::torus::{TorusEvidence, torus_evidence};
-use crate::classify::classified_orbit::{ClassifiedOrbit, classified_orbit};
+use crate::classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, classified_orbit};
 use crate::spectrum::lyapunov::benettin::lyapunov_spectrum;
 use crate::spectrum::lyapunov::options::LyapunovOptions;
 use crate::system::traits::Jacobian;
@@ -179,6 +184,11 @@ pub struct CertifiedOrbit<const N: usize> {
     pub run: ClassifiedOrbit<N>,
     /// `c / T`: the smallest |λ1| the window resolves.
     pub resolution: f64,
+    /// Runs made: 1, or more when `max_record` let an undecided run go on
+    /// with a doubled window.
+    pub rounds: usize,
+    /// Time integrated over all rounds, transients included.
+    pub integrated: f64,
 }
 
 /// Run `sys` from `t0`/`x0` and certify its class (see the module docs).
@@ -205,6 +215,40 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     }
     let mut classify = opts.classify;
     classify.keep_section = true;
+    let (mut t, mut x, mut integrated) = (t0, x0, 0.0);
+    for round in 1.. {
+        let mut r = one_round(sys, t, x, opts, &classify)?;
+        let grid = r.run.orbit.grid;
+        integrated += (grid.transient_steps + grid.record_steps) as f64 * grid.h;
+        r.rounds = round;
+        r.integrated = integrated;
+        let longest = opts.max_record.unwrap_or(classify.orbit.record);
+        if !matches!(r.class, CertifiedClass::Undecided(_)) || classify.orbit.record >= longest {
+            return Ok(r);
+        }
+        // go on from the end state (a whole number of periods on), the
+        // tangent vector aligned again, with the window doubled
+        t += (grid.transient_steps + grid.record_steps) as f64 * grid.h;
+        x = r.run.orbit.end;
+        classify.orbit.transient = classify.align;
+        classify.orbit.record = (2.0 * classify.orbit.record).min(longest);
+        if classify.orbit.windows == crate::orbits::grid::WindowUnit::Periods {
+            let period = grid.period.unwrap_or(1.0);
+            classify.orbit.transient = (classify.align / period).ceil();
+        }
+    }
+    unreachable!("the loop returns")
+}
+
+/// One run from `t0`/`x0` certified.
+fn one_round<S: Jacobian<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    x0: [f64; N],
+    opts: &CertifyOptions,
+    classify: &ClassifyOptions,
+) -> Result<CertifiedOrbit<N>, AnalysisError> {
+    let classify = *classify;
     let run = classified_orbit(sys, t0, x0, &classify)?;
     let rule = classify.rule;
     let window = run.evidence.window;
@@ -213,6 +257,8 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
         class,
         run: run.clone(),
         resolution,
+        rounds: 1,
+        integrated: 0.0,
     };
     if let Some(time) = run.evidence.escape_time {
         return Ok(done(CertifiedClass::Escaped { time }));

@@ -196,6 +196,11 @@ impl TorusOptions {
 /// * `second_exponent_window` — averaging time of the two-exponent run that
 ///   checks λ2 < 0 for a torus candidate (from the run's end state).
 ///   Default `1000`.
+/// * `max_record` — `None`: one window, `classify.orbit.record`. `Some(R)`:
+///   while the class is undecided, the run goes on from its end state with
+///   the window doubled (and `align` as its transient), up to a window of
+///   `R` (the unit of `record`); the window a class needed is then a result,
+///   not a cost. Default `None`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CertifyOptions {
     /// The run and its evidence.
@@ -206,6 +211,8 @@ pub struct CertifyOptions {
     pub torus: TorusOptions,
     /// Window of the λ2 run.
     pub second_exponent_window: f64,
+    /// Longest window of the growing runs.
+    pub max_record: Option<f64>,
 }
 
 impl Default for CertifyOptions {
@@ -215,6 +222,7 @@ impl Default for CertifyOptions {
             periodic: PeriodicCertifyOptions::default(),
             torus: TorusOptions::default(),
             second_exponent_window: 1000.0,
+            max_record: None,
         }
     }
 }
@@ -229,6 +237,12 @@ impl CertifyOptions {
         self.classify.validate(n)?;
         self.periodic.validate()?;
         self.torus.validate()?;
-        require_positive("second_exponent_window", self.second_exponent_window)
+        require_positive("second_exponent_window", self.second_exponent_window)?;
+        match self.max_record {
+            Some(r) if !(r.is_finite() && r >= self.classify.orbit.record) => Err(
+                AnalysisError::invalid("max_record", r, "finite and at least the record window"),
+            ),
+            _ => Ok(()),
+        }
     }
 }
