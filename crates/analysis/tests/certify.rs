@@ -145,9 +145,10 @@ fn the_two_well_duffing_period_one_and_two_orbits_are_certified_minimal() {
     // Guckenheimer & Holmes §2.2: δ = 0.3, ω = 1.2; period 1 at γ = 0.2,
     // period 2 at γ = 0.28 (the period-2 orbit is also the period-4 one:
     // certified at its minimal period whichever return is closest)
+    let delta = 0.3;
     for (gamma, period) in [(0.2, 1), (0.28, 2)] {
         let r = certified_orbit(
-            &duffing(0.3, gamma, 1.2),
+            &duffing(delta, gamma, 1.2),
             0.0,
             [1.0, 0.0],
             &options(1000.0, 300.0),
@@ -161,7 +162,7 @@ fn the_two_well_duffing_period_one_and_two_orbits_are_certified_minimal() {
         // a complex pair: |μ|² = det = e^{−δkT}, so the implied λ1 is −δ/2
         assert!(c.multipliers[0].im.abs() > 1e-6, "{:?}", c.multipliers);
         assert!(
-            rel(c.implied_lambda1, -0.15) < 1e-7,
+            rel(c.implied_lambda1, -delta / 2.0) < 1e-7,
             "{}",
             c.implied_lambda1
         );

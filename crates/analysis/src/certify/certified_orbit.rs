@@ -24,6 +24,7 @@ use crate::certify::options::CertifyOptions;
 use crate::certify::periodic_certificate::{NotPeriodic, PeriodicCertificate, certify_periodic};
 use crate::certify::torus::{TorusEvidence, torus_evidence};
 use crate::classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, classified_orbit};
+use crate::orbits::grid::WindowUnit;
 use crate::spectrum::lyapunov::benettin::lyapunov_spectrum;
 use crate::spectrum::lyapunov::options::LyapunovOptions;
 use crate::system::traits::Jacobian;
@@ -216,55 +217,58 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     let mut classify = opts.classify;
     classify.keep_section = true;
     let (mut t, mut x, mut integrated) = (t0, x0, 0.0);
-    for round in 1.. {
-        let mut r = one_round(sys, t, x, opts, &classify)?;
-        let grid = r.run.orbit.grid;
-        integrated += (grid.transient_steps + grid.record_steps) as f64 * grid.h;
-        r.rounds = round;
-        r.integrated = integrated;
-        let longest = opts.max_record.unwrap_or(classify.orbit.record);
-        if !matches!(r.class, CertifiedClass::Undecided(_)) || classify.orbit.record >= longest {
-            return Ok(r);
+    let longest = opts.max_record.unwrap_or(classify.orbit.record);
+    for rounds in 1.. {
+        let run = classified_orbit(sys, t, x, &classify)?;
+        let span = run_time(&run);
+        let class = certify_run(sys, t, &run, opts, &classify)?;
+        integrated += span;
+        let undecided = matches!(class, CertifiedClass::Undecided(_));
+        if !undecided || classify.orbit.record >= longest {
+            return Ok(CertifiedOrbit {
+                class,
+                resolution: classify.rule.resolution / run.evidence.window,
+                run,
+                rounds,
+                integrated,
+            });
         }
         // go on from the end state (a whole number of periods on), the
         // tangent vector aligned again, with the window doubled
-        t += (grid.transient_steps + grid.record_steps) as f64 * grid.h;
-        x = r.run.orbit.end;
-        classify.orbit.transient = classify.align;
+        t += span;
+        x = run.orbit.end;
         classify.orbit.record = (2.0 * classify.orbit.record).min(longest);
-        if classify.orbit.windows == crate::orbits::grid::WindowUnit::Periods {
-            let period = grid.period.unwrap_or(1.0);
-            classify.orbit.transient = (classify.align / period).ceil();
-        }
+        classify.orbit.transient = match classify.orbit.windows {
+            WindowUnit::Periods => (classify.align / run.orbit.grid.period.unwrap_or(1.0)).ceil(),
+            WindowUnit::Time => classify.align,
+        };
     }
     unreachable!("the loop returns")
 }
 
-/// One run from `t0`/`x0` certified.
-fn one_round<S: Jacobian<N> + ?Sized, const N: usize>(
+/// Transient and window of a run: the time from its start to its end state.
+fn run_time<const N: usize>(run: &ClassifiedOrbit<N>) -> f64 {
+    let grid = run.orbit.grid;
+    (grid.transient_steps + grid.record_steps) as f64 * grid.h
+}
+
+/// The certified class of `run`, which started at `t0` (see the module
+/// docs).
+fn certify_run<S: Jacobian<N> + ?Sized, const N: usize>(
     sys: &S,
     t0: f64,
-    x0: [f64; N],
+    run: &ClassifiedOrbit<N>,
     opts: &CertifyOptions,
     classify: &ClassifyOptions,
-) -> Result<CertifiedOrbit<N>, AnalysisError> {
-    let classify = *classify;
-    let run = classified_orbit(sys, t0, x0, &classify)?;
+) -> Result<CertifiedClass<N>, AnalysisError> {
     let rule = classify.rule;
     let window = run.evidence.window;
     let resolution = rule.resolution / window;
-    let done = |class| CertifiedOrbit {
-        class,
-        run: run.clone(),
-        resolution,
-        rounds: 1,
-        integrated: 0.0,
-    };
     if let Some(time) = run.evidence.escape_time {
-        return Ok(done(CertifiedClass::Escaped { time }));
+        return Ok(CertifiedClass::Escaped { time });
     }
     let (Some(l1), Some(sigma)) = (run.evidence.lambda1, run.evidence.sigma) else {
-        return Ok(done(CertifiedClass::Undecided(Uncertain::NoExponent)));
+        return Ok(CertifiedClass::Undecided(Uncertain::NoExponent));
     };
     let tol = rule.tolerance(sigma, window);
     let z = rule.sigma_factor;
@@ -285,7 +289,7 @@ fn one_round<S: Jacobian<N> + ?Sized, const N: usize>(
                 Disagreement::ExponentWithoutZeroOne,
             )),
         };
-        return Ok(done(class));
+        return Ok(class);
     }
     let orbit_opts = &classify.orbit;
     let periodic = certify_periodic(
@@ -299,74 +303,66 @@ fn one_round<S: Jacobian<N> + ?Sized, const N: usize>(
     let not_periodic = match periodic {
         Ok(cert) => {
             if (l1 - cert.implied_lambda1).abs() <= tol {
-                return Ok(done(CertifiedClass::Periodic(cert)));
+                return Ok(CertifiedClass::Periodic(cert));
             }
             let d = Disagreement::PeriodicExponent {
                 period: cert.period,
                 measured: l1,
                 implied: cert.implied_lambda1,
             };
-            return Ok(done(CertifiedClass::Undecided(Uncertain::TestsDisagree(d))));
+            return Ok(CertifiedClass::Undecided(Uncertain::TestsDisagree(d)));
         }
         Err(why) => why,
     };
     if l1 < -tol {
-        return Ok(done(CertifiedClass::Undecided(
-            Uncertain::TransientShrinking(not_periodic),
+        return Ok(CertifiedClass::Undecided(Uncertain::TransientShrinking(
+            not_periodic,
         )));
     }
     // within resolution of zero
     if chaotic_k {
-        return Ok(done(CertifiedClass::Undecided(Uncertain::TestsDisagree(
+        return Ok(CertifiedClass::Undecided(Uncertain::TestsDisagree(
             Disagreement::ZeroOneWithoutExponent,
-        ))));
+        )));
     }
     let curve = torus_evidence(&run.orbit.section, &opts.torus);
     let (Some(c), Some(kv)) = (curve.filter(|c| c.torus), k) else {
-        return Ok(done(CertifiedClass::Undecided(
-            Uncertain::WithinResolution {
-                curve,
-                lambda2: None,
-            },
-        )));
+        return Ok(CertifiedClass::Undecided(Uncertain::WithinResolution {
+            curve,
+            lambda2: None,
+        }));
     };
-    let grid = run.orbit.grid;
-    let t_end = t0 + (grid.transient_steps + grid.record_steps) as f64 * grid.h;
     let lyap = LyapunovOptions {
-        dt: grid.h,
+        dt: run.orbit.grid.h,
         // the vectors turn into the leading directions first
-        transient: 50.0,
+        transient: classify.align,
         averaging: opts.second_exponent_window,
         k: Some(2),
         escape: orbit_opts.escape,
         history_points: 0,
         ..LyapunovOptions::default()
     };
-    let spectrum = lyapunov_spectrum(sys, t_end, run.orbit.end, &lyap)?;
+    let spectrum = lyapunov_spectrum(sys, t0 + run_time(run), run.orbit.end, &lyap)?;
     let Some(s) = spectrum.spectrum() else {
-        return Ok(done(CertifiedClass::Undecided(
-            Uncertain::WithinResolution {
-                curve,
-                lambda2: None,
-            },
-        )));
+        return Ok(CertifiedClass::Undecided(Uncertain::WithinResolution {
+            curve,
+            lambda2: None,
+        }));
     };
     let (l2, s2) = (s.exponents[1], s.uncertainty[1]);
     if l2 + z * s2 < 0.0 {
-        Ok(done(CertifiedClass::QuasiPeriodic(TorusCertificate {
+        Ok(CertifiedClass::QuasiPeriodic(TorusCertificate {
             lambda1: l1,
             sigma,
             lambda2: l2,
             sigma2: s2,
             k: kv,
             curve: c,
-        })))
+        }))
     } else {
-        Ok(done(CertifiedClass::Undecided(
-            Uncertain::WithinResolution {
-                curve,
-                lambda2: Some((l2, s2)),
-            },
-        )))
+        Ok(CertifiedClass::Undecided(Uncertain::WithinResolution {
+            curve,
+            lambda2: Some((l2, s2)),
+        }))
     }
 }

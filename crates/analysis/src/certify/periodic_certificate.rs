@@ -217,6 +217,7 @@ pub fn certify_periodic<S: Jacobian<N> + ?Sized, const N: usize>(
     let mut queue: std::collections::VecDeque<usize> =
         candidates.iter().copied().take(opts.candidates).collect();
     let mut tried = Vec::new();
+    let residual_tol = opts.residual_tol * norm_sq(&start).sqrt().max(1.0);
     while let Some(k) = queue.pop_front() {
         if tried.contains(&k) {
             continue;
@@ -225,7 +226,7 @@ pub fn certify_periodic<S: Jacobian<N> + ?Sized, const N: usize>(
         let newton = PeriodicOrbitOptions {
             period: k,
             strobe,
-            residual_tol: opts.residual_tol * norm_sq(&start).sqrt().max(1.0),
+            residual_tol,
             step_tol: 1e-14,
             max_iter: opts.max_iter,
         };
