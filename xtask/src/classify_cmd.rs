@@ -75,19 +75,7 @@ pub fn plan(args: &ClassifyArgs) -> Result<ClassifyPlan, XtaskError> {
         figures::settings::planes::settings(Quality::Publication),
         &args.windows,
     )?;
-    let opts = CertifyOptions {
-        classify: figures::settings::planes::classify(&settings),
-        max_record: args.max_record,
-        ..CertifyOptions::default()
-    };
-    opts.validate(4).map_err(|e| match e {
-        analysis::AnalysisError::InvalidOption {
-            option: "max_record",
-            value,
-            requirement,
-        } => XtaskError::input("--max-record", format!("{value}: must be {requirement}")),
-        other => XtaskError::input("--transient/--record/--dt", other),
-    })?;
+    let opts = figures::settings::planes::certify(&settings);
     Ok(ClassifyPlan {
         inputs,
         variant,

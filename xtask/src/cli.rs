@@ -191,6 +191,27 @@ pub struct WindowArgs {
     /// period T [default: Figure 8's, 0.01].
     #[arg(long)]
     pub dt: Option<f64>,
+    /// While a point's class is undecided, go on from its end state with
+    /// the window doubled, up to this window (the unit of `--record`)
+    /// [default: the `planes` figure's; `none` for one window].
+    #[arg(long)]
+    pub max_record: Option<MaxRecord>,
+}
+
+/// `--max-record`: a window, or `none`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaxRecord(pub Option<f64>);
+
+impl std::str::FromStr for MaxRecord {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "none" {
+            return Ok(MaxRecord(None));
+        }
+        s.parse::<f64>()
+            .map(|v| MaxRecord(Some(v)))
+            .map_err(|_| format!("{s:?}: not a number or `none`"))
+    }
 }
 
 /// The last options of `plane` and `basins`: the worker threads and the
@@ -221,11 +242,6 @@ pub struct ClassifyArgs {
     /// The windows and the step.
     #[command(flatten)]
     pub windows: WindowArgs,
-    /// While the class is undecided, go on from the end state with the
-    /// window doubled, up to this window (the unit of `--record`)
-    /// [default: one window].
-    #[arg(long)]
-    pub max_record: Option<f64>,
 }
 
 /// Options of `cargo xtask merge`.

@@ -216,10 +216,12 @@ pub fn windows(
         }
         settings.dt = dt;
     }
+    if let Some(m) = w.max_record {
+        settings.max_record = m.0;
+    }
     // the windows' and the step's rule is the orbit options' own (finite,
     // positive, whole periods with `--periods`), named by its flag
-    figures::settings::planes::classify(&settings)
-        .orbit
+    figures::settings::planes::certify(&settings)
         .validate(4)
         .map_err(|e| match e {
             analysis::AnalysisError::InvalidOption {
@@ -231,6 +233,7 @@ pub fn windows(
                     "transient" => "--transient",
                     "record" => "--record",
                     "dt" => "--dt",
+                    "max_record" => "--max-record",
                     _ => "--quick",
                 };
                 XtaskError::input(flag, format!("{value}: must be {requirement}"))

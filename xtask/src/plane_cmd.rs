@@ -120,7 +120,7 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
 
 /// The header of a plane run of `plan` (the git revision of the workspace).
 fn header(plan: &PlanePlan) -> PlaneHeader {
-    let opts = figures::settings::planes::classify(&plan.settings);
+    let opts = figures::settings::planes::certify(&plan.settings);
     PlaneHeader {
         variant: plan.variant.name().to_string(),
         x: plan.grid.x.to_string(),
@@ -138,7 +138,7 @@ fn header(plan: &PlanePlan) -> PlaneHeader {
 /// Computation errors, cancellation, file errors naming the file.
 pub fn execute(plan: &PlanePlan) -> Result<PlaneReport, XtaskError> {
     let start = Instant::now();
-    let opts = figures::settings::planes::classify(&plan.settings);
+    let opts = figures::settings::planes::certify(&plan.settings);
     let range = plan.shard.range(plan.grid.len());
     let head = header(plan);
     let name = plan.out.name("plane.csv");

@@ -81,13 +81,16 @@ pub use basins::measures::{
 };
 pub use basins::options::{BasinOptions, FeatureMatching};
 pub use basins::slice::{Slice, SliceAxis};
-pub use certify::certified_orbit::{
-    CertifiedClass, CertifiedOrbit, ChaosCertificate, Disagreement, TorusCertificate, Uncertain,
-    certified_orbit,
+pub use certify::certified_class::{
+    CertifiedClass, ChaosCertificate, Check, Disagreement, TorusCertificate, Uncertain,
 };
+pub use certify::certified_orbit::{
+    CertifiedOrbit, RunRecord, certified_orbit, certify_record, round_options,
+};
+pub use certify::decide::{Facts, decide};
 pub use certify::options::{CertifyOptions, PeriodicCertifyOptions, TorusOptions};
 pub use certify::periodic_certificate::{
-    NotPeriodic, PeriodicCertificate, certify_periodic, propose_periods,
+    NotPeriodic, PeriodicCertificate, PeriodicFacts, certify_periodic, propose_periods,
 };
 pub use certify::torus::{TorusEvidence, torus_evidence};
 pub use classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, classified_orbit};

@@ -53,7 +53,8 @@ fn a_damped_linear_oscillator_is_periodic_one_with_its_exact_multipliers() {
     // Newton from the latest section point: one step of a linear map
     assert!(c.newton_residual < 1e-12 && c.newton_iterations <= 2);
     let exact = sys.exact_section_point();
-    assert!((c.x[0] - exact[0]).abs() < 1e-8 && (c.x[1] - exact[1]).abs() < 1e-8);
+    let x = r.periodic.as_ref().expect("the full certificate").x;
+    assert!((x[0] - exact[0]).abs() < 1e-8 && (x[1] - exact[1]).abs() < 1e-8);
 }
 
 #[test]
@@ -125,7 +126,12 @@ fn the_driven_pendulum_period_one_orbit_has_the_liouville_modulus() {
     };
     assert_eq!(c.period, 1);
     // a complex pair: |μ|² = det M = exp(−T/q), exactly in the ODE
-    assert!(c.multipliers[0].im.abs() > 1e-6, "{:?}", c.multipliers);
+    let mu = &r
+        .periodic
+        .as_ref()
+        .expect("the full certificate")
+        .multipliers;
+    assert!(mu[0].im.abs() > 1e-6, "{mu:?}");
     let t = TAU / sys.omega;
     assert!(rel(c.max_mu * c.max_mu, (-t / sys.q).exp()) < 1e-8);
 }
@@ -160,7 +166,12 @@ fn the_two_well_duffing_period_one_and_two_orbits_are_certified_minimal() {
         assert_eq!(c.period, period, "γ = {gamma}");
         assert!(c.max_mu < 1.0);
         // a complex pair: |μ|² = det = e^{−δkT}, so the implied λ1 is −δ/2
-        assert!(c.multipliers[0].im.abs() > 1e-6, "{:?}", c.multipliers);
+        let mu = &r
+            .periodic
+            .as_ref()
+            .expect("the full certificate")
+            .multipliers;
+        assert!(mu[0].im.abs() > 1e-6, "{mu:?}");
         assert!(
             rel(c.implied_lambda1, -delta / 2.0) < 1e-7,
             "{}",

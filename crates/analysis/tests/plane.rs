@@ -1,13 +1,16 @@
-//! Two-parameter planes: a point is what `classified_orbit` says of it
-//! (period, return distance, K and class exactly; λ1 and σ to rounding),
-//! and a point's result never depends on the packing into lanes, the
-//! block, the range or shard it is computed in, or the thread count.
+//! Two-parameter planes: a point's evidence is what `classified_orbit`
+//! says of it (period, return distance and K exactly; λ1 and σ to
+//! rounding), its class what `certified_orbit` says (rounds and time
+//! integrated included, when undecided points go on with a doubled
+//! window), and a point's result never depends on the packing into lanes,
+//! the block, the range or shard it is computed in, or the thread count.
 
 use std::f64::consts::TAU;
 
 use analysis::{
-    AttractorClass, Axis, ClassifyOptions, Control, EscapeBound, Jacobian, OdeSystem, OrbitOptions,
-    PerLane, Plane, PlaneGrid, PlaneOptions, PlanePoint, Shard, classified_orbit,
+    AttractorClass, Axis, CertifyOptions, ClassifyOptions, Control, EscapeBound, Jacobian,
+    OdeSystem, OrbitOptions, PerLane, Plane, PlaneGrid, PlaneOptions, PlanePoint, Shard,
+    certified_orbit, classified_orbit, decide,
 };
 
 /// Forced Duffing `x'' + δx' + αx + βx³ = γ cos ωt`.
@@ -78,11 +81,20 @@ fn grid() -> PlaneGrid {
 
 const X0: [f64; 2] = [0.5, 0.0];
 
+/// One window, or windows doubling up to four times the first.
+fn certify(o: &ClassifyOptions, grow: bool) -> CertifyOptions {
+    CertifyOptions {
+        classify: *o,
+        max_record: grow.then_some(4.0 * o.orbit.record),
+        ..Default::default()
+    }
+}
+
 fn plane_options(o: &ClassifyOptions) -> PlaneOptions<2> {
     PlaneOptions {
         t0: 0.0,
         x0: X0,
-        classify: *o,
+        certify: certify(o, true),
     }
 }
 
@@ -115,7 +127,20 @@ fn bits(p: &[PlanePoint]) -> Vec<String> {
 fn a_point_is_what_classified_orbit_says_of_it() {
     let g = grid();
     let o = opts(1e3);
-    let points = run(&g, 0..g.len(), &o);
+    let one_window = |range| {
+        Plane::new(&g, duffing)
+            .points(
+                range,
+                &PlaneOptions {
+                    t0: 0.0,
+                    x0: X0,
+                    certify: certify(&o, false),
+                },
+                &Control::default(),
+            )
+            .unwrap()
+    };
+    let points = one_window(0..g.len());
     assert_eq!(points.len(), g.len());
     let mut classes = std::collections::BTreeSet::new();
     for p in &points {
@@ -138,7 +163,34 @@ fn a_point_is_what_classified_orbit_says_of_it() {
         let h = c.halved_evidence();
         assert!(close(p.halved.lambda1, h.lambda1) && close(p.halved.sigma, h.sigma));
         assert_eq!(p.halved.window, h.window);
-        assert_eq!(p.class, c.class, "{p:?}");
+        classes.insert(p.class.name());
+    }
+    // 80 s resolve |λ1| ≥ 0.125 only: the chaotic points are not
+    // certified in one window
+    assert!(
+        classes.contains("periodic") && !classes.contains("chaotic"),
+        "{classes:?}"
+    );
+}
+
+#[test]
+fn a_point_is_certified_as_certified_orbit_certifies_it() {
+    let g = grid();
+    let o = opts(1e3);
+    let points = run(&g, 0..g.len(), &o);
+    let mut rounds = std::collections::BTreeSet::new();
+    let mut classes = std::collections::BTreeSet::new();
+    for p in &points {
+        let c = certified_orbit(&duffing(p.x, p.y), 0.0, X0, &certify(&o, true)).unwrap();
+        assert_eq!(p.certified.name(), c.class.name(), "{p:?}\n{c:?}");
+        assert_eq!(p.class, c.class.attractor_class(), "{p:?}");
+        assert_eq!(p.class.period(), c.class.period());
+        assert_eq!((p.rounds, p.integrated), (c.rounds, c.integrated));
+        assert_eq!(p.evidence.window, c.run.evidence.window);
+        assert_eq!(p.resolution, c.resolution);
+        // the class is the decision on the facts kept
+        assert_eq!(decide(&p.evidence, &p.facts, &o.rule), p.certified);
+        rounds.insert(p.rounds);
         classes.insert(p.class.name());
     }
     // the grid crosses periodic and chaotic motion
@@ -146,6 +198,8 @@ fn a_point_is_what_classified_orbit_says_of_it() {
         classes.contains("periodic") && classes.contains("chaotic"),
         "{classes:?}"
     );
+    // some points needed a longer window than the first
+    assert!(rounds.len() > 1, "{rounds:?}");
 }
 
 #[test]

@@ -487,7 +487,7 @@ pub mod branches {
 /// Figure 8's classification ([`fig8::classify`]: the same step,
 /// alignment, 0-1 sampling and [`class_rule`]) on shorter windows.
 pub mod planes {
-    use analysis::{ClassifyOptions, WindowUnit};
+    use analysis::{CertifyOptions, ClassifyOptions, WindowUnit};
 
     use super::Quality;
 
@@ -509,6 +509,9 @@ pub mod planes {
         pub windows: WindowUnit,
         /// Largest RK4 step: `h = T/⌈T/dt⌉` (Figure 8's [`super::fig8::DT`]).
         pub dt: f64,
+        /// The longest window of a point whose class is undecided
+        /// ([`CertifyOptions::max_record`]; the unit of `record`).
+        pub max_record: Option<f64>,
     }
 
     /// The planes' settings at a quality.
@@ -529,6 +532,7 @@ pub mod planes {
                 record: 60.0,
                 windows: WindowUnit::Time,
                 dt: super::fig8::DT,
+                max_record: None,
             },
             Quality::Publication => Settings {
                 nx: 80,
@@ -537,7 +541,18 @@ pub mod planes {
                 record: 300.0,
                 windows: WindowUnit::Time,
                 dt: super::fig8::DT,
+                max_record: None,
             },
+        }
+    }
+
+    /// The certification of one point: [`classify`]'s run, the default
+    /// certificates, and `max_record`.
+    pub fn certify(s: &Settings) -> CertifyOptions {
+        CertifyOptions {
+            classify: classify(s),
+            max_record: s.max_record,
+            ..CertifyOptions::default()
         }
     }
 

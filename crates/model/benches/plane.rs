@@ -68,7 +68,10 @@ fn bench(c: &mut Criterion) {
                 let start = PlaneOptions {
                     t0: 0.0,
                     x0,
-                    classify: o,
+                    certify: analysis::CertifyOptions {
+                        classify: o,
+                        ..Default::default()
+                    },
                 };
                 let p = Plane::new(&g, make)
                     .with_lanes(FuelSloshLanes::<LANES>::new)

@@ -42,7 +42,7 @@ fn any_sharding_merges_to_the_bytes_of_the_unsharded_run() {
     plane(&whole, &[]).unwrap();
     let expected = std::fs::read(&whole).unwrap();
     let text = String::from_utf8(expected.clone()).unwrap();
-    assert!(text.starts_with("# fuel-slosh plane v1\n# variant: double-well\n"));
+    assert!(text.starts_with("# fuel-slosh plane v2\n# variant: double-well\n"));
     assert!(text.contains("# shard: 1/1\n# points: 0..35\n"));
     assert_eq!(text.lines().count(), 10 + 35);
     any_sharding_merges_to(&d, "s", &expected, &plane_shard);

@@ -21,16 +21,22 @@
 //! * otherwise **undecided**, with one reason from a fixed list
 //!   ([`Uncertain`]).
 //!
+//! The class is a pure function of the run's evidence, what certification
+//! established ([`decide`](decide::decide) on [`Facts`](decide::Facts)) and
+//! the rule, so it can be re-read under another rule without integrating.
 //! [`certified_orbit`](certified_orbit::certified_orbit) runs one orbit and
-//! certifies it.
+//! certifies it; [`certify_record`](certified_orbit::certify_record)
+//! certifies a run made elsewhere (a plane's SIMD lane).
 //!
 //! **May use:** [`crate::base`], [`crate::system`], [`crate::integrate`],
 //! [`crate::local`], [`crate::spectrum`], [`crate::orbits`],
 //! [`crate::periodic`], [`crate::classify`](mod@crate::classify).
 
+pub mod certified_class;
 pub mod certified_orbit;
+pub mod decide;
 pub mod options;
 pub mod periodic_certificate;
 pub mod torus;
 
-pub use certified_orbit::Uncertain;
+pub use certified_class::Uncertain;

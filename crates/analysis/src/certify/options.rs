@@ -21,8 +21,13 @@ use crate::classify::classified_orbit::ClassifyOptions;
 ///   tens of periods).
 /// * `max_iter` — Newton iterations. Default `12`: from a point of the
 ///   trajectory near a stable orbit Newton converges quadratically in a
-///   handful; a failing candidate costs at most `max_iter · 21 · k` periods
-///   (each iteration's damped line search halves at most 20 times).
+///   handful.
+/// * `min_damping` — each iteration's line search halves the step at most
+///   down to this fraction. Default `1/8` (three halvings): near a stable
+///   orbit the full step is taken, and a candidate that needs more damping
+///   is not the orbit the trajectory is at. A failing candidate costs at
+///   most `max_iter · (1 + log2(1/min_damping)) · k` periods with tangents
+///   (`12 · 4 · k`).
 /// * `minimal_tol` — `k` is minimal when no proper divisor `d` has
 ///   `|P^d(x*) − x*| ≤ minimal_tol · max(1, |x*|)`. Default `1e-6`.
 /// * `approach_periods` — how many periods `k` back the trajectory's
@@ -48,6 +53,8 @@ pub struct PeriodicCertifyOptions {
     pub residual_tol: f64,
     /// Newton iterations.
     pub max_iter: usize,
+    /// Smallest line-search damping.
+    pub min_damping: f64,
     /// Minimality tolerance (relative).
     pub minimal_tol: f64,
     /// Periods `k` of the approach fit.
@@ -66,6 +73,7 @@ impl Default for PeriodicCertifyOptions {
             candidates: 3,
             residual_tol: 1e-10,
             max_iter: 12,
+            min_damping: 0.125,
             minimal_tol: 1e-6,
             approach_periods: 256,
             rate_tol: 0.5,
@@ -95,6 +103,13 @@ impl PeriodicCertifyOptions {
         require_positive("residual_tol", self.residual_tol)?;
         if self.max_iter == 0 {
             return Err(AnalysisError::invalid("max_iter", 0, "at least 1"));
+        }
+        if !(self.min_damping > 0.0 && self.min_damping <= 1.0) {
+            return Err(AnalysisError::invalid(
+                "min_damping",
+                self.min_damping,
+                "in (0, 1]",
+            ));
         }
         require_positive("minimal_tol", self.minimal_tol)?;
         if self.approach_periods == 0 {
@@ -228,6 +243,23 @@ impl Default for CertifyOptions {
 }
 
 impl CertifyOptions {
+    /// The certified classification in one sentence, with its cut-offs, for
+    /// captions and reports.
+    pub fn describe(&self) -> String {
+        let r = &self.classify.rule;
+        let (z, c, k) = (r.sigma_factor, r.resolution, r.k_chaos);
+        format!(
+            "certified classes (tol = max({z}σ, {c}/T), T the window, {c}/T its resolution): \
+             periodic k if Newton on P^k − id converged (residual ≤ {res:e}), k is minimal, every \
+             |μ| < 1, the trajectory approaches the orbit at the rate max|μ| predicts and the λ1 \
+             it implies is within tol of the measured one; chaotic if λ1 − {z}σ > {c}/T and \
+             K ≥ {k}; quasi-periodic if |λ1| ≤ tol, K < {k}, the section lies on a closed curve \
+             with an irrational rotation number and λ2 + {z}σ₂ < 0; otherwise undecided, with \
+             its reason",
+            res = self.periodic.residual_tol,
+        )
+    }
+
     /// Check every option for a system of dimension `n`.
     ///
     /// # Errors

@@ -66,6 +66,44 @@ pub struct PeriodicCertificate<const N: usize> {
     pub approach_span: usize,
 }
 
+impl<const N: usize> PeriodicCertificate<N> {
+    /// The certificate without the orbit's state and multipliers.
+    pub fn facts(&self) -> PeriodicFacts {
+        PeriodicFacts {
+            period: self.period,
+            max_mu: self.max_mu,
+            newton_residual: self.newton_residual,
+            newton_iterations: self.newton_iterations,
+            implied_lambda1: self.implied_lambda1,
+            distance: self.distance,
+            approach_rate: self.approach_rate,
+            approach_span: self.approach_span,
+        }
+    }
+}
+
+/// A [`PeriodicCertificate`] without the orbit's state and multipliers:
+/// what a class, a CSV row and a re-read under another rule need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicFacts {
+    /// The minimal period `k` (forcing periods).
+    pub period: usize,
+    /// `max |μ|` (< 1).
+    pub max_mu: f64,
+    /// Newton's final residual.
+    pub newton_residual: f64,
+    /// Newton iterations used.
+    pub newton_iterations: usize,
+    /// `ln max|μ| / (kT)`.
+    pub implied_lambda1: f64,
+    /// The latest section point's distance to the orbit.
+    pub distance: f64,
+    /// The measured contraction rate per forcing period.
+    pub approach_rate: Option<f64>,
+    /// Section periods the rate was measured over.
+    pub approach_span: usize,
+}
+
 /// Why a section is not certified periodic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NotPeriodic {
@@ -111,6 +149,18 @@ pub enum NotPeriodic {
 }
 
 impl NotPeriodic {
+    /// `no-recurrence`, `newton-failed`, `not-minimal`, `unstable`,
+    /// `not-approaching`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            NotPeriodic::NoRecurrence { .. } => "no-recurrence",
+            NotPeriodic::NewtonFailed { .. } => "newton-failed",
+            NotPeriodic::NotMinimal { .. } => "not-minimal",
+            NotPeriodic::Unstable { .. } => "unstable",
+            NotPeriodic::NotApproaching { .. } => "not-approaching",
+        }
+    }
+
     /// One line for captions, CSVs and the CLI.
     pub fn describe(&self) -> String {
         match self {
@@ -229,6 +279,7 @@ pub fn certify_periodic<S: Jacobian<N> + ?Sized, const N: usize>(
             residual_tol,
             step_tol: 1e-14,
             max_iter: opts.max_iter,
+            min_damping: opts.min_damping,
         };
         let orbit = match periodic_orbit(sys, start, &newton) {
             Ok(o) => o,

@@ -166,6 +166,15 @@ pub enum Undecided {
     ZeroOneWithoutExponent,
     /// No exponent (the tangent vector broke down).
     NoExponent,
+    /// Certified classes only: λ1 within its resolution of zero and no
+    /// torus certified.
+    NoTorus,
+    /// Certified classes only: a certified stable orbit implies a λ1 the
+    /// window's λ1 does not match.
+    ImpliedExponentDisagrees,
+    /// Certified classes only: a certificate the rule needs was not
+    /// computed (a class re-read under another rule).
+    NotChecked,
 }
 
 impl AttractorClass {
@@ -212,6 +221,9 @@ impl Undecided {
             Undecided::ExponentWithoutZeroOne => "exponent-without-0-1",
             Undecided::ZeroOneWithoutExponent => "0-1-without-exponent",
             Undecided::NoExponent => "no-exponent",
+            Undecided::NoTorus => "no-torus",
+            Undecided::ImpliedExponentDisagrees => "implied-exponent-disagrees",
+            Undecided::NotChecked => "not-checked",
         }
     }
 
@@ -223,6 +235,9 @@ impl Undecided {
             Undecided::ExponentWithoutZeroOne => "λ1 > 0 but the 0-1 test regular",
             Undecided::ZeroOneWithoutExponent => "λ1 ≈ 0 but the 0-1 test chaotic",
             Undecided::NoExponent => "no exponent (tangent breakdown)",
+            Undecided::NoTorus => "λ1 within resolution, no torus certified",
+            Undecided::ImpliedExponentDisagrees => "the certified orbit's λ1 disagrees",
+            Undecided::NotChecked => "a certificate was not computed",
         }
     }
 }

@@ -41,6 +41,10 @@ use crate::system::traits::Jacobian;
 /// * `step_tol` — or when the full Newton step is at most
 ///   `step_tol · (1 + |x|₂)` (the step is then taken). Default `1e-10`.
 /// * `max_iter` — Newton iterations. Default `50`.
+/// * `min_damping` — the line search halves the Newton step while the
+///   residual does not decrease, down to this fraction of it, then gives
+///   up. Default `1e-6` (20 halvings); a caller that only wants the orbit a
+///   trajectory is already near (certification) stops much sooner.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodicOrbitOptions {
     /// Periods `k` of the orbit.
@@ -53,6 +57,8 @@ pub struct PeriodicOrbitOptions {
     pub step_tol: f64,
     /// Newton iterations.
     pub max_iter: usize,
+    /// Smallest damping of the line search.
+    pub min_damping: f64,
 }
 
 impl Default for PeriodicOrbitOptions {
@@ -63,6 +69,7 @@ impl Default for PeriodicOrbitOptions {
             residual_tol: 1e-10,
             step_tol: 1e-10,
             max_iter: 50,
+            min_damping: 1e-6,
         }
     }
 }
@@ -81,6 +88,13 @@ impl PeriodicOrbitOptions {
         require_positive("step_tol", self.step_tol)?;
         if self.max_iter == 0 {
             return Err(AnalysisError::invalid("max_iter", 0, ">= 1"));
+        }
+        if !(self.min_damping > 0.0 && self.min_damping <= 1.0) {
+            return Err(AnalysisError::invalid(
+                "min_damping",
+                self.min_damping,
+                "in (0, 1]",
+            ));
         }
         Ok(())
     }
@@ -372,7 +386,7 @@ pub(crate) fn newton<S: Jacobian<N> + ?Sized, const N: usize>(
                 Err(e) => escaped = Some(e),
             }
             alpha *= 0.5;
-            if alpha < 1e-6 {
+            if alpha < opts.min_damping {
                 return Err(match escaped {
                     Some(escape) if all_escaped => PeriodicOrbitError::Escaped {
                         iteration: it + 1,

@@ -63,8 +63,8 @@
 //!     y: Axis::new("omega", 2.5, 3.0, 2).unwrap(),
 //! };
 //! let mut opts = PlaneOptions::<2>::default();
-//! opts.classify.orbit.transient = 100.0;
-//! opts.classify.orbit.record = 50.0;
+//! opts.certify.classify.orbit.transient = 100.0;
+//! opts.certify.classify.orbit.record = 50.0;
 //! // the scalar systems on lanes by `PerLane`, eight at a time
 //! let plane = Plane::new(&grid, |f, w| Duffing { f, w });
 //! let points = plane.points(0..grid.len(), &opts, &Control::default()).unwrap();
@@ -84,12 +84,16 @@ use rayon::prelude::*;
 
 use crate::base::control::{Cancelled, Control};
 use crate::base::error::{AnalysisError, require_finite, require_finite_state};
+use crate::certify::certified_class::CertifiedClass;
+use crate::certify::certified_orbit::{RunRecord, certify_record, round_options};
+use crate::certify::decide::Facts;
+use crate::certify::options::CertifyOptions;
 use crate::classify::classified_orbit::ClassifyOptions;
 use crate::classify::rule::{AttractorClass, Evidence};
 use crate::integrate::ensemble::lanes::{LaneJacobian, PerLane};
 use crate::orbits::grid::{OrbitGrid, orbit_grid};
 use crate::sweeps::plane_grid::PlaneGrid;
-use crate::sweeps::plane_group::run_group;
+use crate::sweeps::plane_group::{LaneRun, run_group};
 use crate::system::traits::Jacobian;
 
 /// The lane count the planes are meant to run at (see
@@ -117,8 +121,22 @@ pub struct PlanePoint {
     /// of the batches, K from the first half of the samples), as
     /// [`ClassifiedOrbit::halved_evidence`](crate::ClassifiedOrbit::halved_evidence).
     pub halved: Evidence,
-    /// The class by the options' rule.
+    /// The certified class as an [`AttractorClass`]
+    /// ([`CertifiedClass::attractor_class`]).
     pub class: AttractorClass,
+    /// The certified class with its certificate.
+    pub certified: CertifiedClass,
+    /// What certification established: the class is
+    /// [`decide`](crate::decide)`(&evidence, &facts, &rule)`, and another rule
+    /// (or `halved`) re-reads it without integrating.
+    pub facts: Facts,
+    /// `c / T` of the last round's window: the smallest |λ1| it resolves.
+    pub resolution: f64,
+    /// Rounds run (the window doubled each round; 1 without
+    /// `max_record`).
+    pub rounds: usize,
+    /// Time integrated over all rounds, transients included.
+    pub integrated: f64,
 }
 
 impl PlanePoint {
@@ -150,16 +168,17 @@ impl PlanePoint {
 /// # Options
 /// * `t0` — the start time of every run. Default `0`.
 /// * `x0` — the initial state of every run. Default the origin.
-/// * `classify` — the step, windows, indicators and class rule of every
-///   point. Default [`ClassifyOptions::default`].
+/// * `certify` — the step, the first round's windows, the indicators, the
+///   class rule, the certificates' options and the longest window
+///   (`max_record`) of every point. Default [`CertifyOptions::default`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlaneOptions<const N: usize> {
     /// Start time of every run.
     pub t0: f64,
     /// Initial state of every run.
     pub x0: [f64; N],
-    /// How every run is integrated, measured and classified.
-    pub classify: ClassifyOptions,
+    /// How every run is integrated, measured and certified.
+    pub certify: CertifyOptions,
 }
 
 impl<const N: usize> Default for PlaneOptions<N> {
@@ -167,7 +186,7 @@ impl<const N: usize> Default for PlaneOptions<N> {
         Self {
             t0: 0.0,
             x0: [0.0; N],
-            classify: ClassifyOptions::default(),
+            certify: CertifyOptions::default(),
         }
     }
 }
@@ -239,7 +258,7 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
         S: Jacobian<N>,
         F: Fn(f64, f64) -> S,
     {
-        opts.classify.validate(N)?;
+        opts.certify.validate(N)?;
         require_finite("t0", opts.t0)?;
         require_finite_state(&opts.x0)?;
         if range.end > self.grid.len() || range.start > range.end {
@@ -251,7 +270,7 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
         }
         for i in range.clone() {
             let (px, py) = self.grid.values(i);
-            point_grid(&(self.make)(px, py), &opts.classify)?;
+            point_grid(&(self.make)(px, py), &opts.certify.classify)?;
         }
         Ok(())
     }
@@ -280,69 +299,143 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
         G: Fn([S; L]) -> LS + Sync,
     {
         self.validate(&range, opts)?;
-        let (grid, make, classify) = (self.grid, &self.make, &opts.classify);
         let mut start = range.start;
         while start < range.end {
             let end = (start + BLOCK).min(range.end);
-            // groups of up to L consecutive points sharing a step grid
-            let mut groups: Vec<(Vec<usize>, OrbitGrid)> = Vec::new();
-            for i in start..end {
-                let (px, py) = grid.values(i);
-                let g = point_grid(&make(px, py), classify)?;
-                match groups.last_mut() {
-                    Some((members, last)) if members.len() < L && *last == g => members.push(i),
-                    _ => groups.push((vec![i], g)),
-                }
-            }
-            let results: Vec<Option<Vec<PlanePoint>>> = groups
-                .par_iter()
-                .map(|(members, g)| {
-                    if ctl.cancelled() {
-                        return None;
-                    }
-                    let systems: [S; L] = std::array::from_fn(|l| {
-                        let (px, py) = grid.values(members[l.min(members.len() - 1)]);
-                        make(px, py)
-                    });
-                    let r = run_group::<LS, N, L>(
-                        (self.lanes)(systems),
-                        *g,
-                        opts.t0,
-                        opts.x0,
-                        classify,
-                    );
-                    let points = members
-                        .iter()
-                        .zip(r)
-                        .map(|(&i, (evidence, halved))| {
-                            ctl.tick();
-                            let (x, y) = grid.values(i);
-                            PlanePoint {
-                                index: i,
-                                x,
-                                y,
-                                evidence,
-                                halved,
-                                class: classify.rule.classify(&evidence),
-                            }
-                        })
-                        .collect();
-                    Some(points)
-                })
-                .collect();
-            for group in results {
-                let Some(points) = group else {
-                    return Err(AnalysisError::Cancelled(Cancelled));
-                };
-                for p in points {
-                    if sink(p).is_break() {
-                        return Ok(());
-                    }
+            for p in self.block(start..end, opts, ctl)? {
+                if sink(p).is_break() {
+                    return Ok(());
                 }
             }
             start = end;
         }
         Ok(())
+    }
+
+    /// The points of one block, in index order: round after round, the
+    /// undecided points of the last round packed onto lanes again (see the
+    /// [module docs](self)).
+    fn block<S, LS, const N: usize>(
+        &self,
+        range: Range<usize>,
+        opts: &PlaneOptions<N>,
+        ctl: &Control<'_>,
+    ) -> Result<Vec<PlanePoint>, AnalysisError>
+    where
+        S: Jacobian<N>,
+        LS: LaneJacobian<N, L>,
+        F: Fn(f64, f64) -> S + Sync,
+        G: Fn([S; L]) -> LS + Sync,
+    {
+        let (grid, make) = (self.grid, &self.make);
+        let mut first = opts.certify.classify;
+        first.keep_section = true;
+        let longest = opts.certify.max_record.unwrap_or(first.orbit.record);
+        let mut done: Vec<Option<PlanePoint>> = vec![None; range.len()];
+        // (index, start time, start state, time integrated so far)
+        let mut pending: Vec<(usize, f64, [f64; N], f64)> =
+            range.clone().map(|i| (i, opts.t0, opts.x0, 0.0)).collect();
+        for round in 1.. {
+            // groups of up to L consecutive pending points sharing a step
+            // grid (and so this round's options and start time)
+            let mut groups: Vec<(Vec<usize>, OrbitGrid, ClassifyOptions)> = Vec::new();
+            for (j, &(i, ..)) in pending.iter().enumerate() {
+                let (px, py) = grid.values(i);
+                let sys = make(px, py);
+                let Some(o) = round_options(&first, round, sys.forcing_period(), longest) else {
+                    unreachable!("a point is pending only while its run may grow")
+                };
+                let g = point_grid(&sys, &o)?;
+                match groups.last_mut() {
+                    Some((members, last, _)) if members.len() < L && *last == g => members.push(j),
+                    _ => groups.push((vec![j], g, o)),
+                }
+            }
+            let results: Vec<Option<Vec<Finished<N>>>> = groups
+                .par_iter()
+                .map(|(members, g, o)| {
+                    if ctl.cancelled() {
+                        return None;
+                    }
+                    let at = |l: usize| pending[members[l.min(members.len() - 1)]];
+                    let systems: [S; L] = std::array::from_fn(|l| {
+                        let (px, py) = grid.values(at(l).0);
+                        make(px, py)
+                    });
+                    let runs = run_group::<LS, N, L>(
+                        (self.lanes)(systems),
+                        *g,
+                        std::array::from_fn(|l| at(l).1),
+                        std::array::from_fn(|l| at(l).2),
+                        o,
+                    );
+                    let span = (g.transient_steps + g.record_steps) as f64 * g.h;
+                    let mut out = Vec::with_capacity(members.len());
+                    for (&j, run) in members.iter().zip(runs) {
+                        let (i, t, _, integrated) = pending[j];
+                        let (px, py) = grid.values(i);
+                        let record = RunRecord {
+                            t0: t,
+                            t_end: t + span,
+                            end: run.end,
+                            section: &run.section,
+                            evidence: &run.evidence,
+                            h: g.h,
+                        };
+                        let certified = certify_record(&make(px, py), &record, &opts.certify, o)
+                            .map(|(class, facts, _)| (class, facts));
+                        out.push(Finished {
+                            pending: j,
+                            run,
+                            certified,
+                            t_end: t + span,
+                            integrated: integrated + span,
+                            resolution: o.rule.resolution / g.record_time(),
+                        });
+                    }
+                    Some(out)
+                })
+                .collect();
+            let mut next = Vec::new();
+            for group in results {
+                let Some(finished) = group else {
+                    return Err(AnalysisError::Cancelled(Cancelled));
+                };
+                for f in finished {
+                    let (certified, facts) = f.certified?;
+                    let (i, ..) = pending[f.pending];
+                    let (px, py) = grid.values(i);
+                    let grows = matches!(certified, CertifiedClass::Undecided(_))
+                        && round_options(&first, round + 1, None, longest).is_some();
+                    if grows {
+                        next.push((i, f.t_end, f.run.end, f.integrated));
+                        continue;
+                    }
+                    ctl.tick();
+                    done[i - range.start] = Some(PlanePoint {
+                        index: i,
+                        x: px,
+                        y: py,
+                        evidence: f.run.evidence,
+                        halved: f.run.halved,
+                        class: certified.attractor_class(),
+                        certified,
+                        facts,
+                        resolution: f.resolution,
+                        rounds: round,
+                        integrated: f.integrated,
+                    });
+                }
+            }
+            if next.is_empty() {
+                break;
+            }
+            pending = next;
+        }
+        Ok(done
+            .into_iter()
+            .map(|p| p.expect("every point finished"))
+            .collect())
     }
 
     /// [`for_each`](Self::for_each) collected: the points of `range` in
@@ -369,6 +462,17 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
         })?;
         Ok(out)
     }
+}
+
+/// One point's run of one round, certified.
+struct Finished<const N: usize> {
+    /// Its place in the round's pending list.
+    pending: usize,
+    run: LaneRun<N>,
+    certified: Result<(CertifiedClass, Facts), AnalysisError>,
+    t_end: f64,
+    integrated: f64,
+    resolution: f64,
 }
 
 /// The step grid of one point's system, which must be forced.

@@ -13,15 +13,28 @@ use crate::orbits::period::detect_period;
 use crate::spectrum::statistics::mean_and_error;
 use crate::spectrum::zero_one::statistic::zero_one_test;
 
-/// One group of `L` lanes on the common grid `g`: the evidence (whole
-/// window, halved window) of every lane, each from its own lane only.
+/// What one lane of a group ran to.
+pub(crate) struct LaneRun<const N: usize> {
+    /// The evidence over the window.
+    pub evidence: Evidence,
+    /// The evidence with the window halved.
+    pub halved: Evidence,
+    /// The section points over the window.
+    pub section: Vec<[f64; N]>,
+    /// The end state (the start state if the lane escaped).
+    pub end: [f64; N],
+}
+
+/// One group of `L` lanes on the common grid `g`, lane `l` from
+/// `(t0[l], x0[l])`: the evidence (whole window, halved window), section
+/// and end state of every lane, each from its own lane only.
 pub(crate) fn run_group<LS: LaneJacobian<N, L>, const N: usize, const L: usize>(
     sys: LS,
     g: OrbitGrid,
-    t0: f64,
-    x0: [f64; N],
+    t0: [f64; L],
+    x0: [[f64; N]; L],
     opts: &ClassifyOptions,
-) -> [(Evidence, Evidence); L] {
+) -> [LaneRun<N>; L] {
     let h = g.h;
     let m = g.steps_per_period.expect("a forced grid");
     let window = g.record_time();
@@ -33,7 +46,7 @@ pub(crate) fn run_group<LS: LaneJacobian<N, L>, const N: usize, const L: usize>(
     let reorth = eo.renorm_steps();
     let align = ((opts.align / h).round() as u64).min(g.transient_steps);
     // options and inputs were validated: these cannot fail
-    let mut e = Ensemble::new(sys, [t0; L], [x0; L], &eo).expect("validated options");
+    let mut e = Ensemble::new(sys, t0, x0, &eo).expect("validated options");
     e.run(g.transient_steps - align);
     let basis = random_orthonormal::<N>(opts.seed);
     let v0: [f64; N] = std::array::from_fn(|i| basis[i][0]);
@@ -121,7 +134,10 @@ pub(crate) fn run_group<LS: LaneJacobian<N, L>, const N: usize, const L: usize>(
     }
     let total = et.log_growth();
     let l1 = et.lambda1();
+    let mut sections = sections.map(Some);
     std::array::from_fn(|l| {
+        let section = sections[l].take().expect("each lane once");
+        let end = et.lane_state(l).unwrap_or(x0[l]);
         if let Some(esc) = et.escape(l) {
             let ev = Evidence {
                 window,
@@ -134,17 +150,19 @@ pub(crate) fn run_group<LS: LaneJacobian<N, L>, const N: usize, const L: usize>(
                 forced: true,
                 stationary: false,
             };
-            return (
-                ev,
-                Evidence {
+            return LaneRun {
+                evidence: ev,
+                halved: Evidence {
                     window: window / 2.0,
                     ..ev
                 },
-            );
+                section,
+                end,
+            };
         }
         let broke = broke_align[l] || l1[l].is_none();
         let (period, return_distance) =
-            detect_period(&sections[l], opts.orbit.max_period, opts.orbit.period_tol);
+            detect_period(&section, opts.orbit.max_period, opts.orbit.period_tol);
         let k_of = |s: &[f64]| {
             period
                 .is_none()
@@ -183,6 +201,11 @@ pub(crate) fn run_group<LS: LaneJacobian<N, L>, const N: usize, const L: usize>(
             k: k_half,
             ..ev
         };
-        (ev, halved)
+        LaneRun {
+            evidence: ev,
+            halved,
+            section,
+            end,
+        }
     })
 }

@@ -13,16 +13,18 @@ use crate::compute::planes::{ClassCounts, PlaneData};
 use crate::ledger::Claim;
 use crate::text::sig;
 
-/// The counts of `plane` with every point re-classified by the class rule
-/// of `k` (its cut-offs moved, or the halved window's evidence).
+/// The counts of `plane` with every point's certified class re-read under
+/// the class rule of `k` (its cut-offs moved, or the halved window's
+/// evidence) on the facts its certification established
+/// ([`analysis::decide`]).
 pub fn counts(plane: &PlaneData, k: &Knobs) -> ClassCounts {
     let rule = class_rule(k);
     let halved = k.halved();
     ClassCounts::of(
-        plane
-            .points
-            .iter()
-            .map(|p: &PlanePoint| rule.classify(if halved { &p.halved } else { &p.evidence })),
+        plane.points.iter().map(|p: &PlanePoint| {
+            let e = if halved { &p.halved } else { &p.evidence };
+            analysis::decide(e, &p.facts, &rule).attractor_class()
+        }),
         plane.area(),
     )
 }

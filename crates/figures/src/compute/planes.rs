@@ -9,7 +9,7 @@ use std::ops::{ControlFlow, Range};
 use std::sync::atomic::AtomicBool;
 
 use analysis::{
-    AttractorClass, Axis, ClassifyOptions, Control, Plane, PlaneGrid, PlaneOptions, PlanePoint,
+    AttractorClass, Axis, CertifyOptions, Control, Plane, PlaneGrid, PlaneOptions, PlanePoint,
     LANES,
 };
 use model::{FieldKind, FuelSlosh, FuelSloshLanes, Inputs, Params, Variant};
@@ -18,7 +18,7 @@ use serde::Serialize;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::progress::Progress;
-use crate::settings::planes::{classify, Settings};
+use crate::settings::planes::{certify, Settings};
 
 /// One plane: its id and the two parameters (JSON names) with their
 /// ranges, and the figure slices that lie on it.
@@ -211,7 +211,7 @@ pub fn for_each_point(
     variant: Variant,
     grid: &PlaneGrid,
     range: Range<usize>,
-    opts: &ClassifyOptions,
+    opts: &CertifyOptions,
     ctl: &Control<'_>,
     sink: impl FnMut(PlanePoint) -> ControlFlow<()>,
 ) -> Result<(), FigureError> {
@@ -227,7 +227,7 @@ pub fn for_each_point(
     let start = PlaneOptions {
         t0: 0.0,
         x0: inputs.initial.to_array(),
-        classify: *opts,
+        certify: *opts,
     };
     Plane::new(grid, make)
         .with_lanes(FuelSloshLanes::<LANES>::new)
@@ -267,7 +267,7 @@ pub fn compute(
     }
     let total: usize = grids.iter().map(PlaneGrid::len).sum();
     let label = format!("planes {}", variant.name());
-    let opts = classify(s);
+    let opts = certify(s);
     progress.run(total as u64, &label, cancel, |ctl| {
         let mut out = Vec::new();
         for (spec, grid) in PLANES.iter().zip(grids) {

@@ -5,16 +5,22 @@
 
 use std::ops::Range;
 
-use analysis::{AttractorClass, Axis, ClassifyOptions, PlaneGrid, PlanePoint};
+use analysis::{AttractorClass, Axis, CertifyOptions, ClassifyOptions, PlaneGrid, PlanePoint};
 
 /// First line of a plane file.
-pub const FORMAT: &str = "# fuel-slosh plane v1";
+pub const FORMAT: &str = "# fuel-slosh plane v2";
 
 /// The columns of a point row (empty cells for absent values): index,
-/// `(ix, iy)`, `(x, y)`, class, period, why undecided, λ1, σ, K, return
-/// distance, escape time, and λ1, σ, K of the halved window.
+/// `(ix, iy)`, `(x, y)`, the certified class, its period, why undecided
+/// (short), λ1, σ, K, return distance, escape time, λ1, σ, K of the halved
+/// window; then the certificate: max |μ|, Newton's residual and the λ1 the
+/// multipliers imply (periodic), the resolution `c/T` and the window `T`
+/// of the last round, the rounds run, and why undecided (a code of
+/// [`analysis::CertifiedClass::undecided_code`]).
 pub const COLUMNS: &str = "index,ix,iy,x,y,class,period,undecided,lambda1,sigma,k,\
-                           return_distance,escape_time,lambda1_half,sigma_half,k_half";
+                           return_distance,escape_time,lambda1_half,sigma_half,k_half,\
+                           max_mu,newton_residual,implied_lambda1,resolution,window,rounds,\
+                           undecided_because";
 
 /// A value as its shortest exact text (`{:?}` of `f64`), or empty.
 fn cell(v: Option<f64>) -> String {
@@ -29,8 +35,12 @@ pub fn row(grid: &PlaneGrid, p: &PlanePoint) -> String {
         AttractorClass::Undecided(u) => u.name(),
         _ => "",
     };
+    let periodic = match p.certified {
+        analysis::CertifiedClass::Periodic(c) => Some(c),
+        _ => None,
+    };
     format!(
-        "{},{ix},{iy},{:?},{:?},{},{},{undecided},{},{},{},{},{},{},{},{}",
+        "{},{ix},{iy},{:?},{:?},{},{},{undecided},{},{},{},{},{},{},{},{},{},{},{},{:?},{:?},{},{}",
         p.index,
         p.x,
         p.y,
@@ -44,12 +54,49 @@ pub fn row(grid: &PlaneGrid, p: &PlanePoint) -> String {
         cell(p.halved.lambda1),
         cell(p.halved.sigma),
         cell(p.halved.k),
+        cell(periodic.map(|c| c.max_mu)),
+        cell(periodic.map(|c| c.newton_residual)),
+        cell(periodic.map(|c| c.implied_lambda1)),
+        p.resolution,
+        e.window,
+        p.rounds,
+        p.certified.undecided_code().unwrap_or_default(),
     )
 }
 
 /// The settings of a plane run as one line of text (every option that
 /// changes a point's result).
-pub fn settings_text(quality: &str, o: &ClassifyOptions) -> String {
+pub fn settings_text(quality: &str, c: &CertifyOptions) -> String {
+    let o = &c.classify;
+    let p = &c.periodic;
+    let t = &c.torus;
+    let certify = format!(
+        " max_record={:?} max_period={} recurrence_tol={:?} candidates={} residual_tol={:?} \
+         max_iter={} min_damping={:?} minimal_tol={:?} approach_periods={} rate_tol={:?} \
+         floor={:?} torus_points={} gap_ratio={:?} max_gap={:?} rotation_tol={:?} \
+         max_denominator={} second_exponent_window={:?}",
+        c.max_record,
+        p.max_period,
+        p.recurrence_tol,
+        p.candidates,
+        p.residual_tol,
+        p.max_iter,
+        p.min_damping,
+        p.minimal_tol,
+        p.approach_periods,
+        p.rate_tol,
+        p.floor,
+        t.min_points,
+        t.gap_ratio,
+        t.max_gap,
+        t.rotation_tol,
+        t.max_denominator,
+        c.second_exponent_window,
+    );
+    classify_text(quality, o) + &certify
+}
+
+fn classify_text(quality: &str, o: &ClassifyOptions) -> String {
     format!(
         "quality={quality} dt={:?} windows={} transient={:?} record={:?} align={:?} reorth={:?} \
          batches={} seed={} samples_per_period={} component={} period_tol={:?} max_period={} \

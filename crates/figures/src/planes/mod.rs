@@ -39,7 +39,7 @@ use crate::compute::planes::{self as data, ClassCounts, PlaneData};
 use crate::error::FigureError;
 use crate::job::Job;
 use crate::plot::{self, Layout};
-use crate::settings::planes::{classify, settings, Settings};
+use crate::settings::planes::{certify, settings, Settings};
 use crate::settings::Quality;
 use crate::text::num;
 
@@ -103,7 +103,8 @@ impl Artifact for Planes {
             });
         }
         files.push(variant_csv(job, "planes.csv", &data::summary_csv(data))?);
-        let o = classify(s);
+        let c = certify(s);
+        let o = c.classify;
         let unit = match s.windows {
             WindowUnit::Time => "s",
             WindowUnit::Periods => "forcing periods",
@@ -121,8 +122,10 @@ impl Artifact for Planes {
                 s.ny
             ),
             format!(
-                "class by λ1 ± σ (10 batches), the 0-1 test and the section period: {}",
-                o.rule.describe()
+                "{} (at T = {} {unit}: {})",
+                c.describe(),
+                num(s.record, 4),
+                resolution_text(s, &o),
             ),
         ];
         let drawing = plot::Figure::new(
@@ -154,6 +157,22 @@ impl Artifact for Planes {
                 planes: rows,
             },
         ))
+    }
+}
+
+/// The resolution `c/T` of the window, in words (a range over the
+/// plane's forcing periods when the window is counted in periods).
+fn resolution_text(s: &Settings, o: &analysis::ClassifyOptions) -> String {
+    match s.windows {
+        WindowUnit::Time => format!(
+            "|λ1| < {} is not resolved",
+            num(o.rule.resolution / s.record, 2)
+        ),
+        WindowUnit::Periods => format!(
+            "|λ1| < {}·ω/(2π·{}) is not resolved",
+            num(o.rule.resolution, 4),
+            num(s.record, 4)
+        ),
     }
 }
 

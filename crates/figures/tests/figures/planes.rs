@@ -18,7 +18,7 @@ fn points(grid: &PlaneGrid, range: std::ops::Range<usize>, q: Quality) -> Vec<Pl
         Variant::DoubleWell,
         grid,
         range,
-        &settings::planes::classify(&s),
+        &settings::planes::certify(&s),
         &Control::default(),
         |p| {
             out.push(p);
