@@ -17,7 +17,9 @@
 //! 1. escaped: the escape time; no λ1: undecided (no exponent);
 //! 2. `λ1 − zσ > res`: chaotic if `K ≥ K*`, else the tests disagree (a
 //!    stable orbit has λ1 < 0, so Newton is not needed);
-//! 3. Newton's certificate: periodic k if `|λ1 − λ1(μ)| ≤ tol`, else the
+//! 3. where `λ1 + zσ < 0` (a stable orbit has λ1 < 0; a torus or a
+//!    marginal orbit, λ1 ≈ 0 within its error, is not sent to Newton),
+//!    Newton's certificate: periodic k if `|λ1 − λ1(μ)| ≤ tol`, else the
 //!    tests disagree;
 //! 4. `λ1 < −tol` without a certificate: the transient is still shrinking;
 //! 5. `K ≥ K*`: the tests disagree;
@@ -74,24 +76,29 @@ pub fn decide(evidence: &Evidence, facts: &Facts, rule: &ClassRule) -> Certified
             )),
         };
     }
-    let not_periodic = match facts.periodic {
-        None => return CertifiedClass::Undecided(Uncertain::Unchecked(Check::Periodic)),
-        Some(Ok(cert)) if (l1 - cert.implied_lambda1).abs() <= tol => {
-            return CertifiedClass::Periodic(cert);
+    // a stable orbit has λ1 < 0: Newton only where λ1 is negative beyond
+    // its own error (a slowly contracting orbit inside the resolution
+    // qualifies; a torus or a marginal orbit, λ1 ≈ 0 ± zσ, does not)
+    if l1 + z * sigma < 0.0 {
+        let not_periodic = match facts.periodic {
+            None => return CertifiedClass::Undecided(Uncertain::Unchecked(Check::Periodic)),
+            Some(Ok(cert)) if (l1 - cert.implied_lambda1).abs() <= tol => {
+                return CertifiedClass::Periodic(cert);
+            }
+            Some(Ok(cert)) => {
+                return CertifiedClass::Undecided(Uncertain::TestsDisagree(
+                    Disagreement::PeriodicExponent {
+                        period: cert.period,
+                        measured: l1,
+                        implied: cert.implied_lambda1,
+                    },
+                ));
+            }
+            Some(Err(why)) => why,
+        };
+        if l1 < -tol {
+            return CertifiedClass::Undecided(Uncertain::TransientShrinking(not_periodic));
         }
-        Some(Ok(cert)) => {
-            return CertifiedClass::Undecided(Uncertain::TestsDisagree(
-                Disagreement::PeriodicExponent {
-                    period: cert.period,
-                    measured: l1,
-                    implied: cert.implied_lambda1,
-                },
-            ));
-        }
-        Some(Err(why)) => why,
-    };
-    if l1 < -tol {
-        return CertifiedClass::Undecided(Uncertain::TransientShrinking(not_periodic));
     }
     if chaotic_k {
         return CertifiedClass::Undecided(Uncertain::TestsDisagree(

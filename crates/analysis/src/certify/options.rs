@@ -15,19 +15,19 @@ use crate::classify::classified_orbit::ClassifyOptions;
 ///   (a transient still visible at a tenth of the attractor's size must
 ///   not hide its orbit). Default `0.25`.
 /// * `candidates` — how many proposed periods Newton tries, closest return
-///   first. Default `3`.
+///   first. Default `2`.
 /// * `residual_tol` — Newton converged when `|P^k(x) − x|₂ ≤ residual_tol ·
 ///   max(1, |x|₂)`. Default `1e-10` (rounding level of the RK4 map over
 ///   tens of periods).
-/// * `max_iter` — Newton iterations. Default `12`: from a point of the
+/// * `max_iter` — Newton iterations. Default `6`: from a point of the
 ///   trajectory near a stable orbit Newton converges quadratically in a
 ///   handful.
 /// * `min_damping` — each iteration's line search halves the step at most
-///   down to this fraction. Default `1/8` (three halvings): near a stable
+///   down to this fraction. Default `1/4` (two halvings): near a stable
 ///   orbit the full step is taken, and a candidate that needs more damping
 ///   is not the orbit the trajectory is at. A failing candidate costs at
 ///   most `max_iter · (1 + log2(1/min_damping)) · k` periods with tangents
-///   (`12 · 4 · k`).
+///   (`6 · 3 · k`; measured on a 40 × 40 double-well-eq2 plane, 12 iterations, 3 candidates and 1/8 cost 2.3 times as much for one changed label).
 /// * `minimal_tol` — `k` is minimal when no proper divisor `d` has
 ///   `|P^d(x*) − x*| ≤ minimal_tol · max(1, |x*|)`. Default `1e-6`.
 /// * `approach_periods` — how many periods `k` back the trajectory's
@@ -70,10 +70,10 @@ impl Default for PeriodicCertifyOptions {
         Self {
             max_period: 64,
             recurrence_tol: 0.25,
-            candidates: 3,
+            candidates: 2,
             residual_tol: 1e-10,
-            max_iter: 12,
-            min_damping: 0.125,
+            max_iter: 6,
+            min_damping: 0.25,
             minimal_tol: 1e-6,
             approach_periods: 256,
             rate_tol: 0.5,
