@@ -216,6 +216,26 @@ mod tests {
         assert!(points.starts_with(&format!("{COLUMNS}\n0,0,0,0.0,0.5,")));
         assert_eq!(points.lines().count(), 1 + s.nx * s.ny);
         assert!(!points.contains("NaN") && !points.contains("inf"));
+        // every point carries its certificate: a periodic one Newton's
+        // residual at rounding level and max |μ| < 1, an undecided one its
+        // reason, every one its window's resolution
+        let header: Vec<&str> = COLUMNS.split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        for line in points.lines().skip(1) {
+            let r: Vec<&str> = line.split(',').collect();
+            let num = |name: &str| r[col(name)].parse::<f64>().unwrap();
+            assert_eq!(num("resolution"), 10.0 / num("window"), "{r:?}");
+            match r[col("class")] {
+                "periodic" => {
+                    assert!(
+                        num("newton_residual") < 1e-9 && num("max_mu") < 1.0,
+                        "{r:?}"
+                    )
+                }
+                "undecided" => assert!(!r[col("undecided_because")].is_empty(), "{r:?}"),
+                _ => assert_eq!(r[col("undecided_because")], "", "{r:?}"),
+            }
+        }
         let summary = scratch.read("double-well/planes.csv");
         assert!(summary.starts_with("plane,x,y,points,chaotic,"));
         assert!(summary.contains("\nf_omega,f:0.0:1.0:6,omega:0.5:2.0:6,36,"));
