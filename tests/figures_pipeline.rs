@@ -93,7 +93,19 @@ fn quick_run_writes_every_file_and_a_manifest() {
         for f in a["files"].as_array().unwrap() {
             let path = out.join(f.as_str().unwrap());
             let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-            assert!(len > 100, "{} missing or tiny", path.display());
+            if path.extension().is_some_and(|e| e == "csv") {
+                // a table may be only its header at quick settings (e.g.
+                // no quick Fig. 8 value has a certified class to compare)
+                let text = std::fs::read_to_string(&path).unwrap_or_default();
+                let header = text.lines().next().unwrap_or("");
+                assert!(
+                    header.contains(','),
+                    "{} missing or headless",
+                    path.display()
+                );
+            } else {
+                assert!(len > 100, "{} missing or tiny", path.display());
+            }
         }
     }
 

@@ -85,7 +85,7 @@ pub use certify::certified_class::{
     CertifiedClass, ChaosCertificate, Check, Disagreement, TorusCertificate, Uncertain,
 };
 pub use certify::certified_orbit::{
-    CertifiedOrbit, RunRecord, certified_orbit, certify_record, round_options,
+    CertifiedOrbit, RunRecord, certified_orbit, certify_classified, certify_record, round_options,
 };
 pub use certify::decide::{Facts, decide};
 pub use certify::options::{CertifyOptions, PeriodicCertifyOptions, TorusOptions};
@@ -153,6 +153,7 @@ pub use spectrum::lyapunov::spectrum::{HistoryPoint, LyapunovOutcome, LyapunovSp
 pub use spectrum::zero_one::statistic::{
     ZeroOne, ZeroOneOptions, zero_one_test, zero_one_test_direct,
 };
+pub use sweeps::certified_diagram::{CertifiedDiagramOptions, certified_orbit_diagram};
 pub use sweeps::classified_diagram::{ClassifiedDiagramOptions, classified_orbit_diagram};
 pub use sweeps::orbit_diagram::{OrbitDiagramOptions, StartPolicy, orbit_diagram};
 pub use sweeps::plane::{BLOCK, LANES, Plane, PlaneOptions, PlanePoint};

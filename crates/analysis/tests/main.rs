@@ -6,6 +6,7 @@ mod common;
 mod forced;
 
 mod basins;
+mod certified_diagram;
 mod certify;
 mod classify;
 mod continuation;

@@ -347,7 +347,7 @@ where
         .cloud
         .into_iter()
         .flat_map(|p| p.sweeps.iter().flatten())
-        .flat_map(|o| o.orbit.maxima.iter().map(|m| m.value));
+        .flat_map(|o| o.run.orbit.maxima.iter().map(|m| m.value));
     let stable_vals = pb.curves.iter().flat_map(|cv| {
         cv.branch
             .points
@@ -379,7 +379,7 @@ where
                 .sweeps
                 .iter()
                 .filter_map(|sw| sw.get(i))
-                .flat_map(|o| o.orbit.maxima.iter().map(|m| bin(m.value)))
+                .flat_map(|o| o.run.orbit.maxima.iter().map(|m| bin(m.value)))
                 .filter(|b| (0..bins as i64).contains(b))
                 .collect();
             occ.sort_unstable();

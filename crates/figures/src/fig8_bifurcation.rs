@@ -22,7 +22,7 @@
 
 use std::collections::BTreeMap;
 
-use analysis::{AttractorClass, ClassifiedOrbit, OrbitOptions, StartPolicy};
+use analysis::{AttractorClass, CertifiedOrbit, OrbitOptions, StartPolicy};
 use model::ESCAPE_RADIUS;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -66,12 +66,12 @@ pub struct LabelCounts {
 }
 
 impl LabelCounts {
-    fn new(sweep: &[ClassifiedOrbit<4>]) -> Self {
+    fn new(sweep: &[CertifiedOrbit<4>]) -> Self {
         let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
         let mut periods: BTreeMap<String, usize> = BTreeMap::new();
         let mut classes: BTreeMap<&'static str, usize> = BTreeMap::new();
         for c in sweep {
-            let o = &c.orbit;
+            let o = &c.run.orbit;
             *kinds.entry(o.label.name()).or_default() += 1;
             if let Some(n) = o.label.period() {
                 *periods.entry(n.to_string()).or_default() += 1;
@@ -151,7 +151,7 @@ impl Artifact for Fig8 {
             .first()
             .and_then(|pn| pn.sweeps.first())
             .and_then(|sw| sw.first())
-            .map(|o| o.orbit.grid.h);
+            .map(|o| o.run.orbit.grid.h);
         let caption = vec![
             plot::variant_line(variant),
             format!(
@@ -206,7 +206,7 @@ impl Artifact for Fig8 {
         let points = panels
             .iter()
             .flat_map(|pn| pn.sweeps.iter().flatten())
-            .map(|o| o.orbit.maxima.len())
+            .map(|o| o.run.orbit.maxima.len())
             .sum();
         let summary = Summary {
             integrator: format!("rk4 h<={DT}"),
@@ -222,8 +222,13 @@ impl Artifact for Fig8 {
 }
 
 /// `chaotic/quasi-periodic/periodic/undecided/escaped` counts of a sweep.
-fn class_counts_text(sweep: &[ClassifiedOrbit<4>]) -> String {
-    let count = |f: fn(&AttractorClass) -> bool| sweep.iter().filter(|c| f(&c.class)).count();
+fn class_counts_text(sweep: &[CertifiedOrbit<4>]) -> String {
+    let count = |f: fn(&AttractorClass) -> bool| {
+        sweep
+            .iter()
+            .filter(|c| f(&c.class.attractor_class()))
+            .count()
+    };
     format!(
         "{}/{}/{}/{}/{}",
         count(|c| c.is_chaotic()),
@@ -242,7 +247,8 @@ fn write_points(job: &Job<'_>, panels: &[Panel]) -> Result<String, FigureError> 
             .zip(&pn.sweeps)
             .flat_map(move |(start, sw)| {
                 pn.values.iter().zip(sw).flat_map(move |(v, c)| {
-                    c.orbit
+                    c.run
+                        .orbit
                         .maxima
                         .iter()
                         .map(move |m| format!("{},{v},{},{}", pn.name, start.name(), m.value))
@@ -327,7 +333,7 @@ where
         pn.sweeps
             .iter()
             .flatten()
-            .flat_map(|o| o.orbit.maxima.iter().map(|m| m.value)),
+            .flat_map(|o| o.run.orbit.maxima.iter().map(|m| m.value)),
         0.04,
     );
     let span = hi - lo;
@@ -357,7 +363,8 @@ where
             color.mix(1.0)
         };
         let pts = pn.values.iter().zip(sw).flat_map(|(&v, o)| {
-            o.orbit
+            o.run
+                .orbit
                 .maxima
                 .iter()
                 .map(move |m| Pixel::new((v, m.value), style))
@@ -377,7 +384,7 @@ where
         let ticks = pn.values.iter().zip(sw).map(|(&v, o)| {
             PathElement::new(
                 vec![(v, y - half_row), (v, y + half_row)],
-                class_color(&o.class).stroke_width(1),
+                class_color(&o.class.attractor_class()).stroke_width(1),
             )
         });
         chart.draw_series(ticks)?;
@@ -409,7 +416,7 @@ where
         .sweeps
         .iter()
         .flatten()
-        .all(|o| o.orbit.maxima.is_empty())
+        .all(|o| o.run.orbit.maxima.is_empty())
     {
         let what = "no bounded value: nothing to plot";
         plot::nothing_to_plot(&mut chart, what, (x_lo, x_hi), (lo, hi))?;
@@ -443,7 +450,7 @@ mod tests {
         let mut escaped = 0;
         for r in &rows[1..] {
             let c: Vec<&str> = r.split(',').collect();
-            assert_eq!(c.len(), 17, "{r}");
+            assert_eq!(c.len(), 23, "{r}");
             assert!(!r.contains("NaN") && !r.contains("inf"), "{r}");
             if c[4] == "escaped" {
                 escaped += 1;

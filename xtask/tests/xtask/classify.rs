@@ -19,7 +19,9 @@ fn text(args: &[&str]) -> String {
 fn a_slowly_contracting_point_is_certified_periodic_with_its_certificate() {
     // the hardening variant without slosh coupling: a forced hardening
     // pitch oscillator, whose periodic orbit the old rule called
-    // quasi-periodic; short windows keep the test fast
+    // quasi-periodic; a short transient keeps the test fast, and the
+    // window is the planes' 300 s (at 100 s λ1's own error, ±0.011, is
+    // half of |λ1| = 0.021, and Newton is asked only where λ1 + 3σ < 0)
     let t = text(&[
         "--variant",
         "hardening",
@@ -30,7 +32,7 @@ fn a_slowly_contracting_point_is_certified_periodic_with_its_certificate() {
         "--transient",
         "100",
         "--record",
-        "100",
+        "300",
     ]);
     for line in [
         "class: periodic",

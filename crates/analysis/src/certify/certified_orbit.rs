@@ -148,6 +148,41 @@ pub fn round_options(
     Some(o)
 }
 
+/// Certify one finished run `run` of `sys`, started at `t0` with the
+/// options `classify` (its section kept): one round, its `integrated` the
+/// run's transient and window.
+///
+/// # Errors
+/// Only bad options.
+pub fn certify_classified<S: Jacobian<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    run: ClassifiedOrbit<N>,
+    opts: &CertifyOptions,
+    classify: &ClassifyOptions,
+) -> Result<CertifiedOrbit<N>, AnalysisError> {
+    let grid = run.orbit.grid;
+    let span = (grid.transient_steps + grid.record_steps) as f64 * grid.h;
+    let record = RunRecord {
+        t0,
+        t_end: t0 + span,
+        end: run.orbit.end,
+        section: &run.orbit.section,
+        evidence: &run.evidence,
+        h: grid.h,
+    };
+    let (class, facts, periodic) = certify_record(sys, &record, opts, classify)?;
+    Ok(CertifiedOrbit {
+        class,
+        facts,
+        periodic,
+        resolution: classify.rule.resolution / run.evidence.window,
+        run,
+        rounds: 1,
+        integrated: span,
+    })
+}
+
 /// Run `sys` from `t0`/`x0` and certify its class (see the module docs).
 ///
 /// # Errors
@@ -178,35 +213,18 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     let mut classify = first;
     for rounds in 1.. {
         let run = classified_orbit(sys, t, x, &classify)?;
-        let grid = run.orbit.grid;
-        let span = (grid.transient_steps + grid.record_steps) as f64 * grid.h;
-        let record = RunRecord {
-            t0: t,
-            t_end: t + span,
-            end: run.orbit.end,
-            section: &run.orbit.section,
-            evidence: &run.evidence,
-            h: grid.h,
-        };
-        let (class, facts, periodic) = certify_record(sys, &record, opts, &classify)?;
-        integrated += span;
-        let undecided = matches!(class, CertifiedClass::Undecided(_));
+        let mut c = certify_classified(sys, t, run, opts, &classify)?;
+        integrated += c.integrated;
+        c.rounds = rounds;
         let next = round_options(&first, rounds + 1, period, longest);
-        if !undecided || next.is_none() {
-            return Ok(CertifiedOrbit {
-                class,
-                facts,
-                periodic,
-                resolution: classify.rule.resolution / run.evidence.window,
-                run,
-                rounds,
-                integrated,
-            });
+        if !matches!(c.class, CertifiedClass::Undecided(_)) || next.is_none() {
+            c.integrated = integrated;
+            return Ok(c);
         }
         // go on from the end state (a whole number of periods on), the
         // tangent vector aligned again, with the window doubled
-        t += span;
-        x = run.orbit.end;
+        t += c.integrated;
+        x = c.run.orbit.end;
         classify = next.expect("checked");
     }
     unreachable!("the loop returns")

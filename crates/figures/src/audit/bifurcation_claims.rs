@@ -8,7 +8,7 @@
 //! doublings and Neimark–Sacker points, cascades followed by branch
 //! switching. The orbit diagram's section periods are quoted beside them.
 
-use analysis::{label_runs, AttractorClass, ClassifiedOrbit, LabelRun};
+use analysis::{label_runs, AttractorClass, CertifiedOrbit, LabelRun};
 use model::Variant;
 
 use super::context::Context;
@@ -35,23 +35,24 @@ fn panel<'p>(panels: &'p [Panel], name: &str) -> &'p Panel {
 const KINDS: [&str; 3] = ["fresh", "forward", "backward"];
 
 /// The section-period runs of a sweep.
-fn runs(orbits: &[ClassifiedOrbit<4>]) -> Vec<LabelRun> {
-    label_runs(orbits.iter().map(|o| &o.orbit.label))
+fn runs(orbits: &[CertifiedOrbit<4>]) -> Vec<LabelRun> {
+    label_runs(orbits.iter().map(|o| &o.run.orbit.label))
 }
 
-/// The classes of a sweep by the knobs' rule (the halved window when
-/// asked).
-fn classes(sweep: &[ClassifiedOrbit<4>], k: &Knobs) -> Vec<AttractorClass> {
+/// The certified classes of a sweep re-read under the knobs' rule (the
+/// halved window when asked) on the facts certification established.
+fn classes(sweep: &[CertifiedOrbit<4>], k: &Knobs) -> Vec<AttractorClass> {
     let rule = class_rule(k);
     let halved = k.halved();
     sweep
         .iter()
         .map(|c| {
-            rule.classify(&if halved {
-                c.halved_evidence()
+            let e = if halved {
+                c.run.halved_evidence()
             } else {
-                c.evidence
-            })
+                c.run.evidence
+            };
+            analysis::decide(&e, &c.facts, &rule).attractor_class()
         })
         .collect()
 }
@@ -117,7 +118,11 @@ fn per_panel(
         .iter()
         .map(|&v| {
             let p = panel(ctx.bifurcation(v)?, name);
-            if p.sweeps.iter().flatten().all(|c| c.orbit.escape.is_some()) {
+            if p.sweeps
+                .iter()
+                .flatten()
+                .all(|c| c.run.orbit.escape.is_some())
+            {
                 let sym = model::field(name).map_or(name, |f| f.symbol);
                 return Ok(criteria::all_escape(
                     v,
@@ -522,6 +527,7 @@ pub fn high_kc_chaos(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
         let r = class_runs(&c);
         let top = |i: usize| {
             fresh[i]
+                .run
                 .orbit
                 .maxima_range()
                 .map_or(f64::NEG_INFINITY, |(_, hi)| hi)

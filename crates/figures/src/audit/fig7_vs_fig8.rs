@@ -68,11 +68,12 @@ pub fn fig7_vs_fig8(ctx: &Context<'_>, v: Variant, k: &Knobs) -> Result<Comparis
                 .map(|(j, _)| j)
                 .expect("values");
             let c = &b.sweeps[0][j];
-            let class = rule.classify(&if k.halved() {
-                c.halved_evidence()
+            let e = if k.halved() {
+                c.run.halved_evidence()
             } else {
-                c.evidence
-            });
+                c.run.evidence
+            };
+            let class = analysis::decide(&e, &c.facts, &rule).attractor_class();
             let expected = match class {
                 AttractorClass::Chaotic => Ordering::Greater,
                 AttractorClass::Periodic { .. } => Ordering::Less,

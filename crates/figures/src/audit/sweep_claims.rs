@@ -223,7 +223,7 @@ pub fn excessive_coupling(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                 .iter()
                 .zip(&b.sweeps[0])
                 .filter(|(x, _)| pred(**x))
-                .filter_map(|(_, c)| c.orbit.maxima_range().map(|r| r.1))
+                .filter_map(|(_, c)| c.run.orbit.maxima_range().map(|r| r.1))
                 .fold(f64::NEG_INFINITY, f64::max)
         };
         let high = top_of(&|x| x >= from);

@@ -7,8 +7,8 @@
 use std::sync::atomic::AtomicBool;
 
 use analysis::{
-    classified_orbit_diagram, linspace, AnalysisError, AttractorClass, Cancelled,
-    ClassifiedDiagramOptions, ClassifiedOrbit, Control, StartPolicy,
+    certified_orbit_diagram, linspace, AnalysisError, Cancelled, CertifiedDiagramOptions,
+    CertifiedOrbit, CertifyOptions, Control, StartPolicy,
 };
 use model::{FuelSlosh, Params, Variant};
 use rayon::prelude::*;
@@ -36,7 +36,7 @@ pub struct Panel {
     pub values: Vec<f64>,
     /// One classified orbit per value, for each start policy of
     /// [`StartPolicy::ALL`].
-    pub sweeps: Vec<Vec<ClassifiedOrbit<4>>>,
+    pub sweeps: Vec<Vec<CertifiedOrbit<4>>>,
 }
 
 /// The 12 sweeps of one variant (4 panels × [`StartPolicy::ALL`]) at
@@ -71,7 +71,7 @@ pub fn compute(
     let tasks: Vec<(usize, StartPolicy)> = (0..axes.len())
         .flat_map(|i| StartPolicy::ALL.map(|st| (i, st)))
         .collect();
-    let results: Vec<Result<Vec<ClassifiedOrbit<4>>, AnalysisError>> =
+    let results: Vec<Result<Vec<CertifiedOrbit<4>>, AnalysisError>> =
         progress.run(total, &label, cancel, |ctl| {
             tasks
                 .par_iter()
@@ -115,17 +115,30 @@ pub fn sweep(
     start: StartPolicy,
     s: &Settings,
     ctl: &Control<'_>,
-) -> Result<Vec<ClassifiedOrbit<4>>, AnalysisError> {
-    let opts = ClassifiedDiagramOptions {
-        classify: classify(s),
+) -> Result<Vec<CertifiedOrbit<4>>, AnalysisError> {
+    let opts = CertifiedDiagramOptions {
+        certify: CertifyOptions {
+            classify: classify(s),
+            ..CertifyOptions::default()
+        },
         start,
         continued_transient: Some(s.continued_transient),
     };
-    classified_orbit_diagram(values, make, 0.0, x0, &opts, ctl)
+    certified_orbit_diagram(values, make, 0.0, x0, &opts, ctl)
 }
 
-/// `fig8.csv`: one row per parameter value and sweep kind (label, class,
-/// λ1, K, range of maxima).
+/// The periodic certificate of a value, if it is certified periodic.
+fn periodic(c: &CertifiedOrbit<4>) -> Option<analysis::PeriodicFacts> {
+    match c.class {
+        analysis::CertifiedClass::Periodic(p) => Some(p),
+        _ => None,
+    }
+}
+
+/// `fig8.csv`: one row per parameter value and sweep kind (section label,
+/// λ1, K, range of maxima, and the certified class with its certificate:
+/// its period, max |μ|, Newton's residual, the implied λ1, the resolution
+/// `c/T`, the window `T` and why undecided).
 pub fn summary_csv(panels: &[Panel]) -> String {
     let mut csv = Csv::new(&[
         "parameter",
@@ -144,6 +157,12 @@ pub fn summary_csv(panels: &[Panel]) -> String {
         "lambda1_sigma",
         "k01",
         "class",
+        "class_period",
+        "max_mu",
+        "newton_residual",
+        "implied_lambda1",
+        "resolution",
+        "window",
         "undecided_because",
     ]);
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
@@ -151,10 +170,10 @@ pub fn summary_csv(panels: &[Panel]) -> String {
     for pn in panels {
         for (start, sw) in StartPolicy::ALL.iter().zip(&pn.sweeps) {
             for (v, c) in pn.values.iter().zip(sw) {
-                let o = &c.orbit;
+                let o = &c.run.orbit;
                 let range = o.maxima_range();
                 let escape = o.escape_time();
-                let lambda = c.lambda1.as_ref();
+                let lambda = c.run.lambda1.as_ref();
                 csv.row_cells(&[
                     pn.name.to_string(),
                     v.to_string(),
@@ -171,12 +190,15 @@ pub fn summary_csv(panels: &[Panel]) -> String {
                     opt(range.map(|r| r.1)),
                     sci(lambda.map(|l| l.value)),
                     sci(lambda.map(|l| l.sigma)),
-                    c.k.map_or(String::new(), |k| format!("{k:.3}")),
+                    c.run.k.map_or(String::new(), |k| format!("{k:.3}")),
                     c.class.name().to_string(),
-                    match c.class {
-                        AttractorClass::Undecided(u) => u.name().to_string(),
-                        _ => String::new(),
-                    },
+                    c.class.period().map_or(String::new(), |n| n.to_string()),
+                    opt(periodic(c).map(|p| p.max_mu)),
+                    sci(periodic(c).map(|p| p.newton_residual)),
+                    sci(periodic(c).map(|p| p.implied_lambda1)),
+                    format!("{:.4e}", c.resolution),
+                    c.run.evidence.window.to_string(),
+                    c.class.undecided_code().unwrap_or_default(),
                 ]);
             }
         }

@@ -72,7 +72,7 @@ pub fn first_escape(panel: &Panel) -> Option<f64> {
         .first()?
         .iter()
         .zip(&panel.values)
-        .find(|(o, _)| o.orbit.escape.is_some())
+        .find(|(o, _)| o.run.orbit.escape.is_some())
         .map(|(_, v)| *v)
 }
 

@@ -212,7 +212,7 @@ fn located_points_fall_within_one_grid_step_of_the_diagrams_label_changes() {
         .unwrap();
         let h = pb.grid_step;
         for (i, j) in (0..values.len()).zip(1..values.len()) {
-            let (oi, oj) = (&sweep[i].orbit, &sweep[j].orbit);
+            let (oi, oj) = (&sweep[i].run.orbit, &sweep[j].run.orbit);
             let Some(k) = oi.label.period() else {
                 continue;
             };

@@ -1,0 +1,81 @@
+//! The certified orbit diagram: every value's run is the classified
+//! diagram's bit for bit, its certified class what `certify_classified`
+//! says of that run (and, for fresh starts, what `certified_orbit` says of
+//! the value), the class re-reads from its facts, and the continuation
+//! sweeps go on from each value's end state as the classified ones do.
+
+use analysis::{
+    CertifiedDiagramOptions, CertifyOptions, ClassifiedDiagramOptions, ClassifyOptions, Control,
+    Direction, OrbitOptions, StartPolicy, certified_orbit, certified_orbit_diagram,
+    classified_orbit_diagram, decide, linspace,
+};
+
+use crate::forced::Duffing;
+
+fn duffing(gamma: f64) -> Duffing {
+    Duffing {
+        delta: 0.3,
+        alpha: -1.0,
+        beta: 1.0,
+        gamma,
+        omega: 1.2,
+    }
+}
+
+fn classify() -> ClassifyOptions {
+    ClassifyOptions {
+        orbit: OrbitOptions {
+            dt: 0.02,
+            transient: 200.0,
+            record: 300.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
+#[test]
+fn every_value_is_the_classified_run_certified() {
+    let values = linspace(0.2, 0.4, 6);
+    let certify = CertifyOptions {
+        classify: classify(),
+        ..Default::default()
+    };
+    for start in [
+        StartPolicy::Fresh,
+        StartPolicy::Continuation(Direction::Forward),
+    ] {
+        let ctl = Control::default();
+        let opts = CertifiedDiagramOptions {
+            certify,
+            start,
+            continued_transient: Some(50.0),
+        };
+        let certified =
+            certified_orbit_diagram(&values, duffing, 0.0, [1.0, 0.0], &opts, &ctl).unwrap();
+        let mut keep = classify();
+        keep.keep_section = true;
+        let plain = ClassifiedDiagramOptions {
+            classify: keep,
+            start,
+            continued_transient: Some(50.0),
+        };
+        let classified =
+            classified_orbit_diagram(&values, duffing, 0.0, [1.0, 0.0], &plain, &ctl).unwrap();
+        let mut names = std::collections::BTreeSet::new();
+        for ((c, r), &g) in certified.iter().zip(&classified).zip(&values) {
+            assert_eq!(&c.run, r, "γ = {g}");
+            assert_eq!(decide(&c.run.evidence, &c.facts, &keep.rule), c.class);
+            if start == StartPolicy::Fresh {
+                let one = certified_orbit(&duffing(g), 0.0, [1.0, 0.0], &certify).unwrap();
+                assert_eq!(one.class, c.class, "γ = {g}");
+            }
+            names.insert(c.class.name());
+        }
+        // the range crosses the period-1 orbit and chaos
+        assert!(
+            names.contains("periodic") && names.contains("chaotic"),
+            "{names:?}"
+        );
+    }
+}
