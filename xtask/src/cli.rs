@@ -193,7 +193,8 @@ pub struct WindowArgs {
     pub dt: Option<f64>,
     /// While a point's class is undecided, go on from its end state with
     /// the window doubled, up to this window (the unit of `--record`)
-    /// [default: the `planes` figure's; `none` for one window].
+    /// [default: 4 × the window, the `planes` figure's growth; `none` for
+    /// one window].
     #[arg(long)]
     pub max_record: Option<MaxRecord>,
 }

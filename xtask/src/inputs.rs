@@ -216,9 +216,13 @@ pub fn windows(
         }
         settings.dt = dt;
     }
-    if let Some(m) = w.max_record {
-        settings.max_record = m.0;
-    }
+    // the default growth is relative to the window given
+    settings.max_record = match w.max_record {
+        Some(m) => m.0,
+        None => settings
+            .max_record
+            .map(|_| figures::settings::planes::GROWTH * settings.record),
+    };
     // the windows' and the step's rule is the orbit options' own (finite,
     // positive, whole periods with `--periods`), named by its flag
     figures::settings::planes::certify(&settings)

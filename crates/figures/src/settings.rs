@@ -514,6 +514,13 @@ pub mod planes {
         pub max_record: Option<f64>,
     }
 
+    /// How far an undecided point's window may grow: `max_record` is
+    /// `GROWTH × record` (two doublings). Measured on the 80 × 80
+    /// double-well (F, ω) plane: one 300 s window left 861 of 6400 points
+    /// undecided, windows growing to 1200 s leave 132, for 40 % more time
+    /// (5.1 s → 7.1 s).
+    pub const GROWTH: f64 = 4.0;
+
     /// The planes' settings at a quality.
     ///
     /// Publication: 80 × 80 points per plane, transient 300 s, window
@@ -522,7 +529,8 @@ pub mod planes {
     /// two other variants about as much again, inside the 2 minutes the
     /// planes may add to a publication run (96 × 96 took 43 s for the
     /// four). `cargo xtask plane` makes a finer one. Quick: 6 × 6,
-    /// transient 40 s, window 60 s.
+    /// transient 40 s, window 60 s. An undecided point's window grows to
+    /// [`GROWTH`] times the first.
     pub fn settings(quality: Quality) -> Settings {
         match quality {
             Quality::Quick => Settings {
@@ -532,7 +540,7 @@ pub mod planes {
                 record: 60.0,
                 windows: WindowUnit::Time,
                 dt: super::fig8::DT,
-                max_record: None,
+                max_record: Some(GROWTH * 60.0),
             },
             Quality::Publication => Settings {
                 nx: 80,
@@ -541,7 +549,7 @@ pub mod planes {
                 record: 300.0,
                 windows: WindowUnit::Time,
                 dt: super::fig8::DT,
-                max_record: None,
+                max_record: Some(GROWTH * 300.0),
             },
         }
     }

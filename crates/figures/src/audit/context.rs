@@ -4,8 +4,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
 use analysis::{
-    classified_orbit, find_equilibria, lyapunov_spectrum, rk4, sweep, AnalysisError,
-    ClassifiedOrbit, ClassifyOptions, Control, EquilibriumOptions, EscapeBound, FoundEquilibrium,
+    certified_orbit, find_equilibria, lyapunov_spectrum, rk4, sweep, AnalysisError, CertifiedOrbit,
+    CertifyOptions, ClassifyOptions, Control, EquilibriumOptions, EscapeBound, FoundEquilibrium,
     LyapunovOptions, LyapunovOutcome, Rk4Options, Trajectory,
 };
 use model::{FuelSlosh, InitialState, Inputs, Params, Variant, ESCAPE_RADIUS};
@@ -46,7 +46,7 @@ pub struct Context<'a> {
     pub evidence: &'a EvidenceStore,
     equilibria: OnceLock<Result<Vec<VariantEquilibria>, String>>,
     long_runs: [OnceLock<Trajectory<4>>; 4],
-    classified: [OnceLock<Result<ClassifiedOrbit<4>, String>>; 4],
+    classified: [OnceLock<Result<CertifiedOrbit<4>, String>>; 4],
     other_starts: OnceLock<Result<Vec<Vec<LyapunovOutcome<4>>>, String>>,
     newton: [OnceLock<Result<Vec<FoundEquilibrium<4>>, AnalysisError>>; 4],
 }
@@ -355,21 +355,26 @@ impl<'a> Context<'a> {
     }
 
     /// The long run from the stated initial condition at the parameters,
-    /// classified on its recording window (λ1, the 0-1 test, the section
-    /// period): the evidence of every claim about the attractor at Table 1.
+    /// certified on its recording window (λ1, the 0-1 test, Newton on the
+    /// section, the curve test): the evidence of every claim about the
+    /// attractor at Table 1.
     ///
     /// # Errors
     /// An invalid option (as text).
-    pub fn classified(&self, v: Variant) -> Result<&ClassifiedOrbit<4>, FigureError> {
+    pub fn classified(&self, v: Variant) -> Result<&CertifiedOrbit<4>, FigureError> {
         self.cached(
             &self.classified[Self::slot(v)],
             "classified long run",
             || {
-                Ok(classified_orbit(
+                let certify = CertifyOptions {
+                    classify: self.classify_options(),
+                    ..CertifyOptions::default()
+                };
+                Ok(certified_orbit(
                     &FuelSlosh::new(&self.params, v),
                     0.0,
                     self.initial.to_array(),
-                    &self.classify_options(),
+                    &certify,
                 )?)
             },
         )

@@ -305,9 +305,9 @@ pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     })
 }
 
-/// The class of the long run from the stated initial condition by the
-/// knobs' class rule (the halved window when asked): the one chaos
-/// criterion of the claims about the attractor at Table 1.
+/// The certified class of the long run from the stated initial condition,
+/// re-read under the knobs' class rule (the halved window when asked): the
+/// one chaos criterion of the claims about the attractor at Table 1.
 pub(super) fn class_at_table1(
     ctx: &Context<'_>,
     v: Variant,
@@ -315,11 +315,11 @@ pub(super) fn class_at_table1(
 ) -> Result<(AttractorClass, String), FigureError> {
     let r = ctx.classified(v)?;
     let e = if k.halved() {
-        r.halved_evidence()
+        r.run.halved_evidence()
     } else {
-        r.evidence
+        r.run.evidence
     };
-    let class = class_rule(k).classify(&e);
+    let class = analysis::decide(&e, &r.facts, &class_rule(k)).attractor_class();
     let f = |x: Option<f64>| x.map_or("—".to_string(), |x| sig(x, 3));
     let text = format!(
         "{class}: λ1 = {} ± {}, K = {}, section {} (window {} s)",
@@ -339,7 +339,7 @@ fn by_class(ctx: &Context<'_>, k: &Knobs, test: impl Fn(&AttractorClass) -> bool
     Variant::ALL
         .iter()
         .map(|&v| {
-            if let Some(e) = ctx.classified(v)?.orbit.escape {
+            if let Some(e) = ctx.classified(v)?.run.orbit.escape {
                 return Ok(criteria::escaped(v, &e));
             }
             let (class, text) = class_at_table1(ctx, v, k)?;

@@ -6,8 +6,9 @@
 //! share (the safe share near the stated condition, what it reaches).
 
 use analysis::{
-    basins_lanes, classified_orbit, integrity, Attractor, AttractorClass, BasinMap, BasinOptions,
-    BasinPoint, ClassifyOptions, Control, EscapeBound, OdeSystem, OrbitOptions, Slice, SliceAxis,
+    basins_lanes, certified_orbit, integrity, Attractor, AttractorClass, BasinMap, BasinOptions,
+    BasinPoint, CertifyOptions, ClassifyOptions, Control, EscapeBound, OdeSystem, OrbitOptions,
+    Slice, SliceAxis,
 };
 use model::{FuelSlosh, FuelSloshLanes, Inputs, Params, Variant, ESCAPE_RADIUS};
 
@@ -137,7 +138,13 @@ fn classes_of(
         .iter()
         .map(|a| {
             let x = *a.sample.last().expect("an attractor has section points");
-            Ok(classified_orbit(sys, m.slice.t0, x, classify)?.class)
+            let certify = CertifyOptions {
+                classify: *classify,
+                ..CertifyOptions::default()
+            };
+            Ok(certified_orbit(sys, m.slice.t0, x, &certify)?
+                .class
+                .attractor_class())
         })
         .collect()
 }
