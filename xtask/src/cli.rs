@@ -192,9 +192,9 @@ pub struct WindowArgs {
     #[arg(long)]
     pub dt: Option<f64>,
     /// While a point's class is undecided, go on from its end state with
-    /// the window doubled, up to this window (the unit of `--record`)
-    /// [default: 4 × the window, the `planes` figure's growth; `none` for
-    /// one window].
+    /// the window doubled, up to this window (the unit of `--record`),
+    /// e.g. `--periods --transient 200 --record 125 --max-record 500`
+    /// [default: `none`, one window, as the `planes` figure].
     #[arg(long)]
     pub max_record: Option<MaxRecord>,
 }

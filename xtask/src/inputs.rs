@@ -216,13 +216,9 @@ pub fn windows(
         }
         settings.dt = dt;
     }
-    // the default growth is relative to the window given
-    settings.max_record = match w.max_record {
-        Some(m) => m.0,
-        None => settings
-            .max_record
-            .map(|_| figures::settings::planes::GROWTH * settings.record),
-    };
+    if let Some(m) = w.max_record {
+        settings.max_record = m.0;
+    }
     // the windows' and the step's rule is the orbit options' own (finite,
     // positive, whole periods with `--periods`), named by its flag
     figures::settings::planes::certify(&settings)

@@ -479,7 +479,7 @@ fn a_transient_that_does_not_contract_at_the_multipliers_rate_is_not_certified()
     let c = analysis::certify_periodic(&sys, 0.0, 0.01, escape, &late.orbit.section, &opts)
         .unwrap()
         .unwrap();
-    assert!(rel(c.implied_lambda1, -0.001) < 1e-6);
+    assert!(rel(c.facts.implied_lambda1, -0.001) < 1e-6);
 }
 
 #[test]

@@ -174,7 +174,7 @@ impl Artifact for Fig8 {
                 num(s.continued_transient, 6)
             ),
             format!(
-                "class per value (strip below the data; rows: fresh, forward, backward) from the recording window of the same run; section return within {} relative, periods ≤ {}",
+                "certified class per value (strip below the data; rows: fresh, forward, backward) from the recording window of the same run; section return within {} relative, periods ≤ {}",
                 num(orbit_defaults.period_tol, 3),
                 orbit_defaults.max_period,
             ),
@@ -183,7 +183,14 @@ impl Artifact for Fig8 {
                 num(crate::settings::fig8::ALIGN, 3),
                 crate::settings::fig8::SAMPLES_PER_PERIOD,
             ),
-            format!("class rule: {}", crate::settings::class_rule().describe()),
+            analysis::CertifyOptions {
+                classify: analysis::ClassifyOptions {
+                    rule: crate::settings::class_rule(),
+                    ..Default::default()
+                },
+                ..Default::default()
+            }
+            .describe(),
         ];
         let drawing = plot::Figure::new(&LAYOUT, caption, Diagram { panels });
         files.push(plot::render_png(

@@ -514,13 +514,6 @@ pub mod planes {
         pub max_record: Option<f64>,
     }
 
-    /// How far an undecided point's window may grow: `max_record` is
-    /// `GROWTH × record` (two doublings). Measured on the 80 × 80
-    /// double-well (F, ω) plane: one 300 s window left 861 of 6400 points
-    /// undecided, windows growing to 1200 s leave 132, for 40 % more time
-    /// (5.1 s → 7.1 s).
-    pub const GROWTH: f64 = 4.0;
-
     /// The planes' settings at a quality.
     ///
     /// Publication: 80 × 80 points per plane, transient 300 s, window
@@ -529,8 +522,12 @@ pub mod planes {
     /// two other variants about as much again, inside the 2 minutes the
     /// planes may add to a publication run (96 × 96 took 43 s for the
     /// four). `cargo xtask plane` makes a finer one. Quick: 6 × 6,
-    /// transient 40 s, window 60 s. An undecided point's window grows to
-    /// [`GROWTH`] times the first.
+    /// transient 40 s, window 60 s. One window per point (`max_record`
+    /// `None`): growing windows certify more points (on the 80 × 80
+    /// double-well (F, ω) plane, 150 s growing to 600 s leaves 225 of 6400
+    /// undecided against 861 on one 300 s window, for a third more time),
+    /// but the audit's sixteen planes would then take CI past its budget;
+    /// `cargo xtask plane --max-record` grows them.
     pub fn settings(quality: Quality) -> Settings {
         match quality {
             Quality::Quick => Settings {
@@ -540,7 +537,7 @@ pub mod planes {
                 record: 60.0,
                 windows: WindowUnit::Time,
                 dt: super::fig8::DT,
-                max_record: Some(GROWTH * 60.0),
+                max_record: None,
             },
             Quality::Publication => Settings {
                 nx: 80,
@@ -549,7 +546,7 @@ pub mod planes {
                 record: 300.0,
                 windows: WindowUnit::Time,
                 dt: super::fig8::DT,
-                max_record: Some(GROWTH * 300.0),
+                max_record: None,
             },
         }
     }

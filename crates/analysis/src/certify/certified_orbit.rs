@@ -86,7 +86,7 @@ pub fn certify_record<S: Jacobian<N> + ?Sized, const N: usize>(
             CertifiedClass::Undecided(Uncertain::Unchecked(Check::Periodic)) => {
                 let o = &classify.orbit;
                 let p = certify_periodic(sys, run.t0, o.dt, o.escape, run.section, &opts.periodic)?;
-                facts.periodic = Some(p.as_ref().map(PeriodicCertificate::facts).map_err(|e| *e));
+                facts.periodic = Some(p.as_ref().map(|c| c.facts).map_err(|e| *e));
                 full = p.ok();
             }
             CertifiedClass::Undecided(Uncertain::Unchecked(Check::Curve)) => {

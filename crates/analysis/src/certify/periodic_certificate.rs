@@ -39,16 +39,25 @@ use crate::periodic::periodic_orbit::{
 use crate::periodic::strobe::{StrobeIntegrator, StrobeOptions};
 use crate::system::traits::Jacobian;
 
-/// The certificate of a stable periodic orbit reached by a trajectory.
+/// The certificate of a stable periodic orbit reached by a trajectory:
+/// its [`PeriodicFacts`], the orbit's section point and its multipliers.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeriodicCertificate<const N: usize> {
-    /// The minimal period `k` (forcing periods).
-    pub period: usize,
+    /// Period, `max |μ|`, Newton's residual, the implied λ1, the approach.
+    pub facts: PeriodicFacts,
     /// `x*`, the section point of the orbit in phase with the trajectory's
     /// latest section point.
     pub x: [f64; N],
     /// The Floquet multipliers, by decreasing modulus.
     pub multipliers: Vec<Complex>,
+}
+
+/// A periodic certificate without the orbit's state and multipliers:
+/// what a class, a CSV row and a re-read under another rule need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicFacts {
+    /// The minimal period `k` (forcing periods).
+    pub period: usize,
     /// `max |μ|` (< 1).
     pub max_mu: f64,
     /// Newton's final residual `|P^k(x*) − x*|₂`.
@@ -63,44 +72,6 @@ pub struct PeriodicCertificate<const N: usize> {
     /// the trajectory is on the orbit to rounding).
     pub approach_rate: Option<f64>,
     /// Section periods `J k` the rate was measured over.
-    pub approach_span: usize,
-}
-
-impl<const N: usize> PeriodicCertificate<N> {
-    /// The certificate without the orbit's state and multipliers.
-    pub fn facts(&self) -> PeriodicFacts {
-        PeriodicFacts {
-            period: self.period,
-            max_mu: self.max_mu,
-            newton_residual: self.newton_residual,
-            newton_iterations: self.newton_iterations,
-            implied_lambda1: self.implied_lambda1,
-            distance: self.distance,
-            approach_rate: self.approach_rate,
-            approach_span: self.approach_span,
-        }
-    }
-}
-
-/// A [`PeriodicCertificate`] without the orbit's state and multipliers:
-/// what a class, a CSV row and a re-read under another rule need.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PeriodicFacts {
-    /// The minimal period `k` (forcing periods).
-    pub period: usize,
-    /// `max |μ|` (< 1).
-    pub max_mu: f64,
-    /// Newton's final residual.
-    pub newton_residual: f64,
-    /// Newton iterations used.
-    pub newton_iterations: usize,
-    /// `ln max|μ| / (kT)`.
-    pub implied_lambda1: f64,
-    /// The latest section point's distance to the orbit.
-    pub distance: f64,
-    /// The measured contraction rate per forcing period.
-    pub approach_rate: Option<f64>,
-    /// Section periods the rate was measured over.
     pub approach_span: usize,
 }
 
@@ -341,16 +312,18 @@ fn judge<const N: usize>(
     let period_t = orbit.grid.period;
     let implied = max_mu.ln() / (k as f64 * period_t);
     let certificate = |rate: Option<f64>, span: usize| PeriodicCertificate {
-        period: k,
+        facts: PeriodicFacts {
+            period: k,
+            max_mu,
+            newton_residual: orbit.residual,
+            newton_iterations: orbit.iterations,
+            implied_lambda1: implied,
+            distance: e0,
+            approach_rate: rate,
+            approach_span: span,
+        },
         x,
         multipliers: orbit.multipliers.clone(),
-        max_mu,
-        newton_residual: orbit.residual,
-        newton_iterations: orbit.iterations,
-        implied_lambda1: implied,
-        distance: e0,
-        approach_rate: rate,
-        approach_span: span,
     };
     if e0 <= opts.floor * scale {
         return Ok(certificate(None, 0));

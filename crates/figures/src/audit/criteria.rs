@@ -15,10 +15,11 @@
 //! * **escape** ([`escaped`]): a claim about the bounded motion from the
 //!   stated initial condition is *not reproduced* by a variant whose
 //!   trajectory escapes — the motion the claim describes does not exist.
-//! * **chaos** ([`class_rule`]): chaotic means the attractor class of
-//!   [`analysis::classify`](mod@analysis::classify): no period, λ1 > max(zσ, c/T) *and* the 0-1
-//!   test K ≥ K\*; its three cut-offs are `sigma_factor`, `resolution` and
-//!   `k_chaos`.
+//! * **chaos** ([`class_rule`]): chaotic means the certified class of
+//!   [`analysis::certify`](mod@analysis::certify): λ1 − zσ > c/T *and* the
+//!   0-1 test K ≥ K\* (a class re-read under moved cut-offs by
+//!   [`analysis::decide`]); its three cut-offs are `sigma_factor`,
+//!   `resolution` and `k_chaos`.
 //! * **sign of an exponent** ([`sign`]): positive above max(zσ, c/T),
 //!   negative below its negative, zero between (the same `sigma_factor` and
 //!   `resolution`).

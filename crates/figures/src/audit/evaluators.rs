@@ -140,7 +140,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig4.chaotic",
-        rule: "Chaotic by the class rule (no period, λ1 > max(zσ, c/T), K ≥ K*) on the long run from the stated initial condition.",
+        rule: "Chaotic by the certified class (λ1 − zσ > c/T and the 0-1 test K ≥ K*; periodic only with a converged, stable Newton orbit the run approaches) on the long run from the stated initial condition.",
         evaluate: spectrum_claims::chaotic_time_series,
     },
     Evaluator {
@@ -170,7 +170,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig5.not_periodic",
-        rule: "Neither periodic nor quasi-periodic: the class of the long run is chaotic by the class rule (as `fig4.chaotic`).",
+        rule: "Neither periodic nor quasi-periodic: the certified class of the long run is chaotic (as `fig4.chaotic`).",
         evaluate: spectrum_claims::not_periodic,
     },
     Evaluator {
@@ -265,7 +265,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig7.robust",
-        rule: "On the two-parameter planes (F, ω) and (Kc, ωs) (id `planes`): chaotic (the class rule) on ≥ `chaotic_share` of the points of each plane; not applicable where every point escapes. On the ladder: the planes again with their RK4 step bound halved (rung RK4 h/2; the other rungs have no planes).",
+        rule: "On the two-parameter planes (F, ω) and (Kc, ωs) (id `planes`): chaotic (certified) on ≥ `chaotic_share` of the points of each plane; not applicable where every point escapes. On the ladder: the planes again with their RK4 step bound halved (rung RK4 h/2; the other rungs have no planes).",
         evaluate: plane_claims::robust,
     },
     Evaluator {

@@ -37,7 +37,7 @@ fn symbol(name: &str) -> &'static str {
     model::field(name).map_or("?", |f| f.symbol)
 }
 
-/// `fig7.robust`: chaotic (the class rule) on at least `chaotic_share` of
+/// `fig7.robust`: chaotic (certified) on at least `chaotic_share` of
 /// the points of each plane, (F, ω) and (Kc, ωs); a variant whose every
 /// point escapes has no attractor to be robust (not applicable).
 pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
