@@ -10,17 +10,7 @@ use analysis::{
     classified_orbit_diagram, decide, linspace,
 };
 
-use crate::forced::Duffing;
-
-fn duffing(gamma: f64) -> Duffing {
-    Duffing {
-        delta: 0.3,
-        alpha: -1.0,
-        beta: 1.0,
-        gamma,
-        omega: 1.2,
-    }
-}
+use crate::forced::two_well as duffing;
 
 fn classify() -> ClassifyOptions {
     ClassifyOptions {

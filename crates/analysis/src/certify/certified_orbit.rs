@@ -162,7 +162,7 @@ pub fn certify_classified<S: Jacobian<N> + ?Sized, const N: usize>(
     classify: &ClassifyOptions,
 ) -> Result<CertifiedOrbit<N>, AnalysisError> {
     let grid = run.orbit.grid;
-    let span = (grid.transient_steps + grid.record_steps) as f64 * grid.h;
+    let span = grid.run_time();
     let record = RunRecord {
         t0,
         t_end: t0 + span,

@@ -187,6 +187,12 @@ impl OrbitGrid {
     pub fn record_time(&self) -> f64 {
         self.record_steps as f64 * self.h
     }
+
+    /// Duration of the whole run, `(transient_steps + record_steps) · h`:
+    /// the time from its start to its end state.
+    pub fn run_time(&self) -> f64 {
+        (self.transient_steps + self.record_steps) as f64 * self.h
+    }
 }
 
 /// The grid [`orbit`](crate::orbit()) would use for `sys` and `opts`.

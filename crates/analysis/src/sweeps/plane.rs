@@ -369,7 +369,7 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
                         std::array::from_fn(|l| at(l).2),
                         o,
                     );
-                    let span = (g.transient_steps + g.record_steps) as f64 * g.h;
+                    let span = g.run_time();
                     let mut out = Vec::with_capacity(members.len());
                     for (&j, run) in members.iter().zip(runs) {
                         let (i, t, _, integrated) = pending[j];
@@ -396,6 +396,8 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
                     Some(out)
                 })
                 .collect();
+            // whether an undecided point of this round may go on
+            let may_grow = round_options(&first, round + 1, None, longest).is_some();
             let mut next = Vec::new();
             for group in results {
                 let Some(finished) = group else {
@@ -405,8 +407,7 @@ impl<'g, F, G, const L: usize> Plane<'g, F, G, L> {
                     let (certified, facts) = f.certified?;
                     let (i, ..) = pending[f.pending];
                     let (px, py) = grid.values(i);
-                    let grows = matches!(certified, CertifiedClass::Undecided(_))
-                        && round_options(&first, round + 1, None, longest).is_some();
+                    let grows = may_grow && matches!(certified, CertifiedClass::Undecided(_));
                     if grows {
                         next.push((i, f.t_end, f.run.end, f.integrated));
                         continue;

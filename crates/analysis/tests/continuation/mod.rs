@@ -11,7 +11,7 @@ use crate::forced;
 use std::f64::consts::TAU;
 
 use common::sig;
-use forced::Duffing;
+use forced::{Duffing, two_well};
 
 use analysis::{
     AnalysisError, BifurcationKind, Branch, Cancelled, CascadeOptions, CascadeStop, Complex,
@@ -89,20 +89,6 @@ fn check_branch<const N: usize>(b: &Branch<N>) -> String {
         );
     }
     out
-}
-
-/// `x'' + 0.3x' − x + x³ = γ cos 1.2t`, the two-well Duffing oscillator of
-/// Guckenheimer & Holmes, *Nonlinear Oscillations, Dynamical Systems, and
-/// Bifurcations of Vector Fields* (1983), §2.2, whose period-1 orbit in a
-/// well period-doubles on the way to chaos as γ grows.
-fn two_well(gamma: f64) -> Duffing {
-    Duffing {
-        delta: 0.3,
-        alpha: -1.0,
-        beta: 1.0,
-        gamma,
-        omega: 1.2,
-    }
 }
 
 /// The period-1 orbit of the right well at γ = 0.2, from its orbit diagram.

@@ -117,3 +117,17 @@ pub fn cpow(z: Complex, mut n: u64) -> Complex {
     }
     acc
 }
+
+/// `x'' + 0.3x' − x + x³ = γ cos 1.2t`, the two-well Duffing oscillator of
+/// Guckenheimer & Holmes, *Nonlinear Oscillations, Dynamical Systems, and
+/// Bifurcations of Vector Fields* (1983), §2.2, whose period-1 orbit in a
+/// well period-doubles on the way to chaos as γ grows.
+pub fn two_well(gamma: f64) -> Duffing {
+    Duffing {
+        delta: 0.3,
+        alpha: -1.0,
+        beta: 1.0,
+        gamma,
+        omega: 1.2,
+    }
+}

@@ -224,7 +224,8 @@ mod tests {
         for line in points.lines().skip(1) {
             let r: Vec<&str> = line.split(',').collect();
             let num = |name: &str| r[col(name)].parse::<f64>().unwrap();
-            assert_eq!(num("resolution"), 10.0 / num("window"), "{r:?}");
+            let c = crate::settings::planes::classify(&s).rule.resolution;
+            assert_eq!(num("resolution"), c / num("window"), "{r:?}");
             match r[col("class")] {
                 "periodic" => {
                     assert!(
