@@ -125,9 +125,12 @@ pub use orbits::grid::{OrbitGrid, OrbitIntegrator, OrbitOptions, WindowUnit, orb
 pub use orbits::orbit::{Orbit, orbit};
 pub use orbits::period::{LabelRun, OrbitLabel, detect_period, label_runs};
 pub use periodic::bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
+pub use periodic::branch_switch::{
+    COLLAPSE_TOL, Collapse, SwitchError, SwitchedOrbit, switch_branch,
+};
 pub use periodic::cascade::{
-    Cascade, CascadeOptions, CascadeStop, period_doubling_cascade, period_doubling_cascade_with,
-    switch_at_period_doubling,
+    Cascade, CascadeOptions, CascadeStop, period_doubling_cascade, period_doubling_cascade_from,
+    period_doubling_cascade_with,
 };
 pub use periodic::continuation::branch::{Branch, BranchPoint, StopReason};
 pub use periodic::continuation::continue_orbit::{continue_orbit, continue_orbit_with};
@@ -138,6 +141,8 @@ pub use periodic::periodic_orbit::{
     Liouville, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, floquet_multipliers,
     periodic_orbit,
 };
+pub use periodic::periodic_schur::product_multipliers;
+pub use periodic::shooting::Shooting;
 pub use periodic::strobe::{
     Advanced, StrobeGrid, StrobeIntegrator, StrobeOptions, advance_periods, strobe_map,
 };

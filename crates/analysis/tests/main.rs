@@ -21,4 +21,5 @@ mod orbit;
 mod periodic_orbit;
 mod plane;
 mod shard;
+mod shooting;
 mod zero_one;

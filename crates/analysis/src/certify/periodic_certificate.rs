@@ -36,6 +36,7 @@ use crate::local::eigen::Complex;
 use crate::periodic::periodic_orbit::{
     PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, periodic_orbit,
 };
+use crate::periodic::shooting::Shooting;
 use crate::periodic::strobe::{StrobeIntegrator, StrobeOptions};
 use crate::system::traits::Jacobian;
 
@@ -251,6 +252,7 @@ pub fn certify_periodic<S: Jacobian<N> + ?Sized, const N: usize>(
             step_tol: 1e-14,
             max_iter: opts.max_iter,
             min_damping: opts.min_damping,
+            shooting: Shooting::Multiple,
         };
         let orbit = match periodic_orbit(sys, start, &newton) {
             Ok(o) => o,

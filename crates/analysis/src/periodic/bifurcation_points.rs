@@ -22,6 +22,14 @@
 //! in `s`, `τ_p` the tangent's parameter component; the second term covers
 //! the quadratic turn of `p` at a fold) is below `locate_tol · |p|` (`|p| ≥ 10⁻¹²`; at most 100 trials).
 //!
+//! A zero of `ψ_F` is a fold where the branch turns back in the parameter
+//! (the parameter component of the tangent changes sign across it) and a
+//! *branch point* where it does not: there `[M − I | G_p]` loses rank and
+//! another branch of the same period crosses (Seydel, *Practical
+//! Bifurcation and Stability Analysis*, §5.4; in a system with a symmetry
+//! it is the symmetry-breaking pitchfork). Its eigenvector for `+1` is
+//! computed, for switching onto the crossing branch.
+//!
 //! `ψ_NS` also vanishes at a *neutral saddle* (two real multipliers with
 //! `μ_i μ_j = 1`), which is not a bifurcation: a located zero whose
 //! critical pair is real is dropped. For a period doubling the eigenvector
@@ -42,6 +50,12 @@ pub enum BifurcationKind {
     PeriodDoubling,
     /// A complex pair through the unit circle (torus).
     NeimarkSacker,
+    /// A real multiplier through `+1` where the branch does not turn (the
+    /// parameter component of the tangent keeps its sign): a branch point,
+    /// where another branch of the same period crosses (a
+    /// symmetry-breaking pitchfork in a symmetric system). Told apart from
+    /// a fold by the continuation, never by a test function of its own.
+    BranchPoint,
 }
 
 impl BifurcationKind {
@@ -51,6 +65,7 @@ impl BifurcationKind {
             BifurcationKind::Fold => "fold",
             BifurcationKind::PeriodDoubling => "period doubling",
             BifurcationKind::NeimarkSacker => "Neimark-Sacker",
+            BifurcationKind::BranchPoint => "branch point",
         }
     }
 
@@ -112,6 +127,7 @@ impl TestFunctions {
             BifurcationKind::Fold => self.fold,
             BifurcationKind::PeriodDoubling => self.period_doubling,
             BifurcationKind::NeimarkSacker => self.neimark_sacker,
+            BifurcationKind::BranchPoint => self.fold,
         }
     }
 
@@ -139,8 +155,9 @@ pub struct BifurcationPoint<const N: usize> {
     /// critical pair (Neimark–Sacker; its argument is the rotation number
     /// times 2π).
     pub critical: Complex,
-    /// For a period doubling, the unit eigenvector of `M` for the
-    /// multiplier `−1` (largest component positive). `None` otherwise.
+    /// For a period doubling or a branch point, the unit eigenvector of
+    /// `M` for the critical multiplier (largest component positive). `None`
+    /// otherwise.
     pub eigenvector: Option<[f64; N]>,
     /// The orbit at the located point.
     pub orbit: PeriodicOrbit<N>,

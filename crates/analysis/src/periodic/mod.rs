@@ -11,8 +11,11 @@
 //! [`crate::local`], [`crate::spectrum`], [`crate::orbits`].
 
 pub mod bifurcation_points;
+pub mod branch_switch;
 pub mod cascade;
 pub mod continuation;
 pub mod monodromy;
 pub mod periodic_orbit;
+pub mod periodic_schur;
+pub mod shooting;
 pub mod strobe;

@@ -28,8 +28,15 @@ pub struct Monodromy<const N: usize> {
     /// (each by Gaussian elimination): accurate to rounding even when
     /// `det` is far below the rounding level of the entries of `matrix`.
     pub det: f64,
-    /// The section points `x0, P(x0), …, P^{k−1}(x0)` (`k` of them).
+    /// The section points `x0, P(x0), …, P^{k−1}(x0)` (`k` of them); the
+    /// segment starts of a multiple-shooting shot.
     pub points: Vec<[f64; N]>,
+    /// The one-period image of each of `points` (`ends[i] = P(points[i])`).
+    pub ends: Vec<[f64; N]>,
+    /// The one-period matrices `DP(points[i])`, whose product (last on the
+    /// left) is `matrix`: what the periodic Schur iteration
+    /// ([`crate::periodic::periodic_schur`]) takes.
+    pub segments: Vec<[[f64; N]; N]>,
 }
 
 /// `P^k(x0)`, the monodromy matrix `DP^k(x0)` and `∫ div f dt` over the `k`
@@ -54,6 +61,8 @@ pub fn monodromy<S: Jacobian<N> + ?Sized, const N: usize>(
     let m = grid.steps_per_period;
     let mut st = MonodromyStepper::new(sys, grid, x0);
     let mut points = Vec::with_capacity(k);
+    let mut ends = Vec::with_capacity(k);
+    let mut segments = Vec::with_capacity(k);
     let mut matrix = identity();
     let mut det = 1.0;
     for _ in 0..k {
@@ -64,6 +73,8 @@ pub fn monodromy<S: Jacobian<N> + ?Sized, const N: usize>(
         }
         det *= determinant(st.v);
         matrix = mat_mul(&st.v, &matrix);
+        ends.push(st.x);
+        segments.push(st.v);
     }
     Ok(Monodromy {
         x: st.x,
@@ -71,6 +82,8 @@ pub fn monodromy<S: Jacobian<N> + ?Sized, const N: usize>(
         div_integral: st.div,
         det,
         points,
+        ends,
+        segments,
     })
 }
 
@@ -89,6 +102,8 @@ pub(crate) fn monodromy_dopri5<S: Jacobian<N> + ?Sized, const N: usize>(
         Dopri5TangentStepper::<_, N, N>::new(Variational(sys), grid.t0, x0, identity(), N, tol);
     st.track_divergence();
     let mut points = Vec::with_capacity(k);
+    let mut ends = Vec::with_capacity(k);
+    let mut segments = Vec::with_capacity(k);
     let mut matrix = identity();
     let mut det = 1.0;
     for j in 1..=k {
@@ -102,6 +117,8 @@ pub(crate) fn monodromy_dopri5<S: Jacobian<N> + ?Sized, const N: usize>(
         let v = *st.vectors();
         det *= determinant(v);
         matrix = mat_mul(&v, &matrix);
+        ends.push(*st.state());
+        segments.push(v);
     }
     Ok(Monodromy {
         x: *st.state(),
@@ -109,6 +126,8 @@ pub(crate) fn monodromy_dopri5<S: Jacobian<N> + ?Sized, const N: usize>(
         div_integral: st.divergence_integral(),
         det,
         points,
+        ends,
+        segments,
     })
 }
 

@@ -10,11 +10,18 @@
 //! `M = DP^k(x)` the monodromy matrix of the RK4 map (exact derivative, so
 //! the convergence is quadratic), shortened by halving until `|G|` decreases
 //! by the Armijo factor `1 − 10⁻⁴ α` (a trial that escapes counts as no
-//! decrease). Single shooting: one trajectory of `k` periods.
+//! decrease). That is single shooting, one trajectory of `k` periods;
+//! by default the same iteration runs on the `k` section points at once
+//! (multiple shooting, [`crate::periodic::shooting`]), whose Jacobian is
+//! made of one-period matrices only.
 //!
-//! The Floquet multipliers are the eigenvalues of `M` at the orbit (faer,
-//! through [`eigenvalues`]), ordered by decreasing modulus, ties by
-//! increasing argument in `(−π, π]` ([`floquet_multipliers`]). The orbit is
+//! The Floquet multipliers are the eigenvalues of `M` at the orbit,
+//! computed from the `k` one-period matrices by the periodic Schur
+//! iteration ([`crate::periodic::periodic_schur`]) so that multipliers
+//! spanning many decades stay accurate, ordered by decreasing modulus,
+//! ties by increasing argument in `(−π, π]`; [`floquet_multipliers`] gives
+//! the explicit product's eigenvalues (faer, through [`eigenvalues`]), the
+//! reference where the product is well conditioned. The orbit is
 //! stable when every `|μ| < 1` (Kuznetsov, *Elements of Applied Bifurcation
 //! Theory*, §1.5). By Liouville's formula `Π μ = det M = exp(∫₀^{kT} div f
 //! dt)`; the relative difference of the two, both computed, is reported as
@@ -22,11 +29,11 @@
 //! determinant, `O(h⁴)`).
 
 use crate::base::error::{AnalysisError, require_finite_state, require_positive};
-use crate::base::linsolve::solve;
-use crate::base::vector::norm_sq;
 use crate::integrate::outcome::Escape;
 use crate::local::eigen::{Complex, EigenError, eigenvalues};
-use crate::periodic::monodromy::{Monodromy, monodromy};
+use crate::periodic::monodromy::Monodromy;
+use crate::periodic::periodic_schur::product_multipliers;
+use crate::periodic::shooting::{Shooting, newton_points, unknowns_from};
 use crate::periodic::strobe::{StrobeGrid, StrobeOptions};
 use crate::system::traits::Jacobian;
 
@@ -45,6 +52,9 @@ use crate::system::traits::Jacobian;
 ///   residual does not decrease, down to this fraction of it, then gives
 ///   up. Default `1e-6` (20 halvings); a caller that only wants the orbit a
 ///   trajectory is already near (certification) stops much sooner.
+/// * `shooting` — single shooting on `P^k(x) = x`, or multiple shooting on
+///   the `k` section points ([`crate::periodic::shooting`]; the same for
+///   `k = 1`). Default [`Shooting::Multiple`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodicOrbitOptions {
     /// Periods `k` of the orbit.
@@ -59,6 +69,8 @@ pub struct PeriodicOrbitOptions {
     pub max_iter: usize,
     /// Smallest damping of the line search.
     pub min_damping: f64,
+    /// Single or multiple shooting.
+    pub shooting: Shooting,
 }
 
 impl Default for PeriodicOrbitOptions {
@@ -70,6 +82,7 @@ impl Default for PeriodicOrbitOptions {
             step_tol: 1e-10,
             max_iter: 50,
             min_damping: 1e-6,
+            shooting: Shooting::Multiple,
         }
     }
 }
@@ -228,7 +241,11 @@ pub struct PeriodicOrbit<const N: usize> {
     pub points: Vec<[f64; N]>,
     /// The monodromy matrix `DP^k(x*)`.
     pub monodromy: [[f64; N]; N],
-    /// Floquet multipliers, by decreasing modulus ([`floquet_multipliers`]).
+    /// Floquet multipliers, by decreasing modulus: the periodic Schur
+    /// iteration on the one-period matrices
+    /// ([`product_multipliers`](crate::product_multipliers)); for a
+    /// well-conditioned orbit the same as [`floquet_multipliers`] of
+    /// `monodromy` to rounding.
     pub multipliers: Vec<Complex>,
     /// Every `|μ| < 1`.
     pub stable: bool,
@@ -245,16 +262,26 @@ pub struct PeriodicOrbit<const N: usize> {
 }
 
 impl<const N: usize> PeriodicOrbit<N> {
-    /// The orbit at `x` from its monodromy data.
+    /// The orbit of a converged shot: its segment starts are the section
+    /// points; the multipliers by the periodic Schur iteration on its
+    /// segment matrices.
     pub(crate) fn from_monodromy(
         m: Monodromy<N>,
-        x: [f64; N],
         period: usize,
         iterations: usize,
         grid: StrobeGrid,
     ) -> Result<Self, EigenError> {
-        let multipliers = floquet_multipliers(&m.matrix)?;
-        let residual = norm_sq(&sub(&m.x, &x)).sqrt();
+        let multipliers = product_multipliers(&m.segments)?;
+        let k = m.points.len();
+        let residual = (0..k)
+            .map(|i| {
+                sub(&m.ends[i], &m.points[(i + 1) % k])
+                    .iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+            })
+            .sum::<f64>()
+            .sqrt();
         Ok(Self {
             period,
             points: m.points,
@@ -330,86 +357,26 @@ pub fn periodic_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     opts.validate()?;
     require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
     let grid = StrobeGrid::new(sys, &opts.strobe)?;
-    let (x, m, iterations) = newton(sys, &grid, guess, opts)?;
-    PeriodicOrbit::from_monodromy(m, x, opts.period, iterations, grid)
+    let (_, m, iterations) = newton(sys, &grid, guess, opts)?;
+    PeriodicOrbit::from_monodromy(m, opts.period, iterations, grid)
         .map_err(PeriodicOrbitError::Eigen)
 }
 
-/// Damped Newton on `P^k(x) = x` on a given grid: the fixed point, its
-/// monodromy data and the iterations used.
+/// Damped Newton on the period-`k` orbit from the guess `x` on a given
+/// grid, by `opts.shooting` ([`crate::periodic::shooting`]; multiple
+/// shooting starts from the iterates `x, P(x), …, P^{k−1}(x)`): the first
+/// section point, the shot and the iterations used.
 pub(crate) fn newton<S: Jacobian<N> + ?Sized, const N: usize>(
     sys: &S,
     grid: &StrobeGrid,
-    mut x: [f64; N],
+    x: [f64; N],
     opts: &PeriodicOrbitOptions,
 ) -> Result<([f64; N], Monodromy<N>, usize), PeriodicOrbitError<N>> {
-    let k = opts.period;
-    let mut m = monodromy(sys, grid, x, k).map_err(|escape| PeriodicOrbitError::Escaped {
+    let n = opts.shooting.points(opts.period);
+    let xs = unknowns_from(sys, grid, x, n).map_err(|escape| PeriodicOrbitError::Escaped {
         iteration: 0,
         escape,
     })?;
-    let mut g = sub(&m.x, &x);
-    let mut r = norm_sq(&g).sqrt();
-    for it in 0..opts.max_iter {
-        if r <= opts.residual_tol {
-            return Ok((x, m, it));
-        }
-        let mut a = m.matrix;
-        for (i, row) in a.iter_mut().enumerate() {
-            row[i] -= 1.0;
-        }
-        let step =
-            solve(a, std::array::from_fn(|i| -g[i])).ok_or(PeriodicOrbitError::Singular {
-                iteration: it + 1,
-                x,
-            })?;
-        let small = norm_sq(&step).sqrt() <= opts.step_tol * (1.0 + norm_sq(&x).sqrt());
-        let mut alpha = 1.0;
-        // the last escape, while every trial so far escaped
-        let mut escaped: Option<Escape<N>> = None;
-        let mut all_escaped = true;
-        loop {
-            let trial: [f64; N] = std::array::from_fn(|i| x[i] + alpha * step[i]);
-            match monodromy(sys, grid, trial, k) {
-                Ok(mt) => {
-                    all_escaped = false;
-                    let gt = sub(&mt.x, &trial);
-                    let rt = norm_sq(&gt).sqrt();
-                    if small || rt <= (1.0 - 1e-4 * alpha) * r {
-                        x = trial;
-                        m = mt;
-                        g = gt;
-                        r = rt;
-                        break;
-                    }
-                }
-                Err(e) => escaped = Some(e),
-            }
-            alpha *= 0.5;
-            if alpha < opts.min_damping {
-                return Err(match escaped {
-                    Some(escape) if all_escaped => PeriodicOrbitError::Escaped {
-                        iteration: it + 1,
-                        escape,
-                    },
-                    _ => PeriodicOrbitError::NoConvergence {
-                        iterations: it + 1,
-                        residual: r,
-                        x,
-                    },
-                });
-            }
-        }
-        if small {
-            return Ok((x, m, it + 1));
-        }
-    }
-    if r <= opts.residual_tol {
-        return Ok((x, m, opts.max_iter));
-    }
-    Err(PeriodicOrbitError::NoConvergence {
-        iterations: opts.max_iter,
-        residual: r,
-        x,
-    })
+    let (xs, m, it) = newton_points(sys, grid, xs, opts)?;
+    Ok((xs[0], m, it))
 }

@@ -40,24 +40,58 @@ fn duffing_cascade_to_period_64_gives_feigenbaum_ratios() {
         let half = o.period / 2;
         assert!((o.points[0][0] - o.points[half][0]).abs() > 1e-4);
     }
-    // switching needs a period doubling
+    // the multipliers span many decades along the cascade, and their
+    // product still equals exp ∫ div f dt to the RK4 truncation error: the
+    // small ones are right (the explicit product keeps them only to
+    // ε · max|μ| absolutely)
+    let mut span = 0.0f64;
+    for b in &c.branches {
+        for pt in &b.points {
+            let (l, mu) = (pt.orbit.liouville, &pt.orbit.multipliers);
+            span = span.max(mu[0].abs() / mu[mu.len() - 1].abs());
+            assert!(l.multiplier_rel_diff < 1e-7, "p = {}: {l:?} {mu:?}", pt.p);
+        }
+    }
+    assert!(span > 1e6, "the multipliers span only {span:e}");
+    // every daughter is born at its parent's doubling: the square-root law
+    assert_eq!(c.collapses.len(), 5);
+    for (n, col) in c.collapses.iter().enumerate() {
+        assert!(
+            (col.exponent - 0.5).abs() <= COLLAPSE_TOL,
+            "switch {n}: {col:?}"
+        );
+        // and the daughter branch starts within its sample distance of the flip
+        let start = c.branches[n + 1].points[0].p;
+        assert!((start - c.doublings[n].p).abs() <= col.samples[0].0 * (1.0 + 1e-9));
+    }
+    // switching needs a period doubling or a branch point
     let mut fold = c.doublings[0].clone();
     fold.kind = BifurcationKind::Fold;
-    let e = switch_at_period_doubling(two_well, &fold, 1e-3, &opts.continuation).unwrap_err();
-    assert_eq!(option_of(&e), "bifurcation", "{e}");
+    let e = switch_branch(two_well, &fold, 1e-3, &opts.continuation).unwrap_err();
+    let SwitchError::Analysis(e) = e else {
+        panic!("{e}")
+    };
+    assert!(
+        matches!(
+            e,
+            AnalysisError::InvalidOption {
+                option: "bifurcation",
+                ..
+            }
+        ),
+        "{e}"
+    );
     insta::assert_snapshot!("duffing_cascade", out);
 }
 
-/// Branch switching where Newton at a fixed parameter fails (here: it
-/// is given one iteration, `orbit.max_iter = 1`, so no guess `x* ± ε v`
-/// converges): the switch falls back to the corrector with the amplitude
-/// along the eigenvector fixed and the parameter free (at most
-/// `2 · corrector_max_iter = 16` iterations), which finds the stable period-2
-/// orbit born at the supercritical doubling, on its side (`p > p*`) at
-/// `p − p* = O(ε²)`, the same orbit as the fixed-parameter switch
-/// continues from.
+/// The switch lands on the daughter born at the doubling: the corrector
+/// with the amplitude along the carried eigenvector fixed and the parameter
+/// free finds the stable period-2 orbit of the supercritical doubling at
+/// `p − p* = O(ε²)`, on its side (`p > p*`), and the same correction at
+/// half the amplitude gives the square-root law (exponent `1/2`). With
+/// single and multiple shooting the orbit is the same.
 #[test]
-fn switching_falls_back_to_a_free_parameter_at_a_period_doubling() {
+fn the_switched_daughter_collapses_onto_its_parent() {
     let opts = ContinuationOptions {
         stop_at: Some(BifurcationKind::PeriodDoubling),
         ..ContinuationOptions::in_range(0.2, 0.3)
@@ -65,42 +99,62 @@ fn switching_falls_back_to_a_free_parameter_at_a_period_doubling() {
     let b = continue_orbit(two_well, 0.2, TWO_WELL_START, &opts).unwrap();
     let pd = b.bifurcations.last().unwrap().clone();
     assert_eq!(pd.kind, BifurcationKind::PeriodDoubling);
-    let mut one = opts;
-    one.orbit.max_iter = 1;
-    let (p, o) = switch_at_period_doubling(two_well, &pd, 1e-3, &one).unwrap();
-    assert_eq!(o.period, 2);
-    assert!(p > pd.p && p - pd.p < 1e-4, "p − p* = {:e}", p - pd.p);
-    assert!(o.stable && o.residual <= 1e-10, "{:?}", o.multipliers);
-    let x = o.x();
-    let other = o.points[1];
-    let apart = ((x[0] - other[0]).powi(2) + (x[1] - other[1]).powi(2)).sqrt();
-    assert!(apart > 1e-3, "not a period-1 orbit: {apart:e}");
-    // the fixed-parameter switch (default max_iter) finds the same branch:
-    // its orbit at p* + 10⁻³ continued back to p meets this one
-    let (p1, o1) = switch_at_period_doubling(two_well, &pd, 1e-3, &opts).unwrap();
-    assert!((p1 - pd.p - 1e-3).abs() < 1e-12);
-    let back = continue_orbit(
-        two_well,
-        p1,
-        o1.x(),
-        &ContinuationOptions {
-            orbit: PeriodicOrbitOptions {
-                period: 2,
-                ..opts.orbit
-            },
-            direction: Direction::Backward,
-            stop_at: None,
-            ds: 1e-3,
-            ds_max: 1e-3,
-            ..ContinuationOptions::in_range(p, p1)
+    let s = switch_branch(two_well, &pd, 1e-3, &opts).unwrap();
+    assert_eq!(s.orbit.period, 2);
+    assert!(s.p > pd.p && s.p - pd.p < 1e-3, "p − p* = {:e}", s.p - pd.p);
+    assert!(
+        s.orbit.stable && s.orbit.residual <= 1e-10,
+        "{:?}",
+        s.orbit.multipliers
+    );
+    assert!((s.collapse.exponent - 0.5).abs() < 0.05, "{:?}", s.collapse);
+    let [(d1, a1), (d2, a2)] = s.collapse.samples;
+    assert!(d2 < d1 && a2 < a1 && a2 > 0.0);
+    // single shooting fixes the amplitude at x_0 only, so it lands at
+    // another point of the same daughter branch: multiple shooting at that
+    // parameter from it finds the same orbit
+    let mut single = opts;
+    single.orbit.shooting = Shooting::Single;
+    let s1 = switch_branch(two_well, &pd, 1e-3, &single).unwrap();
+    assert!(
+        (s1.collapse.exponent - 0.5).abs() < 0.05,
+        "{:?}",
+        s1.collapse
+    );
+    let again = periodic_orbit(
+        &two_well(s1.p),
+        s1.orbit.x(),
+        &PeriodicOrbitOptions {
+            period: 2,
+            ..opts.orbit
         },
     )
     .unwrap();
-    let end = back.points.last().unwrap();
-    assert_eq!(end.p, p);
     let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    // (so close to the doubling `DP² − I` is nearly singular along v, and
-    // a residual of 10⁻¹⁰ leaves ~10⁻⁶ in x; the orbit is 2·10⁻³ from x*)
-    let near = d(end.orbit.x(), x).min(d(end.orbit.x(), other));
-    assert!(near < 1e-5 && d(x, pd.orbit.x()) > 1e-3, "{near:e}");
+    assert!(
+        d(again.x(), s1.orbit.x()) < 1e-8,
+        "{:e}",
+        d(again.x(), s1.orbit.x())
+    );
+}
+
+/// A doubling claimed at the wrong parameter (the true one moved by
+/// 0.01): the daughter the corrector reaches lies 0.01 away, beyond the
+/// allowed distance, and the orbits Newton finds at `p* ± dp` do not
+/// shrink with the square-root law towards the claimed point; no branch is
+/// accepted as born there.
+#[test]
+fn a_daughter_of_another_point_is_not_accepted() {
+    let opts = ContinuationOptions {
+        stop_at: Some(BifurcationKind::PeriodDoubling),
+        ..ContinuationOptions::in_range(0.2, 0.3)
+    };
+    let b = continue_orbit(two_well, 0.2, TWO_WELL_START, &opts).unwrap();
+    let mut pd = b.bifurcations.last().unwrap().clone();
+    pd.p += 0.01;
+    let e = switch_branch(two_well, &pd, 1e-3, &opts).unwrap_err();
+    assert!(
+        matches!(e, SwitchError::NotBorn { .. } | SwitchError::NotFound(_)),
+        "{e}"
+    );
 }

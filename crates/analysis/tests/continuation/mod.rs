@@ -14,11 +14,12 @@ use common::sig;
 use forced::{Duffing, two_well};
 
 use analysis::{
-    AnalysisError, BifurcationKind, Branch, Cancelled, CascadeOptions, CascadeStop, Complex,
-    ContinuationOptions, Control, Direction, EscapeBound, Jacobian, OdeSystem, OrbitDiagramOptions,
-    OrbitLabel, OrbitOptions, PeriodicOrbitError, PeriodicOrbitOptions, StartPolicy, StopReason,
-    StrobeOptions, continue_orbit, continue_orbit_with, orbit_diagram, period_doubling_cascade,
-    period_doubling_cascade_with, periodic_orbit, switch_at_period_doubling,
+    AnalysisError, BifurcationKind, Branch, COLLAPSE_TOL, Cancelled, CascadeOptions, CascadeStop,
+    Complex, ContinuationOptions, Control, Direction, EscapeBound, Jacobian, OdeSystem,
+    OrbitDiagramOptions, OrbitLabel, OrbitOptions, PeriodicOrbitError, PeriodicOrbitOptions,
+    Shooting, StartPolicy, StopReason, StrobeOptions, SwitchError, continue_orbit,
+    continue_orbit_with, orbit_diagram, period_doubling_cascade, period_doubling_cascade_with,
+    periodic_orbit, switch_branch,
 };
 
 fn show(z: &Complex) -> String {

@@ -3,12 +3,13 @@
 use crate::base::control::Control;
 use crate::base::error::{AnalysisError, require_finite_state};
 use crate::base::sweep::Direction;
-use crate::periodic::bifurcation_points::TestFunctions;
+use crate::periodic::bifurcation_points::{BifurcationKind, TestFunctions, flip_vector};
 use crate::periodic::continuation::branch::{Branch, StopReason};
 use crate::periodic::continuation::corrector::{Fail, Point, Problem, bordered, solve_at};
 use crate::periodic::continuation::locate::locate_between;
 use crate::periodic::continuation::options::ContinuationOptions;
-use crate::periodic::periodic_orbit::{PeriodicOrbitError, newton};
+use crate::periodic::periodic_orbit::PeriodicOrbitError;
+use crate::periodic::shooting::{displaced, newton_points, unknowns_from};
 use crate::system::traits::Jacobian;
 
 /// Continue the period-`k` orbit (`k = opts.orbit.period`) of the family
@@ -83,10 +84,39 @@ where
 {
     opts.validate()?;
     require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
+    continue_from(make, p0, Start::Guess(guess), opts, ctl)
+}
+
+/// Where a continuation starts: one guess of the first section point, or
+/// the section points of an orbit already known (for multiple shooting
+/// the unknowns then need no chained integration).
+pub(crate) enum Start<const N: usize> {
+    Guess([f64; N]),
+    Points(Vec<[f64; N]>),
+}
+
+/// [`continue_orbit_with`] from a [`Start`] (options already checked for
+/// a guess).
+pub(crate) fn continue_from<F, S, const N: usize>(
+    make: F,
+    p0: f64,
+    start: Start<N>,
+    opts: &ContinuationOptions,
+    ctl: &Control<'_>,
+) -> Result<Branch<N>, PeriodicOrbitError<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    opts.validate()?;
     if !(p0 >= opts.p_min && p0 <= opts.p_max) {
         return Err(AnalysisError::invalid("p0", p0, "in [p_min, p_max]").into());
     }
     let pb = Problem { make: &make, opts };
+    let guess = match &start {
+        Start::Guess(g) => *g,
+        Start::Points(xs) => xs[0],
+    };
     let to_err = |f: Fail<N>, x: [f64; N]| match f {
         Fail::Escaped(escape) => PeriodicOrbitError::Escaped {
             iteration: 0,
@@ -102,18 +132,31 @@ where
     };
     // the start: Newton at p0, then the tangent from (M − I) τx = −G_p
     let base = pb.grid_at(p0).map_err(|f| to_err(f, guess))?;
-    let (x0, _, iterations) = newton(&make(p0), &base, guess, &opts.orbit)?;
+    let sys0 = make(p0);
+    let xs = match start {
+        Start::Guess(g) => unknowns_from(&sys0, &base, g, pb.n_pts()).map_err(|escape| {
+            PeriodicOrbitError::Escaped {
+                iteration: 0,
+                escape,
+            }
+        })?,
+        Start::Points(xs) => pb.unknowns_of(&xs),
+    };
+    let (xs, _, iterations) = newton_points(&sys0, &base, xs, &opts.orbit)?;
+    let x0 = xs[0];
     let sign = match opts.direction {
         Direction::Forward => 1.0,
         Direction::Backward => -1.0,
     };
-    let mut seed = vec![0.0; N + 1];
-    seed[N] = sign;
-    let e = pb.eval(&base, x0, p0).map_err(|f| to_err(f, x0))?;
+    let dim = pb.dim();
+    let mut seed = vec![0.0; dim + 1];
+    seed[dim] = sign;
+    let e = pb.eval(&base, &xs, p0).map_err(|f| to_err(f, x0))?;
+    let n_pts = xs.len();
     let start = Point {
-        x: x0,
+        a: bordered(&e, &seed, n_pts),
+        xs,
         p: p0,
-        a: bordered(&e, &seed),
         eval_mono: e.mono,
         grid: e.grid,
         iterations,
@@ -130,10 +173,7 @@ where
         ctl.check().map_err(AnalysisError::from)?;
         // one step: shrink ds until the corrector converges
         let (next, base) = loop {
-            let pred = (
-                std::array::from_fn(|i| cur.x[i] + ds * tau[i]),
-                cur.p + ds * tau[N],
-            );
+            let pred = (displaced(&cur.xs, &tau, ds), cur.p + ds * tau[dim]);
             let attempt = pb
                 .grid_at(pred.1)
                 .and_then(|base| pb.correct(&base, pred, &tau).map(|pt| (pt, base)));
@@ -185,9 +225,18 @@ where
             break 'steps;
         };
         let new_tests = TestFunctions::of(&bp.orbit.multipliers);
+        // the tangent at the new point: a fold turns the parameter back, a
+        // branch point does not
+        let next_tau = pb.tangent(&next, &tau).ok();
         if opts.detect {
             for kind in tests.changes(&new_tests) {
-                if let Some(b) = locate_between(&pb, &base, &cur, &tau, ds, &next, kind) {
+                if let Some(mut b) = locate_between(&pb, &base, &cur, &tau, ds, &next, kind) {
+                    let turns = next_tau.as_ref().is_none_or(|t| t[dim] * tau[dim] <= 0.0);
+                    if kind == BifurcationKind::Fold && !turns {
+                        b.kind = BifurcationKind::BranchPoint;
+                        b.eigenvector = flip_vector(&b.orbit.monodromy, b.critical.re);
+                    }
+                    let kind = b.kind;
                     if b.p >= opts.p_min && b.p <= opts.p_max {
                         bifurcations.push(b);
                         if opts.stop_at == Some(kind) {
@@ -205,7 +254,7 @@ where
             stop = StopReason::RangeEnd { p: next.p };
             break;
         }
-        let Ok(t) = pb.tangent(&next, &tau) else {
+        let Some(t) = next_tau else {
             stop = StopReason::NewtonFailed {
                 p: next.p,
                 residual: f64::NAN,

@@ -8,8 +8,9 @@ use crate::base::vector::norm_sq;
 use crate::integrate::outcome::Escape;
 use crate::periodic::continuation::branch::BranchPoint;
 use crate::periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
-use crate::periodic::monodromy::{Monodromy, monodromy};
-use crate::periodic::periodic_orbit::{PeriodicOrbit, newton, sub};
+use crate::periodic::monodromy::Monodromy;
+use crate::periodic::periodic_orbit::PeriodicOrbit;
+use crate::periodic::shooting::{displaced, jacobian_rows, newton_points, norm, residual, shoot};
 use crate::periodic::strobe::{StrobeGrid, StrobeIntegrator, strobe_map};
 use crate::system::traits::Jacobian;
 
@@ -28,18 +29,19 @@ pub(crate) struct Problem<'a, F, const N: usize> {
     pub(crate) opts: &'a ContinuationOptions,
 }
 
-/// `G`, `M`, `G_p` at one `(x, p)`.
+/// `G`, its Jacobian's shot and `G_p` at one `(X, p)`.
 pub(crate) struct Eval<const N: usize> {
     pub(crate) mono: Monodromy<N>,
-    pub(crate) g: [f64; N],
-    pub(crate) gp: [f64; N],
+    pub(crate) g: Vec<f64>,
+    pub(crate) gp: Vec<f64>,
     pub(crate) grid: StrobeGrid,
 }
 
-/// A converged point of the branch with what the next step needs.
+/// A converged point of the branch with what the next step needs: the
+/// unknowns `xs` (one section point for single shooting, `k` for multiple).
 #[derive(Clone)]
 pub(crate) struct Point<const N: usize> {
-    pub(crate) x: [f64; N],
+    pub(crate) xs: Vec<[f64; N]>,
     pub(crate) p: f64,
     pub(crate) eval_mono: Monodromy<N>,
     pub(crate) grid: StrobeGrid,
@@ -47,13 +49,39 @@ pub(crate) struct Point<const N: usize> {
     pub(crate) iterations: usize,
 }
 
+/// The weighted inner product of the arclength: the `n_pts` section points
+/// weigh `1 / n_pts` each, the parameter `1`, so that a step `ds` moves a
+/// multiple-shooting branch as far as a single-shooting one.
+pub(crate) fn dot_w(a: &[f64], b: &[f64], n_pts: usize) -> f64 {
+    let n = a.len() - 1;
+    let w = 1.0 / n_pts as f64;
+    w * (0..n).map(|i| a[i] * b[i]).sum::<f64>() + a[n] * b[n]
+}
+
+/// `(X, p)` flattened.
+pub(crate) fn flat<const N: usize>(xs: &[[f64; N]], p: f64) -> Vec<f64> {
+    let mut z: Vec<f64> = xs.iter().flatten().copied().collect();
+    z.push(p);
+    z
+}
+
 impl<F, S, const N: usize> Problem<'_, F, N>
 where
     F: Fn(f64) -> S,
     S: Jacobian<N>,
 {
-    fn k(&self) -> usize {
+    pub(crate) fn k(&self) -> usize {
         self.opts.orbit.period
+    }
+
+    /// The number of section points among the unknowns.
+    pub(crate) fn n_pts(&self) -> usize {
+        self.opts.orbit.shooting.points(self.k())
+    }
+
+    /// The number of unknowns besides the parameter.
+    pub(crate) fn dim(&self) -> usize {
+        self.n_pts() * N
     }
 
     /// The grid of the system at `p` (`M = ⌈T / dt⌉`).
@@ -61,45 +89,66 @@ where
         StrobeGrid::new(&(self.make)(p), &self.opts.orbit.strobe).map_err(Fail::Invalid)
     }
 
-    /// `G`, `M` and `G_p` at `(x, p)` with the steps per period of `base`.
-    pub(crate) fn eval(&self, base: &StrobeGrid, x: [f64; N], p: f64) -> Result<Eval<N>, Fail<N>> {
+    /// `G`, the shot and `G_p` at `(xs, p)` with the steps per period of
+    /// `base`.
+    pub(crate) fn eval(
+        &self,
+        base: &StrobeGrid,
+        xs: &[[f64; N]],
+        p: f64,
+    ) -> Result<Eval<N>, Fail<N>> {
         let k = self.k();
         let sys = (self.make)(p);
         let grid = base.for_system(&sys).map_err(Fail::Invalid)?;
-        let mono = monodromy(&sys, &grid, x, k).map_err(Fail::Escaped)?;
-        let m_norm = mono
-            .matrix
-            .iter()
-            .flatten()
-            .map(|v| v * v)
-            .sum::<f64>()
-            .sqrt();
-        let gp = self.g_p(base, x, p, 1.0 + m_norm)?;
+        let mono = shoot(&sys, &grid, xs, k).map_err(Fail::Escaped)?;
+        let frob = |m: &[[f64; N]; N]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+        // the size of the other columns of the bordered Jacobian
+        let m_norm = if xs.len() == 1 {
+            frob(&mono.matrix)
+        } else {
+            mono.segments.iter().map(frob).fold(0.0, f64::max)
+        };
+        let gp = self.g_p(base, xs, p, 1.0 + m_norm)?;
         Ok(Eval {
-            g: sub(&mono.x, &x),
+            g: residual(&mono, xs),
             mono,
             gp,
             grid,
         })
     }
 
-    /// `G_p = ∂P^k_p(x)/∂p` by checked central differences (see the
-    /// module docs): the first step `δ_j = δ_0 / 4^j` whose difference
-    /// quotient agrees with that of `δ_j / 4` to `fd_rtol` relative to
-    /// `max(|D(δ_j / 4)|, scale)` (`scale = 1 + ‖M‖_F`, the size of the
-    /// other columns of the bordered Jacobian); if none does within [`FD_REFINEMENTS`] quarterings
-    /// (rounding has taken over), the coarser quotient of the pair that
-    /// agrees best.
-    fn g_p(&self, base: &StrobeGrid, x: [f64; N], p: f64, scale: f64) -> Result<[f64; N], Fail<N>> {
+    /// `G_p = ∂G/∂p` by checked central differences (see the module docs):
+    /// of `P^k_p(x_0)` for single shooting, of every segment's `P_p(x_i)`
+    /// for multiple shooting; the first step `δ_j = δ_0 / 4^j` whose
+    /// difference quotient agrees with that of `δ_j / 4` to `fd_rtol`
+    /// relative to `max(|D(δ_j / 4)|, scale)`; if none does within
+    /// [`FD_REFINEMENTS`] quarterings (rounding has taken over), the
+    /// coarser quotient of the pair that agrees best.
+    fn g_p(
+        &self,
+        base: &StrobeGrid,
+        xs: &[[f64; N]],
+        p: f64,
+        scale: f64,
+    ) -> Result<Vec<f64>, Fail<N>> {
         let k = self.k();
-        let map = |q: f64| -> Result<[f64; N], Fail<N>> {
+        let periods = if xs.len() == 1 { k } else { 1 };
+        let map = |q: f64| -> Result<Vec<f64>, Fail<N>> {
             let s = (self.make)(q);
             let g = base.for_system(&s).map_err(Fail::Invalid)?;
-            strobe_map(&s, &g, x, k).map_err(Fail::Escaped)
+            let mut out = Vec::with_capacity(xs.len() * N);
+            for x in xs {
+                out.extend(strobe_map(&s, &g, *x, periods).map_err(Fail::Escaped)?);
+            }
+            Ok(out)
         };
-        let quotient = |d: f64| -> Result<[f64; N], Fail<N>> {
+        let quotient = |d: f64| -> Result<Vec<f64>, Fail<N>> {
             let (xp, xm) = (map(p + d)?, map(p - d)?);
-            Ok(std::array::from_fn(|i| (xp[i] - xm[i]) / (2.0 * d)))
+            Ok(xp
+                .iter()
+                .zip(&xm)
+                .map(|(a, b)| (a - b) / (2.0 * d))
+                .collect())
         };
         let mut d = self.opts.fd_step * p.abs().max(1.0);
         let mut coarse = quotient(d)?;
@@ -108,11 +157,16 @@ where
             // shorter step would amplify that noise, not cut truncation
             return Ok(coarse);
         }
-        let mut best = (f64::INFINITY, coarse);
+        let mut best = (f64::INFINITY, coarse.clone());
         for _ in 0..FD_REFINEMENTS {
             let fine = quotient(d / 4.0)?;
-            let diff = norm_sq(&sub(&coarse, &fine)).sqrt();
-            if diff <= self.opts.fd_rtol * norm_sq(&fine).sqrt().max(scale) {
+            let diff = coarse
+                .iter()
+                .zip(&fine)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
+            if diff <= self.opts.fd_rtol * norm(&fine).max(scale) {
                 return Ok(coarse);
             }
             if diff < best.0 {
@@ -124,25 +178,27 @@ where
         Ok(best.1)
     }
 
-    /// Newton on `G = 0`, `τ · (z − z_pred) = 0` from `z_pred`.
+    /// Newton on `G = 0`, `⟨τ, z − z_pred⟩ = 0` from `z_pred`.
     pub(crate) fn correct(
         &self,
         base: &StrobeGrid,
-        pred: ([f64; N], f64),
+        pred: (Vec<[f64; N]>, f64),
         tau: &[f64],
     ) -> Result<Point<N>, Fail<N>> {
         let o = &self.opts.orbit;
-        let (mut x, mut p) = pred;
+        let n_pts = pred.0.len();
+        let z_pred = flat(&pred.0, pred.1);
+        let (mut xs, mut p) = pred;
         let mut small = false;
         let mut r = f64::NAN;
         for it in 0..=self.opts.corrector_max_iter {
-            let e = self.eval(base, x, p)?;
-            r = norm_sq(&e.g).sqrt();
+            let e = self.eval(base, &xs, p)?;
+            r = norm(&e.g);
             if r <= o.residual_tol || (small && r <= 1e3 * o.residual_tol) {
                 return Ok(Point {
-                    x,
+                    a: bordered(&e, tau, n_pts),
+                    xs,
                     p,
-                    a: bordered(&e, tau),
                     eval_mono: e.mono,
                     grid: e.grid,
                     iterations: it,
@@ -151,60 +207,72 @@ where
             if it == self.opts.corrector_max_iter || !r.is_finite() {
                 break;
             }
-            let c: f64 =
-                (0..N).map(|i| tau[i] * (x[i] - pred.0[i])).sum::<f64>() + tau[N] * (p - pred.1);
+            let z = flat(&xs, p);
+            let dz: Vec<f64> = z.iter().zip(&z_pred).map(|(a, b)| a - b).collect();
+            let c = dot_w(tau, &dz, n_pts);
             let mut rhs: Vec<f64> = e.g.iter().map(|v| -v).collect();
             rhs.push(-c);
-            let d = solve_dyn(bordered(&e, tau), rhs).ok_or(Fail::Singular)?;
-            for i in 0..N {
-                x[i] += d[i];
-            }
-            p += d[N];
-            let z = (norm_sq(&x) + p * p).sqrt();
-            small = d.iter().map(|v| v * v).sum::<f64>().sqrt() <= o.step_tol * (1.0 + z);
+            let d = solve_dyn(bordered(&e, tau, n_pts), rhs).ok_or(Fail::Singular)?;
+            xs = displaced(&xs, &d, 1.0);
+            p += d[d.len() - 1];
+            let size = (xs.iter().map(norm_sq).sum::<f64>() + p * p).sqrt();
+            small = norm(&d) <= o.step_tol * (1.0 + size);
         }
         Err(Fail::NoConvergence(r))
     }
 
-    /// The unit tangent at a converged point, oriented along `prev`.
+    /// The unit tangent (weighted norm) at a converged point, oriented
+    /// along `prev`.
     pub(crate) fn tangent(&self, pt: &Point<N>, prev: &[f64]) -> Result<Vec<f64>, Fail<N>> {
+        let n_pts = pt.xs.len();
         let mut a = pt.a.clone();
-        a[N] = prev.to_vec();
-        let mut rhs = vec![0.0; N + 1];
-        rhs[N] = 1.0;
+        let last = a.len() - 1;
+        a[last] = weighted_row(prev, n_pts);
+        let mut rhs = vec![0.0; last + 1];
+        rhs[last] = 1.0;
         let mut t = solve_dyn(a, rhs).ok_or(Fail::Singular)?;
-        let n = t.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let dot: f64 = t.iter().zip(prev).map(|(a, b)| a * b).sum();
-        let s = if dot < 0.0 { -1.0 / n } else { 1.0 / n };
+        let n = dot_w(&t, &t, n_pts).sqrt();
+        let s = if dot_w(&t, prev, n_pts) < 0.0 {
+            -1.0 / n
+        } else {
+            1.0 / n
+        };
         t.iter_mut().for_each(|v| *v *= s);
         Ok(t)
     }
 
     /// The branch point (orbit with multipliers) of a converged point.
     pub(crate) fn branch_point(&self, pt: &Point<N>) -> Result<BranchPoint<N>, Fail<N>> {
-        let orbit = PeriodicOrbit::from_monodromy(
-            pt.eval_mono.clone(),
-            pt.x,
-            self.k(),
-            pt.iterations,
-            pt.grid,
-        )
-        .map_err(|_| Fail::Singular)?;
+        let orbit =
+            PeriodicOrbit::from_monodromy(pt.eval_mono.clone(), self.k(), pt.iterations, pt.grid)
+                .map_err(|_| Fail::Singular)?;
         Ok(BranchPoint { p: pt.p, orbit })
+    }
+
+    /// The unknowns of `opts.orbit.shooting` from the section points of an
+    /// orbit (its first point for single shooting).
+    pub(crate) fn unknowns_of(&self, points: &[[f64; N]]) -> Vec<[f64; N]> {
+        points[..self.n_pts().min(points.len())].to_vec()
     }
 }
 
-/// `[[M − I, G_p], [τᵀ]]`.
-pub(crate) fn bordered<const N: usize>(e: &Eval<N>, tau: &[f64]) -> Vec<Vec<f64>> {
-    let mut a: Vec<Vec<f64>> = (0..N)
-        .map(|i| {
-            let mut row: Vec<f64> = e.mono.matrix[i].to_vec();
-            row[i] -= 1.0;
-            row.push(e.gp[i]);
-            row
-        })
-        .collect();
-    a.push(tau.to_vec());
+/// `τ` with the arclength weights applied to its section-point part: the
+/// row whose product with `dz` is `⟨τ, dz⟩`.
+fn weighted_row(tau: &[f64], n_pts: usize) -> Vec<f64> {
+    let n = tau.len() - 1;
+    let w = 1.0 / n_pts as f64;
+    let mut row: Vec<f64> = tau[..n].iter().map(|v| w * v).collect();
+    row.push(tau[n]);
+    row
+}
+
+/// `[[∂G/∂X, G_p], [⟨τ, ·⟩]]`.
+pub(crate) fn bordered<const N: usize>(e: &Eval<N>, tau: &[f64], n_pts: usize) -> Vec<Vec<f64>> {
+    let mut a = jacobian_rows(&e.mono, n_pts);
+    for (row, gp) in a.iter_mut().zip(&e.gp) {
+        row.push(*gp);
+    }
+    a.push(weighted_row(tau, n_pts));
     a
 }
 
@@ -225,19 +293,24 @@ where
     } else {
         0.0
     };
-    let guess = std::array::from_fn(|i| a.x[i] + w * (b.x[i] - a.x[i]));
+    let guess: Vec<[f64; N]> =
+        a.xs.iter()
+            .zip(&b.xs)
+            .map(|(xa, xb)| std::array::from_fn(|i| xa[i] + w * (xb[i] - xa[i])))
+            .collect();
     let base = b.grid;
     let sys = (pb.make)(end);
     let grid = base.for_system(&sys).ok()?;
-    let (x, _, it) = newton(&sys, &grid, guess, &pb.opts.orbit).ok()?;
-    let e = pb.eval(&base, x, end).ok()?;
-    let mut seed = vec![0.0; N + 1];
-    seed[N] = 1.0;
+    let (xs, _, it) = newton_points(&sys, &grid, guess, &pb.opts.orbit).ok()?;
+    let e = pb.eval(&base, &xs, end).ok()?;
+    let n_pts = xs.len();
+    let mut seed = vec![0.0; n_pts * N + 1];
+    seed[n_pts * N] = 1.0;
     Some((
         Point {
-            x,
+            a: bordered(&e, &seed, n_pts),
+            xs,
             p: end,
-            a: bordered(&e, &seed),
             eval_mono: e.mono,
             grid: e.grid,
             iterations: it,

@@ -5,8 +5,9 @@
 use crate::periodic::bifurcation_points::{
     BifurcationKind, BifurcationPoint, TestFunctions, flip_vector, mul,
 };
-use crate::periodic::continuation::corrector::{Point, Problem};
+use crate::periodic::continuation::corrector::{Point, Problem, dot_w, flat};
 use crate::periodic::periodic_orbit::PeriodicOrbit;
+use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
 use crate::system::traits::Jacobian;
 
@@ -28,17 +29,18 @@ where
 {
     let tol = pb.opts.locate_tol;
     // arclength of b along the predictor (ds for an ordinary step)
-    let s_b: f64 = (0..N).map(|i| tau[i] * (b.x[i] - a.x[i])).sum::<f64>() + tau[N] * (b.p - a.p);
+    let n_pts = a.xs.len();
+    let (za, zb) = (flat(&a.xs, a.p), flat(&b.xs, b.p));
+    let dz: Vec<f64> = zb.iter().zip(&za).map(|(x, y)| x - y).collect();
+    let s_b = dot_w(tau, &dz, n_pts);
+    let dim = tau.len() - 1;
     let s_b = if s_b.is_finite() && s_b > 0.0 {
         s_b
     } else {
         ds
     };
     let at = |s: f64| -> Option<(Point<N>, PeriodicOrbit<N>, f64)> {
-        let pred = (
-            std::array::from_fn(|i| a.x[i] + s * tau[i]),
-            a.p + s * tau[N],
-        );
+        let pred = (displaced(&a.xs, tau, s), a.p + s * tau[dim]);
         let pt = pb.correct(base, pred, tau).ok()?;
         let orbit = pb.branch_point(&pt).ok()?.orbit;
         let psi = TestFunctions::of(&orbit.multipliers).get(kind);
@@ -49,7 +51,7 @@ where
     if lo.1.2 * hi.1.2 > 0.0 {
         return None;
     }
-    let tau_p = tau[N].abs();
+    let tau_p = tau[dim].abs();
     let mut side = 0i8;
     for _ in 0..100 {
         let w = hi.0 - lo.0;
@@ -97,6 +99,10 @@ where
     };
     let (critical, eigenvector) = match kind {
         BifurcationKind::Fold => (nearest_real(1.0)?, None),
+        BifurcationKind::BranchPoint => {
+            let c = nearest_real(1.0)?;
+            (c, flip_vector(&orbit.monodromy, c.re))
+        }
         BifurcationKind::PeriodDoubling => {
             let c = nearest_real(-1.0)?;
             (c, flip_vector(&orbit.monodromy, c.re))

@@ -6,7 +6,7 @@ use crate::base::sweep::Direction;
 use crate::base::vector::norm_sq;
 use crate::periodic::bifurcation_points::BifurcationPoint;
 use crate::periodic::continuation::branch::{Branch, BranchPoint, StopReason};
-use crate::periodic::continuation::continue_orbit::continue_orbit_with;
+use crate::periodic::continuation::continue_orbit::{Start, continue_from};
 use crate::periodic::continuation::options::ContinuationOptions;
 use crate::periodic::periodic_orbit::{PeriodicOrbitError, sub};
 use crate::system::traits::Jacobian;
@@ -106,8 +106,14 @@ where
     o.ds = o.ds.clamp(o.ds_min, o.ds_max);
     o.detect = true;
     o.stop_at = Some(point.kind);
-    let local = continue_orbit_with(make, start.p, start.orbit.x(), &o, ctl)
-        .map_err(RelocateError::Continuation)?;
+    let local = continue_from(
+        make,
+        start.p,
+        Start::Points(start.orbit.points.clone()),
+        &o,
+        ctl,
+    )
+    .map_err(RelocateError::Continuation)?;
     let stop = local.stop.clone();
     local
         .bifurcations
