@@ -141,6 +141,21 @@ fn origin_text(pb: &PanelBranches, o: Origin) -> String {
     }
 }
 
+/// How a curve was obtained, with its birth for a switched branch: "…;
+/// born from curve 3 at 0.0582204 (collapse exponent 0.50)".
+fn origin_and_birth(pb: &PanelBranches, c: &crate::compute::branches::Curve) -> String {
+    let o = origin_text(pb, c.origin);
+    match c.born {
+        Some(b) => format!(
+            "{o}; born from curve {} at {} (collapse exponent {:.2})",
+            b.parent,
+            sig(b.at, 6),
+            b.exponent
+        ),
+        None => o,
+    }
+}
+
 /// `branches_<panel>.csv`: one row per branch point (`kind = point`) and
 /// per located bifurcation point (`kind` = its type): curve, origin,
 /// period, value, stability, the largest maximum of θ, the section point,
@@ -173,7 +188,7 @@ pub fn points_csv(pb: &PanelBranches) -> String {
     let mut row = |ci: usize, kind: &str, p: f64, o: &PeriodicOrbit<4>, top: Option<f64>| {
         let mut cells = vec![
             ci.to_string(),
-            origin_text(pb, pb.curves[ci].origin).replace(',', ";"),
+            origin_and_birth(pb, &pb.curves[ci]).replace(',', ";"),
             kind.to_string(),
             o.period.to_string(),
             p.to_string(),
@@ -454,6 +469,16 @@ where
         )?
         .label("fold (μ = +1)")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 7, BLACK.filled()));
+    if marks(BifurcationKind::BranchPoint).next().is_some() {
+        chart
+            .draw_series(
+                marks(BifurcationKind::BranchPoint)
+                    .filter(inside)
+                    .map(|d| TriangleMarker::new((d.point.p, d.theta_max), 9, BLUE.filled())),
+            )?
+            .label("branch point (μ = +1, no fold)")
+            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 7, BLUE.filled()));
+    }
     chart
         .draw_series(
             marks(BifurcationKind::PeriodDoubling)

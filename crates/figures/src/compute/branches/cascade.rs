@@ -1,118 +1,123 @@
 //! Following a period-doubling cascade from a doubling of a period-1
-//! branch: the doubled orbit next to the doubling
-//! ([`analysis::switch_at_period_doubling`]), then the cascade
-//! ([`analysis::period_doubling_cascade_with`]) up to the settings' longest
-//! period, with the Feigenbaum ratios of its doubling values.
+//! branch ([`analysis::period_doubling_cascade_from`]): at every doubling
+//! the daughter branch is accepted only if it collapses onto its parent
+//! with the square-root law ([`analysis::switch_branch`]), so the cascade
+//! chains only branches verifiably born from each other, up to the
+//! settings' longest period, with the Feigenbaum ratios of its doubling
+//! values.
 
 use analysis::{
-    period_doubling_cascade_with, switch_at_period_doubling, BifurcationPoint, CascadeOptions,
-    CascadeStop, Control, Direction, PeriodicOrbitError,
+    period_doubling_cascade_from, BifurcationPoint, Branch, CascadeOptions, CascadeStop, Control,
+    Direction, PeriodicOrbitError,
 };
 use model::FuelSlosh;
 
 use super::continuation::{continuation_options, curve_of, stop_text};
-use super::{CascadeRun, Curve, Origin};
+use super::{Birth, CascadeRun, Curve, Origin};
 use crate::error::FigureError;
 use crate::settings::branches::Settings;
 
-/// The cascade from the period doubling `pd` of a period-1 branch of the
-/// family `make` over `range`; its branches are pushed to `curves` with the
-/// origin of cascade `index`. A doubled orbit not found, or a period-2
-/// branch that cannot be started, ends the run with the reason.
+/// The direction `branch` went on in past `pd` (the sign of the parameter
+/// step between the two consecutive points nearest to it).
+pub(super) fn heading_at(branch: &Branch<4>, pd: &BifurcationPoint<4>) -> Direction {
+    let pts = &branch.points;
+    let d = |i: usize| {
+        let x = pts[i].orbit.x();
+        let y = pd.orbit.x();
+        (pts[i].p - pd.p).powi(2) + x.iter().zip(&y).map(|(a, b)| (a - b).powi(2)).sum::<f64>()
+    };
+    let pair = (1..pts.len()).min_by(|&a, &b| (d(a - 1) + d(a)).total_cmp(&(d(b - 1) + d(b))));
+    match pair {
+        Some(i) if pts[i].p < pts[i - 1].p => Direction::Backward,
+        _ => Direction::Forward,
+    }
+}
+
+/// The cascade from the period doubling `pd` of the period-1 curve
+/// `parent` of the family `make` over `range`; its branches are pushed to
+/// `curves` with the origin of cascade `index` and their birth. A daughter
+/// not found or not born at the doubling ends the run with the reason.
 ///
 /// # Errors
 /// Analysis errors (cancellation among them).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn follow(
     make: impl Fn(f64) -> FuelSlosh + Copy + Sync,
     pd: &BifurcationPoint<4>,
+    parent: usize,
     s: &Settings,
     range: (f64, f64),
     index: usize,
     curves: &mut Vec<Curve>,
     ctl: &Control<'_>,
 ) -> Result<CascadeRun, FigureError> {
-    let base = continuation_options(s, range, Direction::Forward);
-    let dp = 1e-3 * pd.p.abs().max(1.0);
-    Ok(match switch_at_period_doubling(make, pd, dp, &base) {
+    let heading = heading_at(&curves[parent].branch, pd);
+    let opts = CascadeOptions {
+        continuation: continuation_options(s, range, heading),
+        max_period: s.max_period.max(4),
+        switch_dp: 1e-3,
+    };
+    let cas = match period_doubling_cascade_from(make, pd, heading, &opts, ctl) {
+        Ok(c) => c,
         Err(PeriodicOrbitError::Analysis(e)) => return Err(e.into()),
-        Err(e) => CascadeRun {
-            doublings: vec![(1, pd.p)],
-            feigenbaum: Vec::new(),
-            stop: format!("no period-2 orbit found next to the doubling: {e}"),
-            supercritical: vec![],
-            points: vec![pd.clone()],
-        },
-        Ok((p1, o2)) => {
-            let mut cont = continuation_options(
-                s,
-                range,
-                if p1 >= pd.p {
-                    Direction::Forward
-                } else {
-                    Direction::Backward
-                },
-            );
-            cont.orbit.period = 2;
-            let opts = CascadeOptions {
-                continuation: cont,
-                max_period: s.max_period.max(4),
-                switch_dp: 1e-3,
-            };
-            let first_stable = o2.stable;
-            match period_doubling_cascade_with(make, p1, o2.x(), &opts, ctl) {
-                Err(PeriodicOrbitError::Analysis(e)) => return Err(e.into()),
-                Err(e) => CascadeRun {
-                    doublings: vec![(1, pd.p)],
-                    feigenbaum: Vec::new(),
-                    stop: format!("the period-2 branch could not be started: {e}"),
-                    supercritical: vec![first_stable],
-                    points: vec![pd.clone()],
-                },
-                Ok(cas) => {
-                    let mut d = vec![(1, pd.p)];
-                    d.extend(cas.doublings.iter().map(|b| (b.orbit.period, b.p)));
-                    let mut points = vec![pd.clone()];
-                    points.extend(cas.doublings.iter().cloned());
-                    let mut supercritical = vec![first_stable];
-                    // a doubled orbit is stable right after its birth:
-                    // the next branch's first point
-                    for br in cas.branches.iter().skip(1) {
-                        supercritical.push(br.points.first().is_some_and(|pt| pt.orbit.stable));
-                    }
-                    supercritical.truncate(d.len());
-                    let feigenbaum = d
-                        .windows(3)
-                        .map(|w| (w[1].1 - w[0].1) / (w[2].1 - w[1].1))
-                        .collect();
-                    let stop = match &cas.stop {
-                        CascadeStop::MaxPeriod => format!(
-                            "followed to period {} (the settings' bound)",
-                            opts.max_period
-                        ),
-                        CascadeStop::NoDoubling { period } => {
-                            let why = cas
-                                .branches
-                                .last()
-                                .map_or(String::new(), |b| stop_text(&b.stop));
-                            format!("the period-{period} branch ended without doubling ({why})")
-                        }
-                        CascadeStop::SwitchFailed { period, error } => format!(
-                            "no period-{} orbit found next to the doubling of period {period}: {error}",
-                            2 * period
-                        ),
-                    };
-                    for br in cas.branches {
-                        curves.push(curve_of(&make, Origin::Cascade { cascade: index }, br));
-                    }
-                    CascadeRun {
-                        doublings: d,
-                        feigenbaum,
-                        stop,
-                        supercritical,
-                        points,
-                    }
-                }
-            }
+        Err(e) => {
+            return Ok(CascadeRun {
+                doublings: vec![(1, pd.p)],
+                feigenbaum: Vec::new(),
+                stop: format!("the cascade could not be started: {e}"),
+                supercritical: vec![],
+                points: vec![pd.clone()],
+                collapse_exponents: Vec::new(),
+            })
         }
+    };
+    let d: Vec<(usize, f64)> = cas
+        .doublings
+        .iter()
+        .map(|b| (b.orbit.period, b.p))
+        .collect();
+    // a doubled orbit is stable right after its birth: its branch's first point
+    let mut supercritical: Vec<bool> = cas
+        .branches
+        .iter()
+        .map(|br| br.points.first().is_some_and(|pt| pt.orbit.stable))
+        .collect();
+    supercritical.truncate(d.len());
+    let stop = match &cas.stop {
+        CascadeStop::MaxPeriod => format!(
+            "followed to period {} (the settings' bound)",
+            opts.max_period
+        ),
+        CascadeStop::NoDoubling { period } => {
+            let why = cas
+                .branches
+                .last()
+                .map_or(String::new(), |b| stop_text(&b.stop));
+            format!("the period-{period} branch ended without doubling ({why})")
+        }
+        CascadeStop::SwitchFailed { period, error } => format!(
+            "no period-{} branch born at the doubling of period {period}: {error}",
+            2 * period
+        ),
+    };
+    let mut parent = parent;
+    for (i, br) in cas.branches.into_iter().enumerate() {
+        let birth = Birth {
+            parent,
+            at: cas.doublings[i].p,
+            exponent: cas.collapses[i].exponent,
+        };
+        let mut c = curve_of(&make, Origin::Cascade { cascade: index }, br);
+        c.born = Some(birth);
+        parent = curves.len();
+        curves.push(c);
+    }
+    Ok(CascadeRun {
+        doublings: d,
+        feigenbaum: cas.feigenbaum,
+        stop,
+        supercritical,
+        points: cas.doublings,
+        collapse_exponents: cas.collapses.iter().map(|c| c.exponent).collect(),
     })
 }

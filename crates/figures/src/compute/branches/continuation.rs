@@ -101,6 +101,7 @@ pub(super) fn curve_of(
         .collect();
     Curve {
         origin,
+        born: None,
         branch,
         maxima,
     }

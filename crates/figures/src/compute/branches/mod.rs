@@ -16,8 +16,9 @@
 //! folds, period doublings and Neimark–Sacker points on the way by their
 //! test functions (Kuznetsov, *Elements of Applied Bifurcation Theory*,
 //! §10.3). At every period doubling of a period-1 branch the doubled orbit
-//! is found ([`analysis::switch_at_period_doubling`]) and the cascade
-//! followed ([`analysis::period_doubling_cascade_with`]; `cascade.rs`) up
+//! born there is found and checked ([`analysis::switch_branch`]: it must
+//! collapse onto its parent with the square-root law) and the cascade
+//! followed over such daughters only ([`analysis::period_doubling_cascade_from`]; `cascade.rs`) up
 //! to [`Settings::max_period`] (once per doubling value: the symmetric twin
 //! of an orbit of a double-well variant doubles at the same value, and its
 //! cascade is the mirror image).
@@ -107,11 +108,27 @@ pub enum Origin {
     },
 }
 
+/// Where a branch was born: the bifurcation of its parent it collapses
+/// onto.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Birth {
+    /// The parent curve (index into [`PanelBranches::curves`]).
+    pub parent: usize,
+    /// The parameter of the bifurcation (a period doubling).
+    pub at: f64,
+    /// The measured collapse exponent of the amplitude in the parameter
+    /// distance (`1/2` for a branch born there; accepted within
+    /// [`analysis::COLLAPSE_TOL`]).
+    pub exponent: f64,
+}
+
 /// One continued branch with the maxima of θ of its orbits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
     /// How it was obtained.
     pub origin: Origin,
+    /// The bifurcation it was born at, for a branch switched onto.
+    pub born: Option<Birth>,
     /// The branch (points, bifurcations, stop).
     pub branch: Branch<4>,
     /// Per branch point, the local maxima of θ over its `k` periods, in
@@ -133,6 +150,9 @@ pub struct CascadeRun {
     pub supercritical: Vec<bool>,
     /// The located doublings themselves (same order as `doublings`).
     pub points: Vec<BifurcationPoint<4>>,
+    /// Per switch, the collapse exponent of the daughter (`1/2` expected):
+    /// the daughter of `doublings[i]` collapses with `collapse_exponents[i]`.
+    pub collapse_exponents: Vec<f64>,
 }
 
 /// A located bifurcation point, once (duplicates found on several curves
@@ -295,14 +315,14 @@ pub fn compute_panel(
     };
     note(&mut detected, &curves);
     // cascades from the period doublings of the period-1 branches
-    let doublings: Vec<BifurcationPoint<4>> = detected
+    let doublings: Vec<(usize, BifurcationPoint<4>)> = detected
         .iter()
         .filter(|d| d.point.kind == BifurcationKind::PeriodDoubling && d.point.orbit.period == 1)
-        .map(|d| d.point.clone())
+        .map(|d| (d.curve, d.point.clone()))
         .collect();
     let mut cascades = Vec::new();
     let mut followed: Vec<f64> = Vec::new();
-    for pd in doublings {
+    for (parent, pd) in doublings {
         // a symmetric twin (double-well variants: θ → −θ half a period
         // later) doubles at the same value with the same cascade; it is
         // followed once
@@ -317,6 +337,7 @@ pub fn compute_panel(
         cascades.push(cascade::follow(
             make,
             &pd,
+            parent,
             s,
             range,
             index,
