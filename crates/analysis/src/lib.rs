@@ -126,7 +126,7 @@ pub use orbits::orbit::{Orbit, orbit};
 pub use orbits::period::{LabelRun, OrbitLabel, detect_period, label_runs};
 pub use periodic::bifurcation_points::{BifurcationKind, BifurcationPoint, TestFunctions};
 pub use periodic::branch_switch::{
-    COLLAPSE_TOL, Collapse, SwitchError, SwitchedOrbit, switch_branch,
+    COLLAPSE_TOL, Collapse, SwitchError, SwitchedOrbit, switch_branch, switch_branch_pair,
 };
 pub use periodic::cascade::{
     Cascade, CascadeOptions, CascadeStop, period_doubling_cascade, period_doubling_cascade_from,
@@ -138,11 +138,11 @@ pub use periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
 pub use periodic::continuation::relocate::{RelocateError, relocate_bifurcation};
 pub use periodic::monodromy::{Monodromy, monodromy};
 pub use periodic::periodic_orbit::{
-    Liouville, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, floquet_multipliers,
-    periodic_orbit,
+    Liouville, PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, Shooting,
+    floquet_multipliers,
 };
 pub use periodic::periodic_schur::product_multipliers;
-pub use periodic::shooting::Shooting;
+pub use periodic::shooting::periodic_orbit;
 pub use periodic::strobe::{
     Advanced, StrobeGrid, StrobeIntegrator, StrobeOptions, advance_periods, strobe_map,
 };

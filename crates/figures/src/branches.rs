@@ -138,6 +138,7 @@ fn origin_text(pb: &PanelBranches, o: Origin) -> String {
                 .and_then(|c| c.doublings.first())
                 .map_or(String::new(), |d| sig(d.1, 6))
         ),
+        Origin::BranchPoint { value } => format!("branch point at {}", sig(value, 6)),
     }
 }
 

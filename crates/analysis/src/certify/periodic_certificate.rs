@@ -34,9 +34,9 @@ use crate::certify::options::PeriodicCertifyOptions;
 use crate::integrate::escape::EscapeBound;
 use crate::local::eigen::Complex;
 use crate::periodic::periodic_orbit::{
-    PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, periodic_orbit,
+    PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, Shooting,
 };
-use crate::periodic::shooting::Shooting;
+use crate::periodic::shooting::periodic_orbit;
 use crate::periodic::strobe::{StrobeIntegrator, StrobeOptions};
 use crate::system::traits::Jacobian;
 

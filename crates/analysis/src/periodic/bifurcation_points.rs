@@ -164,9 +164,13 @@ pub struct BifurcationPoint<const N: usize> {
 }
 
 /// The unit eigenvector of `m` for its real eigenvalue `mu` (inverse
-/// iteration with a shift just off `mu`), largest component positive.
+/// iteration with a shift just off `mu`: `10⁻⁷ |μ|`, but at least `10⁻¹⁰`
+/// of the largest entry, so that the shifted matrix of a strongly unstable
+/// orbit stays above the solver's singularity threshold), largest
+/// component positive.
 pub(crate) fn flip_vector<const N: usize>(m: &[[f64; N]; N], mu: f64) -> Option<[f64; N]> {
-    let sigma = mu * (1.0 + 1e-7);
+    let big = m.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    let sigma = mu + (1e-7 * mu.abs()).max(1e-10 * big).copysign(mu);
     let mut a = *m;
     for (i, row) in a.iter_mut().enumerate() {
         row[i] -= sigma;

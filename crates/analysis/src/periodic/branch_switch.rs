@@ -150,6 +150,43 @@ where
     F: Fn(f64) -> S,
     S: Jacobian<N>,
 {
+    switch_signed(make, bif, max_dp, opts, &[1.0, -1.0])
+}
+
+/// Both new branches of a branch point: the switch of [`switch_branch`]
+/// with the displacement `+ε v` and, separately, `−ε v` (at a
+/// symmetry-breaking pitchfork the two asymmetric orbits, mirror images;
+/// the same orbit twice where the two sides meet one branch).
+///
+/// # Errors
+/// Per side, as [`switch_branch`].
+pub fn switch_branch_pair<F, S, const N: usize>(
+    make: F,
+    bif: &BifurcationPoint<N>,
+    max_dp: f64,
+    opts: &ContinuationOptions,
+) -> [Result<SwitchedOrbit<N>, SwitchError<N>>; 2]
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
+    [
+        switch_signed(&make, bif, max_dp, opts, &[1.0]),
+        switch_signed(&make, bif, max_dp, opts, &[-1.0]),
+    ]
+}
+
+fn switch_signed<F, S, const N: usize>(
+    make: F,
+    bif: &BifurcationPoint<N>,
+    max_dp: f64,
+    opts: &ContinuationOptions,
+    signs: &[f64],
+) -> Result<SwitchedOrbit<N>, SwitchError<N>>
+where
+    F: Fn(f64) -> S,
+    S: Jacobian<N>,
+{
     opts.validate()?;
     require_positive("dp", max_dp)?;
     let (period, flip, v) = new_branch(bif)?;
@@ -213,7 +250,7 @@ where
         }
     };
     for rel in [1e-2, 3e-3, 1e-3, 3e-4] {
-        for sign in [1.0, -1.0] {
+        for &sign in signs {
             let eps = sign * rel * scale;
             let (p1, o1) = match corrected(eps) {
                 Ok(r) => r,
@@ -257,7 +294,7 @@ where
     for side in [first, -first] {
         let p1 = p_star + side * max_dp;
         for rel in [1e-3, 1e-2, 1e-1] {
-            for sign in [1.0, -1.0] {
+            for &sign in signs {
                 let o1 = match at(p1, guess(sign * rel * scale)) {
                     Ok(o1) => o1,
                     Err(PeriodicOrbitError::Analysis(e)) => return Err(e.into()),

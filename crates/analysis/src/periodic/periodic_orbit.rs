@@ -28,16 +28,43 @@
 //! a check of the whole computation (it is the RK4 truncation error of the
 //! determinant, `O(h⁴)`).
 
-use crate::base::error::{AnalysisError, require_finite_state, require_positive};
+use crate::base::error::{AnalysisError, require_positive};
 use crate::integrate::outcome::Escape;
 use crate::local::eigen::{Complex, EigenError, eigenvalues};
 use crate::periodic::monodromy::Monodromy;
 use crate::periodic::periodic_schur::product_multipliers;
-use crate::periodic::shooting::{Shooting, newton_points, unknowns_from};
 use crate::periodic::strobe::{StrobeGrid, StrobeOptions};
-use crate::system::traits::Jacobian;
 
-/// Options of [`periodic_orbit`].
+/// How a period-`k` orbit is shot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Shooting {
+    /// One unknown `x`, residual `P^k(x) − x`.
+    Single,
+    /// `k` unknowns, one per section point, residuals `P(x_i) − x_{i+1}`
+    /// (see the module docs).
+    #[default]
+    Multiple,
+}
+
+impl Shooting {
+    /// The number of section points that are unknowns for period `k`.
+    pub fn points(self, k: usize) -> usize {
+        match self {
+            Shooting::Single => 1,
+            Shooting::Multiple => k,
+        }
+    }
+
+    /// Lower-case name, e.g. `"multiple shooting"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shooting::Single => "single shooting",
+            Shooting::Multiple => "multiple shooting",
+        }
+    }
+}
+
+/// Options of [`periodic_orbit`](crate::periodic_orbit()).
 ///
 /// # Options
 /// * `period` — `k`, the number of forcing periods of the orbit. Default `1`.
@@ -243,7 +270,7 @@ pub struct PeriodicOrbit<const N: usize> {
     pub monodromy: [[f64; N]; N],
     /// Floquet multipliers, by decreasing modulus: the periodic Schur
     /// iteration on the one-period matrices
-    /// ([`product_multipliers`](crate::product_multipliers)); for a
+    /// ([`product_multipliers`]); for a
     /// well-conditioned orbit the same as [`floquet_multipliers`] of
     /// `monodromy` to rounding.
     pub multipliers: Vec<Complex>,
@@ -320,63 +347,4 @@ pub fn floquet_multipliers<const N: usize>(m: &[[f64; N]; N]) -> Result<Vec<Comp
 
 pub(crate) fn sub<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
     std::array::from_fn(|i| a[i] - b[i])
-}
-
-/// Find a period-`k` orbit of `sys` by damped Newton from `guess` (see the
-/// module docs for the method).
-///
-/// # Errors
-/// [`PeriodicOrbitError::Analysis`] for bad options, a guess that is not
-/// finite (`guess`) or a system without a forcing period; [`Escaped`](PeriodicOrbitError::Escaped) if the guess
-/// escapes (or every damped trial of a step does);
-/// [`Singular`](PeriodicOrbitError::Singular) if `I − M` is singular;
-/// [`NoConvergence`](PeriodicOrbitError::NoConvergence) with the last
-/// residual; [`Eigen`](PeriodicOrbitError::Eigen) if the multipliers fail.
-///
-/// ```
-/// use analysis::{periodic_orbit, Jacobian, OdeSystem, PeriodicOrbitOptions};
-///
-/// /// x' = −x + cos t: the periodic solution is (cos t + sin t) / 2.
-/// struct Relax;
-/// impl OdeSystem<1> for Relax {
-///     fn rhs(&self, t: f64, x: &[f64; 1]) -> [f64; 1] { [-x[0] + t.cos()] }
-///     fn forcing_period(&self) -> Option<f64> { Some(std::f64::consts::TAU) }
-/// }
-/// impl Jacobian<1> for Relax {
-///     fn jacobian(&self, _t: f64, _x: &[f64; 1]) -> [[f64; 1]; 1] { [[-1.0]] }
-/// }
-/// let orbit = periodic_orbit(&Relax, [0.0], &PeriodicOrbitOptions::default()).unwrap();
-/// assert!((orbit.x()[0] - 0.5).abs() < 1e-9);
-/// assert!(orbit.stable && orbit.liouville.rel_diff < 1e-8);
-/// ```
-pub fn periodic_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
-    sys: &S,
-    guess: [f64; N],
-    opts: &PeriodicOrbitOptions,
-) -> Result<PeriodicOrbit<N>, PeriodicOrbitError<N>> {
-    opts.validate()?;
-    require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
-    let grid = StrobeGrid::new(sys, &opts.strobe)?;
-    let (_, m, iterations) = newton(sys, &grid, guess, opts)?;
-    PeriodicOrbit::from_monodromy(m, opts.period, iterations, grid)
-        .map_err(PeriodicOrbitError::Eigen)
-}
-
-/// Damped Newton on the period-`k` orbit from the guess `x` on a given
-/// grid, by `opts.shooting` ([`crate::periodic::shooting`]; multiple
-/// shooting starts from the iterates `x, P(x), …, P^{k−1}(x)`): the first
-/// section point, the shot and the iterations used.
-pub(crate) fn newton<S: Jacobian<N> + ?Sized, const N: usize>(
-    sys: &S,
-    grid: &StrobeGrid,
-    x: [f64; N],
-    opts: &PeriodicOrbitOptions,
-) -> Result<([f64; N], Monodromy<N>, usize), PeriodicOrbitError<N>> {
-    let n = opts.shooting.points(opts.period);
-    let xs = unknowns_from(sys, grid, x, n).map_err(|escape| PeriodicOrbitError::Escaped {
-        iteration: 0,
-        escape,
-    })?;
-    let (xs, m, it) = newton_points(sys, grid, xs, opts)?;
-    Ok((xs[0], m, it))
 }

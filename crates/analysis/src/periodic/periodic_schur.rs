@@ -219,6 +219,7 @@ pub(crate) fn householder_qr<const N: usize>(a: &[[f64; N]; N]) -> ([[f64; N]; N
             continue;
         }
         // r ← (I − 2 v vᵀ / vᵀv) r,  q ← q (I − 2 v vᵀ / vᵀv)
+        #[allow(clippy::needless_range_loop)] // column j of r, rows col..N
         for j in 0..N {
             let s: f64 = (col..N).map(|i| v[i] * r[i][j]).sum::<f64>() * 2.0 / vv;
             for i in col..N {
@@ -270,7 +271,18 @@ fn mul_dyn(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::periodic::periodic_orbit::floquet_multipliers;
+    use crate::local::eigen::eigenvalues;
+
+    /// The explicit product's eigenvalues by decreasing modulus.
+    fn floquet_multipliers<const N: usize>(m: &[[f64; N]; N]) -> Result<Vec<Complex>, EigenError> {
+        let mut ev = eigenvalues(m)?;
+        ev.sort_by(|a, b| {
+            b.abs()
+                .total_cmp(&a.abs())
+                .then(a.im.atan2(a.re).total_cmp(&b.im.atan2(b.re)))
+        });
+        Ok(ev)
+    }
 
     fn rot(a: f64) -> [[f64; 2]; 2] {
         [[a.cos(), -a.sin()], [a.sin(), a.cos()]]

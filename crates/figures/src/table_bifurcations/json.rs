@@ -88,6 +88,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, data: &Table
                                 "doubled_orbit_stable": c.supercritical,
                                 "loss_of_stability": c.judged(UNIT_MARGIN).iter().map(|j| j.2).collect::<Vec<_>>(),
                                 "feigenbaum_ratios": c.feigenbaum.iter().map(|d| json_num(*d)).collect::<Vec<_>>(),
+                                "collapse_exponents": c.collapse_exponents.iter().map(|d| json_num(*d)).collect::<Vec<_>>(),
                                 "stop": c.stop,
                             })
                         })
@@ -121,7 +122,17 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, data: &Table
                             "section_point": sd.orbit.x().iter().map(|v| json_num(*v)).collect::<Vec<_>>(),
                         })).collect::<Vec<_>>(),
                         "seed_failures": pb.seed_failures,
+                        "switch_failures": pb.switch_failures,
                         "branches": pb.curves.len(),
+                        "born": pb.curves.iter().enumerate().filter_map(|(i, c)| c.born.map(|b| json!({
+                            "curve": i,
+                            "period": c.branch.period,
+                            "parent_curve": b.parent,
+                            "born_at": json_num(b.at),
+                            "collapse_exponent": json_num(b.exponent),
+                            "from": json_num(c.branch.points[0].p),
+                            "to": json_num(c.branch.points[c.branch.points.len() - 1].p),
+                        }))).collect::<Vec<_>>(),
                         "points": points,
                         "cascades": cascades,
                         "period1": courses,

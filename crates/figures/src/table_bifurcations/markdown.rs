@@ -8,7 +8,9 @@ use model::{Inputs, Variant};
 
 use super::statement::{agreement_text, mus, printed_grid_step, printed_statement, sym};
 use super::{TableData, CITATIONS, LADDER_METHOD, METHOD};
-use crate::compute::branches::{course_text, Detected, PanelBranches, UNIT_MARGIN};
+use crate::compute::branches::{
+    course_text, stop_text, Detected, Origin, PanelBranches, UNIT_MARGIN,
+};
 use crate::compute::point_ladders::PointLadder;
 use crate::settings::branches::Settings;
 use crate::settings::Quality;
@@ -178,9 +180,41 @@ pub fn render_markdown(
                     md += &format!("  * {}.\n", capitalise(&course_text(&c, s)));
                 }
             }
-            for (i, c) in pb.cascades.iter().enumerate() {
+            for c in &pb.curves {
+                let (Origin::BranchPoint { value }, Some(b)) = (c.origin, c.born) else {
+                    continue;
+                };
+                let pts = &c.branch.points;
+                let (first, last) = (pts[0].p, pts[pts.len() - 1].p);
                 md += &format!(
-                    "  * cascade {i}: doublings {}; Feigenbaum ratios {}; {}.\n",
+                    "  * At the branch point {s} = {}: a new period-{} branch, born there (collapse exponent {:.2}, ½ expected), {} at its start, followed from {} to {} ({}).\n",
+                    sig(value, 6),
+                    c.branch.period,
+                    b.exponent,
+                    if pts[0].orbit.stable { "stable" } else { "unstable" },
+                    sig(first, 4),
+                    sig(last, 4),
+                    stop_text(&c.branch.stop)
+                );
+            }
+            for f in &pb.switch_failures {
+                md += &format!("  * No new branch at the {f}.\n");
+            }
+            for (i, c) in pb.cascades.iter().enumerate() {
+                let born = if c.collapse_exponents.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "; every daughter born at its doubling (collapse exponents {})",
+                        c.collapse_exponents
+                            .iter()
+                            .map(|e| format!("{e:.2}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                };
+                md += &format!(
+                    "  * cascade {i}: doublings {}{born}; Feigenbaum ratios {}; {}.\n",
                     c.judged(UNIT_MARGIN)
                         .iter()
                         .map(|(k, p, loses)| format!(

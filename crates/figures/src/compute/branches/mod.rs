@@ -36,6 +36,7 @@
 mod cascade;
 mod continuation;
 mod course;
+mod pitchfork;
 mod rules;
 mod seeds;
 
@@ -105,6 +106,12 @@ pub enum Origin {
     Cascade {
         /// Index into [`PanelBranches::cascades`].
         cascade: usize,
+    },
+    /// A branch born at the branch point at this value (one of the two
+    /// new branches of a pitchfork).
+    BranchPoint {
+        /// The parameter of the branch point.
+        value: f64,
     },
 }
 
@@ -180,6 +187,8 @@ pub struct PanelBranches {
     pub seeds: Vec<Seed>,
     /// Why no seed was found from a source (text per failed source).
     pub seed_failures: Vec<String>,
+    /// Why a side of a branch point gave no new branch (text per side).
+    pub switch_failures: Vec<String>,
     /// Every continued branch.
     pub curves: Vec<Curve>,
     /// The cascades followed.
@@ -314,6 +323,28 @@ pub fn compute_panel(
         }
     };
     note(&mut detected, &curves);
+    // the new branches of the branch points of the period-1 branches (the
+    // symmetric twin of a point, at the same value, once)
+    let branch_points: Vec<(usize, BifurcationPoint<4>)> = detected
+        .iter()
+        .filter(|d| d.point.kind == BifurcationKind::BranchPoint && d.point.orbit.period == 1)
+        .map(|d| (d.curve, d.point.clone()))
+        .collect();
+    let mut switched: Vec<f64> = Vec::new();
+    let mut switch_failures = Vec::new();
+    for (parent, bp) in branch_points {
+        if switched
+            .iter()
+            .any(|q| (q - bp.p).abs() <= 1e-7 * bp.p.abs().max(1.0))
+        {
+            continue;
+        }
+        switched.push(bp.p);
+        for why in pitchfork::follow(make, &bp, parent, s, range, &mut curves, &ctl)? {
+            switch_failures.push(format!("branch point at {}: {why}", bp.p));
+        }
+    }
+    note(&mut detected, &curves);
     // cascades from the period doublings of the period-1 branches
     let doublings: Vec<(usize, BifurcationPoint<4>)> = detected
         .iter()
@@ -352,6 +383,7 @@ pub fn compute_panel(
         grid_step,
         seeds,
         seed_failures,
+        switch_failures,
         curves,
         cascades,
         detected,
