@@ -106,6 +106,17 @@ pub fn eigenvalues<const N: usize>(a: &[[f64; N]; N]) -> Result<Vec<Complex>, Ei
     Ok(ev)
 }
 
+/// Sort multipliers by decreasing modulus, ties (equal moduli, as in a
+/// conjugate pair) by increasing argument in `(−π, π]`: the order of every
+/// list of Floquet multipliers.
+pub(crate) fn sort_by_modulus(ev: &mut [Complex]) {
+    ev.sort_by(|a, b| {
+        b.abs()
+            .total_cmp(&a.abs())
+            .then(a.im.atan2(a.re).total_cmp(&b.im.atan2(b.re)))
+    });
+}
+
 /// Give each complex eigenvalue and its partner identical real parts and
 /// opposite imaginary parts (the mean of the two), so sorting is stable.
 fn symmetrise_pairs(ev: &mut [Complex]) {

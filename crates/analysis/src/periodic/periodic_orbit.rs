@@ -30,7 +30,7 @@
 
 use crate::base::error::{AnalysisError, require_positive};
 use crate::integrate::outcome::Escape;
-use crate::local::eigen::{Complex, EigenError, eigenvalues};
+use crate::local::eigen::{Complex, EigenError, eigenvalues, sort_by_modulus};
 use crate::periodic::monodromy::Monodromy;
 use crate::periodic::periodic_schur::product_multipliers;
 use crate::periodic::strobe::{StrobeGrid, StrobeOptions};
@@ -337,11 +337,7 @@ impl<const N: usize> PeriodicOrbit<N> {
 /// As [`eigenvalues`].
 pub fn floquet_multipliers<const N: usize>(m: &[[f64; N]; N]) -> Result<Vec<Complex>, EigenError> {
     let mut ev = eigenvalues(m)?;
-    ev.sort_by(|a, b| {
-        b.abs()
-            .total_cmp(&a.abs())
-            .then(a.im.atan2(a.re).total_cmp(&b.im.atan2(b.re)))
-    });
+    sort_by_modulus(&mut ev);
     Ok(ev)
 }
 

@@ -43,7 +43,7 @@
 
 use faer::Mat;
 
-use crate::local::eigen::{Complex, EigenError};
+use crate::local::eigen::{Complex, EigenError, sort_by_modulus};
 
 /// Largest entry of `Z` allowed across a block boundary.
 pub const COUPLING_TOL: f64 = 1e-14;
@@ -89,11 +89,7 @@ pub fn product_multipliers<const N: usize>(
     for (start, len) in blocks(&z) {
         block_eigenvalues(&z, &rs, start, len, &mut mu)?;
     }
-    mu.sort_by(|a, b| {
-        b.abs()
-            .total_cmp(&a.abs())
-            .then(a.im.atan2(a.re).total_cmp(&b.im.atan2(b.re)))
-    });
+    sort_by_modulus(&mut mu);
     Ok(mu)
 }
 
@@ -276,11 +272,7 @@ mod tests {
     /// The explicit product's eigenvalues by decreasing modulus.
     fn floquet_multipliers<const N: usize>(m: &[[f64; N]; N]) -> Result<Vec<Complex>, EigenError> {
         let mut ev = eigenvalues(m)?;
-        ev.sort_by(|a, b| {
-            b.abs()
-                .total_cmp(&a.abs())
-                .then(a.im.atan2(a.re).total_cmp(&b.im.atan2(b.re)))
-        });
+        sort_by_modulus(&mut ev);
         Ok(ev)
     }
 
