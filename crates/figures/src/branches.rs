@@ -139,6 +139,9 @@ fn origin_text(pb: &PanelBranches, o: Origin) -> String {
                 .map_or(String::new(), |d| sig(d.1, 6))
         ),
         Origin::BranchPoint { value } => format!("branch point at {}", sig(value, 6)),
+        Origin::Window { value, period } => {
+            format!("period-{period} window at {}", sig(value, 6))
+        }
     }
 }
 

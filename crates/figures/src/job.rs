@@ -102,10 +102,17 @@ impl Job<'_> {
     /// As [`branches::compute`].
     pub fn branches(&self, v: Variant) -> Result<&VariantBranches, FigureError> {
         let s = settings::branches::settings(self.quality);
-        self.evidence
-            .branches
-            .of(v)
-            .or(|| branches::compute(self.params, self.initial.to_array(), v, &s, self.cancel))
+        self.evidence.branches.of(v).or(|| {
+            let diagrams = self.diagrams(v)?;
+            branches::compute(
+                self.params,
+                self.initial.to_array(),
+                v,
+                &s,
+                diagrams,
+                self.cancel,
+            )
+        })
     }
 
     /// The convergence ladders of every variant (the convergence table's).

@@ -447,6 +447,9 @@ pub mod branches {
         /// points merged into runs of occupied bins, which keeps the SVG
         /// small).
         pub cloud_bins: usize,
+        /// The most periodic windows of Figure 8 (period ≥ 2, widest first)
+        /// continued per panel, besides those already on a branch.
+        pub max_window_seeds: usize,
     }
 
     /// Largest RK4 step of the period map (Figure 8's).
@@ -454,9 +457,9 @@ pub mod branches {
 
     /// The settings at a quality. Both: the map on Figure 8's step grid,
     /// `ds = 0.01`, residual `1e-9`. Quick: cascades to period 4, 150
-    /// steps, `ds_max = 0.05`, Figure 8's quick diagrams. Publication:
-    /// cascades to period 64, 600 steps, `ds_max = 0.02`, Figure 8's
-    /// publication diagrams.
+    /// steps, `ds_max = 0.05`, 2 window seeds, Figure 8's quick diagrams.
+    /// Publication: cascades to period 64, 600 steps, `ds_max = 0.02`, 8
+    /// window seeds, Figure 8's publication diagrams.
     pub fn settings(quality: Quality) -> Settings {
         let diagram = super::fig8::settings(quality);
         match quality {
@@ -468,6 +471,7 @@ pub mod branches {
                 max_steps: 150,
                 residual_tol: 1e-9,
                 cloud_bins: 150,
+                max_window_seeds: 2,
             },
             Quality::Publication => Settings {
                 diagram,
@@ -477,6 +481,7 @@ pub mod branches {
                 max_steps: 600,
                 residual_tol: 1e-9,
                 cloud_bins: 300,
+                max_window_seeds: 8,
             },
         }
     }

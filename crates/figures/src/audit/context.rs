@@ -211,11 +211,13 @@ impl<'a> Context<'a> {
     /// Cancellation, or an invalid swept value.
     pub fn branches(&self, v: Variant) -> Result<&VariantBranches, FigureError> {
         self.evidence.branches.of(v).or(|| {
+            let diagrams = self.bifurcation(v)?;
             branches::compute(
                 self.params,
                 self.initial.to_array(),
                 v,
                 &settings::branches::settings(self.quality),
+                diagrams,
                 self.cancel,
             )
         })

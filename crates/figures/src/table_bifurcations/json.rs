@@ -123,6 +123,12 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, data: &Table
                         })).collect::<Vec<_>>(),
                         "seed_failures": pb.seed_failures,
                         "switch_failures": pb.switch_failures,
+                        "windows": pb.windows.iter().map(|w| json!({
+                            "value": json_num(w.seed.value),
+                            "period": w.seed.period,
+                            "width": w.seed.width,
+                            "outcome": w.outcome,
+                        })).collect::<Vec<_>>(),
                         "branches": pb.curves.len(),
                         "born": pb.curves.iter().enumerate().filter_map(|(i, c)| c.born.map(|b| json!({
                             "curve": i,

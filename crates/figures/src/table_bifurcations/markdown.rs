@@ -200,6 +200,46 @@ pub fn render_markdown(
             for f in &pb.switch_failures {
                 md += &format!("  * No new branch at the {f}.\n");
             }
+            let mut on_branch = 0;
+            for w in &pb.windows {
+                if w.outcome.starts_with("on curve") {
+                    on_branch += 1;
+                    continue;
+                }
+                let mine = pb.curves.iter().filter(|c| {
+                    matches!(c.origin, Origin::Window { value, period } if value == w.seed.value && period == w.seed.period)
+                });
+                let (mut lo, mut hi, mut n, mut stable) = (f64::INFINITY, f64::NEG_INFINITY, 0, 0);
+                for c in mine {
+                    for pt in &c.branch.points {
+                        lo = lo.min(pt.p);
+                        hi = hi.max(pt.p);
+                        n += 1;
+                        stable += usize::from(pt.orbit.stable);
+                    }
+                }
+                let reach = if n > 0 {
+                    format!(
+                        " (its branches span {s} ∈ [{}, {}], {stable} of {n} points stable)",
+                        sig(lo, 4),
+                        sig(hi, 4)
+                    )
+                } else {
+                    String::new()
+                };
+                md += &format!(
+                    "  * Figure 8's period-{} window at {s} = {} ({} value(s) wide): {}{reach}.\n",
+                    w.seed.period,
+                    sig(w.seed.value, 4),
+                    w.seed.width,
+                    w.outcome
+                );
+            }
+            if on_branch > 0 {
+                md += &format!(
+                    "  * {on_branch} more periodic window(s) of Figure 8 lie on branches already continued (listed in `bifurcations.json`).\n"
+                );
+            }
             for (i, c) in pb.cascades.iter().enumerate() {
                 let born = if c.collapse_exponents.is_empty() {
                     String::new()

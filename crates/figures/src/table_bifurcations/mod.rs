@@ -176,6 +176,7 @@ mod tests {
                 x0,
                 v,
                 &short,
+                &[],
                 &scratch.cancel,
             );
             scratch.evidence.branches.of(v).keep(b.unwrap());

@@ -36,6 +36,7 @@ fn f_panel(v: Variant) -> &'static (PanelBranches, f64) {
             v,
             "f",
             &settings::branches::settings(Quality::Publication),
+            &[],
             &AtomicBool::new(false),
         )
         .unwrap();
@@ -80,6 +81,7 @@ fn the_liouville_check_holds_on_every_orbit_the_figures_use() {
             v,
             "k_c",
             &quick,
+            &[],
             &AtomicBool::new(false),
         )
         .unwrap();
@@ -318,4 +320,63 @@ fn doubling_chains_are_runs_of_stability_losing_doublings_k_2k_4k() {
         vec![(1, vec![0.1]), (4, vec![0.2])]
     );
     assert!(doubling_chains(&[]).is_empty());
+}
+
+/// Seeds from Figure 8's windows: a window whose orbit is already on a
+/// continued branch (here a point of the quick double-well F panel's own
+/// period-2 cascade branch, at a value between two of its points) is
+/// recognised and not continued again; a seed whose Newton run fails (a
+/// period-2 "window" at a point that is no orbit) is recorded with its
+/// reason and does not abort the panel.
+#[test]
+fn window_seeds_count_a_family_once_and_a_bad_seed_never_aborts() {
+    let quick = settings::branches::settings(Quality::Quick);
+    let run = |windows: &[branches::WindowSeed]| {
+        branches::compute_panel(
+            Params::default(),
+            InitialState::PAPER.to_array(),
+            Variant::DoubleWell,
+            "f",
+            &quick,
+            windows,
+            &AtomicBool::new(false),
+        )
+        .unwrap()
+    };
+    let plain = run(&[]);
+    let c2 = plain
+        .curves
+        .iter()
+        .position(|c| c.branch.period == 2 && c.branch.points.len() >= 3)
+        .expect("a period-2 branch");
+    let pts = &plain.curves[c2].branch.points;
+    let (a, b) = (&pts[1], &pts[2]);
+    let mid = 0.5 * (a.p + b.p);
+    let x: [f64; 4] = std::array::from_fn(|i| 0.5 * (a.orbit.points[1][i] + b.orbit.points[1][i]));
+    let on = branches::WindowSeed {
+        value: mid,
+        period: 2,
+        x,
+        width: 1,
+    };
+    let bad = branches::WindowSeed {
+        value: 0.9,
+        period: 2,
+        x: [40.0, -40.0, 40.0, -40.0],
+        width: 1,
+    };
+    let pb = run(&[on, bad]);
+    assert_eq!(pb.windows.len(), 2, "{:?}", pb.windows);
+    assert!(
+        pb.windows[0].outcome.starts_with("on curve"),
+        "{}",
+        pb.windows[0].outcome
+    );
+    assert!(
+        !pb.windows[1].outcome.starts_with("continued"),
+        "{}",
+        pb.windows[1].outcome
+    );
+    // nothing was added for either
+    assert_eq!(pb.curves.len(), plain.curves.len());
 }

@@ -39,6 +39,9 @@ mod course;
 mod pitchfork;
 mod rules;
 mod seeds;
+mod windows;
+
+pub use windows::{window_seeds, WindowOutcome, WindowSeed};
 
 pub use continuation::{continuation_options, orbit_maxima, stop_text};
 pub use course::{course_text, Loss, Period1Course};
@@ -53,6 +56,7 @@ use analysis::{
 use model::{Params, Variant};
 use rayon::prelude::*;
 
+use crate::compute::diagrams::Panel;
 use crate::compute::family::family;
 use crate::error::FigureError;
 use crate::settings::branches::Settings;
@@ -112,6 +116,14 @@ pub enum Origin {
     BranchPoint {
         /// The parameter of the branch point.
         value: f64,
+    },
+    /// Continued from the stable period-`period` orbit of a periodic
+    /// window of Figure 8 at `value` ([`WindowSeed`]).
+    Window {
+        /// The window's middle value.
+        value: f64,
+        /// The period.
+        period: usize,
     },
 }
 
@@ -189,6 +201,8 @@ pub struct PanelBranches {
     pub seed_failures: Vec<String>,
     /// Why a side of a branch point gave no new branch (text per side).
     pub switch_failures: Vec<String>,
+    /// The periodic windows of Figure 8 looked at, and what became of each.
+    pub windows: Vec<WindowOutcome>,
     /// Every continued branch.
     pub curves: Vec<Curve>,
     /// The cascades followed.
@@ -250,11 +264,18 @@ pub fn compute(
     x0: [f64; 4],
     variant: Variant,
     s: &Settings,
+    diagrams: &[Panel],
     cancel: &AtomicBool,
 ) -> Result<VariantBranches, FigureError> {
     let panels = PANELS
         .par_iter()
-        .map(|&name| compute_panel(p, x0, variant, name, s, cancel))
+        .map(|&name| {
+            let windows = diagrams
+                .iter()
+                .find(|d| d.name == name)
+                .map_or_else(Vec::new, window_seeds);
+            compute_panel(p, x0, variant, name, s, &windows, cancel)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(VariantBranches { variant, panels })
 }
@@ -269,6 +290,7 @@ pub fn compute_panel(
     variant: Variant,
     name: &'static str,
     s: &Settings,
+    window_list: &[WindowSeed],
     cancel: &AtomicBool,
 ) -> Result<PanelBranches, FigureError> {
     let range = range_of(name);
@@ -376,6 +398,8 @@ pub fn compute_panel(
             &ctl,
         )?);
     }
+    // the stable orbits of Figure 8's periodic windows not on a branch yet
+    let windows = windows::follow(make, window_list, s, range, &mut curves, &ctl)?;
     note(&mut detected, &curves);
     Ok(PanelBranches {
         name,
@@ -384,6 +408,7 @@ pub fn compute_panel(
         seeds,
         seed_failures,
         switch_failures,
+        windows,
         curves,
         cascades,
         detected,
