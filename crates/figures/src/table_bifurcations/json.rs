@@ -123,6 +123,15 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, data: &Table
                         })).collect::<Vec<_>>(),
                         "seed_failures": pb.seed_failures,
                         "switch_failures": pb.switch_failures,
+                        "doubling_checks": pb.doubling_checks.iter().map(|c| json!({
+                            "value": json_num(c.value),
+                            "period": c.period,
+                            "fine_step": json_num(c.fine_step),
+                            "bracket": c.bracket.map_or(json!("not resolved: no change of certified period k → 2k at Figure 8's resolution"), |(a, b)| json!([json_num(a), json_num(b)])),
+                            "values": c.values.iter().map(|v| json_num(*v)).collect::<Vec<_>>(),
+                            "agrees": c.agrees,
+                            "labels": c.labels,
+                        })).collect::<Vec<_>>(),
                         "windows": pb.windows.iter().map(|w| json!({
                             "value": json_num(w.seed.value),
                             "period": w.seed.period,

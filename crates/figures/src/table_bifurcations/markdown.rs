@@ -9,7 +9,7 @@ use model::{Inputs, Variant};
 use super::statement::{agreement_text, mus, printed_grid_step, printed_statement, sym};
 use super::{TableData, CITATIONS, LADDER_METHOD, METHOD};
 use crate::compute::branches::{
-    course_text, stop_text, Detected, Origin, PanelBranches, UNIT_MARGIN,
+    course_text, stop_text, Detected, Origin, PanelBranches, FINE_VALUES, UNIT_MARGIN,
 };
 use crate::compute::point_ladders::PointLadder;
 use crate::settings::branches::Settings;
@@ -199,6 +199,32 @@ pub fn render_markdown(
             }
             for f in &pb.switch_failures {
                 md += &format!("  * No new branch at the {f}.\n");
+            }
+            for c in &pb.doubling_checks {
+                md += &match c.bracket {
+                    Some((a, b)) => format!(
+                        "  * Brute force at the doubling {} → {} of a stable orbit at {s} = {}: a certified orbit diagram of {} values (step {}) from the parent orbit changes period between {s} = {} and {}: {}.\n",
+                        c.period,
+                        2 * c.period,
+                        sig(c.value, 6),
+                        FINE_VALUES,
+                        sig(c.fine_step, 2),
+                        sig(a, 6),
+                        sig(b, 6),
+                        if c.agrees { "agrees" } else { "does not agree" }
+                    ),
+                    None => format!(
+                        "  * Brute force at the doubling {} → {} of a stable orbit at {s} = {}: not resolved, the certified orbit diagram at Figure 8's resolution shows no change {} → {} there ({} values, step {}; labels {}).\n",
+                        c.period,
+                        2 * c.period,
+                        sig(c.value, 6),
+                        c.period,
+                        2 * c.period,
+                        FINE_VALUES,
+                        sig(c.fine_step, 2),
+                        c.labels.join(" ")
+                    ),
+                };
             }
             let mut on_branch = 0;
             for w in &pb.windows {

@@ -33,6 +33,7 @@
 //! one-parameter families of the model ([`crate::compute::family`]) and
 //! Figure 8's panel ranges ([`crate::compute::diagrams::PANELS`]).
 
+mod brute_force;
 mod cascade;
 mod continuation;
 mod course;
@@ -41,6 +42,7 @@ mod rules;
 mod seeds;
 mod windows;
 
+pub use brute_force::{DoublingCheck, FINE_VALUES};
 pub use windows::{window_seeds, WindowOutcome, WindowSeed};
 
 pub use continuation::{continuation_options, orbit_maxima, stop_text};
@@ -203,6 +205,9 @@ pub struct PanelBranches {
     pub switch_failures: Vec<String>,
     /// The periodic windows of Figure 8 looked at, and what became of each.
     pub windows: Vec<WindowOutcome>,
+    /// Every located doubling of a stable orbit, checked by a brute-force
+    /// certified orbit diagram around it.
+    pub doubling_checks: Vec<DoublingCheck>,
     /// Every continued branch.
     pub curves: Vec<Curve>,
     /// The cascades followed.
@@ -401,6 +406,23 @@ pub fn compute_panel(
     // the stable orbits of Figure 8's periodic windows not on a branch yet
     let windows = windows::follow(make, window_list, s, range, &mut curves, &ctl)?;
     note(&mut detected, &curves);
+    // the located doublings of stable orbits against a brute-force sweep
+    let mut doubling_checks: Vec<DoublingCheck> = Vec::new();
+    for d in &detected {
+        let b = &d.point;
+        if b.kind != BifurcationKind::PeriodDoubling
+            || !loses_stability(b.kind, &b.critical, &b.orbit.multipliers, UNIT_MARGIN)
+            || doubling_checks.iter().any(|c| {
+                c.period == b.orbit.period && (c.value - b.p).abs() <= 1e-7 * b.p.abs().max(1.0)
+            })
+        {
+            continue;
+        }
+        let parent = &curves[d.curve].branch;
+        doubling_checks.push(brute_force::check_doubling(
+            make, b, parent, grid_step, range, s, &ctl,
+        )?);
+    }
     Ok(PanelBranches {
         name,
         range,
@@ -409,6 +431,7 @@ pub fn compute_panel(
         seed_failures,
         switch_failures,
         windows,
+        doubling_checks,
         curves,
         cascades,
         detected,

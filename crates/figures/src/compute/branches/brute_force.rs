@@ -1,0 +1,160 @@
+//! The independent check of a located period doubling where a stable orbit
+//! loses stability: a brute-force certified orbit diagram on a fine grid
+//! around it, walked from the parent's stable side with each value started
+//! from the previous value's end state (so it follows the attractor), must
+//! change its certified period from `k` to `2k` (undecided values between
+//! allowed: near the doubling a multiplier near `−1` makes the transient
+//! slow) across the located value, within one fine step.
+
+use analysis::{
+    certified_orbit_diagram, linspace, BifurcationPoint, CertifiedClass, CertifiedDiagramOptions,
+    CertifyOptions, Control, StartPolicy,
+};
+use model::FuelSlosh;
+
+use crate::error::FigureError;
+use crate::settings::branches::Settings;
+use crate::settings::fig8::classify;
+
+/// Values of the fine sweep around a doubling.
+pub const FINE_VALUES: usize = 21;
+
+/// What the fine sweep says of one located doubling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DoublingCheck {
+    /// The located value `p*`.
+    pub value: f64,
+    /// The period that doubles.
+    pub period: usize,
+    /// The fine sweep's step (`FINE_VALUES` values over `p* ± w`, `w` the
+    /// length of the parent's stable stretch next to `p*`, at most two
+    /// Figure 8 grid steps).
+    pub fine_step: f64,
+    /// The last fine value certified period `k` and the first certified
+    /// `2k` after it (only undecided values between), walking from the
+    /// stable side; `None` if the sweep shows no such change.
+    pub bracket: Option<(f64, f64)>,
+    /// The fine values in the order walked, and the certified period (or
+    /// the class name) at each.
+    pub labels: Vec<String>,
+    /// The values walked, in order.
+    pub values: Vec<f64>,
+    /// `p*` lies within one fine step of the bracket.
+    pub agrees: bool,
+}
+
+/// The fine sweep around `pd` (a doubling of a stable period-`k` orbit of
+/// the family `make`), every value run fresh from the parent orbit's
+/// section point with Figure 8's classification and certified.
+///
+/// # Errors
+/// Cancellation, or an invalid value.
+pub(super) fn check_doubling(
+    make: impl Fn(f64) -> FuelSlosh + Sync,
+    pd: &BifurcationPoint<4>,
+    parent: &analysis::Branch<4>,
+    grid_step: f64,
+    range: (f64, f64),
+    s: &Settings,
+    ctl: &Control<'_>,
+) -> Result<DoublingCheck, FigureError> {
+    let k = pd.orbit.period;
+    // the parent's stable stretch next to p* (the branch's stable points
+    // on one side, contiguous along the branch, within two grid steps):
+    // the walk starts at its far end
+    let pts = &parent.points;
+    let near = (0..pts.len())
+        .filter(|&i| pts[i].orbit.stable && pts[i].p != pd.p)
+        .min_by(|&a, &b| (pts[a].p - pd.p).abs().total_cmp(&(pts[b].p - pd.p).abs()))
+        .filter(|&i| (pts[i].p - pd.p).abs() <= 2.0 * grid_step);
+    let (w, side, x0) = match near {
+        Some(i) => {
+            let side = (pts[i].p - pd.p).signum();
+            let away = |j: usize| (pts[j].p - pd.p) * side;
+            let step: isize = if i + 1 < pts.len() && away(i + 1) > away(i) {
+                1
+            } else {
+                -1
+            };
+            let mut far = i;
+            let mut j = i as isize + step;
+            while j >= 0 && (j as usize) < pts.len() {
+                let q = &pts[j as usize];
+                if !q.orbit.stable || (q.p - pd.p).abs() > 2.0 * grid_step {
+                    break;
+                }
+                far = j as usize;
+                j += step;
+            }
+            ((pts[far].p - pd.p).abs(), side, pts[far].orbit.x())
+        }
+        None => (2.0 * grid_step, -1.0, pd.orbit.x()),
+    };
+    let start = (pd.p + side * w).clamp(range.0, range.1);
+    let end = (pd.p - side * w).clamp(range.0, range.1);
+    let values = linspace(start, end, FINE_VALUES);
+    let fine_step = (end - start).abs() / (FINE_VALUES - 1) as f64;
+    let opts = CertifiedDiagramOptions {
+        certify: CertifyOptions {
+            classify: classify(&s.diagram),
+            ..CertifyOptions::default()
+        },
+        // the values are in walking order already
+        start: StartPolicy::Continuation(if end >= start {
+            analysis::Direction::Forward
+        } else {
+            analysis::Direction::Backward
+        }),
+        continued_transient: Some(s.diagram.continued_transient),
+    };
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    let runs = certified_orbit_diagram(&sorted, make, 0.0, x0, &opts, ctl)?;
+    // back to walking order
+    let order: Vec<usize> = if end >= start {
+        (0..runs.len()).collect()
+    } else {
+        (0..runs.len()).rev().collect()
+    };
+    let period = |i: usize| match runs[order[i]].class {
+        CertifiedClass::Periodic(f) => Some(f.period),
+        _ => None,
+    };
+    let labels = (0..runs.len())
+        .map(|i| {
+            period(i).map_or_else(
+                || runs[order[i]].class.name().to_string(),
+                |p| p.to_string(),
+            )
+        })
+        .collect();
+    let walked: Vec<f64> = order.iter().map(|&i| sorted[i]).collect();
+    let mut bracket = None;
+    let mut last_k: Option<usize> = None;
+    for i in 0..runs.len() {
+        match period(i) {
+            Some(p) if p == k => last_k = Some(i),
+            Some(p) if p == 2 * k => {
+                if let Some(a) = last_k {
+                    bracket = Some((walked[a], walked[i]));
+                    break;
+                }
+            }
+            Some(_) => last_k = None,
+            None => {}
+        }
+    }
+    let agrees = bracket.is_some_and(|(a, b)| {
+        let (lo, hi) = (a.min(b), a.max(b));
+        pd.p >= lo - fine_step && pd.p <= hi + fine_step
+    });
+    Ok(DoublingCheck {
+        value: pd.p,
+        period: k,
+        fine_step,
+        bracket,
+        labels,
+        values: walked,
+        agrees,
+    })
+}
