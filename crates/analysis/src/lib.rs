@@ -146,6 +146,7 @@ pub use periodic::shooting::periodic_orbit;
 pub use periodic::strobe::{
     Advanced, StrobeGrid, StrobeIntegrator, StrobeOptions, advance_periods, strobe_map,
 };
+pub use periodic::symmetry::{SYMMETRY_TOL, is_symmetric, symmetry_distance};
 pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
 pub use spectrum::lyapunov::benettin::{
     lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,

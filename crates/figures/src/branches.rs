@@ -483,6 +483,17 @@ where
             .label("branch point (μ = +1, no fold)")
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 7, BLUE.filled()));
     }
+    if marks(BifurcationKind::Pitchfork).next().is_some() {
+        let green = RGBColor(0, 140, 60);
+        chart
+            .draw_series(
+                marks(BifurcationKind::Pitchfork)
+                    .filter(inside)
+                    .map(move |d| TriangleMarker::new((d.point.p, d.theta_max), 9, green.filled())),
+            )?
+            .label("symmetry-breaking pitchfork (μ = +1, symmetric orbit)")
+            .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 7, green.filled()));
+    }
     chart
         .draw_series(
             marks(BifurcationKind::PeriodDoubling)

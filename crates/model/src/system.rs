@@ -154,6 +154,13 @@ impl OdeSystem<4> for FuelSlosh {
     fn forcing_period(&self) -> Option<f64> {
         Some(std::f64::consts::TAU / self.omega.abs())
     }
+    /// Every variant is odd in the state (restoring force, coupling and
+    /// slosh drive) and forced by `F sin ωt`, which changes sign half a
+    /// period later: `f(−x, t + T/2) = −f(x, t)`.
+    #[inline]
+    fn half_period_symmetry(&self) -> Option<[f64; 4]> {
+        Some([-1.0; 4])
+    }
 
     #[inline(always)]
     fn sin_cos_omega(&self) -> Option<f64> {

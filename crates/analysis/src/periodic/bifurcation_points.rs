@@ -56,6 +56,11 @@ pub enum BifurcationKind {
     /// symmetry-breaking pitchfork in a symmetric system). Told apart from
     /// a fold by the continuation, never by a test function of its own.
     BranchPoint,
+    /// A branch point on the branch of a symmetric orbit of a system that
+    /// declares a half-period symmetry
+    /// ([`crate::periodic::symmetry`]): the symmetry-breaking pitchfork,
+    /// whose two new branches are images of each other.
+    Pitchfork,
 }
 
 impl BifurcationKind {
@@ -66,6 +71,7 @@ impl BifurcationKind {
             BifurcationKind::PeriodDoubling => "period doubling",
             BifurcationKind::NeimarkSacker => "Neimark-Sacker",
             BifurcationKind::BranchPoint => "branch point",
+            BifurcationKind::Pitchfork => "pitchfork",
         }
     }
 
@@ -127,7 +133,7 @@ impl TestFunctions {
             BifurcationKind::Fold => self.fold,
             BifurcationKind::PeriodDoubling => self.period_doubling,
             BifurcationKind::NeimarkSacker => self.neimark_sacker,
-            BifurcationKind::BranchPoint => self.fold,
+            BifurcationKind::BranchPoint | BifurcationKind::Pitchfork => self.fold,
         }
     }
 

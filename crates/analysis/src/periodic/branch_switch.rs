@@ -120,7 +120,7 @@ fn new_branch<const N: usize>(
     let k = bif.orbit.period;
     match (bif.kind, bif.eigenvector) {
         (BifurcationKind::PeriodDoubling, Some(v)) => Ok((2 * k, -1.0, v)),
-        (BifurcationKind::BranchPoint, Some(v)) => Ok((k, 1.0, v)),
+        (BifurcationKind::BranchPoint | BifurcationKind::Pitchfork, Some(v)) => Ok((k, 1.0, v)),
         _ => Err(AnalysisError::invalid(
             "bifurcation",
             bif.kind,

@@ -19,3 +19,4 @@ pub mod periodic_orbit;
 pub mod periodic_schur;
 pub mod shooting;
 pub mod strobe;
+pub mod symmetry;

@@ -61,6 +61,19 @@ pub trait OdeSystem<const N: usize> {
         None
     }
 
+    /// `Some(s)` if the forced system has the spatio-temporal symmetry
+    /// `f(S x, t + T/2) = S f(x, t)` with `S = diag(s)` (each `s_i = ±1`)
+    /// and `T` the [`forcing_period`](OdeSystem::forcing_period): e.g. an
+    /// odd restoring force under `cos ωt` forcing, `S = −I`. A periodic
+    /// orbit is then symmetric if `S x(t + T/2) = x(t)` along it, and a
+    /// branch point of a symmetric orbit is a symmetry-breaking pitchfork
+    /// ([`crate::periodic::symmetry`]). A declaration, not checked. Default
+    /// `None`.
+    #[inline]
+    fn half_period_symmetry(&self) -> Option<[f64; N]> {
+        None
+    }
+
     /// `Some(ω)` if `f` depends on `t` only through `sin(ωt)` and `cos(ωt)`,
     /// in which case [`rhs_at_phase`](OdeSystem::rhs_at_phase) must agree
     /// with [`rhs`](OdeSystem::rhs). A speed hook only. Default `None`.
@@ -121,6 +134,10 @@ impl<S: OdeSystem<N> + ?Sized, const N: usize> OdeSystem<N> for &S {
     #[inline]
     fn forcing_period(&self) -> Option<f64> {
         (**self).forcing_period()
+    }
+    #[inline]
+    fn half_period_symmetry(&self) -> Option<[f64; N]> {
+        (**self).half_period_symmetry()
     }
     #[inline]
     fn sin_cos_omega(&self) -> Option<f64> {

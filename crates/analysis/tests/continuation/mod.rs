@@ -105,3 +105,4 @@ fn option_of<const N: usize>(e: &PeriodicOrbitError<N>) -> &'static str {
 mod bifurcations;
 mod cascade;
 mod failures;
+mod pitchfork;

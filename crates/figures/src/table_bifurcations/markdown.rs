@@ -186,8 +186,13 @@ pub fn render_markdown(
                 };
                 let pts = &c.branch.points;
                 let (first, last) = (pts[0].p, pts[pts.len() - 1].p);
+                let kind = pb
+                    .detected
+                    .iter()
+                    .find(|d| d.point.p == value)
+                    .map_or("branch point", |d| d.point.kind.name());
                 md += &format!(
-                    "  * At the branch point {s} = {}: a new period-{} branch, born there (collapse exponent {:.2}, ½ expected), {} at its start, followed from {} to {} ({}).\n",
+                    "  * At the {kind} {s} = {}: a new period-{} branch, born there (collapse exponent {:.2}, ½ expected), {} at its start, followed from {} to {} ({}).\n",
                     sig(value, 6),
                     c.branch.period,
                     b.exponent,

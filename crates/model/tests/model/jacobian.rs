@@ -157,3 +157,33 @@ fn variants_round_trip_their_names() {
     let e = Variant::from_name("double well").unwrap_err();
     assert!(e.contains("double-well-eq2"), "{e}");
 }
+
+/// The declared half-period symmetry holds: `f(S x, t + T/2) = S f(x, t)`
+/// with `S = −I` for every variant, at random states, times and parameters
+/// (the forcing `F sin ωt` changes sign half a period later; every other
+/// term is odd in the state).
+#[test]
+fn the_declared_half_period_symmetry_holds_for_every_variant() {
+    let mut rng = Rng::new(7);
+    for variant in Variant::ALL {
+        for _ in 0..CASES {
+            let p = random_params(&mut rng);
+            let sys = FuelSlosh::new(&p, variant);
+            let s = sys.half_period_symmetry().expect("declared");
+            let half = 0.5 * sys.forcing_period().unwrap();
+            let x: [f64; 4] = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
+            let t = rng.uniform(0.0, 100.0);
+            let sx: [f64; 4] = std::array::from_fn(|i| s[i] * x[i]);
+            let a = sys.rhs(t + half, &sx);
+            let b = sys.rhs(t, &x);
+            for i in 0..4 {
+                let want = s[i] * b[i];
+                assert!(
+                    (a[i] - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                    "{variant:?}: component {i}: {} vs {want}",
+                    a[i]
+                );
+            }
+        }
+    }
+}

@@ -10,6 +10,7 @@ use crate::periodic::continuation::locate::locate_between;
 use crate::periodic::continuation::options::ContinuationOptions;
 use crate::periodic::periodic_orbit::PeriodicOrbitError;
 use crate::periodic::shooting::{displaced, newton_points, unknowns_from};
+use crate::periodic::symmetry::is_symmetric;
 use crate::system::traits::Jacobian;
 
 /// Continue the period-`k` orbit (`k = opts.orbit.period`) of the family
@@ -233,7 +234,11 @@ where
                 if let Some(mut b) = locate_between(&pb, &base, &cur, &tau, ds, &next, kind) {
                     let turns = next_tau.as_ref().is_none_or(|t| t[dim] * tau[dim] <= 0.0);
                     if kind == BifurcationKind::Fold && !turns {
-                        b.kind = BifurcationKind::BranchPoint;
+                        b.kind = if is_symmetric(&make(b.p), &b.orbit) {
+                            BifurcationKind::Pitchfork
+                        } else {
+                            BifurcationKind::BranchPoint
+                        };
                         b.eigenvector = flip_vector(&b.orbit.monodromy, b.critical.re);
                     }
                     let kind = b.kind;

@@ -99,7 +99,7 @@ where
     };
     let (critical, eigenvector) = match kind {
         BifurcationKind::Fold => (nearest_real(1.0)?, None),
-        BifurcationKind::BranchPoint => {
+        BifurcationKind::BranchPoint | BifurcationKind::Pitchfork => {
             let c = nearest_real(1.0)?;
             (c, flip_vector(&orbit.monodromy, c.re))
         }

@@ -354,7 +354,12 @@ pub fn compute_panel(
     // symmetric twin of a point, at the same value, once)
     let branch_points: Vec<(usize, BifurcationPoint<4>)> = detected
         .iter()
-        .filter(|d| d.point.kind == BifurcationKind::BranchPoint && d.point.orbit.period == 1)
+        .filter(|d| {
+            matches!(
+                d.point.kind,
+                BifurcationKind::BranchPoint | BifurcationKind::Pitchfork
+            ) && d.point.orbit.period == 1
+        })
         .map(|d| (d.curve, d.point.clone()))
         .collect();
     let mut switched: Vec<f64> = Vec::new();
