@@ -35,7 +35,7 @@
 
 use crate::base::error::{AnalysisError, require_positive};
 use crate::base::sweep::Direction;
-use crate::base::vector::norm_sq;
+use crate::base::vector::{mat_vec, norm_sq};
 use crate::periodic::bifurcation_points::{BifurcationKind, BifurcationPoint};
 use crate::periodic::continuation::corrector::{Fail, Problem};
 use crate::periodic::continuation::options::ContinuationOptions;
@@ -204,7 +204,8 @@ where
     // the eigenvector carried around the parent orbit, `period` of them
     let sys = make(p_star);
     let grid = StrobeGrid::new(&sys, &o.orbit.strobe)?;
-    let shot = shoot(&sys, &grid, parent, 1).map_err(|e| SwitchError::NotFound(escaped(e)))?;
+    let shot = shoot(&sys, &grid, parent, 1)
+        .map_err(|e| SwitchError::NotFound(Fail::Escaped(e).into_error(parent[0], 0)))?;
     let mut vs = vec![v];
     for j in 1..period {
         let prev = vs[j - 1];
@@ -212,7 +213,7 @@ where
             // once round the orbit: exactly ±v
             std::array::from_fn(|i| flip * vs[j - k][i])
         } else {
-            mat_vec(&shot_segment(&shot, (j - 1) % k), &prev)
+            mat_vec(&shot.segments[(j - 1) % k], &prev)
         };
         vs.push(next);
     }
@@ -256,7 +257,7 @@ where
                 Ok(r) => r,
                 Err(Fail::Invalid(e)) => return Err(e.into()),
                 Err(f) => {
-                    last = fail_to_error(f, parent[0], o.corrector_max_iter);
+                    last = f.into_error(parent[0], o.corrector_max_iter);
                     continue;
                 }
             };
@@ -335,39 +336,4 @@ where
         Some((exponent, p)) => SwitchError::NotBorn { exponent, p },
         None => SwitchError::NotFound(last),
     })
-}
-
-fn shot_segment<const N: usize>(
-    m: &crate::periodic::monodromy::Monodromy<N>,
-    j: usize,
-) -> [[f64; N]; N] {
-    m.segments[j]
-}
-
-fn mat_vec<const N: usize>(a: &[[f64; N]; N], v: &[f64; N]) -> [f64; N] {
-    std::array::from_fn(|i| (0..N).map(|j| a[i][j] * v[j]).sum())
-}
-
-fn escaped<const N: usize>(escape: crate::integrate::outcome::Escape<N>) -> PeriodicOrbitError<N> {
-    PeriodicOrbitError::Escaped {
-        iteration: 0,
-        escape,
-    }
-}
-
-fn fail_to_error<const N: usize>(
-    f: Fail<N>,
-    x: [f64; N],
-    iterations: usize,
-) -> PeriodicOrbitError<N> {
-    match f {
-        Fail::Escaped(escape) => escaped(escape),
-        Fail::Singular => PeriodicOrbitError::Singular { iteration: 0, x },
-        Fail::NoConvergence(residual) => PeriodicOrbitError::NoConvergence {
-            iterations,
-            residual,
-            x,
-        },
-        Fail::Invalid(e) => PeriodicOrbitError::Analysis(e),
-    }
 }

@@ -44,6 +44,7 @@
 use faer::Mat;
 
 use crate::local::eigen::{Complex, EigenError, sort_by_modulus};
+use crate::periodic::monodromy::{identity, mat_mul};
 
 /// Largest entry of `Z` allowed across a block boundary.
 pub const COUPLING_TOL: f64 = 1e-14;
@@ -235,18 +236,10 @@ pub(crate) fn householder_qr<const N: usize>(a: &[[f64; N]; N]) -> ([[f64; N]; N
     (q, r)
 }
 
-fn identity<const N: usize>() -> [[f64; N]; N] {
-    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
-}
-
 fn identity_dyn(n: usize) -> Vec<Vec<f64>> {
     (0..n)
         .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
         .collect()
-}
-
-fn mat_mul<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[f64; N]; N] {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..N).map(|k| a[i][k] * b[k][j]).sum()))
 }
 
 fn transpose<const N: usize>(a: &[[f64; N]; N]) -> [[f64; N]; N] {

@@ -118,19 +118,7 @@ where
         Start::Guess(g) => *g,
         Start::Points(xs) => xs[0],
     };
-    let to_err = |f: Fail<N>, x: [f64; N]| match f {
-        Fail::Escaped(escape) => PeriodicOrbitError::Escaped {
-            iteration: 0,
-            escape,
-        },
-        Fail::Singular => PeriodicOrbitError::Singular { iteration: 0, x },
-        Fail::NoConvergence(residual) => PeriodicOrbitError::NoConvergence {
-            iterations: 0,
-            residual,
-            x,
-        },
-        Fail::Invalid(e) => PeriodicOrbitError::Analysis(e),
-    };
+    let to_err = |f: Fail<N>, x: [f64; N]| f.into_error(x, 0);
     // the start: Newton at p0, then the tangent from (M − I) τx = −G_p
     let base = pb.grid_at(p0).map_err(|f| to_err(f, guess))?;
     let sys0 = make(p0);

@@ -9,7 +9,7 @@ use crate::integrate::outcome::Escape;
 use crate::periodic::continuation::branch::BranchPoint;
 use crate::periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
 use crate::periodic::monodromy::Monodromy;
-use crate::periodic::periodic_orbit::PeriodicOrbit;
+use crate::periodic::periodic_orbit::{PeriodicOrbit, PeriodicOrbitError};
 use crate::periodic::shooting::{displaced, jacobian_rows, newton_points, norm, residual, shoot};
 use crate::periodic::strobe::{StrobeGrid, StrobeIntegrator, strobe_map};
 use crate::system::traits::Jacobian;
@@ -21,6 +21,26 @@ pub(crate) enum Fail<const N: usize> {
     Singular,
     NoConvergence(f64),
     Invalid(AnalysisError),
+}
+
+impl<const N: usize> Fail<N> {
+    /// The failure as a [`PeriodicOrbitError`] at iteration `0`, `x` the
+    /// point it concerns, `iterations` those a non-convergence used.
+    pub(crate) fn into_error(self, x: [f64; N], iterations: usize) -> PeriodicOrbitError<N> {
+        match self {
+            Fail::Escaped(escape) => PeriodicOrbitError::Escaped {
+                iteration: 0,
+                escape,
+            },
+            Fail::Singular => PeriodicOrbitError::Singular { iteration: 0, x },
+            Fail::NoConvergence(residual) => PeriodicOrbitError::NoConvergence {
+                iterations,
+                residual,
+                x,
+            },
+            Fail::Invalid(e) => PeriodicOrbitError::Analysis(e),
+        }
+    }
 }
 
 /// The problem being continued: the family of systems, `k`, the options.

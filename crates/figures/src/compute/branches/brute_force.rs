@@ -92,14 +92,13 @@ pub(super) fn check_doubling(
     };
     let start = (pd.p + side * w).clamp(range.0, range.1);
     let end = (pd.p - side * w).clamp(range.0, range.1);
-    let values = linspace(start, end, FINE_VALUES);
     let fine_step = (end - start).abs() / (FINE_VALUES - 1) as f64;
     let opts = CertifiedDiagramOptions {
         certify: CertifyOptions {
             classify: classify(&s.diagram),
             ..CertifyOptions::default()
         },
-        // the values are in walking order already
+        // the diagram takes ascending values and walks them in its direction
         start: StartPolicy::Continuation(if end >= start {
             analysis::Direction::Forward
         } else {
@@ -107,36 +106,33 @@ pub(super) fn check_doubling(
         }),
         continued_transient: Some(s.diagram.continued_transient),
     };
-    let mut sorted = values.clone();
+    let mut sorted = linspace(start, end, FINE_VALUES);
     sorted.sort_by(f64::total_cmp);
     let runs = certified_orbit_diagram(&sorted, make, 0.0, x0, &opts, ctl)?;
-    // back to walking order
-    let order: Vec<usize> = if end >= start {
-        (0..runs.len()).collect()
-    } else {
-        (0..runs.len()).rev().collect()
-    };
-    let period = |i: usize| match runs[order[i]].class {
-        CertifiedClass::Periodic(f) => Some(f.period),
-        _ => None,
-    };
-    let labels = (0..runs.len())
-        .map(|i| {
-            period(i).map_or_else(
-                || runs[order[i]].class.name().to_string(),
-                |p| p.to_string(),
-            )
+    // (value, certified period) in walking order
+    let mut walk: Vec<(f64, Option<usize>, &str)> = sorted
+        .iter()
+        .zip(&runs)
+        .map(|(&v, r)| match r.class {
+            CertifiedClass::Periodic(f) => (v, Some(f.period), ""),
+            c => (v, None, c.name()),
         })
         .collect();
-    let walked: Vec<f64> = order.iter().map(|&i| sorted[i]).collect();
+    if end < start {
+        walk.reverse();
+    }
+    let labels = walk
+        .iter()
+        .map(|(_, p, name)| p.map_or_else(|| name.to_string(), |p| p.to_string()))
+        .collect();
     let mut bracket = None;
-    let mut last_k: Option<usize> = None;
-    for i in 0..runs.len() {
-        match period(i) {
-            Some(p) if p == k => last_k = Some(i),
+    let mut last_k: Option<f64> = None;
+    for &(v, p, _) in &walk {
+        match p {
+            Some(p) if p == k => last_k = Some(v),
             Some(p) if p == 2 * k => {
                 if let Some(a) = last_k {
-                    bracket = Some((walked[a], walked[i]));
+                    bracket = Some((a, v));
                     break;
                 }
             }
@@ -154,7 +150,7 @@ pub(super) fn check_doubling(
         fine_step,
         bracket,
         labels,
-        values: walked,
+        values: walk.iter().map(|w| w.0).collect(),
         agrees,
     })
 }

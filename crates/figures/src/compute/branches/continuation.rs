@@ -107,6 +107,13 @@ pub(super) fn curve_of(
     }
 }
 
+/// Whether two parameter values are the same bifurcation's (a symmetric
+/// twin of a double-well orbit bifurcates at the same value): within
+/// `1e-7 max(1, |b|)`.
+pub(super) fn same_value(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-7 * b.abs().max(1.0)
+}
+
 /// Whether two bifurcation points are the same (kind, period, value and
 /// orbit).
 pub(super) fn same_point(a: &BifurcationPoint<4>, b: &BifurcationPoint<4>) -> bool {

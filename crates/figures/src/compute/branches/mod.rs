@@ -62,7 +62,7 @@ use crate::compute::diagrams::Panel;
 use crate::compute::family::family;
 use crate::error::FigureError;
 use crate::settings::branches::Settings;
-use continuation::{curve_of, range_of, same_point, to_figure_error};
+use continuation::{curve_of, range_of, same_point, same_value, to_figure_error};
 
 /// The panels of Figure 8 whose branches are continued: JSON names.
 pub const PANELS: [&str; 2] = ["f", "k_c"];
@@ -365,10 +365,7 @@ pub fn compute_panel(
     let mut switched: Vec<f64> = Vec::new();
     let mut switch_failures = Vec::new();
     for (parent, bp) in branch_points {
-        if switched
-            .iter()
-            .any(|q| (q - bp.p).abs() <= 1e-7 * bp.p.abs().max(1.0))
-        {
+        if switched.iter().any(|&q| same_value(q, bp.p)) {
             continue;
         }
         switched.push(bp.p);
@@ -389,10 +386,7 @@ pub fn compute_panel(
         // a symmetric twin (double-well variants: θ → −θ half a period
         // later) doubles at the same value with the same cascade; it is
         // followed once
-        if followed
-            .iter()
-            .any(|q| (q - pd.p).abs() <= 1e-7 * pd.p.abs().max(1.0))
-        {
+        if followed.iter().any(|&q| same_value(q, pd.p)) {
             continue;
         }
         followed.push(pd.p);
@@ -417,9 +411,9 @@ pub fn compute_panel(
         let b = &d.point;
         if b.kind != BifurcationKind::PeriodDoubling
             || !loses_stability(b.kind, &b.critical, &b.orbit.multipliers, UNIT_MARGIN)
-            || doubling_checks.iter().any(|c| {
-                c.period == b.orbit.period && (c.value - b.p).abs() <= 1e-7 * b.p.abs().max(1.0)
-            })
+            || doubling_checks
+                .iter()
+                .any(|c| c.period == b.orbit.period && same_value(c.value, b.p))
         {
             continue;
         }

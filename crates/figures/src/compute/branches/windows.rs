@@ -72,11 +72,11 @@ pub fn window_seeds(panel: &Panel) -> Vec<WindowSeed> {
     kept
 }
 
-/// Whether the orbit through `x` at `value` lies on one of `curves` of
-/// `period`: some curve has two consecutive points bracketing `value`
-/// whose section points, interpolated linearly to `value`, pass within
-/// `tol · (1 + |x|)` of `x` (any of the `k` points, so any phase).
-pub fn on_a_curve(curves: &[Curve], value: f64, period: usize, x: &[f64; 4], tol: f64) -> bool {
+/// Whether the orbit through `x` at `value` lies on `curve` (of the same
+/// `period`): two consecutive points of it bracketing `value` whose section
+/// points, interpolated linearly to `value`, pass within `tol · (1 + |x|)`
+/// of `x` (any of the `k` points, so any phase).
+pub fn on_curve(curve: &Curve, value: f64, period: usize, x: &[f64; 4], tol: f64) -> bool {
     let scale = 1.0 + x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let near = |a: &BranchPoint<4>, b: &BranchPoint<4>| {
         let w = if b.p != a.p {
@@ -91,14 +91,10 @@ pub fn on_a_curve(curves: &[Curve], value: f64, period: usize, x: &[f64; 4], tol
             d.sqrt() <= tol * scale
         })
     };
-    curves
-        .iter()
-        .filter(|c| c.branch.period == period)
-        .any(|c| {
-            c.branch.points.windows(2).any(|w| {
-                let (lo, hi) = (w[0].p.min(w[1].p), w[0].p.max(w[1].p));
-                value >= lo && value <= hi && near(&w[0], &w[1])
-            })
+    curve.branch.period == period
+        && curve.branch.points.windows(2).any(|w| {
+            let (lo, hi) = (w[0].p.min(w[1].p), w[0].p.max(w[1].p));
+            value >= lo && value <= hi && near(&w[0], &w[1])
         })
 }
 
@@ -138,8 +134,9 @@ pub(super) fn follow(
         if continued >= s.max_window_seeds {
             break;
         }
-        if let Some(i) =
-            (0..curves.len()).find(|&i| on_a_curve(&curves[i..=i], w.value, w.period, &w.x, 1e-2))
+        if let Some(i) = curves
+            .iter()
+            .position(|c| on_curve(c, w.value, w.period, &w.x, 1e-2))
         {
             out.push(WindowOutcome {
                 seed: *w,
