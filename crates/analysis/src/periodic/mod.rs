@@ -5,7 +5,9 @@
 //! the fold, period-doubling and Neimark–Sacker test functions
 //! ([`bifurcation_points`]), pseudo-arclength continuation in one
 //! parameter with those points located ([`continuation`]), and branch
-//! switching along period-doubling cascades ([`cascade`]).
+//! switching along period-doubling cascades ([`cascade`]), and curves of
+//! those points in two parameters with the codimension-two points on them
+//! ([`two_parameter`]).
 //!
 //! **May use:** [`crate::base`], [`crate::system`], [`crate::integrate`],
 //! [`crate::local`], [`crate::spectrum`], [`crate::orbits`].
@@ -20,3 +22,4 @@ pub mod periodic_schur;
 pub mod shooting;
 pub mod strobe;
 pub mod symmetry;
+pub mod two_parameter;

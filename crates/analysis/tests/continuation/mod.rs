@@ -106,3 +106,4 @@ mod bifurcations;
 mod cascade;
 mod failures;
 mod pitchfork;
+mod two_parameter;

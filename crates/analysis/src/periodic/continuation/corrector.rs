@@ -144,7 +144,7 @@ where
     /// relative to `max(|D(δ_j / 4)|, scale)`; if none does within
     /// [`FD_REFINEMENTS`] quarterings (rounding has taken over), the
     /// coarser quotient of the pair that agrees best.
-    fn g_p(
+    pub(crate) fn g_p(
         &self,
         base: &StrobeGrid,
         xs: &[[f64; N]],
