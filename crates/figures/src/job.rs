@@ -8,6 +8,7 @@ use model::{InitialState, Params, Variant};
 
 use crate::compute::branches::{self, VariantBranches};
 use crate::compute::convergence::{self, VariantConvergence};
+use crate::compute::curves::{self, VariantCurves};
 use crate::compute::diagrams::{self, Panel};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
@@ -112,6 +113,19 @@ impl Job<'_> {
                 diagrams,
                 self.cancel,
             )
+        })
+    }
+
+    /// The bifurcation curves of `v` over its planes (the `curves`
+    /// artifact's, drawn on the planes).
+    ///
+    /// # Errors
+    /// As [`curves::compute`] and [`Job::branches`].
+    pub fn curves(&self, v: Variant) -> Result<&VariantCurves, FigureError> {
+        let s = settings::curves::settings(self.quality);
+        self.evidence.curves.of(v).or(|| {
+            let branches = self.branches(v)?;
+            curves::compute(self.params, v, &s, branches, self.cancel)
         })
     }
 

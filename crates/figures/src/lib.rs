@@ -47,6 +47,7 @@ pub mod branches;
 pub mod budget;
 pub mod compute;
 pub mod csv;
+pub mod curves;
 mod error;
 pub mod evidence;
 pub mod fig4_time_series;

@@ -11,7 +11,7 @@ use crate::table_bifurcations::BifurcationTable;
 use crate::table_convergence::ConvergenceTable;
 use crate::table_equilibria::EquilibriumTables;
 use crate::table_lyapunov::LyapunovTable;
-use crate::{basins, branches, fig7_lyapunov_sweeps, fig8_bifurcation, planes};
+use crate::{basins, branches, curves, fig7_lyapunov_sweeps, fig8_bifurcation, planes};
 use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
 
 /// One entry of the registry.
@@ -51,6 +51,7 @@ pub const FIGURES: &[FigureSpec] = &[
     entry::<basins::Basins>("basins", Scope::AllVariants),
     entry::<branches::Branches>("branches", Scope::PerVariant),
     entry::<BifurcationTable>("bifurcations", Scope::AllVariants),
+    entry::<curves::Curves>("curves", Scope::PerVariant),
     entry::<planes::Planes>("planes", Scope::PerVariant),
 ];
 

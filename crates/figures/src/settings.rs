@@ -422,6 +422,8 @@ pub fn basin_options(variant: model::Variant) -> analysis::BasinOptions {
     }
 }
 
+pub mod curves;
+
 /// The continued branches over Figure 8 (id `branches`) and the table of
 /// their bifurcation points (id `bifurcations`).
 pub mod branches {

@@ -110,6 +110,27 @@ pub fn sig(v: f64, n: usize) -> String {
     }
 }
 
+/// `v ± err` with `v` to the decimal of `err`'s leading digit and `err`
+/// to one significant figure (`0.2503 ± 0.006` → `0.250 ± 0.006`); `v`
+/// alone to 6 figures when `err` is zero or not finite.
+pub fn at_error(v: f64, err: f64) -> String {
+    if !(err.is_finite() && err > 0.0 && v.is_finite()) {
+        return sig(v, 6);
+    }
+    let decimals = (-err.log10().floor()).max(0.0) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    };
+    format!("{s} ± {}", sig(err, 1))
+}
+
 /// A complex number as `a ± bi` with `n` significant figures per part
 /// (`a` alone when the imaginary part is exactly zero).
 pub fn complex(z: &Complex, n: usize) -> String {
@@ -262,6 +283,15 @@ mod tests {
             complex(&Complex::new(-0.0125, -2.043), 4),
             "-0.01250 - 2.043i"
         );
+    }
+
+    #[test]
+    fn values_at_their_error() {
+        assert_eq!(at_error(0.25031, 0.006), "0.250 ± 0.006");
+        assert_eq!(at_error(1.2, 0.04), "1.20 ± 0.04");
+        assert_eq!(at_error(-0.0001, 0.01), "0.00 ± 0.01");
+        assert_eq!(at_error(12.34, 3.0), "12 ± 3");
+        assert_eq!(at_error(0.5, 0.0), "0.500000");
     }
 
     #[test]

@@ -6,7 +6,8 @@
 use super::*;
 
 use analysis::{
-    BifurcationCurve, BifurcationPoint, Codim2Kind, CurveOptions, CurveStop, continue_curve,
+    BifurcationCurve, BifurcationPoint, Codim2Kind, CurveOptions, CurveStop, LOCATE_TOL,
+    continue_curve,
 };
 
 /// The first located bifurcation of `kind` of the period-1 orbit near `x`
@@ -103,7 +104,7 @@ fn the_fold_curve_of_the_cusp_normal_form_is_exact_and_its_cusp_is_found() {
     assert_eq!(kinds(&c), [Codim2Kind::Cusp]);
     let cusp = &c.codim2[0];
     assert!(cusp.a.hypot(cusp.b) <= cusp.error + 1e-9, "{cusp:?}");
-    assert!(cusp.error <= 0.011, "{cusp:?}");
+    assert!(cusp.error <= LOCATE_TOL, "{cusp:?}");
     let CurveStop::RangeEnd { a, .. } = c.stop else {
         panic!("{:?}", c.stop)
     };
@@ -176,6 +177,7 @@ fn the_flip_curve_of_a_rotating_frame_is_a_parabola_with_a_1_to_2_resonance() {
     }
     assert_eq!(kinds(&c), [Codim2Kind::Resonance1to2]);
     let r = &c.codim2[0];
+    assert!(r.error <= LOCATE_TOL, "{r:?}");
     assert!((r.a - 0.25).hypot(r.b - 0.5) <= r.error + 1e-7, "{r:?}");
     assert_eq!(
         c.stop,
@@ -260,7 +262,69 @@ fn the_neimark_sacker_curve_of_the_hopf_normal_form_meets_the_1_to_3_and_1_to_4_
     assert_eq!(found.len(), 2, "{found:?}");
     let (b3, e3) = at(Codim2Kind::Resonance1to3);
     let (b4, e4) = at(Codim2Kind::Resonance1to4);
-    assert!((b3 - 1.0 / 3.0).abs() <= e3 && (b4 - 0.25).abs() <= e4);
+    assert!(e3 <= LOCATE_TOL && e4 <= LOCATE_TOL, "{found:?}");
+    assert!((b3 - 1.0 / 3.0).abs() <= e3 + 1e-7 && (b4 - 0.25).abs() <= e4 + 1e-7);
+}
+
+/// The Hopf normal form with `σ = a² + b² − 1/25` and `β = 0.3`: the
+/// Neimark–Sacker curve is the circle of radius 1/5, a closed curve (no
+/// resonance on it: `κ = cos 0.6π` throughout).
+struct Ring {
+    a: f64,
+    b: f64,
+}
+
+impl Ring {
+    fn torus(&self) -> Torus {
+        // Torus has σ = a − b², β = b: choose its (a, b) to give these
+        Torus {
+            a: self.a * self.a + self.b * self.b - 0.04 + 0.09,
+            b: 0.3,
+        }
+    }
+}
+
+impl OdeSystem<2> for Ring {
+    fn rhs(&self, t: f64, x: &[f64; 2]) -> [f64; 2] {
+        self.torus().rhs(t, x)
+    }
+    fn forcing_period(&self) -> Option<f64> {
+        Some(TAU)
+    }
+}
+
+impl Jacobian<2> for Ring {
+    fn jacobian(&self, t: f64, x: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.torus().jacobian(t, x)
+    }
+}
+
+#[test]
+fn a_closed_neimark_sacker_curve_stops_when_it_closes() {
+    let make = |a, b| Ring { a, b };
+    let ns = located(
+        make,
+        0.0,
+        -0.5,
+        (-0.5, 0.0),
+        [0.0, 0.0],
+        BifurcationKind::NeimarkSacker,
+    );
+    assert!((ns.p + 0.2).abs() < 1e-7, "{}", ns.p);
+    let mut o = options((-1.0, 1.0), (-1.0, 1.0), Direction::Forward);
+    o.continuation.ds_max = 0.02;
+    let c = continue_curve(make, &ns, 0.0, &o, &Control::default()).unwrap();
+    assert_eq!(c.stop, CurveStop::Closed);
+    assert!(c.codim2.is_empty(), "{:?}", c.codim2);
+    for p in &c.points {
+        assert!((p.a.hypot(p.b) - 0.2).abs() < 1e-7, "({}, {})", p.a, p.b);
+    }
+    // once round: 2π · 0.2 in steps of at most 0.02
+    assert!(
+        c.points.len() >= 60 && c.points.len() < 120,
+        "{}",
+        c.points.len()
+    );
 }
 
 /// The two-well Duffing oscillator's first doubling continued in (γ, ω):

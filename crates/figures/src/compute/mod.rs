@@ -16,6 +16,7 @@
 //! | [`branches`] | the continued periodic-orbit branches | `branches`, `bifurcations` |
 //! | [`point_ladders`] | their located points on the ladder | `bifurcations` |
 //! | [`planes`] | the two-parameter planes | `planes` |
+//! | [`curves`] | the bifurcation curves in the planes' two parameters | `curves`, `planes` |
 //!
 //! [`family`] holds the one-parameter families of the model that the
 //! sweeps and the branches continue in. The family uses the settings, the
@@ -25,6 +26,7 @@
 pub mod basin_maps;
 pub mod branches;
 pub mod convergence;
+pub mod curves;
 pub mod diagrams;
 pub mod family;
 pub mod planes;

@@ -28,6 +28,7 @@ use model::Variant;
 use crate::compute::basin_maps::BasinData;
 use crate::compute::branches::VariantBranches;
 use crate::compute::convergence::VariantConvergence;
+use crate::compute::curves::VariantCurves;
 use crate::compute::diagrams::Panel;
 use crate::compute::planes::PlaneData;
 use crate::compute::point_ladders::PointLadder;
@@ -58,6 +59,9 @@ pub struct EvidenceStore {
     pub spots: Kept<Vec<Spot>>,
     /// The planes.
     pub planes: PerVariant<Vec<PlaneData>>,
+    /// The bifurcation curves over the planes (the `curves` artifact and
+    /// the `planes` figure read the same).
+    pub curves: PerVariant<VariantCurves>,
     /// The planes with their RK4 step bound halved (the audit's rung).
     pub planes_half_step: PerVariant<Vec<PlaneData>>,
 }

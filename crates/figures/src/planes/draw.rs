@@ -7,6 +7,9 @@ use model::{Inputs, Params};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::overlay;
+
+use crate::compute::curves::{PlaneCurves, VariantCurves};
 use crate::compute::planes::PlaneData;
 use crate::plot::{self, Axes, DrawResult, Frame, Panels, ESCAPE_COLOR, FONT, PALETTE};
 use crate::text::sig;
@@ -68,6 +71,8 @@ fn class_color(c: &AttractorClass) -> RGBColor {
 pub(super) struct Drawn<'a> {
     /// The planes.
     pub data: &'a [PlaneData],
+    /// The bifurcation curves over them.
+    pub curves: &'a VariantCurves,
     /// The parameters (the Table 1 point and the slices).
     pub params: Params,
 }
@@ -78,8 +83,9 @@ impl Panels for Drawn<'_> {
         DB::ErrorType: 'static,
     {
         for (k, d) in self.data.iter().enumerate() {
-            draw_plane(d, &self.params, k, false, &areas[2 * k])?;
-            draw_plane(d, &self.params, k, true, &areas[2 * k + 1])?;
+            let curves = self.curves.planes.iter().find(|c| c.spec.id == d.spec.id);
+            draw_plane(d, curves, &self.params, k, false, &areas[2 * k])?;
+            draw_plane(d, curves, &self.params, k, true, &areas[2 * k + 1])?;
         }
         Ok(())
     }
@@ -87,6 +93,7 @@ impl Panels for Drawn<'_> {
 
 fn draw_plane<DB: DrawingBackend>(
     d: &PlaneData,
+    curves: Option<&PlaneCurves>,
     params: &Params,
     k: usize,
     classes: bool,
@@ -183,6 +190,9 @@ where
                 + Text::new(d.spec.along_y, (7, 6), (FONT, 14).into_font()),
         ))?;
     }
+    if let Some(c) = curves {
+        overlay::draw_curves(&mut chart, c)?;
+    }
     chart.draw_series(std::iter::once(
         EmptyElement::at((px, py))
             + Circle::new((0, 0), 8, WHITE.filled())
@@ -191,7 +201,11 @@ where
             + Text::new("Table 1", (10, 6), (FONT, 15).into_font()),
     ))?;
     if classes {
-        draw_class_key(&key)
+        draw_class_key(&key)?;
+        if curves.is_some() {
+            overlay::draw_curve_key(&key, 300)?;
+        }
+        Ok(())
     } else {
         draw_colour_bar(&key, scale)
     }

@@ -26,6 +26,7 @@
 
 mod draw;
 mod format;
+mod overlay;
 
 pub use format::{parse_file, row, settings_text, PlaneFile, PlaneHeader, COLUMNS, FORMAT};
 // the plane computation `cargo xtask plane` runs, where it has always been
@@ -35,6 +36,7 @@ use analysis::WindowUnit;
 use serde::Serialize;
 
 use crate::artifact::{variant_csv, Artifact};
+use crate::compute::curves::VariantCurves;
 use crate::compute::planes::{self as data, ClassCounts, PlaneData};
 use crate::error::FigureError;
 use crate::job::Job;
@@ -73,23 +75,24 @@ impl Artifact for Planes {
     const REPRODUCES: &'static str =
         "λ1, class, period and escape over the (F, ω) and (Kc, ωs) planes (not in the paper)";
     type Settings = Settings;
-    type Data = Vec<PlaneData>;
+    type Data = (Vec<PlaneData>, VariantCurves);
     type Summary = Summary;
 
     fn settings(quality: Quality) -> Settings {
         settings(quality)
     }
 
-    fn compute(job: &Job<'_>, s: &Settings) -> Result<Vec<PlaneData>, FigureError> {
+    fn compute(job: &Job<'_>, s: &Settings) -> Result<Self::Data, FigureError> {
         let data = data::compute(&job.inputs(), job.variant, s, job.progress, job.cancel)?;
         job.evidence.planes.of(job.variant).keep(data.clone());
-        Ok(data)
+        let curves = job.curves(job.variant)?.clone();
+        Ok((data, curves))
     }
 
     fn render(
         job: &Job<'_>,
         s: &Settings,
-        data: &Vec<PlaneData>,
+        (data, curves): &Self::Data,
     ) -> Result<(Vec<String>, Summary), FigureError> {
         let mut files = Vec::new();
         let mut rows = Vec::new();
@@ -127,12 +130,14 @@ impl Artifact for Planes {
                 num(s.record, 4),
                 resolution_text(s, &o),
             ),
+            "curves: the located folds, period doublings and Neimark–Sacker points of the F and Kc branches continued in the plane's two parameters (minimally augmented systems; curves.csv), solid where a stable orbit bifurcates".into(),
         ];
         let drawing = plot::Figure::new(
             &LAYOUT,
             caption,
             draw::Drawn {
                 data,
+                curves,
                 params: job.params,
             },
         );

@@ -4,22 +4,21 @@
 
 use crate::base::control::Control;
 use crate::base::error::AnalysisError;
-use crate::base::linsolve::solve_dyn;
 use crate::base::sweep::Direction;
 use crate::integrate::outcome::Escape;
 use crate::local::eigen::Complex;
 use crate::periodic::bifurcation_points::{BifurcationKind, BifurcationPoint};
 use crate::periodic::continuation::corrector::Fail;
 use crate::periodic::periodic_orbit::{PeriodicOrbit, PeriodicOrbitError};
-use crate::periodic::shooting::{displaced, norm};
+use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
-use crate::periodic::two_parameter::codim2::{
-    Codim2Kind, Codim2Point, between, critical_indices, is_neutral_saddle,
-};
+use crate::periodic::two_parameter::codim2::{Codim2Kind, Codim2Point, between, secondary};
+use crate::periodic::two_parameter::corrector::{Point, dot_w, flat};
 use crate::periodic::two_parameter::defining::{
     Border, initial_border, test_matrix, updated_border,
 };
-use crate::periodic::two_parameter::evaluate::{Eval, Family};
+use crate::periodic::two_parameter::evaluate::Family;
+use crate::periodic::two_parameter::locate::refine;
 use crate::periodic::two_parameter::options::CurveOptions;
 use crate::system::traits::Jacobian;
 
@@ -83,147 +82,6 @@ pub struct BifurcationCurve<const N: usize> {
     pub codim2: Vec<Codim2Point>,
     /// Why it stopped.
     pub stop: CurveStop<N>,
-}
-
-/// A converged point with what the next step needs.
-struct Point<const N: usize> {
-    xs: Vec<[f64; N]>,
-    a: f64,
-    b: f64,
-    e: Eval<N>,
-    rows: Vec<Vec<f64>>,
-    iterations: usize,
-}
-
-/// `(X, a, b)` flattened.
-fn flat<const N: usize>(xs: &[[f64; N]], a: f64, b: f64) -> Vec<f64> {
-    let mut z: Vec<f64> = xs.iter().flatten().copied().collect();
-    z.push(a);
-    z.push(b);
-    z
-}
-
-/// The arclength's weights: each section point `1 / n_pts`, each
-/// parameter `1` (as the one-parameter continuation's).
-fn weighted_row(tau: &[f64], n_pts: usize) -> Vec<f64> {
-    let n = tau.len() - 2;
-    let w = 1.0 / n_pts as f64;
-    tau.iter()
-        .enumerate()
-        .map(|(i, v)| if i < n { w * v } else { *v })
-        .collect()
-}
-
-fn dot_w(a: &[f64], b: &[f64], n_pts: usize) -> f64 {
-    weighted_row(a, n_pts)
-        .iter()
-        .zip(b)
-        .map(|(x, y)| x * y)
-        .sum()
-}
-
-impl<F, S, const N: usize> Family<'_, F, N>
-where
-    F: Fn(f64, f64) -> S,
-    S: Jacobian<N>,
-{
-    fn grid_at(&self, a: f64, b: f64) -> Result<StrobeGrid, Fail<N>> {
-        StrobeGrid::new(&(self.make)(a, b), &self.opts.continuation.orbit.strobe)
-            .map_err(Fail::Invalid)
-    }
-
-    /// Newton on `F = 0`, `⟨τ, z − z_pred⟩ = 0` (weighted) from `z_pred`.
-    fn correct(
-        &self,
-        base: &StrobeGrid,
-        pred: (Vec<[f64; N]>, f64, f64),
-        tau: &[f64],
-        border: &Border,
-    ) -> Result<Point<N>, Fail<N>> {
-        let o = &self.opts.continuation;
-        let z_pred = flat(&pred.0, pred.1, pred.2);
-        let (mut xs, mut a, mut b) = pred;
-        let mut small = false;
-        let mut r = f64::NAN;
-        for it in 0..=o.corrector_max_iter {
-            let e = self.eval(base, &xs, a, b, border)?;
-            let mut f = e.g.clone();
-            f.push(e.test.g);
-            r = norm(&f);
-            let rows = self.rows(&e);
-            if r <= o.orbit.residual_tol || (small && r <= 1e3 * o.orbit.residual_tol) {
-                return Ok(Point {
-                    xs,
-                    a,
-                    b,
-                    e,
-                    rows,
-                    iterations: it,
-                });
-            }
-            if it == o.corrector_max_iter || !r.is_finite() {
-                break;
-            }
-            let z = flat(&xs, a, b);
-            let dz: Vec<f64> = z.iter().zip(&z_pred).map(|(x, y)| x - y).collect();
-            let mut m = rows;
-            m.push(weighted_row(tau, self.n_pts));
-            let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-            rhs.push(-dot_w(tau, &dz, self.n_pts));
-            let d = solve_dyn(m, rhs).ok_or(Fail::Singular)?;
-            let n = d.len();
-            xs = displaced(&xs, &d, 1.0);
-            a += d[n - 2];
-            b += d[n - 1];
-            let size = norm(&flat(&xs, a, b));
-            small = norm(&d) <= o.orbit.step_tol * (1.0 + size);
-        }
-        Err(Fail::NoConvergence(r))
-    }
-
-    /// The unit tangent (weighted norm) at a point, oriented along `prev`.
-    fn tangent(&self, pt: &Point<N>, prev: &[f64]) -> Option<Vec<f64>> {
-        let mut m = pt.rows.clone();
-        m.push(weighted_row(prev, self.n_pts));
-        let mut rhs = vec![0.0; m.len()];
-        rhs[m.len() - 1] = 1.0;
-        let mut t = solve_dyn(m, rhs)?;
-        let n = dot_w(&t, &t, self.n_pts).sqrt();
-        let s = if dot_w(&t, prev, self.n_pts) < 0.0 {
-            -1.0 / n
-        } else {
-            1.0 / n
-        };
-        t.iter_mut().for_each(|v| *v *= s);
-        Some(t)
-    }
-
-    /// The curve point of a converged point.
-    fn curve_point(&self, pt: &Point<N>) -> Result<CurvePoint<N>, Fail<N>> {
-        let orbit =
-            PeriodicOrbit::from_monodromy(pt.e.mono.clone(), self.k, pt.iterations, pt.e.grid)
-                .map_err(|_| Fail::Singular)?;
-        let mu = &orbit.multipliers;
-        let crit = critical_indices(self.kind, mu);
-        let critical = crit
-            .iter()
-            .map(|&i| mu[i])
-            .find(|z| z.im >= 0.0)
-            .unwrap_or(mu[crit[0]]);
-        let neutral_saddle =
-            self.kind == BifurcationKind::NeimarkSacker && is_neutral_saddle(mu, &crit);
-        let others_stable = (0..mu.len())
-            .filter(|i| !crit.contains(i))
-            .all(|i| mu[i].abs() < 1.0);
-        Ok(CurvePoint {
-            a: pt.a,
-            b: pt.b,
-            critical,
-            neutral_saddle,
-            others_stable,
-            orbit,
-        })
-    }
 }
 
 fn stop_of<const N: usize>(f: Fail<N>, a: f64, b: f64) -> CurveStop<N> {
@@ -324,36 +182,53 @@ where
         })
         .ok_or(Fail::Singular)
         .map_err(to_err)?;
-    let z_start = flat(&first.xs, first.a, first.b);
+    // the start and its phase shifts (multiple shooting: the same orbit
+    // from each of its section points), any of which closes the curve
+    let z_starts: Vec<Vec<f64>> = (0..first.xs.len())
+        .map(|j| {
+            let mut xs = first.xs.clone();
+            xs.rotate_left(j);
+            flat(&xs, first.a, first.b)
+        })
+        .collect();
     let mut points = vec![fam.curve_point(&first).map_err(to_err)?];
     let mut codim2 = Vec::new();
     let mut cur = first;
     let mut ds = o.continuation.ds;
     let mut stop = CurveStop::StepLimit;
+    let mut far = false;
     let c = &o.continuation;
-    'steps: for step in 0..c.max_steps {
+    'steps: for _ in 0..c.max_steps {
         ctl.check().map_err(AnalysisError::from)?;
         if let Some(b) = updated_border(&cur.e.test) {
             border = b;
         }
-        let (next, base) = loop {
+        let (next, base, h) = loop {
             let n = tau.len();
+            // the step, shortened to its largest move in the plane
+            let plane = tau[n - 2].hypot(tau[n - 1]);
+            let h = if ds * plane > o.max_plane_step {
+                (o.max_plane_step / plane).max(c.ds_min)
+            } else {
+                ds
+            };
             let pred = (
-                displaced(&cur.xs, &tau, ds),
-                cur.a + ds * tau[n - 2],
-                cur.b + ds * tau[n - 1],
+                displaced(&cur.xs, &tau, h),
+                cur.a + h * tau[n - 2],
+                cur.b + h * tau[n - 1],
             );
-            let attempt = fam
-                .grid_at(pred.1, pred.2)
-                .and_then(|base| fam.correct(&base, pred, &tau, &border).map(|pt| (pt, base)));
+            let attempt = fam.grid_at(pred.1, pred.2).and_then(|base| {
+                fam.correct(&base, pred, &tau, &border)
+                    .map(|pt| (pt, base, h))
+            });
             match attempt {
                 Ok(ok) => break ok,
                 Err(f) => {
-                    if ds <= c.ds_min {
+                    if h <= c.ds_min {
                         stop = stop_of(f, cur.a, cur.b);
                         break 'steps;
                     }
-                    ds = (0.5 * ds).max(c.ds_min);
+                    ds = (0.5 * h).max(c.ds_min);
                 }
             }
         };
@@ -377,23 +252,24 @@ where
         let next_tau = fam.tangent(&next, &tau);
         if c.detect {
             let prev = points.last().expect("the start is a point");
-            let step: Vec<f64> = flat(&next.xs, next.a, next.b)
-                .iter()
-                .zip(&flat(&cur.xs, cur.a, cur.b))
-                .map(|(x, y)| x - y)
-                .collect();
-            let span = dot_w(&step, &step, n_pts).sqrt();
-            codim2.extend(between(
-                kind,
-                (prev.a, prev.b, &prev.orbit.multipliers),
-                (cp.a, cp.b, &cp.orbit.multipliers),
-                span,
-            ));
-            if kind == BifurcationKind::Fold
-                && let Some(t) = &next_tau
-                && let Some(cusp) = cusp_between(prev, &cp, &tau, t, span)
-            {
-                codim2.push(cusp);
+            let found = codim2_in_step(
+                &fam,
+                &base,
+                (&cur, prev),
+                (&cp, next_tau.as_deref()),
+                &tau,
+                h,
+                &border,
+                outside,
+            );
+            for z in found {
+                // a stretch traced again finds its points again
+                let seen = codim2.iter().any(|y: &Codim2Point| {
+                    y.kind == z.kind && (y.a - z.a).hypot(y.b - z.b) <= 1e-4 + y.error + z.error
+                });
+                if !seen {
+                    codim2.push(z);
+                }
             }
         }
         points.push(cp);
@@ -408,18 +284,23 @@ where
             stop = stop_of(Fail::Singular, next.a, next.b);
             break;
         };
-        let z = flat(&next.xs, next.a, next.b);
-        let back: Vec<f64> = z.iter().zip(&z_start).map(|(x, y)| x - y).collect();
-        if step >= 4 && dot_w(&back, &back, n_pts).sqrt() < 0.75 * ds {
+        // closed: back within a quarter step of the start after having
+        // been more than three steps away from it
+        let near = z_starts
+            .iter()
+            .map(|z| passes_near(&cur, &next, z, n_pts))
+            .fold(f64::INFINITY, f64::min);
+        if far && near < 0.25 * h {
             stop = CurveStop::Closed;
             break;
         }
+        far |= near > 3.0 * h;
         ds = if next.iterations <= 3 {
-            (1.5 * ds).min(c.ds_max)
+            (1.5 * h).min(c.ds_max)
         } else if next.iterations >= 6 {
-            (0.5 * ds).max(c.ds_min)
+            (0.5 * h).max(c.ds_min)
         } else {
-            ds
+            h
         };
         tau = t;
         cur = next;
@@ -493,32 +374,100 @@ where
     fam.correct(base, (xs, a, b), &row, border)
 }
 
-/// A cusp between two fold-curve points: the tangent's `(a, b)` part
-/// reverses (module docs of
-/// [`codim2`](crate::periodic::two_parameter::codim2)), placed where its
-/// component along the earlier direction vanishes (linearly), its error
-/// the step's length `span`.
-fn cusp_between<const N: usize>(
-    from: &CurvePoint<N>,
-    to: &CurvePoint<N>,
-    t0: &[f64],
-    t1: &[f64],
-    span: f64,
-) -> Option<Codim2Point> {
-    let n = t0.len();
-    let (u, v) = ((t0[n - 2], t0[n - 1]), (t1[n - 2], t1[n - 1]));
-    let (p0, p1) = (u.0 * u.0 + u.1 * u.1, u.0 * v.0 + u.1 * v.1);
-    if p1 >= 0.0 {
-        return None;
+/// The weighted distance from `z` to the segment from `p` to `q`.
+fn passes_near<const N: usize>(p: &Point<N>, q: &Point<N>, z: &[f64], n_pts: usize) -> f64 {
+    let (zp, zq) = (flat(&p.xs, p.a, p.b), flat(&q.xs, q.a, q.b));
+    let d: Vec<f64> = zq.iter().zip(&zp).map(|(x, y)| x - y).collect();
+    let r: Vec<f64> = z.iter().zip(&zp).map(|(x, y)| x - y).collect();
+    let dd = dot_w(&d, &d, n_pts);
+    let t = if dd > 0.0 {
+        (dot_w(&r, &d, n_pts) / dd).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let e: Vec<f64> = r.iter().zip(&d).map(|(x, y)| x - t * y).collect();
+    dot_w(&e, &e, n_pts).sqrt()
+}
+
+/// The codimension-two points of the step from `cur` (curve point
+/// `prev`) to `next` (tangent `t1`), `h` long along `tau`: every secondary
+/// test that changes sign ([`between`]), and on a fold curve the cusp
+/// (the tangent's plane part reverses), each refined inside the step
+/// ([`refine`]; the interpolated point with the step as its error if the
+/// refinement fails or the step was cut at the box's edge).
+#[allow(clippy::too_many_arguments)]
+fn codim2_in_step<F, S, const N: usize>(
+    fam: &Family<'_, F, N>,
+    base: &StrobeGrid,
+    (cur, prev): (&Point<N>, &CurvePoint<N>),
+    (next, t1): (&CurvePoint<N>, Option<&[f64]>),
+    tau: &[f64],
+    h: f64,
+    border: &Border,
+    cut: bool,
+) -> Vec<Codim2Point>
+where
+    F: Fn(f64, f64) -> S,
+    S: Jacobian<N>,
+{
+    let kind = fam.kind;
+    let mut out = Vec::new();
+    let as_point = |kind: Codim2Kind, (q, error): (CurvePoint<N>, f64)| Codim2Point {
+        kind,
+        a: q.a,
+        b: q.b,
+        error,
+        multipliers: q.orbit.multipliers,
+    };
+    let at = |q: &CurvePoint<N>, k: Codim2Kind| {
+        secondary(kind, &q.orbit.multipliers)
+            .into_iter()
+            .find(|t| t.0 == k && t.2)
+            .map(|t| t.1)
+    };
+    for z in between(
+        kind,
+        (prev.a, prev.b, &prev.orbit.multipliers),
+        (next.a, next.b, &next.orbit.multipliers),
+        h,
+    ) {
+        let k = z.kind;
+        let located = match (cut, at(prev, k), at(next, k)) {
+            (false, Some(f0), Some(f1)) => {
+                refine(fam, base, cur, tau, h, border, (f0, f1), &|_, q| at(q, k))
+            }
+            _ => None,
+        };
+        out.push(located.map_or(z, |l| as_point(k, l)));
     }
-    let w = p0 / (p0 - p1);
-    Some(Codim2Point {
-        kind: Codim2Kind::Cusp,
-        a: from.a + w * (to.a - from.a),
-        b: from.b + w * (to.b - from.b),
-        error: span,
-        multipliers: if w <= 0.5 { &from.orbit } else { &to.orbit }
-            .multipliers
-            .clone(),
-    })
+    let n = tau.len();
+    let u = (tau[n - 2], tau[n - 1]);
+    if kind == BifurcationKind::Fold
+        && let Some(t1) = t1
+    {
+        let (f0, f1) = (u.0 * u.0 + u.1 * u.1, u.0 * t1[n - 2] + u.1 * t1[n - 1]);
+        if f1 < 0.0 {
+            let test = |pt: &Point<N>, _: &CurvePoint<N>| {
+                fam.tangent(pt, tau)
+                    .map(|t| u.0 * t[n - 2] + u.1 * t[n - 1])
+            };
+            let located = if cut {
+                None
+            } else {
+                refine(fam, base, cur, tau, h, border, (f0, f1), &test)
+            };
+            let w = f0 / (f0 - f1);
+            out.push(located.map_or_else(
+                || Codim2Point {
+                    kind: Codim2Kind::Cusp,
+                    a: prev.a + w * (next.a - prev.a),
+                    b: prev.b + w * (next.b - prev.b),
+                    error: h,
+                    multipliers: next.orbit.multipliers.clone(),
+                },
+                |l| as_point(Codim2Kind::Cusp, l),
+            ));
+        }
+    }
+    out
 }

@@ -33,12 +33,16 @@
 //!
 //! The family: [`options`] (what is asked), [`defining`] (the singular
 //! matrices and the bordered test function), `evaluate` (one evaluation
-//! of `F` and its Jacobian), [`curve`] (the loop, what it returns) and
-//! [`codim2`]. It uses [`crate::periodic::continuation`]'s corrector and
+//! of `F` and its Jacobian), `corrector` (Newton with the arclength
+//! condition, the tangent), [`curve`] (the loop, what it returns),
+//! [`codim2`] (the kinds and their tests) and `locate` (a codimension-two
+//! point refined inside its step). It uses [`crate::periodic::continuation`]'s corrector and
 //! the shooting and monodromy of [`crate::periodic`].
 
 pub mod codim2;
+pub(crate) mod corrector;
 pub mod curve;
 pub(crate) mod defining;
 pub(crate) mod evaluate;
+pub mod locate;
 pub mod options;

@@ -18,6 +18,10 @@ use crate::periodic::continuation::options::ContinuationOptions;
 ///   used. Default [`ContinuationOptions::default`] with `ds = 0.005`,
 ///   `ds_max = 0.01`, `max_steps = 1000`.
 /// * `b_min`, `b_max` — the range of `b`. Default `(−∞, ∞)`.
+/// * `max_plane_step` — the largest move of a step in the parameter plane,
+///   `ds |τ_ab|` (the step is shortened to it): the resolution of the
+///   curve as drawn, whatever the state's share of the arclength. Default
+///   `∞`.
 /// * `hessian_step` — the relative step `h · (1 + |x|)` of the central
 ///   differences of the segment matrices that give the second derivatives
 ///   of the map (the test function's gradient). Default `1e-5` (near
@@ -31,6 +35,8 @@ pub struct CurveOptions {
     pub b_min: f64,
     /// Upper end of the range of `b`.
     pub b_max: f64,
+    /// Largest step in the parameter plane.
+    pub max_plane_step: f64,
     /// Relative step of the second-derivative differences.
     pub hessian_step: f64,
 }
@@ -46,6 +52,7 @@ impl Default for CurveOptions {
             },
             b_min: f64::NEG_INFINITY,
             b_max: f64::INFINITY,
+            max_plane_step: f64::INFINITY,
             hessian_step: 1e-5,
         }
     }
@@ -84,6 +91,13 @@ impl CurveOptions {
         }
         if self.b_max.is_nan() || self.b_max <= self.b_min {
             return Err(AnalysisError::invalid("b_max", self.b_max, "> b_min"));
+        }
+        if self.max_plane_step.is_nan() || self.max_plane_step <= 0.0 {
+            return Err(AnalysisError::invalid(
+                "max_plane_step",
+                self.max_plane_step,
+                "> 0",
+            ));
         }
         if !(self.hessian_step > 0.0 && self.hessian_step < 0.1) {
             return Err(AnalysisError::invalid(

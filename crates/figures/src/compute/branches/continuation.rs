@@ -110,7 +110,7 @@ pub(super) fn curve_of(
 /// Whether two parameter values are the same bifurcation's (a symmetric
 /// twin of a double-well orbit bifurcates at the same value): within
 /// `1e-7 max(1, |b|)`.
-pub(super) fn same_value(a: f64, b: f64) -> bool {
+pub fn same_value(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-7 * b.abs().max(1.0)
 }
 

@@ -45,7 +45,7 @@ mod windows;
 pub use brute_force::{DoublingCheck, FINE_VALUES};
 pub use windows::{window_seeds, WindowOutcome, WindowSeed};
 
-pub use continuation::{continuation_options, orbit_maxima, stop_text};
+pub use continuation::{continuation_options, orbit_maxima, same_value, stop_text};
 pub use course::{course_text, Loss, Period1Course};
 pub use rules::{doubling_chains, loses_stability, UNIT_MARGIN};
 
@@ -62,7 +62,7 @@ use crate::compute::diagrams::Panel;
 use crate::compute::family::family;
 use crate::error::FigureError;
 use crate::settings::branches::Settings;
-use continuation::{curve_of, range_of, same_point, same_value, to_figure_error};
+use continuation::{curve_of, range_of, same_point, to_figure_error};
 
 /// The panels of Figure 8 whose branches are continued: JSON names.
 pub const PANELS: [&str; 2] = ["f", "k_c"];
