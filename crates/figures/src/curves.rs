@@ -11,11 +11,10 @@
 //! `curves_codim2.csv`, one row per codimension-two point (plane, curve,
 //! kind, the two parameters and their error bound).
 
-use analysis::Direction;
 use serde::Serialize;
 
 use crate::artifact::{variant_csv, Artifact};
-use crate::compute::curves::{PlaneCurve, VariantCurves};
+use crate::compute::curves::{direction_name, PlaneCurve, VariantCurves};
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::Job;
@@ -54,14 +53,6 @@ pub struct PlaneSummary {
 pub struct Summary {
     /// Per plane.
     pub planes: Vec<PlaneSummary>,
-}
-
-/// `"increasing"` or `"decreasing"` (the second parameter at the start).
-pub fn direction_name(d: Direction) -> &'static str {
-    match d {
-        Direction::Forward => "increasing",
-        Direction::Backward => "decreasing",
-    }
 }
 
 /// How a curve stopped, in words.

@@ -36,7 +36,6 @@ use model::{FuelSlosh, InitialState, Inputs, Params, Variant};
 use crate::compute::branches::{continuation_options, same_value, PanelBranches, VariantBranches};
 use crate::compute::family::field;
 use crate::compute::planes::{PlaneSpec, PLANES};
-use crate::curves::direction_name;
 use crate::error::FigureError;
 use crate::settings::curves::Settings;
 
@@ -87,6 +86,14 @@ pub struct VariantCurves {
     pub variant: Variant,
     /// Per plane, in [`PLANES`] order.
     pub planes: Vec<PlaneCurves>,
+}
+
+/// `"increasing"` or `"decreasing"` (the second parameter at the start).
+pub fn direction_name(d: Direction) -> &'static str {
+    match d {
+        Direction::Forward => "increasing",
+        Direction::Backward => "decreasing",
+    }
 }
 
 /// The family of the plane `spec`: `p` with its two fields set.

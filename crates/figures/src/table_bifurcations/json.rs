@@ -88,6 +88,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, data: &Table
                                 "doubled_orbit_stable": c.supercritical,
                                 "loss_of_stability": c.judged(UNIT_MARGIN).iter().map(|j| j.2).collect::<Vec<_>>(),
                                 "feigenbaum_ratios": c.feigenbaum.iter().map(|d| json_num(*d)).collect::<Vec<_>>(),
+                                "feigenbaum_ratio_errors": super::ratios::ratio_errors(data, vb.variant, pb, c).iter().map(|e| e.map_or(json!("not studied"), json_num)).collect::<Vec<_>>(),
                                 "collapse_exponents": c.collapse_exponents.iter().map(|d| json_num(*d)).collect::<Vec<_>>(),
                                 "stop": c.stop,
                             })

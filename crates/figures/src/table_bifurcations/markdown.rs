@@ -14,7 +14,7 @@ use crate::compute::branches::{
 use crate::compute::point_ladders::PointLadder;
 use crate::settings::branches::Settings;
 use crate::settings::Quality;
-use crate::text::{complex, md_table, sig};
+use crate::text::{at_error, complex, md_table, sig};
 
 fn point_row(v: Variant, pb: &PanelBranches, d: &Detected) -> Vec<String> {
     let b = &d.point;
@@ -305,7 +305,11 @@ pub fn render_markdown(
                     } else {
                         c.feigenbaum
                             .iter()
-                            .map(|d| sig(*d, 3))
+                            .zip(super::ratios::ratio_errors(data, vb.variant, pb, c))
+                            .map(|(d, e)| match e {
+                                Some(e) => at_error(*d, e.max(1e-3 * d.abs())),
+                                None => format!("{} (no ladder)", sig(*d, 3)),
+                            })
                             .collect::<Vec<_>>()
                             .join(", ")
                     },

@@ -16,6 +16,7 @@
 
 mod json;
 mod markdown;
+mod ratios;
 mod statement;
 
 pub use json::render_json;

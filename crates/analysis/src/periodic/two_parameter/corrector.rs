@@ -9,7 +9,7 @@ use crate::periodic::periodic_orbit::PeriodicOrbit;
 use crate::periodic::shooting::{displaced, norm};
 use crate::periodic::strobe::StrobeGrid;
 use crate::periodic::two_parameter::codim2::{critical_indices, is_neutral_saddle};
-use crate::periodic::two_parameter::curve::CurvePoint;
+use crate::periodic::two_parameter::curve_point::CurvePoint;
 use crate::periodic::two_parameter::defining::Border;
 use crate::periodic::two_parameter::evaluate::{Eval, Family};
 use crate::system::traits::Jacobian;

@@ -6,14 +6,14 @@ use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::base::sweep::Direction;
 use crate::integrate::outcome::Escape;
-use crate::local::eigen::Complex;
 use crate::periodic::bifurcation_points::{BifurcationKind, BifurcationPoint};
 use crate::periodic::continuation::corrector::Fail;
-use crate::periodic::periodic_orbit::{PeriodicOrbit, PeriodicOrbitError};
+use crate::periodic::periodic_orbit::PeriodicOrbitError;
 use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
 use crate::periodic::two_parameter::codim2::{Codim2Kind, Codim2Point, between, secondary};
 use crate::periodic::two_parameter::corrector::{Point, dot_w, flat};
+pub use crate::periodic::two_parameter::curve_point::CurvePoint;
 use crate::periodic::two_parameter::defining::{
     Border, initial_border, test_matrix, updated_border,
 };
@@ -21,26 +21,6 @@ use crate::periodic::two_parameter::evaluate::Family;
 use crate::periodic::two_parameter::locate::refine;
 use crate::periodic::two_parameter::options::CurveOptions;
 use crate::system::traits::Jacobian;
-
-/// One point of a curve.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CurvePoint<const N: usize> {
-    /// The first parameter.
-    pub a: f64,
-    /// The second parameter.
-    pub b: f64,
-    /// The orbit there, with its multipliers.
-    pub orbit: PeriodicOrbit<N>,
-    /// The critical multiplier: the one nearest `+1` (fold) or `−1`
-    /// (doubling), or of the critical pair the one with `im ≥ 0`.
-    pub critical: Complex,
-    /// On a Neimark–Sacker curve: the critical pair is real (`μ, 1/μ`), a
-    /// neutral saddle, not a bifurcation. False on the other curves.
-    pub neutral_saddle: bool,
-    /// Every multiplier but the critical ones is inside the unit circle:
-    /// here a stable orbit bifurcates (a change the orbit diagrams see).
-    pub others_stable: bool,
-}
 
 /// Why a curve stopped.
 #[derive(Debug, Clone, PartialEq)]

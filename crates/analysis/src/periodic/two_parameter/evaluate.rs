@@ -132,7 +132,7 @@ where
     /// `−wᵀ J_z v` with central differences of segment matrices along
     /// `v_i` (one per segment), for a Neimark–Sacker point by central
     /// differences of `g` itself in every unknown (module docs of
-    /// [`defining`](crate::periodic::two_parameter::defining)).
+    /// `defining`).
     #[allow(clippy::too_many_arguments)]
     fn gradient(
         &self,

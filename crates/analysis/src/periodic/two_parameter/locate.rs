@@ -18,7 +18,7 @@
 use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
 use crate::periodic::two_parameter::corrector::Point;
-use crate::periodic::two_parameter::curve::CurvePoint;
+use crate::periodic::two_parameter::curve_point::CurvePoint;
 use crate::periodic::two_parameter::defining::Border;
 use crate::periodic::two_parameter::evaluate::Family;
 use crate::system::traits::Jacobian;

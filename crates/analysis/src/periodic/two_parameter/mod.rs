@@ -14,7 +14,7 @@
 //!
 //! `G` the shooting residual of [`crate::periodic::shooting`] (single or
 //! multiple) and `g` the bordered test function of the bifurcation's
-//! singular matrix ([`defining`]): one scalar equation more than the
+//! singular matrix (`defining`): one scalar equation more than the
 //! orbit's, so the solution set is a curve in `(X, a, b)`, followed by the
 //! pseudo-arclength continuation of [`crate::periodic::continuation`]
 //! (same predictor, corrector, step control and weighted arclength, the
@@ -31,7 +31,7 @@
 //! pair `μ, 1/μ`), marked as such on each point. Codimension-two points
 //! are detected and placed by their test functions ([`codim2`]).
 //!
-//! The family: [`options`] (what is asked), [`defining`] (the singular
+//! The family: [`options`] (what is asked), `defining` (the singular
 //! matrices and the bordered test function), `evaluate` (one evaluation
 //! of `F` and its Jacobian), `corrector` (Newton with the arclength
 //! condition, the tangent), [`curve`] (the loop, what it returns),
@@ -42,6 +42,7 @@
 pub mod codim2;
 pub(crate) mod corrector;
 pub mod curve;
+pub mod curve_point;
 pub(crate) mod defining;
 pub(crate) mod evaluate;
 pub mod locate;
