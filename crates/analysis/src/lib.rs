@@ -71,12 +71,14 @@ pub use base::qr::{orthonormalise_columns, qr_mgs};
 pub use base::random::{SplitMix64, random_orthonormal};
 pub use base::sweep::{Direction, continuation, linspace, sweep};
 pub use base::vector::mul_add;
-pub use basins::attractor::{Attractor, BASIN_LANES, BasinMap, BasinPoint, Cell};
+pub use basins::attractor::{
+    Attractor, BASIN_LANES, BasinLabel, BasinMap, BasinPoint, Cell, UndecidedReason,
+};
 pub use basins::capture::BasinOutcome;
 pub use basins::cells::features;
 pub use basins::map::{basin_shard, basin_shard_lanes, basins, basins_lanes, finish_basins};
 pub use basins::measures::{
-    Fraction, Integrity, Uncertainty, basin_entropy, basin_fractions, distance_to_unsafe, fraction,
+    BasinFractions, Fraction, Integrity, Uncertainty, basin_entropy, basin_fractions, distance_to_unsafe, fraction,
     integrity, uncertainty_exponent,
 };
 pub use basins::options::{BasinOptions, FeatureMatching};

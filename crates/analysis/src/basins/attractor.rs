@@ -30,7 +30,7 @@ pub struct Attractor<const N: usize> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BasinPoint {
     /// Captured by attractor `id`; `t` is when the capturing streak began
-    /// (for a late attractor, the end of the run).
+    /// (for a point matched after the pass, the end of the run).
     Attractor {
         /// Attractor id.
         id: usize,
@@ -42,15 +42,86 @@ pub enum BasinPoint {
         /// Escape time.
         t: f64,
     },
+    /// Neither escaped nor reached a known attractor by `t`, the end of
+    /// its run (`t0 + max_periods · T`), and its tail is no attractor of
+    /// its own (step 3 of the [module docs](mod@crate::basins::map)):
+    /// bounded so far, but not decided.
+    Undecided {
+        /// The end of the run.
+        t: f64,
+        /// Why no attractor was given.
+        reason: UndecidedReason,
+    },
+}
+
+/// Why a point of a basin map is [`BasinPoint::Undecided`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum UndecidedReason {
+    /// Its tail is not recurrent (step 3 of [`map`](mod@crate::basins::map)): it
+    /// does not revisit its cells, or its last half has left its first
+    /// half's cells (a slow transient, or a set the cells cannot resolve),
+    /// and feature matching is off.
+    NotRecurrent,
+    /// Its tail is not recurrent and its features are within the tolerance
+    /// of no discovered feature attractor.
+    NoFeatureMatch,
+}
+
+impl UndecidedReason {
+    /// A short name (`not-recurrent`, `no-feature-match`), for files.
+    pub fn name(self) -> &'static str {
+        match self {
+            UndecidedReason::NotRecurrent => "not-recurrent",
+            UndecidedReason::NoFeatureMatch => "no-feature-match",
+        }
+    }
+}
+
+/// The outcome class of a point, without its time: what the measures of
+/// [`crate::basins::measures`] count and compare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BasinLabel {
+    /// Attractor `id`.
+    Attractor(usize),
+    /// Escaped.
+    Escaped,
+    /// Undecided (any reason): an outcome of its own, neither safe nor
+    /// escaped.
+    Undecided,
+}
+
+impl BasinLabel {
+    /// The attractor id, `None` for an escape or an undecided point.
+    pub fn attractor(self) -> Option<usize> {
+        match self {
+            BasinLabel::Attractor(id) => Some(id),
+            BasinLabel::Escaped | BasinLabel::Undecided => None,
+        }
+    }
+
+    /// Safe: reaches an attractor (an undecided point is not safe, and
+    /// not escaped either).
+    pub fn is_safe(self) -> bool {
+        matches!(self, BasinLabel::Attractor(_))
+    }
 }
 
 impl BasinPoint {
-    /// The label of the point: `Some(id)` for an attractor, `None` for an
-    /// escape.
-    pub fn label(&self) -> Option<usize> {
+    /// The label of the point.
+    pub fn label(&self) -> BasinLabel {
         match self {
-            BasinPoint::Attractor { id, .. } => Some(*id),
-            BasinPoint::Escaped { .. } => None,
+            BasinPoint::Attractor { id, .. } => BasinLabel::Attractor(*id),
+            BasinPoint::Escaped { .. } => BasinLabel::Escaped,
+            BasinPoint::Undecided { .. } => BasinLabel::Undecided,
+        }
+    }
+
+    /// The time of the outcome: capture, escape, or the end of the run.
+    pub fn time(&self) -> f64 {
+        match self {
+            BasinPoint::Attractor { t, .. }
+            | BasinPoint::Escaped { t }
+            | BasinPoint::Undecided { t, .. } => *t,
         }
     }
 }
@@ -71,8 +142,8 @@ pub struct BasinMap<const N: usize> {
 }
 
 impl<const N: usize> BasinMap<N> {
-    /// The label of every point (`None` for an escape), in slice order.
-    pub fn labels(&self) -> Vec<Option<usize>> {
+    /// The label of every point, in slice order.
+    pub fn labels(&self) -> Vec<BasinLabel> {
         self.points.iter().map(|p| p.label()).collect()
     }
 }

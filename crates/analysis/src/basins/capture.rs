@@ -1,7 +1,7 @@
 //! The passes of a basin map: the section map, the discovery of attractors
 //! from seed points, and the capture of every point by recurrence.
 
-use crate::basins::attractor::{BASIN_LANES, BasinMap, BasinPoint, Cell};
+use crate::basins::attractor::{BASIN_LANES, BasinMap, BasinPoint, Cell, UndecidedReason};
 use crate::basins::cells::{cell_of, features, neighbours, recurrent};
 use crate::basins::options::BasinOptions;
 use crate::basins::registry::Registry;
@@ -107,20 +107,23 @@ pub enum BasinOutcome<const N: usize> {
         /// Escape time.
         t: f64,
     },
-    /// Not captured: its last `record_periods` section points, to be
-    /// merged by cells.
+    /// Not captured, its tail recurrent: its last `record_periods`
+    /// section points, to be merged by cells (joining a known attractor or
+    /// founding a late one).
     Free {
         /// The section points, in order.
         tail: Vec<[f64; N]>,
     },
     /// Not captured, not recurrent, with [`FeatureMatching`](crate::FeatureMatching) on: its
-    /// feature vector ([`features`] of its tail) and last section point.
+    /// feature vector ([`features`] of its tail), to be matched to a
+    /// discovered feature attractor (or undecided).
     Featured {
         /// Means then standard deviations of the components.
         features: Vec<f64>,
-        /// The last section point.
-        last: [f64; N],
     },
+    /// Not captured, not recurrent, feature matching off: undecided
+    /// ([`UndecidedReason::NotRecurrent`]).
+    Undecided,
 }
 
 /// The attractors of the discovery pass and the cell lookup built from
@@ -387,7 +390,9 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
         Ok(groups.into_iter().flatten().collect())
     }
 
-    /// Step 3: the late attractors, in grid order.
+    /// Step 3: the late points, in grid order: recurrent tails merged by
+    /// cells, feature vectors matched to the discovered feature
+    /// attractors, the rest undecided.
     pub(crate) fn finish(
         mut self,
         slice: &Slice<N>,
@@ -395,6 +400,7 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
         outcomes: Vec<BasinOutcome<N>>,
     ) -> BasinMap<N> {
         let t_end = slice.t0 + opts.max_periods as f64 * self.period;
+        let undecided = |reason| BasinPoint::Undecided { t: t_end, reason };
         let mut points = Vec::with_capacity(outcomes.len());
         for (index, o) in outcomes.into_iter().enumerate() {
             let x0 = slice.point(index);
@@ -405,12 +411,13 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
                     id: self.registry.merge_cells(tail, x0, opts.cell, false),
                     t: t_end,
                 },
-                BasinOutcome::Featured { features, last } => BasinPoint::Attractor {
-                    id: self
-                        .registry
-                        .merge_features(features, vec![last], x0, opts.cell, false),
-                    t: t_end,
-                },
+                BasinOutcome::Featured { features } => {
+                    match self.registry.find_features(&features) {
+                        Some(id) => BasinPoint::Attractor { id, t: t_end },
+                        None => undecided(UndecidedReason::NoFeatureMatch),
+                    }
+                }
+                BasinOutcome::Undecided => undecided(UndecidedReason::NotRecurrent),
             });
         }
         BasinMap {
@@ -423,16 +430,18 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
     }
 }
 
-/// The outcome of a point not captured in `max_periods`: its tail, or its
-/// features if it is not recurrent and feature matching is on.
+/// The outcome of a point not captured in `max_periods`: its tail if it is
+/// recurrent ([`recurrent`]: a certificate that it is on an attractor);
+/// else its features if feature matching is on; else undecided.
 pub(crate) fn uncaptured<const N: usize>(tail: Tail<N>, opts: &BasinOptions) -> BasinOutcome<N> {
     let tail = tail.into_ordered();
-    if opts.features.is_some() && !recurrent(&tail, opts.cell) {
+    if recurrent(&tail, opts.cell) {
+        BasinOutcome::Free { tail }
+    } else if opts.features.is_some() {
         BasinOutcome::Featured {
             features: features(&tail),
-            last: *tail.last().expect("max_periods >= record_periods >= 1"),
         }
     } else {
-        BasinOutcome::Free { tail }
+        BasinOutcome::Undecided
     }
 }

@@ -1,5 +1,6 @@
 //! Basins of attraction on a slice of initial states: which attractor each
-//! initial state reaches, or when it escapes.
+//! initial state reaches, or when it escapes, or that its run ended
+//! undecided.
 //!
 //! A [`Slice`] varies two state components on a grid, the others fixed,
 //! all started at `t0` (for a forced system, a stated forcing phase). Every
@@ -36,21 +37,36 @@
 //!    between two cells; a cell next to two attractors captures for none)
 //!    (captured, at the time the streak began), or it escapes
 //!    ([`EscapeBound`](crate::EscapeBound), with its time), or `max_periods` pass.
-//! 3. **Late attractors.** A point still uncaptured keeps the cells of its
-//!    last `record_periods` section points; after the pass these sets are
-//!    merged, in grid order, into the attractors (new ids after the
-//!    discovered ones) by the rule of step 1, and each such point gets the
-//!    id of its set.
+//! 3. **Late points: an attractor only with a certificate.** A point still
+//!    uncaptured is judged by its *tail*, its last `record_periods`
+//!    section points. The tail is **recurrent** when it revisits its cells
+//!    (saturated, as in step 1: four visits per cell on average) *and* has
+//!    settled (its last half lies on its first: at least ½ of the cells of
+//!    its last half are within one cell of those of its first half, the ½
+//!    of step 1). A recurrent tail is evidence of an attractor: after the
+//!    pass these tails are merged, in grid order, by the rule of step 1,
+//!    joining a known attractor or founding a *late* one (new ids after
+//!    the discovered ones), and each such point gets the id of its set. A
+//!    tail that is not recurrent (a slow transient, still winding in or
+//!    drifting; or a set too fine for the cells) founds nothing: the point
+//!    is [`BasinPoint::Undecided`](crate::BasinPoint::Undecided) at the end of its run,
+//!    `t0 + max_periods · T` ([`UndecidedReason::NotRecurrent`](crate::UndecidedReason::NotRecurrent)), an outcome
+//!    of its own, neither an attractor's nor an escape. Every attractor
+//!    comes from discovery or from a recurrent tail, so a slow transient
+//!    reports *undecided*, not an extra attractor; a longer `max_periods`
+//!    decides more points.
 //! 4. **Features** (only with [`BasinOptions::features`]). A sample that
-//!    does not revisit its cells (not saturated: fewer than four visits
-//!    per cell on average) is matched by its *feature vector* instead: the
+//!    is not recurrent is matched by its *feature vector* instead: the
 //!    mean and the standard deviation of each state component over its
-//!    section points. In discovery (seed order) and among the late points
-//!    (grid order) such a sample joins the first feature attractor, lowest
-//!    id first, whose founding vector is within
-//!    [`FeatureMatching::tolerance`](crate::FeatureMatching::tolerance) in every feature, or founds a new
-//!    one. Feature attractors capture nothing in step 2 (their cells are
-//!    not a support), so their points run to `max_periods`. This is
+//!    section points. In discovery (seed order) such a sample joins the
+//!    first feature attractor, lowest id first, whose founding vector is
+//!    within [`FeatureMatching::tolerance`](crate::FeatureMatching::tolerance)
+//!    in every feature, or founds a new one. A late point's tail that is
+//!    not recurrent joins the first discovered feature attractor within
+//!    the tolerance in the same way, but founds none: with no match it is
+//!    undecided ([`UndecidedReason::NoFeatureMatch`](crate::UndecidedReason::NoFeatureMatch)). Feature attractors
+//!    capture nothing in step 2 (their cells are not a support), so their
+//!    points run to `max_periods`. This is
 //!    featurising-and-grouping (Datseris, Rossi & Wagemakers 2023,
 //!    *Framework for global stability analysis of dynamical systems*,
 //!    Chaos 33, 073151 — Attractors.jl's `AttractorsViaFeaturizing`;
@@ -63,7 +79,8 @@
 //! the seeds, which every shard runs alike; only step 3 (and 4) orders
 //! points. So [`basin_shard`] runs discovery and the capture of shard
 //! `K/N`'s points and returns their [`BasinOutcome`]s (an uncaptured
-//! point's tail, or its features, included); [`finish_basins`] takes the
+//! point's recurrent tail, or its features, or that it is undecided);
+//! [`finish_basins`] takes the
 //! outcomes of all points, runs discovery again and does the late merge in
 //! grid order. Any sharding gives the map of [`basins`] bit for bit.
 //!
@@ -72,8 +89,8 @@
 //! attractor of high dimension does not: on the fuel-slosh model's
 //! two-well reading at Table 1 (4-D state, Kaplan–Yorke dimension ≈ 3.5),
 //! a 1000-point sample occupies ~1000 distinct cells even at side 0.2, so
-//! without feature matching the set is split into many "attractors" and
-//! most points run to `max_periods`. Feature matching groups such samples,
+//! without feature matching its seeds' samples are so many "attractors"
+//! and most points run to `max_periods` and end undecided. Feature matching groups such samples,
 //! but it separates attractors only as far as their means and spreads
 //! differ by more than the tolerance, and it costs every such point a full
 //! run; two chaotic sets with the same statistics would be taken for one.

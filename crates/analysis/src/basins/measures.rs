@@ -2,8 +2,15 @@
 //! mixed the basins are, how fractal their boundary is, and how much of
 //! the safe region is robust.
 //!
-//! A map is read as labels on a grid (`Some(attractor id)` or `None` for
-//! an escape; [`BasinMap::labels`]).
+//! A map is read as labels on a grid ([`BasinLabel`]: an attractor id,
+//! an escape, or undecided; [`BasinMap::labels`]). An undecided point
+//! (bounded at the end of its run, reaching no known attractor) is an
+//! outcome of its own: its own fraction, neither safe nor escaped, so the
+//! attractors' fractions, the escapes' and the undecided share sum to 1;
+//! the entropy and the uncertainty exponent count it as one more outcome;
+//! integrity counts it as unsafe when `safe` is [`BasinLabel::is_safe`].
+//! The entropy and the exponent take any labels that compare (`Option<usize>`
+//! for a constructed grid, say).
 //!
 //! # Methods
 //! * **Fractions** with 95 % Wilson score intervals for a binomial
@@ -36,7 +43,7 @@
 //!   as unknown, not unsafe.
 
 use crate::base::error::AnalysisError;
-use crate::basins::attractor::BasinMap;
+use crate::basins::attractor::{BasinLabel, BasinMap};
 
 /// A proportion with its 95 % Wilson score interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,42 +86,55 @@ pub fn fraction(count: usize, total: usize) -> Fraction {
     }
 }
 
+/// The fractions of a map's outcomes: they sum to 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasinFractions {
+    /// One per attractor id `0..n_attractors`.
+    pub attractors: Vec<Fraction>,
+    /// The escapes.
+    pub escaped: Fraction,
+    /// The undecided points (neither safe nor escaped).
+    pub undecided: Fraction,
+}
+
 /// The fraction of each outcome: one per attractor id `0..n_attractors`,
-/// then the escapes.
+/// the escapes, and the undecided points.
 ///
 /// # Errors
 /// [`AnalysisError::InvalidOption`] for an empty map or a label out of
 /// range.
 pub fn basin_fractions(
-    labels: &[Option<usize>],
+    labels: &[BasinLabel],
     n_attractors: usize,
-) -> Result<(Vec<Fraction>, Fraction), AnalysisError> {
+) -> Result<BasinFractions, AnalysisError> {
     if labels.is_empty() {
         return Err(AnalysisError::invalid("labels", 0, "at least one point"));
     }
     let mut counts = vec![0usize; n_attractors];
-    let mut escaped = 0;
+    let (mut escaped, mut undecided) = (0, 0);
     for l in labels {
         match l {
-            Some(id) if *id < n_attractors => counts[*id] += 1,
-            Some(id) => {
+            BasinLabel::Attractor(id) if *id < n_attractors => counts[*id] += 1,
+            BasinLabel::Attractor(id) => {
                 return Err(AnalysisError::invalid(
                     "labels",
                     id,
                     "an attractor id below n_attractors",
                 ));
             }
-            None => escaped += 1,
+            BasinLabel::Escaped => escaped += 1,
+            BasinLabel::Undecided => undecided += 1,
         }
     }
     let n = labels.len();
-    Ok((
-        counts.into_iter().map(|c| fraction(c, n)).collect(),
-        fraction(escaped, n),
-    ))
+    Ok(BasinFractions {
+        attractors: counts.into_iter().map(|c| fraction(c, n)).collect(),
+        escaped: fraction(escaped, n),
+        undecided: fraction(undecided, n),
+    })
 }
 
-fn check_grid(labels: &[Option<usize>], nx: usize, ny: usize) -> Result<(), AnalysisError> {
+fn check_grid<L>(labels: &[L], nx: usize, ny: usize) -> Result<(), AnalysisError> {
     if nx == 0 || ny == 0 || labels.len() != nx * ny {
         return Err(AnalysisError::invalid(
             "labels",
@@ -127,14 +147,14 @@ fn check_grid(labels: &[Option<usize>], nx: usize, ny: usize) -> Result<(), Anal
 
 /// Basin entropy `S_b` and boundary basin entropy `S_bb` over boxes of
 /// `box_side × box_side` grid points (incomplete boxes at the edges are
-/// left out); `S_bb` is 0 when no box is mixed. Escapes are an outcome of
-/// their own.
+/// left out); `S_bb` is 0 when no box is mixed. Escapes, and undecided
+/// points, are outcomes of their own.
 ///
 /// # Errors
 /// [`AnalysisError::InvalidOption`] if the grid does not match the labels
 /// or no whole box fits.
-pub fn basin_entropy(
-    labels: &[Option<usize>],
+pub fn basin_entropy<L: Copy + PartialEq>(
+    labels: &[L],
     nx: usize,
     ny: usize,
     box_side: usize,
@@ -149,7 +169,7 @@ pub fn basin_entropy(
     }
     let (bx, by) = (nx / box_side, ny / box_side);
     let (mut sum, mut boundary_sum, mut boundary) = (0.0, 0.0, 0usize);
-    let mut shares: Vec<(Option<usize>, usize)> = Vec::new();
+    let mut shares: Vec<(L, usize)> = Vec::new();
     for j in 0..by {
         for i in 0..bx {
             shares.clear();
@@ -201,8 +221,8 @@ pub struct Uncertainty {
 /// # Errors
 /// [`AnalysisError::InvalidOption`] if the grid does not match the labels
 /// or is smaller than 8 × 8.
-pub fn uncertainty_exponent(
-    labels: &[Option<usize>],
+pub fn uncertainty_exponent<L: Copy + PartialEq>(
+    labels: &[L],
     nx: usize,
     ny: usize,
 ) -> Result<Uncertainty, AnalysisError> {
@@ -357,8 +377,9 @@ pub struct Integrity {
     pub local: Option<f64>,
 }
 
-/// The integrity of the points labelled as safe by `safe(label)` (usually:
-/// not escaped), against a reference safe fraction (the unforced map's)
+/// The integrity of the points labelled as safe by `safe(label)` (usually
+/// [`BasinLabel::is_safe`]: reaching an attractor; an undecided point is
+/// then unsafe, since nothing says it stays), against a reference safe fraction (the unforced map's)
 /// and around `centre` (slice coordinates `(x, y)`, e.g. the attractor's
 /// position).
 ///
@@ -366,7 +387,7 @@ pub struct Integrity {
 /// [`AnalysisError::InvalidOption`] for an empty map.
 pub fn integrity<const N: usize>(
     map: &BasinMap<N>,
-    safe: impl Fn(Option<usize>) -> bool,
+    safe: impl Fn(BasinLabel) -> bool,
     reference_safe_fraction: Option<f64>,
     centre: Option<(f64, f64)>,
 ) -> Result<Integrity, AnalysisError> {

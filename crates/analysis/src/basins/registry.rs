@@ -40,8 +40,22 @@ impl<const N: usize> Registry<N> {
         }
     }
 
+    /// The first feature attractor (lowest id) within the tolerance of `f`
+    /// in every feature.
+    pub(crate) fn find_features(&self, f: &[f64]) -> Option<usize> {
+        let tol = self.matching.map_or(0.0, |m| m.tolerance);
+        self.attractors
+            .iter()
+            .find(|a| {
+                a.features.as_ref().is_some_and(|g| {
+                    g.len() == f.len() && g.iter().zip(f).all(|(a, b)| (a - b).abs() <= tol)
+                })
+            })
+            .map(|a| a.id)
+    }
+
     /// Group a feature vector with the first feature attractor (lowest id)
-    /// within the tolerance in every feature, or start a new one.
+    /// within the tolerance in every feature ([`find_features`](Self::find_features)), or start a new one.
     pub(crate) fn merge_features(
         &mut self,
         f: Vec<f64>,
@@ -50,13 +64,8 @@ impl<const N: usize> Registry<N> {
         side: f64,
         discovered: bool,
     ) -> usize {
-        let tol = self.matching.map_or(0.0, |m| m.tolerance);
-        if let Some(a) = self.attractors.iter().find(|a| {
-            a.features.as_ref().is_some_and(|g| {
-                g.len() == f.len() && g.iter().zip(&f).all(|(a, b)| (a - b).abs() <= tol)
-            })
-        }) {
-            return a.id;
+        if let Some(id) = self.find_features(&f) {
+            return id;
         }
         let id = self.attractors.len();
         self.attractors.push(Attractor {

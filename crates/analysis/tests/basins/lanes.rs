@@ -6,7 +6,11 @@ fn the_lane_capture_pass_is_the_scalar_map_with_attractors_and_escapes() {
     // every time, late points; 25 × 25 leaves a short last group of lanes
     let (slice, opts) = (escape_slice(25, 0.3), escape_options());
     let map = lanes_match_scalar(Escape { f: 0.08 }, &slice, &opts);
-    let escaped = map.labels().iter().filter(|l| l.is_none()).count();
+    let escaped = map
+        .labels()
+        .iter()
+        .filter(|l| **l == BasinLabel::Escaped)
+        .count();
     assert!(escaped > 0 && escaped < slice.len(), "{escaped}");
     assert!(!map.attractors.is_empty());
     // the forced two-well Duffing: two periodic attractors

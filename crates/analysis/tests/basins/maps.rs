@@ -18,8 +18,9 @@ fn the_damped_double_well_has_two_mirror_basins_of_equal_measure() {
         );
         assert!(a.discovered);
     }
-    let (fr, escaped) = basin_fractions(&map.labels(), 2).unwrap();
-    assert_eq!(escaped.count, 0);
+    let f = basin_fractions(&map.labels(), 2).unwrap();
+    let (fr, escaped) = (f.attractors, f.escaped);
+    assert_eq!((escaped.count, f.undecided.count), (0, 0));
     // mirror points (x, v) and (−x, −v) reach mirror attractors
     let labels = map.labels();
     let n = labels.len();
@@ -52,10 +53,11 @@ fn a_slice_where_everything_escapes() {
             .iter()
             .all(|p| matches!(p, BasinPoint::Escaped { t } if *t > 0.0))
     );
-    let (fr, escaped) = basin_fractions(&map.labels(), 0).unwrap();
-    assert!(fr.is_empty());
-    assert_eq!((escaped.count, escaped.value), (100, 1.0));
-    let i = integrity(&map, |l| l.is_some(), Some(0.5), Some((0.0, 0.0))).unwrap();
+    let f = basin_fractions(&map.labels(), 0).unwrap();
+    assert!(f.attractors.is_empty());
+    assert_eq!((f.escaped.count, f.escaped.value), (100, 1.0));
+    assert_eq!(f.undecided.count, 0);
+    let i = integrity(&map, BasinLabel::is_safe, Some(0.5), Some((0.0, 0.0))).unwrap();
     assert_eq!(i.safe_fraction, 0.0);
     assert_eq!(i.global, Some(0.0));
     assert_eq!(i.factor, Some(0.0));
@@ -69,9 +71,9 @@ fn a_forced_map_is_the_same_for_any_thread_count() {
     assert_eq!(one, two);
     // two wells, each with its own periodic orbit at γ = 0.1
     assert!(one.attractors.len() >= 2, "{}", one.attractors.len());
-    let (fr, escaped) = basin_fractions(&one.labels(), one.attractors.len()).unwrap();
-    assert_eq!(escaped.count, 0);
-    assert!(fr.iter().all(|f| f.count > 0));
+    let f = basin_fractions(&one.labels(), one.attractors.len()).unwrap();
+    assert_eq!(f.escaped.count, 0);
+    assert!(f.attractors.iter().all(|f| f.count > 0));
 }
 
 #[test]
@@ -138,12 +140,12 @@ fn a_chaotic_attractor_is_one_attractor_by_its_features() {
         &Control::default(),
     )
     .unwrap();
-    // cells split the strange attractor into many pieces ...
-    assert!(
-        by_cells.attractors.len() > 10,
-        "{}",
-        by_cells.attractors.len()
-    );
+    // cells see the strange attractor only as its seeds' pieces, and
+    // leave most points undecided (their tails do not revisit their
+    // cells), not as many late "attractors" ...
+    assert!(by_cells.attractors.iter().all(|a| a.discovered));
+    let f = basin_fractions(&by_cells.labels(), by_cells.attractors.len()).unwrap();
+    assert!(f.undecided.value > 0.5, "{f:?}");
     // ... features keep it whole
     let featured: Vec<_> = by_features
         .attractors
@@ -151,10 +153,9 @@ fn a_chaotic_attractor_is_one_attractor_by_its_features() {
         .filter(|a| a.features.is_some())
         .collect();
     assert_eq!(featured.len(), 1, "{:?}", by_features.attractors);
-    let (fr, escaped) =
-        basin_fractions(&by_features.labels(), by_features.attractors.len()).unwrap();
-    assert_eq!(escaped.count, 0);
-    assert!(fr[featured[0].id].value > 0.9, "{fr:?}");
+    let f = basin_fractions(&by_features.labels(), by_features.attractors.len()).unwrap();
+    assert_eq!(f.escaped.count, 0);
+    assert!(f.attractors[featured[0].id].value > 0.9, "{f:?}");
 }
 
 #[test]
@@ -185,6 +186,70 @@ fn a_small_safe_basin_the_seeds_miss_is_found_by_refining_them() {
             .iter()
             .all(|p| !matches!(p, BasinPoint::Attractor { t, .. } if *t >= t_max))
     );
-    let bounded = refined.labels().iter().filter(|l| l.is_some()).count();
+    let bounded = refined.labels().iter().filter(|l| l.is_safe()).count();
     assert!(bounded > 0 && bounded < 21 * 21 / 4, "{bounded}");
+}
+
+/// The lightly damped double well `x'' + 0.05 x' − x + x³ = 0`: the foci
+/// at (±1, 0) of [`DoubleWell`], reached in slow spirals (decay time
+/// 2/0.05 = 40).
+struct SlowWell;
+impl OdeSystem<2> for SlowWell {
+    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
+        [x[1], -0.05 * x[1] + x[0] - x[0] * x[0] * x[0]]
+    }
+}
+
+#[test]
+fn a_slow_transient_is_undecided_not_an_extra_attractor() {
+    let run = |max_periods| {
+        let opts = BasinOptions {
+            seeds_per_axis: 2,
+            discovery_periods: 600,
+            record_periods: 40,
+            max_periods,
+            ..autonomous()
+        };
+        basins(&SlowWell, &square(6, 2.0), &opts, &Control::default()).unwrap()
+    };
+    // 100 periods: the points still spiralling (22 of 36) are undecided; the two foci
+    // are the only attractors, both discovered
+    let short = run(100);
+    assert_eq!(short.attractors.len(), 2, "{:?}", short.attractors);
+    assert!(short.attractors.iter().all(|a| a.discovered));
+    let undecided: Vec<usize> = (0..short.points.len())
+        .filter(|&k| short.points[k].label() == BasinLabel::Undecided)
+        .collect();
+    assert!(!undecided.is_empty());
+    for &k in &undecided {
+        assert_eq!(
+            short.points[k],
+            BasinPoint::Undecided {
+                t: 100.0,
+                reason: analysis::UndecidedReason::NotRecurrent
+            }
+        );
+    }
+    // the fractions are the foci's, the undecided share, and sum to 1
+    let f = basin_fractions(&short.labels(), 2).unwrap();
+    assert_eq!(f.undecided.count, undecided.len());
+    assert_eq!(f.escaped.count, 0);
+    let sum: usize = f.attractors.iter().map(|a| a.count).sum::<usize>() + f.undecided.count;
+    assert_eq!(sum, 36);
+    let total: f64 = f.attractors.iter().map(|a| a.value).sum::<f64>() + f.undecided.value;
+    assert!((total - 1.0).abs() < 1e-15, "{total}");
+    assert!(f.undecided.lower > 0.0 && f.undecided.upper < 1.0, "{f:?}");
+    // undecided is neither safe nor escaped
+    let i = integrity(&short, BasinLabel::is_safe, None, None).unwrap();
+    assert_eq!(i.safe_fraction, (36 - undecided.len()) as f64 / 36.0);
+    // given time, each undecided point reaches one of the two foci, and
+    // the decided points keep their attractor
+    let long = run(1000);
+    assert_eq!(long.attractors.len(), 2);
+    for (k, (s, l)) in short.points.iter().zip(&long.points).enumerate() {
+        assert!(l.label().is_safe(), "{k}: {l:?}");
+        if s.label().is_safe() {
+            assert_eq!(s.label(), l.label(), "{k}");
+        }
+    }
 }

@@ -109,7 +109,7 @@ fn integrity_of_a_safe_square_with_an_unsafe_rim_column() {
         attractors: Vec::new(),
         points,
     };
-    let i = integrity(&map, |l| l.is_some(), Some(1.0), Some((4.2, 5.0))).unwrap();
+    let i = integrity(&map, BasinLabel::is_safe, Some(1.0), Some((4.2, 5.0))).unwrap();
     assert!((i.safe_fraction - 110.0 / 121.0).abs() < 1e-15);
     assert!((i.global.unwrap() - 110.0 / 121.0).abs() < 1e-15);
     assert_eq!(i.factor, Some(10.0));

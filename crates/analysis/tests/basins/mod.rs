@@ -5,7 +5,7 @@
 use crate::common;
 
 use analysis::{
-    BASIN_LANES, BasinMap, BasinOptions, BasinOutcome, BasinPoint, Control, FeatureMatching,
+    BASIN_LANES, BasinLabel, BasinMap, BasinOptions, BasinOutcome, BasinPoint, Control, FeatureMatching,
     OdeSystem, PerLane, Shard, Slice, SliceAxis, SplitMix64, basin_entropy, basin_fractions,
     basin_shard, basin_shard_lanes, basins, basins_lanes, distance_to_unsafe, finish_basins,
     fraction, integrity, uncertainty_exponent,
@@ -172,7 +172,7 @@ fn escape_options() -> BasinOptions {
 fn escape_safe_fraction(f: f64) -> f64 {
     let (slice, opts) = (escape_slice(28, 0.0), escape_options());
     let map = basins(&Escape { f }, &slice, &opts, &Control::default()).unwrap();
-    integrity(&map, |l| l.is_some(), None, None)
+    integrity(&map, BasinLabel::is_safe, None, None)
         .unwrap()
         .safe_fraction
 }

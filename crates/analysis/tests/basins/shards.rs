@@ -29,10 +29,10 @@ fn one_three_and_seven_shards_merge_into_the_unsharded_map() {
         let whole = basins(sys, &slice, opts, &Control::default()).unwrap();
         let t_end = opts.max_periods as f64 * std::f64::consts::TAU;
         assert!(
-            whole
-                .points
-                .iter()
-                .any(|p| matches!(p, BasinPoint::Attractor { t, .. } if *t >= t_end - 1e-9)),
+            whole.points.iter().any(|p| matches!(
+                p,
+                BasinPoint::Attractor { t, .. } | BasinPoint::Undecided { t, .. } if *t >= t_end - 1e-9
+            )),
             "some points go through the late merge"
         );
         for count in [1, 3, 7] {
