@@ -3,15 +3,21 @@
 //!
 //! The **map file**: a `#` header ([`BasinHeader`]: variant, points per
 //! axis, settings, inputs, git revision; then shard `1/1` and its points),
-//! one `# attractor …` line per attractor, then `theta0,q0,attractor,time`
-//! per point in grid order (`x` fastest; attractor `-1` for an escape; time
-//! the escape or capture time).
+//! one `# attractor …` line per attractor, then
+//! `theta0,q0,attractor,time,undecided_because` per point in grid order
+//! (`x` fastest; attractor `-1` for an escape, `-2` for an undecided point;
+//! time the escape or capture time, or the end of the run; why a point is
+//! undecided, [`analysis::UndecidedReason::name`], empty for the others).
 //!
 //! The **shard file**: the same header (shard `K/N`, its points
 //! [`analysis::Shard::range`] of the `N²` points), then one [`BasinOutcome`]
-//! per point: `c,id,t` (captured), `e,t` (escaped), `f,v…` (not captured:
-//! the tail's section points, four components each), `g,v…` (matched by
-//! features: the eight features, then the last section point).
+//! per point: `c,id,t` (captured), `e,t` (escaped), `f,v…` (not captured,
+//! its tail recurrent: the tail's section points, four components each),
+//! `g,v…` (not captured, to be matched by features: the eight features),
+//! `u` (not captured, not recurrent, no feature matching: undecided).
+//!
+//! Version 2 of both: undecided points (`-2`, `u`), `g` without the last
+//! section point; a file of version 1 is refused by its first line.
 
 use std::io::Write;
 use std::ops::Range;
@@ -20,18 +26,18 @@ use analysis::{BasinMap, BasinOutcome, BasinPoint, Shard};
 use model::Variant;
 
 /// First line of a map file.
-pub const MAP_FORMAT: &str = "# fuel-slosh basins v1";
+pub const MAP_FORMAT: &str = "# fuel-slosh basins v2";
 /// First line of a shard file.
-pub const SHARD_FORMAT: &str = "# fuel-slosh basin shard v1";
+pub const SHARD_FORMAT: &str = "# fuel-slosh basin shard v2";
 /// The column line of a map file.
-const MAP_COLUMNS: &str = "theta0,q0,attractor,time";
+const MAP_COLUMNS: &str = "theta0,q0,attractor,time,undecided_because";
 /// The column line of a shard file.
 const SHARD_COLUMNS: &str = "outcome";
 
 /// The most points per axis (`N² = 10⁶` points): the map, and the merge of
 /// its shards, hold every point's outcome, and a point no attractor
 /// captured keeps its last `record_periods` section points for the late
-/// merge (9.6 kB each). Measured: 1000 × 1000 of `printed` at Table 1 peaks
+/// merge (9.6 kB each) if they are recurrent. Measured: 1000 × 1000 of `printed` at Table 1 peaks
 /// at 91 MB; 200 × 200 at F = 0.6 (where every bounded point is matched
 /// late) at 15 MB, about 250 MB at 1000 × 1000, inside the 300 MB bound.
 pub const MAX_N: usize = 1000;
@@ -121,11 +127,12 @@ pub fn map_text(head: &BasinHeader, map: &BasinMap<4>) -> String {
     s.push('\n');
     for (k, p) in map.points.iter().enumerate() {
         let x = map.slice.point(k);
-        let (id, t) = match p {
-            BasinPoint::Attractor { id, t } => (*id as i64, *t),
-            BasinPoint::Escaped { t } => (-1, *t),
+        let (id, because) = match p {
+            BasinPoint::Attractor { id, .. } => (*id as i64, ""),
+            BasinPoint::Escaped { .. } => (-1, ""),
+            BasinPoint::Undecided { reason, .. } => (-2, reason.name()),
         };
-        s += &format!("{},{},{id},{t}\n", x[0], x[1]);
+        s += &format!("{},{},{id},{},{because}\n", x[0], x[1], p.time());
     }
     s
 }
@@ -143,9 +150,8 @@ fn outcome_row(o: &BasinOutcome<4>) -> String {
             let flat: Vec<f64> = tail.iter().flatten().copied().collect();
             format!("f{}", values(&flat))
         }
-        BasinOutcome::Featured { features, last } => {
-            format!("g{}{}", values(features), values(last))
-        }
+        BasinOutcome::Featured { features } => format!("g{}", values(features)),
+        BasinOutcome::Undecided => "u".to_string(),
     }
 }
 
@@ -175,12 +181,10 @@ fn parse_outcome(line: &str) -> Result<BasinOutcome<4>, String> {
         ("f", k) if k > 0 && k % 4 == 0 => Ok(BasinOutcome::Free {
             tail: nums.chunks(4).map(point).collect(),
         }),
-        ("g", 12) => Ok(BasinOutcome::Featured {
-            features: nums[..8].to_vec(),
-            last: point(&nums[8..]),
-        }),
+        ("g", 8) => Ok(BasinOutcome::Featured { features: nums }),
+        ("u", 0) => Ok(BasinOutcome::Undecided),
         _ => Err(
-            "expected `c,id,t`, `e,t`, `f,` and section points of four values, or `g,` and 12 values"
+            "expected `c,id,t`, `e,t`, `f,` and section points of four values, `g,` and 8 values, or `u`"
                 .to_string(),
         ),
     }
@@ -305,8 +309,8 @@ mod tests {
             },
             BasinOutcome::Featured {
                 features: (0..8).map(|k| (k as f64).sqrt() / 7.0).collect(),
-                last: [-1.0 / 3.0, 0.25, 1e-17, -2.5],
             },
+            BasinOutcome::Undecided,
         ];
         for o in &outcomes {
             let back = parse_outcome(&outcome_row(o)).unwrap();
@@ -314,7 +318,8 @@ mod tests {
             assert_eq!(&back, o);
         }
         for bad in [
-            "", "c,1", "c,-1,2", "c,1.5,2", "e", "f,1,2,3", "g,1", "x,1", "e,a",
+            "", "c,1", "c,-1,2", "c,1.5,2", "e", "f,1,2,3", "g,1", "x,1", "e,a", "u,1",
+            "g,1,2,3,4,5,6,7,8,9,10,11,12",
         ] {
             assert!(parse_outcome(bad).is_err(), "{bad}");
         }

@@ -21,31 +21,41 @@ fn basins(out: &Path, extra: &[&str]) -> Result<Report, XtaskError> {
 #[test]
 fn any_sharding_merges_to_the_bytes_of_the_unsharded_map() {
     let d = scratch("basins-bytes");
-    // the printed reading (escapes and a captured period-1 orbit) and the
+    // the printed reading (escapes and a captured period-1 orbit), the
     // double-well reading (a chaotic attractor: points matched late, by
-    // their features)
-    for (variant, n) in [("printed", "12"), ("double-well", "6")] {
-        let args = ["--variant", variant, "--n", n];
-        let whole = d.join(format!("{variant}.csv"));
+    // their features) and the double well at F = 0.7 (two points whose
+    // features match no discovered attractor: undecided)
+    for (variant, n, f) in [
+        ("printed", "12", None),
+        ("double-well", "6", None),
+        ("double-well", "8", Some("0.7")),
+    ] {
+        let mut args = vec!["--variant", variant, "--n", n];
+        args.extend(f.iter().flat_map(|f| ["--f", *f]));
+        let stem = format!("{variant}{}", f.unwrap_or(""));
+        let whole = d.join(format!("{stem}.csv"));
         basins(&whole, &args).unwrap();
         let expected = std::fs::read(&whole).unwrap();
         let text = String::from_utf8(expected.clone()).unwrap();
         assert!(text.starts_with(&format!(
-            "# fuel-slosh basins v1\n# variant: {variant}\n# n: {n}\n"
+            "# fuel-slosh basins v2\n# variant: {variant}\n# n: {n}\n"
         )));
         let n: usize = n.parse().unwrap();
         assert!(text.contains(&format!("# shard: 1/1\n# points: 0..{}\n", n * n)));
-        assert!(text.contains("\ntheta0,q0,attractor,time\n"));
+        assert!(text.contains("\ntheta0,q0,attractor,time,undecided_because\n"));
         assert_eq!(
             text.lines().skip_while(|l| l.starts_with('#')).count(),
             1 + n * n
         );
-        let shard = |f: &Path, k: &str| {
+        let undecided = text.matches(",-2,").count();
+        assert_eq!(undecided, if f.is_some() { 2 } else { 0 }, "{text}");
+        assert_eq!(text.matches(",no-feature-match\n").count(), undecided);
+        let shard = |file: &Path, k: &str| {
             let mut a = args.to_vec();
             a.extend(["--shard", k]);
-            basins(f, &a).unwrap();
+            basins(file, &a).unwrap();
         };
-        any_sharding_merges_to(&d, variant, &expected, &shard);
+        any_sharding_merges_to(&d, &stem, &expected, &shard);
     }
     let _ = std::fs::remove_dir_all(&d);
 }

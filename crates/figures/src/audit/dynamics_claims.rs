@@ -62,7 +62,7 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
 fn basin_context(ctx: &Context<'_>) -> Result<String, FigureError> {
     let d = ctx.basins()?;
     let m = &d.table1;
-    let safe = m.points.iter().filter(|p| p.label().is_some()).count();
+    let safe = m.points.iter().filter(|p| p.label().is_safe()).count();
     let centre = (ctx.initial.theta0, ctx.initial.q0);
     let (near, n) = basin_maps::safe_near(d, centre, basin_maps::NEIGHBOURHOOD);
     let attractors: Vec<String> = d.classes.iter().map(|c| c.to_string()).collect();

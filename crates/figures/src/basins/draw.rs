@@ -9,14 +9,17 @@ use plotters::prelude::*;
 use super::table::fractions;
 use super::PANEL_F;
 use crate::compute::basin_maps::{BasinData, HALF_WIDTH};
-use crate::plot::{self, Axes, DrawResult, Frame, Panels, ESCAPE_COLOR, PALETTE};
+use crate::plot::{self, Axes, DrawResult, Frame, Panels, ESCAPE_COLOR, PALETTE, UNDECIDED_COLOR};
 use crate::text::num;
 
 const FRAME: Frame = Frame::new(10, Some(16), (44, 64), 240, (14, 16));
 
+/// The colour of a point: its attractor's, red for an escape and the
+/// planes' grey for an undecided point (as the planes' key).
 fn color(p: &BasinPoint) -> RGBColor {
     match p {
-        BasinPoint::Escaped { .. } => RGBColor(215, 215, 215),
+        BasinPoint::Escaped { .. } => ESCAPE_COLOR,
+        BasinPoint::Undecided { .. } => UNDECIDED_COLOR,
         BasinPoint::Attractor { id, .. } => PALETTE[id % PALETTE.len()],
     }
 }
@@ -54,6 +57,15 @@ where
     Ok(())
 }
 
+/// A panel title's undecided share (nothing when there is none).
+fn undecided_text(share: f64) -> String {
+    if share > 0.0 {
+        format!(", undecided {}", num(share, 3))
+    } else {
+        String::new()
+    }
+}
+
 /// The maps' page.
 pub(super) struct MapPanels<'a> {
     /// The maps.
@@ -68,35 +80,43 @@ impl Panels for MapPanels<'_> {
         DB::ErrorType: 'static,
     {
         let stated = (self.inputs.initial.theta0, self.inputs.initial.q0);
-        let (_, esc) = fractions(&self.d.table1);
+        let f = fractions(&self.d.table1);
         draw_map(
             &areas[0],
             &self.d.table1,
             format!(
-                "Table 1 (F = {}): escapes {}",
+                "Table 1 (F = {}): escapes {}{}",
                 num(self.inputs.params.f, 3),
-                num(esc.value, 3)
+                num(f.escaped.value, 3),
+                undecided_text(f.undecided.value)
             ),
             stated,
         )?;
         if let (Some(dw), Some(area)) = (&self.d.double_well, areas.get(1 + PANEL_F.len())) {
-            let safe = dw.map.points.iter().filter(|p| p.label().is_some()).count();
+            let safe = dw.map.points.iter().filter(|p| p.label().is_safe()).count();
             draw_map(
                 area,
                 &dw.map,
                 format!(
-                    "double-well, Table 1: safe {}",
-                    num(safe as f64 / dw.map.points.len().max(1) as f64, 3)
+                    "double-well, Table 1: safe {}{}",
+                    num(safe as f64 / dw.map.points.len().max(1) as f64, 3),
+                    undecided_text(fractions(&dw.map).undecided.value)
                 ),
                 stated,
             )?;
         }
         for (area, f) in areas[1..].iter().zip(PANEL_F) {
             if let Some(e) = self.d.erosion.iter().find(|e| (e.f - f).abs() < 1e-9) {
+                let undecided = fractions(&e.map).undecided.value;
                 draw_map(
                     area,
                     &e.map,
-                    format!("F = {}: safe {}", num(f, 3), num(e.safe, 3)),
+                    format!(
+                        "F = {}: safe {}{}",
+                        num(f, 3),
+                        num(e.safe, 3),
+                        undecided_text(undecided)
+                    ),
                     stated,
                 )?;
             }

@@ -9,12 +9,20 @@
 //!
 //! Files: `printed/basins.{png,svg}` (the Table 1 map, the safe basins
 //! at six F, and the double-well map), `printed/basins.csv` (the Table 1
-//! map: θ0, q0, outcome, time), `double-well/basins.csv` (the same for the
-//! two-well reading), `printed/basins_erosion.{png,svg,csv}` (the safe
+//! map: θ0, q0, attractor (−1 for an escape, −2 for an undecided point),
+//! time, and why a point is undecided), `double-well/basins.csv` (the same
+//! for the two-well reading), `printed/basins_erosion.{png,svg,csv}` (the safe
 //! fraction, GIM and integrity factor against F, Table 1's F marked), and
 //! `tables/basins.{md,json}` (the attractors found, their classes and
-//! basin fractions with 95 % intervals, basin entropy, uncertainty
-//! exponent, and the stated condition's fate, for both readings).
+//! basin fractions with 95 % intervals, the escaped and the undecided
+//! fractions, basin entropy, uncertainty exponent, and the stated
+//! condition's fate, for both readings).
+//!
+//! A point that neither escapes nor is captured by a known attractor in
+//! its run, and whose tail is not recurrent, is *undecided* (step 3 of
+//! [`analysis::basins`](mod@analysis::basins)): grey on the maps (the
+//! planes' undecided grey), its own fraction in the tables, neither safe
+//! nor escaped.
 //!
 //! The printed reading's attractors are periodic and matched by occupancy
 //! cells; the two-well reading's chaotic attractor (D_KY ≈ 3.5) does not
@@ -33,6 +41,11 @@ pub use crate::compute::basin_maps::{lane_basins, slice};
 pub use table::{render_json, render_markdown};
 
 use analysis::{BasinMap, BasinPoint, Control};
+
+/// The `attractor` cell of an escape in the maps' CSV.
+pub const CSV_ESCAPED: f64 = -1.0;
+/// The `attractor` cell of an undecided point in the maps' CSV.
+pub const CSV_UNDECIDED: f64 = -2.0;
 use model::Variant;
 
 use crate::artifact::{table_files, Artifact};
@@ -61,6 +74,8 @@ pub struct Summary {
     pub classes: Vec<String>,
     /// The escaping fraction of the Table 1 map.
     pub escaped_fraction: f64,
+    /// The undecided fraction of the Table 1 map.
+    pub undecided_fraction: f64,
     /// The stated condition's escape time (absent when it stays bounded).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stated_escape_time: Option<f64>,
@@ -106,14 +121,21 @@ impl Artifact for Basins {
         let mut files = Vec::new();
         // the Table 1 maps as CSV
         let map_csv = |m: &BasinMap<4>| {
-            let mut csv = Csv::new(&["theta0", "q0", "attractor", "time"]);
+            let mut csv = Csv::new(&["theta0", "q0", "attractor", "time", "undecided_because"]);
             for (k, p) in m.points.iter().enumerate() {
                 let x = m.slice.point(k);
-                let (label, t) = match p {
-                    BasinPoint::Attractor { id, t } => (*id as f64, *t),
-                    BasinPoint::Escaped { t } => (-1.0, *t),
+                let (label, because) = match p {
+                    BasinPoint::Attractor { id, .. } => (*id as f64, ""),
+                    BasinPoint::Escaped { .. } => (CSV_ESCAPED, ""),
+                    BasinPoint::Undecided { reason, .. } => (CSV_UNDECIDED, reason.name()),
                 };
-                csv.row(&[x[0], x[1], label, t]);
+                csv.row_cells(&[
+                    x[0].to_string(),
+                    x[1].to_string(),
+                    label.to_string(),
+                    p.time().to_string(),
+                    because.to_string(),
+                ]);
             }
             csv.into_string()
         };
@@ -162,7 +184,7 @@ impl Artifact for Basins {
                 num(inputs.initial.psi0, 3),
                 d.table1.steps_per_period
             ),
-            "Grey: escapes; colours: the bounded attractor reached; ✕: the stated initial condition. Last panel: the two-well reading (double-well) at Table 1, its chaotic attractor matched by features.".to_string(),
+            "Red: escapes; grey: undecided (bounded at the end of its run, no attractor reached or certified); colours: the attractor reached; ✕: the stated initial condition. Last panel: the two-well reading (double-well) at Table 1, its chaotic attractor matched by features.".to_string(),
         ];
         let layout = Layout::new(
             "Basins of the printed equations and of the double well (beyond the paper)",
@@ -205,13 +227,14 @@ impl Artifact for Basins {
         let md = render_markdown(&inputs, job.quality, s, d);
         let js = render_json(&inputs, job.quality, s, d);
         files.extend(table_files(job, "basins", &md, &js)?);
-        let (_, esc) = table::fractions(&d.table1);
+        let f = table::fractions(&d.table1);
         Ok((
             files,
             Summary {
                 attractors: d.table1.attractors.len(),
                 classes: d.classes.iter().map(|c| c.to_string()).collect(),
-                escaped_fraction: esc.value,
+                escaped_fraction: f.escaped.value,
+                undecided_fraction: f.undecided.value,
                 stated_escape_time: d.stated_escape,
                 resolution: (s.n, s.erosion_n),
             },

@@ -1,9 +1,12 @@
 //! `tables/basins.{md,json}`: the attractors found, their classes and
-//! basin fractions with 95 % intervals, basin entropy, uncertainty
-//! exponent, the erosion curve, and the stated condition's fate, for both
-//! readings.
+//! basin fractions with 95 % intervals, the escaped and undecided
+//! fractions (with the attractors' they sum to 1), basin entropy,
+//! uncertainty exponent, the erosion curve, and the stated condition's
+//! fate, for both readings.
 
-use analysis::{basin_entropy, basin_fractions, uncertainty_exponent, BasinMap, Fraction};
+use analysis::{
+    basin_entropy, basin_fractions, uncertainty_exponent, BasinFractions, BasinMap, Fraction,
+};
 use model::{Inputs, ESCAPE_RADIUS};
 use serde_json::{json, Value};
 
@@ -16,7 +19,7 @@ use crate::plot;
 use crate::settings::{BasinSettings, Quality};
 use crate::text::{json_num, md_table, num, sig};
 
-pub(super) fn fractions(m: &BasinMap<4>) -> (Vec<Fraction>, Fraction) {
+pub(super) fn fractions(m: &BasinMap<4>) -> BasinFractions {
     basin_fractions(&m.labels(), m.attractors.len()).expect("a map has points and valid labels")
 }
 
@@ -37,7 +40,11 @@ pub fn render_markdown(
     d: &BasinData,
 ) -> String {
     let m = &d.table1;
-    let (fr, esc) = fractions(m);
+    let BasinFractions {
+        attractors: fr,
+        escaped: esc,
+        undecided,
+    } = fractions(m);
     let labels = m.labels();
     let mut md = String::new();
     md.push_str("# Basins of attraction of the printed equations and of the double well\n\n");
@@ -51,13 +58,14 @@ pub fn render_markdown(
         s.n
     ));
     md.push_str(&format!(
-        "* Method: `analysis::basins` (recurrence on occupancy cells of side {}, attractors from {}² seeds run {} periods (the seed grid refined up to {} times while every seed escapes), capture after {} consecutive periods in an attractor's cells, at most {} periods); escape when ‖x‖ > {ESCAPE_RADIUS}. Classes by the verdicts rule (`analysis::classify`) from each attractor's last section point.\n\n",
+        "* Method: `analysis::basins` (recurrence on occupancy cells of side {}, attractors from {}² seeds run {} periods (the seed grid refined up to {} times while every seed escapes), capture after {} consecutive periods in an attractor's cells, at most {} periods; a point not captured is a late attractor's only if its last {} section points are recurrent, else undecided); escape when ‖x‖ > {ESCAPE_RADIUS}. Classes by the verdicts rule (`analysis::classify`) from each attractor's last section point.\n\n",
         num(s.options.cell, 3),
         s.options.seeds_per_axis,
         s.options.discovery_periods,
         s.options.discovery_rounds,
         s.options.capture,
-        s.options.max_periods
+        s.options.max_periods,
+        s.options.record_periods
     ));
     md.push_str("## Attractors at Table 1\n\n");
     md.push_str(&md_table(
@@ -80,8 +88,9 @@ pub fn render_markdown(
         },
     ));
     md.push_str(&format!(
-        "\nEscapes: {} of the slice.\n\n",
-        fraction_text(&esc)
+        "\nEscapes: {} of the slice; undecided (bounded at the end of the run, no attractor reached or certified): {}.\n\n",
+        fraction_text(&esc),
+        fraction_text(&undecided)
     ));
     let (sb, sbb) = basin_entropy(&labels, m.slice.x.n, m.slice.y.n, 5.min(m.slice.x.n))
         .unwrap_or((f64::NAN, f64::NAN));
@@ -114,12 +123,13 @@ pub fn render_markdown(
     md.push_str("## Erosion of the safe basin with F\n\n");
     let safe0 = d.erosion.first().map_or(f64::NAN, |e| e.safe);
     md.push_str(&md_table(
-        "F | safe fraction | GIM | integrity factor | attractors",
+        "F | safe fraction | undecided | GIM | integrity factor | attractors",
         &d.erosion,
         |e| {
             vec![
                 num(e.f, 3),
                 num(e.safe, 3),
+                num(fractions(&e.map).undecided.value, 3),
                 if safe0 > 0.0 {
                     num(e.safe / safe0, 3)
                 } else {
@@ -138,7 +148,11 @@ pub fn render_markdown(
 
 fn double_well_markdown(inputs: &Inputs, s: &BasinSettings, dw: &DoubleWellBasins) -> String {
     let m = &dw.map;
-    let (fr, esc) = fractions(m);
+    let BasinFractions {
+        attractors: fr,
+        escaped: esc,
+        undecided,
+    } = fractions(m);
     let mut md = String::new();
     md.push_str("\n## Basins of the two-well reading (`double-well`) at Table 1\n\n");
     md.push_str(&format!(
@@ -168,8 +182,9 @@ fn double_well_markdown(inputs: &Inputs, s: &BasinSettings, dw: &DoubleWellBasin
     ));
     let (_, near, n) = double_well_safety(inputs, dw);
     md.push_str(&format!(
-        "\nEscapes: {} of the slice. The stated initial condition {}; {}.\n",
+        "\nEscapes: {} of the slice; undecided: {}. The stated initial condition {}; {}.\n",
         fraction_text(&esc),
+        fraction_text(&undecided),
         double_well_stated(dw),
         neighbourhood_text(near, n)
     ));
@@ -178,7 +193,11 @@ fn double_well_markdown(inputs: &Inputs, s: &BasinSettings, dw: &DoubleWellBasin
 
 /// The table as JSON.
 pub fn render_json(inputs: &Inputs, quality: Quality, s: &BasinSettings, d: &BasinData) -> Value {
-    let (fr, esc) = fractions(&d.table1);
+    let BasinFractions {
+        attractors: fr,
+        escaped: esc,
+        undecided,
+    } = fractions(&d.table1);
     let fj = |f: &Fraction| json!({"count": f.count, "value": json_num(f.value), "lower": json_num(f.lower), "upper": json_num(f.upper)});
     json!({
         "table": "basins",
@@ -194,15 +213,17 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &BasinSettings, d: &Bas
             "fraction": fj(f),
         })).collect::<Vec<_>>(),
         "escaped": fj(&esc),
+        "undecided": fj(&undecided),
         "stated_escape_time": d.stated_escape.map(json_num),
         "erosion": d.erosion.iter().map(|e| json!({
             "f": json_num(e.f),
             "safe_fraction": json_num(e.safe),
+            "undecided_fraction": json_num(fractions(&e.map).undecided.value),
             "integrity_factor": e.factor.map(json_num),
             "attractors": e.map.attractors.len(),
         })).collect::<Vec<_>>(),
         "double_well": d.double_well.as_ref().map(|dw| {
-            let (fr, esc) = fractions(&dw.map);
+            let BasinFractions { attractors: fr, escaped: esc, undecided } = fractions(&dw.map);
             let (safe, near, n) = double_well_safety(inputs, dw);
             json!({
                 "resolution": s.double_well_n,
@@ -216,9 +237,11 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &BasinSettings, d: &Bas
                     "fraction": fj(f),
                 })).collect::<Vec<_>>(),
                 "escaped": fj(&esc),
+                "undecided": fj(&undecided),
                 "safe_fraction": json_num(safe),
                 "stated_attractor": dw.stated,
                 "stated_escapes": dw.stated_escapes,
+                "stated_undecided": dw.stated_undecided,
                 "neighbourhood": {"radius": json_num(NEIGHBOURHOOD), "points": n, "safe_share": json_num(near)},
             })
         }),

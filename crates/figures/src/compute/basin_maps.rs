@@ -6,8 +6,8 @@
 //! share (the safe share near the stated condition, what it reaches).
 
 use analysis::{
-    basins_lanes, certified_orbit, integrity, Attractor, AttractorClass, BasinMap, BasinOptions,
-    BasinPoint, CertifyOptions, ClassifyOptions, Control, EscapeBound, OdeSystem, OrbitOptions,
+    basins_lanes, certified_orbit, integrity, Attractor, AttractorClass, BasinLabel, BasinMap,
+    BasinOptions, BasinPoint, CertifyOptions, ClassifyOptions, Control, EscapeBound, OdeSystem, OrbitOptions,
     Slice, SliceAxis,
 };
 use model::{FuelSlosh, FuelSloshLanes, Inputs, Params, Variant, ESCAPE_RADIUS};
@@ -27,11 +27,14 @@ pub struct DoubleWellBasins {
     /// The class of each of its attractors (from its last section point).
     pub classes: Vec<AttractorClass>,
     /// What the stated initial condition reaches: an attractor of the map
-    /// (matched as [`match_attractor`] does), `None` with `escaped` false
-    /// for an attractor not on the map.
+    /// (matched as [`match_attractor`] does), `None` with `escaped` and
+    /// `undecided` false for an attractor not on the map.
     pub stated: Option<usize>,
     /// Whether the stated initial condition escapes.
     pub stated_escapes: bool,
+    /// Whether the stated initial condition's own map leaves it undecided
+    /// (bounded at the end of its run, no attractor certified).
+    pub stated_undecided: bool,
 }
 
 /// One mapped amplitude of the erosion curve.
@@ -181,20 +184,23 @@ pub fn double_well(
     };
     let own = lane_basins(&sys, &point, opts, ctl)?;
     let tolerance = opts.features.map_or(0.0, |f| f.tolerance);
-    let (stated, stated_escapes) = match own.points.first() {
+    let (stated, stated_escapes, stated_undecided) = match own.points.first() {
         Some(BasinPoint::Attractor { id, .. }) => (
             own.attractors
                 .get(*id)
                 .and_then(|a| match_attractor(&map, a, tolerance)),
             false,
+            false,
         ),
-        _ => (None, true),
+        Some(BasinPoint::Undecided { .. }) => (None, false, true),
+        Some(BasinPoint::Escaped { .. }) | None => (None, true, false),
     };
     Ok(DoubleWellBasins {
         map,
         classes,
         stated,
         stated_escapes,
+        stated_undecided,
     })
 }
 
@@ -245,7 +251,7 @@ pub fn compute_with(
         ctl.check()?;
         let params = Params { f, ..inputs.params };
         let m = map(&params, inputs, s.erosion_n, s, ctl)?;
-        let i = integrity(&m, |l| l.is_some(), None, None)?;
+        let i = integrity(&m, BasinLabel::is_safe, None, None)?;
         tick();
         erosion.push(ErosionPoint {
             f,
@@ -290,8 +296,9 @@ pub fn compute_with(
     })
 }
 
-/// The safe share of the Table 1 map's points within `radius` (slice
-/// units) of the stated condition `(θ0, q0)`, and how many points that is.
+/// The safe share (reaching an attractor: not escaped, not undecided) of
+/// the Table 1 map's points within `radius` (slice units) of the stated
+/// condition `(θ0, q0)`, and how many points that is.
 pub fn safe_near(d: &BasinData, centre: (f64, f64), radius: f64) -> (f64, usize) {
     safe_near_map(&d.table1, centre, radius)
 }
@@ -308,7 +315,7 @@ pub fn safe_near_map(m: &BasinMap<4>, centre: (f64, f64), radius: f64) -> (f64, 
         })
         .map(|(_, p)| p)
         .collect();
-    let safe = near.iter().filter(|p| p.label().is_some()).count();
+    let safe = near.iter().filter(|p| p.label().is_safe()).count();
     (safe as f64 / near.len().max(1) as f64, near.len())
 }
 
@@ -316,11 +323,12 @@ pub fn safe_near_map(m: &BasinMap<4>, centre: (f64, f64), radius: f64) -> (f64, 
 /// reads (rad and rad/s on the slice).
 pub const NEIGHBOURHOOD: f64 = 0.25;
 
-/// The share of the double-well map that stays bounded, the neighbourhood
-/// share of the stated condition and the number of its grid points.
+/// The share of the double-well map that reaches an attractor (not
+/// escaped, not undecided), the neighbourhood share of the stated
+/// condition and the number of its grid points.
 pub fn double_well_safety(inputs: &Inputs, dw: &DoubleWellBasins) -> (f64, f64, usize) {
     let m = &dw.map;
-    let safe = m.points.iter().filter(|p| p.label().is_some()).count() as f64
+    let safe = m.points.iter().filter(|p| p.label().is_safe()).count() as f64
         / m.points.len().max(1) as f64;
     let (near, n) = safe_near_map(m, (inputs.initial.theta0, inputs.initial.q0), NEIGHBOURHOOD);
     (safe, near, n)
@@ -333,7 +341,7 @@ pub fn neighbourhood_text(share: f64, points: usize) -> String {
         format!("no grid point lies within {NEIGHBOURHOOD} of it (the grid is coarser)")
     } else {
         format!(
-            "of the {points} grid points within {NEIGHBOURHOOD} of it, a share {} stays bounded",
+            "of the {points} grid points within {NEIGHBOURHOOD} of it, a share {} reaches an attractor",
             num(share, 3)
         )
     }
@@ -341,15 +349,16 @@ pub fn neighbourhood_text(share: f64, points: usize) -> String {
 
 /// What the stated condition reaches on the double-well map, in words.
 pub fn double_well_stated(dw: &DoubleWellBasins) -> String {
-    match (dw.stated, dw.stated_escapes) {
-        (Some(id), _) => format!(
+    match (dw.stated, dw.stated_escapes, dw.stated_undecided) {
+        (Some(id), _, _) => format!(
             "reaches attractor #{id} ({})",
             dw.classes
                 .get(id)
                 .map_or("unclassified".to_string(), |c| c.to_string())
         ),
-        (None, true) => "escapes".to_string(),
-        (None, false) => "reaches a bounded attractor not among the map's".to_string(),
+        (None, true, _) => "escapes".to_string(),
+        (None, false, true) => "is undecided (bounded, no attractor certified in its run)".to_string(),
+        (None, false, false) => "reaches a bounded attractor not among the map's".to_string(),
     }
 }
 

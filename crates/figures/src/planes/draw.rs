@@ -45,7 +45,7 @@ const PERIOD_COLORS: [(&str, RGBColor); 6] = [
 
 const CHAOTIC: RGBColor = RGBColor(120, 0, 160);
 const QUASI: RGBColor = RGBColor(102, 194, 165);
-const UNDECIDED: RGBColor = RGBColor(205, 205, 205);
+const UNDECIDED: RGBColor = crate::plot::UNDECIDED_COLOR;
 
 fn class_color(c: &AttractorClass) -> RGBColor {
     match c {

@@ -43,6 +43,9 @@ pub const PALETTE: [RGBColor; 6] = [
 /// Colour of escape markers.
 pub const ESCAPE_COLOR: RGBColor = RGBColor(200, 0, 0);
 
+/// Colour of an undecided point (the planes' class, the basins' outcome).
+pub const UNDECIDED_COLOR: RGBColor = RGBColor(205, 205, 205);
+
 static FONTS: Once = Once::new();
 
 /// Register the bundled fonts with plotters (idempotent, thread-safe).
