@@ -78,8 +78,8 @@ pub use basins::capture::BasinOutcome;
 pub use basins::cells::features;
 pub use basins::map::{basin_shard, basin_shard_lanes, basins, basins_lanes, finish_basins};
 pub use basins::measures::{
-    BasinFractions, Fraction, Integrity, Uncertainty, basin_entropy, basin_fractions, distance_to_unsafe, fraction,
-    integrity, uncertainty_exponent,
+    BasinFractions, Fraction, Integrity, Uncertainty, basin_entropy, basin_fractions,
+    distance_to_unsafe, fraction, integrity, uncertainty_exponent,
 };
 pub use basins::options::{BasinOptions, FeatureMatching};
 pub use basins::slice::{Slice, SliceAxis};

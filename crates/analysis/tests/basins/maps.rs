@@ -253,3 +253,34 @@ fn a_slow_transient_is_undecided_not_an_extra_attractor() {
         }
     }
 }
+
+#[test]
+fn a_late_feature_vector_matching_no_discovered_attractor_is_undecided() {
+    // a tolerance no two chaotic samples meet: each of the 2² seeds founds
+    // its own feature attractor; a late point matches only its own seed's
+    // (the same run, the same features), so every other point is undecided
+    // instead of founding one more attractor
+    let sys = Duffing { gamma: 0.3 };
+    let opts = chaotic_options_short(Some(FeatureMatching { tolerance: 1e-9 }));
+    let slice = square(5, 1.5);
+    let map = basins(&sys, &slice, &opts, &Control::default()).unwrap();
+    assert_eq!(map.attractors.len(), 4, "{:?}", map.attractors);
+    assert!(map.attractors.iter().all(|a| a.discovered));
+    let seeds = [0, 4, 20, 24];
+    for (k, p) in map.points.iter().enumerate() {
+        if seeds.contains(&k) {
+            assert!(p.label().is_safe(), "{k}: {p:?}");
+        } else {
+            assert!(
+                matches!(
+                    p,
+                    BasinPoint::Undecided {
+                        reason: analysis::UndecidedReason::NoFeatureMatch,
+                        ..
+                    }
+                ),
+                "{k}: {p:?}"
+            );
+        }
+    }
+}

@@ -5,10 +5,10 @@
 use crate::common;
 
 use analysis::{
-    BASIN_LANES, BasinLabel, BasinMap, BasinOptions, BasinOutcome, BasinPoint, Control, FeatureMatching,
-    OdeSystem, PerLane, Shard, Slice, SliceAxis, SplitMix64, basin_entropy, basin_fractions,
-    basin_shard, basin_shard_lanes, basins, basins_lanes, distance_to_unsafe, finish_basins,
-    fraction, integrity, uncertainty_exponent,
+    BASIN_LANES, BasinLabel, BasinMap, BasinOptions, BasinOutcome, BasinPoint, Control,
+    FeatureMatching, OdeSystem, PerLane, Shard, Slice, SliceAxis, SplitMix64, basin_entropy,
+    basin_fractions, basin_shard, basin_shard_lanes, basins, basins_lanes, distance_to_unsafe,
+    finish_basins, fraction, integrity, uncertainty_exponent,
 };
 
 /// The unforced damped double well `x'' + 0.5 x' − x + x³ = 0`: stable

@@ -67,18 +67,29 @@ fn basin_context(ctx: &Context<'_>) -> Result<String, FigureError> {
     let (near, n) = basin_maps::safe_near(d, centre, basin_maps::NEIGHBOURHOOD);
     let attractors: Vec<String> = d.classes.iter().map(|c| c.to_string()).collect();
     Ok(if m.attractors.is_empty() {
-        "; on the (θ0, q0) slice of `tables/basins.md` every point escapes: no bounded attractor is found at Table 1"
-            .to_string()
+        no_attractor_text(m)
     } else {
         format!(
-            "; yet the printed equations have {} bounded attractor(s) at Table 1 ({}) whose basin is {} of the (θ0, q0) slice of `tables/basins.md`, and {} of the {n} grid points within {} of the stated condition are safe: the stated condition lies outside the basin, so this escape does not mean no bounded motion exists",
+            "; yet the printed equations have {} bounded attractor(s) at Table 1 ({}) whose basin is {} of the (θ0, q0) slice of `tables/basins.md`{}, and {} of the {n} grid points within {} of the stated condition are safe: the stated condition lies outside the basin, so this escape does not mean no bounded motion exists",
             m.attractors.len(),
             attractors.join(", "),
             sig(safe as f64 / m.points.len() as f64, 2),
+            basin_maps::undecided_text(m),
             sig(near, 2),
             basin_maps::NEIGHBOURHOOD
         )
     })
+}
+
+/// A map without attractors in words: every point escapes, or some are
+/// undecided.
+fn no_attractor_text(m: &analysis::BasinMap<4>) -> String {
+    let undecided = basin_maps::undecided_text(m);
+    if undecided.is_empty() {
+        "; on the (θ0, q0) slice of `tables/basins.md` every point escapes: no bounded attractor is found at Table 1".to_string()
+    } else {
+        format!("; on the (θ0, q0) slice of `tables/basins.md` no bounded attractor is found at Table 1{undecided}")
+    }
 }
 
 /// What the double-well basin map of `tables/basins.md` adds: whether a
@@ -98,13 +109,14 @@ fn double_well_context(ctx: &Context<'_>) -> Result<String, FigureError> {
     let (safe, near, n) = basin_maps::double_well_safety(&inputs, dw);
     let classes: Vec<String> = dw.classes.iter().map(|c| c.to_string()).collect();
     Ok(if dw.map.attractors.is_empty() {
-        "; on the (θ0, q0) slice of `tables/basins.md` every point escapes: no bounded attractor is found at Table 1".to_string()
+        no_attractor_text(&dw.map)
     } else {
         format!(
-            "; the basin map of `tables/basins.md` finds {} bounded attractor(s) at Table 1 ({}) attracting {} of the (θ0, q0) slice; the stated condition {}, and {}",
+            "; the basin map of `tables/basins.md` finds {} bounded attractor(s) at Table 1 ({}) attracting {} of the (θ0, q0) slice{}; the stated condition {}, and {}",
             dw.map.attractors.len(),
             classes.join(", "),
             sig(safe, 2),
+            basin_maps::undecided_text(&dw.map),
             basin_maps::double_well_stated(dw),
             basin_maps::neighbourhood_text(near, n)
         )

@@ -7,8 +7,8 @@
 
 use analysis::{
     basins_lanes, certified_orbit, integrity, Attractor, AttractorClass, BasinLabel, BasinMap,
-    BasinOptions, BasinPoint, CertifyOptions, ClassifyOptions, Control, EscapeBound, OdeSystem, OrbitOptions,
-    Slice, SliceAxis,
+    BasinOptions, BasinPoint, CertifyOptions, ClassifyOptions, Control, EscapeBound, OdeSystem,
+    OrbitOptions, Slice, SliceAxis,
 };
 use model::{FuelSlosh, FuelSloshLanes, Inputs, Params, Variant, ESCAPE_RADIUS};
 
@@ -319,6 +319,24 @@ pub fn safe_near_map(m: &BasinMap<4>, centre: (f64, f64), radius: f64) -> (f64, 
     (safe as f64 / near.len().max(1) as f64, near.len())
 }
 
+/// The undecided share of `m` in words, for a sentence that goes on
+/// (empty when no point is undecided).
+pub fn undecided_text(m: &BasinMap<4>) -> String {
+    let n = m
+        .points
+        .iter()
+        .filter(|p| p.label() == BasinLabel::Undecided)
+        .count();
+    if n == 0 {
+        String::new()
+    } else {
+        format!(
+            " ({} of the slice undecided: bounded at the end of its run, no attractor reached or certified)",
+            crate::text::sig(n as f64 / m.points.len().max(1) as f64, 2)
+        )
+    }
+}
+
 /// The radius of the neighbourhood of the stated condition the audit
 /// reads (rad and rad/s on the slice).
 pub const NEIGHBOURHOOD: f64 = 0.25;
@@ -357,7 +375,9 @@ pub fn double_well_stated(dw: &DoubleWellBasins) -> String {
                 .map_or("unclassified".to_string(), |c| c.to_string())
         ),
         (None, true, _) => "escapes".to_string(),
-        (None, false, true) => "is undecided (bounded, no attractor certified in its run)".to_string(),
+        (None, false, true) => {
+            "is undecided (bounded, no attractor certified in its run)".to_string()
+        }
         (None, false, false) => "reaches a bounded attractor not among the map's".to_string(),
     }
 }
