@@ -64,9 +64,9 @@
 //!    in every feature, or founds a new one. A late point's tail that is
 //!    not recurrent joins the first discovered feature attractor within
 //!    the tolerance in the same way, but founds none: with no match it is
-//!    undecided ([`UndecidedReason::NoFeatureMatch`](crate::UndecidedReason::NoFeatureMatch)). Feature attractors
-//!    capture nothing in step 2 (their cells are not a support), so their
-//!    points run to `max_periods`. This is
+//!    undecided ([`UndecidedReason::NoFeatureMatch`](crate::UndecidedReason::NoFeatureMatch)).
+//!    Feature attractors capture nothing in step 2 (their cells are not a
+//!    support), so their points run to `max_periods`. This is
 //!    featurising-and-grouping (Datseris, Rossi & Wagemakers 2023,
 //!    *Framework for global stability analysis of dynamical systems*,
 //!    Chaos 33, 073151 — Attractors.jl's `AttractorsViaFeaturizing`;
@@ -80,9 +80,8 @@
 //! points. So [`basin_shard`] runs discovery and the capture of shard
 //! `K/N`'s points and returns their [`BasinOutcome`]s (an uncaptured
 //! point's recurrent tail, or its features, or that it is undecided);
-//! [`finish_basins`] takes the
-//! outcomes of all points, runs discovery again and does the late merge in
-//! grid order. Any sharding gives the map of [`basins`] bit for bit.
+//! [`finish_basins`] takes the outcomes of all points, runs discovery
+//! again and does the late merge in grid order. Any sharding gives the map of [`basins`] bit for bit.
 //!
 //! # Limits
 //! Occupancy matching needs samples that revisit their cells. A chaotic
@@ -90,10 +89,11 @@
 //! two-well reading at Table 1 (4-D state, Kaplan–Yorke dimension ≈ 3.5),
 //! a 1000-point sample occupies ~1000 distinct cells even at side 0.2, so
 //! without feature matching its seeds' samples are so many "attractors"
-//! and most points run to `max_periods` and end undecided. Feature matching groups such samples,
-//! but it separates attractors only as far as their means and spreads
-//! differ by more than the tolerance, and it costs every such point a full
-//! run; two chaotic sets with the same statistics would be taken for one.
+//! and most points run to `max_periods` and end undecided. Feature
+//! matching groups such samples, but it separates attractors only as far
+//! as their means and spreads differ by more than the tolerance, and it
+//! costs every such point a full run; two chaotic sets with the same
+//! statistics would be taken for one.
 //!
 //! Each attractor is described by its cells and a sample of its section
 //! points; classify it with [`classified_orbit`](crate::classified_orbit)

@@ -22,11 +22,14 @@ use crate::integrate::escape::EscapeBound;
 ///   points are captured instead of each running `max_periods` to be
 ///   merged late. Default `0` (one grid).
 /// * `discovery_periods` — length of a discovery run. Default `1500`.
-/// * `record_periods` — section points that define an attractor's cells.
-///   Default `300`.
+/// * `record_periods` — section points that define an attractor's cells,
+///   and the tail of an uncaptured point judged for recurrence (step 3 of
+///   the module docs). Default `300`.
 /// * `capture` — consecutive section points in one attractor's cells that
 ///   capture a point. Default `30`.
-/// * `max_periods` — the longest a point is followed. Default `2000`.
+/// * `max_periods` — the longest a point is followed; a point neither
+///   captured nor escaped by then is undecided unless its tail is
+///   recurrent. Default `2000`.
 /// * `features` — match samples that do not revisit their cells (a chaotic
 ///   set of high dimension) by features instead ([`FeatureMatching`],
 ///   step 4 of the module docs). Default `None`: cells only.
