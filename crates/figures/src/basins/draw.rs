@@ -10,15 +10,20 @@ use super::table::fractions;
 use super::PANEL_F;
 use crate::compute::basin_maps::{BasinData, HALF_WIDTH};
 use crate::plot::{self, Axes, DrawResult, Frame, Panels, ESCAPE_COLOR, PALETTE, UNDECIDED_COLOR};
+
+/// An escaping point: blank (white), so that the undecided points take
+/// the planes' grey and the safe basins stand out on a mostly escaping
+/// slice (the planes' red filled most of a panel).
+const ESCAPED: RGBColor = RGBColor(255, 255, 255);
 use crate::text::num;
 
 const FRAME: Frame = Frame::new(10, Some(16), (44, 64), 240, (14, 16));
 
-/// The colour of a point: its attractor's, red for an escape and the
-/// planes' grey for an undecided point (as the planes' key).
+/// The colour of a point: its attractor's, white for an escape and the
+/// planes' grey for an undecided point.
 fn color(p: &BasinPoint) -> RGBColor {
     match p {
-        BasinPoint::Escaped { .. } => ESCAPE_COLOR,
+        BasinPoint::Escaped { .. } => ESCAPED,
         BasinPoint::Undecided { .. } => UNDECIDED_COLOR,
         BasinPoint::Attractor { id, .. } => PALETTE[id % PALETTE.len()],
     }

@@ -184,7 +184,8 @@ impl Artifact for Basins {
                 num(inputs.initial.psi0, 3),
                 d.table1.steps_per_period
             ),
-            "Red: escapes; grey: undecided (bounded at the end of its run, no attractor reached or certified); colours: the attractor reached; ✕: the stated initial condition. Last panel: the two-well reading (double-well) at Table 1, its chaotic attractor matched by features.".to_string(),
+            "White: escapes; grey: undecided (bounded at the end of its run, no attractor reached or certified); colours: the attractor reached; ✕: the stated initial condition.".to_string(),
+            "Last panel: the two-well reading (double-well) at Table 1, its chaotic attractor matched by features.".to_string(),
         ];
         let layout = Layout::new(
             "Basins of the printed equations and of the double well (beyond the paper)",
