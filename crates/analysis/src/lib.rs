@@ -151,6 +151,7 @@ pub use periodic::two_parameter::codim2::{Codim2Kind, Codim2Point};
 pub use periodic::two_parameter::curve::{BifurcationCurve, CurvePoint, CurveStop, continue_curve};
 pub use periodic::two_parameter::locate::LOCATE_TOL;
 pub use periodic::two_parameter::options::CurveOptions;
+pub use periodic::winding::Winding;
 pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
 pub use spectrum::lyapunov::benettin::{
     lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,

@@ -38,6 +38,7 @@ use crate::periodic::periodic_orbit::{
 };
 use crate::periodic::shooting::periodic_orbit;
 use crate::periodic::strobe::{StrobeIntegrator, StrobeOptions};
+use crate::periodic::winding::Winding;
 use crate::system::traits::Jacobian;
 
 /// The certificate of a stable periodic orbit reached by a trajectory:
@@ -253,6 +254,7 @@ pub fn certify_periodic<S: Jacobian<N> + ?Sized, const N: usize>(
             max_iter: opts.max_iter,
             min_damping: opts.min_damping,
             shooting: Shooting::Multiple,
+            winding: Winding::NONE,
         };
         let orbit = match periodic_orbit(sys, start, &newton) {
             Ok(o) => o,

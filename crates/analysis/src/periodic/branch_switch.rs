@@ -42,6 +42,7 @@ use crate::periodic::continuation::options::ContinuationOptions;
 use crate::periodic::periodic_orbit::{PeriodicOrbit, PeriodicOrbitError, sub};
 use crate::periodic::shooting::{newton_points, shoot};
 use crate::periodic::strobe::StrobeGrid;
+use crate::periodic::winding::shift_for;
 use crate::system::traits::Jacobian;
 
 /// How far the collapse exponent may be from `1/2`.
@@ -132,7 +133,8 @@ fn new_branch<const N: usize>(
 /// Switch onto the branch born at `bif` (a period doubling or a branch
 /// point; see the module docs): the first checked orbit within `max_dp`
 /// of `bif.p`. `opts` gives the map, the shooting and the tolerances
-/// (`opts.orbit`, whose `period` is replaced) and, through `direction`,
+/// (`opts.orbit`, whose `period` and `winding` are replaced by those of
+/// the new branch: a doubled running orbit winds twice) and, through `direction`,
 /// the side tried first by the fixed-parameter fallback.
 ///
 /// # Errors
@@ -193,6 +195,8 @@ where
     let k = bif.orbit.period;
     let mut o = *opts;
     o.orbit.period = period;
+    // a doubled running orbit goes round twice
+    o.orbit.winding = bif.orbit.winding.times(if flip < 0.0 { 2 } else { 1 });
     o.corrector_max_iter *= 2;
     let pb = Problem {
         make: &make,
@@ -204,6 +208,10 @@ where
     // the eigenvector carried around the parent orbit, `period` of them
     let sys = make(p_star);
     let grid = StrobeGrid::new(&sys, &o.orbit.strobe)?;
+    // the parent's shift: the lift of its section point `j` is
+    // `x*_{j mod k} + ⌊j / k⌋ s`
+    let s = shift_for(&sys, &bif.orbit.winding)?;
+    let lift = |j: usize, i: usize| parent[j % k][i] + (j / k) as f64 * s[i];
     let shot = shoot(&sys, &grid, parent, 1)
         .map_err(|e| SwitchError::NotFound(Fail::Escaped(e).into_error(parent[0], 0)))?;
     let mut vs = vec![v];
@@ -219,7 +227,8 @@ where
     }
     let amplitude = |orbit: &PeriodicOrbit<N>| -> f64 {
         if flip < 0.0 {
-            0.5 * norm_sq(&sub(&orbit.points[0], &orbit.points[k])).sqrt()
+            let once_round: [f64; N] = std::array::from_fn(|i| orbit.points[0][i] + s[i]);
+            0.5 * norm_sq(&sub(&once_round, &orbit.points[k])).sqrt()
         } else {
             norm_sq(&sub(&orbit.points[0], &parent[0])).sqrt()
         }
@@ -228,7 +237,7 @@ where
     let n_pts = o.orbit.shooting.points(period);
     let guess = |eps: f64| -> Vec<[f64; N]> {
         (0..n_pts)
-            .map(|j| std::array::from_fn(|i| parent[j % k][i] + eps * vs[j][i]))
+            .map(|j| std::array::from_fn(|i| lift(j, i) + eps * vs[j][i]))
             .collect()
     };
     let mut tau: Vec<f64> = vs[..n_pts].iter().flatten().copied().collect();
@@ -289,8 +298,10 @@ where
     let at = |p: f64, xs: Vec<[f64; N]>| -> Result<PeriodicOrbit<N>, PeriodicOrbitError<N>> {
         let sys = make(p);
         let grid = StrobeGrid::new(&sys, &o.orbit.strobe)?;
+        let shift = shift_for(&sys, &o.orbit.winding)?;
         let (_, m, it) = newton_points(&sys, &grid, xs, &o.orbit)?;
-        PeriodicOrbit::from_monodromy(m, period, it, grid).map_err(PeriodicOrbitError::Eigen)
+        PeriodicOrbit::from_monodromy(m, &o.orbit, &shift, it, grid)
+            .map_err(PeriodicOrbitError::Eigen)
     };
     for side in [first, -first] {
         let p1 = p_star + side * max_dp;
@@ -311,7 +322,7 @@ where
                     .map(|j| {
                         std::array::from_fn(|i| {
                             let x = o1.points[j][i];
-                            x - 0.5 * (x - parent[j % k][i])
+                            x - 0.5 * (x - lift(j, i))
                         })
                     })
                     .collect();

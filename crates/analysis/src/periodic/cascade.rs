@@ -33,8 +33,8 @@ use crate::system::traits::Jacobian;
 ///
 /// # Options
 /// * `continuation` — the continuation of every branch (its `orbit.period`
-///   is the period of the first branch; `stop_at` is set to period
-///   doubling). Default [`ContinuationOptions::default`].
+///   and `orbit.winding` are those of the first branch, doubled at each
+///   switch; `stop_at` is set to period doubling). Default [`ContinuationOptions::default`].
 /// * `max_period` — the longest period followed: the cascade stops after
 ///   the doubling of the branch of period `max_period / 2`. Default `64`.
 /// * `switch_dp` — the largest distance in the parameter of the first two
@@ -209,6 +209,7 @@ where
     let mut c = opts.continuation;
     c.stop_at = Some(BifurcationKind::PeriodDoubling);
     c.orbit.period = pd.orbit.period;
+    c.orbit.winding = pd.orbit.winding;
     let mut cas = Cascade {
         doublings: vec![pd.clone()],
         collapses: Vec::new(),
@@ -280,6 +281,7 @@ where
         };
         ctl.check().map_err(AnalysisError::from)?;
         c.orbit.period = 2 * period;
+        c.orbit.winding = switched.orbit.winding;
         c.direction = if switched.p >= bif.p {
             Direction::Forward
         } else {

@@ -23,3 +23,4 @@ pub mod shooting;
 pub mod strobe;
 pub mod symmetry;
 pub mod two_parameter;
+pub mod winding;

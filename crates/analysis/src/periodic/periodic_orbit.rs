@@ -34,6 +34,7 @@ use crate::local::eigen::{Complex, EigenError, eigenvalues, sort_by_modulus};
 use crate::periodic::monodromy::Monodromy;
 use crate::periodic::periodic_schur::product_multipliers;
 use crate::periodic::strobe::{StrobeGrid, StrobeOptions};
+use crate::periodic::winding::Winding;
 
 /// How a period-`k` orbit is shot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -82,6 +83,12 @@ impl Shooting {
 /// * `shooting` — single shooting on `P^k(x) = x`, or multiple shooting on
 ///   the `k` section points ([`crate::periodic::shooting`]; the same for
 ///   `k = 1`). Default [`Shooting::Multiple`].
+/// * `winding` — the whole turns of angle coordinates over the `k` periods
+///   of a running orbit: the residual is `P^k(x) − x − Σ m_i L_i e_i`
+///   ([`crate::periodic::winding`]); every coordinate that winds must be
+///   declared an angle ([`OdeSystem::angle_coordinates`](crate::OdeSystem::angle_coordinates)),
+///   or the search is an [`AnalysisError::InvalidOption`] (`winding`).
+///   Default [`Winding::NONE`] (librating orbits).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodicOrbitOptions {
     /// Periods `k` of the orbit.
@@ -98,6 +105,8 @@ pub struct PeriodicOrbitOptions {
     pub min_damping: f64,
     /// Single or multiple shooting.
     pub shooting: Shooting,
+    /// Turns of the angle coordinates over `k` periods.
+    pub winding: Winding,
 }
 
 impl Default for PeriodicOrbitOptions {
@@ -110,6 +119,7 @@ impl Default for PeriodicOrbitOptions {
             max_iter: 50,
             min_damping: 1e-6,
             shooting: Shooting::Multiple,
+            winding: Winding::NONE,
         }
     }
 }
@@ -280,7 +290,10 @@ pub struct PeriodicOrbit<const N: usize> {
     pub div_integral: f64,
     /// The Liouville check.
     pub liouville: Liouville,
-    /// `|P^k(x*) − x*|₂`.
+    /// The turns of its angle coordinates over the `k` periods
+    /// ([`Winding::NONE`] for a librating orbit): `P^k(x*) = x* + s`.
+    pub winding: Winding,
+    /// `|P^k(x*) − x* − s|₂`, `s` the shift of the winding.
     pub residual: f64,
     /// Newton iterations used.
     pub iterations: usize,
@@ -289,12 +302,14 @@ pub struct PeriodicOrbit<const N: usize> {
 }
 
 impl<const N: usize> PeriodicOrbit<N> {
-    /// The orbit of a converged shot: its segment starts are the section
+    /// The orbit of a converged shot under `opts` (its period and winding;
+    /// `shift` the winding's shift): its segment starts are the section
     /// points; the multipliers by the periodic Schur iteration on its
     /// segment matrices.
     pub(crate) fn from_monodromy(
         m: Monodromy<N>,
-        period: usize,
+        opts: &PeriodicOrbitOptions,
+        shift: &[f64; N],
         iterations: usize,
         grid: StrobeGrid,
     ) -> Result<Self, EigenError> {
@@ -302,15 +317,17 @@ impl<const N: usize> PeriodicOrbit<N> {
         let k = m.points.len();
         let residual = (0..k)
             .map(|i| {
-                sub(&m.ends[i], &m.points[(i + 1) % k])
-                    .iter()
-                    .map(|v| v * v)
-                    .sum::<f64>()
+                let mut r = sub(&m.ends[i], &m.points[(i + 1) % k]);
+                if i + 1 == k {
+                    r = sub(&r, shift);
+                }
+                r.iter().map(|v| v * v).sum::<f64>()
             })
             .sum::<f64>()
             .sqrt();
         Ok(Self {
-            period,
+            period: opts.period,
+            winding: opts.winding,
             points: m.points,
             monodromy: m.matrix,
             stable: multipliers.iter().all(|z| z.abs() < 1.0),

@@ -36,6 +36,12 @@
 //! The Floquet multipliers are those of `A_{k−1} ⋯ A_0`, by the periodic
 //! Schur iteration on the segment matrices
 //! ([`crate::periodic::periodic_schur`]), never from the explicit product.
+//!
+//! A running orbit on a cylinder (`opts.winding`,
+//! [`crate::periodic::winding`]) closes after whole turns of its angles:
+//! the constant shift `s` is subtracted from the wrap-around residual,
+//! `r_{k−1} = P(x_{k−1}) − x_0 − s` (from `P^k(x_0) − x_0 − s` in single
+//! shooting), and the Jacobian is unchanged.
 
 use crate::base::error::require_finite_state;
 use crate::base::linsolve::{solve, solve_dyn};
@@ -46,6 +52,7 @@ use crate::periodic::periodic_orbit::{
     PeriodicOrbit, PeriodicOrbitError, PeriodicOrbitOptions, sub,
 };
 use crate::periodic::strobe::{StrobeGrid, strobe_map};
+use crate::periodic::winding::shift_for;
 use crate::system::traits::Jacobian;
 
 /// The segments of the unknowns `xs` (one point: single shooting, the `k`
@@ -86,15 +93,23 @@ pub(crate) fn shoot<S: Jacobian<N> + ?Sized, const N: usize>(
     Ok(out)
 }
 
-/// The residual `r_i = P(x_i) − x_{i+1}` (`x_k ≡ x_0`) of a shot from
-/// `xs`, flattened; for single shooting `P^k(x_0) − x_0`.
-pub(crate) fn residual<const N: usize>(m: &Monodromy<N>, xs: &[[f64; N]]) -> Vec<f64> {
+/// The residual `r_i = P(x_i) − x_{i+1}` (`x_k ≡ x_0 + s`, `s` the
+/// `shift` of a winding, [`crate::periodic::winding`]) of a shot from
+/// `xs`, flattened; for single shooting `P^k(x_0) − x_0 − s`.
+pub(crate) fn residual<const N: usize>(
+    m: &Monodromy<N>,
+    xs: &[[f64; N]],
+    shift: &[f64; N],
+) -> Vec<f64> {
     let n = xs.len();
     if n == 1 {
-        return sub(&m.x, &xs[0]).to_vec();
+        return sub(&sub(&m.x, &xs[0]), shift).to_vec();
     }
     (0..n)
-        .flat_map(|i| sub(&m.ends[i], &xs[(i + 1) % n]))
+        .flat_map(|i| {
+            let r = sub(&m.ends[i], &xs[(i + 1) % n]);
+            if i + 1 == n { sub(&r, shift) } else { r }
+        })
         .collect()
 }
 
@@ -159,8 +174,9 @@ pub(crate) fn unknowns_from<S: Jacobian<N> + ?Sized, const N: usize>(
     Ok(xs)
 }
 
-/// Damped Newton on the shooting residual from the unknowns `xs` on a
-/// given grid: the converged unknowns, their shot and the iterations used.
+/// Damped Newton on the shooting residual (with the shift of
+/// `opts.winding`) from the unknowns `xs` on a given grid: the converged
+/// unknowns, their shot and the iterations used.
 ///
 /// # Errors
 /// As [`periodic_orbit`](crate::periodic_orbit()) (`x` in the errors is
@@ -172,11 +188,12 @@ pub(crate) fn newton_points<S: Jacobian<N> + ?Sized, const N: usize>(
     opts: &PeriodicOrbitOptions,
 ) -> Result<(Vec<[f64; N]>, Monodromy<N>, usize), PeriodicOrbitError<N>> {
     let k = opts.period;
+    let shift = shift_for(sys, &opts.winding)?;
     let mut m = shoot(sys, grid, &xs, k).map_err(|escape| PeriodicOrbitError::Escaped {
         iteration: 0,
         escape,
     })?;
-    let mut g = residual(&m, &xs);
+    let mut g = residual(&m, &xs, &shift);
     let mut r = norm(&g);
     for it in 0..opts.max_iter {
         if r <= opts.residual_tol {
@@ -197,7 +214,7 @@ pub(crate) fn newton_points<S: Jacobian<N> + ?Sized, const N: usize>(
             match shoot(sys, grid, &trial, k) {
                 Ok(mt) => {
                     all_escaped = false;
-                    let gt = residual(&mt, &trial);
+                    let gt = residual(&mt, &trial, &shift);
                     let rt = norm(&gt);
                     if small || rt <= (1.0 - 1e-4 * alpha) * r {
                         xs = trial;
@@ -246,7 +263,8 @@ pub(crate) fn norm(v: &[f64]) -> f64 {
 /// module docs for the method).
 ///
 /// # Errors
-/// [`PeriodicOrbitError::Analysis`] for bad options, a guess that is not
+/// [`PeriodicOrbitError::Analysis`] for bad options (`winding` on a
+/// coordinate `sys` does not declare an angle), a guess that is not
 /// finite (`guess`) or a system without a forcing period; [`Escaped`](PeriodicOrbitError::Escaped) if the guess
 /// escapes (or every damped trial of a step does);
 /// [`Singular`](PeriodicOrbitError::Singular) if `I − M` is singular;
@@ -275,10 +293,11 @@ pub fn periodic_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     opts: &PeriodicOrbitOptions,
 ) -> Result<PeriodicOrbit<N>, PeriodicOrbitError<N>> {
     opts.validate()?;
+    let shift = shift_for(sys, &opts.winding)?;
     require_finite_state(&guess).map_err(|e| e.renamed("guess"))?;
     let grid = StrobeGrid::new(sys, &opts.strobe)?;
     let (_, m, iterations) = newton(sys, &grid, guess, opts)?;
-    PeriodicOrbit::from_monodromy(m, opts.period, iterations, grid)
+    PeriodicOrbit::from_monodromy(m, opts, &shift, iterations, grid)
         .map_err(PeriodicOrbitError::Eigen)
 }
 

@@ -13,20 +13,24 @@
 //! symmetric systems). The half period is integrated by RK4 in
 //! `⌈M/2⌉` equal steps (`M` the orbit's steps per period), so the test
 //! carries the RK4 error `O(h⁴)`; an orbit is symmetric when the smallest
-//! distance is at most [`SYMMETRY_TOL`] `· (1 + |x_0|)`. Where the branch
+//! distance is at most [`SYMMETRY_TOL`] `· (1 + |x_0|)`. Coordinates the
+//! system declares angles ([`OdeSystem::angle_coordinates`]) are compared
+//! modulo their periods: on a cylinder `θ` and `θ + 2π` are one point. Where the branch
 //! of a symmetric orbit has a branch point, the new branches are the two
 //! asymmetric orbits, images of each other: the pitchfork.
 
 use crate::integrate::rk4::Rk4Stepper;
 use crate::integrate::stepper::Stepper;
 use crate::periodic::periodic_orbit::PeriodicOrbit;
+use crate::periodic::winding::on_cylinder;
 use crate::system::traits::OdeSystem;
 
 /// Largest relative distance of a symmetric orbit from its image.
 pub const SYMMETRY_TOL: f64 = 1e-6;
 
 /// The smallest distance `min_j |S φ_{T/2}(x_0) − x_j|` of the orbit from
-/// its image under the declared symmetry, relative to `1 + |x_0|`; `None`
+/// its image under the declared symmetry (angle coordinates modulo their
+/// periods), relative to `1 + |x_0|`; `None`
 /// if `sys` declares no symmetry or the half period cannot be integrated.
 pub fn symmetry_distance<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
@@ -47,15 +51,13 @@ pub fn symmetry_distance<S: OdeSystem<N> + ?Sized, const N: usize>(
     }
     let image: [f64; N] = std::array::from_fn(|i| signs[i] * y[i]);
     let scale = 1.0 + x0.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let angles = sys.angle_coordinates();
     orbit
         .points
         .iter()
         .map(|xj| {
-            (0..N)
-                .map(|i| (image[i] - xj[i]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-                / scale
+            let d: [f64; N] = on_cylinder(std::array::from_fn(|i| image[i] - xj[i]), angles);
+            d.iter().map(|v| v.powi(2)).sum::<f64>().sqrt() / scale
         })
         .min_by(f64::total_cmp)
 }

@@ -97,6 +97,14 @@ impl<S: OdeSystem<N>, const N: usize> OdeSystem<N> for FiniteDifference<S> {
         self.system.forcing_period()
     }
     #[inline]
+    fn half_period_symmetry(&self) -> Option<[f64; N]> {
+        self.system.half_period_symmetry()
+    }
+    #[inline]
+    fn angle_coordinates(&self) -> &[(usize, f64)] {
+        self.system.angle_coordinates()
+    }
+    #[inline]
     fn sin_cos_omega(&self) -> Option<f64> {
         self.system.sin_cos_omega()
     }

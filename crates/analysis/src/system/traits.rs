@@ -21,6 +21,9 @@
 ///   if the system is periodically forced with period `T` (it decides
 ///   stroboscopic sections, period labels and phase-continuous restarts).
 ///   Default `None` (autonomous, or no period to speak of).
+///   [`half_period_symmetry`](OdeSystem::half_period_symmetry) and
+///   [`angle_coordinates`](OdeSystem::angle_coordinates) declare a
+///   symmetry and the angles of a cylinder. Default none.
 /// * **Speed only.** [`sin_cos_omega`](OdeSystem::sin_cos_omega) and
 ///   [`rhs_at_phase`](OdeSystem::rhs_at_phase): a system whose time
 ///   dependence is only through `sin(ωt)` and `cos(ωt)` may declare `ω`.
@@ -72,6 +75,18 @@ pub trait OdeSystem<const N: usize> {
     #[inline]
     fn half_period_symmetry(&self) -> Option<[f64; N]> {
         None
+    }
+
+    /// The coordinates that are angles, with their periods: `(i, L)` if
+    /// `f(t, x + L e_i) = f(t, x)` for all `t, x` and `x_i` is meant modulo
+    /// `L` (a pendulum's angle, `L = 2π`). The state space is then a
+    /// cylinder: a periodic orbit may close only after whole turns
+    /// ([`Winding`](crate::Winding), [`crate::periodic::winding`]), and the
+    /// symmetry test compares these coordinates modulo `L`. A declaration,
+    /// not checked. Default none.
+    #[inline]
+    fn angle_coordinates(&self) -> &[(usize, f64)] {
+        &[]
     }
 
     /// `Some(ω)` if `f` depends on `t` only through `sin(ωt)` and `cos(ωt)`,
@@ -138,6 +153,10 @@ impl<S: OdeSystem<N> + ?Sized, const N: usize> OdeSystem<N> for &S {
     #[inline]
     fn half_period_symmetry(&self) -> Option<[f64; N]> {
         (**self).half_period_symmetry()
+    }
+    #[inline]
+    fn angle_coordinates(&self) -> &[(usize, f64)] {
+        (**self).angle_coordinates()
     }
     #[inline]
     fn sin_cos_omega(&self) -> Option<f64> {

@@ -12,6 +12,7 @@ use crate::periodic::monodromy::Monodromy;
 use crate::periodic::periodic_orbit::{PeriodicOrbit, PeriodicOrbitError};
 use crate::periodic::shooting::{displaced, jacobian_rows, newton_points, norm, residual, shoot};
 use crate::periodic::strobe::{StrobeGrid, StrobeIntegrator, strobe_map};
+use crate::periodic::winding::shift_for;
 use crate::system::traits::Jacobian;
 
 /// A failure of one corrector or evaluation.
@@ -120,6 +121,7 @@ where
         let k = self.k();
         let sys = (self.make)(p);
         let grid = base.for_system(&sys).map_err(Fail::Invalid)?;
+        let shift = shift_for(&sys, &self.opts.orbit.winding).map_err(Fail::Invalid)?;
         let mono = shoot(&sys, &grid, xs, k).map_err(Fail::Escaped)?;
         let frob = |m: &[[f64; N]; N]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
         // the size of the other columns of the bordered Jacobian
@@ -130,7 +132,7 @@ where
         };
         let gp = self.g_p(base, xs, p, 1.0 + m_norm)?;
         Ok(Eval {
-            g: residual(&mono, xs),
+            g: residual(&mono, xs, &shift),
             mono,
             gp,
             grid,
@@ -263,8 +265,10 @@ where
 
     /// The branch point (orbit with multipliers) of a converged point.
     pub(crate) fn branch_point(&self, pt: &Point<N>) -> Result<BranchPoint<N>, Fail<N>> {
+        let o = &self.opts.orbit;
+        let shift = shift_for(&(self.make)(pt.p), &o.winding).map_err(Fail::Invalid)?;
         let orbit =
-            PeriodicOrbit::from_monodromy(pt.eval_mono.clone(), self.k(), pt.iterations, pt.grid)
+            PeriodicOrbit::from_monodromy(pt.eval_mono.clone(), o, &shift, pt.iterations, pt.grid)
                 .map_err(|_| Fail::Singular)?;
         Ok(BranchPoint { p: pt.p, orbit })
     }

@@ -53,7 +53,7 @@ impl<const N: usize> std::fmt::Display for RelocateError<N> {
 /// each side, with `ds` at most a quarter of the start's distance to the
 /// point in `(x, p)`, until the first bifurcation of `point.kind` is located
 /// ([`ContinuationOptions::stop_at`]) to `opts.locate_tol`. `opts.orbit.period`
-/// is taken from the branch.
+/// and `opts.orbit.winding` are taken from the branch.
 ///
 /// # Errors
 /// [`RelocateError`]: no start point, a failed continuation (including a
@@ -93,6 +93,7 @@ where
     let w = (p_star - start.p).abs();
     let mut o = *opts;
     o.orbit.period = branch.period;
+    o.orbit.winding = start.orbit.winding;
     o.p_min = start.p.min(p_star) - w;
     o.p_max = start.p.max(p_star) + w;
     o.direction = if p_star > start.p {

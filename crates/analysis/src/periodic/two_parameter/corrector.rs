@@ -12,6 +12,7 @@ use crate::periodic::two_parameter::codim2::{critical_indices, is_neutral_saddle
 use crate::periodic::two_parameter::curve::CurvePoint;
 use crate::periodic::two_parameter::defining::Border;
 use crate::periodic::two_parameter::evaluate::{Eval, Family};
+use crate::periodic::winding::shift_for;
 use crate::system::traits::Jacobian;
 
 /// A converged point with what the next step needs.
@@ -129,8 +130,10 @@ where
 
     /// The curve point of a converged point.
     pub(crate) fn curve_point(&self, pt: &Point<N>) -> Result<CurvePoint<N>, Fail<N>> {
+        let o = &self.opts.continuation.orbit;
+        let shift = shift_for(&(self.make)(pt.a, pt.b), &o.winding).map_err(Fail::Invalid)?;
         let orbit =
-            PeriodicOrbit::from_monodromy(pt.e.mono.clone(), self.k, pt.iterations, pt.e.grid)
+            PeriodicOrbit::from_monodromy(pt.e.mono.clone(), o, &shift, pt.iterations, pt.e.grid)
                 .map_err(|_| Fail::Singular)?;
         let mu = &orbit.multipliers;
         let crit = critical_indices(self.kind, mu);

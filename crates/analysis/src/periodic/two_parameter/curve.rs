@@ -139,6 +139,7 @@ where
     let k = start.orbit.period;
     let mut o = *opts;
     o.continuation.orbit.period = k;
+    o.continuation.orbit.winding = start.orbit.winding;
     let n_pts = o.continuation.orbit.shooting.points(k);
     let fam = Family {
         make: &make,
