@@ -58,8 +58,9 @@ pub enum BifurcationKind {
     BranchPoint,
     /// A branch point on the branch of a symmetric orbit of a system that
     /// declares a half-period symmetry
-    /// ([`crate::periodic::symmetry`]): the symmetry-breaking pitchfork,
-    /// whose two new branches are images of each other.
+    /// ([`crate::periodic::symmetry`]; the located orbit is symmetric, or
+    /// the branch points either side of it are): the symmetry-breaking
+    /// pitchfork, whose two new branches are images of each other.
     Pitchfork,
 }
 

@@ -4,7 +4,7 @@ use crate::base::control::Control;
 use crate::base::error::{AnalysisError, require_finite_state};
 use crate::base::sweep::Direction;
 use crate::periodic::bifurcation_points::{BifurcationKind, TestFunctions, flip_vector};
-use crate::periodic::continuation::branch::{Branch, StopReason};
+use crate::periodic::continuation::branch::{Branch, BranchPoint, StopReason};
 use crate::periodic::continuation::corrector::{Fail, Point, Problem, bordered, solve_at};
 use crate::periodic::continuation::locate::locate_between;
 use crate::periodic::continuation::options::ContinuationOptions;
@@ -222,7 +222,13 @@ where
                 if let Some(mut b) = locate_between(&pb, &base, &cur, &tau, ds, &next, kind) {
                     let turns = next_tau.as_ref().is_none_or(|t| t[dim] * tau[dim] <= 0.0);
                     if kind == BifurcationKind::Fold && !turns {
-                        b.kind = if is_symmetric(&make(b.p), &b.orbit) {
+                        // the located orbit is known only to about
+                        // residual_tol^(1/3) along the critical direction
+                        // (the residual is cubic in it at a pitchfork), so
+                        // the regular branch points either side also decide
+                        let regular = |q: &BranchPoint<N>| is_symmetric(&make(q.p), &q.orbit);
+                        let sides = points.last().is_some_and(regular) && regular(&bp);
+                        b.kind = if sides || is_symmetric(&make(b.p), &b.orbit) {
                             BifurcationKind::Pitchfork
                         } else {
                             BifurcationKind::BranchPoint
