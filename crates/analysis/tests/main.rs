@@ -18,6 +18,7 @@ mod integrators;
 mod lorenz;
 mod lyapunov;
 mod orbit;
+mod pendulum;
 mod periodic_orbit;
 mod plane;
 mod shard;

@@ -119,8 +119,8 @@ impl Winding {
                 .ok_or_else(|| {
                     AnalysisError::invalid(
                         "winding",
-                        format!("{m} turns of coordinate {i}"),
-                        "turns only of coordinates the system declares angles \
+                        format!("{m} turn(s) of coordinate {i}"),
+                        "turns of coordinates the system declares angles \
                          (OdeSystem::angle_coordinates)",
                     )
                 })?;
