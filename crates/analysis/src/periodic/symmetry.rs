@@ -30,7 +30,7 @@ pub const SYMMETRY_TOL: f64 = 1e-6;
 
 /// The smallest distance `min_j |S φ_{T/2}(x_0) − x_j|` of the orbit from
 /// its image under the declared symmetry (angle coordinates modulo their
-/// periods), relative to `1 + |x_0|`; `None`
+/// periods), relative to `1 + |x_0|` (angles reduced to `[−L/2, L/2]`); `None`
 /// if `sys` declares no symmetry or the half period cannot be integrated.
 pub fn symmetry_distance<S: OdeSystem<N> + ?Sized, const N: usize>(
     sys: &S,
@@ -50,8 +50,14 @@ pub fn symmetry_distance<S: OdeSystem<N> + ?Sized, const N: usize>(
         return None;
     }
     let image: [f64; N] = std::array::from_fn(|i| signs[i] * y[i]);
-    let scale = 1.0 + x0.iter().map(|v| v * v).sum::<f64>().sqrt();
     let angles = sys.angle_coordinates();
+    // the size of x_0 on the cylinder, not of the lift Newton converged to
+    let scale = 1.0
+        + on_cylinder(x0, angles)
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
     orbit
         .points
         .iter()
