@@ -1,14 +1,15 @@
 //! Running orbits: the pendulum driven over the top once per forcing
 //! period, found with its winding, continued to its period doubling, the
 //! doubled orbit (winding 2) switched onto and the doubling found again on
-//! a finer grid.
+//! a finer grid, and a cascade from there.
 
 use super::*;
 
 use analysis::{
-    AnalysisError, BifurcationKind, COLLAPSE_TOL, ContinuationOptions, Control, PeriodicOrbit,
-    PeriodicOrbitError, PeriodicOrbitOptions, Rk4Stepper, Shooting, Stepper, StopReason,
-    StrobeGrid, Winding, continue_orbit, periodic_orbit, relocate_bifurcation, strobe_map,
+    AnalysisError, BifurcationKind, Branch, COLLAPSE_TOL, CascadeOptions, CascadeStop,
+    ContinuationOptions, Control, Direction, PeriodicOrbit, PeriodicOrbitError,
+    PeriodicOrbitOptions, Rk4Stepper, Shooting, Stepper, StopReason, StrobeGrid, Winding,
+    continue_orbit, period_doubling_cascade_from, periodic_orbit, relocate_bifurcation, strobe_map,
     switch_branch, symmetry_distance,
 };
 
@@ -129,8 +130,8 @@ const RUNNING_DOUBLING: f64 = 1.424_873_247_2;
 /// How far a located value may be from its pin or its relocation.
 const PINNED: f64 = 3e-8;
 
-#[test]
-fn the_running_orbit_is_continued_to_its_doubling_and_the_doubled_orbit_winds_twice() {
+/// The running branch from `A = 1.35` continued up to its doubling.
+fn to_doubling() -> (ContinuationOptions, Branch<2>) {
     let opts = ContinuationOptions {
         orbit: once(),
         stop_at: Some(BifurcationKind::PeriodDoubling),
@@ -141,6 +142,12 @@ fn the_running_orbit_is_continued_to_its_doubling_and_the_doubled_orbit_winds_tw
         b.stop,
         StopReason::Bifurcation(BifurcationKind::PeriodDoubling)
     );
+    (opts, b)
+}
+
+#[test]
+fn the_running_orbit_is_continued_to_its_doubling_and_the_doubled_orbit_winds_twice() {
+    let (opts, b) = to_doubling();
     for pt in &b.points {
         let o = &pt.orbit;
         assert_eq!(o.winding, Winding::turns(0, 1));
@@ -161,9 +168,11 @@ fn the_running_orbit_is_continued_to_its_doubling_and_the_doubled_orbit_winds_tw
         (mu[0].re + 1.0).abs() < 1e-6 && (mu[1].re - other).abs() < 1e-6,
         "{mu:?}"
     );
-    // found again on a grid of half the step
+    // found again on a grid of half the step (the winding, like the
+    // period, taken from the branch)
     let mut fine = opts;
     fine.orbit.strobe.dt = 0.005;
+    fine.orbit.winding = Winding::NONE;
     let again = relocate_bifurcation(classic, &b, pd, &fine, &Control::default()).unwrap();
     assert_eq!(again.orbit.winding, Winding::turns(0, 1));
     assert!((again.p - pd.p).abs() < PINNED, "{} {}", again.p, pd.p);
@@ -197,4 +206,35 @@ fn the_running_orbit_is_continued_to_its_doubling_and_the_doubled_orbit_winds_tw
     };
     let s = periodic_orbit(&classic(sw.p), x0, &single).unwrap();
     assert!((s.x()[0] - x0[0]).abs() + (s.x()[1] - x0[1]).abs() < 1e-8);
+}
+
+#[test]
+fn a_cascade_from_the_running_doubling_carries_the_winding() {
+    let (mut opts, b) = to_doubling();
+    // the cascade's options ask for no winding: the doubling's is used
+    opts.orbit.winding = Winding::NONE;
+    opts.stop_at = None;
+    let c = CascadeOptions {
+        continuation: opts,
+        max_period: 4,
+        ..Default::default()
+    };
+    let pd = b.bifurcations.last().unwrap();
+    let cas =
+        period_doubling_cascade_from(classic, pd, Direction::Forward, &c, &Control::default())
+            .unwrap();
+    assert_eq!(cas.stop, CascadeStop::MaxPeriod, "{:?}", cas.stop);
+    let periods: Vec<_> = cas
+        .doublings
+        .iter()
+        .map(|d| (d.orbit.period, d.orbit.winding))
+        .collect();
+    assert_eq!(
+        periods,
+        [(1, Winding::turns(0, 1)), (2, Winding::turns(0, 2))]
+    );
+    assert!(cas.doublings[1].p > pd.p);
+    for pt in &cas.branches[0].points {
+        assert!(pt.orbit.residual <= 1e3 * opts.orbit.residual_tol);
+    }
 }
