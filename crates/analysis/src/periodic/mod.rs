@@ -7,7 +7,10 @@
 //! parameter with those points located ([`continuation`]), and branch
 //! switching along period-doubling cascades ([`cascade`]), and curves of
 //! those points in two parameters with the codimension-two points on them
-//! ([`two_parameter`]).
+//! ([`two_parameter`]). Orbits of a system with angle coordinates may run
+//! round its cylinder: a winding ([`winding`]) shifts the residual, and a
+//! declared half-period symmetry ([`symmetry`]) turns a branch point of a
+//! symmetric orbit into a pitchfork.
 //!
 //! **May use:** [`crate::base`], [`crate::system`], [`crate::integrate`],
 //! [`crate::local`], [`crate::spectrum`], [`crate::orbits`].
