@@ -307,7 +307,7 @@ pub fn render_markdown(
                             .iter()
                             .zip(super::ratios::ratio_errors(data, vb.variant, pb, c))
                             .map(|(d, e)| match e {
-                                Some(e) => at_error(*d, e.max(1e-3 * d.abs())),
+                                Some(e) => at_error(*d, e),
                                 None => format!("{} (no ladder)", sig(*d, 3)),
                             })
                             .collect::<Vec<_>>()

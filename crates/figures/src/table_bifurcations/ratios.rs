@@ -2,8 +2,9 @@
 //! ladder errors of its three doublings propagated to first order.
 //!
 //! For `δ_n = A / B`, `A = p_n − p_{n−1}`, `B = p_{n+1} − p_n`, with
-//! errors `e_i` on the doubling values (each the spread of its point over
-//! the integrator ladder, [`crate::compute::point_ladders`]), the bound is
+//! errors `e_i` on the doubling values (each the larger of the spread of
+//! its point over the integrator ladder, [`crate::compute::point_ladders`],
+//! and the tolerance it was located to, `locate_tol · |p|`), the bound is
 //! `|∂δ/∂p_{n−1}| e_{n−1} + |∂δ/∂p_n| e_n + |∂δ/∂p_{n+1}| e_{n+1}` with
 //! `∂δ/∂p_{n−1} = −1/B`, `∂δ/∂p_n = 1/B + A/B²`, `∂δ/∂p_{n+1} = −A/B²`
 //! (the linear bound, not the quadrature sum: the three errors come from
@@ -27,7 +28,8 @@ fn spread(data: &TableData, variant: Variant, pb: &PanelBranches, k: usize, p: f
         .ladders
         .iter()
         .find(|l| l.variant == variant && l.parameter == pb.name && l.index == index)?;
-    l.study.quantities.first()?.spread
+    let located = analysis::ContinuationOptions::default().locate_tol * p.abs();
+    Some(l.study.quantities.first()?.spread?.max(located))
 }
 
 /// The error bound of each of `c`'s Feigenbaum ratios (module docs).
