@@ -66,7 +66,10 @@ pub fn stop_text(c: &PlaneCurve) -> String {
             format!("the corrector failed at ({}, {})", sig(*a, 6), sig(*b, 6))
         }
         analysis::CurveStop::StepLimit => "step limit".into(),
-        analysis::CurveStop::Closed => "closed".into(),
+        analysis::CurveStop::Closed { shift: 0 } => "closed".into(),
+        analysis::CurveStop::Closed { shift } => format!(
+            "back at its start with the section points shifted by {shift} (it passed through an orbit of lower period)"
+        ),
     }
 }
 

@@ -314,7 +314,7 @@ fn a_closed_neimark_sacker_curve_stops_when_it_closes() {
     let mut o = options((-1.0, 1.0), (-1.0, 1.0), Direction::Forward);
     o.continuation.ds_max = 0.02;
     let c = continue_curve(make, &ns, 0.0, &o, &Control::default()).unwrap();
-    assert_eq!(c.stop, CurveStop::Closed);
+    assert_eq!(c.stop, CurveStop::Closed { shift: 0 });
     assert!(c.codim2.is_empty(), "{:?}", c.codim2);
     for p in &c.points {
         assert!((p.a.hypot(p.b) - 0.2).abs() < 1e-7, "({}, {})", p.a, p.b);

@@ -261,9 +261,12 @@ pub fn compute(
                                     && (y.a - z.a).hypot(y.b - z.b) <= 1e-4 + y.error + z.error
                             })
                         });
-                        // a closed curve was traced whole by its first direction
+                        // a closed curve was traced whole by its first
+                        // direction (not one that came back relabelled: the
+                        // other direction is another stretch)
                         let closed = curves.last().is_some_and(|c| {
-                            c.start == *b && c.curve.stop == analysis::CurveStop::Closed
+                            c.start == *b
+                                && c.curve.stop == analysis::CurveStop::Closed { shift: 0 }
                         });
                         if !closed {
                             curves.push(PlaneCurve {

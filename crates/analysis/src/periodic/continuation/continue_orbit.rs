@@ -260,13 +260,7 @@ where
             };
             break;
         };
-        ds = if next.iterations <= 3 {
-            (1.5 * ds).min(opts.ds_max)
-        } else if next.iterations >= 6 {
-            (0.5 * ds).max(opts.ds_min)
-        } else {
-            ds
-        };
+        ds = opts.next_step(ds, next.iterations);
         tau = t;
         cur = next;
         ctl.tick();

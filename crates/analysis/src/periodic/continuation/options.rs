@@ -102,6 +102,20 @@ impl ContinuationOptions {
         }
     }
 
+    /// The step after a corrector that took `iterations` on a step of
+    /// `ds` (module docs of
+    /// [`continuation`](mod@crate::periodic::continuation)): ×1.5 after at
+    /// most 3 iterations, ½ after 6 or more, within `[ds_min, ds_max]`.
+    pub fn next_step(&self, ds: f64, iterations: usize) -> f64 {
+        if iterations <= 3 {
+            (1.5 * ds).min(self.ds_max)
+        } else if iterations >= 6 {
+            (0.5 * ds).max(self.ds_min)
+        } else {
+            ds
+        }
+    }
+
     /// Check every option.
     ///
     /// # Errors

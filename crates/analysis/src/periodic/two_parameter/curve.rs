@@ -45,8 +45,15 @@ pub enum CurveStop<const N: usize> {
     },
     /// `max_steps` were taken.
     StepLimit,
-    /// The curve came back to its start (a closed curve).
-    Closed,
+    /// The curve came back to its start: `shift = 0` a closed curve;
+    /// `shift = j > 0` to the same orbit started from its `j`-th section
+    /// point (a period-`k` curve that passed through an orbit of lower
+    /// period, e.g. where a fold curve of doubled orbits is born on a flip
+    /// curve, and retraced itself with the section points relabelled).
+    Closed {
+        /// Which phase shift of the start it came back to.
+        shift: usize,
+    },
 }
 
 /// A continued curve of codimension-one points of period-`k` orbits.
@@ -267,22 +274,20 @@ where
         };
         // closed: back within a quarter step of the start after having
         // been more than three steps away from it
-        let near = z_starts
+        let (shift, near) = z_starts
             .iter()
             .map(|z| passes_near(&cur, &next, z, n_pts))
-            .fold(f64::INFINITY, f64::min);
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |m, (j, d)| if d < m.1 { (j, d) } else { m },
+            );
         if far && near < 0.25 * h {
-            stop = CurveStop::Closed;
+            stop = CurveStop::Closed { shift };
             break;
         }
         far |= near > 3.0 * h;
-        ds = if next.iterations <= 3 {
-            (1.5 * h).min(c.ds_max)
-        } else if next.iterations >= 6 {
-            (0.5 * h).max(c.ds_min)
-        } else {
-            h
-        };
+        ds = c.next_step(h, next.iterations);
         tau = t;
         cur = next;
         ctl.tick();
