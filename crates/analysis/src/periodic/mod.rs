@@ -15,6 +15,7 @@
 //! **May use:** [`crate::base`], [`crate::system`], [`crate::integrate`],
 //! [`crate::local`], [`crate::spectrum`], [`crate::orbits`].
 
+pub(crate) mod arclength;
 pub mod bifurcation_points;
 pub mod branch_switch;
 pub mod cascade;

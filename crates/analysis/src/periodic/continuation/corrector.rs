@@ -6,6 +6,7 @@ use crate::base::error::AnalysisError;
 use crate::base::linsolve::solve_dyn;
 use crate::base::vector::norm_sq;
 use crate::integrate::outcome::Escape;
+use crate::periodic::arclength::{dot_w, flat, weighted_row};
 use crate::periodic::continuation::branch::BranchPoint;
 use crate::periodic::continuation::options::{ContinuationOptions, FD_REFINEMENTS};
 use crate::periodic::monodromy::Monodromy;
@@ -68,22 +69,6 @@ pub(crate) struct Point<const N: usize> {
     pub(crate) grid: StrobeGrid,
     pub(crate) a: Vec<Vec<f64>>,
     pub(crate) iterations: usize,
-}
-
-/// The weighted inner product of the arclength: the `n_pts` section points
-/// weigh `1 / n_pts` each, the parameter `1`, so that a step `ds` moves a
-/// multiple-shooting branch as far as a single-shooting one.
-pub(crate) fn dot_w(a: &[f64], b: &[f64], n_pts: usize) -> f64 {
-    let n = a.len() - 1;
-    let w = 1.0 / n_pts as f64;
-    w * (0..n).map(|i| a[i] * b[i]).sum::<f64>() + a[n] * b[n]
-}
-
-/// `(X, p)` flattened.
-pub(crate) fn flat<const N: usize>(xs: &[[f64; N]], p: f64) -> Vec<f64> {
-    let mut z: Vec<f64> = xs.iter().flatten().copied().collect();
-    z.push(p);
-    z
 }
 
 impl<F, S, const N: usize> Problem<'_, F, N>
@@ -209,7 +194,7 @@ where
     ) -> Result<Point<N>, Fail<N>> {
         let o = &self.opts.orbit;
         let n_pts = pred.0.len();
-        let z_pred = flat(&pred.0, pred.1);
+        let z_pred = flat(&pred.0, &[pred.1]);
         let (mut xs, mut p) = pred;
         let mut small = false;
         let mut r = f64::NAN;
@@ -229,9 +214,9 @@ where
             if it == self.opts.corrector_max_iter || !r.is_finite() {
                 break;
             }
-            let z = flat(&xs, p);
+            let z = flat(&xs, &[p]);
             let dz: Vec<f64> = z.iter().zip(&z_pred).map(|(a, b)| a - b).collect();
-            let c = dot_w(tau, &dz, n_pts);
+            let c = dot_w(tau, &dz, n_pts, 1);
             let mut rhs: Vec<f64> = e.g.iter().map(|v| -v).collect();
             rhs.push(-c);
             let d = solve_dyn(bordered(&e, tau, n_pts), rhs).ok_or(Fail::Singular)?;
@@ -249,12 +234,12 @@ where
         let n_pts = pt.xs.len();
         let mut a = pt.a.clone();
         let last = a.len() - 1;
-        a[last] = weighted_row(prev, n_pts);
+        a[last] = weighted_row(prev, n_pts, 1);
         let mut rhs = vec![0.0; last + 1];
         rhs[last] = 1.0;
         let mut t = solve_dyn(a, rhs).ok_or(Fail::Singular)?;
-        let n = dot_w(&t, &t, n_pts).sqrt();
-        let s = if dot_w(&t, prev, n_pts) < 0.0 {
+        let n = dot_w(&t, &t, n_pts, 1).sqrt();
+        let s = if dot_w(&t, prev, n_pts, 1) < 0.0 {
             -1.0 / n
         } else {
             1.0 / n
@@ -282,21 +267,13 @@ where
 
 /// `τ` with the arclength weights applied to its section-point part: the
 /// row whose product with `dz` is `⟨τ, dz⟩`.
-fn weighted_row(tau: &[f64], n_pts: usize) -> Vec<f64> {
-    let n = tau.len() - 1;
-    let w = 1.0 / n_pts as f64;
-    let mut row: Vec<f64> = tau[..n].iter().map(|v| w * v).collect();
-    row.push(tau[n]);
-    row
-}
-
 /// `[[∂G/∂X, G_p], [⟨τ, ·⟩]]`.
 pub(crate) fn bordered<const N: usize>(e: &Eval<N>, tau: &[f64], n_pts: usize) -> Vec<Vec<f64>> {
     let mut a = jacobian_rows(&e.mono, n_pts);
     for (row, gp) in a.iter_mut().zip(&e.gp) {
         row.push(*gp);
     }
-    a.push(weighted_row(tau, n_pts));
+    a.push(weighted_row(tau, n_pts, 1));
     a
 }
 

@@ -2,10 +2,11 @@
 //! of regula falsi in arclength on a test function (see
 //! [`crate::periodic::bifurcation_points`]).
 
+use crate::periodic::arclength::{dot_w, flat};
 use crate::periodic::bifurcation_points::{
     BifurcationKind, BifurcationPoint, TestFunctions, flip_vector, mul,
 };
-use crate::periodic::continuation::corrector::{Point, Problem, dot_w, flat};
+use crate::periodic::continuation::corrector::{Point, Problem};
 use crate::periodic::periodic_orbit::PeriodicOrbit;
 use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
@@ -30,9 +31,9 @@ where
     let tol = pb.opts.locate_tol;
     // arclength of b along the predictor (ds for an ordinary step)
     let n_pts = a.xs.len();
-    let (za, zb) = (flat(&a.xs, a.p), flat(&b.xs, b.p));
+    let (za, zb) = (flat(&a.xs, &[a.p]), flat(&b.xs, &[b.p]));
     let dz: Vec<f64> = zb.iter().zip(&za).map(|(x, y)| x - y).collect();
-    let s_b = dot_w(tau, &dz, n_pts);
+    let s_b = dot_w(tau, &dz, n_pts, 1);
     let dim = tau.len() - 1;
     let s_b = if s_b.is_finite() && s_b > 0.0 {
         s_b

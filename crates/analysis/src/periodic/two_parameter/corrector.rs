@@ -3,6 +3,7 @@
 //! curve point (orbit, multipliers) of a converged point.
 
 use crate::base::linsolve::solve_dyn;
+use crate::periodic::arclength::{dot_w, flat, weighted_row};
 use crate::periodic::bifurcation_points::BifurcationKind;
 use crate::periodic::continuation::corrector::Fail;
 use crate::periodic::periodic_orbit::PeriodicOrbit;
@@ -25,33 +26,6 @@ pub(crate) struct Point<const N: usize> {
     pub(crate) iterations: usize,
 }
 
-/// `(X, a, b)` flattened.
-pub(crate) fn flat<const N: usize>(xs: &[[f64; N]], a: f64, b: f64) -> Vec<f64> {
-    let mut z: Vec<f64> = xs.iter().flatten().copied().collect();
-    z.push(a);
-    z.push(b);
-    z
-}
-
-/// The arclength's weights: each section point `1 / n_pts`, each
-/// parameter `1` (as the one-parameter continuation's).
-pub(crate) fn weighted_row(tau: &[f64], n_pts: usize) -> Vec<f64> {
-    let n = tau.len() - 2;
-    let w = 1.0 / n_pts as f64;
-    tau.iter()
-        .enumerate()
-        .map(|(i, v)| if i < n { w * v } else { *v })
-        .collect()
-}
-
-pub(crate) fn dot_w(a: &[f64], b: &[f64], n_pts: usize) -> f64 {
-    weighted_row(a, n_pts)
-        .iter()
-        .zip(b)
-        .map(|(x, y)| x * y)
-        .sum()
-}
-
 impl<F, S, const N: usize> Family<'_, F, N>
 where
     F: Fn(f64, f64) -> S,
@@ -71,7 +45,7 @@ where
         border: &Border,
     ) -> Result<Point<N>, Fail<N>> {
         let o = &self.opts.continuation;
-        let z_pred = flat(&pred.0, pred.1, pred.2);
+        let z_pred = flat(&pred.0, &[pred.1, pred.2]);
         let (mut xs, mut a, mut b) = pred;
         let mut small = false;
         let mut r = f64::NAN;
@@ -94,18 +68,18 @@ where
             if it == o.corrector_max_iter || !r.is_finite() {
                 break;
             }
-            let z = flat(&xs, a, b);
+            let z = flat(&xs, &[a, b]);
             let dz: Vec<f64> = z.iter().zip(&z_pred).map(|(x, y)| x - y).collect();
             let mut m = rows;
-            m.push(weighted_row(tau, self.n_pts));
+            m.push(weighted_row(tau, self.n_pts, 2));
             let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-            rhs.push(-dot_w(tau, &dz, self.n_pts));
+            rhs.push(-dot_w(tau, &dz, self.n_pts, 2));
             let d = solve_dyn(m, rhs).ok_or(Fail::Singular)?;
             let n = d.len();
             xs = displaced(&xs, &d, 1.0);
             a += d[n - 2];
             b += d[n - 1];
-            let size = norm(&flat(&xs, a, b));
+            let size = norm(&flat(&xs, &[a, b]));
             small = norm(&d) <= o.orbit.step_tol * (1.0 + size);
         }
         Err(Fail::NoConvergence(r))
@@ -114,12 +88,12 @@ where
     /// The unit tangent (weighted norm) at a point, oriented along `prev`.
     pub(crate) fn tangent(&self, pt: &Point<N>, prev: &[f64]) -> Option<Vec<f64>> {
         let mut m = pt.rows.clone();
-        m.push(weighted_row(prev, self.n_pts));
+        m.push(weighted_row(prev, self.n_pts, 2));
         let mut rhs = vec![0.0; m.len()];
         rhs[m.len() - 1] = 1.0;
         let mut t = solve_dyn(m, rhs)?;
-        let n = dot_w(&t, &t, self.n_pts).sqrt();
-        let s = if dot_w(&t, prev, self.n_pts) < 0.0 {
+        let n = dot_w(&t, &t, self.n_pts, 2).sqrt();
+        let s = if dot_w(&t, prev, self.n_pts, 2) < 0.0 {
             -1.0 / n
         } else {
             1.0 / n

@@ -6,13 +6,14 @@ use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::base::sweep::Direction;
 use crate::integrate::outcome::Escape;
+use crate::periodic::arclength::{dot_w, flat};
 use crate::periodic::bifurcation_points::{BifurcationKind, BifurcationPoint};
 use crate::periodic::continuation::corrector::Fail;
 use crate::periodic::periodic_orbit::PeriodicOrbitError;
 use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
 use crate::periodic::two_parameter::codim2::{Codim2Kind, Codim2Point, between, secondary};
-use crate::periodic::two_parameter::corrector::{Point, dot_w, flat};
+use crate::periodic::two_parameter::corrector::Point;
 pub use crate::periodic::two_parameter::curve_point::CurvePoint;
 use crate::periodic::two_parameter::defining::{
     Border, initial_border, test_matrix, updated_border,
@@ -176,7 +177,7 @@ where
         .map(|j| {
             let mut xs = first.xs.clone();
             xs.rotate_left(j);
-            flat(&xs, first.a, first.b)
+            flat(&xs, &[first.a, first.b])
         })
         .collect();
     let mut points = vec![fam.curve_point(&first).map_err(to_err)?];
@@ -362,17 +363,17 @@ where
 
 /// The weighted distance from `z` to the segment from `p` to `q`.
 fn passes_near<const N: usize>(p: &Point<N>, q: &Point<N>, z: &[f64], n_pts: usize) -> f64 {
-    let (zp, zq) = (flat(&p.xs, p.a, p.b), flat(&q.xs, q.a, q.b));
+    let (zp, zq) = (flat(&p.xs, &[p.a, p.b]), flat(&q.xs, &[q.a, q.b]));
     let d: Vec<f64> = zq.iter().zip(&zp).map(|(x, y)| x - y).collect();
     let r: Vec<f64> = z.iter().zip(&zp).map(|(x, y)| x - y).collect();
-    let dd = dot_w(&d, &d, n_pts);
+    let dd = dot_w(&d, &d, n_pts, 2);
     let t = if dd > 0.0 {
-        (dot_w(&r, &d, n_pts) / dd).clamp(0.0, 1.0)
+        (dot_w(&r, &d, n_pts, 2) / dd).clamp(0.0, 1.0)
     } else {
         0.0
     };
     let e: Vec<f64> = r.iter().zip(&d).map(|(x, y)| x - t * y).collect();
-    dot_w(&e, &e, n_pts).sqrt()
+    dot_w(&e, &e, n_pts, 2).sqrt()
 }
 
 /// The codimension-two points of the step from `cur` (curve point
