@@ -1,11 +1,12 @@
-//! The continued periodic-orbit branches of Figure 8's F and Kc panels,
+//! The continued periodic-orbit branches of Figure 8's four panels,
 //! drawn over the orbit-diagram cloud (registry id `branches`): stable
 //! solid, unstable dashed, colour by period, bifurcation points marked by
 //! type. The branches are computed by [`crate::compute::branches`] (its
 //! docs state the method), the cloud is Figure 8's
 //! ([`crate::compute::diagrams`], from the run's store).
 //!
-//! Files: `<variant>/branches_f.{png,svg}`, `branches_k_c.{png,svg}` and
+//! Files: `<variant>/branches_<panel>.{png,svg}` for `f`, `omega`, `k_c`
+//! and `c_s`, and
 //! beside each `branches_<panel>.csv`, one row per branch point and per
 //! located bifurcation point.
 
@@ -51,7 +52,7 @@ pub struct Summary {
 }
 
 impl Artifact for Branches {
-    const REPRODUCES: &'static str = "Figure 8 (F and Kc panels) with the continued periodic-orbit branches: stability, folds, period doublings and their cascades, Neimark–Sacker points";
+    const REPRODUCES: &'static str = "Figure 8 (all four panels) with the continued periodic-orbit branches: stability, folds, period doublings and their cascades, Neimark–Sacker points";
     type Settings = Settings;
     type Data = (VariantBranches, Vec<Panel>);
     type Summary = Summary;
@@ -553,9 +554,15 @@ mod tests {
                 "double-well/branches_f.csv",
                 "double-well/branches_f.png",
                 "double-well/branches_f.svg",
+                "double-well/branches_omega.csv",
+                "double-well/branches_omega.png",
+                "double-well/branches_omega.svg",
                 "double-well/branches_k_c.csv",
                 "double-well/branches_k_c.png",
                 "double-well/branches_k_c.svg",
+                "double-well/branches_c_s.csv",
+                "double-well/branches_c_s.png",
+                "double-well/branches_c_s.svg",
             ]
         );
         let csv = scratch.read("double-well/branches_f.csv");

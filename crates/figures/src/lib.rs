@@ -35,7 +35,7 @@
 //! | `fig7` | [`fig7_lyapunov_sweeps`] | [`Fig7`](fig7_lyapunov_sweeps::Fig7) | Figure 7, Lyapunov spectrum versus parameters |
 //! | `fig8` | [`fig8_bifurcation`] | [`Fig8`](fig8_bifurcation::Fig8) | Figure 8, bifurcation diagrams |
 //! | `basins` | [`basins`](mod@basins) | [`Basins`](basins::Basins) | beyond the paper: basins and safe-basin erosion of the printed equations |
-//! | `branches` | [`branches`] | [`Branches`](branches::Branches) | beyond the paper: Figure 8's F and Kc panels with the continued periodic-orbit branches and their bifurcation points |
+//! | `branches` | [`branches`] | [`Branches`](branches::Branches) | beyond the paper: Figure 8's four panels with the continued periodic-orbit branches and their bifurcation points |
 //! | `bifurcations` | [`table_bifurcations`] | [`BifurcationTable`](table_bifurcations::BifurcationTable) | beyond the paper: every located bifurcation point of the branches, every variant |
 //! | `planes` | [`planes`] | [`Planes`](planes::Planes) | beyond the paper: λ1, class, period and escape over the (F, ω) and (Kc, ωs) planes, with the Figure 7 and 8 slices |
 #![warn(missing_docs)]

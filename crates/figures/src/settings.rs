@@ -449,8 +449,9 @@ pub mod branches {
         /// points merged into runs of occupied bins, which keeps the SVG
         /// small).
         pub cloud_bins: usize,
-        /// The most periodic windows of Figure 8 (period ≥ 2, widest first)
-        /// continued per panel, besides those already on a branch.
+        /// The most periodic windows of Figure 8 (any period; period 1
+        /// first, then the others, widest first) continued per panel,
+        /// besides those already on a branch.
         pub max_window_seeds: usize,
     }
 

@@ -1,5 +1,5 @@
 //! Table: every bifurcation point located on the continued periodic-orbit
-//! branches of Figure 8's F and Kc panels ([`crate::branches`]), for
+//! branches of Figure 8's four panels ([`crate::branches`]), for
 //! **every** model variant — parameter, value, type, period, critical
 //! multiplier, all Floquet multipliers and the Liouville check — with the
 //! cascades followed, the course of each variant's period-1 orbit, and,
@@ -80,7 +80,7 @@ pub fn first_escape(panel: &Panel) -> Option<f64> {
 /// The manifest facts: located points per variant.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
-    /// Located bifurcation points per variant (both panels).
+    /// Located bifurcation points per variant (all panels).
     pub points: std::collections::BTreeMap<&'static str, usize>,
     /// The printed variant's first escaped F in the fresh sweep.
     #[serde(skip_serializing_if = "Option::is_none")]

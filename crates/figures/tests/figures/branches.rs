@@ -380,3 +380,62 @@ fn window_seeds_count_a_family_once_and_a_bad_seed_never_aborts() {
     // nothing was added for either
     assert_eq!(pb.curves.len(), plain.curves.len());
 }
+
+/// A window of period 1 is a seed (Figure 8's ω panel of the printed model
+/// has no orbit at its seed value, ω ≈ 0.503, where the stated initial
+/// condition escapes, and is seeded only from its wide period-1 window), and
+/// the symmetric period-1 orbit of the printed model loses its symmetry at a
+/// pitchfork at ω = 0.87054 as ω falls: the locator's corrector, which
+/// needs more iterations than a step's near the singular bordered Jacobian,
+/// finds it; without them the point is missing. Both asymmetric branches
+/// born there are followed.
+#[test]
+fn a_period_one_window_seeds_the_omega_panel_and_its_pitchfork_is_located() {
+    let publication = settings::branches::settings(Quality::Publication);
+    let window = branches::WindowSeed {
+        value: 1.0,
+        period: 1,
+        x: [0.0; 4],
+        width: 1,
+    };
+    let pb = branches::compute_panel(
+        Params::default(),
+        InitialState::PAPER.to_array(),
+        Variant::Printed,
+        "omega",
+        &publication,
+        &[window],
+        &AtomicBool::new(false),
+    )
+    .unwrap();
+    assert!(pb.seeds.is_empty(), "{:?}", pb.seed_failures);
+    assert!(
+        pb.windows[0].outcome.starts_with("continued as curves"),
+        "{}",
+        pb.windows[0].outcome
+    );
+    let pitchfork = pb
+        .detected
+        .iter()
+        .find(|d| d.point.kind == BifurcationKind::Pitchfork && d.point.p > 0.8)
+        .unwrap_or_else(|| {
+            panic!(
+                "no pitchfork below ω = 1: {:?}",
+                pb.detected
+                    .iter()
+                    .map(|d| (d.point.kind, d.point.p))
+                    .collect::<Vec<_>>()
+            )
+        });
+    assert!(
+        (pitchfork.point.p - 0.87054).abs() < 1e-4,
+        "{}",
+        pitchfork.point.p
+    );
+    let born = pb
+        .curves
+        .iter()
+        .filter(|c| matches!(c.origin, branches::Origin::BranchPoint { value } if (value - pitchfork.point.p).abs() < 1e-9))
+        .count();
+    assert_eq!(born, 2, "both asymmetric branches");
+}

@@ -185,12 +185,24 @@ where
         Ok(best.1)
     }
 
-    /// Newton on `G = 0`, `⟨τ, z − z_pred⟩ = 0` from `z_pred`.
+    /// Newton on `G = 0`, `⟨τ, z − z_pred⟩ = 0` from `z_pred`, at most
+    /// `corrector_max_iter` iterations.
     pub(crate) fn correct(
         &self,
         base: &StrobeGrid,
         pred: (Vec<[f64; N]>, f64),
         tau: &[f64],
+    ) -> Result<Point<N>, Fail<N>> {
+        self.correct_within(base, pred, tau, self.opts.corrector_max_iter)
+    }
+
+    /// [`Self::correct`] with at most `max_iter` iterations.
+    pub(crate) fn correct_within(
+        &self,
+        base: &StrobeGrid,
+        pred: (Vec<[f64; N]>, f64),
+        tau: &[f64],
+        max_iter: usize,
     ) -> Result<Point<N>, Fail<N>> {
         let o = &self.opts.orbit;
         let n_pts = pred.0.len();
@@ -198,7 +210,7 @@ where
         let (mut xs, mut p) = pred;
         let mut small = false;
         let mut r = f64::NAN;
-        for it in 0..=self.opts.corrector_max_iter {
+        for it in 0..=max_iter {
             let e = self.eval(base, &xs, p)?;
             r = norm(&e.g);
             if r <= o.residual_tol || (small && r <= 1e3 * o.residual_tol) {
@@ -211,7 +223,7 @@ where
                     iterations: it,
                 });
             }
-            if it == self.opts.corrector_max_iter || !r.is_finite() {
+            if it == max_iter || !r.is_finite() {
                 break;
             }
             let z = flat(&xs, &[p]);

@@ -12,6 +12,13 @@ use crate::periodic::shooting::displaced;
 use crate::periodic::strobe::StrobeGrid;
 use crate::system::traits::Jacobian;
 
+/// The locator's corrector may take this many times `corrector_max_iter`
+/// iterations: its points approach the bifurcation, where at a branch point
+/// the bordered Jacobian is singular and Newton converges only linearly (a
+/// pitchfork on the printed model's ω branch, at 0.8705, is not located
+/// within the corrector's 8).
+const LOCATE_ITER_FACTOR: usize = 4;
+
 /// Locate a zero of the test function of `kind` on the step from `a`
 /// (tangent `tau`) to `b` of arclength about `ds`; `None` if a corrector
 /// failed or the zero is a neutral saddle.
@@ -42,7 +49,16 @@ where
     };
     let at = |s: f64| -> Option<(Point<N>, PeriodicOrbit<N>, f64)> {
         let pred = (displaced(&a.xs, tau, s), a.p + s * tau[dim]);
-        let pt = pb.correct(base, pred, tau).ok()?;
+        // near a branch point the bordered Jacobian is nearly singular and
+        // Newton converges only linearly along the critical direction
+        let pt = pb
+            .correct_within(
+                base,
+                pred,
+                tau,
+                LOCATE_ITER_FACTOR * pb.opts.corrector_max_iter,
+            )
+            .ok()?;
         let orbit = pb.branch_point(&pt).ok()?.orbit;
         let psi = TestFunctions::of(&orbit.multipliers).get(kind);
         Some((pt, orbit, psi))

@@ -1,4 +1,5 @@
-//! The continued periodic-orbit branches of Figure 8's F and Kc panels:
+//! The continued periodic-orbit branches of Figure 8's four panels (F, ω,
+//! Kc, cs):
 //! the `branches` figure draws them over the orbit-diagram cloud, the
 //! `bifurcations` table lists their located points, and the audit reads
 //! both.
@@ -22,6 +23,13 @@
 //! to [`Settings::max_period`] (once per doubling value: the symmetric twin
 //! of an orbit of a double-well variant doubles at the same value, and its
 //! cascade is the mirror image).
+//!
+//! The stable orbits of Figure 8's periodic windows that lie on no branch
+//! yet are seeds too (`windows.rs`): those of period 1 right after the
+//! seeds, so that their branch points and doublings are followed like the
+//! seeds' (the printed model's ω panel has no orbit at its seed value and
+//! is seeded by its period-1 window alone), the longer ones after the
+//! cascades, which may already have reached them.
 //!
 //! Every branch point carries the local maxima of θ over its `k` periods
 //! (from [`analysis::orbit()`] on the same step grid as Figure 8), so a
@@ -65,7 +73,7 @@ use crate::settings::branches::Settings;
 use continuation::{curve_of, range_of, same_point, to_figure_error};
 
 /// The panels of Figure 8 whose branches are continued: JSON names.
-pub const PANELS: [&str; 2] = ["f", "k_c"];
+pub const PANELS: [&str; 4] = ["f", "omega", "k_c", "c_s"];
 
 /// Where a seed orbit was found from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -331,6 +339,14 @@ pub fn compute_panel(
             b,
         ));
     }
+    // the stable period-1 orbits of Figure 8's windows not on a branch yet,
+    // before the switches, so that their branch points and doublings are
+    // followed too (the longer windows after the cascades, which may have
+    // reached them)
+    let mut budget = s.max_window_seeds;
+    let (period_1, longer): (Vec<WindowSeed>, Vec<WindowSeed>) =
+        window_list.iter().partition(|w| w.period == 1);
+    let mut windows = windows::follow(make, &period_1, &mut budget, s, range, &mut curves, &ctl)?;
     let mut detected: Vec<Detected> = Vec::new();
     let note = |detected: &mut Vec<Detected>, curves: &[Curve]| {
         for (ci, c) in curves.iter().enumerate() {
@@ -402,8 +418,16 @@ pub fn compute_panel(
             &ctl,
         )?);
     }
-    // the stable orbits of Figure 8's periodic windows not on a branch yet
-    let windows = windows::follow(make, window_list, s, range, &mut curves, &ctl)?;
+    // the stable orbits of Figure 8's longer windows not on a branch yet
+    windows.extend(windows::follow(
+        make,
+        &longer,
+        &mut budget,
+        s,
+        range,
+        &mut curves,
+        &ctl,
+    )?);
     note(&mut detected, &curves);
     // the located doublings of stable orbits against a brute-force sweep
     let mut doubling_checks: Vec<DoublingCheck> = Vec::new();

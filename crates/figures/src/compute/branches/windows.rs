@@ -1,5 +1,5 @@
 //! Seeds from the periodic windows Figure 8 saw: every run of consecutive
-//! values of one sweep certified periodic with the same period `k ≥ 2` is a
+//! values of one sweep certified periodic with the same period `k ≥ 1` is a
 //! window, and its middle value's certified orbit (Newton's converged
 //! section point, stable by its multipliers) is a seed. A seed whose orbit
 //! already lies on a continued branch of its period (the same orbit, any
@@ -29,7 +29,7 @@ pub fn window_seeds(panel: &Panel) -> Vec<WindowSeed> {
     let mut out: Vec<WindowSeed> = Vec::new();
     for sweep in &panel.sweeps {
         let period_of = |i: usize| match sweep[i].class {
-            CertifiedClass::Periodic(f) if f.period >= 2 => Some(f.period),
+            CertifiedClass::Periodic(f) => Some(f.period),
             _ => None,
         };
         let mut i = 0;
@@ -108,16 +108,17 @@ pub struct WindowOutcome {
 }
 
 /// Continue, in both directions over `range`, the seeds of `windows` whose
-/// orbit is not on a curve yet (at most `s.max_window_seeds` of them,
-/// widest windows first), pushing their curves; one outcome per seed
-/// looked at. A seed whose Newton run or continuation fails is recorded
-/// with the reason, never aborts the panel.
+/// orbit is not on a curve yet (at most `*budget` of them, widest windows
+/// first; `budget` is lowered by each seed tried), pushing their curves;
+/// one outcome per seed looked at. A seed whose Newton run or continuation
+/// fails is recorded with the reason, never aborts the panel.
 ///
 /// # Errors
 /// Cancellation.
 pub(super) fn follow(
     make: impl Fn(f64) -> model::FuelSlosh + Copy + Sync,
     windows: &[WindowSeed],
+    budget: &mut usize,
     s: &crate::settings::branches::Settings,
     range: (f64, f64),
     curves: &mut Vec<Curve>,
@@ -129,9 +130,8 @@ pub(super) fn follow(
     use super::Origin;
 
     let mut out = Vec::new();
-    let mut continued = 0;
     for w in windows {
-        if continued >= s.max_window_seeds {
+        if *budget == 0 {
             break;
         }
         if let Some(i) = curves
@@ -144,7 +144,7 @@ pub(super) fn follow(
             });
             continue;
         }
-        continued += 1;
+        *budget -= 1;
         let opts = analysis::PeriodicOrbitOptions {
             period: w.period,
             strobe: strobe(),
