@@ -391,7 +391,12 @@ fn window_seeds_count_a_family_once_and_a_bad_seed_never_aborts() {
 /// born there are followed.
 #[test]
 fn a_period_one_window_seeds_the_omega_panel_and_its_pitchfork_is_located() {
-    let publication = settings::branches::settings(Quality::Publication);
+    // publication steps, no cascades (the daughters' doublings are not
+    // what this checks)
+    let publication = settings::branches::Settings {
+        max_period: 1,
+        ..settings::branches::settings(Quality::Publication)
+    };
     let window = branches::WindowSeed {
         value: 1.0,
         period: 1,
