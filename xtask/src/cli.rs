@@ -29,6 +29,8 @@ pub enum Command {
     Audit(AuditArgs),
     /// One two-parameter plane of λ1, class, period and escape (or one shard of it).
     Plane(PlaneArgs),
+    /// Fold, period-doubling and Neimark–Sacker curves in any two parameters, with their codimension-two points.
+    Curves(CurvesArgs),
     /// The basin map of one variant on the (θ0, q0) slice (or one shard of it).
     Basins(BasinsArgs),
     /// Assemble the shards of a plane (or of a basin map) into the file of the unsharded run.
@@ -148,6 +150,34 @@ pub struct PlaneArgs {
 }
 
 /// Options of `cargo xtask basins`.
+/// `cargo xtask curves` options.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CurvesArgs {
+    /// The first parameter and its range, `name:min:max` (a parameter
+    /// file's key), e.g. `f:0:1`: the branches are continued in it, at the
+    /// parameter file's value of the second, and their located points
+    /// start the curves.
+    #[arg(long)]
+    pub x: String,
+    /// The second parameter and its range, e.g. `omega:0.5:2`; its value in
+    /// the parameter file (Table 1 by default) must lie inside.
+    #[arg(long)]
+    pub y: String,
+    /// The model variant.
+    #[arg(long, default_value = "printed")]
+    pub variant: String,
+    /// Output directory [default: the workspace's target/curves/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Low resolution: period-1 starts, 2 of them, steps ≤ 0.05 in the
+    /// plane, 60 per curve and direction (seconds).
+    #[arg(long)]
+    pub quick: bool,
+    /// Threads and parameter file.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
 #[derive(Debug, Clone, clap::Args)]
 pub struct BasinsArgs {
     /// The model variant: printed, hardening, double-well, double-well-eq2.

@@ -8,11 +8,14 @@ use crate::basins_cmd::BasinsReport;
 use crate::check::CheckReport;
 use crate::classify_cmd::ClassifyReport;
 use crate::cli::{Cli, Command};
+use crate::curves_cmd::CurvesReport;
 use crate::error::XtaskError;
 use crate::figures_cmd::FiguresReport;
 use crate::merge_cmd::MergeReport;
 use crate::plane_cmd::PlaneReport;
-use crate::{audit_cmd, basins_cmd, check, classify_cmd, figures_cmd, merge_cmd, plane_cmd};
+use crate::{
+    audit_cmd, basins_cmd, check, classify_cmd, curves_cmd, figures_cmd, merge_cmd, plane_cmd,
+};
 
 /// What a command did.
 #[derive(Debug)]
@@ -25,6 +28,8 @@ pub enum Report {
     Check(CheckReport),
     /// `plane`.
     Plane(PlaneReport),
+    /// `curves`.
+    Curves(CurvesReport),
     /// `basins`.
     Basins(BasinsReport),
     /// `merge`.
@@ -49,6 +54,7 @@ where
         Command::Figures(a) => figures_cmd::run(&a).map(Report::Figures),
         Command::Audit(a) => audit_cmd::run(&a).map(Report::Audit),
         Command::Plane(a) => plane_cmd::run(&a).map(Report::Plane),
+        Command::Curves(a) => curves_cmd::run(&a).map(Report::Curves),
         Command::Basins(a) => basins_cmd::run(&a).map(Report::Basins),
         Command::Merge(a) => merge_cmd::run(&a).map(Report::Merge),
         Command::Classify(a) => classify_cmd::run(&a).map(Report::Classify),

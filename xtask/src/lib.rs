@@ -17,6 +17,10 @@
 //!   shard of it ([`plane_cmd`]); `cargo xtask merge <files…> --out file` —
 //!   the shards assembled into the bytes of the unsharded run
 //!   ([`merge_cmd`]).
+//! * `cargo xtask curves --x f:0:1 --y omega:0.5:2 [--variant v] [--out dir]
+//!   [--quick]` — the fold, period-doubling and Neimark–Sacker curves of any
+//!   two parameters with their codimension-two points, as a figure and two
+//!   CSV files ([`curves_cmd`]).
 //! * `cargo xtask basins [--variant v] [--f F] [--n N] [--shard K/N]
 //!   [--out file]` — one basin map on the (θ0, q0) slice, or one shard of
 //!   it ([`basins_cmd`]); `cargo xtask merge` of its shards gives the bytes
@@ -28,8 +32,8 @@
 //! [`paths`], [`cancel`], [`cli`], [`compare`] and [`basin_file`] use
 //! nothing of this crate; [`error`] and [`manifest`]; [`lock`] and
 //! [`inputs`]; [`outfile`] and [`audit_step`]; then one module per command
-//! ([`figures_cmd`], [`audit_cmd`], [`plane_cmd`], [`basins_cmd`],
-//! [`merge_cmd`], [`classify_cmd`]), peers that never use each other; [`check`], built on
+//! ([`figures_cmd`], [`audit_cmd`], [`plane_cmd`], [`curves_cmd`],
+//! [`basins_cmd`], [`merge_cmd`], [`classify_cmd`]), peers that never use each other; [`check`], built on
 //! `figures`; and [`dispatch`], which parses and hands over.
 
 pub mod audit_cmd;
@@ -41,6 +45,7 @@ pub mod check;
 pub mod classify_cmd;
 pub mod cli;
 pub mod compare;
+pub mod curves_cmd;
 pub mod dispatch;
 pub mod error;
 pub mod figures_cmd;

@@ -58,6 +58,15 @@ fn main() {
                 r.manifest.display()
             );
         }
+        Ok(Report::Curves(r)) => {
+            eprintln!(
+                "{} curve(s), {} codimension-two point(s), in {:.1} s:",
+                r.curves, r.codim2, r.seconds
+            );
+            for f in &r.files {
+                eprintln!("  {}", f.display());
+            }
+        }
         Ok(Report::Basins(r)) => {
             let what = match (r.shard, r.attractors) {
                 (Some(s), _) => format!("shard {s}"),

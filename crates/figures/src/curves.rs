@@ -14,7 +14,7 @@
 use serde::Serialize;
 
 use crate::artifact::{variant_csv, Artifact};
-use crate::compute::curves::{direction_name, PlaneCurve, VariantCurves};
+use crate::compute::curves::{direction_name, PlaneCurve, PlaneCurves, VariantCurves};
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::Job;
@@ -84,7 +84,10 @@ pub fn curve_label(c: &PlaneCurve) -> String {
     )
 }
 
-fn points_csv(data: &VariantCurves) -> String {
+/// The CSV of every point of the curves of `planes`: plane, curve, kind,
+/// period, direction, both parameters, the critical multiplier, whether
+/// the other multipliers are inside the unit circle, neutral saddle.
+pub fn points_csv(planes: &[PlaneCurves]) -> String {
     let mut csv = Csv::new(&[
         "plane",
         "curve",
@@ -98,7 +101,7 @@ fn points_csv(data: &VariantCurves) -> String {
         "others_stable",
         "neutral_saddle",
     ]);
-    for p in &data.planes {
+    for p in planes {
         for (i, c) in p.curves.iter().enumerate() {
             for q in &c.curve.points {
                 csv.row_cells(&[
@@ -120,9 +123,11 @@ fn points_csv(data: &VariantCurves) -> String {
     csv.into_string()
 }
 
-fn codim2_csv(data: &VariantCurves) -> String {
+/// The CSV of every codimension-two point of the curves of `planes` with
+/// its error bound.
+pub fn codim2_csv(planes: &[PlaneCurves]) -> String {
     let mut csv = Csv::new(&["plane", "curve", "kind", "x", "y", "error"]);
-    for p in &data.planes {
+    for p in planes {
         for (i, c) in p.curves.iter().enumerate() {
             for z in &c.curve.codim2 {
                 csv.row_cells(&[
@@ -159,8 +164,8 @@ impl Artifact for Curves {
         data: &VariantCurves,
     ) -> Result<(Vec<String>, Summary), FigureError> {
         let files = vec![
-            variant_csv(job, "curves.csv", &points_csv(data))?,
-            variant_csv(job, "curves_codim2.csv", &codim2_csv(data))?,
+            variant_csv(job, "curves.csv", &points_csv(&data.planes))?,
+            variant_csv(job, "curves_codim2.csv", &codim2_csv(&data.planes))?,
         ];
         let planes = data
             .planes

@@ -6,6 +6,7 @@
 
 mod basin_shards;
 mod classify;
+mod curves;
 mod plane_shards;
 mod shards;
 mod signals;

@@ -185,109 +185,125 @@ pub fn compute(
     branches: &VariantBranches,
     cancel: &AtomicBool,
 ) -> Result<VariantCurves, FigureError> {
+    let mut planes = Vec::new();
+    for spec in PLANES {
+        let Some(panel) = branches.panel(spec.x.0) else {
+            continue;
+        };
+        planes.push(compute_plane(p, variant, s, spec, panel, cancel)?);
+    }
+    Ok(VariantCurves { variant, planes })
+}
+
+/// The curves of one plane `spec` (any two parameter fields and ranges)
+/// from the located points of `panel`, the one-parameter branches of
+/// `spec.x` at `p` (see the module docs).
+///
+/// # Errors
+/// An invalid parameter field or value, cancellation.
+pub fn compute_plane(
+    p: Params,
+    variant: Variant,
+    s: &Settings,
+    spec: PlaneSpec,
+    panel: &PanelBranches,
+    cancel: &AtomicBool,
+) -> Result<PlaneCurves, FigureError> {
     let inputs = Inputs {
         params: p,
         initial: InitialState::PAPER,
     };
-    let mut planes = Vec::new();
-    for spec in PLANES {
-        let fixed = (field(spec.y.0)?.get)(&inputs);
-        let Some(panel) = branches.panel(spec.x.0) else {
+    let fixed = (field(spec.y.0)?.get)(&inputs);
+    let make = family2(p, variant, &spec)?;
+    let (chosen, skipped) = starts(panel, s);
+    let ctl = Control {
+        cancel: Some(cancel),
+        on_progress: None,
+    };
+    let run = |b: &BifurcationPoint<4>,
+               dir: Direction|
+     -> Result<Result<BifurcationCurve<4>, String>, FigureError> {
+        let mut c = continuation_options(&s.branches, (spec.x.1, spec.x.2), dir);
+        c.ds = s.ds;
+        c.ds_max = s.ds_max;
+        c.max_steps = s.max_steps;
+        let opts = CurveOptions {
+            continuation: c,
+            b_min: spec.y.1,
+            b_max: spec.y.2,
+            max_plane_step: s.max_plane_step,
+            ..CurveOptions::default()
+        };
+        match continue_curve(make, b, fixed, &opts, &ctl) {
+            Ok(curve) => Ok(Ok(curve)),
+            Err(PeriodicOrbitError::Analysis(e)) => Err(FigureError::from(e)),
+            Err(e) => Ok(Err(format!(
+                "{} of period {} at {} ({}): {e}",
+                b.kind,
+                b.orbit.period,
+                b.p,
+                direction_name(dir)
+            ))),
+        }
+    };
+    let mut curves: Vec<PlaneCurve> = Vec::new();
+    let mut failures = Vec::new();
+    let mut skipped = skipped;
+    for b in &chosen {
+        // a start another curve already passed through: the same curve
+        if let Some(on) = curves.iter().find(|c| {
+            c.curve.kind == b.kind
+                && c.curve.period == b.orbit.period
+                && c.crossings
+                    .iter()
+                    .any(|x| x.matched.is_some_and(|m| same_value(m, b.p)))
+        }) {
+            skipped.push(format!(
+                "{} of period {} at {}: on the curve from {}",
+                b.kind, b.orbit.period, b.p, on.start.p
+            ));
             continue;
-        };
-        let make = family2(p, variant, &spec)?;
-        let (chosen, skipped) = starts(panel, s);
-        let ctl = Control {
-            cancel: Some(cancel),
-            on_progress: None,
-        };
-        let run = |b: &BifurcationPoint<4>,
-                   dir: Direction|
-         -> Result<Result<BifurcationCurve<4>, String>, FigureError> {
-            let mut c = continuation_options(&s.branches, (spec.x.1, spec.x.2), dir);
-            c.ds = s.ds;
-            c.ds_max = s.ds_max;
-            c.max_steps = s.max_steps;
-            let opts = CurveOptions {
-                continuation: c,
-                b_min: spec.y.1,
-                b_max: spec.y.2,
-                max_plane_step: s.max_plane_step,
-                ..CurveOptions::default()
-            };
-            match continue_curve(make, b, fixed, &opts, &ctl) {
-                Ok(curve) => Ok(Ok(curve)),
-                Err(PeriodicOrbitError::Analysis(e)) => Err(FigureError::from(e)),
-                Err(e) => Ok(Err(format!(
-                    "{} of period {} at {} ({}): {e}",
-                    b.kind,
-                    b.orbit.period,
-                    b.p,
-                    direction_name(dir)
-                ))),
-            }
-        };
-        let mut curves: Vec<PlaneCurve> = Vec::new();
-        let mut failures = Vec::new();
-        let mut skipped = skipped;
-        for b in &chosen {
-            // a start another curve already passed through: the same curve
-            if let Some(on) = curves.iter().find(|c| {
-                c.curve.kind == b.kind
-                    && c.curve.period == b.orbit.period
-                    && c.crossings
-                        .iter()
-                        .any(|x| x.matched.is_some_and(|m| same_value(m, b.p)))
-            }) {
-                skipped.push(format!(
-                    "{} of period {} at {}: on the curve from {}",
-                    b.kind, b.orbit.period, b.p, on.start.p
-                ));
-                continue;
-            }
-            let (up, down) = rayon::join(
-                || run(b, Direction::Forward),
-                || run(b, Direction::Backward),
-            );
-            for (dir, r) in [(Direction::Forward, up), (Direction::Backward, down)] {
-                match r? {
-                    Ok(mut curve) => {
-                        // a codimension-two point another curve of the plane
-                        // met already (a fold-flip lies on a fold and a flip
-                        // curve; both directions of a closed curve)
-                        curve.codim2.retain(|z| {
-                            !curves.iter().flat_map(|c| &c.curve.codim2).any(|y| {
-                                y.kind == z.kind
-                                    && (y.a - z.a).hypot(y.b - z.b) <= 1e-4 + y.error + z.error
-                            })
+        }
+        let (up, down) = rayon::join(
+            || run(b, Direction::Forward),
+            || run(b, Direction::Backward),
+        );
+        for (dir, r) in [(Direction::Forward, up), (Direction::Backward, down)] {
+            match r? {
+                Ok(mut curve) => {
+                    // a codimension-two point another curve of the plane
+                    // met already (a fold-flip lies on a fold and a flip
+                    // curve; both directions of a closed curve)
+                    curve.codim2.retain(|z| {
+                        !curves.iter().flat_map(|c| &c.curve.codim2).any(|y| {
+                            y.kind == z.kind
+                                && (y.a - z.a).hypot(y.b - z.b) <= 1e-4 + y.error + z.error
+                        })
+                    });
+                    // a closed curve was traced whole by its first
+                    // direction (not one that came back relabelled: the
+                    // other direction is another stretch)
+                    let closed = curves.last().is_some_and(|c| {
+                        c.start == *b && c.curve.stop == analysis::CurveStop::Closed { shift: 0 }
+                    });
+                    if !closed {
+                        curves.push(PlaneCurve {
+                            crossings: crossings(&curve, fixed, panel),
+                            start: b.clone(),
+                            direction: dir,
+                            curve,
                         });
-                        // a closed curve was traced whole by its first
-                        // direction (not one that came back relabelled: the
-                        // other direction is another stretch)
-                        let closed = curves.last().is_some_and(|c| {
-                            c.start == *b
-                                && c.curve.stop == analysis::CurveStop::Closed { shift: 0 }
-                        });
-                        if !closed {
-                            curves.push(PlaneCurve {
-                                crossings: crossings(&curve, fixed, panel),
-                                start: b.clone(),
-                                direction: dir,
-                                curve,
-                            });
-                        }
                     }
-                    Err(why) => failures.push(why),
                 }
+                Err(why) => failures.push(why),
             }
         }
-        planes.push(PlaneCurves {
-            spec,
-            fixed,
-            curves,
-            failures,
-            skipped,
-        });
     }
-    Ok(VariantCurves { variant, planes })
+    Ok(PlaneCurves {
+        spec,
+        fixed,
+        curves,
+        failures,
+        skipped,
+    })
 }

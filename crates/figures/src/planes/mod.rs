@@ -24,10 +24,12 @@
 //! point data and the command's files are one format; `draw.rs` draws the
 //! maps.
 
+mod curves_page;
 mod draw;
 mod format;
 mod overlay;
 
+pub use curves_page::write_curves_page;
 pub use format::{parse_file, row, settings_text, PlaneFile, PlaneHeader, COLUMNS, FORMAT};
 // the plane computation `cargo xtask plane` runs, where it has always been
 pub use crate::compute::planes::{for_each_point, validate_axes, validate_axis, PLANES};

@@ -293,7 +293,8 @@ pub fn compute(
     Ok(VariantBranches { variant, panels })
 }
 
-/// The branches of one panel of `variant` at `p` (see the module docs).
+/// The branches of one panel of `variant` at `p` (see the module docs),
+/// over Figure 8's range of `name`.
 ///
 /// # Errors
 /// An invalid parameter value, cancellation.
@@ -306,7 +307,27 @@ pub fn compute_panel(
     window_list: &[WindowSeed],
     cancel: &AtomicBool,
 ) -> Result<PanelBranches, FigureError> {
-    let range = range_of(name);
+    compute_panel_over(p, x0, variant, name, range_of(name), s, window_list, cancel)
+}
+
+/// The branches of the parameter field `name` of `variant` at `p` over
+/// `range` (any field: Figure 8's panels use [`compute_panel`]), seeded as
+/// the module docs say at the second of `s.diagram.values` values of the
+/// range.
+///
+/// # Errors
+/// An unknown field, an invalid parameter value, cancellation.
+#[allow(clippy::too_many_arguments)]
+pub fn compute_panel_over(
+    p: Params,
+    x0: [f64; 4],
+    variant: Variant,
+    name: &'static str,
+    range: (f64, f64),
+    s: &Settings,
+    window_list: &[WindowSeed],
+    cancel: &AtomicBool,
+) -> Result<PanelBranches, FigureError> {
     let values = linspace(range.0, range.1, s.diagram.values);
     for &v in &values {
         p.with(name, v)?;
