@@ -69,3 +69,41 @@ fn every_value_is_the_classified_run_certified() {
         );
     }
 }
+
+/// With `max_record` every value of the diagram grows its window as
+/// `certified_orbit` does: `ẋ = −x³ − εx` from `x = 3` is undecided on one
+/// 300 s window (its transient is still non-linear) and certified period 1
+/// in a later round, and each fresh value is the single run bit for bit
+/// (class, rounds, time integrated). Without the growth the diagram's
+/// values stay undecided.
+#[test]
+fn an_undecided_value_grows_its_window_as_the_single_run_does() {
+    let family = |eps: f64| crate::certify::Cubic { eps };
+    let values = [0.001, 0.0015];
+    let certify = CertifyOptions {
+        classify: ClassifyOptions {
+            orbit: OrbitOptions {
+                transient: 0.0,
+                record: 300.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        max_record: Some(9600.0),
+        ..Default::default()
+    };
+    let opts = CertifiedDiagramOptions {
+        certify,
+        ..Default::default()
+    };
+    let ctl = Control::default();
+    let diagram = certified_orbit_diagram(&values, family, 0.0, [3.0], &opts, &ctl).unwrap();
+    for (c, &eps) in diagram.iter().zip(&values) {
+        let one = certified_orbit(&family(eps), 0.0, [3.0], &certify).unwrap();
+        assert_eq!(c.class, one.class, "ε = {eps}");
+        assert!(c.class.name() == "periodic", "ε = {eps}: {:?}", c.class);
+        assert!(c.rounds > 1, "ε = {eps}: {} rounds", c.rounds);
+        assert_eq!((c.rounds, c.integrated), (one.rounds, one.integrated));
+        assert_eq!(c.run, one.run);
+    }
+}

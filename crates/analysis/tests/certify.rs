@@ -437,8 +437,8 @@ fn bad_options_are_named_before_any_work() {
 /// `ẋ = −x³ − εx` with a (zero-amplitude) forcing period 2π: the sink at 0
 /// has the multiplier `e^{−2πε}`, but from `x = 3` the transient decays
 /// algebraically, far faster than that multiplier allows while `x² ≫ ε`.
-struct Cubic {
-    eps: f64,
+pub(crate) struct Cubic {
+    pub(crate) eps: f64,
 }
 
 impl OdeSystem<1> for Cubic {

@@ -207,25 +207,45 @@ pub fn certified_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
     }
     let mut first = opts.classify;
     first.keep_section = true;
-    let (mut t, mut x, mut integrated) = (t0, x0, 0.0);
+    let run = classified_orbit(sys, t0, x0, &first)?;
+    let c = certify_classified(sys, t0, run, opts, &first)?;
+    go_on(sys, t0, c, opts, &first)
+}
+
+/// Rounds 2, 3, … of a growing run (see the module docs) after `c`, the
+/// certified first round started at `t0` with the options `first` (its
+/// section kept): while the class is undecided and
+/// [`CertifyOptions::max_record`] allows a longer window, the run goes on
+/// from the last round's end state (a whole number of periods on), the
+/// tangent vector aligned again, with the window doubled
+/// ([`round_options`]). The last round's result, with the rounds counted
+/// and the time integrated over all of them.
+///
+/// # Errors
+/// Only bad options.
+pub(crate) fn go_on<S: Jacobian<N> + ?Sized, const N: usize>(
+    sys: &S,
+    t0: f64,
+    mut c: CertifiedOrbit<N>,
+    opts: &CertifyOptions,
+    first: &ClassifyOptions,
+) -> Result<CertifiedOrbit<N>, AnalysisError> {
     let longest = opts.max_record.unwrap_or(first.orbit.record);
     let period = sys.forcing_period();
-    let mut classify = first;
-    for rounds in 1.. {
-        let run = classified_orbit(sys, t, x, &classify)?;
-        let mut c = certify_classified(sys, t, run, opts, &classify)?;
-        integrated += c.integrated;
-        c.rounds = rounds;
-        let next = round_options(&first, rounds + 1, period, longest);
-        if !matches!(c.class, CertifiedClass::Undecided(_)) || next.is_none() {
+    let (mut t, mut integrated) = (t0, c.integrated);
+    for rounds in 2.. {
+        let next = round_options(first, rounds, period, longest);
+        let Some(classify) = next.filter(|_| matches!(c.class, CertifiedClass::Undecided(_)))
+        else {
+            c.rounds = rounds - 1;
             c.integrated = integrated;
             return Ok(c);
-        }
-        // go on from the end state (a whole number of periods on), the
-        // tangent vector aligned again, with the window doubled
+        };
         t += c.integrated;
-        x = c.run.orbit.end;
-        classify = next.expect("checked");
+        let x = c.run.orbit.end;
+        let run = classified_orbit(sys, t, x, &classify)?;
+        c = certify_classified(sys, t, run, opts, &classify)?;
+        integrated += c.integrated;
     }
     unreachable!("the loop returns")
 }

@@ -3,7 +3,7 @@
 
 use crate::base::control::Control;
 use crate::base::error::AnalysisError;
-use crate::certify::certified_orbit::{CertifiedOrbit, certify_classified};
+use crate::certify::certified_orbit::{CertifiedOrbit, certify_classified, go_on};
 use crate::certify::options::CertifyOptions;
 use crate::classify::classified_orbit::run_classified;
 use crate::orbits::grid::orbit_grid;
@@ -15,9 +15,13 @@ use crate::system::traits::Jacobian;
 /// [`OrbitDiagramOptions`](crate::OrbitDiagramOptions)).
 ///
 /// # Options
-/// * `certify` — per-value options (one window: `max_record` is not used,
-///   so that a continued value starts where the previous one's window
-///   ended). Default [`CertifyOptions::default`].
+/// * `certify` — per-value options. With `max_record` an undecided value
+///   goes on with its window doubled as [`certified_orbit`]'s run does
+///   (`rounds` and `integrated` say how far), and a continued value starts
+///   where the previous value's last round ended. Default
+///   [`CertifyOptions::default`].
+///
+/// [`certified_orbit`]: crate::certified_orbit
 /// * `start` — the start policy. Default [`StartPolicy::Fresh`].
 /// * `continued_transient` — transient of a value continued from the
 ///   previous value's end state; `None` (default): the full transient.
@@ -79,7 +83,8 @@ where
             let run = run_classified(&sys, t0, x, &classify, o, orbit_grid(&sys, o)?, continued)?;
             let mut round = classify;
             round.orbit = *o;
-            certify_classified(&sys, t0, run, c, &round)
+            let first = certify_classified(&sys, t0, run, c, &round)?;
+            go_on(&sys, t0, first, c, &round)
         },
         |r| r.run.orbit.escape.is_none().then_some(r.run.orbit.end),
     )

@@ -128,7 +128,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, s: &Settings, data: &Table
                             "value": json_num(c.value),
                             "period": c.period,
                             "fine_step": json_num(c.fine_step),
-                            "bracket": c.bracket.map_or(json!("not resolved: no change of certified period k → 2k at Figure 8's resolution"), |(a, b)| json!([json_num(a), json_num(b)])),
+                            "bracket": c.bracket.map_or_else(|| json!(format!("not resolved: {}", c.why_unresolved().unwrap_or_default())), |(a, b)| json!([json_num(a), json_num(b)])),
                             "values": c.values.iter().map(|v| json_num(*v)).collect::<Vec<_>>(),
                             "agrees": c.agrees,
                             "labels": c.labels,

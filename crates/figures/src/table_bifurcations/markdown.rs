@@ -219,12 +219,11 @@ pub fn render_markdown(
                         if c.agrees { "agrees" } else { "does not agree" }
                     ),
                     None => format!(
-                        "  * Brute force at the doubling {} → {} of a stable orbit at {s} = {}: not resolved, the certified orbit diagram at Figure 8's resolution shows no change {} → {} there ({} values, step {}; labels {}).\n",
+                        "  * Brute force at the doubling {} → {} of a stable orbit at {s} = {}: not resolved, {} ({} values, step {}; labels {}).\n",
                         c.period,
                         2 * c.period,
                         sig(c.value, 6),
-                        c.period,
-                        2 * c.period,
+                        c.why_unresolved().unwrap_or_default(),
                         FINE_VALUES,
                         sig(c.fine_step, 2),
                         c.labels.join(" ")

@@ -4,7 +4,9 @@
 //! from the previous value's end state (so it follows the attractor), must
 //! change its certified period from `k` to `2k` (undecided values between
 //! allowed: near the doubling a multiplier near `−1` makes the transient
-//! slow) across the located value, within one fine step.
+//! slow) across the located value, within one fine step. An undecided fine
+//! value goes on with its window doubled, up to [`MAX_RECORD_FACTOR`] times
+//! Figure 8's.
 
 use analysis::{
     certified_orbit_diagram, linspace, BifurcationPoint, CertifiedClass, CertifiedDiagramOptions,
@@ -18,6 +20,12 @@ use crate::settings::fig8::classify;
 
 /// Values of the fine sweep around a doubling.
 pub const FINE_VALUES: usize = 21;
+
+/// The longest window of a fine value, in Figure 8's windows: an undecided
+/// value goes on with its window doubled up to this many times Figure 8's
+/// (near the doubling a multiplier near `−1` makes λ1 small, and a window
+/// `T` resolves only `|λ1| > c / T`).
+pub const MAX_RECORD_FACTOR: f64 = 16.0;
 
 /// What the fine sweep says of one located doubling.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +49,36 @@ pub struct DoublingCheck {
     pub values: Vec<f64>,
     /// `p*` lies within one fine step of the bracket.
     pub agrees: bool,
+}
+
+impl DoublingCheck {
+    /// Why the sweep shows no change `k → 2k`, in words (`None` when it
+    /// does): what it certifies past its last value of period `k` (another
+    /// class or period: the doubled orbit is not what the walk is attracted
+    /// to, e.g. a subcritical doubling or a crisis), only undecided values,
+    /// or no value of period `k` at all.
+    pub fn why_unresolved(&self) -> Option<String> {
+        if self.bracket.is_some() {
+            return None;
+        }
+        let k = self.period.to_string();
+        let Some(last) = self.labels.iter().rposition(|l| *l == k) else {
+            return Some(format!("no fine value is certified period {k}"));
+        };
+        let past = self.labels[last + 1..]
+            .iter()
+            .find(|l| l.as_str() != "undecided");
+        Some(match past {
+            Some(l) if l.parse::<usize>().is_ok() => format!(
+                "past its last value of period {k} the sweep is certified period {l}, not {}",
+                2 * self.period
+            ),
+            Some(l) => format!("past its last value of period {k} the sweep is {l}"),
+            None => format!(
+                "past its last value of period {k} every value is undecided, with windows up to {MAX_RECORD_FACTOR} times Figure 8's"
+            ),
+        })
+    }
 }
 
 /// The fine sweep around `pd` (a doubling of a stable period-`k` orbit of
@@ -96,6 +134,7 @@ pub(super) fn check_doubling(
     let opts = CertifiedDiagramOptions {
         certify: CertifyOptions {
             classify: classify(&s.diagram),
+            max_record: Some(MAX_RECORD_FACTOR * s.diagram.record),
             ..CertifyOptions::default()
         },
         // the diagram takes ascending values and walks them in its direction
