@@ -444,3 +444,32 @@ fn a_period_one_window_seeds_the_omega_panel_and_its_pitchfork_is_located() {
         .count();
     assert_eq!(born, 2, "both asymmetric branches");
 }
+
+/// The brute-force check of item 6 resolves: on the publication double-well
+/// F panel the doublings 2 → 4 at F = 0.07619 and 4 → 8 at 0.07743 of the
+/// low-F cascade change the certified period across the located value
+/// within one fine step (the fine values near a doubling are undecided on
+/// Figure 8's window and are certified only with grown windows), and no
+/// resolved check disagrees.
+#[test]
+fn the_brute_force_sweep_changes_period_where_the_doublings_were_located() {
+    let (pb, _) = f_panel(Variant::DoubleWell);
+    for c in &pb.doubling_checks {
+        assert!(
+            c.bracket.is_none() || c.agrees,
+            "{} at {}: {:?} {:?}",
+            c.period,
+            c.value,
+            c.bracket,
+            c.labels
+        );
+    }
+    for (k, value) in [(2, 0.07619), (4, 0.07743)] {
+        let c = pb
+            .doubling_checks
+            .iter()
+            .find(|c| c.period == k && (c.value - value).abs() < 1e-4)
+            .unwrap_or_else(|| panic!("no check of the doubling {k} at {value}"));
+        assert!(c.agrees, "{k} at {}: {:?}", c.value, c.why_unresolved());
+    }
+}
