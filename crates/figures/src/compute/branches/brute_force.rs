@@ -65,6 +65,17 @@ impl DoublingCheck {
         let Some(last) = self.labels.iter().rposition(|l| *l == k) else {
             return Some(format!("no fine value is certified period {k}"));
         };
+        if last + 1 == self.labels.len() {
+            // the values of period k come last: the walk ran into them
+            let before = self.labels[..last]
+                .iter()
+                .rev()
+                .find(|l| l.as_str() != "undecided" && **l != k)
+                .map_or("undecided", String::as_str);
+            return Some(format!(
+                "the walk ends on its values of period {k}; before them the sweep is {before}"
+            ));
+        }
         let past = self.labels[last + 1..]
             .iter()
             .find(|l| l.as_str() != "undecided");

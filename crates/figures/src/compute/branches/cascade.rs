@@ -33,10 +33,19 @@ pub(super) fn heading_at(branch: &Branch<4>, pd: &BifurcationPoint<4>) -> Direct
     }
 }
 
-/// The cascade from the period doubling `pd` of the period-1 curve
-/// `parent` of the family `make` over `range`; its branches are pushed to
-/// `curves` with the origin of cascade `index` and their birth. A daughter
-/// not found or not born at the doubling ends the run with the reason.
+/// A followed cascade before its branches join the panel's curves.
+pub(super) struct Followed {
+    run: CascadeRun,
+    /// The doubled branches in order, with (doubling value, collapse
+    /// exponent) of their birth.
+    branches: Vec<(Curve, f64, f64)>,
+}
+
+/// The cascade from the period doubling `pd` of a period-1 curve heading
+/// `heading` past it, of the family `make` over `range`, as cascade
+/// `index` (see [`join`]). A daughter not found or not born at the
+/// doubling ends the run with the reason. Independent of every other
+/// cascade, so cascades run in parallel.
 ///
 /// # Errors
 /// Analysis errors (cancellation among them).
@@ -44,14 +53,12 @@ pub(super) fn heading_at(branch: &Branch<4>, pd: &BifurcationPoint<4>) -> Direct
 pub(super) fn follow(
     make: impl Fn(f64) -> FuelSlosh + Copy + Sync,
     pd: &BifurcationPoint<4>,
-    parent: usize,
+    heading: Direction,
     s: &Settings,
     range: (f64, f64),
     index: usize,
-    curves: &mut Vec<Curve>,
     ctl: &Control<'_>,
-) -> Result<CascadeRun, FigureError> {
-    let heading = heading_at(&curves[parent].branch, pd);
+) -> Result<Followed, FigureError> {
     let opts = CascadeOptions {
         continuation: continuation_options(s, range, heading),
         max_period: s.max_period.max(4),
@@ -61,13 +68,16 @@ pub(super) fn follow(
         Ok(c) => c,
         Err(PeriodicOrbitError::Analysis(e)) => return Err(e.into()),
         Err(e) => {
-            return Ok(CascadeRun {
-                doublings: vec![(1, pd.p)],
-                feigenbaum: Vec::new(),
-                stop: format!("the cascade could not be started: {e}"),
-                supercritical: vec![],
-                points: vec![pd.clone()],
-                collapse_exponents: Vec::new(),
+            return Ok(Followed {
+                run: CascadeRun {
+                    doublings: vec![(1, pd.p)],
+                    feigenbaum: Vec::new(),
+                    stop: format!("the cascade could not be started: {e}"),
+                    supercritical: vec![],
+                    points: vec![pd.clone()],
+                    collapse_exponents: Vec::new(),
+                },
+                branches: Vec::new(),
             })
         }
     };
@@ -100,24 +110,43 @@ pub(super) fn follow(
             2 * period
         ),
     };
+    let branches = cas
+        .branches
+        .into_iter()
+        .enumerate()
+        .map(|(i, br)| {
+            (
+                curve_of(&make, Origin::Cascade { cascade: index }, br),
+                cas.doublings[i].p,
+                cas.collapses[i].exponent,
+            )
+        })
+        .collect();
+    Ok(Followed {
+        run: CascadeRun {
+            doublings: d,
+            feigenbaum: cas.feigenbaum,
+            stop,
+            supercritical,
+            points: cas.doublings,
+            collapse_exponents: cas.collapses.iter().map(|c| c.exponent).collect(),
+        },
+        branches,
+    })
+}
+
+/// Push the branches of `f` to `curves`, each born of the one before and
+/// the first of the period-1 curve `parent`, and give back the cascade.
+pub(super) fn join(f: Followed, parent: usize, curves: &mut Vec<Curve>) -> CascadeRun {
     let mut parent = parent;
-    for (i, br) in cas.branches.into_iter().enumerate() {
-        let birth = Birth {
+    for (mut c, at, exponent) in f.branches {
+        c.born = Some(Birth {
             parent,
-            at: cas.doublings[i].p,
-            exponent: cas.collapses[i].exponent,
-        };
-        let mut c = curve_of(&make, Origin::Cascade { cascade: index }, br);
-        c.born = Some(birth);
+            at,
+            exponent,
+        });
         parent = curves.len();
         curves.push(c);
     }
-    Ok(CascadeRun {
-        doublings: d,
-        feigenbaum: cas.feigenbaum,
-        stop,
-        supercritical,
-        points: cas.doublings,
-        collapse_exponents: cas.collapses.iter().map(|c| c.exponent).collect(),
-    })
+    f.run
 }

@@ -346,20 +346,23 @@ pub fn compute_panel_over(
     let tasks: Vec<(usize, Direction)> = (0..seeds.len())
         .flat_map(|i| [(i, Direction::Forward), (i, Direction::Backward)])
         .collect();
-    let mut curves = Vec::new();
-    for (i, dir) in tasks {
-        let c = continuation_options(s, range, dir);
-        let b = continue_orbit_with(make, value, seeds[i].orbit.x(), &c, &ctl)
-            .map_err(to_figure_error)?;
-        curves.push(curve_of(
-            &make,
-            Origin::Seed {
-                seed: i,
-                direction: dir,
-            },
-            b,
-        ));
-    }
+    // independent: continued in parallel, kept in task order
+    let mut curves = tasks
+        .par_iter()
+        .map(|&(i, dir)| {
+            let c = continuation_options(s, range, dir);
+            let b = continue_orbit_with(make, value, seeds[i].orbit.x(), &c, &ctl)
+                .map_err(to_figure_error)?;
+            Ok(curve_of(
+                &make,
+                Origin::Seed {
+                    seed: i,
+                    direction: dir,
+                },
+                b,
+            ))
+        })
+        .collect::<Result<Vec<_>, FigureError>>()?;
     // the stable period-1 orbits of Figure 8's windows not on a branch yet,
     // before the switches, so that their branch points and doublings are
     // followed too (the longer windows after the cascades, which may have
@@ -417,28 +420,30 @@ pub fn compute_panel_over(
         .filter(|d| d.point.kind == BifurcationKind::PeriodDoubling && d.point.orbit.period == 1)
         .map(|d| (d.curve, d.point.clone()))
         .collect();
-    let mut cascades = Vec::new();
-    let mut followed: Vec<f64> = Vec::new();
+    let mut starts: Vec<(usize, BifurcationPoint<4>, Direction)> = Vec::new();
     for (parent, pd) in doublings {
         // a symmetric twin (double-well variants: θ → −θ half a period
         // later) doubles at the same value with the same cascade; it is
         // followed once
-        if followed.iter().any(|&q| same_value(q, pd.p)) {
+        if starts.iter().any(|(_, q, _)| same_value(q.p, pd.p)) {
             continue;
         }
-        followed.push(pd.p);
-        let index = cascades.len();
-        cascades.push(cascade::follow(
-            make,
-            &pd,
-            parent,
-            s,
-            range,
-            index,
-            &mut curves,
-            &ctl,
-        )?);
+        let heading = cascade::heading_at(&curves[parent].branch, &pd);
+        starts.push((parent, pd, heading));
     }
+    // the cascades are independent: followed in parallel, joined in order
+    let followed = starts
+        .par_iter()
+        .enumerate()
+        .map(|(index, (_, pd, heading))| {
+            cascade::follow(make, pd, *heading, s, range, index, &ctl)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let cascades: Vec<CascadeRun> = followed
+        .into_iter()
+        .zip(&starts)
+        .map(|(f, (parent, _, _))| cascade::join(f, *parent, &mut curves))
+        .collect();
     // the stable orbits of Figure 8's longer windows not on a branch yet
     windows.extend(windows::follow(
         make,
