@@ -23,7 +23,8 @@ fn run_quick(out: &std::path::Path, extra: &[&str]) -> Result<xtask::FiguresRepo
         | Report::Plane(_)
         | Report::Basins(_)
         | Report::Merge(_)
-        | Report::Classify(_) => {
+        | Report::Classify(_)
+        | Report::Curves(_) => {
             unreachable!("`figures` reports figures")
         }
     })

@@ -14,8 +14,7 @@
 use serde::Serialize;
 
 use crate::artifact::{variant_csv, Artifact};
-use crate::compute::curves::{direction_name, PlaneCurve, PlaneCurves, VariantCurves};
-use crate::csv::Csv;
+use crate::compute::curves::{codim2_csv, direction_name, points_csv, PlaneCurve, VariantCurves};
 use crate::error::FigureError;
 use crate::job::Job;
 use crate::settings::curves::{settings, Settings};
@@ -82,66 +81,6 @@ pub fn curve_label(c: &PlaneCurve) -> String {
         sig(c.start.p, 8),
         direction_name(c.direction)
     )
-}
-
-/// The CSV of every point of the curves of `planes`: plane, curve, kind,
-/// period, direction, both parameters, the critical multiplier, whether
-/// the other multipliers are inside the unit circle, neutral saddle.
-pub fn points_csv(planes: &[PlaneCurves]) -> String {
-    let mut csv = Csv::new(&[
-        "plane",
-        "curve",
-        "kind",
-        "period",
-        "direction",
-        "x",
-        "y",
-        "critical_re",
-        "critical_im",
-        "others_stable",
-        "neutral_saddle",
-    ]);
-    for p in planes {
-        for (i, c) in p.curves.iter().enumerate() {
-            for q in &c.curve.points {
-                csv.row_cells(&[
-                    p.spec.id.to_string(),
-                    i.to_string(),
-                    c.curve.kind.name().to_string(),
-                    c.curve.period.to_string(),
-                    direction_name(c.direction).to_string(),
-                    sig(q.a, 8),
-                    sig(q.b, 8),
-                    sig(q.critical.re, 6),
-                    sig(q.critical.im, 6),
-                    q.others_stable.to_string(),
-                    q.neutral_saddle.to_string(),
-                ]);
-            }
-        }
-    }
-    csv.into_string()
-}
-
-/// The CSV of every codimension-two point of the curves of `planes` with
-/// its error bound.
-pub fn codim2_csv(planes: &[PlaneCurves]) -> String {
-    let mut csv = Csv::new(&["plane", "curve", "kind", "x", "y", "error"]);
-    for p in planes {
-        for (i, c) in p.curves.iter().enumerate() {
-            for z in &c.curve.codim2 {
-                csv.row_cells(&[
-                    p.spec.id.to_string(),
-                    i.to_string(),
-                    z.kind.name().to_string(),
-                    sig(z.a, 6),
-                    sig(z.b, 6),
-                    sig(z.error, 1),
-                ]);
-            }
-        }
-    }
-    csv.into_string()
 }
 
 impl Artifact for Curves {

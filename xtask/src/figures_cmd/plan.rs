@@ -127,7 +127,8 @@ pub(super) mod tests {
             | Command::Plane(_)
             | Command::Basins(_)
             | Command::Merge(_)
-            | Command::Classify(_) => unreachable!(),
+            | Command::Classify(_)
+            | Command::Curves(_) => unreachable!(),
         }
     }
 

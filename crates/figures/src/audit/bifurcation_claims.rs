@@ -321,8 +321,9 @@ pub fn period_doubling(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings 
         .collect()
 }
 
-/// `concl.period_doubling`: on the continued F and Kc branches, a chain of
-/// at least `min_doublings` stability-losing doublings (any first period).
+/// `concl.period_doubling`: on the continued branches of Figure 8's four
+/// panels, a chain of at least `min_doublings` stability-losing doublings
+/// (any first period).
 pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let min = k.count("min_doublings", 2).max(1);
@@ -380,7 +381,7 @@ pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     format!("cascade {}", found.join("; "))
                 },
                 format!(
-                    "continued branches of Fig. 8a and 8c, cascades followed to period {}: {}; needed: ≥ {min} successive doublings, each a loss of stability (other multipliers |μ| ≤ 1 − {}); orbit-diagram labels: {}",
+                    "continued branches of Fig. 8a–d, cascades followed to period {}: {}; needed: ≥ {min} successive doublings, each a loss of stability (other multipliers |μ| ≤ 1 − {}); orbit-diagram labels: {}",
                     crate::settings::branches::settings(ctx.quality).max_period,
                     parts.join("; "),
                     sig(margin, 2),

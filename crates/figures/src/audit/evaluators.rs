@@ -305,7 +305,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "concl.period_doubling",
-        rule: "On the continued Fig. 8a and 8c branches: ≥ `min_doublings` successive period doublings (any first period), each a loss of stability (every other Floquet multiplier |μ| ≤ 1 − `unit_margin`).",
+        rule: "On the continued branches of Fig. 8a–d: ≥ `min_doublings` successive period doublings (any first period), each a loss of stability (every other Floquet multiplier |μ| ≤ 1 − `unit_margin`).",
         evaluate: bifurcation_claims::cascades,
     },
     Evaluator {

@@ -36,8 +36,10 @@ use model::{FuelSlosh, InitialState, Inputs, Params, Variant};
 use crate::compute::branches::{continuation_options, same_value, PanelBranches, VariantBranches};
 use crate::compute::family::field;
 use crate::compute::planes::{PlaneSpec, PLANES};
+use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::settings::curves::Settings;
+use crate::text::sig;
 
 /// A crossing of the fixed line by a curve away from its start.
 #[derive(Debug, Clone, PartialEq)]
@@ -306,4 +308,64 @@ pub fn compute_plane(
         failures,
         skipped,
     })
+}
+
+/// The CSV of every point of the curves of `planes`: plane, curve, kind,
+/// period, direction, both parameters, the critical multiplier, whether
+/// the other multipliers are inside the unit circle, neutral saddle.
+pub fn points_csv(planes: &[PlaneCurves]) -> String {
+    let mut csv = Csv::new(&[
+        "plane",
+        "curve",
+        "kind",
+        "period",
+        "direction",
+        "x",
+        "y",
+        "critical_re",
+        "critical_im",
+        "others_stable",
+        "neutral_saddle",
+    ]);
+    for p in planes {
+        for (i, c) in p.curves.iter().enumerate() {
+            for q in &c.curve.points {
+                csv.row_cells(&[
+                    p.spec.id.to_string(),
+                    i.to_string(),
+                    c.curve.kind.name().to_string(),
+                    c.curve.period.to_string(),
+                    direction_name(c.direction).to_string(),
+                    sig(q.a, 8),
+                    sig(q.b, 8),
+                    sig(q.critical.re, 6),
+                    sig(q.critical.im, 6),
+                    q.others_stable.to_string(),
+                    q.neutral_saddle.to_string(),
+                ]);
+            }
+        }
+    }
+    csv.into_string()
+}
+
+/// The CSV of every codimension-two point of the curves of `planes` with
+/// its error bound.
+pub fn codim2_csv(planes: &[PlaneCurves]) -> String {
+    let mut csv = Csv::new(&["plane", "curve", "kind", "x", "y", "error"]);
+    for p in planes {
+        for (i, c) in p.curves.iter().enumerate() {
+            for z in &c.curve.codim2 {
+                csv.row_cells(&[
+                    p.spec.id.to_string(),
+                    i.to_string(),
+                    z.kind.name().to_string(),
+                    sig(z.a, 6),
+                    sig(z.b, 6),
+                    sig(z.error, 1),
+                ]);
+            }
+        }
+    }
+    csv.into_string()
 }

@@ -8,8 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::overlay;
-use crate::compute::curves::PlaneCurves;
-use crate::curves::{codim2_csv, points_csv};
+use crate::compute::curves::{codim2_csv, points_csv, PlaneCurves};
 use crate::error::FigureError;
 use crate::output::Output;
 use crate::plot::{self, Axes, DrawResult, Frame, Layout, Panels, FONT};

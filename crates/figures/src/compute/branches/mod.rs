@@ -435,9 +435,7 @@ pub fn compute_panel_over(
     let followed = starts
         .par_iter()
         .enumerate()
-        .map(|(index, (_, pd, heading))| {
-            cascade::follow(make, pd, *heading, s, range, index, &ctl)
-        })
+        .map(|(index, (_, pd, heading))| cascade::follow(make, pd, *heading, s, range, index, &ctl))
         .collect::<Result<Vec<_>, _>>()?;
     let cascades: Vec<CascadeRun> = followed
         .into_iter()
