@@ -149,8 +149,7 @@ pub struct PlaneArgs {
     pub run: RunArgs,
 }
 
-/// Options of `cargo xtask basins`.
-/// `cargo xtask curves` options.
+/// Options of `cargo xtask curves`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct CurvesArgs {
     /// The first parameter and its range, `name:min:max` (a parameter
@@ -178,6 +177,7 @@ pub struct CurvesArgs {
     pub run: RunArgs,
 }
 
+/// Options of `cargo xtask basins`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BasinsArgs {
     /// The model variant: printed, hardening, double-well, double-well-eq2.
