@@ -17,7 +17,10 @@
 //! `u` (not captured, not recurrent, no feature matching: undecided).
 //!
 //! Version 2 of both: undecided points (`-2`, `u`), `g` without the last
-//! section point; a file of version 1 is refused by its first line.
+//! section point. Version 3: the points are the centres of `n × n` equal
+//! cells of the slice ([`analysis::SliceAxis`]), no longer a grid with both
+//! ends included. A file of an earlier version is refused by its first
+//! line.
 
 use std::io::Write;
 use std::ops::Range;
@@ -26,9 +29,9 @@ use analysis::{BasinMap, BasinOutcome, BasinPoint, Shard};
 use model::Variant;
 
 /// First line of a map file.
-pub const MAP_FORMAT: &str = "# fuel-slosh basins v2";
+pub const MAP_FORMAT: &str = "# fuel-slosh basins v3";
 /// First line of a shard file.
-pub const SHARD_FORMAT: &str = "# fuel-slosh basin shard v2";
+pub const SHARD_FORMAT: &str = "# fuel-slosh basin shard v3";
 /// The column line of a map file.
 const MAP_COLUMNS: &str = "theta0,q0,attractor,time,undecided_because";
 /// The column line of a shard file.

@@ -23,12 +23,12 @@ fn any_sharding_merges_to_the_bytes_of_the_unsharded_map() {
     let d = scratch("basins-bytes");
     // the printed reading (escapes and a captured period-1 orbit), the
     // double-well reading (a chaotic attractor: points matched late, by
-    // their features) and the double well at F = 0.7 (two points whose
+    // their features) and the double well at F = 0.6 on 9 × 9 (two points whose
     // features match no discovered attractor: undecided)
     for (variant, n, f) in [
         ("printed", "12", None),
         ("double-well", "6", None),
-        ("double-well", "8", Some("0.7")),
+        ("double-well", "9", Some("0.6")),
     ] {
         let mut args = vec!["--variant", variant, "--n", n];
         args.extend(f.iter().flat_map(|f| ["--f", *f]));
@@ -38,7 +38,7 @@ fn any_sharding_merges_to_the_bytes_of_the_unsharded_map() {
         let expected = std::fs::read(&whole).unwrap();
         let text = String::from_utf8(expected.clone()).unwrap();
         assert!(text.starts_with(&format!(
-            "# fuel-slosh basins v2\n# variant: {variant}\n# n: {n}\n"
+            "# fuel-slosh basins v3\n# variant: {variant}\n# n: {n}\n"
         )));
         let n: usize = n.parse().unwrap();
         assert!(text.contains(&format!("# shard: 1/1\n# points: 0..{}\n", n * n)));

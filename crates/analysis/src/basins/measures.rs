@@ -372,8 +372,8 @@ pub struct Integrity {
     /// unsafe: unbounded within the grid).
     pub factor: Option<f64>,
     /// LIM: the radius of the largest safe disc centred at the grid point
-    /// nearest `centre` (0 if that point is unsafe; `None` without a
-    /// centre or with nothing unsafe).
+    /// of the cell holding `centre` (0 if that point is unsafe; `None`
+    /// without a centre or with nothing unsafe).
     pub local: Option<f64>,
 }
 
@@ -406,14 +406,7 @@ pub fn integrity<const N: usize>(
     let factor = any_unsafe.then(|| dist.iter().copied().fold(0.0, f64::max));
     let local = match (centre, any_unsafe) {
         (Some((cx, cy)), true) => {
-            let near = |a: &crate::basins::slice::SliceAxis, c: f64| -> usize {
-                if a.n <= 1 || a.step() == 0.0 {
-                    0
-                } else {
-                    (((c - a.min) / a.step()).round().max(0.0) as usize).min(a.n - 1)
-                }
-            };
-            let (i, j) = (near(&map.slice.x, cx), near(&map.slice.y, cy));
+            let (i, j) = (map.slice.x.cell_of(cx), map.slice.y.cell_of(cy));
             Some(dist[j * nx + i])
         }
         _ => None,

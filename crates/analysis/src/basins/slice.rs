@@ -3,8 +3,17 @@
 
 use crate::base::error::{AnalysisError, require_finite};
 
-/// One axis of a slice: state component `component` from `min` to `max`
-/// in `n` evenly spaced values (both ends included; `n = 1` is `min`).
+/// One axis of a slice: state component `component` over `[min, max]`,
+/// cut into `n` equal cells, one value at the centre of each:
+/// `min + (i + ½)(max − min)/n` (`n = 1` is the middle, `min` when
+/// `min = max`).
+///
+/// Every value then stands for the same share `1/n` of the interval, so the
+/// share of a slice's points that reach an attractor estimates the share of
+/// the box's area, as uniform sampling of the box does. (A grid with both
+/// ends included over-weights the edges: an attractor whose basin lies
+/// inside the box comes out low by the factor `((n − 1)/n)²`, 4 % on a
+/// 50 × 50 map.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SliceAxis {
     /// Index of the state component.
@@ -18,21 +27,28 @@ pub struct SliceAxis {
 }
 
 impl SliceAxis {
-    /// Value `i` of the axis.
+    /// Value `i` of the axis: the centre of cell `i`.
     pub fn value(&self, i: usize) -> f64 {
-        if self.n <= 1 {
+        if self.min == self.max {
             self.min
         } else {
-            self.min + (self.max - self.min) * i as f64 / (self.n - 1) as f64
+            self.min + (self.max - self.min) * (i as f64 + 0.5) / self.n.max(1) as f64
         }
     }
 
-    /// The spacing of the grid (0 for one value).
+    /// The width of a cell, the spacing of the values (0 when `min = max`).
     pub fn step(&self) -> f64 {
-        if self.n <= 1 {
-            0.0
+        (self.max - self.min) / self.n.max(1) as f64
+    }
+
+    /// The cell holding the value `c` (the nearest one for a value outside
+    /// `[min, max]`).
+    pub fn cell_of(&self, c: f64) -> usize {
+        let w = self.step();
+        if self.n <= 1 || w == 0.0 {
+            0
         } else {
-            (self.max - self.min) / (self.n - 1) as f64
+            (((c - self.min) / w).floor().max(0.0) as usize).min(self.n - 1)
         }
     }
 }

@@ -284,3 +284,54 @@ fn a_late_feature_vector_matching_no_discovered_attractor_is_undecided() {
         }
     }
 }
+
+/// `ẋ = −x (R² − |x|²)` in the plane: the origin attracts the open disc
+/// `|x| < R` and everything outside it runs off, so the origin's share of
+/// the box `[−1, 1]²` is exactly `π R² / 4`.
+#[derive(Clone, Copy)]
+struct Disc;
+const DISC_R: f64 = 0.8;
+impl OdeSystem<2> for Disc {
+    fn rhs(&self, _t: f64, x: &[f64; 2]) -> [f64; 2] {
+        let g = DISC_R * DISC_R - (x[0] * x[0] + x[1] * x[1]);
+        [-x[0] * g, -x[1] * g]
+    }
+}
+
+/// A basin inside the box has its area share on the grid: the points are
+/// the centres of equal cells, so the share of points estimates the share
+/// of area. On a grid with both ends included the share would come out low
+/// by `((n − 1)/n)² = 0.96` (0.4826 here), outside the tolerance: a
+/// lattice-point count of a disc errs by far less than that.
+#[test]
+fn a_disc_basin_has_its_area_share_on_a_cell_centred_grid() {
+    let opts = BasinOptions {
+        escape: analysis::EscapeBound::new(5.0),
+        ..autonomous()
+    };
+    let map = basins(&Disc, &square(50, 1.0), &opts, &Control::default()).unwrap();
+    assert_eq!(map.attractors.len(), 1, "{:?}", map.attractors);
+    let f = basin_fractions(&map.labels(), 1).unwrap();
+    let exact = std::f64::consts::PI * DISC_R * DISC_R / 4.0;
+    let share = f.attractors[0].value;
+    assert!((share - exact).abs() < 0.006, "{share} against {exact}");
+    assert_eq!(f.undecided.count, 0);
+    assert_eq!(f.attractors[0].count + f.escaped.count, 2500);
+    // the axis: cell centres, the middle for one value
+    let a = SliceAxis {
+        component: 0,
+        min: -1.0,
+        max: 1.0,
+        n: 4,
+    };
+    assert_eq!(
+        (0..4).map(|i| a.value(i)).collect::<Vec<_>>(),
+        [-0.75, -0.25, 0.25, 0.75]
+    );
+    assert_eq!(
+        (a.step(), a.cell_of(-1.0), a.cell_of(0.1), a.cell_of(2.0)),
+        (0.5, 0, 2, 3)
+    );
+    let one = SliceAxis { n: 1, ..a };
+    assert_eq!(one.value(0), 0.0);
+}

@@ -76,19 +76,19 @@ fn the_distance_transform_is_the_brute_force_distance() {
 
 #[test]
 fn integrity_of_a_safe_square_with_an_unsafe_rim_column() {
-    // 11 × 11 over [0, 10]²: column x = 0 unsafe
+    // 11 × 11 cells of [−0.5, 10.5]², points 0, 1, …, 10: column x = 0 unsafe
     let slice = Slice {
         base: [0.0; 2],
         x: SliceAxis {
             component: 0,
-            min: 0.0,
-            max: 10.0,
+            min: -0.5,
+            max: 10.5,
             n: 11,
         },
         y: SliceAxis {
             component: 1,
-            min: 0.0,
-            max: 10.0,
+            min: -0.5,
+            max: 10.5,
             n: 11,
         },
         t0: 0.0,

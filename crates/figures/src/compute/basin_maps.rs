@@ -410,7 +410,7 @@ mod tests {
     #[test]
     fn the_neighbourhood_share_counts_grid_points_in_the_disc() {
         let inputs = Inputs::PAPER;
-        let sl = slice(&inputs, 3); // −1.5, 0, 1.5
+        let sl = slice(&inputs, 3); // cells centred at −1, 0, 1
         let points = (0..9)
             .map(|k| {
                 if k == 4 {
@@ -434,7 +434,9 @@ mod tests {
             double_well: None,
         };
         assert_eq!(safe_near(&d, (0.0, 0.0), 0.1), (1.0, 1));
-        let (share, n) = safe_near(&d, (0.0, 0.0), 1.6);
+        // the centre and its four neighbours at distance 1, not the corners
+        // at √2
+        let (share, n) = safe_near(&d, (0.0, 0.0), 1.2);
         assert_eq!((share, n), (0.2, 5));
     }
 }
