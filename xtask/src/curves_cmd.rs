@@ -24,7 +24,7 @@ use std::time::Instant;
 use analysis::{Axis, PlaneGrid};
 use figures::compute::curves::compute_plane;
 use figures::compute::planes::PlaneSpec;
-use figures::planes::{validate_axes, write_curves_page};
+use figures::planes::write_curves_page;
 use figures::{Output, Quality};
 use model::{Inputs, Variant};
 
@@ -101,8 +101,12 @@ pub fn plan(args: &CurvesArgs) -> Result<CurvesPlan, XtaskError> {
         figures::planes::validate_axis(&inputs.params, axis)
             .map_err(|e| XtaskError::input(option, e))?;
     }
-    // the same field twice
-    validate_axes(&inputs.params, &grid).map_err(|e| XtaskError::input("--y", e))?;
+    if grid.x.name == grid.y.name {
+        return Err(XtaskError::input(
+            "--y",
+            format!("{:?}: the same parameter as --x", args.y),
+        ));
+    }
     let field = |a: &Axis, option| {
         figures::compute::planes::axis_field(&a.name).map_err(|e| XtaskError::input(option, e))
     };
@@ -136,12 +140,7 @@ pub fn plan(args: &CurvesArgs) -> Result<CurvesPlan, XtaskError> {
         .out
         .clone()
         .unwrap_or_else(|| crate::paths::workspace_root().join("target").join("curves"));
-    if dir.is_file() {
-        return Err(XtaskError::input(
-            "--out",
-            format!("{}: a file, not a directory", dir.display()),
-        ));
-    }
+    // an existing file, or a directory that cannot be made or written
     check_writable(&dir)?;
     let stem = format!("{}_{}_{}", variant.name(), fx.name, fy.name);
     let id: &'static str = Box::leak(format!("{}_{}", fx.name, fy.name).into_boxed_str());
