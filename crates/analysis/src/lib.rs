@@ -76,6 +76,11 @@ pub use basins::attractor::{
 };
 pub use basins::capture::BasinOutcome;
 pub use basins::cells::features;
+pub use basins::global_continuation::{
+    GlobalContinuation, GlobalValue, Lifetime, MatchOptions, global_continuation, match_attractors,
+    section_distance,
+};
+pub use basins::initial_states::InitialStates;
 pub use basins::map::{basin_shard, basin_shard_lanes, basins, basins_lanes, finish_basins};
 pub use basins::measures::{
     BasinFractions, Fraction, Integrity, Uncertainty, basin_entropy, basin_fractions,
@@ -83,6 +88,11 @@ pub use basins::measures::{
 };
 pub use basins::options::{BasinOptions, FeatureMatching};
 pub use basins::slice::{Slice, SliceAxis};
+pub use basins::stability::{
+    BasinStability, basin_stability, basin_stability_lanes, basin_stability_shard,
+    finish_basin_stability,
+};
+pub use basins::state_box::{MAX_SAMPLES, StateBox};
 pub use certify::certified_class::{
     CertifiedClass, ChaosCertificate, Check, Disagreement, TorusCertificate, Uncertain,
 };

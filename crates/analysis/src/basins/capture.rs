@@ -1,11 +1,11 @@
 //! The passes of a basin map: the section map, the discovery of attractors
 //! from seed points, and the capture of every point by recurrence.
 
-use crate::basins::attractor::{BASIN_LANES, BasinMap, BasinPoint, Cell, UndecidedReason};
+use crate::basins::attractor::{Attractor, BASIN_LANES, BasinPoint, Cell, UndecidedReason};
 use crate::basins::cells::{cell_of, features, neighbours, recurrent};
+use crate::basins::initial_states::InitialStates;
 use crate::basins::options::BasinOptions;
 use crate::basins::registry::Registry;
-use crate::basins::slice::{Slice, SliceAxis};
 use std::collections::{HashMap, HashSet};
 
 use crate::base::control::Control;
@@ -135,14 +135,26 @@ pub(crate) struct Discovery<'s, S: ?Sized, const N: usize> {
     pub(crate) lookup: HashMap<Cell<N>, Option<usize>>,
 }
 
-pub(crate) fn discover<'s, S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
+/// Step 1: the attractors of the seeds. The states `extra` (e.g. the
+/// attractors of a neighbouring parameter value, started at `points.t0()`)
+/// are run first, then round 0 of `points`' seeds, then finer rounds while
+/// every seed escapes; the samples are merged in that order.
+pub(crate) fn discover<'s, S, P, const N: usize>(
     sys: &'s S,
-    slice: &Slice<N>,
+    points: &P,
+    extra: &[[f64; N]],
     opts: &BasinOptions,
     ctl: &Control<'_>,
-) -> Result<Discovery<'s, S, N>, AnalysisError> {
+) -> Result<Discovery<'s, S, N>, AnalysisError>
+where
+    S: OdeSystem<N> + Sync + ?Sized,
+    P: InitialStates<N> + ?Sized,
+{
     opts.validate()?;
-    slice.validate()?;
+    points.validate()?;
+    if let Some(bad) = extra.iter().flatten().find(|v| !v.is_finite()) {
+        return Err(AnalysisError::invalid("extra seeds", bad, "finite"));
+    }
     let period = match opts.period.or_else(|| sys.forcing_period()) {
         Some(t) => {
             require_positive("forcing_period", t)?;
@@ -163,32 +175,18 @@ pub(crate) fn discover<'s, S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
         steps,
         escape: opts.escape,
     };
-    let pick = |a: &SliceAxis, s: usize| -> Vec<usize> {
-        let s = s.min(a.n);
-        let mut v: Vec<usize> = (0..s)
-            .map(|k| {
-                if s == 1 {
-                    0
-                } else {
-                    (k * (a.n - 1) + (s - 1) / 2) / (s - 1)
-                }
-            })
-            .collect();
-        v.dedup();
-        v
-    };
     let quiet = Control {
         cancel: ctl.cancel,
         on_progress: None,
     };
-    let run = |seeds: &[usize]| {
+    let t0 = points.t0();
+    let run = |seeds: &[[f64; N]]| {
         sweep(
             seeds,
-            |_, index| {
-                let x0 = slice.point(index);
+            |_, x0| {
                 let mut tail = Tail::new(opts.record_periods);
                 let skip = opts.discovery_periods - opts.record_periods;
-                match strobe.follow(slice.t0, x0, opts.discovery_periods, |k, _, x| {
+                match strobe.follow(t0, x0, opts.discovery_periods, |k, _, x| {
                     if k > skip {
                         tail.push(*x);
                     }
@@ -201,25 +199,19 @@ pub(crate) fn discover<'s, S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
             &quiet,
         )
     };
-    // round 0 the seed grid, then (while every seed escapes) finer grids,
-    // each running only the seeds not run before, in grid order
+    // the extra seeds, then round 0 of the seeds, then (while every seed
+    // escapes) finer rounds, each running only the seeds not run before
     let mut done: HashSet<usize> = HashSet::new();
-    let mut found = Vec::new();
+    let mut found = run(extra)?;
     for round in 0..=opts.discovery_rounds {
-        let per_axis = match round {
-            0 => opts.seeds_per_axis,
-            r => (opts.seeds_per_axis.max(2) - 1)
-                .saturating_mul(1usize << r.min(32))
-                .saturating_add(1),
-        };
-        let (sx, sy) = (pick(&slice.x, per_axis), pick(&slice.y, per_axis));
-        let seeds: Vec<usize> = sy
-            .iter()
-            .flat_map(|&j| sx.iter().map(move |&i| j * slice.x.n + i))
+        let (seeds, all) = points.seeds(opts.seeds_per_axis, round);
+        let seeds: Vec<[f64; N]> = seeds
+            .into_iter()
             .filter(|k| done.insert(*k))
+            .map(|k| points.state(k))
             .collect();
-        found = run(&seeds)?;
-        if found.iter().any(Option::is_some) || (sx.len() == slice.x.n && sy.len() == slice.y.n) {
+        found.extend(run(&seeds)?);
+        if found.iter().any(Option::is_some) || all {
             break;
         }
     }
@@ -255,9 +247,9 @@ pub(crate) fn discover<'s, S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
 
 impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
     /// Step 2 for the points `range` of the slice.
-    pub(crate) fn capture(
+    pub(crate) fn capture<P: InitialStates<N> + ?Sized>(
         &self,
-        slice: &Slice<N>,
+        points: &P,
         opts: &BasinOptions,
         range: std::ops::Range<usize>,
         ctl: &Control<'_>,
@@ -266,28 +258,24 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
         sweep(
             &indices,
             |_, index| {
-                let x0 = slice.point(index);
+                let (t0, x0) = (points.t0(), points.state(index));
                 let mut tail = Tail::new(opts.record_periods);
                 let mut streak: Option<(usize, u64, f64)> = None; // id, length, start
-                let mut t_prev = slice.t0;
-                let r = self
-                    .strobe
-                    .follow(slice.t0, x0, opts.max_periods, |_, t, x| {
-                        tail.push(*x);
-                        let id = self.lookup.get(&cell_of(x, opts.cell)).copied().flatten();
-                        streak = match (id, streak) {
-                            (Some(id), Some((s, n, t_start))) if s == id => {
-                                Some((id, n + 1, t_start))
-                            }
-                            (Some(id), _) => Some((id, 1, t_prev)),
-                            (None, _) => None,
-                        };
-                        t_prev = t;
-                        match streak {
-                            Some((id, n, t)) if n >= opts.capture => Some((id, t)),
-                            _ => None,
-                        }
-                    });
+                let mut t_prev = t0;
+                let r = self.strobe.follow(t0, x0, opts.max_periods, |_, t, x| {
+                    tail.push(*x);
+                    let id = self.lookup.get(&cell_of(x, opts.cell)).copied().flatten();
+                    streak = match (id, streak) {
+                        (Some(id), Some((s, n, t_start))) if s == id => Some((id, n + 1, t_start)),
+                        (Some(id), _) => Some((id, 1, t_prev)),
+                        (None, _) => None,
+                    };
+                    t_prev = t;
+                    match streak {
+                        Some((id, n, t)) if n >= opts.capture => Some((id, t)),
+                        _ => None,
+                    }
+                });
                 match r {
                     Ok(Some((id, t))) => BasinOutcome::Captured { id, t },
                     Ok(None) => uncaptured(tail, opts),
@@ -306,15 +294,20 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
     /// until its group ends; the ensemble has no per-lane restart (its
     /// lanes share one step count, which fixes their times and phases).
     #[allow(clippy::needless_range_loop)] // five lane arrays indexed by lane
-    pub(crate) fn capture_lanes<LS: LaneSystem<N, BASIN_LANES> + Sync + ?Sized>(
+    pub(crate) fn capture_lanes<LS, P>(
         &self,
         lanes: &LS,
-        slice: &Slice<N>,
+        points: &P,
         opts: &BasinOptions,
         range: std::ops::Range<usize>,
         ctl: &Control<'_>,
-    ) -> Result<Vec<BasinOutcome<N>>, AnalysisError> {
+    ) -> Result<Vec<BasinOutcome<N>>, AnalysisError>
+    where
+        LS: LaneSystem<N, BASIN_LANES> + Sync + ?Sized,
+        P: InitialStates<N> + ?Sized,
+    {
         const L: usize = BASIN_LANES;
+        let t0 = points.t0();
         let starts: Vec<usize> = range.clone().step_by(L).collect();
         let end = range.end;
         let eo = EnsembleOptions {
@@ -328,13 +321,13 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
                 let k = (end - start).min(L);
                 // a short group's spare lanes repeat its first point
                 let x0: [[f64; N]; L] =
-                    std::array::from_fn(|l| slice.point(start + if l < k { l } else { 0 }));
-                let mut e = Ensemble::new(lanes, [slice.t0; L], x0, &eo)
-                    .expect("options validated by discover");
+                    std::array::from_fn(|l| points.state(start + if l < k { l } else { 0 }));
+                let mut e =
+                    Ensemble::new(lanes, [t0; L], x0, &eo).expect("options validated by discover");
                 let mut tails: [Tail<N>; L] =
                     std::array::from_fn(|_| Tail::new(opts.record_periods));
                 let mut streaks: [Option<(usize, u64, f64)>; L] = [None; L];
-                let mut t_prev = [slice.t0; L];
+                let mut t_prev = [t0; L];
                 let mut done: [Option<BasinOutcome<N>>; L] = std::array::from_fn(|_| None);
                 let mut open = k;
                 for l in 0..k {
@@ -393,17 +386,17 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
     /// Step 3: the late points, in grid order: recurrent tails merged by
     /// cells, feature vectors matched to the discovered feature
     /// attractors, the rest undecided.
-    pub(crate) fn finish(
+    pub(crate) fn finish<P: InitialStates<N> + ?Sized>(
         mut self,
-        slice: &Slice<N>,
+        states: &P,
         opts: &BasinOptions,
         outcomes: Vec<BasinOutcome<N>>,
-    ) -> BasinMap<N> {
-        let t_end = slice.t0 + opts.max_periods as f64 * self.period;
+    ) -> Finished<N> {
+        let t_end = states.t0() + opts.max_periods as f64 * self.period;
         let undecided = |reason| BasinPoint::Undecided { t: t_end, reason };
         let mut points = Vec::with_capacity(outcomes.len());
         for (index, o) in outcomes.into_iter().enumerate() {
-            let x0 = slice.point(index);
+            let x0 = states.state(index);
             points.push(match o {
                 BasinOutcome::Captured { id, t } => BasinPoint::Attractor { id, t },
                 BasinOutcome::Escaped { t } => BasinPoint::Escaped { t },
@@ -420,14 +413,22 @@ impl<S: OdeSystem<N> + Sync + ?Sized, const N: usize> Discovery<'_, S, N> {
                 BasinOutcome::Undecided => undecided(UndecidedReason::NotRecurrent),
             });
         }
-        BasinMap {
-            slice: *slice,
+        Finished {
             period: self.period,
             steps_per_period: self.strobe.steps,
             attractors: self.registry.attractors,
             points,
         }
     }
+}
+
+/// What the passes give any set of initial states: the attractors and
+/// each state's outcome (a [`BasinMap`](crate::BasinMap) without its slice).
+pub(crate) struct Finished<const N: usize> {
+    pub(crate) period: f64,
+    pub(crate) steps_per_period: u64,
+    pub(crate) attractors: Vec<Attractor<N>>,
+    pub(crate) points: Vec<BasinPoint>,
 }
 
 /// The outcome of a point not captured in `max_periods`: its tail if it is

@@ -101,7 +101,7 @@
 //! basin entropy, the uncertainty exponent and integrity measures.
 
 use crate::basins::attractor::{BASIN_LANES, BasinMap};
-use crate::basins::capture::{BasinOutcome, discover};
+use crate::basins::capture::{BasinOutcome, Finished, discover};
 use crate::basins::options::BasinOptions;
 use crate::basins::slice::Slice;
 
@@ -124,9 +124,9 @@ pub fn basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
     opts: &BasinOptions,
     ctl: &Control<'_>,
 ) -> Result<BasinMap<N>, AnalysisError> {
-    let d = discover(sys, slice, opts, ctl)?;
+    let d = discover(sys, slice, &[], opts, ctl)?;
     let outcomes = d.capture(slice, opts, 0..slice.len(), ctl)?;
-    Ok(d.finish(slice, opts, outcomes))
+    Ok(map_of(slice, d.finish(slice, opts, outcomes)))
 }
 
 /// Shard `shard` of the basins of `slice`: the discovery pass (the same
@@ -144,7 +144,7 @@ pub fn basin_shard<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
     shard: crate::sweeps::shard::Shard,
     ctl: &Control<'_>,
 ) -> Result<Vec<BasinOutcome<N>>, AnalysisError> {
-    let d = discover(sys, slice, opts, ctl)?;
+    let d = discover(sys, slice, &[], opts, ctl)?;
     d.capture(slice, opts, shard.range(slice.len()), ctl)
 }
 
@@ -164,26 +164,9 @@ pub fn finish_basins<S: OdeSystem<N> + Sync + ?Sized, const N: usize>(
     outcomes: Vec<BasinOutcome<N>>,
     ctl: &Control<'_>,
 ) -> Result<BasinMap<N>, AnalysisError> {
-    let d = discover(sys, slice, opts, ctl)?;
-    if outcomes.len() != slice.len() {
-        return Err(AnalysisError::invalid(
-            "outcomes",
-            outcomes.len(),
-            "one per point of the slice",
-        ));
-    }
-    let known = d.registry.attractors.len();
-    if let Some(id) = outcomes.iter().find_map(|o| match o {
-        BasinOutcome::Captured { id, .. } if *id >= known => Some(*id),
-        _ => None,
-    }) {
-        return Err(AnalysisError::invalid(
-            "outcomes",
-            id,
-            "a captured id among the discovered attractors (a shard of other options?)",
-        ));
-    }
-    Ok(d.finish(slice, opts, outcomes))
+    let d = discover(sys, slice, &[], opts, ctl)?;
+    check_outcomes(&d, slice.len(), &outcomes)?;
+    Ok(map_of(slice, d.finish(slice, opts, outcomes)))
 }
 
 /// [`basins`] with the capture pass on SIMD lanes: the points run
@@ -206,9 +189,9 @@ where
     S: OdeSystem<N> + Sync + ?Sized,
     LS: LaneSystem<N, BASIN_LANES> + Sync + ?Sized,
 {
-    let d = discover(sys, slice, opts, ctl)?;
+    let d = discover(sys, slice, &[], opts, ctl)?;
     let outcomes = d.capture_lanes(lanes, slice, opts, 0..slice.len(), ctl)?;
-    Ok(d.finish(slice, opts, outcomes))
+    Ok(map_of(slice, d.finish(slice, opts, outcomes)))
 }
 
 /// [`basin_shard`] with the capture pass on lanes, as [`basins_lanes`]:
@@ -229,6 +212,43 @@ where
     S: OdeSystem<N> + Sync + ?Sized,
     LS: LaneSystem<N, BASIN_LANES> + Sync + ?Sized,
 {
-    let d = discover(sys, slice, opts, ctl)?;
+    let d = discover(sys, slice, &[], opts, ctl)?;
     d.capture_lanes(lanes, slice, opts, shard.range(slice.len()), ctl)
+}
+
+fn map_of<const N: usize>(slice: &Slice<N>, f: Finished<N>) -> BasinMap<N> {
+    BasinMap {
+        slice: *slice,
+        period: f.period,
+        steps_per_period: f.steps_per_period,
+        attractors: f.attractors,
+        points: f.points,
+    }
+}
+
+/// The outcomes of a finish: one per state, every captured id discovered.
+pub(crate) fn check_outcomes<S: ?Sized, const N: usize>(
+    d: &crate::basins::capture::Discovery<'_, S, N>,
+    len: usize,
+    outcomes: &[BasinOutcome<N>],
+) -> Result<(), AnalysisError> {
+    if outcomes.len() != len {
+        return Err(AnalysisError::invalid(
+            "outcomes",
+            outcomes.len(),
+            "one per initial state",
+        ));
+    }
+    let known = d.registry.attractors.len();
+    if let Some(id) = outcomes.iter().find_map(|o| match o {
+        BasinOutcome::Captured { id, .. } if *id >= known => Some(*id),
+        _ => None,
+    }) {
+        return Err(AnalysisError::invalid(
+            "outcomes",
+            id,
+            "a captured id among the discovered attractors (a shard of other options?)",
+        ));
+    }
+    Ok(())
 }

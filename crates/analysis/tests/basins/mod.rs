@@ -267,3 +267,4 @@ mod lanes;
 mod maps;
 mod measures;
 mod shards;
+mod stability;
