@@ -15,7 +15,8 @@
 //! | [`periodic`] | the stroboscopic map with its monodromy matrix ([`strobe_map`], [`monodromy`]); Newton shooting for period-`k` orbits with Floquet multipliers and the Liouville check ([`periodic_orbit`](fn@periodic_orbit)); pseudo-arclength [`continue_orbit`] with fold, period-doubling and Neimark–Sacker points located; branch switching along [`period_doubling_cascade`]s with Feigenbaum ratios |
 //! | [`classify`](mod@classify) | the class of one run with its evidence and the one [`ClassRule`] ([`classified_orbit`]) |
 //! | [`sweeps`] | [`orbit_diagram`](fn@orbit_diagram)s with start policies, the [`classified_orbit_diagram`], two-parameter planes ([`Plane`]) on ensemble lanes, shards `K/N` and their [`merge`] |
-//! | [`basins`](mod@basins) | [`basins`](fn@basins) of attraction on a slice of initial states, with attractors matched on the fly ([`BasinMap`]); fractions, entropy, uncertainty exponent, integrity |
+//! | [`basins`](mod@basins) | [`basins`](fn@basins) of attraction on a slice of initial states, with attractors matched on the fly ([`BasinMap`]); fractions, entropy, uncertainty exponent, integrity; Monte-Carlo [`basin_stability`] of a [`StateBox`]; the [`global_continuation`] of attractors across a parameter |
+//! | [`manifolds`] | a period-1 [`Saddle`] of the stroboscopic map continued in a parameter; the [`unstable_branch`] of its unstable manifold, refined; the first crossing ([`locate_tangency`]); the Melnikov threshold of a forced Duffing oscillator ([`MelnikovDuffing`]) |
 //! | [`evidence`] | a quantity recomputed on a ladder of integrators ([`convergence_study`]): observed order, Richardson error, agreement within errors; [`exit_time`]s |
 //!
 //! Every public item is re-exported here at the root (`analysis::rk4`,
@@ -58,6 +59,7 @@ pub mod classify;
 pub mod evidence;
 pub mod integrate;
 pub mod local;
+pub mod manifolds;
 pub mod orbits;
 pub mod periodic;
 pub mod spectrum;
@@ -132,6 +134,12 @@ pub use local::eigen::{
 };
 pub use local::equilibria::{EquilibriumOptions, FoundEquilibrium, find_equilibria};
 pub use local::matching::match_distance;
+pub use manifolds::melnikov::{MelnikovDuffing, Separatrix};
+pub use manifolds::saddle::{Saddle, SaddleOptions, continue_saddle, saddle_orbit};
+pub use manifolds::tangency::{Tangency, TangencyOptions, locate_tangency};
+pub use manifolds::unstable_manifold::{
+    Crossing, ManifoldBranch, ManifoldOptions, unstable_branch,
+};
 pub use orbits::extrema::{Maximum, locate_maximum};
 pub use orbits::grid::{OrbitGrid, OrbitIntegrator, OrbitOptions, WindowUnit, orbit_grid};
 pub use orbits::orbit::{Orbit, orbit};

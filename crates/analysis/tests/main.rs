@@ -17,6 +17,7 @@ mod equilibria;
 mod integrators;
 mod lorenz;
 mod lyapunov;
+mod manifolds;
 mod orbit;
 mod pendulum;
 mod periodic_orbit;

@@ -10,6 +10,7 @@ use crate::compute::branches::{self, VariantBranches};
 use crate::compute::convergence::{self, VariantConvergence};
 use crate::compute::curves::{self, VariantCurves};
 use crate::compute::diagrams::{self, Panel};
+use crate::compute::stability::{self, Continued};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::ledger::Ledger;
@@ -113,6 +114,22 @@ impl Job<'_> {
                 diagrams,
                 self.cancel,
             )
+        })
+    }
+
+    /// The attractors of `v` continued in F with their basin shares (the
+    /// `stability` artifact's), calling `tick` once per value and set.
+    ///
+    /// # Errors
+    /// As [`stability::compute_with`].
+    pub fn stability(&self, v: Variant, tick: &dyn Fn()) -> Result<&Continued, FigureError> {
+        let s = settings::stability::settings(self.quality, v);
+        self.evidence.stability.of(v).or(|| {
+            let ctl = analysis::Control {
+                cancel: Some(self.cancel),
+                on_progress: None,
+            };
+            stability::compute_with(&self.inputs(), v, &s, &ctl, tick)
         })
     }
 

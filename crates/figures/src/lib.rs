@@ -64,6 +64,7 @@ pub mod plot;
 mod progress;
 mod registry;
 pub mod settings;
+pub mod stability;
 pub mod table_bifurcations;
 pub mod table_convergence;
 pub mod table_equilibria;

@@ -11,7 +11,7 @@ use crate::table_bifurcations::BifurcationTable;
 use crate::table_convergence::ConvergenceTable;
 use crate::table_equilibria::EquilibriumTables;
 use crate::table_lyapunov::LyapunovTable;
-use crate::{basins, branches, curves, fig7_lyapunov_sweeps, fig8_bifurcation, planes};
+use crate::{basins, branches, curves, fig7_lyapunov_sweeps, fig8_bifurcation, planes, stability};
 use crate::{fig4_time_series, fig5_phase_portraits, fig6_sensitivity};
 
 /// One entry of the registry.
@@ -53,6 +53,7 @@ pub const FIGURES: &[FigureSpec] = &[
     entry::<BifurcationTable>("bifurcations", Scope::AllVariants),
     entry::<curves::Curves>("curves", Scope::PerVariant),
     entry::<planes::Planes>("planes", Scope::PerVariant),
+    entry::<stability::Stability>("stability", Scope::AllVariants),
 ];
 
 /// Look an entry up by id.

@@ -423,6 +423,7 @@ pub fn basin_options(variant: model::Variant) -> analysis::BasinOptions {
 }
 
 pub mod curves;
+pub mod stability;
 
 /// The continued branches over Figure 8 (id `branches`) and the table of
 /// their bifurcation points (id `bifurcations`).

@@ -15,10 +15,18 @@
 //!    `seeds`: the last section point of each attractor found at
 //!    `p_{k−1}` (none at `p_0`). An attractor that persists is then found
 //!    even when its basin is too small for the sample's own seeds.
-//! 2. The attractors of `p_k` are matched to those of `p_{k−1}` by the
-//!    distance of their section sets: the symmetric Hausdorff distance
+//! 2. The attractors of `p_k` are matched to those of `p_{k−1}` by their
+//!    distance ([`attractor_distance`]): for two attractors matched by
+//!    occupancy cells (sets that revisit their cells, which a sample
+//!    resolves), the symmetric Hausdorff distance
 //!    `d(A, B) = max(max_a min_b |a − b|, max_b min_a |a − b|)` (Euclidean)
-//!    between their samples ([`section_distance`]). Pairs are taken
+//!    between their section samples ([`section_distance`]); when either is
+//!    matched by features (a chaotic set that does not revisit its cells:
+//!    two samples of it differ by about its whole extent, so the Hausdorff
+//!    distance cannot tell it from an orbit inside it), the largest
+//!    difference of their samples' features (the mean and the standard
+//!    deviation of each component, [`features`](crate::features)), as
+//!    Attractors.jl's featurizing continuation groups by features. Pairs are taken
 //!    greedily, smallest distance first (ties: lower previous id, then
 //!    lower new id), each attractor at most once, while the distance is at
 //!    most [`MatchOptions::max_distance`]. A matched attractor keeps its
@@ -34,6 +42,7 @@
 use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::basins::attractor::Attractor;
+use crate::basins::cells::features;
 use crate::basins::stability::BasinStability;
 
 /// Options of the matching of [`global_continuation`].
@@ -116,6 +125,24 @@ pub fn section_distance<const N: usize>(a: &[[f64; N]], b: &[[f64; N]]) -> f64 {
     one_way(a, b).max(one_way(b, a)).sqrt()
 }
 
+/// The matching distance of two attractors (step 2 of the [module
+/// docs](self)): the Hausdorff distance of their samples when both are
+/// matched by cells, else the largest difference of their samples'
+/// features.
+pub fn attractor_distance<const N: usize>(a: &Attractor<N>, b: &Attractor<N>) -> f64 {
+    if a.features.is_none() && b.features.is_none() {
+        return section_distance(&a.sample, &b.sample);
+    }
+    if a.sample.is_empty() || b.sample.is_empty() {
+        return f64::INFINITY;
+    }
+    let (fa, fb) = (features(&a.sample), features(&b.sample));
+    fa.iter()
+        .zip(&fb)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
 /// Match `new` to `previous` (step 2 of the [module docs](self)): for each
 /// new attractor, its predecessor's index in `previous` and their
 /// distance, or `None`.
@@ -127,7 +154,7 @@ pub fn match_attractors<const N: usize>(
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (i, a) in previous.iter().enumerate() {
         for (j, b) in new.iter().enumerate() {
-            let d = section_distance(&a.sample, &b.sample);
+            let d = attractor_distance(a, b);
             if d <= opts.max_distance {
                 pairs.push((d, i, j));
             }

@@ -33,4 +33,5 @@ pub mod planes;
 pub mod point_ladders;
 pub mod spectra;
 pub mod spots;
+pub mod stability;
 pub mod sweeps;

@@ -34,6 +34,7 @@ use crate::compute::planes::PlaneData;
 use crate::compute::point_ladders::PointLadder;
 use crate::compute::spectra::VariantSpectra;
 use crate::compute::spots::Spot;
+use crate::compute::stability::Continued;
 use crate::compute::sweeps::PanelResult;
 
 /// Each data set of a run, kept at most once (per variant where the
@@ -64,6 +65,9 @@ pub struct EvidenceStore {
     pub curves: PerVariant<VariantCurves>,
     /// The planes with their RK4 step bound halved (the audit's rung).
     pub planes_half_step: PerVariant<Vec<PlaneData>>,
+    /// The attractors continued in F with their basin shares (the
+    /// `stability` artifact and the audit read the same).
+    pub stability: PerVariant<Continued>,
 }
 
 impl EvidenceStore {

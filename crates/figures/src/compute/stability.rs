@@ -1,0 +1,221 @@
+//! Global stability's data: for the printed equations and the two-well
+//! reading, the attractors continued in F ([`analysis::global_continuation`])
+//! with their basin shares, by Monte Carlo in a 4-D box of initial states
+//! around the origin and on the basin maps' (θ0, q0) slice (φ0, ψ0 as
+//! stated), the same draws at every F.
+
+use analysis::{
+    basin_stability_lanes, certified_orbit, global_continuation, CertifiedClass, CertifyOptions,
+    ClassifyOptions, Control, Fraction, GlobalContinuation, MatchOptions, OrbitOptions, StateBox,
+    BASIN_LANES,
+};
+use model::{FuelSlosh, FuelSloshLanes, Inputs, Params, Variant};
+
+use crate::error::FigureError;
+use crate::settings::stability::Settings;
+
+/// The variants continued.
+pub const VARIANTS: [Variant; 2] = [Variant::Printed, Variant::DoubleWell];
+
+/// Which set of initial states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampled {
+    /// The 4-D box.
+    Box4,
+    /// The (θ0, q0) slice of the box, φ0 and ψ0 as stated.
+    Slice,
+}
+
+impl Sampled {
+    /// A short name, for files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sampled::Box4 => "box",
+            Sampled::Slice => "slice",
+        }
+    }
+}
+
+/// One variant's continuations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Continued {
+    /// The variant.
+    pub variant: Variant,
+    /// Its settings.
+    pub settings: Settings,
+    /// The values of F.
+    pub f: Vec<f64>,
+    /// In the 4-D box.
+    pub full: GlobalContinuation<4>,
+    /// On the slice.
+    pub slice: GlobalContinuation<4>,
+    /// The box's attractors, by global id.
+    pub lives: Vec<Life>,
+}
+
+/// A global attractor of the box along F: where it is found, its certified
+/// class where it is first and last found, and its largest share.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Life {
+    /// Its global id.
+    pub id: usize,
+    /// Index of the first F it is found at.
+    pub born: usize,
+    /// Index of the last F it is found at.
+    pub last: usize,
+    /// Its certified class at the first F (from its last section point).
+    pub first_class: CertifiedClass,
+    /// Its certified class at the last F.
+    pub last_class: CertifiedClass,
+    /// Its largest share of the box and the index of its F.
+    pub peak: (usize, Fraction),
+}
+
+/// The certification of an attractor's class: the basin maps' classify
+/// windows (a 200 s transient, a 300 s record), an undecided run going on
+/// with its window doubled up to 16 × 300 s (a window `T` resolves only
+/// `|λ1| > c/T`: the brute-force doubling checks' factor), the
+/// certificate's defaults otherwise.
+pub fn certify_options() -> CertifyOptions {
+    CertifyOptions {
+        classify: ClassifyOptions {
+            orbit: OrbitOptions {
+                transient: 200.0,
+                record: 300.0,
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+        max_record: Some(16.0 * 300.0),
+        ..CertifyOptions::default()
+    }
+}
+
+/// The [`Life`] of every global attractor of `g` (continued for `variant`).
+///
+/// # Errors
+/// Analysis errors.
+pub fn lives(
+    inputs: &Inputs,
+    variant: Variant,
+    g: &GlobalContinuation<4>,
+) -> Result<Vec<Life>, FigureError> {
+    let certify = certify_options();
+    let class_at = |k: usize, id: usize| -> Result<CertifiedClass, FigureError> {
+        let v = &g.values[k];
+        let a = &v.stability.attractors[v.local(id).expect("alive at its own values")];
+        let x = *a.sample.last().expect("an attractor has section points");
+        let sys = FuelSlosh::new(
+            &Params {
+                f: v.value,
+                ..inputs.params
+            },
+            variant,
+        );
+        Ok(certified_orbit(&sys, 0.0, x, &certify)?.class)
+    };
+    g.lifetimes
+        .iter()
+        .map(|l| {
+            let peak = (l.born..=l.last)
+                .filter_map(|k| {
+                    let v = &g.values[k];
+                    v.local(l.id)
+                        .map(|i| (k, v.stability.fractions.attractors[i]))
+                })
+                .fold(None, |best: Option<(usize, Fraction)>, (k, f)| match best {
+                    Some((_, b)) if b.count >= f.count => best,
+                    _ => Some((k, f)),
+                })
+                .expect("alive at its first value");
+            Ok(Life {
+                id: l.id,
+                born: l.born,
+                last: l.last,
+                first_class: class_at(l.born, l.id)?,
+                last_class: class_at(l.last, l.id)?,
+                peak,
+            })
+        })
+        .collect()
+}
+
+/// The F values.
+pub fn amplitudes(s: &Settings) -> Vec<f64> {
+    (0..s.f_count)
+        .map(|k| s.f_min + (s.f_max - s.f_min) * k as f64 / (s.f_count - 1).max(1) as f64)
+        .collect()
+}
+
+/// The initial states: the box, or its slice through the stated φ0, ψ0.
+pub fn states(inputs: &Inputs, s: &Settings, sampled: Sampled) -> StateBox<4> {
+    let mut min = s.half_width.map(|h| -h);
+    let mut max = s.half_width;
+    if sampled == Sampled::Slice {
+        let x0 = inputs.initial.to_array();
+        for c in [2, 3] {
+            (min[c], max[c]) = (x0[c], x0[c]);
+        }
+    }
+    StateBox {
+        min,
+        max,
+        samples: s.samples,
+        seed: s.seed,
+        t0: 0.0,
+    }
+}
+
+/// One variant's continuation over `f` on `sampled`, calling `tick` once
+/// per value.
+///
+/// # Errors
+/// Cancellation and analysis errors.
+pub fn continue_in_f(
+    inputs: &Inputs,
+    variant: Variant,
+    s: &Settings,
+    sampled: Sampled,
+    ctl: &Control<'_>,
+    tick: &dyn Fn(),
+) -> Result<GlobalContinuation<4>, FigureError> {
+    let states = states(inputs, s, sampled);
+    let opts = crate::settings::basin_options(variant);
+    Ok(global_continuation(
+        &amplitudes(s),
+        &MatchOptions::default(),
+        ctl,
+        |f, seeds| {
+            let sys = FuelSlosh::new(&Params { f, ..inputs.params }, variant);
+            let lanes = FuelSloshLanes::new([sys; BASIN_LANES]);
+            let r = basin_stability_lanes(&sys, &lanes, &states, seeds, &opts, ctl);
+            tick();
+            r
+        },
+    )?)
+}
+
+/// Compute `variant`'s continuations and its attractors' lives (polling
+/// `ctl`, calling `tick` once per value and set).
+///
+/// # Errors
+/// Cancellation and analysis errors.
+pub fn compute_with(
+    inputs: &Inputs,
+    variant: Variant,
+    s: &Settings,
+    ctl: &Control<'_>,
+    tick: &dyn Fn(),
+) -> Result<Continued, FigureError> {
+    let full = continue_in_f(inputs, variant, s, Sampled::Box4, ctl, tick)?;
+    let slice = continue_in_f(inputs, variant, s, Sampled::Slice, ctl, tick)?;
+    ctl.check()?;
+    Ok(Continued {
+        variant,
+        settings: *s,
+        f: amplitudes(s),
+        lives: lives(inputs, variant, &full)?,
+        full,
+        slice,
+    })
+}

@@ -1,0 +1,323 @@
+//! Beyond the paper: global stability. The attractors of the printed
+//! equations and of the two-well reading (`double-well`) followed in the
+//! forcing amplitude F with the share of initial states each one takes
+//! (basin stability, Menck et al. 2013), in a 4-D box of initial states
+//! around the origin and on the basin maps' (θ0, q0) slice: which
+//! attractor owns which part of the safe set, where each is born and
+//! dies, and how fast the safe share falls.
+//!
+//! Files: `<variant>/stability.{png,svg}` (the shares against F, stacked:
+//! each attractor, the undecided states, the escapes; the located
+//! bifurcations of Figure 8a's branches marked; on the printed slice the
+//! erosion maps' safe fraction over it), `<variant>/stability.csv` (set,
+//! F, outcome: the attractor's global id, −1 for the escapes, −2 for the
+//! undecided; count, share and its 95 % interval, the matching distance),
+//! and `tables/stability.{md,json}` (the attractors with their certified
+//! classes at both ends of their life, the bifurcations located there, the
+//! shares at every F, and the slice's Monte-Carlo safe share against the
+//! erosion maps').
+//!
+//! The data is computed by [`crate::compute::stability`]; `table.rs` writes
+//! the tables, `draw.rs` the pages.
+
+mod draw;
+mod table;
+
+pub use table::{render_json, render_markdown};
+
+use analysis::{fraction, Fraction};
+use model::Variant;
+
+use crate::artifact::{table_files, Artifact};
+use crate::compute::basin_maps;
+use crate::compute::stability::{Continued, VARIANTS};
+use crate::csv::Csv;
+use crate::error::FigureError;
+use crate::job::Job;
+use crate::plot::{self, Layout};
+use crate::settings::{self, Quality};
+
+/// The `attractor` cell of the escapes in the CSV.
+pub const CSV_ESCAPED: f64 = -1.0;
+/// The `attractor` cell of the undecided states in the CSV.
+pub const CSV_UNDECIDED: f64 = -2.0;
+
+/// The global-stability artifact (registry id `stability`).
+#[derive(Debug, Clone, Copy)]
+pub struct Stability;
+
+/// What the artifact renders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityPage {
+    /// One per variant of [`VARIANTS`].
+    pub variants: Vec<Continued>,
+    /// Per variant, the located bifurcations of Figure 8a's branches: F
+    /// and kind.
+    pub points: Vec<Vec<(f64, &'static str)>>,
+    /// The printed erosion maps' safe shares (F, share with its interval,
+    /// the map's points read as draws).
+    pub erosion: Vec<(f64, Fraction)>,
+    /// The erosion maps' points per axis.
+    pub erosion_n: usize,
+}
+
+impl StabilityPage {
+    /// The erosion maps' shares where they are of `v`'s equations (the
+    /// printed ones), else none.
+    pub fn erosion_of(&self, v: Variant) -> &[(f64, Fraction)] {
+        if v == Variant::Printed {
+            &self.erosion
+        } else {
+            &[]
+        }
+    }
+}
+
+/// The manifest facts of one variant.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct VariantSummary {
+    /// The variant.
+    pub variant: String,
+    /// Values of F.
+    pub values: usize,
+    /// Draws per value.
+    pub samples: usize,
+    /// Attractors followed in the box.
+    pub attractors_box: usize,
+    /// Attractors followed on the slice.
+    pub attractors_slice: usize,
+    /// F values where the slice agrees with the erosion maps, and how many
+    /// were compared.
+    pub erosion_agreement: (usize, usize),
+}
+
+/// The manifest facts.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// One per variant.
+    pub variants: Vec<VariantSummary>,
+}
+
+fn title(v: Variant) -> &'static str {
+    match v {
+        Variant::Printed => "Global stability of the printed equations (beyond the paper)",
+        _ => "Global stability of the two-well reading (beyond the paper)",
+    }
+}
+
+impl Artifact for Stability {
+    const REPRODUCES: &'static str = "Beyond the paper: the attractors continued in F with their basin shares (Monte-Carlo basin stability) in a 4-D box and on the (θ0, q0) slice, printed and double-well";
+    type Settings = ();
+    type Data = StabilityPage;
+    type Summary = Summary;
+
+    fn settings(_quality: Quality) {}
+
+    fn compute(job: &Job<'_>, _s: &()) -> Result<StabilityPage, FigureError> {
+        let total: usize = VARIANTS
+            .iter()
+            .map(|&v| 2 * settings::stability::settings(job.quality, v).f_count)
+            .sum();
+        let bar = job.progress.bar(total as u64, "stability");
+        let mut variants = Vec::new();
+        let mut points = Vec::new();
+        for v in VARIANTS {
+            variants.push(job.stability(v, &|| bar.inc(1))?.clone());
+            let located = job
+                .branches(v)?
+                .panel("f")
+                .map(|p| {
+                    let mut v: Vec<(f64, &'static str)> = p
+                        .detected
+                        .iter()
+                        .map(|d| (d.point.p, d.point.kind.name()))
+                        .collect();
+                    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    v
+                })
+                .unwrap_or_default();
+            points.push(located);
+        }
+        bar.finish_and_clear();
+        let bs = settings::basins(job.quality);
+        let ctl = analysis::Control {
+            cancel: Some(job.cancel),
+            on_progress: None,
+        };
+        let maps = job
+            .evidence
+            .basin_maps
+            .or(|| basin_maps::compute(&job.inputs(), &bs, &ctl))?;
+        let erosion = maps
+            .erosion
+            .iter()
+            .map(|e| {
+                let safe = e.map.points.iter().filter(|p| p.label().is_safe()).count();
+                (e.f, fraction(safe, e.map.points.len()))
+            })
+            .collect();
+        Ok(StabilityPage {
+            variants,
+            points,
+            erosion,
+            erosion_n: bs.erosion_n,
+        })
+    }
+
+    fn render(
+        job: &Job<'_>,
+        _s: &(),
+        page: &StabilityPage,
+    ) -> Result<(Vec<String>, Summary), FigureError> {
+        let inputs = job.inputs();
+        let mut files = Vec::new();
+        let mut summaries = Vec::new();
+        for (i, c) in page.variants.iter().enumerate() {
+            let dir = c.variant.name();
+            files.push(
+                job.out
+                    .write(&format!("{dir}/stability.csv"), csv(c).as_bytes())?,
+            );
+            let erosion: Vec<(f64, f64)> = page
+                .erosion_of(c.variant)
+                .iter()
+                .map(|(f, s)| (*f, s.value))
+                .collect();
+            let s = &c.settings;
+            let mut caption = vec![
+                format!("{}; {}; F swept.", plot::variant_line(c.variant), plot::params_caption(&inputs.params)),
+                format!(
+                    "Shares of {} uniform draws of initial states (seed {}) reaching each attractor, undecided, or escaping (‖x‖ > 100), at {} values of F; attractors matched across F by the distance of their section points (colours: global ids).",
+                    s.samples, s.seed, s.f_count
+                ),
+                "Ticks at the top: bifurcations located on Figure 8a's continued branches.".to_string(),
+            ];
+            if !erosion.is_empty() {
+                caption.push(format!(
+                    "Black line (slice panel): the safe fraction of the {0} × {0} basin maps (the erosion curve).",
+                    page.erosion_n
+                ));
+            }
+            let layout = Layout::new(title(c.variant), (1500, 650), (1, 2));
+            let drawing = plot::Figure::new(
+                &layout,
+                caption,
+                draw::StackPanels {
+                    c,
+                    points: &page.points[i],
+                    erosion: &erosion,
+                    erosion_n: page.erosion_n,
+                },
+            );
+            files.extend(plot::render_pair(
+                job.out,
+                &format!("{dir}/stability"),
+                &drawing,
+            )?);
+            let a = table::agreements(c, page.erosion_of(c.variant));
+            summaries.push(VariantSummary {
+                variant: dir.to_string(),
+                values: c.f.len(),
+                samples: s.samples,
+                attractors_box: c.full.lifetimes.len(),
+                attractors_slice: c.slice.lifetimes.len(),
+                erosion_agreement: (a.iter().filter(|a| a.agrees()).count(), a.len()),
+            });
+        }
+        let md = render_markdown(&inputs, job.quality, page);
+        let js = render_json(&inputs, job.quality, page);
+        files.extend(table_files(job, "stability", &md, &js)?);
+        Ok((
+            files,
+            Summary {
+                variants: summaries,
+            },
+        ))
+    }
+}
+
+/// The CSV of one variant: a row per set, F and outcome.
+fn csv(c: &Continued) -> String {
+    let mut csv = Csv::new(&[
+        "set",
+        "f",
+        "attractor",
+        "count",
+        "share",
+        "lower",
+        "upper",
+        "distance",
+    ]);
+    for (set, g) in [("box", &c.full), ("slice", &c.slice)] {
+        for (k, v) in g.values.iter().enumerate() {
+            let fr = &v.stability.fractions;
+            let row = |csv: &mut Csv, label: f64, f: &Fraction, d: Option<f64>| {
+                let mut cells = vec![set.to_string()];
+                cells.extend(
+                    [c.f[k], label, f.count as f64, f.value, f.lower, f.upper]
+                        .iter()
+                        .map(|x| x.to_string()),
+                );
+                cells.push(d.map_or(String::new(), |d| d.to_string()));
+                csv.row_cells(&cells);
+            };
+            for (local, &id) in v.ids.iter().enumerate() {
+                row(
+                    &mut csv,
+                    id as f64,
+                    &fr.attractors[local],
+                    v.distances[local],
+                );
+            }
+            row(&mut csv, CSV_UNDECIDED, &fr.undecided, None);
+            row(&mut csv, CSV_ESCAPED, &fr.escaped, None);
+        }
+    }
+    csv.into_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::artifact::Scratch;
+
+    #[test]
+    fn quick_run_writes_pages_csv_and_table() {
+        let scratch = Scratch::new("stability");
+        let made = scratch.run::<Stability>(Variant::Printed).unwrap();
+        assert_eq!(
+            made.files,
+            [
+                "printed/stability.csv",
+                "printed/stability.png",
+                "printed/stability.svg",
+                "double-well/stability.csv",
+                "double-well/stability.png",
+                "double-well/stability.svg",
+                "tables/stability.md",
+                "tables/stability.json"
+            ]
+        );
+        let csv = scratch.read("printed/stability.csv");
+        assert!(!csv.contains("NaN") && !csv.contains("inf"), "{csv}");
+        // the shares of one set and F sum to 1
+        let s = settings::stability::settings(Quality::Quick, Variant::Printed);
+        let first_f: f64 = csv
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with("box,0,"))
+            .map(|l| l.split(',').nth(4).unwrap().parse::<f64>().unwrap())
+            .sum();
+        assert!((first_f - 1.0).abs() < 1e-12, "{first_f}");
+        let md = scratch.read("tables/stability.md");
+        assert!(
+            md.contains("## `printed`") && md.contains("## `double-well`"),
+            "{md}"
+        );
+        assert!(md.contains(&format!("{} draws", s.samples)), "{md}");
+        // the unforced printed equations: one attractor, certified periodic
+        // (the stable equilibrium), present from the first F
+        assert!(md.contains("| #0 | 0 – "), "{md}");
+        assert!(md.contains("period 1"), "{md}");
+    }
+}
