@@ -136,7 +136,7 @@ pub use local::equilibria::{EquilibriumOptions, FoundEquilibrium, find_equilibri
 pub use local::matching::match_distance;
 pub use manifolds::melnikov::{MelnikovDuffing, Separatrix};
 pub use manifolds::saddle::{Saddle, SaddleOptions, continue_saddle, saddle_orbit};
-pub use manifolds::tangency::{Tangency, TangencyOptions, locate_tangency};
+pub use manifolds::tangency::{Tangency, TangencyOptions, crosses_at_ends, locate_tangency};
 pub use manifolds::unstable_manifold::{
     Crossing, ManifoldBranch, ManifoldOptions, unstable_branch,
 };

@@ -11,6 +11,7 @@ use crate::compute::convergence::{self, VariantConvergence};
 use crate::compute::curves::{self, VariantCurves};
 use crate::compute::diagrams::{self, Panel};
 use crate::compute::stability::{self, Continued};
+use crate::compute::tangency::{self, VariantTangency};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::ledger::Ledger;
@@ -130,6 +131,20 @@ impl Job<'_> {
                 on_progress: None,
             };
             stability::compute_with(&self.inputs(), v, &s, &ctl, tick)
+        })
+    }
+
+    /// The tangency of `v`'s saddle manifolds (the `stability` artifact's).
+    ///
+    /// # Errors
+    /// As [`tangency::compute`].
+    pub fn tangency(&self, v: Variant) -> Result<&VariantTangency, FigureError> {
+        self.evidence.tangency.of(v).or(|| {
+            let ctl = analysis::Control {
+                cancel: Some(self.cancel),
+                on_progress: None,
+            };
+            tangency::compute(&self.params, v, self.quality, &ctl)
         })
     }
 

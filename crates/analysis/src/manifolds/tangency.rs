@@ -63,6 +63,40 @@ pub struct Tangency<const N: usize> {
     pub crossing: Crossing,
     /// The saddle at the bracket's lower end.
     pub saddle: Saddle<N>,
+    /// The saddle at the bracket's upper end.
+    pub saddle_above: Saddle<N>,
+}
+
+/// Whether the branch crosses at each end of `t`'s bracket under other
+/// options `opts` (more periods, more points, a finer step: the saddles
+/// are found again on the new map, from the old ones): `(false, true)`
+/// when the bracket holds, so the tangency is the same within it.
+///
+/// # Errors
+/// As [`locate_tangency`].
+pub fn crosses_at_ends<S: Jacobian<N> + Sync, const N: usize>(
+    sys_of: impl Fn(f64) -> S,
+    t: &Tangency<N>,
+    toward: &[f64; N],
+    crossed: &(dyn Fn(&[f64; N]) -> bool + Sync),
+    opts: &TangencyOptions,
+    ctl: &Control<'_>,
+) -> Result<(bool, bool), AnalysisError> {
+    opts.manifold.validate()?;
+    let saddle_opts = SaddleOptions {
+        strobe: opts.manifold.strobe,
+        ..SaddleOptions::default()
+    };
+    let at = |s: &Saddle<N>| -> Result<bool, AnalysisError> {
+        let sys = sys_of(s.p);
+        let s = saddle_orbit(&sys, s.p, &s.points, &saddle_opts)?;
+        Ok(
+            unstable_branch(&sys, &s, toward, crossed, &opts.manifold, true, ctl)?
+                .crossing
+                .is_some(),
+        )
+    };
+    Ok((at(&t.saddle)?, at(&t.saddle_above)?))
 }
 
 /// Locate the first crossing of the branch of `sys_of(p)`'s period-1
@@ -154,5 +188,6 @@ pub fn locate_tangency<S: Jacobian<N> + Sync, const N: usize>(
         evaluations,
         crossing,
         saddle: lo,
+        saddle_above: hi,
     })
 }

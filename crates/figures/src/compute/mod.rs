@@ -35,3 +35,4 @@ pub mod spectra;
 pub mod spots;
 pub mod stability;
 pub mod sweeps;
+pub mod tangency;

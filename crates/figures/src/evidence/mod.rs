@@ -36,6 +36,7 @@ use crate::compute::spectra::VariantSpectra;
 use crate::compute::spots::Spot;
 use crate::compute::stability::Continued;
 use crate::compute::sweeps::PanelResult;
+use crate::compute::tangency::VariantTangency;
 
 /// Each data set of a run, kept at most once (per variant where the
 /// figure is per variant).
@@ -68,6 +69,9 @@ pub struct EvidenceStore {
     /// The attractors continued in F with their basin shares (the
     /// `stability` artifact and the audit read the same).
     pub stability: PerVariant<Continued>,
+    /// The tangency of the saddle's manifolds (the `stability` artifact and
+    /// the audit read the same).
+    pub tangency: PerVariant<VariantTangency>,
 }
 
 impl EvidenceStore {

@@ -3,12 +3,14 @@
 //! located bifurcations of Figure 8a's branches marked, and (printed) the
 //! erosion map's safe fraction on the slice panel.
 
-use analysis::GlobalContinuation;
+use analysis::{BasinMap, BasinPoint, GlobalContinuation, ManifoldBranch};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::compute::stability::Continued;
-use crate::plot::{self, Axes, DrawResult, Frame, Panels, PALETTE, UNDECIDED_COLOR};
+use crate::compute::tangency::VariantTangency;
+use crate::plot::{self, Axes, DrawResult, Frame, Panels, ESCAPE_COLOR, PALETTE, UNDECIDED_COLOR};
+use crate::text::num;
 
 const FRAME: Frame = Frame::new(10, Some(20), (44, 64), 240, (14, 16));
 
@@ -16,8 +18,8 @@ const FRAME: Frame = Frame::new(10, Some(20), (44, 64), 240, (14, 16));
 const ESCAPE_FILL: RGBColor = RGBColor(248, 214, 214);
 
 /// The smallest largest share of an attractor given a legend entry (the
-/// others are drawn, unlabelled).
-const LEGEND_SHARE: f64 = 0.02;
+/// others are drawn, unlabelled: their shares are in the CSV and table).
+const LEGEND_SHARE: f64 = 0.1;
 
 /// The stacked layers of `g`: per value, the shares of global attractors
 /// `0..n` (0 where absent), then the undecided share, then the escapes'.
@@ -49,6 +51,8 @@ pub(super) struct StackPanels<'a> {
     pub erosion: &'a [(f64, f64)],
     /// The erosion maps' points per axis.
     pub erosion_n: usize,
+    /// The tangency, marked.
+    pub tangency: &'a VariantTangency,
 }
 
 impl StackPanels<'_> {
@@ -114,6 +118,43 @@ impl StackPanels<'_> {
                 .label("located bifurcation (Fig. 8a branches)")
                 .legend(plot::line_key(BLACK, 2));
         }
+        let t = self.tangency;
+        for (f, label, dashed) in [
+            (
+                t.coupled.p,
+                format!("tangency of the coupled model, F = {}", num(t.coupled.p, 3)),
+                false,
+            ),
+            (
+                t.melnikov,
+                format!(
+                    "Melnikov threshold of the pitch equation alone, F = {}",
+                    num(t.melnikov, 3)
+                ),
+                true,
+            ),
+        ] {
+            if f < lo || f > hi {
+                continue;
+            }
+            let line = [(f, 0.0), (f, 1.08)];
+            if dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        line,
+                        6,
+                        4,
+                        ESCAPE_COLOR.stroke_width(2),
+                    ))?
+                    .label(label)
+                    .legend(plot::line_key(ESCAPE_COLOR, 1));
+            } else {
+                chart
+                    .draw_series(LineSeries::new(line, ESCAPE_COLOR.stroke_width(2)))?
+                    .label(label)
+                    .legend(plot::line_key(ESCAPE_COLOR, 2));
+            }
+        }
         if !erosion.is_empty() {
             chart
                 .draw_series(LineSeries::new(
@@ -131,7 +172,7 @@ impl StackPanels<'_> {
                     .map(|&(x, y)| Circle::new((x, y), 3, BLACK.filled())),
             )?;
         }
-        plot::legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
+        plot::legend(&mut chart, SeriesLabelPosition::MiddleRight, 12)?;
         Ok(())
     }
 }
@@ -157,5 +198,103 @@ impl Panels for StackPanels<'_> {
             format!("(θ0, q0) slice, φ0, ψ0 as stated ({} draws)", s.samples),
             self.erosion,
         )
+    }
+}
+
+/// Neighbouring points of an image farther apart than this (in the (θ, q)
+/// projection) are not joined: the curve is not resolved between them.
+const BREAK: f64 = 0.25;
+
+/// The manifold page: the basin map's cells, the branch's images projected
+/// on (θ, q), the saddle's section point.
+pub(super) struct ManifoldPanel<'a> {
+    /// The branch.
+    pub branch: &'a ManifoldBranch<4>,
+    /// The map it is drawn over.
+    pub map: &'a BasinMap<4>,
+    /// The saddle's (θ, q).
+    pub saddle: Option<(f64, f64)>,
+}
+
+/// A map cell's colour: light tints of the attractors' colours, so the
+/// branch stands out.
+fn tint(p: &BasinPoint) -> RGBColor {
+    let mix = |c: RGBColor| {
+        RGBColor(
+            ((c.0 as u16 + 2 * 255) / 3) as u8,
+            ((c.1 as u16 + 2 * 255) / 3) as u8,
+            ((c.2 as u16 + 2 * 255) / 3) as u8,
+        )
+    };
+    match p {
+        BasinPoint::Escaped { .. } => WHITE,
+        BasinPoint::Undecided { .. } => UNDECIDED_COLOR,
+        BasinPoint::Attractor { id, .. } => mix(PALETTE[id % PALETTE.len()]),
+    }
+}
+
+impl Panels for ManifoldPanel<'_> {
+    fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let m = self.map;
+        let (x, y) = (m.slice.x, m.slice.y);
+        let axes = Axes::new((x.min, x.max), (y.min, y.max), "θ (rad)", "q (rad/s)");
+        let mut chart = plot::chart(&areas[0], &FRAME, &axes)?;
+        let (dx, dy) = (x.step() / 2.0, y.step() / 2.0);
+        chart.draw_series(m.points.iter().enumerate().map(|(k, p)| {
+            let c = m.slice.point(k);
+            Rectangle::new(
+                [(c[0] - dx, c[1] - dy), (c[0] + dx, c[1] + dy)],
+                tint(p).filled(),
+            )
+        }))?;
+        let inside =
+            |p: &[f64; 4]| p[0] >= x.min && p[0] <= x.max && p[1] >= y.min && p[1] <= y.max;
+        let periods = self.branch.paths.iter().map(Vec::len).max().unwrap_or(0);
+        for k in 0..periods {
+            // the k-th image in u order, broken where a point has none (it
+            // escaped or crossed before) or its neighbour is farther than
+            // the curve is resolved (refinement capped there)
+            let mut pieces: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            let mut last: Option<[f64; 4]> = None;
+            for path in &self.branch.paths {
+                match path.get(k) {
+                    Some(p) => {
+                        let far = last.is_some_and(|q| (p[0] - q[0]).hypot(p[1] - q[1]) > BREAK);
+                        if far {
+                            pieces.push(Vec::new());
+                        }
+                        pieces.last_mut().expect("one piece").push((p[0], p[1]));
+                        last = Some(*p);
+                    }
+                    None => {
+                        pieces.push(Vec::new());
+                        last = None;
+                    }
+                }
+            }
+            for piece in pieces.iter().filter(|p| p.len() > 1) {
+                for clipped in plot::clip_polyline_2d(piece, (x.min, x.max), (y.min, y.max)) {
+                    chart.draw_series(LineSeries::new(clipped, BLACK.stroke_width(1)))?;
+                }
+            }
+            chart.draw_series(
+                pieces
+                    .iter()
+                    .flatten()
+                    .filter(|p| inside(&[p.0, p.1, 0.0, 0.0]))
+                    .map(|p| Circle::new(*p, 1, BLACK.filled())),
+            )?;
+        }
+        if let Some(s) = self.saddle {
+            chart.draw_series(std::iter::once(Cross::new(
+                s,
+                7,
+                ESCAPE_COLOR.stroke_width(3),
+            )))?;
+        }
+        Ok(())
     }
 }

@@ -31,6 +31,7 @@ use model::Variant;
 use crate::artifact::{table_files, Artifact};
 use crate::compute::basin_maps;
 use crate::compute::stability::{Continued, VARIANTS};
+use crate::compute::tangency::VariantTangency;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::Job;
@@ -59,6 +60,11 @@ pub struct StabilityPage {
     pub erosion: Vec<(f64, Fraction)>,
     /// The erosion maps' points per axis.
     pub erosion_n: usize,
+    /// Per variant, the tangency of its saddle's manifolds.
+    pub tangencies: Vec<VariantTangency>,
+    /// Per variant, the basin map the manifold is drawn over (the printed
+    /// Table 1 map, the double-well map).
+    pub maps: Vec<Option<analysis::BasinMap<4>>>,
 }
 
 impl StabilityPage {
@@ -98,6 +104,24 @@ pub struct Summary {
     pub variants: Vec<VariantSummary>,
 }
 
+fn manifold_title(v: Variant) -> &'static str {
+    match v {
+        Variant::Printed => "The hilltop saddle's unstable manifold over the basins, printed equations (beyond the paper)",
+        _ => "The origin saddle's unstable manifold over the basins, two-well reading (beyond the paper)",
+    }
+}
+
+/// The drawn branch as CSV: a row per point and image.
+fn manifold_csv(b: &analysis::ManifoldBranch<4>) -> String {
+    let mut csv = Csv::new(&["u", "period", "theta", "q", "phi", "psi"]);
+    for (u, path) in b.u.iter().zip(&b.paths) {
+        for (k, x) in path.iter().enumerate() {
+            csv.row(&[*u, k as f64, x[0], x[1], x[2], x[3]]);
+        }
+    }
+    csv.into_string()
+}
+
 fn title(v: Variant) -> &'static str {
     match v {
         Variant::Printed => "Global stability of the printed equations (beyond the paper)",
@@ -121,8 +145,10 @@ impl Artifact for Stability {
         let bar = job.progress.bar(total as u64, "stability");
         let mut variants = Vec::new();
         let mut points = Vec::new();
+        let mut tangencies = Vec::new();
         for v in VARIANTS {
             variants.push(job.stability(v, &|| bar.inc(1))?.clone());
+            tangencies.push(job.tangency(v)?.clone());
             let located = job
                 .branches(v)?
                 .panel("f")
@@ -156,11 +182,20 @@ impl Artifact for Stability {
                 (e.f, fraction(safe, e.map.points.len()))
             })
             .collect();
+        let maps = VARIANTS
+            .iter()
+            .map(|v| match v {
+                Variant::Printed => Some(maps.table1.clone()),
+                _ => maps.double_well.as_ref().map(|d| d.map.clone()),
+            })
+            .collect();
         Ok(StabilityPage {
             variants,
             points,
             erosion,
             erosion_n: bs.erosion_n,
+            tangencies,
+            maps,
         })
     }
 
@@ -190,7 +225,7 @@ impl Artifact for Stability {
                     "Shares of {} uniform draws of initial states (seed {}) reaching each attractor, undecided, or escaping (‖x‖ > 100), at {} values of F; attractors matched across F by the distance of their section points (colours: global ids).",
                     s.samples, s.seed, s.f_count
                 ),
-                "Ticks at the top: bifurcations located on Figure 8a's continued branches.".to_string(),
+                "Ticks at the top: bifurcations located on Figure 8a's continued branches. Red: the tangency of the saddle's manifolds (solid) and the Melnikov threshold of the pitch equation alone (dashed).".to_string(),
             ];
             if !erosion.is_empty() {
                 caption.push(format!(
@@ -207,6 +242,7 @@ impl Artifact for Stability {
                     points: &page.points[i],
                     erosion: &erosion,
                     erosion_n: page.erosion_n,
+                    tangency: &page.tangencies[i],
                 },
             );
             files.extend(plot::render_pair(
@@ -214,6 +250,40 @@ impl Artifact for Stability {
                 &format!("{dir}/stability"),
                 &drawing,
             )?);
+            let t = &page.tangencies[i];
+            if let (Some(branch), Some(map)) = (&t.branch, &page.maps[i]) {
+                files.push(job.out.write(
+                    &format!("{dir}/stability_manifold.csv"),
+                    manifold_csv(branch).as_bytes(),
+                )?);
+                let layout = Layout::new(manifold_title(c.variant), (1000, 1050), (1, 1));
+                let caption = vec![
+                    plot::variant_line(c.variant),
+                    format!("{}.", plot::params_caption(&inputs.params)),
+                    format!(
+                        "The inner branch of the saddle's unstable manifold at F = {} (past its tangency, F ≈ {}): its images over {} forcing periods,",
+                        crate::text::num(inputs.params.f, 3),
+                        crate::text::num(t.coupled.p, 3),
+                        crate::compute::tangency::MANIFOLD_PERIODS
+                    ),
+                    "projected on (θ, q) (a curve in the 4-D state space, not its section with the slice), over the (θ0, q0) basin map".to_string(),
+                    "(white: escapes; tints: attractors). Red ✕: the saddle's section point; gaps: where the curve is not resolved.".to_string(),
+                ];
+                let drawing = plot::Figure::new(
+                    &layout,
+                    caption,
+                    draw::ManifoldPanel {
+                        branch,
+                        map,
+                        saddle: t.branch_saddle(),
+                    },
+                );
+                files.extend(plot::render_pair(
+                    job.out,
+                    &format!("{dir}/stability_manifold"),
+                    &drawing,
+                )?);
+            }
             let a = table::agreements(c, page.erosion_of(c.variant));
             summaries.push(VariantSummary {
                 variant: dir.to_string(),
@@ -291,9 +361,15 @@ mod tests {
                 "printed/stability.csv",
                 "printed/stability.png",
                 "printed/stability.svg",
+                "printed/stability_manifold.csv",
+                "printed/stability_manifold.png",
+                "printed/stability_manifold.svg",
                 "double-well/stability.csv",
                 "double-well/stability.png",
                 "double-well/stability.svg",
+                "double-well/stability_manifold.csv",
+                "double-well/stability_manifold.png",
+                "double-well/stability_manifold.svg",
                 "tables/stability.md",
                 "tables/stability.json"
             ]
@@ -319,5 +395,18 @@ mod tests {
         // (the stable equilibrium), present from the first F
         assert!(md.contains("| #0 | 0 – "), "{md}");
         assert!(md.contains("period 1"), "{md}");
+        // the tangency of the printed hilltop saddle: the coupled model's
+        // above its pitch equation's, which is at Melnikov's threshold
+        let js: serde_json::Value =
+            serde_json::from_str(&scratch.read("tables/stability.json")).unwrap();
+        let t = &js["variants"][0]["tangency"];
+        let (f, alone, m) = (
+            t["f"].as_f64().unwrap(),
+            t["uncoupled_f"].as_f64().unwrap(),
+            t["melnikov"].as_f64().unwrap(),
+        );
+        assert!(((alone - m) / m).abs() < 0.02, "{alone} against {m}");
+        assert!(f > 1.2 * alone, "{f} against {alone}");
+        assert!(md.contains("In plain words"), "{md}");
     }
 }

@@ -10,6 +10,7 @@ use serde_json::{json, Value};
 use super::StabilityPage;
 use crate::artifact::{generated_by, parameters_item};
 use crate::compute::stability::{Continued, Life};
+use crate::compute::tangency::{VariantTangency, BASE, QUICK};
 use crate::settings::Quality;
 use crate::text::{json_num, md_table, num, value_pm};
 
@@ -115,6 +116,45 @@ fn ends(c: &Continued, l: &Life, points: &[(f64, &'static str)]) -> (String, Str
     (birth, death)
 }
 
+/// A rung in words.
+fn rung_text(r: &crate::compute::tangency::Rung, p: f64) -> String {
+    let what = match r.name {
+        "periods" => format!("{} periods", r.at.0),
+        "points" => format!("{} points", r.at.1),
+        _ => format!("step {}", r.at.2),
+    };
+    match r.relocated {
+        None => format!("{what}: the bracket holds"),
+        Some(q) => format!("{what}: moves to {} ({:+.1e})", num(q, 4), q - p),
+    }
+}
+
+/// The tangency paragraph of a variant.
+fn tangency_markdown(t: &VariantTangency) -> String {
+    let (lo, hi) = t.coupled.bracket;
+    let err = t.error();
+    let (per, pts, dt) = if t.rungs.is_empty() { QUICK } else { BASE };
+    let shift = (t.coupled.p - t.melnikov) / t.melnikov;
+    let mut md = format!(
+        "Tangency (`compute::tangency`): the inner branch of the saddle's unstable manifold first crosses at **F = {}** (bisection bracket [{}, {}] at {per} periods, {pts} points, step {dt}{}). ",
+        value_pm(t.coupled.p, err),
+        num(lo, 5),
+        num(hi, 5),
+        t.rungs
+            .iter()
+            .map(|r| format!("; {}", rung_text(r, t.coupled.p)))
+            .collect::<String>(),
+    );
+    md.push_str(&format!(
+        "The pitch equation alone (Kc = 0) crosses at F = {}, against its Melnikov threshold {} (closed form; by quadrature {}). The coupling shifts the threshold by {:+.0} %.\n",
+        value_pm(t.uncoupled.p, (t.uncoupled.bracket.1 - t.uncoupled.bracket.0) / 2.0),
+        num(t.melnikov, 4),
+        num(t.melnikov_quadrature, 4),
+        100.0 * shift
+    ));
+    md
+}
+
 fn variant_markdown(page: &StabilityPage, i: usize) -> String {
     let c = &page.variants[i];
     let points = &page.points[i];
@@ -158,6 +198,9 @@ fn variant_markdown(page: &StabilityPage, i: usize) -> String {
         rows,
         |r| r,
     ));
+    md.push('\n');
+    md.push_str(&tangency_markdown(&page.tangencies[i]));
+    md.push_str(&meaning(c, &page.tangencies[i]));
     md.push_str("\nShares at every F (95 % Wilson half-widths):\n\n");
     let rows: Vec<Vec<String>> = (0..c.f.len())
         .map(|k| {
@@ -251,7 +294,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, page: &StabilityPage) -> V
         "table": "stability",
         "quality": quality,
         "parameters": inputs,
-        "variants": page.variants.iter().zip(&page.points).map(|(c, points)| {
+        "variants": page.variants.iter().zip(&page.points).zip(&page.tangencies).map(|((c, points), t)| {
             let s = &c.settings;
             let a = agreements(c, page.erosion_of(c.variant));
             json!({
@@ -279,6 +322,23 @@ pub fn render_json(inputs: &Inputs, quality: Quality, page: &StabilityPage) -> V
                 }).collect::<Vec<_>>(),
                 "box": continuation_json(c, &c.full),
                 "slice": continuation_json(c, &c.slice),
+                "tangency": {
+                    "f": json_num(t.coupled.p),
+                    "error": json_num(t.error()),
+                    "bracket": [json_num(t.coupled.bracket.0), json_num(t.coupled.bracket.1)],
+                    "crossing_period": t.coupled.crossing.period,
+                    "rungs": t.rungs.iter().map(|r| json!({
+                        "doubles": r.name,
+                        "periods": r.at.0,
+                        "points": r.at.1,
+                        "dt": json_num(r.at.2),
+                        "holds": r.holds(),
+                        "relocated": r.relocated.map(json_num),
+                    })).collect::<Vec<_>>(),
+                    "uncoupled_f": json_num(t.uncoupled.p),
+                    "melnikov": json_num(t.melnikov),
+                    "melnikov_quadrature": json_num(t.melnikov_quadrature),
+                },
                 "slice_against_erosion_maps": a.iter().map(|a| json!({
                     "f": json_num(a.f),
                     "monte_carlo": fraction_json(&a.mc),
@@ -288,4 +348,39 @@ pub fn render_json(inputs: &Inputs, quality: Quality, page: &StabilityPage) -> V
             })
         }).collect::<Vec<_>>(),
     })
+}
+
+/// What the erosion means for a disturbance, in plain words.
+fn meaning(c: &Continued, t: &VariantTangency) -> String {
+    let first = safe(&c.full, 0);
+    let last_safe = (0..c.f.len()).rev().find(|&k| safe(&c.full, k).count > 0);
+    let half = (0..c.f.len()).find(|&k| safe(&c.full, k).value < first.value / 2.0);
+    let mut s = format!(
+        "\nIn plain words: unforced, a share {} of the disturbances in the box (any θ, q, φ, ψ within ±{}) settles on an attractor",
+        share(&first),
+        c.settings.half_width[0]
+    );
+    match c.variant {
+        model::Variant::Printed => s.push_str(" and the rest escape over a hilltop"),
+        _ => s.push_str(" (none escapes)"),
+    }
+    s.push_str(&format!(
+        ". Above F ≈ {} the saddle's manifolds cross, so the safe basin's boundary is no longer smooth and erodes",
+        num(t.coupled.p, 2)
+    ));
+    if let Some(k) = half {
+        s.push_str(&format!(
+            "; the safe share is below half its unforced value from F = {}",
+            num(c.f[k], 3)
+        ));
+    }
+    match last_safe {
+        Some(k) if k + 1 < c.f.len() => s.push_str(&format!(
+            ", and above F = {} no draw of the box settles: every disturbance of that size escapes.\n",
+            num(c.f[k], 3)
+        )),
+        Some(_) => s.push_str(", and some draws still settle at the largest F.\n"),
+        None => s.push_str(".\n"),
+    }
+    s
 }
