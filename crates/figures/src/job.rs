@@ -11,7 +11,7 @@ use crate::compute::convergence::{self, VariantConvergence};
 use crate::compute::curves::{self, VariantCurves};
 use crate::compute::diagrams::{self, Panel};
 use crate::compute::stability::{self, Continued};
-use crate::compute::tangency::{self, VariantTangency};
+use crate::compute::tangency::{self, Located};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::ledger::Ledger;
@@ -137,14 +137,14 @@ impl Job<'_> {
     /// The tangency of `v`'s saddle manifolds (the `stability` artifact's).
     ///
     /// # Errors
-    /// As [`tangency::compute`].
-    pub fn tangency(&self, v: Variant) -> Result<&VariantTangency, FigureError> {
+    /// Cancellation ([`tangency::compute_or_reason`]).
+    pub fn tangency(&self, v: Variant) -> Result<&Located, FigureError> {
         self.evidence.tangency.of(v).or(|| {
             let ctl = analysis::Control {
                 cancel: Some(self.cancel),
                 on_progress: None,
             };
-            tangency::compute(&self.params, v, self.quality, &ctl)
+            tangency::compute_or_reason(&self.params, v, self.quality, &ctl)
         })
     }
 

@@ -25,7 +25,7 @@
 //!    two samples of it differ by about its whole extent, so the Hausdorff
 //!    distance cannot tell it from an orbit inside it), the largest
 //!    difference of their samples' features (the mean and the standard
-//!    deviation of each component, [`features`](crate::features)), as
+//!    deviation of each component, [`features`]), as
 //!    Attractors.jl's featurizing continuation groups by features. Pairs are taken
 //!    greedily, smallest distance first (ties: lower previous id, then
 //!    lower new id), each attractor at most once, while the distance is at

@@ -18,7 +18,9 @@ use crate::compute::planes::{self, PlaneData};
 use crate::compute::point_ladders::{self, PointLadder};
 use crate::compute::spectra::{self, VariantSpectra};
 use crate::compute::spots::{self, Spot, SPOTS};
+use crate::compute::stability::{self, Continued};
 use crate::compute::sweeps::{self, PanelResult};
+use crate::compute::tangency::{self, Located};
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::ledger::Ledger;
@@ -339,6 +341,37 @@ impl<'a> Context<'a> {
                     on_progress: None,
                 },
             )
+        })
+    }
+
+    /// The attractors of `v` continued in F with their basin shares (the
+    /// `stability` artifact's, computed here with its settings when no
+    /// figure of the run did).
+    ///
+    /// # Errors
+    /// Cancellation, or an analysis error.
+    pub fn stability(&self, v: Variant) -> Result<&Continued, FigureError> {
+        self.evidence.stability.of(v).or(|| {
+            let ctl = Control {
+                cancel: Some(self.cancel),
+                on_progress: None,
+            };
+            let s = settings::stability::settings(self.quality, v);
+            stability::compute_with(&self.inputs(), v, &s, &ctl, &|| {})
+        })
+    }
+
+    /// The tangency of `v`'s saddle manifolds (the `stability` artifact's).
+    ///
+    /// # Errors
+    /// Cancellation, or an analysis error.
+    pub fn tangency(&self, v: Variant) -> Result<&Located, FigureError> {
+        self.evidence.tangency.of(v).or(|| {
+            let ctl = Control {
+                cancel: Some(self.cancel),
+                on_progress: None,
+            };
+            tangency::compute_or_reason(&self.params, v, self.quality, &ctl)
         })
     }
 

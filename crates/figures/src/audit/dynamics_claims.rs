@@ -29,6 +29,7 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
                 Outcome::Escaped(e) if v == Variant::Printed => {
                     let mut f = criteria::escaped(v, &e);
                     f.reason.push_str(&basin_context(ctx)?);
+                    f.reason.push_str(&global_context(ctx, v)?);
                     f
                 }
                 Outcome::Escaped(e) => {
@@ -48,12 +49,63 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
                     );
                     if v == Variant::DoubleWell {
                         f.reason.push_str(&double_well_context(ctx)?);
+                        f.reason.push_str(&global_context(ctx, v)?);
                     }
                     f
                 }
             })
         })
         .collect()
+}
+
+/// What global stability adds (`tables/stability.md`): the share of a
+/// 4-D box of disturbances that settles at Table 1's F (at the nearest F of
+/// the continuation), the tangency of the saddle's manifolds above which
+/// the safe basin erodes, and the F above which no draw settles.
+fn global_context(ctx: &Context<'_>, v: Variant) -> Result<String, FigureError> {
+    let c = ctx.stability(v)?;
+    let t = ctx.tangency(v)?;
+    let f = ctx.params.f;
+    let k = (0..c.f.len())
+        .min_by(|&a, &b| (c.f[a] - f).abs().total_cmp(&(c.f[b] - f).abs()))
+        .expect("at least one F");
+    let fr = &c.full.values[k].stability.fractions;
+    let settled = analysis::fraction(
+        fr.attractors.iter().map(|a| a.count).sum(),
+        fr.escaped.total,
+    );
+    let half = (settled.upper - settled.lower) / 2.0;
+    let none_after = (0..c.f.len())
+        .rev()
+        .find(|&j| {
+            c.full.values[j]
+                .stability
+                .fractions
+                .attractors
+                .iter()
+                .any(|a| a.count > 0)
+        })
+        .filter(|&j| j + 1 < c.f.len())
+        .map(|j| {
+            format!(
+                ", and above F = {} no draw settles",
+                crate::text::num(c.f[j], 3)
+            )
+        })
+        .unwrap_or_default();
+    let crossing = match t {
+        Ok(t) => format!(
+            "the saddle's manifolds cross above F = {}, where the safe basin begins to erode",
+            crate::text::value_pm(t.coupled.p, t.error())
+        ),
+        Err(why) => format!("the tangency of the saddle's manifolds was not located ({why})"),
+    };
+    Ok(format!(
+        "; of a 4-D box of disturbances (θ0, q0, φ0, ψ0 within ±{}) a share {} settles on a bounded attractor at F = {} (`tables/stability.md`); {crossing}{none_after}",
+        c.settings.half_width[0],
+        crate::text::value_pm(settled.value, half),
+        crate::text::num(c.f[k], 3),
+    ))
 }
 
 /// What the basin maps of the printed equations add to an escape: whether

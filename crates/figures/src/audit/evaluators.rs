@@ -135,7 +135,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "div.bounded",
-        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius); for the printed and the double-well readings the reason adds what their basin maps in `tables/basins.md` say: whether a bounded attractor exists at Table 1, its basin share, whether the stated condition is in it (double well), and the safe share of the stated condition's neighbourhood.",
+        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius); for the printed and the double-well readings the reason adds what their basin maps in `tables/basins.md` say: whether a bounded attractor exists at Table 1, its basin share, whether the stated condition is in it (double well), and the safe share of the stated condition's neighbourhood; and what `tables/stability.md` says: the share of a 4-D box of disturbances that settles at Table 1's F, the F of the tangency of the saddle's manifolds, and the F above which no draw settles.",
         evaluate: dynamics_claims::bounded,
     },
     Evaluator {

@@ -17,6 +17,8 @@
 //! | [`point_ladders`] | their located points on the ladder | `bifurcations` |
 //! | [`planes`] | the two-parameter planes | `planes` |
 //! | [`curves`] | the bifurcation curves in the planes' two parameters | `curves`, `planes` |
+//! | [`stability`] | the attractors continued in F with their Monte-Carlo basin shares | `stability`, the audit |
+//! | [`tangency`] | the tangency of the saddle's manifolds, its rungs, Melnikov's threshold | `stability`, the audit |
 //!
 //! [`family`] holds the one-parameter families of the model that the
 //! sweeps and the branches continue in. The family uses the settings, the

@@ -119,8 +119,9 @@ pub fn melnikov(params: &Params, variant: Variant) -> Result<MelnikovDuffing, Fi
 /// orbit diagrams' grid); each of the three doubled in a rung of its own.
 pub const BASE: (usize, usize, f64) = (40, 32, 0.01);
 
-/// The base at quick quality (8 points, step 0.02), with no rungs.
-pub const QUICK: (usize, usize, f64) = (40, 8, 0.02);
+/// The base at quick quality (20 periods, 8 points, step 0.02), with no
+/// rungs.
+pub const QUICK: (usize, usize, f64) = (20, 8, 0.02);
 
 /// A rung of the convergence check: the base with one resolution doubled.
 #[derive(Debug, Clone, PartialEq)]
@@ -188,6 +189,29 @@ impl VariantTangency {
 /// The periods the drawn branch is followed.
 pub const MANIFOLD_PERIODS: usize = 6;
 
+/// What the `stability` artifact and the audit keep: the tangency, or why
+/// it was not located (no crossing in the scan, the saddle lost: a finding
+/// of the parameters, not a failed run).
+pub type Located = Result<VariantTangency, String>;
+
+/// [`compute`] with an analysis failure kept as its text; a cancellation
+/// stays an error.
+///
+/// # Errors
+/// [`FigureError::Cancelled`].
+pub fn compute_or_reason(
+    params: &Params,
+    variant: Variant,
+    quality: crate::settings::Quality,
+    ctl: &Control<'_>,
+) -> Result<Located, FigureError> {
+    match compute(params, variant, quality, ctl) {
+        Ok(t) => Ok(Ok(t)),
+        Err(FigureError::Cancelled) => Err(FigureError::Cancelled),
+        Err(e) => Ok(Err(e.to_string())),
+    }
+}
+
 /// The tangency of `variant` (see the module docs), its rungs and the
 /// branch at `params.f` (when past the tangency).
 ///
@@ -221,7 +245,7 @@ pub fn compute(
             None
         } else {
             let (lo, hi) = coupled.bracket;
-            let scan = [(lo - 0.004).max(0.0), (lo - 0.002).max(0.0), lo, hi];
+            let scan = [(lo - 0.002).max(0.0), (lo - 0.001).max(0.0), lo, hi];
             let scan: Vec<f64> = scan
                 .windows(2)
                 .filter(|w| w[1] > w[0])

@@ -36,7 +36,7 @@ use crate::compute::spectra::VariantSpectra;
 use crate::compute::spots::Spot;
 use crate::compute::stability::Continued;
 use crate::compute::sweeps::PanelResult;
-use crate::compute::tangency::VariantTangency;
+use crate::compute::tangency::Located;
 
 /// Each data set of a run, kept at most once (per variant where the
 /// figure is per variant).
@@ -71,7 +71,7 @@ pub struct EvidenceStore {
     pub stability: PerVariant<Continued>,
     /// The tangency of the saddle's manifolds (the `stability` artifact and
     /// the audit read the same).
-    pub tangency: PerVariant<VariantTangency>,
+    pub tangency: PerVariant<Located>,
 }
 
 impl EvidenceStore {

@@ -52,7 +52,7 @@ pub(super) struct StackPanels<'a> {
     /// The erosion maps' points per axis.
     pub erosion_n: usize,
     /// The tangency, marked.
-    pub tangency: &'a VariantTangency,
+    pub tangency: Option<&'a VariantTangency>,
 }
 
 impl StackPanels<'_> {
@@ -118,22 +118,24 @@ impl StackPanels<'_> {
                 .label("located bifurcation (Fig. 8a branches)")
                 .legend(plot::line_key(BLACK, 2));
         }
-        let t = self.tangency;
-        for (f, label, dashed) in [
-            (
-                t.coupled.p,
-                format!("tangency of the coupled model, F = {}", num(t.coupled.p, 3)),
-                false,
-            ),
-            (
-                t.melnikov,
-                format!(
-                    "Melnikov threshold of the pitch equation alone, F = {}",
-                    num(t.melnikov, 3)
+        let marks: Vec<(f64, String, bool)> = self.tangency.map_or_else(Vec::new, |t| {
+            vec![
+                (
+                    t.coupled.p,
+                    format!("tangency of the coupled model, F = {}", num(t.coupled.p, 3)),
+                    false,
                 ),
-                true,
-            ),
-        ] {
+                (
+                    t.melnikov,
+                    format!(
+                        "Melnikov threshold of the pitch equation alone, F = {}",
+                        num(t.melnikov, 3)
+                    ),
+                    true,
+                ),
+            ]
+        });
+        for (f, label, dashed) in marks {
             if f < lo || f > hi {
                 continue;
             }

@@ -31,7 +31,7 @@ use model::Variant;
 use crate::artifact::{table_files, Artifact};
 use crate::compute::basin_maps;
 use crate::compute::stability::{Continued, VARIANTS};
-use crate::compute::tangency::VariantTangency;
+use crate::compute::tangency::Located;
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::job::Job;
@@ -61,7 +61,7 @@ pub struct StabilityPage {
     /// The erosion maps' points per axis.
     pub erosion_n: usize,
     /// Per variant, the tangency of its saddle's manifolds.
-    pub tangencies: Vec<VariantTangency>,
+    pub tangencies: Vec<Located>,
     /// Per variant, the basin map the manifold is drawn over (the printed
     /// Table 1 map, the double-well map).
     pub maps: Vec<Option<analysis::BasinMap<4>>>,
@@ -242,7 +242,7 @@ impl Artifact for Stability {
                     points: &page.points[i],
                     erosion: &erosion,
                     erosion_n: page.erosion_n,
-                    tangency: &page.tangencies[i],
+                    tangency: page.tangencies[i].as_ref().ok(),
                 },
             );
             files.extend(plot::render_pair(
@@ -250,8 +250,11 @@ impl Artifact for Stability {
                 &format!("{dir}/stability"),
                 &drawing,
             )?);
-            let t = &page.tangencies[i];
-            if let (Some(branch), Some(map)) = (&t.branch, &page.maps[i]) {
+            let drawn = page.tangencies[i]
+                .as_ref()
+                .ok()
+                .and_then(|t| Some((t, t.branch.as_ref()?)));
+            if let (Some((t, branch)), Some(map)) = (drawn, &page.maps[i]) {
                 files.push(job.out.write(
                     &format!("{dir}/stability_manifold.csv"),
                     manifold_csv(branch).as_bytes(),

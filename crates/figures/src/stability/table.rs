@@ -199,8 +199,13 @@ fn variant_markdown(page: &StabilityPage, i: usize) -> String {
         |r| r,
     ));
     md.push('\n');
-    md.push_str(&tangency_markdown(&page.tangencies[i]));
-    md.push_str(&meaning(c, &page.tangencies[i]));
+    match &page.tangencies[i] {
+        Ok(t) => {
+            md.push_str(&tangency_markdown(t));
+            md.push_str(&meaning(c, t));
+        }
+        Err(why) => md.push_str(&format!("Tangency: not located ({why}).\n")),
+    }
     md.push_str("\nShares at every F (95 % Wilson half-widths):\n\n");
     let rows: Vec<Vec<String>> = (0..c.f.len())
         .map(|k| {
@@ -322,7 +327,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, page: &StabilityPage) -> V
                 }).collect::<Vec<_>>(),
                 "box": continuation_json(c, &c.full),
                 "slice": continuation_json(c, &c.slice),
-                "tangency": {
+                "tangency": t.as_ref().map_or_else(|why| json!({"not_located": why}), |t| json!({
                     "f": json_num(t.coupled.p),
                     "error": json_num(t.error()),
                     "bracket": [json_num(t.coupled.bracket.0), json_num(t.coupled.bracket.1)],
@@ -338,7 +343,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, page: &StabilityPage) -> V
                     "uncoupled_f": json_num(t.uncoupled.p),
                     "melnikov": json_num(t.melnikov),
                     "melnikov_quadrature": json_num(t.melnikov_quadrature),
-                },
+                })),
                 "slice_against_erosion_maps": a.iter().map(|a| json!({
                     "f": json_num(a.f),
                     "monte_carlo": fraction_json(&a.mc),
