@@ -114,10 +114,11 @@ pub fn melnikov(params: &Params, variant: Variant) -> Result<MelnikovDuffing, Fi
     Ok(m)
 }
 
-/// The base rung at publication quality: 40 forcing periods followed, 32
-/// points on the fundamental domain before refinement, RK4 step 0.01 (the
-/// orbit diagrams' grid); each of the three doubled in a rung of its own.
-pub const BASE: (usize, usize, f64) = (40, 32, 0.01);
+/// The base rung at publication quality: 40 forcing periods followed, 16
+/// points on the fundamental domain before refinement (refinement adds
+/// the points the curve needs), RK4 step 0.01 (the orbit diagrams' grid);
+/// each of the three doubled in a rung of its own.
+pub const BASE: (usize, usize, f64) = (40, 16, 0.01);
 
 /// The base at quick quality (20 periods, 8 points, step 0.02), with no
 /// rungs.
@@ -289,7 +290,7 @@ pub fn compute(
                 let drawn = ManifoldOptions {
                     periods: MANIFOLD_PERIODS,
                     max_gap: 0.05,
-                    max_points: if publication { 6000 } else { 400 },
+                    max_points: if publication { 3000 } else { 400 },
                     ..base.manifold
                 };
                 branch_saddle = Some(s.x);

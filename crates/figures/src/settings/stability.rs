@@ -33,7 +33,7 @@ pub const HALF_WIDTH: [f64; 4] = [1.5; 4];
 /// 200 draws. Publication: the printed equations on 41 values (ΔF = 0.025,
 /// twice the erosion curve's density) with 1500 draws (a share's 95 %
 /// half-width at most 0.025); the two-well reading on 21 values (the
-/// erosion curve's ΔF = 0.05) with 400 draws (at most 0.049): its chaotic
+/// erosion curve's ΔF = 0.05) with 300 draws (at most 0.056): its chaotic
 /// states are never captured by cells and each runs its full 300 periods
 /// (0.55 ms a state on 2 cores, against 0.05 ms for the printed
 /// equations' captured ones), so its run is rationed to keep the
@@ -46,7 +46,7 @@ pub fn settings(quality: Quality, variant: model::Variant) -> Settings {
     let (f_count, samples) = match (quality, two_well) {
         (Quality::Quick, _) => (6, 200),
         (Quality::Publication, false) => (41, 1500),
-        (Quality::Publication, true) => (21, 400),
+        (Quality::Publication, true) => (21, 300),
     };
     Settings {
         f_min: 0.0,

@@ -369,6 +369,14 @@ fn meaning(c: &Continued, t: &VariantTangency) -> String {
         model::Variant::Printed => s.push_str(" and the rest escape over a hilltop"),
         _ => s.push_str(" (none escapes)"),
     }
+    let escapes = (0..c.f.len()).any(|k| c.full.values[k].stability.fractions.escaped.count > 0);
+    if !escapes {
+        s.push_str(&format!(
+            ". Above F ≈ {} the saddle's manifolds cross, so the boundary between the wells' basins is no longer smooth: a disturbance near it may end in either well. No draw escapes at any F of the sweep.\n",
+            num(t.coupled.p, 2)
+        ));
+        return s;
+    }
     s.push_str(&format!(
         ". Above F ≈ {} the saddle's manifolds cross, so the safe basin's boundary is no longer smooth and erodes",
         num(t.coupled.p, 2)
