@@ -17,14 +17,16 @@ use model::{FuelSlosh, Params, Variant, ESCAPE_RADIUS};
 use crate::error::FigureError;
 
 /// The tangency options of a rung: `periods` forcing periods followed,
-/// `points` on the fundamental domain, RK4 step `dt`.
+/// `points` on the fundamental domain before refinement and at most
+/// `100 × points` after it (so the points rung doubles the resolution
+/// refinement may reach too), RK4 step `dt`.
 pub fn options(periods: usize, points: usize, dt: f64) -> TangencyOptions {
     TangencyOptions {
         manifold: ManifoldOptions {
             points,
             periods,
             max_gap: 0.1,
-            max_points: 3000,
+            max_points: 100 * points,
             strobe: StrobeOptions {
                 dt,
                 escape: EscapeBound::new(ESCAPE_RADIUS),
