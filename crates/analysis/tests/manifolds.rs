@@ -154,26 +154,36 @@ fn tangency(
     t.p
 }
 
-/// The softening Duffing `x'' + 0.02x' + x − x³ = F sin t`: its hilltop
-/// saddles' inner branches first cross (escape) within a few percent of
-/// Melnikov's first-order threshold, and no later as the periods grow as the periods grow.
-#[test]
-fn the_escape_tangency_of_the_softening_duffing_is_melnikov_s() {
-    let base = Duffing {
+/// `x'' + 0.02x' + c1 x + c3 x³ = F sin t` at F = 0 (F is swept).
+fn unforced(c1: f64, c3: f64) -> Duffing {
+    Duffing {
         delta: 0.02,
-        c1: 1.0,
-        c3: -1.0,
+        c1,
+        c3,
         f: 0.0,
         omega: 1.0,
-    };
-    let melnikov = MelnikovDuffing {
-        delta: 0.02,
-        c1: 1.0,
-        c3: -1.0,
-        omega: 1.0,
+    }
+}
+
+/// Melnikov's threshold of the oscillator `d`.
+fn melnikov_of(d: Duffing) -> f64 {
+    MelnikovDuffing {
+        delta: d.delta,
+        c1: d.c1,
+        c3: d.c3,
+        omega: d.omega,
     }
     .threshold()
-    .unwrap();
+    .unwrap()
+}
+
+/// The softening Duffing `x'' + 0.02x' + x − x³ = F sin t`: its hilltop
+/// saddles' inner branches first cross (escape) within a few percent of
+/// Melnikov's first-order threshold, and no later as the periods grow.
+#[test]
+fn the_escape_tangency_of_the_softening_duffing_is_melnikov_s() {
+    let base = unforced(1.0, -1.0);
+    let melnikov = melnikov_of(base);
     let never = |_: &[f64; 2]| false;
     let short = tangency(base, [1.0, 0.0], [-1.0, 0.0], &never, 12);
     let long = tangency(base, [1.0, 0.0], [-1.0, 0.0], &never, 24);
@@ -190,21 +200,8 @@ fn the_escape_tangency_of_the_softening_duffing_is_melnikov_s() {
 /// well near Melnikov's homoclinic threshold.
 #[test]
 fn the_homoclinic_tangency_of_the_double_well_is_melnikov_s() {
-    let base = Duffing {
-        delta: 0.02,
-        c1: -1.0,
-        c3: 1.0,
-        f: 0.0,
-        omega: 1.0,
-    };
-    let melnikov = MelnikovDuffing {
-        delta: 0.02,
-        c1: -1.0,
-        c3: 1.0,
-        omega: 1.0,
-    }
-    .threshold()
-    .unwrap();
+    let base = unforced(-1.0, 1.0);
+    let melnikov = melnikov_of(base);
     let left = |x: &[f64; 2]| x[0] < -0.5;
     let at = tangency(base, [0.0, 0.0], [1.0, 0.0], &left, 24);
     // measured: 0.01508 against 0.01506 (0.1 %)
@@ -216,13 +213,7 @@ fn the_homoclinic_tangency_of_the_double_well_is_melnikov_s() {
 
 #[test]
 fn a_saddle_is_continued_and_its_branch_resolved() {
-    let base = Duffing {
-        delta: 0.02,
-        c1: 1.0,
-        c3: -1.0,
-        f: 0.0,
-        omega: 1.0,
-    };
+    let base = unforced(1.0, -1.0);
     let opts = options(10);
     let orbit_opts = analysis::SaddleOptions {
         strobe: opts.manifold.strobe,
@@ -235,6 +226,9 @@ fn a_saddle_is_continued_and_its_branch_resolved() {
         &orbit_opts,
     );
     assert!(lost.is_none(), "{lost:?}");
+    // no guess at all is refused, not indexed
+    let e = analysis::saddle_orbit(&base, 0.0, &[], &orbit_opts).unwrap_err();
+    assert!(e.to_string().contains("guess"), "{e}");
     // unforced: the hilltop (1, 0), μ = e^{λT} with λ the positive root of
     // λ² + 0.02λ − 2 = 0
     let lambda = (-0.02 + (0.02f64 * 0.02 + 8.0).sqrt()) / 2.0;

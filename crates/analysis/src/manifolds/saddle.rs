@@ -136,7 +136,6 @@ pub fn saddle_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
         ));
     }
     let m = opts.segments;
-    let mut xs: Vec<[f64; N]> = (0..m).map(|j| guess[j.min(guess.len() - 1)]).collect();
     if guess.len() != 1 && guess.len() != m {
         return Err(AnalysisError::invalid(
             "guess",
@@ -144,6 +143,7 @@ pub fn saddle_orbit<S: Jacobian<N> + ?Sized, const N: usize>(
             "1 point or one per segment",
         ));
     }
+    let mut xs: Vec<[f64; N]> = (0..m).map(|j| guess[j.min(guess.len() - 1)]).collect();
     let fail = |why: String| {
         AnalysisError::invalid("saddle", format!("at {p}: {why}"), "a converged saddle")
     };

@@ -10,6 +10,7 @@ use super::criteria;
 use super::criteria::Knobs;
 use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::basin_maps;
+use crate::compute::stability;
 use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::settings::Quality;
@@ -69,22 +70,8 @@ fn global_context(ctx: &Context<'_>, v: Variant) -> Result<String, FigureError> 
     let k = (0..c.f.len())
         .min_by(|&a, &b| (c.f[a] - f).abs().total_cmp(&(c.f[b] - f).abs()))
         .expect("at least one F");
-    let fr = &c.full.values[k].stability.fractions;
-    let settled = analysis::fraction(
-        fr.attractors.iter().map(|a| a.count).sum(),
-        fr.escaped.total,
-    );
-    let half = (settled.upper - settled.lower) / 2.0;
-    let none_after = (0..c.f.len())
-        .rev()
-        .find(|&j| {
-            c.full.values[j]
-                .stability
-                .fractions
-                .attractors
-                .iter()
-                .any(|a| a.count > 0)
-        })
+    let settled = stability::settled(&c.full, k);
+    let none_after = stability::last_settled(&c.full)
         .filter(|&j| j + 1 < c.f.len())
         .map(|j| {
             format!(
@@ -103,7 +90,7 @@ fn global_context(ctx: &Context<'_>, v: Variant) -> Result<String, FigureError> 
     Ok(format!(
         "; of a 4-D box of disturbances (θ0, q0, φ0, ψ0 within ±{}) a share {} settles on a bounded attractor at F = {} (`tables/stability.md`); {crossing}{none_after}",
         c.settings.half_width[0],
-        crate::text::value_pm(settled.value, half),
+        crate::text::value_pm(settled.value, stability::half_width(&settled)),
         crate::text::num(c.f[k], 3),
     ))
 }

@@ -140,6 +140,26 @@ pub fn lives(
         .collect()
 }
 
+/// The settled share of `g` at value `k`: the states of every attractor
+/// together, with its 95 % interval.
+pub fn settled(g: &GlobalContinuation<4>, k: usize) -> Fraction {
+    let fr = &g.values[k].stability.fractions;
+    analysis::fraction(
+        fr.attractors.iter().map(|f| f.count).sum(),
+        fr.escaped.total,
+    )
+}
+
+/// The last value of `g` at which some state settles (`None`: none does).
+pub fn last_settled(g: &GlobalContinuation<4>) -> Option<usize> {
+    (0..g.values.len()).rev().find(|&k| settled(g, k).count > 0)
+}
+
+/// The 95 % half-width of a share.
+pub fn half_width(f: &Fraction) -> f64 {
+    (f.upper - f.lower) / 2.0
+}
+
 /// The F values.
 pub fn amplitudes(s: &Settings) -> Vec<f64> {
     (0..s.f_count)

@@ -66,11 +66,11 @@ pub fn locate(
     ctl: &Control<'_>,
 ) -> Result<Tangency<4>, FigureError> {
     let scan: Vec<f64> = (0..=30).map(|k| 0.01 * k as f64).collect();
-    locate_on(params, variant, opts, &scan, [0.0; 4], ctl)
+    locate_on(params, variant, opts, &scan, None, ctl)
 }
 
 /// [`locate`] on the scan `scan`, the saddle at its first value from
-/// `guess` (the origin: the variant's own saddle at F = 0).
+/// `guess` (`None`: the variant's own saddle at F = 0).
 ///
 /// # Errors
 /// As [`locate`].
@@ -79,11 +79,11 @@ pub fn locate_on(
     variant: Variant,
     opts: &TangencyOptions,
     scan: &[f64],
-    guess: [f64; 4],
+    guess: Option<[f64; 4]>,
     ctl: &Control<'_>,
 ) -> Result<Tangency<4>, FigureError> {
     let (saddle0, toward, crossed) = problem(variant).expect("a variant with a saddle");
-    let guess = if guess == [0.0; 4] { saddle0 } else { guess };
+    let guess = guess.unwrap_or(saddle0);
     Ok(locate_tangency(
         |f| FuelSlosh::new(&Params { f, ..*params }, variant),
         scan,
@@ -172,11 +172,6 @@ pub struct VariantTangency {
 }
 
 impl VariantTangency {
-    /// The section point of the drawn branch's saddle (θ, q).
-    pub fn branch_saddle(&self) -> Option<(f64, f64)> {
-        self.branch_saddle.map(|x| (x[0], x[1]))
-    }
-
     /// The tangency's error: half the base bracket, or the largest move
     /// of a rung that relocated it, whichever is larger.
     pub fn error(&self) -> f64 {
@@ -240,29 +235,23 @@ pub fn compute(
     ];
     for (name, at) in ladder.into_iter().filter(|_| publication) {
         let o = options(at.0, at.1, at.2);
-        let ends = crosses_at_ends(sys_of, &coupled, &toward, &crossed, &o, ctl)?;
+        let mut rung = Rung {
+            name,
+            at,
+            ends: crosses_at_ends(sys_of, &coupled, &toward, &crossed, &o, ctl)?,
+            relocated: None,
+        };
         // a rung that moves the tangency moves it down (a crossing that
         // shows later, a thinner lobe resolved): located again from a
         // short scan below the base bracket
-        let relocated = if ends == (false, true) {
-            None
-        } else {
+        if !rung.holds() {
             let (lo, hi) = coupled.bracket;
-            let scan = [(lo - 0.002).max(0.0), (lo - 0.001).max(0.0), lo, hi];
-            let scan: Vec<f64> = scan
-                .windows(2)
-                .filter(|w| w[1] > w[0])
-                .map(|w| w[0])
-                .chain([hi])
-                .collect();
-            Some(locate_on(params, variant, &o, &scan, coupled.saddle.x, ctl)?.p)
-        };
-        rungs.push(Rung {
-            name,
-            at,
-            ends,
-            relocated,
-        });
+            let mut scan = vec![(lo - 0.002).max(0.0), (lo - 0.001).max(0.0), lo, hi];
+            scan.dedup();
+            rung.relocated =
+                Some(locate_on(params, variant, &o, &scan, Some(coupled.saddle.x), ctl)?.p);
+        }
+        rungs.push(rung);
     }
     let uncoupled = locate(
         &Params {

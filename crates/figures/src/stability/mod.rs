@@ -278,7 +278,7 @@ impl Artifact for Stability {
                     draw::ManifoldPanel {
                         branch,
                         map,
-                        saddle: t.branch_saddle(),
+                        saddle: t.branch_saddle.map(|x| (x[0], x[1])),
                     },
                 );
                 files.extend(plot::render_pair(

@@ -3,34 +3,22 @@
 //! located where each is born or dies, the shares at every F, and the
 //! slice's Monte-Carlo safe share against the erosion maps'.
 
-use analysis::{fraction, CertifiedClass, Fraction, GlobalContinuation};
+use analysis::{CertifiedClass, Fraction, GlobalContinuation};
 use model::Inputs;
 use serde_json::{json, Value};
 
 use super::StabilityPage;
 use crate::artifact::{generated_by, parameters_item};
-use crate::compute::stability::{Continued, Life};
+use crate::compute::stability::{
+    half_width as half, last_settled, settled as safe, Continued, Life,
+};
 use crate::compute::tangency::{VariantTangency, BASE, QUICK};
 use crate::settings::Quality;
 use crate::text::{json_num, md_table, num, value_pm};
 
-/// The 95 % half-width of a share.
-pub(super) fn half(f: &Fraction) -> f64 {
-    (f.upper - f.lower) / 2.0
-}
-
 /// A share at the precision of its interval: `0.10 ± 0.01`.
 fn share(f: &Fraction) -> String {
     value_pm(f.value, half(f))
-}
-
-/// The safe share of a value (every attractor's states together).
-pub(super) fn safe(g: &GlobalContinuation<4>, k: usize) -> Fraction {
-    let fr = &g.values[k].stability.fractions;
-    fraction(
-        fr.attractors.iter().map(|f| f.count).sum(),
-        fr.escaped.total,
-    )
 }
 
 /// A certified class in words, with its certificate's number.
@@ -358,7 +346,7 @@ pub fn render_json(inputs: &Inputs, quality: Quality, page: &StabilityPage) -> V
 /// What the erosion means for a disturbance, in plain words.
 fn meaning(c: &Continued, t: &VariantTangency) -> String {
     let first = safe(&c.full, 0);
-    let last_safe = (0..c.f.len()).rev().find(|&k| safe(&c.full, k).count > 0);
+    let last_safe = last_settled(&c.full);
     let half = (0..c.f.len()).find(|&k| safe(&c.full, k).value < first.value / 2.0);
     let mut s = format!(
         "\nIn plain words: unforced, a share {} of the disturbances in the box (any θ, q, φ, ψ within ±{}) settles on an attractor",
