@@ -145,7 +145,7 @@ fn values(v: &[f64]) -> String {
 }
 
 /// One shard row.
-fn outcome_row(o: &BasinOutcome<4>) -> String {
+pub(crate) fn outcome_row(o: &BasinOutcome<4>) -> String {
     match o {
         BasinOutcome::Captured { id, t } => format!("c,{id},{t}"),
         BasinOutcome::Escaped { t } => format!("e,{t}"),
@@ -159,7 +159,7 @@ fn outcome_row(o: &BasinOutcome<4>) -> String {
 }
 
 /// Parse one shard row.
-fn parse_outcome(line: &str) -> Result<BasinOutcome<4>, String> {
+pub(crate) fn parse_outcome(line: &str) -> Result<BasinOutcome<4>, String> {
     let mut parts = line.split(',');
     let kind = parts.next().unwrap_or("");
     let nums: Vec<f64> = parts

@@ -33,7 +33,9 @@ pub enum Command {
     Curves(CurvesArgs),
     /// The basin map of one variant on the (θ0, q0) slice (or one shard of it).
     Basins(BasinsArgs),
-    /// Assemble the shards of a plane (or of a basin map) into the file of the unsharded run.
+    /// Attractors continued in a parameter with their basin shares (Monte-Carlo basin stability in a 4-D box or on the (θ0, q0) slice), or one shard of the draws.
+    Stability(StabilityArgs),
+    /// Assemble the shards of a plane, a basin map or a stability run into the file of the unsharded run.
     Merge(MergeArgs),
     /// One parameter set's certified class (periodic, chaotic, quasi-periodic, undecided) with its certificate.
     Classify(ClassifyArgs),
@@ -193,6 +195,48 @@ pub struct BasinsArgs {
     #[arg(long)]
     pub shard: Option<String>,
     /// The file to write [default: target/basins/VARIANT_N[_K-of-N].csv].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Threads and parameters.
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Options of `cargo xtask stability`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct StabilityArgs {
+    /// The model variant: printed, hardening, double-well, double-well-eq2.
+    #[arg(long, default_value = "printed")]
+    pub variant: String,
+    /// The parameter swept and its values, `name:min:max:count` (a
+    /// parameter file's key), e.g. `f:0:1:101` [default: the `stability`
+    /// figure's: f from 0 to 1, 41 values (21 for the two-well readings)].
+    #[arg(long)]
+    pub sweep: Option<String>,
+    /// The box of initial states around the origin: one half-width for
+    /// θ0, q0, φ0, ψ0 (rad, rad/s), or four separated by commas, e.g.
+    /// `1.5` or `1.5,1.5,0.5,0.5` [default: 1.5].
+    #[arg(long)]
+    pub half_width: Option<String>,
+    /// Draw on the (θ0, q0) slice of the box, φ0 and ψ0 as stated (the
+    /// basin maps' slice), instead of the 4-D box.
+    #[arg(long)]
+    pub slice: bool,
+    /// Draws per value (the same draws at every value) [default: the
+    /// figure's, 1500; 300 for the two-well readings].
+    #[arg(long, conflicts_with = "target_half_width")]
+    pub samples: Option<usize>,
+    /// Instead of `--samples`: the 95 % half-width every share must meet
+    /// (the draws for p = ½), e.g. `0.01` (9600 draws).
+    #[arg(long)]
+    pub target_half_width: Option<f64>,
+    /// The seed of the draws.
+    #[arg(long, default_value_t = 2013)]
+    pub seed: u64,
+    /// Compute only shard K of N (1-based) of the draws, e.g. `3/8`: a shard file for `cargo xtask merge`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The file to write [default: target/stability/VARIANT_STATES[_K-of-N].csv].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Threads and parameters.

@@ -13,8 +13,10 @@ use crate::error::XtaskError;
 use crate::figures_cmd::FiguresReport;
 use crate::merge_cmd::MergeReport;
 use crate::plane_cmd::PlaneReport;
+use crate::stability_cmd::StabilityReport;
 use crate::{
     audit_cmd, basins_cmd, check, classify_cmd, curves_cmd, figures_cmd, merge_cmd, plane_cmd,
+    stability_cmd,
 };
 
 /// What a command did.
@@ -32,6 +34,8 @@ pub enum Report {
     Curves(CurvesReport),
     /// `basins`.
     Basins(BasinsReport),
+    /// `stability`.
+    Stability(StabilityReport),
     /// `merge`.
     Merge(MergeReport),
     /// `classify`.
@@ -56,6 +60,7 @@ where
         Command::Plane(a) => plane_cmd::run(&a).map(Report::Plane),
         Command::Curves(a) => curves_cmd::run(&a).map(Report::Curves),
         Command::Basins(a) => basins_cmd::run(&a).map(Report::Basins),
+        Command::Stability(a) => stability_cmd::run(&a).map(Report::Stability),
         Command::Merge(a) => merge_cmd::run(&a).map(Report::Merge),
         Command::Classify(a) => classify_cmd::run(&a).map(Report::Classify),
     }

@@ -56,6 +56,8 @@ pub mod merge_cmd;
 pub mod outfile;
 pub mod paths;
 pub mod plane_cmd;
+pub mod stability_cmd;
+pub mod stability_file;
 
 pub use audit_step::AuditReport;
 pub use basins_cmd::BasinsReport;

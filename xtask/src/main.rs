@@ -80,6 +80,20 @@ fn main() {
                 r.seconds
             );
         }
+        Ok(Report::Stability(r)) => {
+            let what = match (r.shard, r.attractors) {
+                (Some(s), _) => format!("shard {s}"),
+                (None, Some(a)) => format!("the continuation ({a} attractor(s))"),
+                (None, None) => "the continuation".to_string(),
+            };
+            eprintln!(
+                "wrote {what}, {} values × {} draws, to {} in {:.1} s",
+                r.values,
+                r.draws,
+                r.out.display(),
+                r.seconds
+            );
+        }
         Ok(Report::Merge(r)) => {
             eprintln!(
                 "merged {} shard(s), {} points, into {}",

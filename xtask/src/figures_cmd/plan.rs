@@ -126,6 +126,7 @@ pub(super) mod tests {
             Command::Audit(_)
             | Command::Plane(_)
             | Command::Basins(_)
+            | Command::Stability(_)
             | Command::Merge(_)
             | Command::Classify(_)
             | Command::Curves(_) => unreachable!(),

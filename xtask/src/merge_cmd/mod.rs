@@ -1,7 +1,9 @@
 //! `cargo xtask merge <files…> --out file`: assemble the shards of one
-//! plane (files of `cargo xtask plane --shard K/N`, `planes.rs`) or of one
-//! basin map (of `cargo xtask basins --shard K/N`, `basins.rs`, recognised
-//! by the first file's first line) into the file of the unsharded run,
+//! plane (files of `cargo xtask plane --shard K/N`, `planes.rs`), of one
+//! basin map (of `cargo xtask basins --shard K/N`, `basins.rs`) or of one
+//! stability run (of `cargo xtask stability --shard K/N`, `stability.rs`;
+//! both recognised by the first file's first line) into the file of the
+//! unsharded run,
 //! byte for byte. The set is checked before anything is written
 //! (`merge_with` of `analysis`): every file must be a shard of the
 //! same run (variant, axes or points per axis, settings, inputs and git
@@ -10,6 +12,7 @@
 
 mod basins;
 mod planes;
+mod stability;
 
 pub use planes::MergeReport;
 
@@ -18,6 +21,7 @@ use crate::cli::MergeArgs;
 use crate::error::XtaskError;
 use crate::outfile::OutFile;
 use crate::paths;
+use crate::stability_file::is_stability_file;
 
 /// Check `--out` (not a directory, not one of the inputs), then merge the
 /// shards by their kind.
@@ -45,6 +49,9 @@ pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
             })?;
         if is_basin_file(&text) {
             return basins::merge(args, &out);
+        }
+        if is_stability_file(&text) {
+            return stability::merge(args, &out);
         }
     }
     planes::merge(args, &out)

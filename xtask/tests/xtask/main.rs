@@ -10,3 +10,4 @@ mod curves;
 mod plane_shards;
 mod shards;
 mod signals;
+mod stability_shards;

@@ -12,9 +12,14 @@
 //! 1. At each parameter value `p_k`, in order, the caller's `at(p_k, seeds)`
 //!    computes the [`BasinStability`] of a fixed set of initial states
 //!    (the same draws at every value) with discovery starting from
-//!    `seeds`: the last section point of each attractor found at
-//!    `p_{k−1}` (none at `p_0`). An attractor that persists is then found
-//!    even when its basin is too small for the sample's own seeds.
+//!    `seeds`: the last section point of each attractor that discovery
+//!    found at `p_{k−1}` ([`continuation_seeds`]; none at `p_0`). An
+//!    attractor that persists is then found even when its basin is too
+//!    small for the sample's own seeds. The attractors found late (from
+//!    one state's own tail) are not seeds: they are found again from the
+//!    same states, and leaving them out makes the seeds of `p_k` depend on
+//!    discovery alone, so a shard of the states can follow every value
+//!    without the others ([`global_continuation_shard`]).
 //! 2. The attractors of `p_k` are matched to those of `p_{k−1}` by their
 //!    distance ([`attractor_distance`]): for two attractors matched by
 //!    occupancy cells (sets that revisit their cells, which a sample
@@ -34,6 +39,13 @@
 //!    at `p_k`); a predecessor left unmatched dies at `p_k` (last seen at
 //!    `p_{k−1}`).
 //!
+//! **Shards.** [`global_continuation_shard`] follows one shard of the
+//! states across every value (discovery in full, the capture of its own
+//! states); [`global_continuation`] with `at` finishing each value from
+//! the shards' outcomes concatenated in order
+//! ([`finish_basin_stability`](crate::finish_basin_stability)) is then the
+//! unsharded result, bit for bit.
+//!
 //! Escapes and undecided states are shares of their own at every value,
 //! never an attractor. The result depends only on the values, the options
 //! and what `at` returns; with [`basin_stability`](crate::basin_stability)
@@ -42,8 +54,9 @@
 use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::basins::attractor::Attractor;
+use crate::basins::capture::BasinOutcome;
 use crate::basins::cells::features;
-use crate::basins::stability::BasinStability;
+use crate::basins::stability::{BasinStability, StabilityShard};
 
 /// Options of the matching of [`global_continuation`].
 ///
@@ -106,6 +119,53 @@ pub struct GlobalContinuation<const N: usize> {
     pub values: Vec<GlobalValue<N>>,
     /// Each global attractor, by id.
     pub lifetimes: Vec<Lifetime>,
+}
+
+/// The seeds a value passes on to the next (step 1 of the [module
+/// docs](self)): the last section point of each attractor discovery found
+/// (`discovered`), in id order.
+pub fn continuation_seeds<const N: usize>(attractors: &[Attractor<N>]) -> Vec<[f64; N]> {
+    attractors
+        .iter()
+        .filter(|a| a.discovered)
+        .filter_map(|a| a.sample.last().copied())
+        .collect()
+}
+
+fn check_values(values: &[f64]) -> Result<(), AnalysisError> {
+    if values.is_empty() {
+        return Err(AnalysisError::invalid("values", 0, "at least one value"));
+    }
+    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+        return Err(AnalysisError::invalid("values", v, "finite"));
+    }
+    Ok(())
+}
+
+/// One shard of a [`global_continuation`]: `at(value, seeds)` is the
+/// shard's part at one value ([`basin_stability_shard`](crate::basin_stability_shard)
+/// or its lane form), whose seeds start the next value's discovery; each
+/// value's outcomes go to `emit(k, outcomes)` as soon as they are
+/// computed (so a caller writing them to a file holds one value at a
+/// time). `ctl` is polled between values.
+///
+/// # Errors
+/// As [`global_continuation`]; what `emit` returns.
+pub fn global_continuation_shard<const N: usize>(
+    values: &[f64],
+    ctl: &Control<'_>,
+    mut at: impl FnMut(f64, &[[f64; N]]) -> Result<StabilityShard<N>, AnalysisError>,
+    mut emit: impl FnMut(usize, Vec<BasinOutcome<N>>) -> Result<(), AnalysisError>,
+) -> Result<(), AnalysisError> {
+    check_values(values)?;
+    let mut seeds: Vec<[f64; N]> = Vec::new();
+    for (k, &value) in values.iter().enumerate() {
+        ctl.check()?;
+        let part = at(value, &seeds)?;
+        seeds = part.seeds;
+        emit(k, part.outcomes)?;
+    }
+    Ok(())
 }
 
 /// The symmetric Hausdorff distance between two sets of section points
@@ -188,12 +248,7 @@ pub fn global_continuation<const N: usize>(
     ctl: &Control<'_>,
     mut at: impl FnMut(f64, &[[f64; N]]) -> Result<BasinStability<N>, AnalysisError>,
 ) -> Result<GlobalContinuation<N>, AnalysisError> {
-    if values.is_empty() {
-        return Err(AnalysisError::invalid("values", 0, "at least one value"));
-    }
-    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-        return Err(AnalysisError::invalid("values", v, "finite"));
-    }
+    check_values(values)?;
     if opts.max_distance.is_nan() || opts.max_distance < 0.0 {
         return Err(AnalysisError::invalid(
             "max_distance",
@@ -206,11 +261,7 @@ pub fn global_continuation<const N: usize>(
     for (k, &value) in values.iter().enumerate() {
         ctl.check()?;
         let seeds: Vec<[f64; N]> = out.last().map_or_else(Vec::new, |prev| {
-            prev.stability
-                .attractors
-                .iter()
-                .filter_map(|a| a.sample.last().copied())
-                .collect()
+            continuation_seeds(&prev.stability.attractors)
         });
         let stability = at(value, &seeds)?;
         let matches = match out.last() {

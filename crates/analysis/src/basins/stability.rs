@@ -23,6 +23,7 @@ use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::basins::attractor::{Attractor, BASIN_LANES, BasinLabel, BasinPoint};
 use crate::basins::capture::{BasinOutcome, Finished, discover};
+use crate::basins::global_continuation::continuation_seeds;
 use crate::basins::initial_states::InitialStates;
 use crate::basins::measures::{BasinFractions, basin_fractions};
 use crate::basins::options::BasinOptions;
@@ -116,6 +117,20 @@ where
     Ok(stability_of(d.finish(states, opts, outcomes)))
 }
 
+/// One shard's part of a [`basin_stability`]: the outcomes of its states
+/// and the seeds the value passes on to the next one of a
+/// [`global_continuation`](crate::global_continuation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityShard<const N: usize> {
+    /// One outcome per state of the shard's range, in index order.
+    pub outcomes: Vec<BasinOutcome<N>>,
+    /// The [`continuation_seeds`](crate::continuation_seeds) of the
+    /// discovered attractors: the same for every shard (discovery does not
+    /// depend on the shard), so each shard can go on to the next value
+    /// alone.
+    pub seeds: Vec<[f64; N]>,
+}
+
 /// Shard `shard` of [`basin_stability`]: discovery (the same for every
 /// shard) and the capture of the states [`Shard::range`] of
 /// `0..states.len()`. Concatenated in shard order, the outcomes of every
@@ -131,13 +146,40 @@ pub fn basin_stability_shard<S, P, const N: usize>(
     opts: &BasinOptions,
     shard: Shard,
     ctl: &Control<'_>,
-) -> Result<Vec<BasinOutcome<N>>, AnalysisError>
+) -> Result<StabilityShard<N>, AnalysisError>
 where
     S: OdeSystem<N> + Sync + ?Sized,
     P: InitialStates<N> + ?Sized,
 {
     let d = discover(sys, states, extra, opts, ctl)?;
-    d.capture(states, opts, shard.range(states.len()), ctl)
+    let seeds = continuation_seeds(&d.registry.attractors);
+    let outcomes = d.capture(states, opts, shard.range(states.len()), ctl)?;
+    Ok(StabilityShard { outcomes, seeds })
+}
+
+/// [`basin_stability_shard`] with the capture pass on [`BASIN_LANES`]
+/// SIMD lanes of `lanes` (every lane `sys`): the same outcomes bit for bit.
+///
+/// # Errors
+/// As [`basin_stability`].
+pub fn basin_stability_shard_lanes<S, LS, P, const N: usize>(
+    sys: &S,
+    lanes: &LS,
+    states: &P,
+    extra: &[[f64; N]],
+    opts: &BasinOptions,
+    shard: Shard,
+    ctl: &Control<'_>,
+) -> Result<StabilityShard<N>, AnalysisError>
+where
+    S: OdeSystem<N> + Sync + ?Sized,
+    LS: LaneSystem<N, BASIN_LANES> + Sync + ?Sized,
+    P: InitialStates<N> + ?Sized,
+{
+    let d = discover(sys, states, extra, opts, ctl)?;
+    let seeds = continuation_seeds(&d.registry.attractors);
+    let outcomes = d.capture_lanes(lanes, states, opts, shard.range(states.len()), ctl)?;
+    Ok(StabilityShard { outcomes, seeds })
 }
 
 /// The result from the outcomes of every state (the shards of

@@ -6,7 +6,8 @@
 use super::*;
 use analysis::{
     GlobalContinuation, InitialStates, MAX_SAMPLES, MatchOptions, StateBox, basin_stability,
-    basin_stability_shard, finish_basin_stability, global_continuation, section_distance,
+    basin_stability_shard, finish_basin_stability, global_continuation, global_continuation_shard,
+    section_distance,
 };
 
 /// The unforced double well of [`DoubleWell`] with a third component
@@ -93,7 +94,9 @@ fn a_sample_is_the_same_for_any_thread_count_and_any_sharding() {
     let outcomes: Vec<_> = (1..=3)
         .flat_map(|k| {
             let shard = Shard::new(k, 3).unwrap();
-            basin_stability_shard(&sys, &states, &[], &opts, shard, &ctl).unwrap()
+            basin_stability_shard(&sys, &states, &[], &opts, shard, &ctl)
+                .unwrap()
+                .outcomes
         })
         .collect();
     assert_eq!(
@@ -151,6 +154,39 @@ fn continued(ks: &[f64]) -> GlobalContinuation<3> {
         basin_stability(&DoubleWell3 { k }, &states, seeds, &opts, &ctl)
     })
     .unwrap()
+}
+
+#[test]
+fn shards_of_a_continuation_merge_to_the_unsharded_one() {
+    let ks = [0.5, 1.0, 2.0];
+    let (states, opts, ctl) = (cube(400, None), options3(), Control::default());
+    let parts: Vec<Vec<Vec<_>>> = (1..=3)
+        .map(|k| {
+            let shard = Shard::new(k, 3).unwrap();
+            let mut values = Vec::new();
+            global_continuation_shard(
+                &ks,
+                &ctl,
+                |k, seeds| {
+                    basin_stability_shard(&DoubleWell3 { k }, &states, seeds, &opts, shard, &ctl)
+                },
+                |v, o| {
+                    assert_eq!(v, values.len());
+                    values.push(o);
+                    Ok(())
+                },
+            )
+            .unwrap();
+            values
+        })
+        .collect();
+    let mut at_value = (0..ks.len()).map(|v| parts.iter().flat_map(|p| p[v].clone()).collect());
+    let merged = global_continuation(&ks, &MatchOptions::default(), &ctl, |k, seeds| {
+        let outcomes = at_value.next().unwrap();
+        finish_basin_stability(&DoubleWell3 { k }, &states, seeds, &opts, outcomes, &ctl)
+    })
+    .unwrap();
+    assert_eq!(merged, continued(&ks));
 }
 
 #[test]

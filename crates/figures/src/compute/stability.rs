@@ -5,9 +5,10 @@
 //! stated), the same draws at every F.
 
 use analysis::{
-    basin_stability_lanes, certified_orbit, global_continuation, CertifiedClass, CertifyOptions,
-    ClassifyOptions, Control, Fraction, GlobalContinuation, MatchOptions, OrbitOptions, StateBox,
-    BASIN_LANES,
+    basin_stability_lanes, basin_stability_shard_lanes, certified_orbit, finish_basin_stability,
+    global_continuation, global_continuation_shard, BasinOutcome, CertifiedClass, CertifyOptions,
+    ClassifyOptions, Control, Fraction, GlobalContinuation, MatchOptions, OrbitOptions, Shard,
+    StateBox, BASIN_LANES,
 };
 use model::{FuelSlosh, FuelSloshLanes, Inputs, Params, Variant};
 
@@ -199,20 +200,145 @@ pub fn continue_in_f(
     ctl: &Control<'_>,
     tick: &dyn Fn(),
 ) -> Result<GlobalContinuation<4>, FigureError> {
-    let states = states(inputs, s, sampled);
-    let opts = crate::settings::basin_options(variant);
-    Ok(global_continuation(
-        &amplitudes(s),
-        &MatchOptions::default(),
-        ctl,
-        |f, seeds| {
-            let sys = FuelSlosh::new(&Params { f, ..inputs.params }, variant);
+    let sweep = Sweep {
+        inputs,
+        variant,
+        field: "f",
+        states: states(inputs, s, sampled),
+    };
+    sweep.run(&amplitudes(s), ctl, tick)
+}
+
+/// A global continuation of one variant in one parameter field over a set
+/// of initial states: the computation of [`continue_in_f`] for any field
+/// and set, whole ([`Sweep::run`]) or as one shard of the states
+/// ([`Sweep::shard`], finished by [`Sweep::merge`]: the whole run's result
+/// bit for bit).
+#[derive(Debug, Clone)]
+pub struct Sweep<'a> {
+    /// Parameters and initial condition (every field but `field` fixed).
+    pub inputs: &'a Inputs,
+    /// The variant.
+    pub variant: Variant,
+    /// The parameter swept (a parameter file's key).
+    pub field: &'a str,
+    /// The initial states (the same draws at every value).
+    pub states: StateBox<4>,
+}
+
+impl Sweep<'_> {
+    /// The system at `value` of the field.
+    ///
+    /// # Errors
+    /// [`FigureError::Params`] for a value the field does not take.
+    pub fn system(&self, value: f64) -> Result<FuelSlosh, FigureError> {
+        Ok(FuelSlosh::new(
+            &self.inputs.params.with(self.field, value)?,
+            self.variant,
+        ))
+    }
+
+    /// The whole continuation over `values`, calling `tick` once per
+    /// value.
+    ///
+    /// # Errors
+    /// Parameter, cancellation and analysis errors.
+    pub fn run(
+        &self,
+        values: &[f64],
+        ctl: &Control<'_>,
+        tick: &dyn Fn(),
+    ) -> Result<GlobalContinuation<4>, FigureError> {
+        let opts = crate::settings::basin_options(self.variant);
+        let mut bad: Option<FigureError> = None;
+        let r = global_continuation(values, &MatchOptions::default(), ctl, |v, seeds| {
+            let sys = self.system(v).map_err(|e| hold(&mut bad, e))?;
             let lanes = FuelSloshLanes::new([sys; BASIN_LANES]);
-            let r = basin_stability_lanes(&sys, &lanes, &states, seeds, &opts, ctl);
+            let r = basin_stability_lanes(&sys, &lanes, &self.states, seeds, &opts, ctl);
             tick();
             r
-        },
-    )?)
+        });
+        settle(r, bad)
+    }
+
+    /// Shard `shard` of [`run`](Sweep::run): its states' outcomes at each
+    /// value, handed to `emit(k, outcomes)` as soon as they are computed.
+    ///
+    /// # Errors
+    /// As [`run`](Sweep::run); `emit`'s.
+    pub fn shard(
+        &self,
+        values: &[f64],
+        shard: Shard,
+        ctl: &Control<'_>,
+        mut emit: impl FnMut(usize, Vec<BasinOutcome<4>>) -> Result<(), FigureError>,
+    ) -> Result<(), FigureError> {
+        let opts = crate::settings::basin_options(self.variant);
+        let bad = std::cell::RefCell::new(None::<FigureError>);
+        let keep = |e: FigureError| hold(&mut bad.borrow_mut(), e);
+        let r = global_continuation_shard(
+            values,
+            ctl,
+            |v, seeds| {
+                let sys = self.system(v).map_err(keep)?;
+                let lanes = FuelSloshLanes::new([sys; BASIN_LANES]);
+                basin_stability_shard_lanes(&sys, &lanes, &self.states, seeds, &opts, shard, ctl)
+            },
+            |k, o| emit(k, o).map_err(keep),
+        );
+        settle(r, bad.into_inner())
+    }
+
+    /// The whole continuation from the outcomes of every shard, per value
+    /// and concatenated in shard order: discovery runs again at each value,
+    /// the capture is read.
+    ///
+    /// # Errors
+    /// As [`run`](Sweep::run); [`analysis::AnalysisError::InvalidOption`]
+    /// naming `outcomes` when they are not one per state and value.
+    pub fn merge(
+        &self,
+        values: &[f64],
+        outcomes: Vec<Vec<BasinOutcome<4>>>,
+        ctl: &Control<'_>,
+    ) -> Result<GlobalContinuation<4>, FigureError> {
+        if outcomes.len() != values.len() {
+            return Err(analysis::AnalysisError::invalid(
+                "outcomes",
+                format!("{} lists for {} values", outcomes.len(), values.len()),
+                "one list of outcomes per value",
+            )
+            .into());
+        }
+        let opts = crate::settings::basin_options(self.variant);
+        let mut bad: Option<FigureError> = None;
+        let mut each = outcomes.into_iter();
+        let r = global_continuation(values, &MatchOptions::default(), ctl, |v, seeds| {
+            let sys = self.system(v).map_err(|e| hold(&mut bad, e))?;
+            let o = each.next().unwrap_or_default();
+            finish_basin_stability(&sys, &self.states, seeds, &opts, o, ctl)
+        });
+        settle(r, bad)
+    }
+}
+
+/// Keep a figure error raised inside an analysis callback, handing the
+/// analysis a placeholder that stops it.
+fn hold(slot: &mut Option<FigureError>, e: FigureError) -> analysis::AnalysisError {
+    let text = e.to_string();
+    *slot = Some(e);
+    analysis::AnalysisError::invalid("value", text, "a valid parameter value")
+}
+
+/// The held error if there is one, else the analysis result.
+fn settle<T>(
+    r: Result<T, analysis::AnalysisError>,
+    held: Option<FigureError>,
+) -> Result<T, FigureError> {
+    match (r, held) {
+        (Err(_), Some(e)) => Err(e),
+        (r, _) => Ok(r?),
+    }
 }
 
 /// Compute `variant`'s continuations and its attractors' lives (polling
