@@ -51,6 +51,8 @@ pub(super) struct StackPanels<'a> {
     pub erosion: &'a [(f64, f64)],
     /// The erosion maps' points per axis.
     pub erosion_n: usize,
+    /// Their integrity measures (printed only).
+    pub integrity: &'a [super::IntegrityPoint],
     /// The tangency, marked.
     pub tangency: Option<&'a VariantTangency>,
 }
@@ -174,10 +176,39 @@ impl StackPanels<'_> {
                     .map(|&(x, y)| Circle::new((x, y), 3, BLACK.filled())),
             )?;
         }
+        if !erosion.is_empty() {
+            let line = |pick: fn(&super::IntegrityPoint) -> Option<f64>| -> Vec<(f64, f64)> {
+                self.integrity
+                    .iter()
+                    .filter_map(|p| Some((p.f, pick(p)?)))
+                    .collect()
+            };
+            chart
+                .draw_series(DashedLineSeries::new(
+                    line(|p| p.gim),
+                    8,
+                    5,
+                    BLACK.stroke_width(2),
+                ))?
+                .label("GIM (safe fraction / its F = 0 value)")
+                .legend(plot::line_key(BLACK, 1));
+            chart
+                .draw_series(DashedLineSeries::new(
+                    line(|p| p.lim),
+                    2,
+                    4,
+                    LIM_COLOR.stroke_width(2),
+                ))?
+                .label("LIM (safe disc about the attractor / its F = 0 value)")
+                .legend(plot::line_key(LIM_COLOR, 1));
+        }
         plot::legend(&mut chart, SeriesLabelPosition::MiddleRight, 12)?;
         Ok(())
     }
 }
+
+/// The LIM line's colour.
+const LIM_COLOR: RGBColor = RGBColor(90, 90, 90);
 
 impl Panels for StackPanels<'_> {
     fn draw<DB: DrawingBackend>(&self, areas: &[DrawingArea<DB, Shift>]) -> DrawResult

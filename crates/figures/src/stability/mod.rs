@@ -60,11 +60,94 @@ pub struct StabilityPage {
     pub erosion: Vec<(f64, Fraction)>,
     /// The erosion maps' points per axis.
     pub erosion_n: usize,
+    /// The erosion maps' integrity measures against F, printed only
+    /// ([`integrity_of`]).
+    pub integrity: Vec<IntegrityPoint>,
     /// Per variant, the tangency of its saddle's manifolds.
     pub tangencies: Vec<Located>,
     /// Per variant, the basin map the manifold is drawn over (the printed
     /// Table 1 map, the double-well map).
     pub maps: Vec<Option<analysis::BasinMap<4>>>,
+}
+
+/// The integrity of the safe basin on one erosion map (Soliman & Thompson
+/// 1989, *Integrity measures quantifying the erosion of smooth and fractal
+/// basins of attraction*, J. Sound Vib. 135, 453).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegrityPoint {
+    /// F.
+    pub f: f64,
+    /// The safe fraction of the map.
+    pub safe: f64,
+    /// GIM: the safe fraction over the F = 0 map's.
+    pub gim: Option<f64>,
+    /// The radius of the largest safe disc centred at the attractor
+    /// ([`analysis::Integrity::local`]), in slice units (rad, rad/s).
+    pub lim_radius: Option<f64>,
+    /// LIM: that radius over its F = 0 value.
+    pub lim: Option<f64>,
+}
+
+/// The integrity measures of the erosion maps (in F order, the first at
+/// F = 0): the GIM, and the LIM centred at the (θ, q) of the attractor
+/// that holds most of the map's safe points (its last section point
+/// projected on the slice), both over their F = 0 values. A map without
+/// an attractor has LIM 0.
+///
+/// # Errors
+/// [`analysis::AnalysisError`] for an empty map.
+pub fn integrity_of(
+    erosion: &[basin_maps::ErosionPoint],
+) -> Result<Vec<IntegrityPoint>, FigureError> {
+    let mut out: Vec<IntegrityPoint> = Vec::with_capacity(erosion.len());
+    for e in erosion {
+        let labels = e.map.labels();
+        let owner = e
+            .map
+            .attractors
+            .iter()
+            .max_by_key(|a| {
+                labels
+                    .iter()
+                    .filter(|l| **l == analysis::BasinLabel::Attractor(a.id))
+                    .count()
+            })
+            .and_then(|a| a.sample.last().map(|x| (x[0], x[1])));
+        let reference = out.first().map(|p| p.safe);
+        let i = analysis::integrity(&e.map, analysis::BasinLabel::is_safe, reference, owner)?;
+        let lim_radius = if owner.is_none() { Some(0.0) } else { i.local };
+        let lim0 = out.first().and_then(|p| p.lim_radius).filter(|r| *r > 0.0);
+        out.push(IntegrityPoint {
+            f: e.f,
+            safe: i.safe_fraction,
+            gim: if out.is_empty() { Some(1.0) } else { i.global },
+            lim_radius,
+            lim: match (out.is_empty(), lim_radius, lim0) {
+                (true, Some(r), _) if r > 0.0 => Some(1.0),
+                (false, Some(r), Some(r0)) => Some(r / r0),
+                _ => None,
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// The integrity measures as CSV (empty cells where a measure is
+/// undefined).
+fn integrity_csv(points: &[IntegrityPoint]) -> String {
+    let cell = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
+    let mut s = String::from("f,safe_fraction,gim,lim_radius,lim\n");
+    for p in points {
+        s += &format!(
+            "{},{},{},{},{}\n",
+            p.f,
+            p.safe,
+            cell(p.gim),
+            cell(p.lim_radius),
+            cell(p.lim)
+        );
+    }
+    s
 }
 
 impl StabilityPage {
@@ -182,6 +265,7 @@ impl Artifact for Stability {
                 (e.f, fraction(safe, e.map.points.len()))
             })
             .collect();
+        let integrity = integrity_of(&maps.erosion)?;
         let maps = VARIANTS
             .iter()
             .map(|v| match v {
@@ -194,6 +278,7 @@ impl Artifact for Stability {
             points,
             erosion,
             erosion_n: bs.erosion_n,
+            integrity,
             tangencies,
             maps,
         })
@@ -227,11 +312,20 @@ impl Artifact for Stability {
                 ),
                 "Ticks at the top: bifurcations located on Figure 8a's continued branches. Red: the tangency of the saddle's manifolds (solid) and the Melnikov threshold of the pitch equation alone (dashed).".to_string(),
             ];
+            let integrity: &[IntegrityPoint] = if erosion.is_empty() {
+                &[]
+            } else {
+                &page.integrity
+            };
             if !erosion.is_empty() {
                 caption.push(format!(
-                    "Black line (slice panel): the safe fraction of the {0} × {0} basin maps (the erosion curve).",
+                    "Slice panel, from the {0} × {0} basin maps: their safe fraction (black, the erosion curve), GIM (safe fraction over its F = 0 value, dashed) and LIM (the largest safe disc about the attractor over its F = 0 value, dotted).",
                     page.erosion_n
                 ));
+                files.push(job.out.write(
+                    &format!("{dir}/stability_integrity.csv"),
+                    integrity_csv(integrity).as_bytes(),
+                )?);
             }
             let layout = Layout::new(title(c.variant), (1500, 650), (1, 2));
             let drawing = plot::Figure::new(
@@ -242,6 +336,7 @@ impl Artifact for Stability {
                     points: &page.points[i],
                     erosion: &erosion,
                     erosion_n: page.erosion_n,
+                    integrity,
                     tangency: page.tangencies[i].as_ref().ok(),
                 },
             );
@@ -362,6 +457,7 @@ mod tests {
             made.files,
             [
                 "printed/stability.csv",
+                "printed/stability_integrity.csv",
                 "printed/stability.png",
                 "printed/stability.svg",
                 "printed/stability_manifold.csv",
@@ -411,5 +507,20 @@ mod tests {
         assert!(((alone - m) / m).abs() < 0.02, "{alone} against {m}");
         assert!(f > 1.2 * alone, "{f} against {alone}");
         assert!(md.contains("In plain words"), "{md}");
+        // GIM is the safe fraction over its F = 0 value; both measures are
+        // 1 at F = 0 and fall as the basin erodes
+        let rows: Vec<Vec<f64>> = scratch
+            .read("printed/stability_integrity.csv")
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        assert!(rows.len() >= 2);
+        assert_eq!((rows[0][0], rows[0][2], rows[0][4]), (0.0, 1.0, 1.0));
+        for r in &rows {
+            assert_eq!(r[2], r[1] / rows[0][1], "{r:?}");
+        }
+        let last = rows.last().unwrap();
+        assert!(last[2] < 1.0 && last[4] < 1.0, "{last:?}");
     }
 }
