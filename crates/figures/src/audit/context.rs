@@ -51,6 +51,7 @@ pub struct Context<'a> {
     classified: [OnceLock<Result<CertifiedOrbit<4>, String>>; 4],
     other_starts: OnceLock<Result<Vec<Vec<LyapunovOutcome<4>>>, String>>,
     newton: [OnceLock<Result<Vec<FoundEquilibrium<4>>, AnalysisError>>; 4],
+    table1_attractors: OnceLock<Result<Vec<analysis::CertifiedClass>, String>>,
 }
 
 impl std::fmt::Debug for Context<'_> {
@@ -85,6 +86,7 @@ impl<'a> Context<'a> {
             classified: Default::default(),
             other_starts: OnceLock::new(),
             newton: Default::default(),
+            table1_attractors: OnceLock::new(),
         }
     }
 
@@ -342,6 +344,31 @@ impl<'a> Context<'a> {
                 },
             )
         })
+    }
+
+    /// The certified class of each attractor of the printed equations'
+    /// Table 1 basin map ([`Context::basins`]), from its last section point
+    /// at the global-stability certification's windows
+    /// ([`stability::certify_options`]).
+    ///
+    /// # Errors
+    /// Those of the basin maps; a certification error.
+    pub fn table1_attractors(&self) -> Result<&[analysis::CertifiedClass], FigureError> {
+        let map = &self.basins()?.table1;
+        self.cached(&self.table1_attractors, "Table 1 attractors", || {
+            let sys = FuelSlosh::new(&self.params, Variant::Printed);
+            map.attractors
+                .iter()
+                .filter_map(|a| a.sample.last())
+                .map(|x| {
+                    Ok(
+                        analysis::certified_orbit(&sys, 0.0, *x, &stability::certify_options())?
+                            .class,
+                    )
+                })
+                .collect()
+        })
+        .map(Vec::as_slice)
     }
 
     /// The attractors of `v` continued in F with their basin shares (the

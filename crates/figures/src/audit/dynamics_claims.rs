@@ -27,12 +27,7 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
         .map(|&v| {
             let run = ctx.long_run(v);
             Ok(match run.outcome {
-                Outcome::Escaped(e) if v == Variant::Printed => {
-                    let mut f = criteria::escaped(v, &e);
-                    f.reason.push_str(&basin_context(ctx)?);
-                    f.reason.push_str(&global_context(ctx, v)?);
-                    f
-                }
+                Outcome::Escaped(e) if v == Variant::Printed => on_attractors(ctx, v, e.t)?,
                 Outcome::Escaped(e) => {
                     let mut f = criteria::escaped(v, &e);
                     if v == Variant::DoubleWell {
@@ -57,6 +52,94 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
             })
         })
         .collect()
+}
+
+/// `div.bounded` for a variant whose stated initial condition escapes
+/// (at `t`), judged on its bounded attractors at Table 1 instead (the
+/// basin map's, each certified from its last section point): the claim's
+/// premise is chaotic motion, so with no chaotic attractor among them it
+/// is not applicable; with one, reproduced (an attractor stays inside the
+/// escape bound); with none at all, not reproduced.
+fn on_attractors(ctx: &Context<'_>, v: Variant, t: f64) -> Result<Finding, FigureError> {
+    let classes = ctx.table1_attractors()?;
+    let names: Vec<String> = classes.iter().map(stability::class_text).collect();
+    let chaotic = classes
+        .iter()
+        .any(|c| matches!(c, analysis::CertifiedClass::Chaotic(_)));
+    let (verdict, reproduced, lead) = match (classes.is_empty(), chaotic) {
+        (true, _) => (
+            Verdict::NotReproduced,
+            "no bounded attractor".to_string(),
+            format!(
+                "no bounded attractor at Table 1, and the stated initial condition escapes at t = {}",
+                sig(t, 4)
+            ),
+        ),
+        (false, true) => (
+            Verdict::Reproduced,
+            format!("bounded chaotic attractor ({})", names.join(", ")),
+            format!(
+                "a certified chaotic attractor exists at Table 1 ({}) and stays bounded, although the stated initial condition lies outside its basin (it escapes at t = {})",
+                names.join(", "),
+                sig(t, 4)
+            ),
+        ),
+        (false, false) => (
+            Verdict::NotApplicable,
+            format!("no chaotic attractor ({})", names.join(", ")),
+            format!(
+                "the premise, chaotic motion, is absent: the bounded attractor(s) at Table 1 are {}, none chaotic; the stated initial condition escapes at t = {}",
+                names.join(", "),
+                sig(t, 4)
+            ),
+        ),
+    };
+    let mut reason = lead;
+    reason.push_str(&basin_context(ctx)?);
+    reason.push_str(&global_context(ctx, v)?);
+    Ok(Finding::of(v, verdict, reproduced, reason))
+}
+
+/// What the attractors continued in F (`tables/stability.md`) add to a
+/// claim about an F sweep that the stated initial condition's fresh starts
+/// fail by escaping: each bounded attractor's life in F with its certified
+/// class at both ends, and whether any is chaotic there.
+///
+/// # Errors
+/// Those of the continuation.
+pub fn in_f_on_attractors(ctx: &Context<'_>, v: Variant) -> Result<String, FigureError> {
+    let c = ctx.stability(v)?;
+    let lives: Vec<String> = c
+        .lives
+        .iter()
+        .filter(|l| l.peak.1.count > 0)
+        .map(|l| {
+            format!(
+                "#{} over F ∈ [{}, {}], {} at F = {} and {} at F = {}",
+                l.id,
+                crate::text::num(c.f[l.born], 3),
+                crate::text::num(c.f[l.last], 3),
+                stability::class_text(&l.first_class),
+                crate::text::num(c.f[l.born], 3),
+                stability::class_text(&l.last_class),
+                crate::text::num(c.f[l.last], 3)
+            )
+        })
+        .collect();
+    let chaotic = c.lives.iter().any(|l| {
+        [&l.first_class, &l.last_class]
+            .iter()
+            .any(|k| matches!(k, analysis::CertifiedClass::Chaotic(_)))
+    });
+    Ok(format!(
+        "; on the bounded attractors continued in F from a 4-D box of disturbances (`tables/stability.md`): {}; {}",
+        if lives.is_empty() { "none".to_string() } else { lives.join("; ") },
+        if chaotic {
+            "one is certified chaotic at an end of its life"
+        } else {
+            "none is certified chaotic at either end of its life (the values between are not certified), so the claim fails on the bounded attractors too, not only from the stated initial condition"
+        }
+    ))
 }
 
 /// What global stability adds (`tables/stability.md`): the share of a

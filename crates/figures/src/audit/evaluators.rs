@@ -31,6 +31,34 @@ impl std::fmt::Debug for Evaluator {
     }
 }
 
+/// `fig7a.F_onset`, with the printed equations' bounded attractors
+/// continued in F beside the verdict ([`with_attractors_in_f`]).
+fn f_onset_read_twice(ctx: &Context<'_>, c: &Claim, k: &Knobs) -> Findings {
+    with_attractors_in_f(ctx, sweep_claims::f_onset(ctx, c, k))
+}
+
+/// `fig8a.dense_cloud`, with the printed equations' bounded attractors
+/// continued in F beside the verdict ([`with_attractors_in_f`]).
+fn dense_cloud_read_twice(ctx: &Context<'_>, c: &Claim, k: &Knobs) -> Findings {
+    with_attractors_in_f(ctx, bifurcation_claims::dense_cloud(ctx, c, k))
+}
+
+/// A claim about an F sweep read twice for the printed equations, whose
+/// stated initial condition escapes: the verdict from the sweep's fresh
+/// starts, and in its reason what the bounded attractors continued in F
+/// show ([`dynamics_claims::in_f_on_attractors`]).
+fn with_attractors_in_f(ctx: &Context<'_>, found: Findings) -> Findings {
+    let mut found = found?;
+    let printed = model::Variant::Printed;
+    if ctx.long_run(printed).outcome.escape().is_some() {
+        for f in found.iter_mut().filter(|f| f.variant == Some(printed)) {
+            f.reason
+                .push_str(&dynamics_claims::in_f_on_attractors(ctx, printed)?);
+        }
+    }
+    Ok(found)
+}
+
 /// Every evaluator, in ledger order.
 pub const EVALUATORS: &[Evaluator] = &[
     Evaluator {
@@ -135,7 +163,7 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "div.bounded",
-        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius); for the printed and the double-well readings the reason adds what their basin maps in `tables/basins.md` say: whether a bounded attractor exists at Table 1, its basin share, whether the stated condition is in it (double well), and the safe share of the stated condition's neighbourhood; and what `tables/stability.md` says: the share of a 4-D box of disturbances that settles at Table 1's F, the F of the tangency of the saddle's manifolds, and the F above which no draw settles.",
+        rule: "Reproduced if the long run from the stated initial condition stays in |x| ≤ 100 (the escape radius). Where it escapes (the printed equations), the claim is judged on the bounded attractors of the Table 1 basin map instead, each certified: its premise is chaotic motion, so it is not applicable if none of them is chaotic, reproduced if one is, not reproduced if there is none. For the printed and the double-well readings the reason adds what their basin maps in `tables/basins.md` say: whether a bounded attractor exists at Table 1, its basin share, whether the stated condition is in it (double well), and the safe share of the stated condition's neighbourhood; and what `tables/stability.md` says: the share of a 4-D box of disturbances that settles at Table 1's F, the F of the tangency of the saddle's manifolds, and the F above which no draw settles.",
         evaluate: dynamics_claims::bounded,
     },
     Evaluator {
@@ -240,8 +268,8 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig7a.F_onset",
-        rule: "On Fig. 7a: λ1 at F = 0 not positive and positive at some larger F (the sign rule).",
-        evaluate: sweep_claims::f_onset,
+        rule: "On Fig. 7a: λ1 at F = 0 not positive and positive at some larger F (the sign rule). For the printed equations the reason adds the bounded attractors continued in F (`tables/stability.md`) with their certified classes at both ends of their lives.",
+        evaluate: f_onset_read_twice,
     },
     Evaluator {
         claim: "fig7b.zeta_collapse",
@@ -280,8 +308,8 @@ pub const EVALUATORS: &[Evaluator] = &[
     },
     Evaluator {
         claim: "fig8a.dense_cloud",
-        rule: "The onset rule on the fresh Fig. 8a classes: a periodic run, then a chaotic run spanning ≥ `min_run_share` of the values (undecided values skipped over).",
-        evaluate: bifurcation_claims::dense_cloud,
+        rule: "The onset rule on the fresh Fig. 8a classes: a periodic run, then a chaotic run spanning ≥ `min_run_share` of the values (undecided values skipped over). For the printed equations the reason adds the bounded attractors continued in F (`tables/stability.md`) with their certified classes at both ends of their lives.",
+        evaluate: dense_cloud_read_twice,
     },
     Evaluator {
         claim: "fig8c.low_Kc_cycle",

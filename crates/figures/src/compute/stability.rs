@@ -365,3 +365,28 @@ pub fn compute_with(
         slice,
     })
 }
+
+/// A certified class in words, with its certificate's number: `period 1
+/// (max |μ| = 0.97)`, `chaotic (λ1 = 0.15 ± 0.01)`.
+pub fn class_text(c: &CertifiedClass) -> String {
+    match c {
+        CertifiedClass::Periodic(p) => {
+            format!(
+                "period {} (max |μ| = {})",
+                p.period,
+                crate::text::num(p.max_mu, 2)
+            )
+        }
+        CertifiedClass::Chaotic(x) => {
+            format!(
+                "chaotic (λ1 = {})",
+                crate::text::value_pm(x.lambda1, x.sigma)
+            )
+        }
+        CertifiedClass::QuasiPeriodic(_) => "quasi-periodic".to_string(),
+        CertifiedClass::Escaped { .. } => "escapes when followed".to_string(),
+        CertifiedClass::Undecided(_) => {
+            format!("undecided ({})", c.undecided_because().unwrap_or_default())
+        }
+    }
+}

@@ -3,12 +3,13 @@
 //! located where each is born or dies, the shares at every F, and the
 //! slice's Monte-Carlo safe share against the erosion maps'.
 
-use analysis::{CertifiedClass, Fraction, GlobalContinuation};
+use analysis::{Fraction, GlobalContinuation};
 use model::Inputs;
 use serde_json::{json, Value};
 
 use super::StabilityPage;
 use crate::artifact::{generated_by, parameters_item};
+use crate::compute::stability::class_text;
 use crate::compute::stability::{
     half_width as half, last_settled, settled as safe, Continued, Life,
 };
@@ -19,21 +20,6 @@ use crate::text::{json_num, md_table, num, value_pm};
 /// A share at the precision of its interval: `0.10 ± 0.01`.
 fn share(f: &Fraction) -> String {
     value_pm(f.value, half(f))
-}
-
-/// A certified class in words, with its certificate's number.
-pub(super) fn class_text(c: &CertifiedClass) -> String {
-    match c {
-        CertifiedClass::Periodic(p) => {
-            format!("period {} (max |μ| = {})", p.period, num(p.max_mu, 2))
-        }
-        CertifiedClass::Chaotic(x) => format!("chaotic (λ1 = {})", value_pm(x.lambda1, x.sigma)),
-        CertifiedClass::QuasiPeriodic(_) => "quasi-periodic".to_string(),
-        CertifiedClass::Escaped { .. } => "escapes when followed".to_string(),
-        CertifiedClass::Undecided(_) => {
-            format!("undecided ({})", c.undecided_because().unwrap_or_default())
-        }
-    }
 }
 
 /// The slice's Monte-Carlo safe share against an erosion map's, at one F

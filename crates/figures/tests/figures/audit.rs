@@ -117,6 +117,22 @@ fn findings_are_complete_and_explained() {
         ]
     );
     assert_eq!(verdicts("lyap.spectrum")[0], Verdict::NotReproduced);
+    // the printed equations' stated condition escapes: "bounded chaos" is
+    // judged on their bounded attractors at Table 1 (period 1: not
+    // applicable), and the F-sweep claims carry the attractors continued in F
+    assert_eq!(verdicts("div.bounded")[0], Verdict::NotApplicable);
+    let printed = |id: &str| {
+        let r = a.results.iter().find(|r| r.claim.id == id).unwrap();
+        r.findings[0].reason.clone()
+    };
+    assert!(printed("div.bounded").contains("the premise, chaotic motion, is absent"));
+    for id in ["fig7a.F_onset", "fig8a.dense_cloud"] {
+        let why = printed(id);
+        assert!(
+            why.contains("on the bounded attractors continued in F") && why.contains("#0 over F"),
+            "{id}: {why}"
+        );
+    }
 }
 
 /// The verdict of every claim under every variant at quick resolution,
