@@ -22,6 +22,7 @@ fn run_quick(out: &std::path::Path, extra: &[&str]) -> Result<xtask::FiguresRepo
         | Report::Check(_)
         | Report::Plane(_)
         | Report::Basins(_)
+        | Report::Stability(_)
         | Report::Merge(_)
         | Report::Classify(_)
         | Report::Curves(_) => {

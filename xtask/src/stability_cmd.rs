@@ -22,7 +22,7 @@
 //!
 //! # Bounds
 //! At most [`MAX_VALUES`] values, [`MAX_SAMPLES`] draws per value and
-//! [`MAX_STATES`] draws over all values. A run holds one value's outcomes
+//! [`MAX_STATES`] draws over all values ([`crate::stability_file`]). A run holds one value's outcomes
 //! at a time (a shard writes each value as it is done); the merge holds
 //! every shard's outcomes: a draw no attractor captures keeps its last 200
 //! section points (6.4 kB), so the merge's worst case, every draw of
@@ -43,19 +43,10 @@ use crate::cancel;
 use crate::cli::StabilityArgs;
 use crate::error::XtaskError;
 use crate::inputs::{load_params, one_variant, shard, thread_pool};
-use crate::manifest::workspace_revision;
 use crate::outfile::OutFile;
 use crate::stability_file::{
-    bounds_text, result_text, write_shard_head, write_value, StabilityHeader,
+    header, result_text, write_shard_head, write_value, MAX_SAMPLES, MAX_STATES, MAX_VALUES,
 };
-
-/// The most values of the sweep.
-pub const MAX_VALUES: usize = 1000;
-/// The most draws per value.
-pub const MAX_SAMPLES: usize = 1_000_000;
-/// The most draws over all values (samples × values): twice the largest
-/// run the issue asks for (100 values × 10⁴ draws).
-pub const MAX_STATES: usize = 2_000_000;
 
 /// What a stability run did.
 #[derive(Debug, Clone)]
@@ -223,27 +214,6 @@ pub fn plan(args: &StabilityArgs) -> Result<StabilityPlan, XtaskError> {
         pool,
         progress: std::io::stderr().is_terminal(),
     })
-}
-
-/// The header every file of the plan's run carries.
-pub fn header(
-    variant: Variant,
-    sweep: &Axis,
-    states: &StateBox<4>,
-    slice: bool,
-    inputs: &Inputs,
-) -> StabilityHeader {
-    StabilityHeader {
-        variant: variant.name().to_string(),
-        sweep: format!("{}:{}:{}:{}", sweep.name, sweep.min, sweep.max, sweep.n),
-        states: if slice { "slice" } else { "box" }.to_string(),
-        bounds: bounds_text(&states.min, &states.max),
-        samples: states.samples,
-        seed: states.seed,
-        settings: crate::basin_file::settings_text(variant),
-        inputs: serde_json::to_string(inputs).expect("inputs serialise"),
-        git_revision: workspace_revision(),
-    }
 }
 
 /// Compute the plan's run or shard and write the file (atomically: a

@@ -22,9 +22,40 @@
 use std::io::Write;
 use std::ops::Range;
 
-use analysis::{BasinOutcome, GlobalContinuation, Shard};
+use analysis::{Axis, BasinOutcome, GlobalContinuation, Shard, StateBox};
+use model::{Inputs, Variant};
 
-use crate::basin_file::{outcome_row, parse_outcome};
+use crate::basin_file::{outcome_row, parse_outcome, settings_text};
+use crate::manifest::workspace_revision;
+
+/// The most values of the sweep.
+pub const MAX_VALUES: usize = 1000;
+/// The most draws per value.
+pub const MAX_SAMPLES: usize = 1_000_000;
+/// The most draws over all values (samples × values): twice the largest
+/// run the issue asks for (100 values × 10⁴ draws).
+pub const MAX_STATES: usize = 2_000_000;
+
+/// The header every file of the plan's run carries.
+pub fn header(
+    variant: Variant,
+    sweep: &Axis,
+    states: &StateBox<4>,
+    slice: bool,
+    inputs: &Inputs,
+) -> StabilityHeader {
+    StabilityHeader {
+        variant: variant.name().to_string(),
+        sweep: format!("{}:{}:{}:{}", sweep.name, sweep.min, sweep.max, sweep.n),
+        states: if slice { "slice" } else { "box" }.to_string(),
+        bounds: bounds_text(&states.min, &states.max),
+        samples: states.samples,
+        seed: states.seed,
+        settings: settings_text(variant),
+        inputs: serde_json::to_string(inputs).expect("inputs serialise"),
+        git_revision: workspace_revision(),
+    }
+}
 
 /// First line of a result file.
 pub const RESULT_FORMAT: &str = "# fuel-slosh stability v1";
@@ -46,7 +77,8 @@ const KEYS: [&str; 9] = [
 ];
 
 /// Everything the shards of one run must agree on, as the text of each
-/// key of [`KEYS`] (in that order).
+/// key (variant, sweep, states, box, samples, seed, settings, inputs,
+/// git_revision, in that order).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct StabilityHeader {
     /// Variant name.

@@ -79,8 +79,8 @@ pub use basins::attractor::{
 pub use basins::capture::BasinOutcome;
 pub use basins::cells::features;
 pub use basins::global_continuation::{
-    GlobalContinuation, GlobalValue, Lifetime, MatchOptions, continuation_seeds,
-    global_continuation, global_continuation_shard, match_attractors, section_distance,
+    GlobalContinuation, GlobalValue, Lifetime, MatchOptions, global_continuation,
+    global_continuation_shard, match_attractors, section_distance,
 };
 pub use basins::initial_states::InitialStates;
 pub use basins::map::{basin_shard, basin_shard_lanes, basins, basins_lanes, finish_basins};
@@ -92,7 +92,7 @@ pub use basins::options::{BasinOptions, FeatureMatching};
 pub use basins::slice::{Slice, SliceAxis};
 pub use basins::stability::{
     BasinStability, StabilityShard, basin_stability, basin_stability_lanes, basin_stability_shard,
-    basin_stability_shard_lanes, finish_basin_stability,
+    basin_stability_shard_lanes, continuation_seeds, finish_basin_stability,
 };
 pub use basins::state_box::{MAX_SAMPLES, StateBox};
 pub use certify::certified_class::{

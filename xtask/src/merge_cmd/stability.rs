@@ -16,8 +16,9 @@ use crate::cli::MergeArgs;
 use crate::error::XtaskError;
 use crate::outfile::OutFile;
 use crate::paths;
-use crate::stability_cmd::{header, MAX_SAMPLES, MAX_STATES, MAX_VALUES};
-use crate::stability_file::{parse_shard, result_text, StabilityHeader};
+use crate::stability_file::{
+    header, parse_shard, result_text, StabilityHeader, MAX_SAMPLES, MAX_STATES, MAX_VALUES,
+};
 
 fn file_error(path: &Path, message: String) -> XtaskError {
     XtaskError::PlaneInput {

@@ -56,7 +56,7 @@ use crate::base::error::AnalysisError;
 use crate::basins::attractor::Attractor;
 use crate::basins::capture::BasinOutcome;
 use crate::basins::cells::features;
-use crate::basins::stability::{BasinStability, StabilityShard};
+use crate::basins::stability::{BasinStability, StabilityShard, continuation_seeds};
 
 /// Options of the matching of [`global_continuation`].
 ///
@@ -119,17 +119,6 @@ pub struct GlobalContinuation<const N: usize> {
     pub values: Vec<GlobalValue<N>>,
     /// Each global attractor, by id.
     pub lifetimes: Vec<Lifetime>,
-}
-
-/// The seeds a value passes on to the next (step 1 of the [module
-/// docs](self)): the last section point of each attractor discovery found
-/// (`discovered`), in id order.
-pub fn continuation_seeds<const N: usize>(attractors: &[Attractor<N>]) -> Vec<[f64; N]> {
-    attractors
-        .iter()
-        .filter(|a| a.discovered)
-        .filter_map(|a| a.sample.last().copied())
-        .collect()
 }
 
 fn check_values(values: &[f64]) -> Result<(), AnalysisError> {

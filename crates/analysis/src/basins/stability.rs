@@ -23,7 +23,6 @@ use crate::base::control::Control;
 use crate::base::error::AnalysisError;
 use crate::basins::attractor::{Attractor, BASIN_LANES, BasinLabel, BasinPoint};
 use crate::basins::capture::{BasinOutcome, Finished, discover};
-use crate::basins::global_continuation::continuation_seeds;
 use crate::basins::initial_states::InitialStates;
 use crate::basins::measures::{BasinFractions, basin_fractions};
 use crate::basins::options::BasinOptions;
@@ -117,6 +116,17 @@ where
     Ok(stability_of(d.finish(states, opts, outcomes)))
 }
 
+/// The seeds a value passes on to the next (step 1 of
+/// [`global_continuation`](crate::global_continuation)): the last section point of each attractor discovery found
+/// (`discovered`), in id order.
+pub fn continuation_seeds<const N: usize>(attractors: &[Attractor<N>]) -> Vec<[f64; N]> {
+    attractors
+        .iter()
+        .filter(|a| a.discovered)
+        .filter_map(|a| a.sample.last().copied())
+        .collect()
+}
+
 /// One shard's part of a [`basin_stability`]: the outcomes of its states
 /// and the seeds the value passes on to the next one of a
 /// [`global_continuation`](crate::global_continuation).
@@ -124,7 +134,7 @@ where
 pub struct StabilityShard<const N: usize> {
     /// One outcome per state of the shard's range, in index order.
     pub outcomes: Vec<BasinOutcome<N>>,
-    /// The [`continuation_seeds`](crate::continuation_seeds) of the
+    /// The [`continuation_seeds`] of the
     /// discovered attractors: the same for every shard (discovery does not
     /// depend on the shard), so each shard can go on to the next value
     /// alone.
