@@ -380,10 +380,10 @@ mod tests {
         assert_eq!(back.outcomes, outcomes);
         let text = String::from_utf8(w).unwrap();
         for (bad, says) in [
-            (text.replace("# value 1: 1", "# value 2: 1"), "line 18"),
+            (text.replace("# value 1: 1", "# value 2: 1"), "line 17"),
             (text.replace("# value 0: 0", "# value 0: NaN"), "finite"),
             (text.replace("# samples: 4", "# samples: -4"), "samples"),
-            (text.replace("c,0,", "c,x,"), "line 17"),
+            (text.replace("c,0,", "c,x,"), "line 15"),
             (
                 text.replacen("# fuel-slosh stability shard v1", "x", 1),
                 "first line",
