@@ -92,7 +92,8 @@ impl std::fmt::Display for AnalysisError {
             AnalysisError::TooManySteps { max_steps, t } => {
                 write!(
                     f,
-                    "adaptive integrator exceeded max_steps = {max_steps} at t = {t}"
+                    "adaptive integrator exceeded max_steps = {max_steps} at t = {}",
+                    shown(*t)
                 )
             }
             AnalysisError::AtValue {
@@ -150,5 +151,45 @@ pub(crate) fn require_finite_state<const N: usize>(x0: &[f64; N]) -> Result<(), 
     match x0.iter().find(|v| !v.is_finite()) {
         Some(bad) => Err(AnalysisError::invalid("x0", bad, "finite")),
         None => Ok(()),
+    }
+}
+
+/// A number in a message, at 5 significant digits (trailing zeros
+/// dropped; exponent form outside `[1e-4, 1e6)`), instead of its
+/// shortest round-trip form (`2.7161894525633303`): messages are read,
+/// and the full value is in the data.
+pub(crate) fn shown(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&mag) {
+        let decimals = (4 - mag).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shown;
+
+    #[test]
+    fn message_numbers_have_five_significant_digits() {
+        assert_eq!(shown(2.7161894525633303), "2.7162");
+        assert_eq!(shown(0.009941531913129846), "0.0099415");
+        assert_eq!(shown(0.01), "0.01");
+        assert_eq!(shown(5.18272913926606), "5.1827");
+        assert_eq!(shown(12345.678), "12346");
+        assert_eq!(shown(-0.866854999255878), "-0.86685");
+        assert_eq!(shown(1e-7), "1.0000e-7");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(f64::NAN), "NaN");
     }
 }

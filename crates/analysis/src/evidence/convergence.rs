@@ -70,10 +70,10 @@ pub enum Integrator {
 }
 
 impl Integrator {
-    /// `rk4 h=0.005`, `dopri5 rtol=1e-10`.
+    /// `rk4 h=0.005`, `dopri5 rtol=1e-10` (h at 5 significant digits).
     pub fn describe(&self) -> String {
         match self {
-            Integrator::Rk4 { h } => format!("rk4 h={h}"),
+            Integrator::Rk4 { h } => format!("rk4 h={}", crate::base::error::shown(*h)),
             Integrator::Dopri5 { rtol, .. } => format!("dopri5 rtol={rtol:e}"),
         }
     }

@@ -193,7 +193,8 @@ impl<const N: usize> std::fmt::Display for PeriodicOrbitError<N> {
             Self::Escaped { iteration, escape } => write!(
                 f,
                 "Newton iteration {iteration}: the trajectory escaped at t = {} ({})",
-                escape.t, escape.reason
+                crate::base::error::shown(escape.t),
+                escape.reason
             ),
             Self::Singular { iteration, .. } => {
                 write!(f, "Newton iteration {iteration}: I − M is singular")

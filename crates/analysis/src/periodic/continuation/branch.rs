@@ -41,6 +41,35 @@ pub enum StopReason<const N: usize> {
     Bifurcation(BifurcationKind),
 }
 
+impl<const N: usize> std::fmt::Display for StopReason<N> {
+    /// Why the branch stopped, in words: `reached the range end p =
+    /// 0.86685`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::base::error::shown;
+        match self {
+            Self::RangeEnd { p } => write!(f, "reached the range end p = {}", shown(*p)),
+            Self::Escaped(e) => write!(
+                f,
+                "escaped: the corrector's trajectory left the bound at t = {}",
+                shown(e.t)
+            ),
+            Self::NewtonFailed { p, residual } if residual.is_finite() => write!(
+                f,
+                "stopped where the corrector failed, after p = {} (residual {})",
+                shown(*p),
+                shown(*residual)
+            ),
+            Self::NewtonFailed { p, .. } => write!(
+                f,
+                "stopped where the corrector failed, after p = {}",
+                shown(*p)
+            ),
+            Self::StepLimit => f.write_str("took its largest number of steps"),
+            Self::Bifurcation(k) => write!(f, "located the {k} it was asked for"),
+        }
+    }
+}
+
 /// A continued branch of period-`k` orbits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Branch<const N: usize> {

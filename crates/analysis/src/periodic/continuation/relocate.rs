@@ -30,7 +30,7 @@ impl<const N: usize> std::fmt::Display for RelocateError<N> {
             Self::NoStart => f.write_str("no branch point to start the local continuation from"),
             Self::Continuation(e) => write!(f, "the local continuation failed: {e}"),
             Self::NotFound(stop) => {
-                write!(f, "not found on the local branch (it stopped: {stop:?})")
+                write!(f, "not found on the local branch (it {stop})")
             }
         }
     }
