@@ -326,11 +326,23 @@ fn audit_command_writes_both_files_and_names_bad_input() {
     let Report::Audit(a) = r else {
         unreachable!("`audit` reports an audit")
     };
-    // AUDIT.md, audit.json, the Fig. 7 / Fig. 8 disagreements, the planes
-    // at half the step (the plane claim's rung), and the evidence of the
-    // two variants without committed figures (four Fig. 7 panels, Fig. 8
-    // and the planes' summary each)
-    assert_eq!(a.files.len(), 2 + 2 + 2 * 6, "{:?}", a.files);
+    // AUDIT.md, audit.json, the verdict picture (PNG, SVG), a page per
+    // claim, the Fig. 7 / Fig. 8
+    // disagreements, the planes at half the step (the plane claim's rung),
+    // and the evidence of the two variants without committed figures (four
+    // Fig. 7 panels, Fig. 8 and the planes' summary each)
+    let claims = a.audit.results.len();
+    assert_eq!(a.files.len(), 2 + 2 + claims + 2 + 2 * 6, "{:?}", a.files);
+    assert!(out.join("verdicts.png").is_file() && out.join("verdicts.svg").is_file());
+    let pages = std::fs::read_dir(out.join("claims")).unwrap().count();
+    assert_eq!(pages, claims, "one page per claim");
+    let page = std::fs::read_to_string(out.join("claims/div.bounded.md")).unwrap();
+    assert!(
+        page.starts_with("# `div.bounded` (qualitative)\n\n[The audit](../AUDIT.md)")
+            && page.contains("\nRule: ")
+            && page.contains("| `printed` |"),
+        "{page}"
+    );
     assert!(out.join("evidence/hardening/planes.csv").is_file());
     let half = std::fs::read_to_string(out.join("evidence/planes_half_step.csv")).unwrap();
     // a header, then both planes of every variant
@@ -353,9 +365,12 @@ fn audit_command_writes_both_files_and_names_bad_input() {
         json.to_string().contains("lyap.spectrum"),
         "audit.json lacks the claims"
     );
-    assert!(std::fs::read_to_string(out.join("AUDIT.md"))
-        .unwrap()
-        .contains("## Claims at a glance"));
+    let md = std::fs::read_to_string(out.join("AUDIT.md")).unwrap();
+    assert!(md.contains("## Claims at a glance") && md.contains("## Glossary"));
+    assert!(
+        md.contains("| [`div.bounded`](claims/div.bounded.md) |"),
+        "{md}"
+    );
 
     let bad = scratch_dir("audit-bad");
     let file = bad.join("p.json");

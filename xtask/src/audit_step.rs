@@ -1,7 +1,8 @@
 //! The audit step, of `cargo xtask audit` and at the end of `cargo xtask
 //! figures` alike: evaluate every claim of the ledger (reading the data the
 //! run's figures kept, computing what none did) and write `AUDIT.md`,
-//! `audit.json` and the evidence files.
+//! `audit.json`, one page per claim (`claims/<id>.md`) and the evidence
+//! files.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -81,6 +82,18 @@ pub fn write_audit(
                 .map_err(XtaskError::Audit)?,
         ),
     ];
+    for f in audit::write_picture(&o, &a).map_err(XtaskError::Audit)? {
+        files.push(o.path(&f));
+    }
+    for r in &a.results {
+        let page = audit::claim_page(r);
+        files.push(
+            o.path(
+                &o.write(&audit::claim_page_name(&r.claim.id), page.as_bytes())
+                    .map_err(XtaskError::Audit)?,
+            ),
+        );
+    }
     files.extend(evidence_files);
     Ok(AuditReport {
         audit: a,

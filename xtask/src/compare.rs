@@ -26,7 +26,8 @@ pub const VOLATILE_FIELDS: [&str; 2] = ["seconds", "git_revision"];
 /// In scope: everything under `figures/` except the hand-written
 /// `figures/README.md`, the git-ignored point clouds (`*_points.csv`) and
 /// write temporaries (`.tmp-*`); and the audit, `paper/AUDIT.md`,
-/// `paper/audit.json` and its evidence files `paper/evidence/**`. The rest
+/// `paper/audit.json`, its claim pages `paper/claims/**` and its evidence
+/// files `paper/evidence/**`. The rest
 /// of `paper/` (`claims.json`, `README.md`) is written by hand.
 pub fn in_scope(rel: &str) -> bool {
     let name = rel.rsplit('/').next().unwrap_or(rel);
@@ -38,6 +39,9 @@ pub fn in_scope(rel: &str) -> bool {
         None => {
             rel == "paper/AUDIT.md"
                 || rel == "paper/audit.json"
+                || rel.starts_with("paper/claims/")
+                || rel == "paper/verdicts.png"
+                || rel == "paper/verdicts.svg"
                 || rel.starts_with("paper/evidence/")
         }
     }

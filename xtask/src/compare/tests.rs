@@ -153,6 +153,9 @@ fn hand_written_ignored_and_temporary_files_are_out_of_scope() {
     assert!(in_scope("figures/printed/README.md"));
     assert!(!in_scope("README.md"));
     assert!(in_scope("paper/evidence/hardening/fig8.csv"));
+    assert!(in_scope("paper/claims/div.bounded.md"));
+    assert!(!in_scope("paper/claims.json"));
+    assert!(in_scope("paper/verdicts.png"));
     assert!(!in_scope("paper/evidence/hardening/.tmp-1-fig8.csv"));
     assert!(!in_scope("paper/claims.json"));
 }

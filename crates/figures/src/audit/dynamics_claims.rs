@@ -86,7 +86,7 @@ fn on_attractors(ctx: &Context<'_>, v: Variant, t: f64) -> Result<Finding, Figur
         ),
         (false, false) => (
             Verdict::NotApplicable,
-            format!("no chaotic attractor ({})", names.join(", ")),
+            format!("no chaotic attractor; {}", names.join(", ")),
             format!(
                 "the premise, chaotic motion, is absent: the bounded attractor(s) at Table 1 are {}, none chaotic; the stated initial condition escapes at t = {}",
                 names.join(", "),

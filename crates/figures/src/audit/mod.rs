@@ -29,7 +29,9 @@
 //! paper against itself), `evaluators.rs` (the evaluator list, one per
 //! claim id, and the coverage of the ledger), `sensitivity.rs` (each
 //! claim at the nominal cut-offs and with every one moved), `results.rs`
-//! (what an audit found) and `render.rs` (Markdown and JSON).
+//! (what an audit found), `render.rs` (Markdown and JSON: `AUDIT.md`, a
+//! page per claim, `audit.json`) and `picture.rs` (the verdicts in one
+//! picture).
 //!
 //! The audit reads the figures' data through [`crate::compute`] and the
 //! run's [`crate::evidence::EvidenceStore`], and the equilibrium table and
@@ -44,6 +46,7 @@ mod evaluators;
 mod fig7_vs_fig8;
 mod linearisation_claims;
 mod paper_claims;
+mod picture;
 mod plane_claims;
 mod render;
 mod results;
@@ -59,7 +62,8 @@ pub use context::Context;
 pub use criteria::Knobs;
 pub use evaluators::{coverage, evaluator, Coverage, Evaluator, EVALUATORS};
 pub use fig7_vs_fig8::{disagreements_csv, fig7_vs_fig8, Comparison, Disagreement};
-pub use render::{to_json, to_markdown};
+pub use picture::{write_picture, VerdictGrid};
+pub use render::{claim_page, claim_page_name, to_json, to_markdown};
 pub use results::{Audit, ClaimResult};
 pub use rungs::PLANE_RUNG;
 pub use verdict::{verdict_if, Finding, Findings, Verdict};

@@ -145,6 +145,6 @@ fn findings_are_complete_and_explained() {
 fn audit_table_quick() {
     let a = quick_audit();
     let md = audit::to_markdown(a);
-    let verdicts = md.split("## Claim by claim").next().unwrap();
+    let verdicts = md.split("## Glossary").next().unwrap();
     insta::assert_snapshot!("audit_quick", verdicts);
 }

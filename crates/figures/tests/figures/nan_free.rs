@@ -113,6 +113,15 @@ fn check(label: &str, inputs: Inputs, l: &Ledger, claims: &[figures::ledger::Cla
         "{label}: AUDIT.md: {:?}",
         bad_token(&md)
     );
+    for r in &a.results {
+        let page = audit::claim_page(r);
+        assert!(
+            bad_token(&page).is_none(),
+            "{label}: claims/{}.md: {:?}",
+            r.claim.id,
+            bad_token(&page)
+        );
+    }
     let js = audit::to_json(&a);
     assert_eq!(null_path(&js, "$"), None, "{label}: audit.json");
     let text = serde_json::to_string(&js).unwrap().replace("null", "");
