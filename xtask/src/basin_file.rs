@@ -76,25 +76,43 @@ impl BasinHeader {
     /// The header lines of a file of `format` holding shard `shard`
     /// (points `range`).
     fn text(&self, format: &str, shard: Shard, range: &Range<usize>) -> String {
-        let mut s = format!("{format}\n");
-        for (k, v) in KEYS.iter().zip(self.fields()) {
-            s += &format!("# {k}: {v}\n");
-        }
-        s += &format!(
-            "# shard: {shard}\n# points: {}..{}\n",
-            range.start, range.end
-        );
-        s
+        header_text(format, &KEYS, &self.fields(), shard, range)
     }
 
     /// What differs from `other` (the first differing key, both values),
     /// or `None`.
     pub fn difference(&self, other: &BasinHeader) -> Option<String> {
-        KEYS.iter()
-            .zip(self.fields().iter().zip(other.fields()))
-            .find(|(_, (a, b))| **a != *b)
-            .map(|(k, (a, b))| format!("its {k} is `{b}`, not `{a}`"))
+        first_difference(&KEYS, &self.fields(), &other.fields())
     }
+}
+
+/// The `#` header of a shard or whole file (of the basin and stability
+/// formats alike): the format line, `# key: value` per key, then the
+/// shard and its points.
+pub(crate) fn header_text(
+    format: &str,
+    keys: &[&str],
+    fields: &[String],
+    shard: Shard,
+    range: &Range<usize>,
+) -> String {
+    let mut s = format!("{format}\n");
+    for (k, v) in keys.iter().zip(fields) {
+        s += &format!("# {k}: {v}\n");
+    }
+    s += &format!(
+        "# shard: {shard}\n# points: {}..{}\n",
+        range.start, range.end
+    );
+    s
+}
+
+/// The first key whose values differ, as `its KEY is `B`, not `A``.
+pub(crate) fn first_difference(keys: &[&str], a: &[String], b: &[String]) -> Option<String> {
+    keys.iter()
+        .zip(a.iter().zip(b))
+        .find(|(_, (a, b))| a != b)
+        .map(|(k, (a, b))| format!("its {k} is `{b}`, not `{a}`"))
 }
 
 /// The settings text of a variant's basin options (the header's

@@ -25,7 +25,7 @@ use std::ops::Range;
 use analysis::{Axis, BasinOutcome, GlobalContinuation, Shard, StateBox};
 use model::{Inputs, Variant};
 
-use crate::basin_file::{outcome_row, parse_outcome, settings_text};
+use crate::basin_file::{first_difference, header_text, outcome_row, parse_outcome, settings_text};
 use crate::manifest::workspace_revision;
 
 /// The most values of the sweep.
@@ -117,24 +117,13 @@ impl StabilityHeader {
     }
 
     fn text(&self, format: &str, shard: Shard, range: &Range<usize>) -> String {
-        let mut s = format!("{format}\n");
-        for (k, v) in KEYS.iter().zip(self.fields()) {
-            s += &format!("# {k}: {v}\n");
-        }
-        s += &format!(
-            "# shard: {shard}\n# points: {}..{}\n",
-            range.start, range.end
-        );
-        s
+        header_text(format, &KEYS, &self.fields(), shard, range)
     }
 
     /// What differs from `other` (the first differing key, both values),
     /// or `None`.
     pub fn difference(&self, other: &StabilityHeader) -> Option<String> {
-        KEYS.iter()
-            .zip(self.fields().iter().zip(other.fields()))
-            .find(|(_, (a, b))| **a != *b)
-            .map(|(k, (a, b))| format!("its {k} is `{b}`, not `{a}`"))
+        first_difference(&KEYS, &self.fields(), &other.fields())
     }
 }
 
