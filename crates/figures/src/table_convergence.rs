@@ -188,9 +188,10 @@ pub fn render_markdown(
          (their Newton residuals are in that table).\n\
          * The five exponents of the autonomous extension differ from the four above by the \
          exact zero of the phase direction; they are not recomputed here.\n\
-         * Not yet on a ladder: the sweeps of Figures 7 and 8 (one integrator per value), \
-         Figure 6's fitted growth rate. Bifurcation points located by continuation do not \
-         exist yet in this project.\n",
+         * On ladders of their own: the bifurcation points located by continuation \
+         (`tables/bifurcations.md`) and λ1 at Figure 7's spot values \
+         (`tables/fig7_convergence.md`). Not on a ladder: the sweeps of Figures 7 and 8 \
+         themselves (one integrator per value) and Figure 6's fitted growth rate.\n",
     );
     md
 }

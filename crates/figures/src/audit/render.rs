@@ -121,6 +121,7 @@ pub fn to_markdown(a: &Audit) -> String {
         a.inputs.initial.psi0
     );
     s += &bottom_line(a);
+    s += &executive_summary(a);
     s += "## Summary\n\n";
     s += "Robust verdicts only; a verdict that changes when one of its cut-offs moves by ±25 % (or its averaging \
           window is halved, or the numbers it reads are taken from another integrator or step of the ladder of \
@@ -298,6 +299,96 @@ fn bottom_line(a: &Audit) -> String {
         robust(printed, Verdict::Reproduced),
         robust(printed, Verdict::NotReproduced),
     )
+}
+
+/// The claims the executive summary reads, each with what it says in a
+/// few words: the paper's central results, in the order of the paper.
+const HEADLINES: [(&str, &str); 9] = [
+    ("eq.E_pm", "The equilibria E± of the paper"),
+    ("eq.stable_foci", "E± stable foci"),
+    ("div.bounded", "Bounded chaotic motion"),
+    ("fig4.chaotic", "Chaos in the time series of Fig. 4"),
+    ("lyap.spectrum", "The Lyapunov spectrum at Table 1"),
+    ("lyap.positive", "A positive λ1 as proof of chaos"),
+    ("ky.dimension", "The Kaplan–Yorke dimension"),
+    ("fig7a.F_onset", "Chaos setting in as F grows (Fig. 7a)"),
+    (
+        "fig8a.period_doubling",
+        "A period-doubling cascade in F (Fig. 8a)",
+    ),
+];
+
+/// The executive summary: one bullet per headline claim (which readings
+/// reproduce it, and what each other reading gives instead), then the
+/// paper against itself. At most twelve bullets.
+fn executive_summary(a: &Audit) -> String {
+    let mut s = String::from("## Executive summary\n\n");
+    for (id, what) in HEADLINES {
+        let Some(r) = a.results.iter().find(|r| r.claim.id == id) else {
+            continue;
+        };
+        let name =
+            |v: Option<Variant>| v.map_or("the paper".to_string(), |v| format!("`{}`", v.name()));
+        let yes: Vec<String> = r
+            .findings
+            .iter()
+            .filter(|f| f.verdict == Verdict::Reproduced)
+            .map(|f| {
+                format!(
+                    "{}{}",
+                    name(f.variant),
+                    if f.fragile.is_some() {
+                        " (fragile)"
+                    } else {
+                        ""
+                    }
+                )
+            })
+            .collect();
+        let no: Vec<String> = r
+            .findings
+            .iter()
+            .filter(|f| f.verdict != Verdict::Reproduced)
+            .map(|f| {
+                format!(
+                    "{}: {} ({})",
+                    name(f.variant),
+                    cell(&f.reproduced),
+                    f.verdict
+                )
+            })
+            .collect();
+        let held = if yes.is_empty() {
+            "reproduced under no reading".to_string()
+        } else {
+            format!("reproduced under {}", yes.join(", "))
+        };
+        let rest = if no.is_empty() {
+            String::new()
+        } else {
+            format!("; elsewhere: {}", no.join("; "))
+        };
+        s += &format!(
+            "* **{what}** ([`{id}`]({})): {held}{rest}.\n",
+            claim_page_name(id)
+        );
+    }
+    let own: Vec<String> = a
+        .results
+        .iter()
+        .filter(|r| {
+            r.findings
+                .iter()
+                .any(|f| f.variant.is_none() && f.verdict == Verdict::Inconsistent)
+        })
+        .map(|r| format!("[`{}`]({})", r.claim.id, claim_page_name(&r.claim.id)))
+        .collect();
+    s += &format!(
+        "* **The paper against itself**: {} of its statements disagree with others of its own: {}.\n\n",
+        own.len(),
+        own.join(", ")
+    );
+    s
 }
 
 /// The glossary of the terms the verdicts use (text only: every number of
