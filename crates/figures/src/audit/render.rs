@@ -239,7 +239,7 @@ pub fn to_markdown(a: &Audit) -> String {
             .iter()
             .map(|v| format!("  * `{}`: {}\n", v.name(), v.spec().summary))
             .collect::<String>(),
-        GLOSSARY
+        glossary()
     );
     s
 }
@@ -393,9 +393,12 @@ fn executive_summary(a: &Audit) -> String {
 
 /// The glossary of the terms the verdicts use (text only: every number of
 /// the audit is in its tables).
-const GLOSSARY: &str = "\
+fn glossary() -> String {
+    use model::ESCAPE_RADIUS;
+    format!(
+        "\
 * **Stated initial condition**: the paper's (θ0, q0, φ0, ψ0), given in the header; a verdict rests on it unless \
-  its reason says otherwise. **Escapes**: the trajectory leaves the escape radius |x| ≤ 100 (`model::ESCAPE_RADIUS`).\n\
+  its reason says otherwise. **Escapes**: the trajectory leaves the escape radius |x| ≤ {ESCAPE_RADIUS} (`model::ESCAPE_RADIUS`).\n\
 * **Periodic**: a converged Newton orbit of the period map with all Floquet multipliers |μ| < 1, which the run \
   approaches. **Chaotic**: λ1 − zσ above the resolution c/T of the averaging window T (z = `sigma_factor`, \
   c = `resolution`) and the 0-1 test's K ≥ K* (`k_chaos`) agreeing. **Quasi-periodic**: a torus certified by a \
@@ -408,7 +411,9 @@ const GLOSSARY: &str = "\
 * **Fragile**: the verdict changes when one cut-off moves by ±25 %, the averaging window is halved, or another \
   integrator's numbers are read; counted apart from the robust verdicts.\n\
 * **Discriminating claim**: one whose robust verdicts differ between the variants that stay bounded; only these \
-  rank the variants.\n";
+  rank the variants.\n"
+    )
+}
 
 /// The page of one claim (`claims/<id>.md`): its quote, the rule with its
 /// cut-offs, and every finding with its robustness and reason.
