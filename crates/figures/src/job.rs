@@ -172,6 +172,7 @@ impl Job<'_> {
             convergence::compute_at(
                 &self.params,
                 x0,
+                &Variant::ALL,
                 self.quality,
                 self.progress,
                 label,

@@ -46,6 +46,12 @@ pub struct Context<'a> {
     /// table), computed here at the figures' settings where no figure of
     /// the run did.
     pub evidence: &'a EvidenceStore,
+    /// The variants this context judges: every variant, or the one a
+    /// reading on its attractor re-reads ([`Context::on_attractor`]).
+    pub(super) judged: Vec<Variant>,
+    /// Where `initial` comes from, for the reasons: `None` for the stated
+    /// initial condition, else a description of the attractor point.
+    pub(super) start: Option<String>,
     equilibria: OnceLock<Result<Vec<VariantEquilibria>, String>>,
     long_runs: [OnceLock<Trajectory<4>>; 4],
     classified: [OnceLock<Result<CertifiedOrbit<4>, String>>; 4],
@@ -81,6 +87,8 @@ impl<'a> Context<'a> {
             progress,
             cancel,
             evidence,
+            judged: Variant::ALL.to_vec(),
+            start: None,
             equilibria: OnceLock::new(),
             long_runs: Default::default(),
             classified: Default::default(),
@@ -100,6 +108,12 @@ impl<'a> Context<'a> {
         } else {
             Ok(())
         }
+    }
+
+    /// The variants this context judges ([`Variant::ALL`] but in a
+    /// reading on an attractor): the evaluators give a finding for each.
+    pub fn variants(&self) -> &[Variant] {
+        &self.judged
     }
 
     /// The parameters and the initial condition together.
@@ -294,13 +308,19 @@ impl<'a> Context<'a> {
     /// # Errors
     /// Cancellation, or an analysis error.
     pub fn spectra(&self) -> Result<&[VariantSpectra], FigureError> {
-        let n = 2 * Variant::ALL.len() as u64;
+        let n = 2 * self.judged.len() as u64;
         let x0 = self.initial.to_array();
         self.evidence
             .spectra
             .or(|| {
                 self.progress.run(n, "audit: spectra", self.cancel, |ctl| {
-                    spectra::compute(&self.params, x0, &self.spectrum_options(), ctl)
+                    spectra::compute_for(
+                        &self.params,
+                        x0,
+                        &self.judged,
+                        &self.spectrum_options(),
+                        ctl,
+                    )
                 })
             })
             .map(Vec::as_slice)
@@ -319,6 +339,7 @@ impl<'a> Context<'a> {
                 convergence::compute_at(
                     &self.params,
                     x0,
+                    &self.judged,
                     self.quality,
                     self.progress,
                     "audit: convergence",
@@ -407,7 +428,10 @@ impl<'a> Context<'a> {
     /// # Errors
     /// As [`Context::spectra`].
     pub fn spectra_of(&self, v: Variant) -> Result<&VariantSpectra, FigureError> {
-        Ok(&self.spectra()?[Self::slot(v)])
+        self.spectra()?
+            .iter()
+            .find(|s| s.variant == v)
+            .ok_or_else(|| not_judged(v))
     }
 
     /// Options of [`Context::classified`]
@@ -477,14 +501,14 @@ impl<'a> Context<'a> {
     /// Cancellation, or an invalid swept value.
     pub fn fig7_ladder(&self) -> Result<&[Spot], FigureError> {
         let s = settings::fig7::ladder(self.quality);
-        let n = (Variant::ALL.len() * sweeps::PANELS.len() * SPOTS) as u64;
+        let n = (self.judged.len() * sweeps::PANELS.len() * SPOTS) as u64;
         let x0 = self.initial.to_array();
         self.evidence
             .spots
             .or(|| {
                 self.progress
                     .run(n, "audit: fig7 ladder", self.cancel, |ctl| {
-                        spots::compute(&self.params, x0, &Variant::ALL, &s, ctl)
+                        spots::compute(&self.params, x0, &self.judged, &s, ctl)
                     })
             })
             .map(Vec::as_slice)
@@ -536,7 +560,8 @@ impl<'a> Context<'a> {
             "spectra from other initial conditions",
             || {
                 let n = starts.len();
-                let jobs: Vec<(Variant, [f64; 4])> = Variant::ALL
+                let jobs: Vec<(Variant, [f64; 4])> = self
+                    .judged
                     .iter()
                     .flat_map(|&v| starts.iter().map(move |&x0| (v, x0)))
                     .collect();
@@ -556,6 +581,19 @@ impl<'a> Context<'a> {
                 Ok(runs.chunks(n).map(<[_]>::to_vec).collect())
             },
         )?;
-        Ok(&all[Self::slot(v)])
+        let i = self
+            .judged
+            .iter()
+            .position(|&w| w == v)
+            .ok_or_else(|| not_judged(v))?;
+        Ok(&all[i])
+    }
+}
+
+/// The error of asking a context for a variant it does not judge.
+pub(super) fn not_judged(v: Variant) -> FigureError {
+    FigureError::Audit {
+        what: "variant".into(),
+        message: format!("{} is not judged by this reading", v.name()),
     }
 }

@@ -205,7 +205,7 @@ pub fn escaped(v: Variant, e: &Escape<4>) -> Finding {
 
 /// [`escaped`] from the escape time alone.
 pub fn escaped_at(v: Variant, t: f64) -> Finding {
-    Finding::of(
+    let mut f = Finding::of(
         v,
         Verdict::NotReproduced,
         format!("escapes at t = {}", sig(t, 4)),
@@ -213,7 +213,9 @@ pub fn escaped_at(v: Variant, t: f64) -> Finding {
             "the trajectory from the stated initial condition leaves |x| ≤ {ESCAPE_RADIUS} at t = {}: the bounded motion the claim describes does not exist",
             sig(t, 4)
         ),
-    )
+    );
+    f.start_escaped = true;
+    f
 }
 
 /// Passages between `θ > θe/2` and `θ < −θe/2` (hysteresis, so noise near

@@ -22,7 +22,7 @@ const TRANSIENT: f64 = 100.0;
 /// `div.bounded`.
 pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     let t_end = ctx.long_run_time();
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let run = ctx.long_run(v);
@@ -284,7 +284,7 @@ fn switching_of(
 /// switching rule.
 pub fn butterfly(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     use analysis::Kind;
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let (switches, text) = match switching_of(ctx, v, k)? {
@@ -320,7 +320,7 @@ pub fn butterfly(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 
 /// `fig4.switching`: the switching rule.
 pub fn switching(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             Ok(match switching_of(ctx, v, k)? {
@@ -340,9 +340,10 @@ pub fn switching(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
         .collect()
 }
 
-/// `fig6.divergence`: twin trajectories from the Fig. 6 initial condition.
+/// `fig6.divergence`: twin trajectories from the Fig. 6 initial condition
+/// ([`Context::fig6_start`]).
 pub fn twin_divergence(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
-    let (x1, _) = ctx.ledger.vector::<4>("ic.fig6_vs_stated")?;
+    let x1 = ctx.fig6_start()?;
     let (delta, _) = ctx.ledger.scalar(&claim.id)?;
     let t_end = match ctx.quality {
         Quality::Quick => 300.0,
@@ -352,7 +353,8 @@ pub fn twin_divergence(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings 
     let steps = (t_end / dt).round() as u64;
     let bound = analysis::EscapeBound::new(ESCAPE_RADIUS);
     let separation = k.cutoff("separation", 0.5);
-    Ok(Variant::ALL
+    Ok(ctx
+        .variants()
         .iter()
         .map(|&v| {
             let sys = FuelSlosh::new(&ctx.params, v);

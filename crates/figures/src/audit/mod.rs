@@ -45,6 +45,7 @@ mod equilibrium_claims;
 mod evaluators;
 mod fig7_vs_fig8;
 mod linearisation_claims;
+mod on_attractor;
 mod paper_claims;
 mod picture;
 mod plane_claims;
@@ -66,11 +67,12 @@ pub use picture::{write_picture, VerdictGrid};
 pub use render::{claim_page, claim_page_name, to_json, to_markdown};
 pub use results::{Audit, ClaimResult};
 pub use rungs::PLANE_RUNG;
-pub use verdict::{verdict_if, Finding, Findings, Verdict};
+pub use verdict::{verdict_if, Finding, Findings, Tally, Verdict};
 
 use model::Variant;
 
 use crate::error::FigureError;
+use crate::evidence::EvidenceStore;
 use crate::ledger::Claim;
 use sensitivity::evaluate_one;
 
@@ -90,12 +92,30 @@ pub fn run(ctx: &Context<'_>) -> Result<Audit, FigureError> {
     evaluate(ctx, &ctx.ledger.claims)
 }
 
+/// The reading on the attractor of every variant that has one
+/// ([`Context::on_attractor`]), each with its own evidence store.
+fn attractor_readings<'b>(
+    ctx: &'b Context<'_>,
+    stores: &'b [EvidenceStore],
+) -> Result<Vec<Context<'b>>, FigureError> {
+    let mut out = Vec::new();
+    for (&v, store) in Variant::ALL.iter().zip(stores) {
+        out.extend(ctx.on_attractor(v, store)?);
+    }
+    Ok(out)
+}
+
 /// Evaluate the given claims (no coverage check: for partial audits).
 ///
 /// # Errors
 /// [`FigureError::Coverage`] naming a claim without evaluator; otherwise
 /// the first evaluator's error.
 pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureError> {
+    let stores: Vec<EvidenceStore> = Variant::ALL
+        .iter()
+        .map(|_| EvidenceStore::default())
+        .collect();
+    let readings = attractor_readings(ctx, &stores)?;
     let bar = ctx.progress.bar(claims.len() as u64, "audit");
     let mut results = Vec::new();
     for claim in claims {
@@ -105,7 +125,7 @@ pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureErro
             claims_without_evaluator: vec![claim.id.clone()],
             evaluators_without_claim: vec![],
         })?;
-        results.push(evaluate_one(ctx, claim, ev)?);
+        results.push(evaluate_one(ctx, claim, ev, &readings)?);
         bar.inc(1);
     }
     bar.finish_and_clear();

@@ -130,7 +130,7 @@ fn max_theta_gap(tw: &Twins, t_end: f64) -> f64 {
 /// The twin trajectories of Figure 6 (its initial condition and δ from the
 /// ledger, its horizon and sampling) for `v`.
 fn fig6_twins(ctx: &Context<'_>, v: Variant) -> Result<Twins, FigureError> {
-    let (x1, _) = ctx.ledger.vector::<4>("ic.fig6_vs_stated")?;
+    let x1 = ctx.fig6_start()?;
     let (delta, _) = ctx.ledger.scalar("fig6.divergence")?;
     let (t_end, every) = crate::settings::fig6::horizon(ctx.quality);
     twins(&FuelSlosh::new(&ctx.params, v), x1, delta, t_end, every)
@@ -323,7 +323,7 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let high_correlation = k.cutoff("high_correlation", HIGH_CORRELATION);
     let t_end = ctx.long_run_time();
     let t0 = CORRELATION_TRANSIENT * t_end;
-    Ok(Variant::ALL
+    Ok(ctx.variants()
         .iter()
         .map(|&v| {
             let run = ctx.long_run(v);
@@ -371,7 +371,7 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let growth_rel_tol = k.cutoff("growth_rel_tol", GROWTH_REL_TOL);
     let lambda_sigmas = k.cutoff("lambda_sigmas", LAMBDA_SIGMAS);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let tw = fig6_twins(ctx, v)?;
@@ -445,7 +445,7 @@ pub fn growth_law(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 pub fn first_cycles(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let indistinguishable = k.cutoff("indistinguishable", INDISTINGUISHABLE);
     let few_cycles = k.cutoff("few_cycles", FEW_CYCLES);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let period = FuelSlosh::new(&ctx.params, v)

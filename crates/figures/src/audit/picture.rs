@@ -1,6 +1,7 @@
 //! The verdicts in one picture (`verdicts.png`, `verdicts.svg` beside
 //! `AUDIT.md`): a row per claim, a column per variant and one for the
-//! paper against itself, each cell coloured by its verdict, a fragile
+//! paper against itself, each cell coloured by what its finding counts as
+//! ([`super::Tally`]), a fragile
 //! verdict marked with a black dot.
 
 use plotters::coord::Shift;
@@ -9,7 +10,7 @@ use plotters::prelude::*;
 use model::Variant;
 
 use super::results::Audit;
-use super::verdict::Verdict;
+use super::verdict::Tally;
 use crate::plot::{draw_caption, DrawResult, Drawing, FONT};
 
 /// A row's height and a cell's width, in pixels.
@@ -18,15 +19,17 @@ const CELL: i32 = 120;
 /// The width of the claim-id column.
 const LABEL: i32 = 230;
 
-/// The colour of a verdict, and of no finding (a claim about the paper
-/// alone has none per variant, a variant claim none for the paper).
-fn colour(v: Option<Verdict>) -> RGBColor {
-    match v {
-        Some(Verdict::Reproduced) => RGBColor(77, 175, 74),
-        Some(Verdict::NotReproduced) => RGBColor(228, 26, 28),
-        Some(Verdict::Inconsistent) => RGBColor(255, 127, 0),
-        Some(Verdict::NotApplicable) => RGBColor(190, 190, 190),
-        Some(Verdict::NotCheckable) => RGBColor(235, 235, 235),
+/// The colour of what a finding counts as ([`Tally`]), and of no finding
+/// (a claim about the paper alone has none per variant, a variant claim
+/// none for the paper).
+fn colour(t: Option<Tally>) -> RGBColor {
+    match t {
+        Some(Tally::Reproduced) => RGBColor(77, 175, 74),
+        Some(Tally::NotReproduced) => RGBColor(228, 26, 28),
+        Some(Tally::OnlyFromStart) => RGBColor(55, 126, 184),
+        Some(Tally::Inconsistent) => RGBColor(255, 127, 0),
+        Some(Tally::NotApplicable) => RGBColor(190, 190, 190),
+        Some(Tally::NotCheckable) => RGBColor(235, 235, 235),
         None => WHITE,
     }
 }
@@ -50,7 +53,8 @@ impl VerdictGrid<'_> {
     fn caption() -> Vec<String> {
         vec![
             "A row per claim of paper/claims.json (its page: paper/claims/<id>.md), a column per reading of the equations and one for the paper against itself.".to_string(),
-            "Green reproduced, red not reproduced, orange inconsistent, grey not applicable, light grey not checkable; a black dot: fragile (the verdict moves with a cut-off, the window or the integrator).".to_string(),
+            "Green reproduced, red not reproduced, blue fails only from the stated initial condition (it escapes; the claim holds on the bounded attractor), orange inconsistent, grey not applicable, light grey not checkable;".to_string(),
+            "a black dot: fragile (the verdict moves with a cut-off, the window or the integrator).".to_string(),
         ]
     }
 }
@@ -93,9 +97,9 @@ impl Drawing for VerdictGrid<'_> {
                 let x = LABEL + c as i32 * CELL;
                 body.draw(&Rectangle::new(
                     [(x + 1, y + 1), (x + CELL - 1, y + ROW - 1)],
-                    colour(f.map(|f| f.verdict)).filled(),
+                    colour(f.map(|f| f.tally())).filled(),
                 ))?;
-                if f.is_some_and(|f| f.fragile.is_some()) {
+                if f.is_some_and(|f| f.is_fragile()) {
                     body.draw(&Circle::new((x + CELL / 2, y + ROW / 2), 4, BLACK.filled()))?;
                 }
             }

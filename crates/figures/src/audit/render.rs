@@ -4,7 +4,7 @@ use model::Variant;
 use serde_json::{json, Value};
 
 use super::results::{Audit, ClaimResult};
-use super::verdict::{Finding, Verdict};
+use super::verdict::{Finding, Tally, Verdict};
 use crate::ledger::{Claim, ClaimKind, Reported};
 use crate::plot::params_caption;
 use crate::text::sig;
@@ -63,10 +63,14 @@ fn verdict_cell(findings: &[&Finding]) -> String {
     findings
         .iter()
         .map(|f| {
-            if f.fragile.is_some() {
-                format!("{}*", symbol(f.verdict))
+            let v = match &f.on_attractor {
+                Some(g) => format!("esc {}", symbol(g.verdict)),
+                None => symbol(f.verdict).to_string(),
+            };
+            if f.is_fragile() {
+                format!("{v}*")
             } else {
-                symbol(f.verdict).to_string()
+                v
             }
         })
         .collect::<Vec<_>>()
@@ -127,12 +131,17 @@ pub fn to_markdown(a: &Audit) -> String {
           window is halved, or the numbers it reads are taken from another integrator or step of the ladder of \
           `tables/convergence.md`: the Table 1 spectra, the located bifurcation values, Figure 7's spot values) \
           is counted under *fragile* instead.\n\n";
-    s += "| variant | reproduced | not reproduced | inconsistent | not applicable | not checkable | fragile | reproduced, discriminating claims |\n|---|---|---|---|---|---|---|---|\n";
+    s += "| variant |";
+    for t in Tally::ALL {
+        s += &format!(" {} |", t.name());
+    }
+    s += " fragile | reproduced, discriminating claims |\n";
+    s += &format!("{}|\n", "|---".repeat(Tally::ALL.len() + 3));
     let n_disc = a.discriminating().count();
     for v in Variant::ALL {
         s += &format!("| `{}` |", v.name());
-        for verdict in Verdict::ALL {
-            s += &format!(" {} |", a.count(Some(v), verdict));
+        for t in Tally::ALL {
+            s += &format!(" {} |", a.count(Some(v), t));
         }
         s += &format!(
             " {} | {} of {n_disc} |\n",
@@ -141,8 +150,8 @@ pub fn to_markdown(a: &Audit) -> String {
         );
     }
     s += "| (paper vs itself) |";
-    for verdict in Verdict::ALL {
-        s += &format!(" {} |", a.count(None, verdict));
+    for t in Tally::ALL {
+        s += &format!(" {} |", a.count(None, t));
     }
     s += &format!(" {} | |\n\n", a.fragile(None));
     let (best, n) = a.most_consistent();
@@ -209,7 +218,9 @@ pub fn to_markdown(a: &Audit) -> String {
         s += "\n";
     }
     s += "Legend: ✓ reproduced, ✗ not reproduced, ≠ inconsistent (the paper disagrees with itself), n/a not applicable, \
-          — not checkable; * fragile (the verdict changes when a cut-off moves by ±25 %, the window is halved or another integrator's numbers are read).\n\n";
+          — not checkable; esc ✓ / esc ✗: the run from the stated initial condition escapes, and the claim read on the \
+          variant's bounded attractor at Table 1 is ✓ / ✗; * fragile (the verdict changes when a cut-off moves by ±25 %, \
+          the window is halved or another integrator's numbers are read).\n\n";
     s += "## Claims at a glance\n\nThe same in one picture: [verdicts.png](verdicts.png).\n\n| claim | kind | location | paper |";
     for v in Variant::ALL {
         s += &format!(" `{}` |", v.name());
@@ -270,34 +281,55 @@ fn bottom_line(a: &Audit) -> String {
         .map(|v| format!("`{}`", v.name()))
         .collect();
     let printed = Variant::Printed;
-    let robust = |v: Variant, d: Verdict| {
-        a.results
-            .iter()
-            .flat_map(|r| &r.findings)
-            .filter(|f| f.variant == Some(v) && f.verdict == d && f.fragile.is_none())
-            .count()
-    };
     let chaos_text = if chaos.is_empty() {
         "under no reading".to_string()
     } else {
         format!("under {} only", chaos.join(" and "))
     };
-    let printed_text = match (finding(a, "div.bounded", printed), a.bounded.contains(&printed)) {
-        (Some(f), false) => format!(
-            "their stated initial condition escapes, and on the bounded motion they have `div.bounded` finds: {} ({})",
-            f.reproduced, f.verdict
-        ),
-        _ => "the stated initial condition stays bounded".to_string(),
+    let reread: Vec<&ClaimResult> = a
+        .results
+        .iter()
+        .filter(|r| {
+            r.findings
+                .iter()
+                .any(|f| f.variant == Some(printed) && f.on_attractor.is_some())
+        })
+        .collect();
+    let held: Vec<String> = reread
+        .iter()
+        .filter(|r| {
+            r.findings
+                .iter()
+                .any(|f| f.variant == Some(printed) && f.tally() == Tally::OnlyFromStart)
+        })
+        .map(|r| format!("`{}`", r.claim.id))
+        .collect();
+    let printed_text = if a.bounded.contains(&printed) {
+        "their stated initial condition stays bounded".to_string()
+    } else if reread.is_empty() {
+        "their stated initial condition escapes, and they have no bounded attractor at Table 1 to read the claims on".to_string()
+    } else {
+        format!(
+            "their stated initial condition escapes, and of the {} claims judged on that run and read again on the bounded \
+             attractor they have at Table 1, {} hold there{}",
+            reread.len(),
+            held.len(),
+            if held.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", held.join(", "))
+            }
+        )
     };
     format!(
         "## Bottom line\n\n\
          Of the paper's {claims} claims, the reading of its equations most consistent with it is `{}`, which reproduces \
          {n} of the {n_disc} claims that tell the readings apart. The central claim, chaos at Table 1 with a positive \
          largest Lyapunov exponent (`lyap.positive`), holds {chaos_text}. As printed, the equations reproduce {} claims \
-         robustly and fail {}; {printed_text}.\n\n",
+         robustly and fail {} where their motion exists; {printed_text}.\n\n",
         best.name(),
-        robust(printed, Verdict::Reproduced),
-        robust(printed, Verdict::NotReproduced),
+        a.count(Some(printed), Tally::Reproduced),
+        a.count(Some(printed), Tally::NotReproduced),
     )
 }
 
@@ -329,33 +361,42 @@ fn executive_summary(a: &Audit) -> String {
         };
         let name =
             |v: Option<Variant>| v.map_or("the paper".to_string(), |v| format!("`{}`", v.name()));
+        let holds = |f: &Finding| matches!(f.tally(), Tally::Reproduced | Tally::OnlyFromStart);
         let yes: Vec<String> = r
             .findings
             .iter()
-            .filter(|f| f.verdict == Verdict::Reproduced)
+            .filter(|f| holds(f))
             .map(|f| {
                 format!(
-                    "{}{}",
+                    "{}{}{}",
                     name(f.variant),
-                    if f.fragile.is_some() {
-                        " (fragile)"
+                    if f.on_attractor.is_some() {
+                        " (on its attractor only)"
                     } else {
                         ""
-                    }
+                    },
+                    if f.is_fragile() { " (fragile)" } else { "" }
                 )
             })
             .collect();
         let no: Vec<String> = r
             .findings
             .iter()
-            .filter(|f| f.verdict != Verdict::Reproduced)
-            .map(|f| {
-                format!(
+            .filter(|f| !holds(f))
+            .map(|f| match &f.on_attractor {
+                Some(g) => format!(
+                    "{}: {}, and on its attractor {} ({})",
+                    name(f.variant),
+                    cell(&f.reproduced),
+                    cell(&g.reproduced),
+                    g.verdict
+                ),
+                None => format!(
                     "{}: {} ({})",
                     name(f.variant),
                     cell(&f.reproduced),
                     f.verdict
-                )
+                ),
             })
             .collect();
         let held = if yes.is_empty() {
@@ -408,6 +449,10 @@ fn glossary() -> String {
 * **Verdicts**: *reproduced* (the computation agrees within the printed tolerance, or the rule passes); *not \
   reproduced*; *inconsistent* (the paper's own statements disagree); *not applicable* (the claim's premise, e.g. \
   chaotic motion, is absent for the variant); *not checkable* (nothing to compute).\n\
+* **On its attractor**: a claim judged on a run from the stated initial condition that escapes is read again, by \
+  the same rule, from a point of a bounded attractor the variant has at Table 1 (from the printed equations' basin \
+  map, `tables/basins.md`). Counted as *fails only from the stated initial condition* when it holds there, as *not \
+  reproduced* when it fails there too; each count of the summary means one of these things only.\n\
 * **Fragile**: the verdict changes when one cut-off moves by ±25 %, the averaging window is halved, or another \
   integrator's numbers are read; counted apart from the robust verdicts.\n\
 * **Discriminating claim**: one whose robust verdicts differ between the variants that stay bounded; only these \
@@ -435,15 +480,25 @@ pub fn claim_page(r: &ClaimResult) -> String {
     s += &format!("Rule: {} Cut-offs: {}.\n\n", r.rule, cutoffs_text(r));
     s += "| variant | reproduced | verdict | robustness | reason |\n|---|---|---|---|---|\n";
     for f in &r.findings {
+        let name = f
+            .variant
+            .map_or("(paper)".to_string(), |v| format!("`{}`", v.name()));
         s += &format!(
-            "| {} | {} | {} | {} | {} |\n",
-            f.variant
-                .map_or("(paper)".to_string(), |v| format!("`{}`", v.name())),
+            "| {name} | {} | {} | {} | {} |\n",
             cell(&f.reproduced),
             f.verdict,
             robustness(f),
             cell(&f.reason)
         );
+        if let Some(g) = &f.on_attractor {
+            s += &format!(
+                "| {name}, on its attractor | {} | {} | {} | {} |\n",
+                cell(&g.reproduced),
+                g.verdict,
+                robustness(g),
+                cell(&g.reason)
+            );
+        }
     }
     s
 }
@@ -460,7 +515,7 @@ pub fn to_json(a: &Audit) -> Value {
         "parameters": a.inputs,
         "summary": Variant::ALL.iter().map(|&v| json!({
             "variant": v.name(),
-            "counts": Verdict::ALL.iter().map(|&d| (d.name().to_string(), json!(a.count(Some(v), d)))).collect::<serde_json::Map<_, _>>(),
+            "counts": Tally::ALL.iter().map(|&d| (d.name().to_string(), json!(a.count(Some(v), d)))).collect::<serde_json::Map<_, _>>(),
             "fragile": a.fragile(Some(v)),
             "reproduced_discriminating": a.ranked_reproduced(v),
         })).collect::<Vec<_>>(),
@@ -482,6 +537,13 @@ pub fn to_json(a: &Audit) -> Value {
                 "verdict": f.verdict.name(),
                 "reason": f.reason,
                 "fragile": f.fragile.as_ref().map(|(by, then)| json!({"move": by, "verdict": then.name()})),
+                "counted_as": f.tally().name(),
+                "on_attractor": f.on_attractor.as_ref().map(|g| json!({
+                    "reproduced": g.reproduced,
+                    "verdict": g.verdict.name(),
+                    "reason": g.reason,
+                    "fragile": g.fragile.as_ref().map(|(by, then)| json!({"move": by, "verdict": then.name()})),
+                })),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })

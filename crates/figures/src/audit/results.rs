@@ -4,7 +4,7 @@
 
 use model::Variant;
 
-use super::verdict::{Finding, Verdict};
+use super::verdict::{Finding, Tally, Verdict};
 use crate::ledger::Claim;
 use crate::settings::Quality;
 
@@ -59,14 +59,14 @@ pub struct Audit {
 }
 
 impl Audit {
-    /// Number of robust findings with `verdict` for `variant` (`None`: the
-    /// variant-independent ones); fragile findings are counted apart
+    /// Number of robust findings of kind `tally` for `variant` (`None`:
+    /// the variant-independent ones); fragile findings are counted apart
     /// ([`Audit::fragile`]).
-    pub fn count(&self, variant: Option<Variant>, verdict: Verdict) -> usize {
+    pub fn count(&self, variant: Option<Variant>, tally: Tally) -> usize {
         self.results
             .iter()
             .flat_map(|r| &r.findings)
-            .filter(|f| f.variant == variant && f.verdict == verdict && f.fragile.is_none())
+            .filter(|f| f.variant == variant && f.tally() == tally && !f.is_fragile())
             .count()
     }
 
@@ -75,7 +75,7 @@ impl Audit {
         self.results
             .iter()
             .flat_map(|r| &r.findings)
-            .filter(|f| f.variant == variant && f.fragile.is_some())
+            .filter(|f| f.variant == variant && f.is_fragile())
             .count()
     }
 

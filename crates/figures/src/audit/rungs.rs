@@ -56,7 +56,13 @@ impl Context<'_> {
             None => &self.spectra_of(v)?.forced,
             // a rung without a spectrum (it reached its step cap) cannot
             // move a verdict: the reported spectrum stands for it
-            Some(i) => match &self.convergence()?[Self::slot(v)].spectra[i] {
+            Some(i) => match &self
+                .convergence()?
+                .iter()
+                .find(|c| c.variant == v)
+                .ok_or_else(|| super::context::not_judged(v))?
+                .spectra[i]
+            {
                 Ok(o) => o,
                 Err(_) => &self.spectra_of(v)?.forced,
             },

@@ -7,7 +7,9 @@
 use super::context::Context;
 use super::criteria::{self, Knobs};
 use super::evaluators::Evaluator;
+use super::on_attractor::reworded;
 use super::results::ClaimResult;
+use super::verdict::Finding;
 use crate::error::FigureError;
 use crate::ledger::Claim;
 
@@ -16,7 +18,9 @@ use crate::ledger::Claim;
 /// if it read the Table 1 spectra with each other rung's of the
 /// convergence ladder ([`crate::compute::convergence`]);
 /// a finding whose verdict changes under a move is marked fragile with the
-/// first such move.
+/// first such move. A finding that rests on an escape from the stated
+/// initial condition is then read again, the same way, in the reading on
+/// the variant's attractor among `readings` (if any).
 ///
 /// # Errors
 /// The evaluator's.
@@ -24,6 +28,7 @@ pub(super) fn evaluate_one(
     ctx: &Context<'_>,
     claim: &Claim,
     ev: &Evaluator,
+    readings: &[Context<'_>],
 ) -> Result<ClaimResult, FigureError> {
     let nominal = Knobs::nominal();
     let mut findings = (ev.evaluate)(ctx, claim, &nominal)?;
@@ -53,6 +58,21 @@ pub(super) fn evaluate_one(
             if f.fragile.is_none() && f.variant == g.variant && f.verdict != g.verdict {
                 f.fragile = Some((k.describe_move(), g.verdict));
             }
+        }
+    }
+    for r in readings {
+        let escaped =
+            |f: &Finding| f.start_escaped && f.variant.is_some_and(|v| r.variants().contains(&v));
+        if !findings.iter().any(escaped) {
+            continue;
+        }
+        let again = evaluate_one(r, claim, ev, &[])?;
+        for f in findings.iter_mut().filter(|f| escaped(f)) {
+            f.on_attractor = again
+                .findings
+                .iter()
+                .find(|g| g.variant == f.variant)
+                .map(|g| Box::new(reworded(r, g.clone())));
         }
     }
     Ok(ClaimResult {

@@ -72,7 +72,7 @@ fn per_spectrum(
     k: &Knobs,
     f: impl Fn(Variant, &LyapunovSpectrum<4>) -> Result<Finding, FigureError>,
 ) -> Findings {
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| Ok((v, ctx.forced(v, k)?)))
         .collect::<Result<Vec<_>, FigureError>>()?
@@ -336,7 +336,7 @@ pub(super) fn class_at_table1(
 /// Per variant, whether the class of the long run passes `test`; an
 /// escaping run by the escape rule.
 fn by_class(ctx: &Context<'_>, k: &Knobs, test: impl Fn(&AttractorClass) -> bool) -> Findings {
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             if let Some(e) = ctx.classified(v)?.run.orbit.escape {

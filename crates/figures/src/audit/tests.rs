@@ -6,12 +6,12 @@ use analysis::Control;
 use model::Variant;
 
 use super::context::Context;
-use super::criteria::Knobs;
+use super::criteria::{self, Knobs};
 use super::evaluators::{evaluator, Evaluator};
-use super::results::Audit;
+use super::results::{Audit, ClaimResult};
 use super::rungs::PLANE_RUNG;
 use super::sensitivity::evaluate_one;
-use super::verdict::{verdict_if, Finding, Findings, Verdict};
+use super::verdict::{verdict_if, Finding, Findings, Tally, Verdict};
 use crate::artifact::Scratch;
 use crate::compute::planes;
 use crate::compute::spots::{self, SPOTS};
@@ -91,7 +91,7 @@ fn a_verdict_that_moves_with_the_integrator_is_fragile() {
             rule: "holds",
             evaluate: flips_on_the_last_rung,
         };
-        let r = evaluate_one(ctx, &claim, &ev).unwrap();
+        let r = evaluate_one(ctx, &claim, &ev, &[]).unwrap();
         assert!(r.discretised && !r.statistical);
         assert_eq!(r.findings[0].verdict, Verdict::Reproduced);
         assert_eq!(
@@ -113,7 +113,7 @@ fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
             rule: "share ≥ `share`",
             evaluate: hair_and_margin,
         };
-        let r = evaluate_one(ctx, &claim, &ev).unwrap();
+        let r = evaluate_one(ctx, &claim, &ev, &[]).unwrap();
         assert_eq!(r.cutoffs, vec![("share", 0.8)]);
         assert!(!r.statistical);
         let (hair, margin) = (&r.findings[0], &r.findings[1]);
@@ -130,13 +130,10 @@ fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
             bounded: vec![Variant::Printed, Variant::DoubleWell],
         };
         // fragile findings are not in the robust counts
-        assert_eq!(
-            audit.count(Some(Variant::Printed), Verdict::NotReproduced),
-            0
-        );
+        assert_eq!(audit.count(Some(Variant::Printed), Tally::NotReproduced), 0);
         assert_eq!(audit.fragile(Some(Variant::Printed)), 1);
         assert_eq!(
-            audit.count(Some(Variant::DoubleWell), Verdict::NotReproduced),
+            audit.count(Some(Variant::DoubleWell), Tally::NotReproduced),
             1
         );
     });
@@ -262,7 +259,7 @@ fn the_plane_claim_is_re_run_on_the_ladder() {
     without_spots(|ctx| {
         let claim = test_claim("fig7.robust");
         let ev = evaluator("fig7.robust").unwrap();
-        let r = evaluate_one(ctx, &claim, ev).unwrap();
+        let r = evaluate_one(ctx, &claim, ev, &[]).unwrap();
         assert!(r.discretised);
     });
 }
@@ -272,7 +269,7 @@ fn a_figure_7_claim_is_re_run_on_the_ladder() {
     without_spots(|ctx| {
         let claim = test_claim("fig7a.F_onset");
         let ev = evaluator("fig7a.F_onset").unwrap();
-        let r = evaluate_one(ctx, &claim, ev).unwrap();
+        let r = evaluate_one(ctx, &claim, ev, &[]).unwrap();
         assert!(r.discretised && r.statistical);
     });
 }
@@ -334,4 +331,55 @@ fn the_audit_reads_what_the_figures_kept_and_writes_it_as_evidence() {
     // a variant nothing was kept for is an error naming it
     let err = write_evidence(&scratch.out, Variant::Hardening, store).unwrap_err();
     assert!(err.to_string().contains("hardening"), "{err}");
+}
+
+/// A finding judged on an escaping run counts by its reading on the
+/// attractor, and each count means one thing.
+#[test]
+fn a_finding_on_an_escaping_run_counts_by_its_reading_on_the_attractor() {
+    let v = Variant::Printed;
+    let escaped = criteria::escaped_at(v, 8.55);
+    assert!(escaped.start_escaped);
+    let with = |verdict| {
+        let mut f = escaped.clone();
+        f.on_attractor = Some(Box::new(Finding::of(v, verdict, "x", "y")));
+        f
+    };
+    assert_eq!(escaped.tally(), Tally::NotReproduced);
+    assert_eq!(with(Verdict::Reproduced).tally(), Tally::OnlyFromStart);
+    assert_eq!(with(Verdict::NotReproduced).tally(), Tally::NotReproduced);
+    assert_eq!(with(Verdict::NotApplicable).tally(), Tally::NotApplicable);
+    let mut fragile = with(Verdict::Reproduced);
+    fragile.on_attractor.as_mut().unwrap().fragile = Some(("m".into(), Verdict::NotReproduced));
+    assert!(fragile.is_fragile());
+    let result = |findings| ClaimResult {
+        claim: test_claim("test.escape"),
+        rule: "r",
+        cutoffs: vec![],
+        statistical: false,
+        discretised: false,
+        findings,
+    };
+    let audit = Audit {
+        quality: Quality::Quick,
+        inputs: model::Inputs::PAPER,
+        results: vec![
+            result(vec![with(Verdict::Reproduced)]),
+            result(vec![with(Verdict::NotReproduced)]),
+            result(vec![fragile]),
+            result(vec![Finding::of(v, Verdict::Reproduced, "x", "y")]),
+        ],
+        bounded: vec![],
+    };
+    let counts: Vec<usize> = Tally::ALL
+        .iter()
+        .map(|&t| audit.count(Some(v), t))
+        .collect();
+    assert_eq!(counts, vec![1, 1, 1, 0, 0, 0]);
+    assert_eq!(audit.fragile(Some(v)), 1);
+    let md = super::to_markdown(&audit);
+    assert!(
+        md.contains("| `printed` | 1 | 1 | 1 | 0 | 0 | 0 | 1 |"),
+        "{md}"
+    );
 }

@@ -60,6 +60,15 @@ pub struct Finding {
     /// The first move of a cut-off (or of the window) that changes the
     /// verdict, and the verdict it gives then; `None`: robust.
     pub fragile: Option<(String, Verdict)>,
+    /// Whether the verdict rests on the variant's run from the stated
+    /// initial condition at Table 1 escaping (set by
+    /// [`super::criteria::escaped`]): the claim is then read a second time
+    /// on the variant's bounded attractor, if it has one.
+    pub start_escaped: bool,
+    /// The same claim read from a point of the variant's bounded Table 1
+    /// attractor ([`super::Context::attractor_start`]), where
+    /// [`Finding::start_escaped`].
+    pub on_attractor: Option<Box<Finding>>,
 }
 
 impl Finding {
@@ -76,6 +85,8 @@ impl Finding {
             verdict,
             reason: reason.into(),
             fragile: None,
+            start_escaped: false,
+            on_attractor: None,
         }
     }
 
@@ -91,6 +102,8 @@ impl Finding {
             verdict,
             reason: reason.into(),
             fragile: None,
+            start_escaped: false,
+            on_attractor: None,
         }
     }
 }
@@ -105,5 +118,81 @@ pub fn verdict_if(ok: bool) -> Verdict {
         Verdict::Reproduced
     } else {
         Verdict::NotReproduced
+    }
+}
+
+/// What a finding counts as in the audit's summary, each kind one thing:
+/// a finding whose run from the stated initial condition escapes counts by
+/// its verdict on the variant's attractor ([`Finding::on_attractor`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Tally {
+    /// Reproduced, from the stated initial condition.
+    Reproduced,
+    /// Not reproduced where the variant's motion exists: from the stated
+    /// initial condition when its run stays bounded, else on the attractor
+    /// as well (or the variant has no bounded attractor).
+    NotReproduced,
+    /// Not reproduced from the stated initial condition, which escapes,
+    /// but reproduced on the variant's bounded attractor.
+    OnlyFromStart,
+    /// The paper's own statements disagree.
+    Inconsistent,
+    /// The claim's premise is absent.
+    NotApplicable,
+    /// Nothing to compute.
+    NotCheckable,
+}
+
+impl Tally {
+    /// Every kind, in report order.
+    pub const ALL: [Tally; 6] = [
+        Tally::Reproduced,
+        Tally::NotReproduced,
+        Tally::OnlyFromStart,
+        Tally::Inconsistent,
+        Tally::NotApplicable,
+        Tally::NotCheckable,
+    ];
+
+    /// Lower-case name, as in the summary's columns.
+    pub fn name(self) -> &'static str {
+        match self {
+            Tally::Reproduced => "reproduced",
+            Tally::NotReproduced => "not reproduced",
+            Tally::OnlyFromStart => "fails only from the stated initial condition",
+            Tally::Inconsistent => "inconsistent",
+            Tally::NotApplicable => "not applicable",
+            Tally::NotCheckable => "not checkable",
+        }
+    }
+
+    fn of(v: Verdict) -> Tally {
+        match v {
+            Verdict::Reproduced => Tally::Reproduced,
+            Verdict::NotReproduced => Tally::NotReproduced,
+            Verdict::Inconsistent => Tally::Inconsistent,
+            Verdict::NotApplicable => Tally::NotApplicable,
+            Verdict::NotCheckable => Tally::NotCheckable,
+        }
+    }
+}
+
+impl Finding {
+    /// What this finding counts as ([`Tally`]).
+    pub fn tally(&self) -> Tally {
+        match &self.on_attractor {
+            Some(g) if g.verdict == Verdict::Reproduced => Tally::OnlyFromStart,
+            Some(g) => Tally::of(g.verdict),
+            None => Tally::of(self.verdict),
+        }
+    }
+
+    /// Whether this finding, or its reading on the attractor, is fragile.
+    pub fn is_fragile(&self) -> bool {
+        self.fragile.is_some()
+            || self
+                .on_attractor
+                .as_ref()
+                .is_some_and(|g| g.fragile.is_some())
     }
 }

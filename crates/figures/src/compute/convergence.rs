@@ -44,7 +44,7 @@ impl VariantConvergence {
     }
 }
 
-/// The ladder of every variant: the forced spectrum on every rung (in
+/// The ladder of each of `variants`: the forced spectrum on every rung (in
 /// parallel over variants and rungs, results in order), then the studies.
 ///
 /// # Errors
@@ -52,11 +52,12 @@ impl VariantConvergence {
 pub fn compute(
     params: &Params,
     x0: [f64; 4],
+    variants: &[Variant],
     s: &ConvergenceSettings,
     ctl: &Control<'_>,
 ) -> Result<Vec<VariantConvergence>, FigureError> {
     let ladder = s.ladder.ladder();
-    let jobs: Vec<(Variant, Integrator)> = Variant::ALL
+    let jobs: Vec<(Variant, Integrator)> = variants
         .iter()
         .flat_map(|&v| ladder.iter().map(move |&r| (v, r)))
         .collect();
@@ -86,7 +87,7 @@ pub fn compute(
     let mut runs = runs.into_iter();
     let quiet = Control::default();
     let mut out = Vec::new();
-    for variant in Variant::ALL {
+    for &variant in variants {
         let spectra = (0..ladder.len())
             .map(|_| runs.next().expect("one run per rung"))
             .collect::<Result<Vec<_>, _>>()?;
@@ -126,14 +127,17 @@ pub fn compute(
 pub fn compute_at(
     params: &Params,
     x0: [f64; 4],
+    variants: &[Variant],
     quality: Quality,
     progress: &Progress,
     label: &str,
     cancel: &AtomicBool,
 ) -> Result<Vec<VariantConvergence>, FigureError> {
     let s = settings::convergence(quality);
-    let n = (Variant::ALL.len() * s.ladder.ladder().len()) as u64;
-    progress.run(n, label, cancel, |ctl| compute(params, x0, &s, ctl))
+    let n = (variants.len() * s.ladder.ladder().len()) as u64;
+    progress.run(n, label, cancel, |ctl| {
+        compute(params, x0, variants, &s, ctl)
+    })
 }
 
 /// λ1 … λ4 and D_KY with their batch-means errors, or why there are none.

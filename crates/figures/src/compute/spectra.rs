@@ -32,8 +32,22 @@ pub fn compute(
     opts: &LyapunovOptions,
     ctl: &Control<'_>,
 ) -> Result<Vec<VariantSpectra>, FigureError> {
+    compute_for(params, x0, &Variant::ALL, opts, ctl)
+}
+
+/// [`compute`] for the given variants only, results in their order.
+///
+/// # Errors
+/// As [`compute`].
+pub fn compute_for(
+    params: &Params,
+    x0: [f64; 4],
+    variants: &[Variant],
+    opts: &LyapunovOptions,
+    ctl: &Control<'_>,
+) -> Result<Vec<VariantSpectra>, FigureError> {
     // (variant, extended?): the forced and the extended spectrum of each
-    let jobs: Vec<(Variant, bool)> = Variant::ALL
+    let jobs: Vec<(Variant, bool)> = variants
         .iter()
         .flat_map(|&v| [(v, false), (v, true)])
         .collect();
@@ -51,7 +65,7 @@ pub fn compute(
     )
     .map_err(|_| FigureError::Cancelled)?;
     let mut runs = runs.into_iter();
-    Variant::ALL
+    variants
         .iter()
         .map(|&variant| {
             let forced = runs.next().expect("two runs per variant")?;

@@ -5,7 +5,7 @@
 use std::sync::atomic::AtomicBool;
 use std::sync::OnceLock;
 
-use figures::audit::{self, Audit, Context, Verdict};
+use figures::audit::{self, Audit, Context, Tally, Verdict};
 use figures::ledger::Ledger;
 use figures::EvidenceStore;
 use figures::{Progress, Quality};
@@ -132,6 +132,51 @@ fn findings_are_complete_and_explained() {
             why.contains("on the bounded attractors continued in F") && why.contains("#0 over F"),
             "{id}: {why}"
         );
+    }
+    // every printed finding that rests on the escaping stated run is read
+    // again from the bounded period-1 attractor, and counted by that
+    // reading: the Liouville identity holds there, chaos does not
+    let on_attractor = |id: &str| {
+        let r = a.results.iter().find(|r| r.claim.id == id).unwrap();
+        let f = &r.findings[0];
+        assert!(f.start_escaped, "{id}: {f:?}");
+        let g = f
+            .on_attractor
+            .as_deref()
+            .unwrap_or_else(|| panic!("{id}: not re-read"));
+        assert!(
+            g.reason.starts_with("from the attractor point"),
+            "{id}: {}",
+            g.reason
+        );
+        assert!(
+            !g.reason.contains("stated initial condition"),
+            "{id}: {}",
+            g.reason
+        );
+        (g.verdict, f.tally())
+    };
+    assert_eq!(
+        on_attractor("lyap.sum_computed"),
+        (Verdict::Reproduced, Tally::OnlyFromStart)
+    );
+    assert_eq!(
+        on_attractor("lyap.positive"),
+        (Verdict::NotReproduced, Tally::NotReproduced)
+    );
+    assert_eq!(
+        on_attractor("fig6.divergence"),
+        (Verdict::NotReproduced, Tally::NotReproduced)
+    );
+    for r in &a.results {
+        for f in &r.findings {
+            assert_eq!(
+                f.start_escaped,
+                f.on_attractor.is_some(),
+                "{}: every escaping printed finding and only those are re-read",
+                r.claim.id
+            );
+        }
     }
 }
 

@@ -253,6 +253,7 @@ fn a_stiff_system_gives_missing_dopri5_rungs_not_a_hang() {
     let rows = compute(
         &inputs.params,
         inputs.initial.to_array(),
+        &model::Variant::ALL,
         &s,
         &analysis::Control::default(),
     )
