@@ -4,7 +4,8 @@
 //! A claim has an `id`, where it stands in the paper (`location`), a
 //! `kind` — `value` (a number with the tolerance its printed digits imply),
 //! `identity` (a relation the paper asserts) or `qualitative` (a statement
-//! with a computable test) — the paper's words (`quote`), and for values the
+//! with a computable test) or `finding` (a finding of this reproduction
+//! beside the paper's claims, stated in `quote`) — the paper's words (`quote`), and for values the
 //! `reported` number(s) and `tolerance`.
 
 use serde::{Deserialize, Serialize};
@@ -31,6 +32,10 @@ pub enum ClaimKind {
     Identity,
     /// A statement with a computable test.
     Qualitative,
+    /// A finding of this reproduction beside the paper's claims (its
+    /// `quote` states the finding, not the paper's words; its `location`
+    /// names the passage it bears on): never used to rank the readings.
+    Finding,
 }
 
 /// A reported number, vector, matrix or list of complex numbers.

@@ -8,14 +8,13 @@
 //! doublings and Neimark–Sacker points, cascades followed by branch
 //! switching. The orbit diagram's section periods are quoted beside them.
 
-use analysis::{label_runs, AttractorClass, CertifiedOrbit, LabelRun};
+use analysis::{AttractorClass, LabelRun};
 use model::Variant;
 
 use super::context::Context;
 use super::criteria::Knobs;
-use super::criteria::{
-    self, class_rule, class_runs, decided_runs, onset, periodic_windows, ClassRun,
-};
+use super::criteria::{class_runs, periodic_windows};
+use super::diagram_runs::{classes, describe, onset_on_panel, panel, per_panel, runs};
 use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::branches::UNIT_MARGIN;
 use crate::compute::branches::{course_text, doubling_chains, PanelBranches, SeedSource};
@@ -24,58 +23,7 @@ use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::text::sig;
 
-/// The panel of a swept parameter.
-fn panel<'p>(panels: &'p [Panel], name: &str) -> &'p Panel {
-    panels
-        .iter()
-        .find(|p| p.name == name)
-        .expect("every Fig. 8 parameter is swept")
-}
-
 const KINDS: [&str; 3] = ["fresh", "forward", "backward"];
-
-/// The section-period runs of a sweep.
-fn runs(orbits: &[CertifiedOrbit<4>]) -> Vec<LabelRun> {
-    label_runs(orbits.iter().map(|o| &o.run.orbit.label))
-}
-
-/// The certified classes of a sweep re-read under the knobs' rule (the
-/// halved window when asked) on the facts certification established.
-fn classes(sweep: &[CertifiedOrbit<4>], k: &Knobs) -> Vec<AttractorClass> {
-    let rule = class_rule(k);
-    let halved = k.halved();
-    sweep
-        .iter()
-        .map(|c| {
-            let e = if halved {
-                c.run.halved_evidence()
-            } else {
-                c.run.evidence
-            };
-            analysis::decide(&e, &c.facts, &rule).attractor_class()
-        })
-        .collect()
-}
-
-/// "periodic on [0, 0.08]; chaotic on [0.09, 1]" (at most `max` runs).
-fn describe(values: &[f64], runs: &[ClassRun], max: usize) -> String {
-    let mut parts: Vec<String> = runs
-        .iter()
-        .take(max)
-        .map(|r| {
-            format!(
-                "{} on [{}, {}]",
-                r.class,
-                sig(values[r.first], 3),
-                sig(values[r.last], 3)
-            )
-        })
-        .collect();
-    if runs.len() > max {
-        parts.push(format!("… ({} runs)", runs.len()));
-    }
-    parts.join("; ")
-}
 
 /// Runs `p → 2p → 4p` of consecutive section periods: `(p, first value of
 /// the 2p run, last value of the 4p run)`.
@@ -105,35 +53,6 @@ fn panel_doublings(p: &Panel) -> Vec<(&'static str, usize, f64, f64)> {
         }
     }
     found
-}
-
-/// Per variant on one panel; a panel whose every value escapes by the
-/// escape rule.
-fn per_panel(
-    ctx: &Context<'_>,
-    name: &str,
-    f: impl Fn(&Panel) -> (bool, String, String),
-) -> Findings {
-    Variant::ALL
-        .iter()
-        .map(|&v| {
-            let p = panel(ctx.bifurcation(v)?, name);
-            if p.sweeps
-                .iter()
-                .flatten()
-                .all(|c| c.run.orbit.escape.is_some())
-            {
-                let sym = model::field(name).map_or(name, |f| f.symbol);
-                return Ok(criteria::all_escape(
-                    v,
-                    p.values.len(),
-                    &format!("{sym}, in every sweep kind"),
-                ));
-            }
-            let (ok, reproduced, reason) = f(p);
-            Ok(Finding::of(v, verdict_if(ok), reproduced, reason))
-        })
-        .collect()
 }
 
 /// `fig8.small_periodic`: the first value of each fresh sweep is periodic
@@ -392,33 +311,10 @@ pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
         .collect()
 }
 
-/// `fig8a.dense_cloud`: the onset rule on the fresh F sweep: periodic
-/// values, then a chaotic run of at least `min_run_share` of the values.
+/// `fig8a.dense_cloud`: a chaotic onset on the fresh F sweep
+/// ([`onset_on_panel`]).
 pub fn dense_cloud(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
-    let share = k.cutoff("min_run_share", 0.05);
-    let classes_of = |p: &Panel| classes(&p.sweeps[0], k);
-    per_panel(ctx, "f", |p| {
-        let c = classes_of(p);
-        let r = decided_runs(&c);
-        let min_len = ((share * p.values.len() as f64).round() as usize).max(2);
-        let run = onset(&c, min_len);
-        let ok = run.is_some();
-        (
-            ok,
-            match run {
-                Some(x) => format!(
-                    "chaotic from F = {} (to {})",
-                    sig(p.values[x.first], 3),
-                    sig(p.values[x.last], 3)
-                ),
-                None => "no onset of chaos after periodic values".into(),
-            },
-            format!(
-                "fresh starts: {} (needed: periodic values, then a chaotic run of ≥ {min_len} values)",
-                describe(&p.values, &r, 5)
-            ),
-        )
-    })
+    onset_on_panel(ctx, k, "f")
 }
 
 /// `fig8c.low_Kc_cycle`: on the continued Kc branches, the period-1 orbit

@@ -6,8 +6,8 @@ use super::context::Context;
 use super::criteria::Knobs;
 use super::verdict::Findings;
 use super::{
-    bifurcation_claims, dynamics_claims, equilibrium_claims, fig7_vs_fig8, linearisation_claims,
-    paper_claims, plane_claims, spectrum_claims, sweep_claims,
+    bifurcation_claims, dynamics_claims, equilibrium_claims, fig7_vs_fig8, finding_claims,
+    linearisation_claims, paper_claims, plane_claims, spectrum_claims, sweep_claims,
 };
 use crate::ledger::{Claim, Ledger};
 
@@ -167,6 +167,11 @@ pub const EVALUATORS: &[Evaluator] = &[
         evaluate: dynamics_claims::bounded,
     },
     Evaluator {
+        claim: "div.implies_bounded",
+        rule: "The inference 'a negative divergence keeps the motion bounded', per reading: not reproduced where ∇·f < 0 and the long run from the stated initial condition escapes (a counterexample), reproduced where ∇·f < 0 and it stays bounded, not applicable where ∇·f ≥ 0.",
+        evaluate: finding_claims::implies_bounded,
+    },
+    Evaluator {
         claim: "fig4.chaotic",
         rule: "Chaotic by the certified class (λ1 − zσ > c/T and the 0-1 test K ≥ K*; periodic only with a converged, stable Newton orbit the run approaches) on the long run from the stated initial condition.",
         evaluate: spectrum_claims::chaotic_time_series,
@@ -195,6 +200,11 @@ pub const EVALUATORS: &[Evaluator] = &[
         claim: "fig5.correlation",
         rule: "Reproduced if |r(θ, φ)| ≥ `high_correlation` over the long run after its first fifth.",
         evaluate: paper_claims::correlation,
+    },
+    Evaluator {
+        claim: "fig5.correlation_q_psi",
+        rule: "Reproduced if |r(q, ψ)| ≥ `high_correlation` over the long run after its first fifth (the rule of `fig5.correlation` on the rates).",
+        evaluate: paper_claims::correlation_q_psi,
     },
     Evaluator {
         claim: "fig5.not_periodic",
@@ -327,6 +337,11 @@ pub const EVALUATORS: &[Evaluator] = &[
         evaluate: bifurcation_claims::windows,
     },
     Evaluator {
+        claim: "fig8d.cs_onset",
+        rule: "The onset rule of `fig8a.dense_cloud` on the fresh Fig. 8d (cs) sweep: periodic values, then a chaotic run of at least `min_run_share` of the values.",
+        evaluate: finding_claims::cs_onset,
+    },
+    Evaluator {
         claim: "fig8.matches_lyapunov",
         rule: "On F and Kc, the sign of λ1 in Fig. 7 and the class in Fig. 8 (fresh, nearest value) agree (positive ↔ chaotic, negative ↔ periodic, zero ↔ quasi-periodic) at ≥ `agree_fraction` of the values where both are decided, and are chaotic together somewhere.",
         evaluate: fig7_vs_fig8::matches_lyapunov,
@@ -340,6 +355,21 @@ pub const EVALUATORS: &[Evaluator] = &[
         claim: "concl.experimental",
         rule: "Nothing to compute: not checkable.",
         evaluate: equilibrium_claims::experimental,
+    },
+    Evaluator {
+        claim: "finding.escape_threshold",
+        rule: "On Fig. 8a's fresh F sweep from the stated initial condition: the first value that escapes, to the grid's resolution; holds if it is at or below Table 1's F.",
+        evaluate: finding_claims::escape_threshold,
+    },
+    Evaluator {
+        claim: "finding.bounded_attractor",
+        rule: "Where the run from the stated initial condition escapes at Table 1: holds if the Table 1 basin map (`tables/basins.md`, printed equations) has an attractor certified periodic, chaotic or quasi-periodic; not applicable where the run stays bounded.",
+        evaluate: finding_claims::bounded_attractor,
+    },
+    Evaluator {
+        claim: "finding.self_excited",
+        rule: "With F = 0, the run from the stated initial condition still oscillates after 2000 s: θ varies by more than `amplitude` rad over its last 200 s.",
+        evaluate: finding_claims::self_excited,
     },
 ];
 

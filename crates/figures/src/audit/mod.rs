@@ -18,6 +18,14 @@
 //!   (e.g. an attractor, when the variant escapes);
 //! * `not checkable` — nothing to compute (a schematic, an uncited benchmark).
 //!
+//! A finding that rests on the escaping run from the stated initial
+//! condition is read again on the variant's bounded attractor
+//! ([`Finding::on_attractor`]) and counted by that reading ([`Tally`]):
+//! *fails only from the stated initial condition* where it holds there,
+//! *not reproduced* where it fails there too. Rows of ledger kind
+//! `finding` (this reproduction's own results) are shown, never counted or
+//! ranked.
+//!
 //! The rooms: `verdict.rs` (the verdicts and findings), `criteria.rs`
 //! (the criteria written once, and the [`Knobs`] that name every
 //! cut-off), `context.rs` (the inputs, the run's evidence store and the
@@ -25,8 +33,12 @@
 //! a rung's), one module per group of claims
 //! (`equilibrium_claims.rs`, `linearisation_claims.rs`, `dynamics_claims.rs`, `spectrum_claims.rs`,
 //! `sweep_claims.rs` and `fig7_vs_fig8.rs` for Figure 7,
-//! `bifurcation_claims.rs`, `plane_claims.rs`, `paper_claims.rs` for the
-//! paper against itself), `evaluators.rs` (the evaluator list, one per
+//! `bifurcation_claims.rs` with `diagram_runs.rs` (Figure 8's panels read
+//! as class runs), `plane_claims.rs`, `paper_claims.rs` for the
+//! paper against itself, `finding_claims.rs` for the rows the first
+//! ledger lacked and this reproduction's own findings), `on_attractor.rs`
+//! (the second reading of a variant whose stated run escapes: from a point
+//! of its bounded Table 1 attractor), `evaluators.rs` (the evaluator list, one per
 //! claim id, and the coverage of the ledger), `sensitivity.rs` (each
 //! claim at the nominal cut-offs and with every one moved), `results.rs`
 //! (what an audit found), `render.rs` (Markdown and JSON: `AUDIT.md`, a
@@ -40,10 +52,12 @@
 mod bifurcation_claims;
 mod context;
 pub mod criteria;
+mod diagram_runs;
 mod dynamics_claims;
 mod equilibrium_claims;
 mod evaluators;
 mod fig7_vs_fig8;
+mod finding_claims;
 mod linearisation_claims;
 mod on_attractor;
 mod paper_claims;

@@ -47,14 +47,7 @@ impl<'a> Context<'a> {
         let with_sample = map.attractors.iter().filter(|a| !a.sample.is_empty());
         let best = with_sample
             .zip(classes)
-            .filter(|(_, c)| {
-                matches!(
-                    c,
-                    analysis::CertifiedClass::Periodic(_)
-                        | analysis::CertifiedClass::Chaotic(_)
-                        | analysis::CertifiedClass::QuasiPeriodic(_)
-                )
-            })
+            .filter(|(_, c)| bounded_certified(c))
             .map(|(a, c)| {
                 let n = map
                     .points
@@ -130,6 +123,17 @@ impl<'a> Context<'a> {
         }
         Ok(self.ledger.vector::<4>("ic.fig6_vs_stated")?.0)
     }
+}
+
+/// Whether `c` is a bounded attractor with its certificate: periodic,
+/// chaotic or quasi-periodic (not escaped, not undecided).
+pub(super) fn bounded_certified(c: &analysis::CertifiedClass) -> bool {
+    matches!(
+        c,
+        analysis::CertifiedClass::Periodic(_)
+            | analysis::CertifiedClass::Chaotic(_)
+            | analysis::CertifiedClass::QuasiPeriodic(_)
+    )
 }
 
 /// A finding of the reading `r` on an attractor with its wording made true

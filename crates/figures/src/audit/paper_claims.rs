@@ -320,6 +320,18 @@ pub fn psi_dot_rate(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 /// over the long run (after a transient of [`CORRELATION_TRANSIENT`] of it)
 /// has |r| ≥ [`HIGH_CORRELATION`].
 pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
+    correlation_of(ctx, k, (0, 2))
+}
+
+/// `fig5.correlation_q_psi`: [`correlation`] of the rates q and ψ (Fig. 5f).
+pub fn correlation_q_psi(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
+    correlation_of(ctx, k, (1, 3))
+}
+
+/// The correlation rule on the components `(i, j)` of the long run.
+fn correlation_of(ctx: &Context<'_>, k: &Knobs, (i, j): (usize, usize)) -> Findings {
+    const NAMES: [&str; 4] = ["θ", "q", "φ", "ψ"];
+    let (a, b) = (NAMES[i], NAMES[j]);
     let high_correlation = k.cutoff("high_correlation", HIGH_CORRELATION);
     let t_end = ctx.long_run_time();
     let t0 = CORRELATION_TRANSIENT * t_end;
@@ -335,7 +347,7 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                 .iter()
                 .zip(&run.x)
                 .filter(|(t, _)| **t >= t0)
-                .map(|(_, x)| (x[0], x[2]))
+                .map(|(_, x)| (x[i], x[j]))
                 .unzip();
             match pearson(&th, &ph) {
                 None => Finding::of(
@@ -343,7 +355,7 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     Verdict::NotReproduced,
                     "no variance",
                     format!(
-                        "θ or φ is constant over t ∈ [{}, {}]: no correlation to measure",
+                        "{a} or {b} is constant over t ∈ [{}, {}]: no correlation to measure",
                         sig(t0, 3),
                         sig(t_end, 3)
                     ),
@@ -351,9 +363,9 @@ pub fn correlation(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                 Some(r) => Finding::of(
                     v,
                     verdict_if(r.abs() >= high_correlation),
-                    format!("r(θ, φ) = {}", sig(r, 3)),
+                    format!("r({a}, {b}) = {}", sig(r, 3)),
                     format!(
-                        "Pearson correlation of θ and φ over t ∈ [{}, {}] ({} samples); high means |r| ≥ {}",
+                        "Pearson correlation of {a} and {b} over t ∈ [{}, {}] ({} samples); high means |r| ≥ {}",
                         sig(t0, 3),
                         sig(t_end, 3),
                         th.len(),

@@ -14,6 +14,7 @@ fn kind_name(k: ClaimKind) -> &'static str {
         ClaimKind::Value => "value",
         ClaimKind::Identity => "identity",
         ClaimKind::Qualitative => "qualitative",
+        ClaimKind::Finding => "finding",
     }
 }
 
@@ -272,7 +273,11 @@ fn finding<'a>(a: &'a Audit, id: &str, v: Variant) -> Option<&'a Finding> {
 fn bottom_line(a: &Audit) -> String {
     let (best, n) = a.most_consistent();
     let n_disc = a.discriminating().count();
-    let claims = a.results.len();
+    let claims = a
+        .results
+        .iter()
+        .filter(|r| r.claim.kind != ClaimKind::Finding)
+        .count();
     let chaos: Vec<String> = Variant::ALL
         .iter()
         .filter(|&&v| {
@@ -425,10 +430,43 @@ fn executive_summary(a: &Audit) -> String {
         .map(|r| format!("[`{}`]({})", r.claim.id, claim_page_name(&r.claim.id)))
         .collect();
     s += &format!(
-        "* **The paper against itself**: {} of its statements disagree with others of its own: {}.\n\n",
+        "* **The paper against itself**: {} of its statements disagree with others of its own: {}.\n",
         own.len(),
         own.join(", ")
     );
+    let findings: Vec<String> = a
+        .results
+        .iter()
+        .filter(|r| r.claim.kind == ClaimKind::Finding)
+        .map(|r| {
+            let held: Vec<String> = r
+                .findings
+                .iter()
+                .filter(|f| f.verdict == Verdict::Reproduced)
+                .filter_map(|f| {
+                    f.variant
+                        .map(|v| format!("`{}`: {}", v.name(), cell(&f.reproduced)))
+                })
+                .collect();
+            format!(
+                "[`{}`]({}) {}",
+                r.claim.id,
+                claim_page_name(&r.claim.id),
+                if held.is_empty() {
+                    "holds under no reading".to_string()
+                } else {
+                    format!("holds under {}", held.join("; "))
+                }
+            )
+        })
+        .collect();
+    if !findings.is_empty() {
+        s += &format!(
+            "* **Beside the paper**, findings of this reproduction (not ranked): {}.\n",
+            findings.join("; ")
+        );
+    }
+    s += "\n";
     s
 }
 
@@ -456,7 +494,9 @@ fn glossary() -> String {
 * **Fragile**: the verdict changes when one cut-off moves by ±25 %, the averaging window is halved, or another \
   integrator's numbers are read; counted apart from the robust verdicts.\n\
 * **Discriminating claim**: one whose robust verdicts differ between the variants that stay bounded; only these \
-  rank the variants.\n"
+  rank the variants.\n\
+* **Finding** (kind): a result of this reproduction stated beside the paper's claims, not the paper's words; \
+  *reproduced* there means the finding holds for the reading. Findings never rank the readings.\n"
     )
 }
 
@@ -465,11 +505,18 @@ fn glossary() -> String {
 pub fn claim_page(r: &ClaimResult) -> String {
     let c = &r.claim;
     let mut s = format!(
-        "# `{}` ({})\n\n[The audit](../AUDIT.md) · {}.\n\n> {}\n\n",
+        "# `{}` ({})\n\n[The audit](../AUDIT.md) · {}.\n\n{}\n\n",
         c.id,
         kind_name(c.kind),
         c.location,
-        c.quote
+        if c.kind == ClaimKind::Finding {
+            format!(
+                "A finding of this reproduction, not the paper's words: {}",
+                c.quote
+            )
+        } else {
+            format!("> {}", c.quote)
+        }
     );
     if c.reported.is_some() {
         s += &format!("Reported: {}.\n\n", reported_text(c));

@@ -5,7 +5,7 @@
 use model::Variant;
 
 use super::verdict::{Finding, Tally, Verdict};
-use crate::ledger::Claim;
+use crate::ledger::{Claim, ClaimKind};
 use crate::settings::Quality;
 
 /// One claim with its findings.
@@ -33,6 +33,9 @@ impl ClaimResult {
     /// or fails, alike (an identity such as the divergence) does not rank
     /// them; neither does one that only an escaping variant fails.
     pub fn discriminates(&self, bounded: &[Variant]) -> bool {
+        if self.claim.kind == ClaimKind::Finding {
+            return false;
+        }
         let v: Vec<(Verdict, bool)> = self
             .findings
             .iter()
@@ -59,22 +62,27 @@ pub struct Audit {
 }
 
 impl Audit {
-    /// Number of robust findings of kind `tally` for `variant` (`None`:
-    /// the variant-independent ones); fragile findings are counted apart
-    /// ([`Audit::fragile`]).
-    pub fn count(&self, variant: Option<Variant>, tally: Tally) -> usize {
+    /// The findings on the paper's claims (not on this reproduction's own
+    /// findings, ledger kind `finding`, which are never counted).
+    fn claim_findings(&self) -> impl Iterator<Item = &Finding> {
         self.results
             .iter()
+            .filter(|r| r.claim.kind != ClaimKind::Finding)
             .flat_map(|r| &r.findings)
+    }
+
+    /// Number of robust findings of kind `tally` for `variant` (`None`:
+    /// the variant-independent ones) on the paper's claims; fragile
+    /// findings are counted apart ([`Audit::fragile`]).
+    pub fn count(&self, variant: Option<Variant>, tally: Tally) -> usize {
+        self.claim_findings()
             .filter(|f| f.variant == variant && f.tally() == tally && !f.is_fragile())
             .count()
     }
 
     /// Number of fragile findings for `variant`.
     pub fn fragile(&self, variant: Option<Variant>) -> usize {
-        self.results
-            .iter()
-            .flat_map(|r| &r.findings)
+        self.claim_findings()
             .filter(|f| f.variant == variant && f.is_fragile())
             .count()
     }

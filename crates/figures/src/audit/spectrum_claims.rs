@@ -36,6 +36,68 @@ fn exponent<const N: usize>(s: &LyapunovSpectrum<N>, j: usize, k: &Knobs) -> (f6
     }
 }
 
+/// The Kaplan–Yorke dimension of a spectrum as its signs allow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Ky {
+    /// Exact: no exponent positive, and the only zero ones are zero by
+    /// construction (the autonomous extension's phase exponent): 0 for a
+    /// periodic orbit of the forced flow, 1 in the extension.
+    Exact(usize),
+    /// No exponent positive, but some within resolution of 0: D_KY lies
+    /// between the two counts (a periodic orbit or a torus, undecided);
+    /// with Kaplan–Yorke's value and its error for the verdict.
+    Between(usize, usize, f64, f64),
+    /// Kaplan & Yorke (1979) on the exponents, with the batch-means error
+    /// ([`kaplan_yorke_with_uncertainty`]).
+    Value(f64, f64),
+}
+
+impl Ky {
+    /// The dimension and its error, as the verdicts read them.
+    fn value(self) -> (f64, f64) {
+        match self {
+            Ky::Exact(n) => (n as f64, 0.0),
+            Ky::Between(_, _, d, u) | Ky::Value(d, u) => (d, u),
+        }
+    }
+
+    /// "D_KY = 0 (exact: …)", "D_KY between 0 and 1 (…)" or
+    /// "D_KY = 3.54 ± 0.03".
+    fn text(self) -> String {
+        match self {
+            Ky::Exact(n) => format!("D_KY = {n} (exact: no positive exponent)"),
+            Ky::Between(a, b, _, _) => {
+                format!(
+                    "D_KY between {a} and {b} (no positive exponent; {} within resolution of 0)",
+                    b - a
+                )
+            }
+            Ky::Value(d, u) => format!("D_KY = {}", value_pm(d, u)),
+        }
+    }
+}
+
+/// The Kaplan–Yorke dimension of `s` whose first `exact_zeros` exponents
+/// are known to be zero by construction (1 for the autonomous extension,
+/// 0 for the forced flow): signs by the class rule's sign test.
+fn ky<const N: usize>(s: &LyapunovSpectrum<N>, exact_zeros: usize, k: &Knobs) -> Ky {
+    let signs: Vec<Ordering> = (0..N)
+        .map(|j| {
+            let (l, u, t) = exponent(s, j, k);
+            sign(l, u, t, k)
+        })
+        .collect();
+    let zeros = signs.iter().take_while(|&&o| o == Ordering::Equal).count();
+    let (d, u) = kaplan_yorke_with_uncertainty(s);
+    if !signs[zeros..].iter().all(|&o| o == Ordering::Less) {
+        Ky::Value(d, u)
+    } else if zeros <= exact_zeros {
+        Ky::Exact(zeros)
+    } else {
+        Ky::Between(exact_zeros, zeros, d, u)
+    }
+}
+
 /// Positive by the sign rule.
 fn positive(l: f64, sigma: f64, window: f64, k: &Knobs) -> bool {
     sign(l, sigma, window, k) == Ordering::Greater
@@ -238,9 +300,10 @@ pub fn sum_computed(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
             verdict_if(d.abs() < tol),
             format!("Σλ − ⟨∇·f⟩ = {}", crate::text::magnitude_bound(d)),
             format!(
-                "Σλ = {} against ⟨∇·f⟩ = {}",
-                sig(s.exponents.iter().sum::<f64>(), 6),
-                sig(s.divergence, 6)
+                "Σλ = {} against ⟨∇·f⟩ = {}, to the check's tolerance {}",
+                crate::text::num(s.exponents.iter().sum::<f64>(), 6),
+                crate::text::num(s.divergence, 6),
+                sig(tol, 1)
             ),
         ))
     })
@@ -269,22 +332,19 @@ pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     let (reported, tol) = ctx.ledger.scalar(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
     per_spectrum(ctx, k, |v, s| {
-        let (d, u) = kaplan_yorke_with_uncertainty(s);
-        let ext = ctx
-            .spectra_of(v)?
-            .extended
-            .spectrum()
-            .map(kaplan_yorke_with_uncertainty);
+        let forced = ky(s, 0, k);
+        let (d, u) = forced.value();
+        let ext = ctx.spectra_of(v)?.extended.spectrum().map(|e| ky(e, 1, k));
         Ok(Finding::of(
             v,
             verdict_if((d - reported).abs() <= tol + 2.0 * u),
-            format!("D_KY = {}", value_pm(d, u)),
+            forced.text(),
             format!(
                 "of the 4 forced exponents, against {reported} (allowed: {} + 2σ){}",
                 sig(tol, 2),
-                ext.map_or(String::new(), |(de, ue)| format!(
+                ext.map_or(String::new(), |e| format!(
                     "; of the 5-exponent extension: {}",
-                    value_pm(de, ue)
+                    e.text()
                 ))
             ),
         ))
@@ -295,12 +355,13 @@ pub fn ky_dimension(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
 pub fn ky_exceeds_3(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let z = class_rule(k).sigma_factor;
     per_spectrum(ctx, k, |v, s| {
-        let (d, u) = kaplan_yorke_with_uncertainty(s);
+        let e = ky(s, 0, k);
+        let (d, u) = e.value();
         Ok(Finding::of(
             v,
             verdict_if(d - z * u > 3.0),
-            format!("D_KY = {}", value_pm(d, u)),
-            format!("D_KY − {}σ = {}", sig(z, 3), sig(d - z * u, 4)),
+            e.text(),
+            format!("D_KY − {}σ = {}", sig(z, 3), crate::text::num(d - z * u, 3)),
         ))
     })
 }
@@ -321,10 +382,12 @@ pub(super) fn class_at_table1(
     };
     let class = analysis::decide(&e, &r.facts, &class_rule(k)).attractor_class();
     let f = |x: Option<f64>| x.map_or("—".to_string(), |x| sig(x, 3));
+    let l1 = match (e.lambda1, e.sigma) {
+        (Some(l), Some(u)) => value_pm(l, u),
+        (l, u) => format!("{} ± {}", f(l), f(u)),
+    };
     let text = format!(
-        "{class}: λ1 = {} ± {}, K = {}, section {} (window {} s)",
-        f(e.lambda1),
-        f(e.sigma),
+        "{class}: λ1 = {l1}, K = {}, section {} (window {} s)",
         f(e.k),
         e.return_period
             .map_or("without period".to_string(), |p| format!("period {p}")),
@@ -370,6 +433,32 @@ mod tests {
 
     fn spectrum(divergence: f64) -> LyapunovSpectrum<4> {
         crate::compute::spectra::made_up([0.1, 0.0, -0.1, -0.2], divergence, 0.0)
+    }
+
+    /// The made-up spectra average over 10 s: the resolution c/T is 1, so
+    /// an exponent is signed only beyond ±1.
+    #[test]
+    fn kaplan_yorke_is_exact_where_the_signs_fix_it() {
+        let k = Knobs::nominal();
+        let ky_of =
+            |e: [f64; 4], zeros| ky(&crate::compute::spectra::made_up(e, 0.0, 0.0), zeros, &k);
+        assert_eq!(ky_of([-2.0, -3.0, -4.0, -5.0], 0), Ky::Exact(0));
+        assert_eq!(ky_of([0.0, -3.0, -4.0, -5.0], 1), Ky::Exact(1));
+        assert!(matches!(
+            ky_of([0.0, -3.0, -4.0, -5.0], 0),
+            Ky::Between(0, 1, _, _)
+        ));
+        assert!(matches!(
+            ky_of([0.0, 0.1, -4.0, -5.0], 1),
+            Ky::Between(1, 2, _, _)
+        ));
+        assert!(
+            matches!(ky_of([3.0, 0.0, -4.0, -5.0], 1), Ky::Value(d, _) if (d - 2.75).abs() < 1e-12)
+        );
+        assert_eq!(
+            Ky::Exact(1).text(),
+            "D_KY = 1 (exact: no positive exponent)"
+        );
     }
 
     #[test]

@@ -190,6 +190,86 @@ fn findings_are_complete_and_explained() {
 fn audit_table_quick() {
     let a = quick_audit();
     let md = audit::to_markdown(a);
+    assert!(md.lines().count() <= 300, "{} lines", md.lines().count());
+    assert_eq!(digits_beyond_their_error(&md), Vec::<String>::new());
     let verdicts = md.split("## Glossary").next().unwrap();
     insta::assert_snapshot!("audit_quick", verdicts);
+}
+
+/// The numbers of `text` printed with more digits than their error allows:
+/// every `x ± e` whose error has more than two significant digits or whose
+/// value has more decimals than its error, and every decimal number with
+/// seven or more significant digits (machine text).
+fn digits_beyond_their_error(text: &str) -> Vec<String> {
+    fn decimals(s: &str) -> i32 {
+        let s = s.trim_start_matches('-');
+        let (m, e) = s
+            .split_once('e')
+            .map_or((s, 0), |(m, e)| (m, e.parse().unwrap_or(0)));
+        m.split_once('.').map_or(0, |(_, f)| f.len() as i32) - e
+    }
+    fn significant(s: &str) -> usize {
+        let m = s.trim_start_matches('-').split('e').next().unwrap_or("");
+        m.replace('.', "").trim_start_matches('0').len()
+    }
+    let is_num = |c: char| c.is_ascii_digit() || c == '.' || c == '-' || c == 'e';
+    let mut bad = Vec::new();
+    let tokens: Vec<&str> = text
+        .split(|c: char| c.is_whitespace() || "(),;:=|[]`*".contains(c))
+        .filter(|t| !t.is_empty())
+        .collect();
+    for (i, t) in tokens.iter().enumerate() {
+        let numeric = t.chars().all(is_num) && t.chars().any(|c| c.is_ascii_digit());
+        if !numeric {
+            continue;
+        }
+        if t.contains('.') && !t.contains('e') && significant(t) >= 7 {
+            bad.push(format!("{t}: seven or more significant digits"));
+        }
+        if tokens.get(i + 1) == Some(&"±") {
+            let Some(e) = tokens.get(i + 2) else { continue };
+            if !(e.chars().all(is_num) && e.chars().any(|c| c.is_ascii_digit())) {
+                continue; // a bound (`< 1e-6`) or a complex part (`2.04i`)
+            }
+            if significant(e) > 2 || decimals(t) > decimals(e) {
+                bad.push(format!("{t} ± {e}: more digits than the error allows"));
+            }
+        }
+    }
+    bad
+}
+
+#[test]
+fn the_digit_rule_finds_machine_text_and_excess_digits() {
+    assert_eq!(
+        digits_beyond_their_error("λ1 = 0.160 ± 0.002, D = 3.545 ± 0.004; t = 8.550"),
+        Vec::<String>::new()
+    );
+    assert_eq!(
+        digits_beyond_their_error("z = 0.0125 ± 2.043i, ± <1e-6").len(),
+        0
+    );
+    assert_eq!(
+        digits_beyond_their_error(
+            "λ1 = -0.0163 ± 0.00134 and 0.1601 ± 0.002 and t = 2.7161894525633303"
+        )
+        .len(),
+        3
+    );
+}
+
+/// The committed audit: within its line budget, a row for every claim of
+/// the ledger, and no number with more digits than its error allows.
+#[test]
+fn the_committed_audit_fits_its_budget_covers_the_ledger_and_keeps_its_digits() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let md = std::fs::read_to_string(root.join("paper/AUDIT.md")).unwrap();
+    let ledger =
+        Ledger::parse(&std::fs::read_to_string(root.join("paper/claims.json")).unwrap()).unwrap();
+    assert!(md.lines().count() <= 300, "{} lines", md.lines().count());
+    for c in &ledger.claims {
+        let row = format!("| [`{}`](claims/{}.md) |", c.id, c.id);
+        assert!(md.contains(&row), "no row for {}", c.id);
+    }
+    assert_eq!(digits_beyond_their_error(&md), Vec::<String>::new());
 }
