@@ -172,7 +172,9 @@ pub use periodic::two_parameter::curve::{BifurcationCurve, CurvePoint, CurveStop
 pub use periodic::two_parameter::locate::LOCATE_TOL;
 pub use periodic::two_parameter::options::CurveOptions;
 pub use periodic::winding::Winding;
-pub use spectrum::kaplan_yorke::{kaplan_yorke_dimension, kaplan_yorke_with_uncertainty};
+pub use spectrum::kaplan_yorke::{
+    kaplan_yorke_by_signs, kaplan_yorke_dimension, kaplan_yorke_with_uncertainty,
+};
 pub use spectrum::lyapunov::benettin::{
     lyapunov_spectrum, lyapunov_spectrum_extended, lyapunov_spectrum_extended_with,
     lyapunov_spectrum_with,

@@ -415,10 +415,11 @@ fn check_rule(rows: &[(&str, Rungs)]) -> String {
             Agreement::Missing { rung, reason } => format!("missing at rung {rung} ({reason})"),
         };
         out.push(format!(
-            "{name}: {agreement}; spread {}; widened {}; order {}",
+            "{name}: {agreement}; spread {}; widened {}; order {}; rtol order {}",
             q.spread.map_or("—".into(), |v| sig(v, 2)),
             q.widened_error.map_or("—".into(), |v| sig(v, 2)),
             q.observed_order.map_or("—".into(), |v| format!("{v:.2}")),
+            q.tolerance_order.map_or("—".into(), |v| format!("{v:.2}")),
         ));
     }
     out.join("\n")
@@ -435,12 +436,18 @@ fn the_rule_as_a_table() {
         ("order-4 ladder", [Some((1.0 + 16e-4, 0.0)), Some((1.0 + 1e-4, 0.0)), Some((1.0 + 1e-4 / 16.0, 0.0)), Some((1.0, 0.0)), Some((1.0, 0.0)), Some((1.0, 0.0))]),
         ("a rung escaped", [s(1.0), s(1.0), None, s(1.0), s(1.0), s(1.0)]),
         ("the reference escaped", [None, s(1.0), s(1.0), s(1.0), s(1.0), s(1.0)]),
+        // DOPRI5 errors 1e-6, 1e-8, 1e-10 at rtol 1e-8, 1e-10, 1e-12: order 1 in rtol
+        ("DOPRI5 order 1 in rtol", [Some((1.0 + 16e-4, 0.0)), Some((1.0 + 1e-4, 0.0)), Some((1.0 + 1e-4 / 16.0, 0.0)), Some((1.0 + 1e-6, 0.0)), Some((1.0 + 1e-8, 0.0)), Some((1.0 + 1e-10, 0.0))]),
+        // an order-4 RK4 ladder whose differences are below the DOPRI5 rungs' spread: no order
+        ("RK4 below the DOPRI5 spread", [Some((1.0 + 16e-10, 0.0)), Some((1.0 + 1e-10, 0.0)), Some((1.0 + 1e-10 / 16.0, 0.0)), Some((1.0, 0.0)), Some((1.0 + 1e-8, 0.0)), Some((1.0 - 1e-8, 0.0))]),
     ]), @r"
-    identical: agrees; spread 0.0e0; widened 1.0e-3; order —
-    within 3σ combined: agrees; spread 4.0e-3; widened 1.0e-3; order —
-    one rung at 5σ: disagrees at rung 4 (ratio 1.67); spread 7.1e-3; widened 7.1e-3; order —
-    order-4 ladder: disagrees at rung 1 (ratio inf); spread 1.6e-3; widened 1.6e-3; order 4.00
-    a rung escaped: missing at rung 2 (escaped); spread 0.0e0; widened 1.0e-3; order —
-    the reference escaped: missing at rung 0 (escaped); spread —; widened —; order —
+    identical: agrees; spread 0.0e0; widened 1.0e-3; order —; rtol order —
+    within 3σ combined: agrees; spread 4.0e-3; widened 1.0e-3; order —; rtol order —
+    one rung at 5σ: disagrees at rung 4 (ratio 1.67); spread 7.1e-3; widened 7.1e-3; order —; rtol order —
+    order-4 ladder: disagrees at rung 1 (ratio inf); spread 1.6e-3; widened 1.6e-3; order 4.00; rtol order —
+    a rung escaped: missing at rung 2 (escaped); spread 0.0e0; widened 1.0e-3; order —; rtol order —
+    the reference escaped: missing at rung 0 (escaped); spread —; widened —; order —; rtol order —
+    DOPRI5 order 1 in rtol: disagrees at rung 1 (ratio inf); spread 1.6e-3; widened 1.6e-3; order 4.00; rtol order 1.00
+    RK4 below the DOPRI5 spread: disagrees at rung 1 (ratio inf); spread 1.2e-8; widened 1.2e-8; order —; rtol order —
     ");
 }

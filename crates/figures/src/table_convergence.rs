@@ -43,6 +43,28 @@ fn verdict_text(q: &QuantityConvergence) -> String {
     }
 }
 
+/// D_KY of a rung's spectrum where the exponents' signs fix it
+/// ([`analysis::kaplan_yorke_by_signs`], signs by the class rule): "0
+/// (exact)" when every exponent is negative, "0–1" when λ1 is not resolved
+/// from 0 and the rest are negative; `None` otherwise (the formula's value
+/// with its error is shown).
+fn ky_by_signs(spectrum: &Result<LyapunovOutcome<4>, String>) -> Option<String> {
+    let Ok(LyapunovOutcome::Completed(sp)) = spectrum else {
+        return None;
+    };
+    let rule = crate::settings::class_rule();
+    let signs: Vec<std::cmp::Ordering> = sp
+        .exponents
+        .iter()
+        .zip(&sp.uncertainty)
+        .map(|(&l, &u)| analysis::exponent_sign(l, u, sp.averaging_time, &rule))
+        .collect();
+    match analysis::kaplan_yorke_by_signs(&signs, 0)? {
+        (a, b) if a == b => Some(format!("{a} (exact)")),
+        (a, b) => Some(format!("{a}–{b} (λ within resolution of 0)")),
+    }
+}
+
 fn cell(e: &Option<Estimate>, average: bool) -> String {
     match e {
         None => "—".into(),
@@ -92,7 +114,9 @@ pub fn render_markdown(
     md.push_str(
         "Averages on an attractor: trajectories computed with different steps part after a few \
          hundred time units, so the rungs are compared within their statistical errors, and \
-         no observed order is given.\n\n",
+         no observed order is given. D_KY is exact where the exponents' signs fix it (by \
+         the class rule's sign test: 0 when every exponent is negative, a range when λ1 is not \
+         resolved from 0), else Kaplan–Yorke's value with its batch-means error.\n\n",
     );
     let header = format!(
         "variant | quantity | {} | δ | verdict | reported",
@@ -135,11 +159,19 @@ pub fn render_markdown(
             format!("`{}`", r.variant.name()),
             SPECTRUM_QUANTITIES[j].to_string(),
         ];
-        cells.extend(q.values.iter().map(|v| cell(v, true)));
+        let dky = SPECTRUM_QUANTITIES[j] == "D_KY";
+        let by_signs = |i: usize| dky.then(|| ky_by_signs(&r.spectra[i])).flatten();
+        cells.extend(
+            q.values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| by_signs(i).unwrap_or_else(|| cell(v, true))),
+        );
         cells.push(q.spread.map_or("—".into(), |d| sig(d, 2)));
         cells.push(verdict_text(q));
-        cells.push(match (q.values[0], q.widened_error) {
-            (Some(v), Some(w)) => value_pm(v.value, w),
+        cells.push(match (by_signs(0), q.values[0], q.widened_error) {
+            (Some(t), _, _) => t,
+            (None, Some(v), Some(w)) => value_pm(v.value, w),
             _ => "—".into(),
         });
         cells
@@ -149,15 +181,18 @@ pub fn render_markdown(
     md.push_str(&format!(
         "Deterministic: the time the trajectory reaches ‖x‖ = {ESCAPE_RADIUS}, located inside \
          the step (cubic Hermite for RK4, the continuous extension for DOPRI5), with the \
-         observed order of the RK4 rungs and the Richardson estimate of rung 1's error. Tables \
-         and figures report the end of the step that crossed (resolution h).\n\n"
+         observed order of the RK4 rungs and the Richardson estimate of rung 1's error (given \
+         only where both RK4 differences exceed the spread of the DOPRI5 rungs, the level to \
+         which the reference itself is known), and the DOPRI5 rungs' own order p in their \
+         tolerance (error ∝ rtol^p). Tables and figures report the end of the step that \
+         crossed (resolution h).\n\n"
     ));
     let escaping: Vec<&VariantConvergence> = rows.iter().filter(|r| r.escape.is_some()).collect();
     if escaping.is_empty() {
         md.push_str("No variant escapes at Table 1.\n");
     } else {
         let header = format!(
-            "variant | reported | {} | observed order | Richardson error | δ | verdict",
+            "variant | reported | {} | observed order (RK4) | Richardson error | DOPRI5 order in rtol | δ | verdict",
             names
                 .iter()
                 .map(|n| format!("`{n}`"))
@@ -175,6 +210,7 @@ pub fn render_markdown(
             cells.extend(q.values.iter().map(|v| cell(v, false)));
             cells.push(q.observed_order.map_or("—".into(), |p| num(p, 3)));
             cells.push(q.richardson_error.map_or("—".into(), |e| sig(e, 2)));
+            cells.push(q.tolerance_order.map_or("—".into(), |p| num(p, 2)));
             cells.push(q.spread.map_or("—".into(), |d| sig(d, 2)));
             cells.push(verdict_text(q));
             cells
@@ -205,6 +241,7 @@ fn study_json(st: &ConvergenceStudy, names: &[&str]) -> Value {
             "values": q.values.iter().map(|v| v.map(|v| json!({"value": json_num(v.value), "error": json_num(v.error)}))).collect::<Vec<_>>(),
             "observed_order": q.observed_order.map(json_num),
             "richardson_error": q.richardson_error.map(json_num),
+            "tolerance_order": q.tolerance_order.map(json_num),
             "spread": q.spread.map(json_num),
             "worst_ratio": q.worst_ratio.map(json_num),
             "agreement": q.agreement.name(),

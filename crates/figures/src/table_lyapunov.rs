@@ -404,6 +404,7 @@ mod non_finite_tests {
                 error: 0.002,
             })],
             observed_order: None,
+            tolerance_order: None,
             richardson_error: None,
             spread: Some(0.01),
             worst_ratio: Some(1.7),

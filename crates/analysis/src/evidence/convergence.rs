@@ -239,10 +239,16 @@ pub struct QuantityConvergence {
     /// Its value at each rung (`None` where the rung has none).
     pub values: Vec<Option<Estimate>>,
     /// Observed order of the RK4 rungs (deterministic quantities in the
-    /// asymptotic range only).
+    /// asymptotic range only, with both differences above the DOPRI5
+    /// rungs' spread, the level to which the reference itself is known).
     pub observed_order: Option<f64>,
     /// Richardson estimate of the reference's error (same condition).
     pub richardson_error: Option<f64>,
+    /// The DOPRI5 rungs' own order in their tolerance: `p` in
+    /// `error ∝ rtol^p` from three tolerances in a constant ratio
+    /// (deterministic quantities, same conditions as
+    /// [`observed_order`](Self::observed_order) at rounding level).
+    pub tolerance_order: Option<f64>,
     /// `max_i |q_i − q_ref|` over the rungs with a value.
     pub spread: Option<f64>,
     /// Largest `|q_i − q_ref| / (z √(σ_ref² + σ_i²))`.
@@ -338,9 +344,9 @@ fn judge(
             Ok(_) => "not finite".to_string(),
         },
     };
-    let (observed_order, richardson_error) = match kind {
+    let (observed_order, richardson_error, tolerance_order) = match kind {
         QuantityKind::Deterministic => order(ladder, &values),
-        QuantityKind::Average => (None, None),
+        QuantityKind::Average => (None, None, None),
     };
     let Some(Some(reference)) = values.first().copied() else {
         return QuantityConvergence {
@@ -348,6 +354,7 @@ fn judge(
             values,
             observed_order,
             richardson_error,
+            tolerance_order,
             spread: None,
             worst_ratio: None,
             agreement: missing(0),
@@ -390,6 +397,7 @@ fn judge(
         values,
         observed_order,
         richardson_error,
+        tolerance_order,
         spread: Some(spread),
         worst_ratio: worst.map(|(_, r)| r),
         agreement,
@@ -398,8 +406,33 @@ fn judge(
 }
 
 /// Observed order and Richardson error of the first three RK4 rungs (steps
-/// `h, h/2, h/4`), in the asymptotic range only.
-fn order(ladder: &[Integrator], values: &[Option<Estimate>]) -> (Option<f64>, Option<f64>) {
+/// `h, h/2, h/4`), in the asymptotic range and with both differences above
+/// the spread of the DOPRI5 rungs (below it the RK4 differences are not
+/// resolved: the reference is known no better); and the DOPRI5 rungs' own
+/// order in their tolerance.
+fn order(
+    ladder: &[Integrator],
+    values: &[Option<Estimate>],
+) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let dopri: Vec<(f64, f64)> = ladder
+        .iter()
+        .zip(values)
+        .filter_map(|(i, v)| match (i, v) {
+            (Integrator::Dopri5 { rtol, .. }, Some(v)) => Some((*rtol, v.value)),
+            _ => None,
+        })
+        .collect();
+    let floor = dopri
+        .iter()
+        .map(|d| d.1)
+        .fold(None, |m: Option<(f64, f64)>, x| {
+            Some(m.map_or((x, x), |(lo, hi)| (lo.min(x), hi.max(x))))
+        })
+        .map_or(0.0, |(lo, hi)| hi - lo);
+    let tolerance_order = match dopri[..] {
+        [(r0, q0), (r1, q1), (r2, q2)] => observed_order([r0, r1, r2], [q0, q1, q2]).map(|x| x.0),
+        _ => None,
+    };
     let rk4: Vec<(f64, f64)> = ladder
         .iter()
         .zip(values)
@@ -409,12 +442,15 @@ fn order(ladder: &[Integrator], values: &[Option<Estimate>]) -> (Option<f64>, Op
         })
         .take(3)
         .collect();
+    let resolved = |a: f64, b: f64| (a - b).abs() > floor;
     match rk4[..] {
-        [(h0, q0), (h1, q1), (h2, q2)] => match observed_order([h0, h1, h2], [q0, q1, q2]) {
-            Some((p, e)) => (Some(p), Some(e)),
-            None => (None, None),
-        },
-        _ => (None, None),
+        [(h0, q0), (h1, q1), (h2, q2)] if resolved(q0, q1) && resolved(q1, q2) => {
+            match observed_order([h0, h1, h2], [q0, q1, q2]) {
+                Some((p, e)) => (Some(p), Some(e), tolerance_order),
+                None => (None, None, tolerance_order),
+            }
+        }
+        _ => (None, None, tolerance_order),
     }
 }
 

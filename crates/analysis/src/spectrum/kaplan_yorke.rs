@@ -75,6 +75,41 @@ pub fn kaplan_yorke_with_uncertainty<const N: usize>(
     (d, (var / n).sqrt())
 }
 
+/// The Kaplan–Yorke dimension as the exponents' *signs* fix it, with no
+/// statistics: `Some((lo, hi))` when no exponent is positive and the ones
+/// that are zero (within resolution) lead, the rest negative. Then D_KY is
+/// the number of exactly-zero exponents; `lo` counts the first
+/// `exact_zeros` (zero by construction, e.g. the phase exponent of an
+/// autonomous extension) and `hi` every zero one, so `lo == hi` means the
+/// dimension is exact (0 for a periodic orbit of a forced flow, 1 for a
+/// torus or, in the extension, for the orbit) and `lo < hi` that it lies
+/// between the two (an exponent not resolved from 0). `None` when an
+/// exponent is positive, or a negative one precedes a zero one: D_KY is
+/// then not an integer, and [`kaplan_yorke_dimension`] gives it.
+///
+/// `signs` are in decreasing order of the exponents, e.g. from
+/// [`exponent_sign`](crate::exponent_sign).
+///
+/// ```
+/// use std::cmp::Ordering::{Equal, Less, Greater};
+/// use analysis::kaplan_yorke_by_signs as by_signs;
+/// assert_eq!(by_signs(&[Less, Less], 0), Some((0, 0)));          // periodic, forced
+/// assert_eq!(by_signs(&[Equal, Less, Less], 1), Some((1, 1)));   // periodic, extension
+/// assert_eq!(by_signs(&[Equal, Less, Less], 0), Some((0, 1)));   // undecided
+/// assert_eq!(by_signs(&[Greater, Equal, Less], 1), None);        // chaos
+/// ```
+pub fn kaplan_yorke_by_signs(
+    signs: &[std::cmp::Ordering],
+    exact_zeros: usize,
+) -> Option<(usize, usize)> {
+    use std::cmp::Ordering;
+    let zeros = signs.iter().take_while(|&&o| o == Ordering::Equal).count();
+    signs[zeros..]
+        .iter()
+        .all(|&o| o == Ordering::Less)
+        .then_some((zeros.min(exact_zeros), zeros))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

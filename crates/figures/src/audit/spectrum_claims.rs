@@ -87,14 +87,11 @@ fn ky<const N: usize>(s: &LyapunovSpectrum<N>, exact_zeros: usize, k: &Knobs) ->
             sign(l, u, t, k)
         })
         .collect();
-    let zeros = signs.iter().take_while(|&&o| o == Ordering::Equal).count();
     let (d, u) = kaplan_yorke_with_uncertainty(s);
-    if !signs[zeros..].iter().all(|&o| o == Ordering::Less) {
-        Ky::Value(d, u)
-    } else if zeros <= exact_zeros {
-        Ky::Exact(zeros)
-    } else {
-        Ky::Between(exact_zeros, zeros, d, u)
+    match analysis::kaplan_yorke_by_signs(&signs, exact_zeros) {
+        None => Ky::Value(d, u),
+        Some((lo, hi)) if lo == hi => Ky::Exact(lo),
+        Some((lo, hi)) => Ky::Between(lo, hi, d, u),
     }
 }
 

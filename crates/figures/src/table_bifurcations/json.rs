@@ -32,6 +32,7 @@ fn ladder_json(l: &PointLadder) -> Value {
         "spread": q.spread.map_or(json!("missing"), json_num),
         "observed_order": opt(q.observed_order),
         "richardson_error": opt(q.richardson_error),
+        "tolerance_order": opt(q.tolerance_order),
         "agreement": agreement_text(l),
         "error": q.widened_error.map_or(json!("missing"), json_num),
     })

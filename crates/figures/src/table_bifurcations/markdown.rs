@@ -60,7 +60,7 @@ fn discretisation_markdown(data: &TableData) -> String {
     let ladder = &data.ladders[0].study.ladder;
     let heads: Vec<String> = ladder.iter().map(Integrator::describe).collect();
     let header = format!(
-        "variant | parameter | type | period | value (table) | {} | spread δ / |value| | observed order | Richardson error (RK4 h) | agreement | error (1σ)",
+        "variant | parameter | type | period | value (table) | {} | spread δ / |value| | observed order (RK4) | Richardson error (RK4 h) | DOPRI5 order in rtol | agreement | error (1σ)",
         heads.join(" | ")
     );
     let rows: Vec<Vec<String>> = data
@@ -80,6 +80,7 @@ fn discretisation_markdown(data: &TableData) -> String {
             r.push(q.spread.map_or("—".into(), |x| sig(x / d.point.p.abs(), 2)));
             r.push(q.observed_order.map_or("—".into(), |x| sig(x, 3)));
             r.push(q.richardson_error.map_or("—".into(), |x| sig(x, 2)));
+            r.push(q.tolerance_order.map_or("—".into(), |x| sig(x, 2)));
             r.push(agreement_text(l));
             r.push(q.widened_error.map_or("—".into(), |x| sig(x, 2)));
             Some(r)
