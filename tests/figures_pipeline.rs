@@ -366,7 +366,7 @@ fn audit_command_writes_both_files_and_names_bad_input() {
         "audit.json lacks the claims"
     );
     let md = std::fs::read_to_string(out.join("AUDIT.md")).unwrap();
-    assert!(md.contains("## Claims at a glance") && md.contains("## Glossary"));
+    assert!(md.contains("## Claims\n") && md.contains("## Glossary"));
     assert!(
         md.contains("| [`div.bounded`](claims/div.bounded.md) |"),
         "{md}"

@@ -78,6 +78,26 @@ fn verdict_cell(findings: &[&Finding]) -> String {
         .join(" ")
 }
 
+/// The verdict glyph and what the code computed, in a few words: "✗
+/// period 1", "esc ✓ escapes at t = 8.55; on its attractor r(θ, φ) = 0.999".
+fn verdict_words(findings: &[&Finding]) -> String {
+    findings
+        .iter()
+        .map(|f| {
+            let glyph = verdict_cell(&[f]);
+            match &f.on_attractor {
+                Some(g) => format!(
+                    "{glyph} {}; on its attractor {}",
+                    cell(&f.reproduced),
+                    cell(&g.reproduced)
+                ),
+                None => format!("{glyph} {}", cell(&f.reproduced)),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// "robust", or the move that flips the verdict and what it gives.
 fn robustness(f: &Finding) -> String {
     match &f.fragile {
@@ -222,7 +242,9 @@ pub fn to_markdown(a: &Audit) -> String {
           — not checkable; esc ✓ / esc ✗: the run from the stated initial condition escapes, and the claim read on the \
           variant's bounded attractor at Table 1 is ✓ / ✗; * fragile (the verdict changes when a cut-off moves by ±25 %, \
           the window is halved or another integrator's numbers are read).\n\n";
-    s += "## Claims at a glance\n\nThe same in one picture: [verdicts.png](verdicts.png).\n\n| claim | kind | location | paper |";
+    s += "## Claims\n\nEach cell: the verdict and what the code computed, in a few words; the claim's page (linked \
+          from its id) gives the rule and the reason in full. All verdicts in one picture: \
+          [verdicts.png](verdicts.png).\n\n| claim | kind | location | paper |";
     for v in Variant::ALL {
         s += &format!(" `{}` |", v.name());
     }
@@ -235,11 +257,11 @@ pub fn to_markdown(a: &Audit) -> String {
             claim_page_name(&r.claim.id),
             kind_name(r.claim.kind),
             cell(&r.claim.location),
-            verdict_cell(&paper)
+            verdict_words(&paper)
         );
         for v in Variant::ALL {
             let fs: Vec<&Finding> = r.findings.iter().filter(|f| f.variant == Some(v)).collect();
-            s += &format!(" {} |", verdict_cell(&fs));
+            s += &format!(" {} |", verdict_words(&fs));
         }
         s += "\n";
     }
