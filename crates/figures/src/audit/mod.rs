@@ -88,7 +88,7 @@ use model::Variant;
 use crate::error::FigureError;
 use crate::evidence::EvidenceStore;
 use crate::ledger::Claim;
-use sensitivity::evaluate_one;
+use sensitivity::{evaluate_one, reread};
 
 /// Evaluate every claim of the ledger.
 ///
@@ -104,6 +104,45 @@ pub fn run(ctx: &Context<'_>) -> Result<Audit, FigureError> {
         });
     }
     evaluate(ctx, &ctx.ledger.claims)
+}
+
+/// Read again, on the variant's bounded attractor, every finding that
+/// rests on an escaping stated run ([`Finding::start_escaped`]), if any
+/// does. Where no attractor point can be computed (e.g. the basin map
+/// fails for the parameters), the finding keeps its verdict and its reason
+/// says why it was not read again.
+///
+/// # Errors
+/// Cancellation; an evaluator's error in a reading.
+fn read_on_attractors(ctx: &Context<'_>, results: &mut [ClaimResult]) -> Result<(), FigureError> {
+    let escaped = |r: &ClaimResult| r.findings.iter().any(|f| f.start_escaped);
+    if !results.iter().any(escaped) {
+        return Ok(());
+    }
+    let stores: Vec<EvidenceStore> = Variant::ALL
+        .iter()
+        .map(|_| EvidenceStore::default())
+        .collect();
+    let readings = match attractor_readings(ctx, &stores) {
+        Ok(r) => r,
+        Err(FigureError::Cancelled) => return Err(FigureError::Cancelled),
+        Err(e) => {
+            for f in results.iter_mut().flat_map(|r| &mut r.findings) {
+                if f.start_escaped {
+                    f.reason += &format!("; not read on an attractor: {e}");
+                }
+            }
+            return Ok(());
+        }
+    };
+    for r in results.iter_mut().filter(|r| escaped(r)) {
+        ctx.check_cancelled()?;
+        let ev = evaluator(&r.claim.id).expect("evaluated above");
+        for reading in &readings {
+            reread(reading, ev, r)?;
+        }
+    }
+    Ok(())
 }
 
 /// The reading on the attractor of every variant that has one
@@ -125,11 +164,6 @@ fn attractor_readings<'b>(
 /// [`FigureError::Coverage`] naming a claim without evaluator; otherwise
 /// the first evaluator's error.
 pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureError> {
-    let stores: Vec<EvidenceStore> = Variant::ALL
-        .iter()
-        .map(|_| EvidenceStore::default())
-        .collect();
-    let readings = attractor_readings(ctx, &stores)?;
     let bar = ctx.progress.bar(claims.len() as u64, "audit");
     let mut results = Vec::new();
     for claim in claims {
@@ -139,9 +173,10 @@ pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureErro
             claims_without_evaluator: vec![claim.id.clone()],
             evaluators_without_claim: vec![],
         })?;
-        results.push(evaluate_one(ctx, claim, ev, &readings)?);
+        results.push(evaluate_one(ctx, claim, ev)?);
         bar.inc(1);
     }
+    read_on_attractors(ctx, &mut results)?;
     bar.finish_and_clear();
     Ok(Audit {
         quality: ctx.quality,

@@ -18,9 +18,7 @@ use crate::ledger::Claim;
 /// if it read the Table 1 spectra with each other rung's of the
 /// convergence ladder ([`crate::compute::convergence`]);
 /// a finding whose verdict changes under a move is marked fragile with the
-/// first such move. A finding that rests on an escape from the stated
-/// initial condition is then read again, the same way, in the reading on
-/// the variant's attractor among `readings` (if any).
+/// first such move.
 ///
 /// # Errors
 /// The evaluator's.
@@ -28,7 +26,6 @@ pub(super) fn evaluate_one(
     ctx: &Context<'_>,
     claim: &Claim,
     ev: &Evaluator,
-    readings: &[Context<'_>],
 ) -> Result<ClaimResult, FigureError> {
     let nominal = Knobs::nominal();
     let mut findings = (ev.evaluate)(ctx, claim, &nominal)?;
@@ -60,21 +57,6 @@ pub(super) fn evaluate_one(
             }
         }
     }
-    for r in readings {
-        let escaped =
-            |f: &Finding| f.start_escaped && f.variant.is_some_and(|v| r.variants().contains(&v));
-        if !findings.iter().any(escaped) {
-            continue;
-        }
-        let again = evaluate_one(r, claim, ev, &[])?;
-        for f in findings.iter_mut().filter(|f| escaped(f)) {
-            f.on_attractor = again
-                .findings
-                .iter()
-                .find(|g| g.variant == f.variant)
-                .map(|g| Box::new(reworded(r, g.clone())));
-        }
-    }
     Ok(ClaimResult {
         claim: claim.clone(),
         rule: ev.rule,
@@ -83,4 +65,31 @@ pub(super) fn evaluate_one(
         discretised,
         findings,
     })
+}
+
+/// Read the findings of `r` that rest on an escaping stated run again in
+/// `reading` (a context on a variant's attractor), the same way
+/// ([`evaluate_one`]), and attach each as [`Finding::on_attractor`].
+///
+/// # Errors
+/// The evaluator's.
+pub(super) fn reread(
+    reading: &Context<'_>,
+    ev: &Evaluator,
+    r: &mut ClaimResult,
+) -> Result<(), FigureError> {
+    let escaped =
+        |f: &Finding| f.start_escaped && f.variant.is_some_and(|v| reading.variants().contains(&v));
+    if !r.findings.iter().any(escaped) {
+        return Ok(());
+    }
+    let again = evaluate_one(reading, &r.claim, ev)?;
+    for f in r.findings.iter_mut().filter(|f| escaped(f)) {
+        f.on_attractor = again
+            .findings
+            .iter()
+            .find(|g| g.variant == f.variant)
+            .map(|g| Box::new(reworded(reading, g.clone())));
+    }
+    Ok(())
 }

@@ -91,7 +91,7 @@ fn a_verdict_that_moves_with_the_integrator_is_fragile() {
             rule: "holds",
             evaluate: flips_on_the_last_rung,
         };
-        let r = evaluate_one(ctx, &claim, &ev, &[]).unwrap();
+        let r = evaluate_one(ctx, &claim, &ev).unwrap();
         assert!(r.discretised && !r.statistical);
         assert_eq!(r.findings[0].verdict, Verdict::Reproduced);
         assert_eq!(
@@ -113,7 +113,7 @@ fn a_verdict_decided_by_a_hair_is_fragile_and_counted_apart() {
             rule: "share ≥ `share`",
             evaluate: hair_and_margin,
         };
-        let r = evaluate_one(ctx, &claim, &ev, &[]).unwrap();
+        let r = evaluate_one(ctx, &claim, &ev).unwrap();
         assert_eq!(r.cutoffs, vec![("share", 0.8)]);
         assert!(!r.statistical);
         let (hair, margin) = (&r.findings[0], &r.findings[1]);
@@ -259,7 +259,7 @@ fn the_plane_claim_is_re_run_on_the_ladder() {
     without_spots(|ctx| {
         let claim = test_claim("fig7.robust");
         let ev = evaluator("fig7.robust").unwrap();
-        let r = evaluate_one(ctx, &claim, ev, &[]).unwrap();
+        let r = evaluate_one(ctx, &claim, ev).unwrap();
         assert!(r.discretised);
     });
 }
@@ -269,7 +269,7 @@ fn a_figure_7_claim_is_re_run_on_the_ladder() {
     without_spots(|ctx| {
         let claim = test_claim("fig7a.F_onset");
         let ev = evaluator("fig7a.F_onset").unwrap();
-        let r = evaluate_one(ctx, &claim, ev, &[]).unwrap();
+        let r = evaluate_one(ctx, &claim, ev).unwrap();
         assert!(r.discretised && r.statistical);
     });
 }

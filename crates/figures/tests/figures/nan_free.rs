@@ -57,7 +57,13 @@ fn bad_token(text: &str) -> Option<&str> {
 
 /// A `null` in `v` anywhere but under a key that is legitimately optional.
 fn null_path(v: &Value, path: &str) -> Option<String> {
-    const OPTIONAL: &[&str] = &["note", "variant", "fragile", "classification"];
+    const OPTIONAL: &[&str] = &[
+        "note",
+        "variant",
+        "fragile",
+        "classification",
+        "on_attractor",
+    ];
     match v {
         Value::Null if !OPTIONAL.iter().any(|k| path.ends_with(&format!(".{k}"))) => {
             Some(path.to_string())
