@@ -110,9 +110,10 @@ pub use certify::torus::{TorusEvidence, torus_evidence};
 pub use classify::classified_orbit::{ClassifiedOrbit, ClassifyOptions, classified_orbit};
 pub use classify::rule::{AttractorClass, ClassRule, Evidence, Lambda1, Undecided, exponent_sign};
 pub use evidence::convergence::{
-    Agreement, ConvergenceOptions, ConvergenceStudy, Estimate, ExitTimeOptions, Integrator,
-    QuantityConvergence, QuantityKind, convergence_study, exit_time, observed_order,
+    Agreement, ConvergenceOptions, ConvergenceStudy, Estimate, Integrator, QuantityConvergence,
+    QuantityKind, convergence_study, observed_order,
 };
+pub use evidence::exit_time::{ExitTimeOptions, exit_time};
 pub use integrate::dopri5::{Dopri5Options, Dopri5Stepper, Dopri5Tolerances, dopri5};
 pub use integrate::ensemble::lanes::{
     LaneJacobian, LaneSystem, Lanes, PerLane, from_lanes, per_component, per_lane, to_lanes,

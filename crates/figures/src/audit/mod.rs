@@ -41,7 +41,8 @@
 //! of its bounded Table 1 attractor), `evaluators.rs` (the evaluator list, one per
 //! claim id, and the coverage of the ledger), `sensitivity.rs` (each
 //! claim at the nominal cut-offs and with every one moved), `results.rs`
-//! (what an audit found), `render.rs` (Markdown and JSON: `AUDIT.md`, a
+//! (what an audit found), `headline.rs` (the bottom line and the executive
+//! summary), `render.rs` (Markdown and JSON: `AUDIT.md`, a
 //! page per claim, `audit.json`) and `picture.rs` (the verdicts in one
 //! picture).
 //!
@@ -58,7 +59,9 @@ mod equilibrium_claims;
 mod evaluators;
 mod fig7_vs_fig8;
 mod finding_claims;
+mod headline;
 mod linearisation_claims;
+mod markdown;
 mod on_attractor;
 mod paper_claims;
 mod picture;
@@ -77,8 +80,9 @@ pub use context::Context;
 pub use criteria::Knobs;
 pub use evaluators::{coverage, evaluator, Coverage, Evaluator, EVALUATORS};
 pub use fig7_vs_fig8::{disagreements_csv, fig7_vs_fig8, Comparison, Disagreement};
+pub use markdown::claim_page_name;
 pub use picture::{write_picture, VerdictGrid};
-pub use render::{claim_page, claim_page_name, to_json, to_markdown};
+pub use render::{claim_page, to_json, to_markdown};
 pub use results::{Audit, ClaimResult};
 pub use rungs::PLANE_RUNG;
 pub use verdict::{verdict_if, Finding, Findings, Tally, Verdict};
