@@ -440,6 +440,8 @@ fn the_rule_as_a_table() {
         ("DOPRI5 order 1 in rtol", [Some((1.0 + 16e-4, 0.0)), Some((1.0 + 1e-4, 0.0)), Some((1.0 + 1e-4 / 16.0, 0.0)), Some((1.0 + 1e-6, 0.0)), Some((1.0 + 1e-8, 0.0)), Some((1.0 + 1e-10, 0.0))]),
         // an order-4 RK4 ladder whose differences are below the DOPRI5 rungs' spread: no order
         ("RK4 below the DOPRI5 spread", [Some((1.0 + 16e-10, 0.0)), Some((1.0 + 1e-10, 0.0)), Some((1.0 + 1e-10 / 16.0, 0.0)), Some((1.0, 0.0)), Some((1.0 + 1e-8, 0.0)), Some((1.0 - 1e-8, 0.0))]),
+        // differences 5.1e-7 then 4e-10: p = 10.3, beyond twice RK4's order
+        ("superconvergent", [Some((1.0 + 5.12e-7, 0.0)), Some((1.0 + 4e-10, 0.0)), Some((1.0, 0.0)), Some((1.0, 0.0)), Some((1.0, 0.0)), Some((1.0, 0.0))]),
     ]), @r"
     identical: agrees; spread 0.0e0; widened 1.0e-3; order —; rtol order —
     within 3σ combined: agrees; spread 4.0e-3; widened 1.0e-3; order —; rtol order —
@@ -449,5 +451,6 @@ fn the_rule_as_a_table() {
     the reference escaped: missing at rung 0 (escaped); spread —; widened —; order —; rtol order —
     DOPRI5 order 1 in rtol: disagrees at rung 1 (ratio inf); spread 1.6e-3; widened 1.6e-3; order 4.00; rtol order 1.00
     RK4 below the DOPRI5 spread: disagrees at rung 1 (ratio inf); spread 1.2e-8; widened 1.2e-8; order —; rtol order —
+    superconvergent: disagrees at rung 1 (ratio inf); spread 5.1e-7; widened 5.1e-7; order —; rtol order —
     ");
 }

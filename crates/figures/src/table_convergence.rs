@@ -182,8 +182,9 @@ pub fn render_markdown(
         "Deterministic: the time the trajectory reaches ‖x‖ = {ESCAPE_RADIUS}, located inside \
          the step (cubic Hermite for RK4, the continuous extension for DOPRI5), with the \
          observed order of the RK4 rungs and the Richardson estimate of rung 1's error (given \
-         only where both RK4 differences exceed the spread of the DOPRI5 rungs, the level to \
-         which the reference itself is known), and the DOPRI5 rungs' own order p in their \
+         only where both RK4 differences exceed the difference of the two tightest DOPRI5 \
+         rungs, the level to which the reference itself is known, and the order is at most 8, \
+         twice RK4's), and the DOPRI5 rungs' own order p in their \
          tolerance (error ∝ rtol^p). Tables and figures report the end of the step that \
          crossed (resolution h).\n\n"
     ));

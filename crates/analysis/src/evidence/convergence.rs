@@ -232,8 +232,9 @@ pub struct QuantityConvergence {
     /// Its value at each rung (`None` where the rung has none).
     pub values: Vec<Option<Estimate>>,
     /// Observed order of the RK4 rungs (deterministic quantities in the
-    /// asymptotic range only, with both differences above the DOPRI5
-    /// rungs' spread, the level to which the reference itself is known).
+    /// asymptotic range only: an order at most 8, both differences above
+    /// the two tightest DOPRI5 rungs' difference, the level to which the
+    /// reference itself is known).
     pub observed_order: Option<f64>,
     /// Richardson estimate of the reference's error (same condition).
     pub richardson_error: Option<f64>,
@@ -398,9 +399,16 @@ fn judge(
     }
 }
 
+/// The largest observed RK4 order taken as one: twice the method's order
+/// 4. Beyond it the differences are not truncation errors in the
+/// asymptotic range (e.g. an error that changes its cause between the
+/// rungs), and no order is given.
+const MAX_RK4_ORDER: f64 = 8.0;
+
 /// Observed order and Richardson error of the first three RK4 rungs (steps
-/// `h, h/2, h/4`), in the asymptotic range and with both differences above
-/// the spread of the DOPRI5 rungs (below it the RK4 differences are not
+/// `h, h/2, h/4`), in the asymptotic range (an order at most
+/// [`MAX_RK4_ORDER`]) and with both differences above the difference of
+/// the two tightest DOPRI5 rungs (below it the RK4 differences are not
 /// resolved: the reference is known no better); and the DOPRI5 rungs' own
 /// order in their tolerance.
 fn order(
@@ -415,13 +423,12 @@ fn order(
             _ => None,
         })
         .collect();
-    let floor = dopri
-        .iter()
-        .map(|d| d.1)
-        .fold(None, |m: Option<(f64, f64)>, x| {
-            Some(m.map_or((x, x), |(lo, hi)| (lo.min(x), hi.max(x))))
-        })
-        .map_or(0.0, |(lo, hi)| hi - lo);
+    // the level to which the reference is known: the two tightest DOPRI5
+    // rungs' difference
+    let floor = match dopri[..] {
+        [.., (_, a), (_, b)] => (a - b).abs(),
+        _ => 0.0,
+    };
     let tolerance_order = match dopri[..] {
         [(r0, q0), (r1, q1), (r2, q2)] => observed_order([r0, r1, r2], [q0, q1, q2]).map(|x| x.0),
         _ => None,
@@ -439,8 +446,8 @@ fn order(
     match rk4[..] {
         [(h0, q0), (h1, q1), (h2, q2)] if resolved(q0, q1) && resolved(q1, q2) => {
             match observed_order([h0, h1, h2], [q0, q1, q2]) {
-                Some((p, e)) => (Some(p), Some(e), tolerance_order),
-                None => (None, None, tolerance_order),
+                Some((p, e)) if p <= MAX_RK4_ORDER => (Some(p), Some(e), tolerance_order),
+                _ => (None, None, tolerance_order),
             }
         }
         _ => (None, None, tolerance_order),
