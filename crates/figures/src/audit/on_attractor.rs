@@ -141,7 +141,9 @@ pub(super) fn bounded_certified(c: &analysis::CertifiedClass) -> bool {
 /// point, and the reason says first where that point is.
 pub(super) fn reworded(r: &Context<'_>, mut f: super::Finding) -> super::Finding {
     for s in [&mut f.reason, &mut f.reproduced] {
-        *s = s.replace("the stated initial condition", ATTRACTOR_POINT);
+        *s = s
+            .replace("the stated initial condition", ATTRACTOR_POINT)
+            .replace("the stated start", ATTRACTOR_POINT);
     }
     if let Some(d) = r.start_description() {
         f.reason = format!("from {d}: {}", f.reason);

@@ -149,11 +149,7 @@ fn findings_are_complete_and_explained() {
             "{id}: {}",
             g.reason
         );
-        assert!(
-            !g.reason.contains("stated initial condition"),
-            "{id}: {}",
-            g.reason
-        );
+        assert!(!g.reason.contains("stated"), "{id}: {}", g.reason);
         (g.verdict, f.tally())
     };
     assert_eq!(
