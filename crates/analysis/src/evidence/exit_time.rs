@@ -6,7 +6,7 @@ use crate::base::error::{AnalysisError, require_finite, require_positive};
 use crate::base::vector::norm_sq;
 use crate::evidence::convergence::Integrator;
 use crate::integrate::dopri5::Dopri5Stepper;
-use crate::integrate::escape::EscapeBound;
+use crate::integrate::escape::{EscapeBound, bisect};
 use crate::integrate::outcome::EscapeReason;
 use crate::integrate::rk4::Rk4Stepper;
 use crate::integrate::stepper::Stepper;
@@ -137,21 +137,4 @@ pub fn exit_time<S: OdeSystem<N> + ?Sized, const N: usize>(
             Ok(stayed())
         }
     }
-}
-
-/// The first `s ∈ (lo, hi]` where `outside(s)`, given `outside(hi)`: 200
-/// bisections or until the interval stops shrinking.
-fn bisect(mut lo: f64, mut hi: f64, outside: impl Fn(f64) -> bool) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if outside(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
 }

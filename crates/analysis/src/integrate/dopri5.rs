@@ -19,7 +19,7 @@
 
 use crate::base::error::{AnalysisError, require_finite, require_non_negative, require_positive};
 use crate::base::vector::norm_sq;
-use crate::integrate::escape::EscapeBound;
+use crate::integrate::escape::{EscapeBound, bisect};
 use crate::integrate::outcome::{EscapeReason, Outcome};
 use crate::integrate::stepper::{DenseOutput, Stepper};
 use crate::integrate::trajectory::Trajectory;
@@ -452,18 +452,7 @@ impl<S: OdeSystem<N>, const N: usize> Stepper<N> for Dopri5Stepper<S, N> {
     fn crossing(&self, bound: f64) -> Option<(f64, [f64; N])> {
         #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN state counts as outside
         let outside = |s: f64| !(norm_sq(&self.dense.at(s)) <= bound * bound);
-        let (mut lo, mut hi) = (self.t_prev, self.t);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if outside(mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
+        let hi = bisect(self.t_prev, self.t, outside);
         Some((hi, self.dense.at(hi)))
     }
 }

@@ -126,3 +126,20 @@ fn escape_from<const N: usize>(reason: EscapeReason, t: f64, x: [f64; N]) -> Esc
         reason,
     }
 }
+
+/// The first `s ∈ (lo, hi]` where `outside(s)`, given `outside(hi)`: 200
+/// bisections or until the interval stops shrinking.
+pub(crate) fn bisect(mut lo: f64, mut hi: f64, outside: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if outside(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
