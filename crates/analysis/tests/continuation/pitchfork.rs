@@ -101,3 +101,53 @@ fn a_branch_point_of_a_symmetric_orbit_is_a_pitchfork_with_mirror_daughters() {
     let kinds: Vec<_> = u.bifurcations.iter().map(|x| x.kind).collect();
     assert_eq!(kinds, [BifurcationKind::BranchPoint]);
 }
+
+/// The pitchfork of `Symmetric` located on long steps, with and without the
+/// second, short-step location ([`ContinuationOptions::refine_branch_points`]).
+fn pitchfork_on_long_steps(refine: bool) -> analysis::BifurcationPoint<1> {
+    let opts = ContinuationOptions {
+        ds: 0.1,
+        ds_max: 0.1,
+        refine_branch_points: refine,
+        ..ContinuationOptions::in_range(-0.5, 0.5)
+    };
+    let b = continue_orbit(|p| Symmetric { p }, -0.5, [0.0], &opts).unwrap();
+    b.bifurcations
+        .into_iter()
+        .find(|x| x.kind == BifurcationKind::Pitchfork)
+        .expect("the pitchfork is found on long steps too")
+}
+
+#[test]
+fn a_pitchfork_found_on_long_steps_is_located_again_on_short_ones() {
+    // the reference: short steps, where the first location is already good
+    let fine = ContinuationOptions {
+        ds: 1e-3,
+        ds_max: 1e-3,
+        max_steps: 5000,
+        refine_branch_points: false,
+        ..ContinuationOptions::in_range(-0.5, 0.5)
+    };
+    let reference = continue_orbit(|p| Symmetric { p }, -0.5, [0.0], &fine)
+        .unwrap()
+        .bifurcations
+        .into_iter()
+        .find(|x| x.kind == BifurcationKind::Pitchfork)
+        .unwrap();
+    let off = |b: &analysis::BifurcationPoint<1>| (b.critical.re - 1.0).hypot(b.critical.im);
+    let (coarse, refined) = (
+        pitchfork_on_long_steps(false),
+        pitchfork_on_long_steps(true),
+    );
+    // here both locations are near rounding, yet the second one is strictly
+    // nearer the short-step reference (it is the same short-step method);
+    // with the refinement off the two would be equal and this would fail
+    assert!(off(&refined) <= 1e-12, "{:e}", off(&refined));
+    assert!(
+        (refined.p - reference.p).abs() < (coarse.p - reference.p).abs(),
+        "reference {}, coarse {}, refined {}",
+        reference.p,
+        coarse.p,
+        refined.p
+    );
+}

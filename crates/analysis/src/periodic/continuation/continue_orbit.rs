@@ -3,12 +3,14 @@
 use crate::base::control::Control;
 use crate::base::error::{AnalysisError, require_finite_state};
 use crate::base::sweep::Direction;
+use crate::base::vector::norm_sq;
+use crate::periodic::bifurcation_points::BifurcationPoint;
 use crate::periodic::bifurcation_points::{BifurcationKind, TestFunctions, flip_vector};
 use crate::periodic::continuation::branch::{Branch, BranchPoint, StopReason};
 use crate::periodic::continuation::corrector::{Fail, Point, Problem, bordered, solve_at};
 use crate::periodic::continuation::locate::locate_between;
 use crate::periodic::continuation::options::ContinuationOptions;
-use crate::periodic::periodic_orbit::PeriodicOrbitError;
+use crate::periodic::periodic_orbit::{PeriodicOrbitError, sub};
 use crate::periodic::shooting::{displaced, newton_points, unknowns_from};
 use crate::periodic::symmetry::is_symmetric;
 use crate::system::traits::Jacobian;
@@ -235,6 +237,14 @@ where
                         };
                         b.eigenvector = flip_vector(&b.orbit.monodromy, b.critical.re);
                     }
+                    if opts.refine_branch_points
+                        && matches!(
+                            b.kind,
+                            BifurcationKind::Pitchfork | BifurcationKind::BranchPoint
+                        )
+                    {
+                        b = refined(&make, opts, &points, &bp, b, ds, ctl)?;
+                    }
                     let kind = b.kind;
                     if b.p >= opts.p_min && b.p <= opts.p_max {
                         bifurcations.push(b);
@@ -271,4 +281,143 @@ where
         bifurcations,
         stop,
     })
+}
+
+/// `b` located again by a local continuation with short steps
+/// ([`crate::relocate_bifurcation`]) on the branch so far (`points`, then `bp`),
+/// if that finds a point of the same kind within the step `ds` of it whose
+/// critical multiplier is nearer +1; else `b` as it is ([`ContinuationOptions::refine_branch_points`]).
+///
+/// # Errors
+/// Cancellation only: a local continuation that fails otherwise keeps `b`.
+fn refined<S, const N: usize>(
+    make: &dyn Fn(f64) -> S,
+    opts: &ContinuationOptions,
+    points: &[BranchPoint<N>],
+    bp: &BranchPoint<N>,
+    b: BifurcationPoint<N>,
+    ds: f64,
+    ctl: &Control<'_>,
+) -> Result<BifurcationPoint<N>, PeriodicOrbitError<N>>
+where
+    S: Jacobian<N>,
+{
+    let so_far: Vec<BranchPoint<N>> = points.iter().chain(std::iter::once(bp)).cloned().collect();
+    match relocate_on(make, &so_far, opts.orbit.period, &b, opts, ctl) {
+        // kept only where its critical multiplier is nearer +1 than the
+        // first location's: the second location must be the better one
+        Ok(r)
+            if r.kind == b.kind
+                && (r.p - b.p).abs() <= ds.abs()
+                && (r.critical.re - 1.0).hypot(r.critical.im)
+                    < (b.critical.re - 1.0).hypot(b.critical.im) =>
+        {
+            Ok(r)
+        }
+        Err(RelocateError::Continuation(PeriodicOrbitError::Analysis(e)))
+            if ctl.check().is_err() =>
+        {
+            Err(PeriodicOrbitError::Analysis(e))
+        }
+        _ => Ok(b),
+    }
+}
+
+/// Why [`relocate_bifurcation`](crate::relocate_bifurcation) found no point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RelocateError<const N: usize> {
+    /// The branch has no point far enough from the bifurcation (at least
+    /// `1e-3 max(|p*|, 1e-3)` away in `p`) to start from.
+    NoStart,
+    /// The local continuation failed.
+    Continuation(PeriodicOrbitError<N>),
+    /// The local branch ended (why: the stop) without a bifurcation of the
+    /// kind.
+    NotFound(StopReason<N>),
+}
+
+impl<const N: usize> std::fmt::Display for RelocateError<N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NoStart => f.write_str("no branch point to start the local continuation from"),
+            Self::Continuation(e) => write!(f, "the local continuation failed: {e}"),
+            Self::NotFound(stop) => {
+                write!(f, "not found on the local branch (it {stop})")
+            }
+        }
+    }
+}
+
+/// [`crate::relocate_bifurcation`] on the branch points `points` of a
+/// period-`period` branch (see there for the method).
+pub(crate) fn relocate_on<S, const N: usize>(
+    make: &dyn Fn(f64) -> S,
+    points: &[BranchPoint<N>],
+    period: usize,
+    point: &BifurcationPoint<N>,
+    opts: &ContinuationOptions,
+    ctl: &Control<'_>,
+) -> Result<BifurcationPoint<N>, RelocateError<N>>
+where
+    S: Jacobian<N>,
+{
+    let p_star = point.p;
+    let gap = 1e-3 * p_star.abs().max(1e-3);
+    let x_star = point.orbit.x();
+    let dist =
+        |b: &BranchPoint<N>| ((b.p - p_star).powi(2) + norm_sq(&sub(&b.orbit.x(), &x_star))).sqrt();
+    // the pair of consecutive branch points the point was located between
+    // (the smallest sum of distances to it), then back along the branch to
+    // the first point at least `gap` away in the parameter
+    let pair = (1..points.len()).min_by(|&a, &b| {
+        (dist(&points[a - 1]) + dist(&points[a]))
+            .total_cmp(&(dist(&points[b - 1]) + dist(&points[b])))
+    });
+    let start = pair
+        .and_then(|i| {
+            points[..i]
+                .iter()
+                .rev()
+                .find(|b| (b.p - p_star).abs() >= gap)
+        })
+        .or_else(|| {
+            points
+                .iter()
+                .filter(|b| (b.p - p_star).abs() >= gap)
+                .min_by(|a, b| dist(a).total_cmp(&dist(b)))
+        })
+        .ok_or(RelocateError::NoStart)?;
+    let w = (p_star - start.p).abs();
+    let mut o = *opts;
+    o.orbit.period = period;
+    o.orbit.winding = start.orbit.winding;
+    o.p_min = start.p.min(p_star) - w;
+    o.p_max = start.p.max(p_star) + w;
+    o.direction = if p_star > start.p {
+        Direction::Forward
+    } else {
+        Direction::Backward
+    };
+    // steps of a quarter of the distance to the point in (x, p): a fold
+    // lies further along the branch than its distance in p alone
+    o.ds_max = (dist(start) / 4.0).clamp(o.ds_min, opts.ds_max.max(o.ds_min));
+    o.ds = o.ds.clamp(o.ds_min, o.ds_max);
+    o.detect = true;
+    o.stop_at = Some(point.kind);
+    // the local steps are short already: no second refinement
+    o.refine_branch_points = false;
+    let local = continue_from(
+        make,
+        start.p,
+        Start::Points(start.orbit.points.clone()),
+        &o,
+        ctl,
+    )
+    .map_err(RelocateError::Continuation)?;
+    let stop = local.stop.clone();
+    local
+        .bifurcations
+        .into_iter()
+        .find(|b| b.kind == point.kind)
+        .ok_or(RelocateError::NotFound(stop))
 }

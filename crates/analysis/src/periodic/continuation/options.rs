@@ -39,6 +39,14 @@ pub const FD_REFINEMENTS: usize = 8;
 ///   Default `true`.
 /// * `stop_at` — stop at the first located bifurcation of this kind.
 ///   Default `None`.
+/// * `refine_branch_points` — locate each branch point and pitchfork a
+///   second time by a local continuation with short steps from a branch
+///   point before it ([`relocate_bifurcation`](crate::relocate_bifurcation)),
+///   and keep that value where its critical multiplier is nearer +1: at a branch point the corrector fixes the orbit
+///   only to about `residual_tol^(1/3)` along the critical direction, so
+///   the locator's trial points on a long step stray and its value can be
+///   off by far more than `locate_tol` (the double-well pitchfork at
+///   Kc ≈ 1.4619 by 6·10⁻⁶). Default `true`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContinuationOptions {
     /// Period, map and Newton tolerances.
@@ -69,6 +77,8 @@ pub struct ContinuationOptions {
     pub detect: bool,
     /// Stop at the first bifurcation of this kind.
     pub stop_at: Option<BifurcationKind>,
+    /// Locate branch points and pitchforks again with short steps.
+    pub refine_branch_points: bool,
 }
 
 impl Default for ContinuationOptions {
@@ -88,6 +98,7 @@ impl Default for ContinuationOptions {
             locate_tol: 1e-8,
             detect: true,
             stop_at: None,
+            refine_branch_points: true,
         }
     }
 }
