@@ -118,12 +118,7 @@ pub fn exit_time<S: OdeSystem<N> + ?Sized, const N: usize>(
             let mut st = Dopri5Stepper::new(sys, t0, x0, tol);
             st.stop_at(t_end);
             while st.t() < t_end {
-                if st.attempts() >= opts.max_steps {
-                    return Err(AnalysisError::TooManySteps {
-                        max_steps: opts.max_steps,
-                        t: st.t(),
-                    });
-                }
+                st.within_budget(opts.max_steps)?;
                 if let Err(e) = bound.step(&mut st) {
                     return Ok(match e.reason {
                         EscapeReason::NormExceeded { .. } => Ok(e.t),

@@ -321,6 +321,22 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5Stepper<S, N> {
         self.attempts
     }
 
+    /// `Ok` while fewer than `max_steps` attempts are spent, else
+    /// [`AnalysisError::TooManySteps`] at the current time: the budget
+    /// check of every loop that steps a `Dopri5Stepper` by hand.
+    ///
+    /// # Errors
+    /// [`AnalysisError::TooManySteps`] once the budget is spent.
+    pub fn within_budget(&self, max_steps: u64) -> Result<(), AnalysisError> {
+        if self.attempts >= max_steps {
+            return Err(AnalysisError::TooManySteps {
+                max_steps,
+                t: self.t,
+            });
+        }
+        Ok(())
+    }
+
     /// The step the next attempt will try.
     pub fn next_step_size(&self) -> f64 {
         self.h
@@ -512,12 +528,7 @@ pub fn dopri5<S: OdeSystem<N> + ?Sized, const N: usize>(
     let mut st = Dopri5Stepper::new(sys, t0, x0, opts.tolerances);
     st.stop_at(t_end);
     while st.t() < t_end {
-        if st.attempts() >= opts.max_steps {
-            return Err(AnalysisError::TooManySteps {
-                max_steps: opts.max_steps,
-                t: st.t(),
-            });
-        }
+        st.within_budget(opts.max_steps)?;
         let step = opts.escape.step(&mut st);
         let until = step.as_ref().map_or_else(|e| e.t, |()| st.t());
         let inside = |s: f64| step.is_ok() && s <= until || s < until;

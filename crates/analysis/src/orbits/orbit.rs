@@ -285,12 +285,7 @@ fn advance_to<S: OdeSystem<N>, const N: usize>(
 ) -> Result<Option<Escape<N>>, AnalysisError> {
     st.stop_at(t_stop);
     while st.t() < t_stop {
-        if st.attempts() >= budget {
-            return Err(AnalysisError::TooManySteps {
-                max_steps: budget,
-                t: st.t(),
-            });
-        }
+        st.within_budget(budget)?;
         if let Err(e) = bound.step(st) {
             return Ok(Some(e));
         }
