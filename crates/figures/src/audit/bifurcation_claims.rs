@@ -14,7 +14,10 @@ use model::Variant;
 use super::context::Context;
 use super::criteria::Knobs;
 use super::criteria::{class_runs, periodic_windows};
-use super::diagram_runs::{classes, describe, onset_on_panel, panel, per_panel, runs};
+use super::diagram_runs::{
+    classes, describe, one_value_decides, onset_on_panel, panel, per_panel, runs,
+};
+use super::hair::Judged;
 use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::branches::UNIT_MARGIN;
 use crate::compute::branches::{course_text, doubling_chains, PanelBranches, SeedSource};
@@ -476,10 +479,14 @@ pub fn windows(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                 )
             })
             .collect();
-        (
-            !found.is_empty(),
-            format!("{} windows", found.len()),
-            if found.is_empty() {
+        let ok = !found.is_empty();
+        Judged {
+            ok,
+            hair: one_value_decides(k, &p.values, "ω", &c, ok, |c| {
+                !periodic_windows(c).is_empty()
+            }),
+            reproduced: format!("{} windows", found.len()),
+            reason: if found.is_empty() {
                 format!(
                     "no periodic run between chaotic ones; fresh starts: {}",
                     describe(&p.values, &class_runs(&c), 4)
@@ -490,6 +497,6 @@ pub fn windows(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     found.join("; ")
                 )
             },
-        )
+        }
     })
 }

@@ -30,6 +30,9 @@
 //!   values with chaotic runs on both sides.
 //! * **onset** ([`onset`]): the first chaotic run of at least a given
 //!   length after a periodic run (undecided values skipped over).
+//! * **a hair and one point** (`audit/hair.rs`): a share within its
+//!   binomial error of its cut-off, or a sweep verdict one interior value
+//!   decides, is fragile.
 
 use std::cell::RefCell;
 use std::cmp::Ordering;
@@ -42,6 +45,17 @@ use crate::text::{num, sig};
 
 /// The moves of every cut-off in the sensitivity check: −25 % and +25 %.
 pub const MOVES: [f64; 2] = [0.75, 1.25];
+
+/// Nominal `min_switches`: passages between the wells a switching run needs.
+pub const MIN_SWITCHES: usize = 10;
+
+/// Nominal `switch_cv`: the coefficient of variation of the intervals
+/// between passages above which the switching is irregular.
+pub const SWITCH_CV: f64 = 0.2;
+
+/// Nominal `min_run_share`: the share of a sweep's values a chaotic run
+/// must span to be an onset (at least 2 values).
+pub const MIN_RUN_SHARE: f64 = 0.05;
 
 /// The cut-offs and windows an evaluation runs with, and a record of what
 /// it asked for.
@@ -106,6 +120,11 @@ impl Knobs {
     /// Whether data with a convergence ladder was asked for.
     pub fn is_discretised(&self) -> bool {
         *self.discretised.borrow()
+    }
+
+    /// Whether every cut-off, window and rung is the nominal one.
+    pub fn is_nominal(&self) -> bool {
+        self.moved.is_none() && !self.halved && self.rung.is_none()
     }
 
     /// The value of the cut-off `name` (nominally `nominal`).
@@ -261,7 +280,8 @@ pub fn switching(times: &[f64], k: &Knobs) -> (bool, usize, f64) {
     let mean = intervals.iter().sum::<f64>() / n;
     let cv =
         (intervals.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt() / mean.max(1e-300);
-    let ok = times.len() >= k.count("min_switches", 10) && cv > k.cutoff("switch_cv", 0.2);
+    let ok = times.len() >= k.count("min_switches", MIN_SWITCHES)
+        && cv > k.cutoff("switch_cv", SWITCH_CV);
     (ok, times.len(), cv)
 }
 

@@ -10,7 +10,8 @@ use model::Variant;
 
 use super::context::Context;
 use super::criteria::{self, class_rule, decided_runs, onset, ClassRun, Knobs};
-use super::verdict::{verdict_if, Finding, Findings};
+use super::hair::{self, Judged};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::diagrams::Panel;
 use crate::text::sig;
 
@@ -67,10 +68,10 @@ pub(super) fn describe(values: &[f64], runs: &[ClassRun], max: usize) -> String 
 
 /// Per variant on one panel; a panel whose every value escapes by the
 /// escape rule.
-pub(super) fn per_panel(
+pub(super) fn per_panel<J: Into<Judged>>(
     ctx: &Context<'_>,
     name: &str,
-    f: impl Fn(&Panel) -> (bool, String, String),
+    f: impl Fn(&Panel) -> J,
 ) -> Findings {
     Variant::ALL
         .iter()
@@ -88,8 +89,8 @@ pub(super) fn per_panel(
                     &format!("{sym}, in every sweep kind"),
                 ));
             }
-            let (ok, reproduced, reason) = f(p);
-            Ok(Finding::of(v, verdict_if(ok), reproduced, reason))
+            let j: Judged = f(p).into();
+            Ok(Finding::of(v, verdict_if(j.ok), j.reproduced, j.reason).fragile_by(j.hair))
         })
         .collect()
 }
@@ -97,7 +98,7 @@ pub(super) fn per_panel(
 /// The onset rule on the fresh sweep of panel `name`: periodic values,
 /// then a chaotic run of at least `min_run_share` of the values.
 pub(super) fn onset_on_panel(ctx: &Context<'_>, k: &Knobs, name: &str) -> Findings {
-    let share = k.cutoff("min_run_share", 0.05);
+    let share = k.cutoff("min_run_share", criteria::MIN_RUN_SHARE);
     let sym = model::field(name).map_or(name, |f| f.symbol);
     per_panel(ctx, name, |p| {
         let c = classes(&p.sweeps[0], k);
@@ -105,8 +106,10 @@ pub(super) fn onset_on_panel(ctx: &Context<'_>, k: &Knobs, name: &str) -> Findin
         let min_len = ((share * p.values.len() as f64).round() as usize).max(2);
         let run = onset(&c, min_len);
         let ok = run.is_some();
-        (
+        Judged {
             ok,
+            hair: one_value_decides(k, &p.values, sym, &c, ok, |c| onset(c, min_len).is_some()),
+            reproduced:
             match run {
                 Some(x) => format!(
                     "chaotic from {sym} = {} (to {})",
@@ -115,7 +118,7 @@ pub(super) fn onset_on_panel(ctx: &Context<'_>, k: &Knobs, name: &str) -> Findin
                 ),
                 None => "no onset of chaos after periodic values".into(),
             },
-            format!(
+            reason: format!(
                 "fresh starts: {} (needed: periodic values, then a chaotic run of ≥ {min_len} values)",
                 if r.is_empty() {
                     "every value undecided".to_string()
@@ -123,6 +126,30 @@ pub(super) fn onset_on_panel(ctx: &Context<'_>, k: &Knobs, name: &str) -> Findin
                     describe(&p.values, &r, 5)
                 }
             ),
-        )
+        }
     })
+}
+
+/// The margin rule on one value ([`hair::rests_on_one`]) for a test on the
+/// per-value classes of a sweep: `test` run with each interior value's
+/// class left out, at the nominal knobs only (a moved evaluation's mark
+/// is never kept).
+pub(super) fn one_value_decides(
+    k: &Knobs,
+    values: &[f64],
+    sym: &str,
+    classes: &[AttractorClass],
+    nominal: bool,
+    test: impl Fn(&[AttractorClass]) -> bool,
+) -> Option<(String, Verdict)> {
+    if !k.is_nominal() {
+        return None;
+    }
+    hair::rests_on_one(
+        classes.len(),
+        nominal,
+        |i| Ok::<bool, std::convert::Infallible>(test(&hair::without(classes, i))),
+        |i| format!("{sym} = {}", sig(values[i], 3)),
+    )
+    .unwrap_or_else(|e| match e {})
 }

@@ -36,12 +36,19 @@ pub fn bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
                     f
                 }
                 Outcome::Completed => {
-                    let m = run.x.iter().map(|x| x.iter().map(|c| c * c).sum::<f64>().sqrt()).fold(0.0, f64::max);
+                    let m = run
+                        .x
+                        .iter()
+                        .map(|x| x.iter().map(|c| c * c).sum::<f64>().sqrt())
+                        .fold(0.0, f64::max);
                     let mut f = Finding::of(
                         v,
                         Verdict::Reproduced,
                         format!("max |x| = {}", sig(m, 3)),
-                        format!("bounded over t ∈ [0, {t_end}] from the stated initial condition (|x| ≤ {ESCAPE_RADIUS})"),
+                        format!(
+                            "bounded over t ∈ [0, {t_end}] from {} (|x| ≤ {ESCAPE_RADIUS})",
+                            ctx.start_name()
+                        ),
                     );
                     if v == Variant::DoubleWell {
                         f.reason.push_str(&double_well_context(ctx)?);
@@ -274,8 +281,8 @@ fn switching_of(
             sig(th_e, 4),
             ctx.long_run_time(),
             sig(cv, 2),
-            k.count("min_switches", 10),
-            sig(k.cutoff("switch_cv", 0.2), 2)
+            k.count("min_switches", criteria::MIN_SWITCHES),
+            sig(k.cutoff("switch_cv", criteria::SWITCH_CV), 2)
         ),
     )))
 }

@@ -10,8 +10,9 @@ use model::Variant;
 
 use super::context::Context;
 use super::criteria::{class_rule, Knobs};
+use super::hair::{all_at_least, Share};
 use super::sweep_claims::{lambda1, sweep_panel};
-use super::verdict::{verdict_if, Finding, Findings, Verdict};
+use super::verdict::{Finding, Findings, Verdict};
 use crate::csv::Csv;
 use crate::error::FigureError;
 use crate::ledger::Claim;
@@ -118,7 +119,8 @@ pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     "no value of F or Kc is decided in both figures (escaped or undecided)",
                 ));
             }
-            let frac = agree as f64 / total as f64;
+            let agreeing = Share::new(agree, total);
+            let frac = agreeing.value();
             let listed: Vec<String> = off
                 .iter()
                 .take(8)
@@ -132,14 +134,28 @@ pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     )
                 })
                 .collect();
+            let (verdict, hair) = all_at_least(&[(String::new(), agreeing)], needed);
+            let (verdict, hair) = match cmp.chaotic {
+                0 => (Verdict::NotReproduced, None),
+                // "chaos somewhere" rests on one value (the rule on one point)
+                1 if verdict == Verdict::Reproduced => (
+                    verdict,
+                    hair.or(Some((
+                        "leaving out the one value where both figures show chaos".to_string(),
+                        Verdict::NotReproduced,
+                    ))),
+                ),
+                _ => (verdict, hair),
+            };
             Ok(Finding::of(
                 v,
-                verdict_if(frac >= needed && cmp.chaotic > 0),
+                verdict,
                 format!("agree at {agree} of {total} values ({:.0} %)", 100.0 * frac),
                 format!(
-                    "needed ≥ {:.0} % and chaos somewhere (λ1 positive and chaotic together at {} values); {} disagreements{}{}",
+                    "needed ≥ {:.0} % and chaos somewhere (λ1 positive and chaotic together at {} value{}); {} disagreements{}{}",
                     100.0 * needed,
                     cmp.chaotic,
+                    if cmp.chaotic == 1 { "" } else { "s" },
                     off.len(),
                     if listed.is_empty() {
                         String::new()
@@ -148,7 +164,8 @@ pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     },
                     if off.len() > listed.len() { " …" } else { "" }
                 ),
-            ))
+            )
+            .fragile_by(hair))
         })
         .collect()
 }

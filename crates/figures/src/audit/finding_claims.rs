@@ -15,6 +15,7 @@ use super::diagram_runs::{onset_on_panel, panel};
 use super::on_attractor::bounded_certified;
 use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::stability;
+use crate::error::FigureError;
 use crate::ledger::Claim;
 use crate::text::sig;
 
@@ -37,18 +38,24 @@ pub fn implies_bounded(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
                     "the premise, a negative divergence, is absent",
                 ),
                 (true, Outcome::Escaped(e)) => {
-                    let escaped = ctx.basins().map_or(String::new(), |b| {
-                        let m = &b.table1;
-                        let n = m
-                            .points
-                            .iter()
-                            .filter(|p| p.label() == analysis::BasinLabel::Escaped)
-                            .count();
-                        format!(
-                            ", and {} of the (θ0, q0) slice of `tables/basins.md` escapes",
-                            sig(n as f64 / m.points.len().max(1) as f64, 2)
-                        )
-                    });
+                    // the basin map only adds to the counterexample: where it
+                    // cannot be computed the reason says so (Ctrl-C stops)
+                    let escaped = match ctx.basins() {
+                        Ok(b) => {
+                            let m = &b.table1;
+                            let n = m
+                                .points
+                                .iter()
+                                .filter(|p| p.label() == analysis::BasinLabel::Escaped)
+                                .count();
+                            format!(
+                                ", and {} of the (θ0, q0) slice of `tables/basins.md` escapes",
+                                sig(n as f64 / m.points.len().max(1) as f64, 2)
+                            )
+                        }
+                        Err(FigureError::Cancelled) => return Err(FigureError::Cancelled),
+                        Err(e) => format!(" (the basin map, which would show how much of the slice escapes, failed: {e})"),
+                    };
                     Finding::of(
                         v,
                         Verdict::NotReproduced,

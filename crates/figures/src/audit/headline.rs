@@ -173,14 +173,8 @@ pub(super) fn executive_summary(a: &Audit) -> String {
         );
     }
     let own: Vec<String> = a
-        .results
-        .iter()
-        .filter(|r| {
-            r.findings
-                .iter()
-                .any(|f| f.variant.is_none() && f.verdict == Verdict::Inconsistent)
-        })
-        .map(|r| format!("[`{}`]({})", r.claim.id, claim_page_name(&r.claim.id)))
+        .against_itself()
+        .map(|(r, _)| format!("[`{}`]({})", r.claim.id, claim_page_name(&r.claim.id)))
         .collect();
     s += &format!(
         "* **The paper against itself**: {} of its statements disagree with others of its own: {}.\n",

@@ -59,6 +59,8 @@ mod equilibrium_claims;
 mod evaluators;
 mod fig7_vs_fig8;
 mod finding_claims;
+mod glossary;
+mod hair;
 mod headline;
 mod linearisation_claims;
 mod markdown;

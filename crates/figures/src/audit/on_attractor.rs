@@ -112,6 +112,18 @@ impl<'a> Context<'a> {
         self.start.as_deref()
     }
 
+    /// What the runs of this context start from, as a reason names it:
+    /// "the stated initial condition", or on an attractor "the attractor
+    /// point" (described once, at the head of the reason, by
+    /// `reworded`).
+    pub fn start_name(&self) -> &'static str {
+        if self.start.is_some() {
+            ATTRACTOR_POINT
+        } else {
+            "the stated initial condition"
+        }
+    }
+
     /// The start of Figure 6's twin runs: the ledger's Fig. 6 condition,
     /// or the attractor point in a reading on the attractor.
     ///
@@ -136,15 +148,10 @@ pub(super) fn bounded_certified(c: &analysis::CertifiedClass) -> bool {
     )
 }
 
-/// A finding of the reading `r` on an attractor with its wording made true
-/// of its start: "the stated initial condition" becomes the attractor
-/// point, and the reason says first where that point is.
+/// A finding of the reading `r` on an attractor with the reason saying
+/// first where its start is (the evaluators name it by
+/// [`Context::start_name`]).
 pub(super) fn reworded(r: &Context<'_>, mut f: super::Finding) -> super::Finding {
-    for s in [&mut f.reason, &mut f.reproduced] {
-        *s = s
-            .replace("the stated initial condition", ATTRACTOR_POINT)
-            .replace("the stated start", ATTRACTOR_POINT);
-    }
     if let Some(d) = r.start_description() {
         f.reason = format!("from {d}: {}", f.reason);
     }

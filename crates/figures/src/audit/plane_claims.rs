@@ -8,7 +8,8 @@ use model::Variant;
 
 use super::context::Context;
 use super::criteria::{class_rule, Knobs};
-use super::verdict::{verdict_if, Finding, Findings, Verdict};
+use super::hair::{all_at_least, Share};
+use super::verdict::{Finding, Findings, Verdict};
 use crate::compute::planes::{ClassCounts, PlaneData};
 use crate::ledger::Claim;
 use crate::text::sig;
@@ -68,7 +69,17 @@ pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
                     format!("no attractor anywhere on the planes{slice}"),
                 ));
             }
-            let ok = all.iter().all(|c| c.chaotic_fraction >= share);
+            let shares: Vec<(String, Share)> = planes
+                .iter()
+                .zip(&all)
+                .map(|(p, c)| {
+                    (
+                        format!("({}, {})", symbol(&p.grid.x.name), symbol(&p.grid.y.name)),
+                        Share::new(c.chaotic, c.points),
+                    )
+                })
+                .collect();
+            let (verdict, hair) = all_at_least(&shares, share);
             let shown: Vec<String> = planes
                 .iter()
                 .zip(&all)
@@ -104,14 +115,15 @@ pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
                 .collect();
             Ok(Finding::of(
                 v,
-                verdict_if(ok),
+                verdict,
                 format!("chaotic on {}", shown.join(", ")),
                 format!(
                     "needed ≥ {:.0} % of each plane; {}{slice}",
                     100.0 * share,
                     rest.join("; ")
                 ),
-            ))
+            )
+            .fragile_by(hair))
         })
         .collect()
 }

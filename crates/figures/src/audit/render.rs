@@ -3,6 +3,7 @@
 use model::Variant;
 use serde_json::{json, Value};
 
+use super::glossary;
 use super::headline;
 use super::markdown::{cell, claim_page_name};
 use super::results::{Audit, ClaimResult};
@@ -145,11 +146,10 @@ pub fn to_markdown(a: &Audit) -> String {
     );
     s += &headline::bottom_line(a);
     s += &headline::executive_summary(a);
+    s += &glossary::glossary();
+    s += &glossary::rules();
     s += "## Summary\n\n";
-    s += "Robust verdicts only; a verdict that changes when one of its cut-offs moves by ±25 % (or its averaging \
-          window is halved, or the numbers it reads are taken from another integrator or step of the ladder of \
-          `tables/convergence.md`: the Table 1 spectra, the located bifurcation values, Figure 7's spot values) \
-          is counted under *fragile* instead.\n\n";
+    s += "Robust verdicts only; a fragile verdict (rule *Fragile*) is counted under *fragile* instead.\n\n";
     s += "| variant |";
     for t in Tally::ALL {
         s += &format!(" {} |", t.name());
@@ -216,30 +216,16 @@ pub fn to_markdown(a: &Audit) -> String {
             fragile.join("\n")
         );
     }
-    let own: Vec<_> = a
-        .results
-        .iter()
-        .flat_map(|r| {
-            r.findings
-                .iter()
-                .filter(|f| f.variant.is_none())
-                .map(move |f| (r, f))
-        })
-        .collect();
-    if own.iter().any(|(_, f)| f.verdict == Verdict::Inconsistent) {
+    if a.against_itself().next().is_some() {
         s += "The paper against itself:\n\n";
-        for (r, f) in own
-            .iter()
-            .filter(|(_, f)| f.verdict == Verdict::Inconsistent)
-        {
+        for (r, f) in a.against_itself() {
             s += &format!("* `{}`: {}.\n", r.claim.id, f.reason);
         }
         s += "\n";
     }
     s += "Legend: ✓ reproduced, ✗ not reproduced, ≠ inconsistent (the paper disagrees with itself), n/a not applicable, \
           — not checkable; esc ✓ / esc ✗: the run from the stated initial condition escapes, and the claim read on the \
-          variant's bounded attractor at Table 1 is ✓ / ✗; * fragile (the verdict changes when a cut-off moves by ±25 %, \
-          the window is halved or another integrator's numbers are read).\n\n";
+          variant's bounded attractor at Table 1 is ✓ / ✗; * fragile (rule *Fragile*).\n\n";
     s += "## Claims\n\nEach cell: the verdict and what the code computed, in a few words; the claim's page (linked \
           from its id) gives the rule and the reason in full. All verdicts in one picture: \
           [verdicts.png](verdicts.png).\n\n| claim | kind | location | paper |";
@@ -263,47 +249,9 @@ pub fn to_markdown(a: &Audit) -> String {
         }
         s += "\n";
     }
-    s += &format!(
-        "\nEach claim's page (`claims/<id>.md`, linked from its id) holds its quote, the rule with its cut-offs, and per \
-         variant what the code computed, the verdict, its robustness and the reason.\n\n## Glossary\n\n\
-         * **Variants**, the readings of the paper's equations (`docs/model.md`):\n{}{}",
-        Variant::ALL
-            .iter()
-            .map(|v| format!("  * `{}`: {}\n", v.name(), v.spec().summary))
-            .collect::<String>(),
-        glossary()
-    );
+    s += "\nEach claim's page (`claims/<id>.md`, linked from its id) holds its quote, the rule with its cut-offs, and per \
+         variant what the code computed, the verdict, its robustness and the reason.\n";
     s
-}
-
-/// The glossary of the terms the verdicts use (text only: every number of
-/// the audit is in its tables).
-fn glossary() -> String {
-    use model::ESCAPE_RADIUS;
-    format!(
-        "\
-* **Stated initial condition**: the paper's (θ0, q0, φ0, ψ0), given in the header; a verdict rests on it unless \
-  its reason says otherwise. **Escapes**: the trajectory leaves the escape radius |x| ≤ {ESCAPE_RADIUS} (`model::ESCAPE_RADIUS`).\n\
-* **Periodic**: a converged Newton orbit of the period map with all Floquet multipliers |μ| < 1, which the run \
-  approaches. **Chaotic**: λ1 − zσ above the resolution c/T of the averaging window T (z = `sigma_factor`, \
-  c = `resolution`) and the 0-1 test's K ≥ K* (`k_chaos`) agreeing. **Quasi-periodic**: a torus certified by a \
-  zero exponent and a regular 0-1 test. **Undecided**: none of these certificates, with the reason.\n\
-* **λ1**: the largest Lyapunov exponent, ± its standard error σ over the averaging window; a value within c/T \
-  of 0 is not resolved.\n\
-* **Verdicts**: *reproduced* (the computation agrees within the printed tolerance, or the rule passes); *not \
-  reproduced*; *inconsistent* (the paper's own statements disagree); *not applicable* (the claim's premise, e.g. \
-  chaotic motion, is absent for the variant); *not checkable* (nothing to compute).\n\
-* **On its attractor**: a claim judged on a run from the stated initial condition that escapes is read again, by \
-  the same rule, from a point of a bounded attractor the variant has at Table 1 (from the printed equations' basin \
-  map, `tables/basins.md`). Counted as *fails only from the stated initial condition* when it holds there, as *not \
-  reproduced* when it fails there too; each count of the summary means one of these things only.\n\
-* **Fragile**: the verdict changes when one cut-off moves by ±25 %, the averaging window is halved, or another \
-  integrator's numbers are read; counted apart from the robust verdicts.\n\
-* **Discriminating claim**: one whose robust verdicts differ between the variants that stay bounded; only these \
-  rank the variants.\n\
-* **Finding** (kind): a result of this reproduction stated beside the paper's claims, not the paper's words; \
-  *reproduced* there means the finding holds for the reading. Findings never rank the readings.\n"
-    )
 }
 
 /// The page of one claim (`claims/<id>.md`): its quote, the rule with its

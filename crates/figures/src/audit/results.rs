@@ -87,6 +87,19 @@ impl Audit {
             .count()
     }
 
+    /// The paper's statements that disagree with others of its own: each
+    /// claim with its variant-independent finding whose verdict is
+    /// *inconsistent*, in ledger order (the summary lists them, the
+    /// executive summary links them).
+    pub fn against_itself(&self) -> impl Iterator<Item = (&ClaimResult, &Finding)> {
+        self.results.iter().flat_map(|r| {
+            r.findings
+                .iter()
+                .filter(|f| f.variant.is_none() && f.verdict == Verdict::Inconsistent)
+                .map(move |f| (r, f))
+        })
+    }
+
     /// The claims that tell the variants apart ([`ClaimResult::discriminates`]).
     pub fn discriminating(&self) -> impl Iterator<Item = &ClaimResult> {
         self.results

@@ -223,7 +223,8 @@ pub fn positive_exponent(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                 starts.len()
             ),
             format!(
-                "needed: positive from the stated start and from at least {needed} other; other starts: {}",
+                "needed: positive from {} and from at least {needed} other; other starts: {}",
+                ctx.start_name(),
                 parts.join("; ")
             ),
         ))

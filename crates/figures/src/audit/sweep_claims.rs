@@ -10,8 +10,9 @@ use model::Variant;
 
 use super::context::Context;
 use super::criteria::{self, class_rule, sign, Knobs};
+use super::hair::{self, all_at_least, Judged, Share};
 use super::spectrum_claims::class_at_table1;
-use super::verdict::{verdict_if, Finding, Findings};
+use super::verdict::{verdict_if, Finding, Findings, Verdict};
 use crate::compute::sweeps::{PanelResult, Point};
 use crate::error::FigureError;
 use crate::ledger::Claim;
@@ -56,12 +57,14 @@ pub(super) fn sweep_panel<'p>(panels: &'p [PanelResult], field: &str) -> &'p Pan
 }
 
 /// Per variant, a test on one Fig. 7 panel; a panel whose every value
-/// escapes by the escape rule.
-fn per_panel(
+/// escapes by the escape rule. At the nominal knobs the test is run again
+/// with each interior value left out ([`hair::rests_on_one`]): a verdict one
+/// value decides is fragile.
+fn per_panel<J: Into<Judged>>(
     ctx: &Context<'_>,
     field: &str,
     k: &Knobs,
-    f: impl Fn(Variant, &PanelResult, &Lambdas) -> Result<(bool, String, String), FigureError>,
+    f: impl Fn(Variant, &PanelResult, &Lambdas) -> Result<J, FigureError>,
 ) -> Findings {
     let t = ctx.sweep_settings().1.averaging;
     Variant::ALL
@@ -73,14 +76,35 @@ fn per_panel(
             if l.iter().all(Option::is_none) {
                 return Ok(criteria::all_escape(v, l.len(), p.panel.symbol));
             }
-            let (ok, reproduced, reason) = f(v, p, &l)?;
+            let j: Judged = f(v, p, &l)?.into();
+            let one = if k.is_nominal() {
+                hair::rests_on_one(
+                    p.values.len(),
+                    j.ok,
+                    |i| {
+                        let q = PanelResult {
+                            panel: p.panel,
+                            values: hair::without(&p.values, i),
+                            points: hair::without(&p.points, i),
+                        };
+                        let lq = lambda1(&q, t, k);
+                        let j: Judged = f(v, &q, &lq)?.into();
+                        Ok::<bool, FigureError>(j.ok)
+                    },
+                    |i| format!("{} = {}", p.panel.symbol, sig(p.values[i], 3)),
+                )?
+            } else {
+                None
+            };
             let escapes = l.iter().filter(|x| x.is_none()).count();
             let reason = if escapes > 0 {
-                format!("{reason} ({escapes} of {} values escape)", l.len())
+                format!("{} ({escapes} of {} values escape)", j.reason, l.len())
             } else {
-                reason
+                j.reason
             };
-            Ok(Finding::of(v, verdict_if(ok), reproduced, reason))
+            Ok(Finding::of(v, verdict_if(j.ok), j.reproduced, reason)
+                .fragile_by(j.hair)
+                .fragile_by(one))
         })
         .collect()
 }
@@ -208,11 +232,13 @@ pub fn excessive_coupling(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
         let (lo, hi) = p.panel.range;
         let from = hi - top * (hi - lo);
         let idx: Vec<usize> = (0..l.len()).filter(|&i| p.values[i] >= from).collect();
-        let neg = idx
-            .iter()
-            .filter(|&&i| sign_at(l, i) == Some(Ordering::Less))
-            .count() as f64
-            / idx.len().max(1) as f64;
+        let negative = Share::new(
+            idx.iter()
+                .filter(|&&i| sign_at(l, i) == Some(Ordering::Less))
+                .count(),
+            idx.len(),
+        );
+        let neg = negative.value();
         let b = ctx
             .bifurcation(v)?
             .iter()
@@ -230,11 +256,13 @@ pub fn excessive_coupling(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
         let step = b.values.get(1).map_or(0.0, |x1| x1 - b.values[0]);
         let at_table = top_of(&|x| (x - kc0).abs() <= step);
         // the comparison needs a bounded orbit at Table 1's Kc
-        let ok = neg >= share && at_table.is_finite() && high > at_table;
-        Ok((
-            ok,
-            format!("λ1 < 0 at {:.0} % of Kc ≥ {}", 100.0 * neg, sig(from, 3)),
-            format!(
+        let (enough, hair) = all_at_least(&[(String::new(), negative)], share);
+        let larger = at_table.is_finite() && high > at_table;
+        Ok(Judged {
+            ok: enough == Verdict::Reproduced && larger,
+            hair: hair.filter(|_| larger),
+            reproduced: format!("λ1 < 0 at {:.0} % of Kc ≥ {}", 100.0 * neg, sig(from, 3)),
+            reason: format!(
                 "needed ≥ {:.0} % negative; Fig. 8c (fresh) max θ there {}, at Kc = {} {}",
                 100.0 * share,
                 if high.is_finite() {
@@ -249,7 +277,7 @@ pub fn excessive_coupling(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                     "—".into()
                 }
             ),
-        ))
+        })
     })
 }
 
@@ -261,7 +289,12 @@ pub fn omega_s_competition(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings 
         let Some((i, m, u)) = argmax(l) else {
             return Ok((false, "no exponents".into(), String::new()));
         };
-        let step = p.values[1] - p.values[0];
+        // the grid step (the smallest spacing: a value may be left out)
+        let step = p
+            .values
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
         let at_peak = p.values[i];
         let away = (at_peak - w).abs() > 2.0 * step && (at_peak - wn).abs() > 2.0 * step;
         let ok = positive_at(l, i) && away;

@@ -90,6 +90,16 @@ impl Finding {
         }
     }
 
+    /// This finding marked fragile by `by` (a margin rule of
+    /// `audit/hair.rs`: the move and the verdict it gives), if any.
+    #[must_use]
+    pub fn fragile_by(mut self, by: Option<(String, Verdict)>) -> Self {
+        if self.fragile.is_none() {
+            self.fragile = by;
+        }
+        self
+    }
+
     /// A variant-independent finding.
     pub fn paper(
         verdict: Verdict,

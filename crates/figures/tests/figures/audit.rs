@@ -177,19 +177,21 @@ fn findings_are_complete_and_explained() {
 }
 
 /// The verdict of every claim under every variant at quick resolution,
-/// pinned: a change of any verdict shows in the snapshot diff. Only the
-/// summary and the verdict grid are pinned, not the claim-by-claim
-/// numbers: those include finite-time averages over chaotic trajectories,
-/// pinned at their uncertainty by the Lyapunov table's own snapshot, and
-/// committed at publication resolution in `paper/AUDIT.md`.
+/// pinned: a change of any verdict, or of the glossary's and the rules'
+/// words, shows in the snapshot diff. The claim pages' longer reasons are
+/// not pinned here: they include finite-time averages over chaotic
+/// trajectories, pinned at their uncertainty by the Lyapunov table's own
+/// snapshot, and committed at publication resolution in `paper/AUDIT.md`.
 #[test]
 fn audit_table_quick() {
     let a = quick_audit();
     let md = audit::to_markdown(a);
     assert!(md.lines().count() <= 300, "{} lines", md.lines().count());
     assert_eq!(digits_beyond_their_error(&md), Vec::<String>::new());
-    let verdicts = md.split("## Glossary").next().unwrap();
-    insta::assert_snapshot!("audit_quick", verdicts);
+    // the rules are stated once, before the verdicts that use them
+    let at = |h: &str| md.find(h).unwrap_or_else(|| panic!("no {h}"));
+    assert!(at("## Glossary") < at("## Rules") && at("## Rules") < at("## Claims"));
+    insta::assert_snapshot!("audit_quick", md);
 }
 
 /// The numbers of `text` printed with more digits than their error allows:
