@@ -65,6 +65,27 @@ fn ky_by_signs(spectrum: &Result<LyapunovOutcome<4>, String>) -> Option<String> 
     }
 }
 
+/// The scatter of the rungs' values about their inverse-variance-weighted
+/// mean in units of their errors, `χ²/dof = Σ ((vᵢ − m)/σᵢ)² / (n − 1)`:
+/// near 1 the rungs are independent samples of one average (trajectories
+/// that part on a chaotic attractor), near 0 they follow one trajectory
+/// (far tighter than their σ), well above 1 the integrator moves the
+/// value. `None` with fewer than two rungs with a positive error.
+fn scatter(values: &[Option<Estimate>]) -> Option<f64> {
+    let v: Vec<&Estimate> = values
+        .iter()
+        .flatten()
+        .filter(|e| e.error > 0.0 && e.error.is_finite() && e.value.is_finite())
+        .collect();
+    if v.len() < 2 {
+        return None;
+    }
+    let w: f64 = v.iter().map(|e| e.error.powi(-2)).sum();
+    let m = v.iter().map(|e| e.value * e.error.powi(-2)).sum::<f64>() / w;
+    let chi2: f64 = v.iter().map(|e| ((e.value - m) / e.error).powi(2)).sum();
+    Some(chi2 / (v.len() - 1) as f64)
+}
+
 fn cell(e: &Option<Estimate>, average: bool) -> String {
     match e {
         None => "—".into(),
@@ -116,10 +137,15 @@ pub fn render_markdown(
          hundred time units, so the rungs are compared within their statistical errors, and \
          no observed order is given. D_KY is exact where the exponents' signs fix it (by \
          the class rule's sign test: 0 when every exponent is negative, a range when λ1 is not \
-         resolved from 0), else Kaplan–Yorke's value with its batch-means error.\n\n",
+         resolved from 0), else Kaplan–Yorke's value with its batch-means error. \
+         χ²/dof is the scatter of the rungs about their weighted mean in units of their σ: \
+         near 1 they are independent samples of one average (on a chaotic attractor each \
+         integrator follows its own trajectory, so a split of 2σ between two rungs is \
+         sampling, not discretisation), near 0 they follow one trajectory, well above 1 the \
+         integrator moves the value.\n\n",
     );
     let header = format!(
-        "variant | quantity | {} | δ | verdict | reported",
+        "variant | quantity | {} | δ | χ²/dof | verdict | reported",
         names
             .iter()
             .map(|n| format!("`{n}`"))
@@ -146,6 +172,7 @@ pub fn render_markdown(
                 Err(reason) => reason.clone(),
             }));
             cells.push("—".into());
+            cells.push("—".into());
             cells.push(if r.spectrum.rungs.iter().all(Result::is_err) {
                 "no exponents on any rung".into()
             } else {
@@ -168,6 +195,11 @@ pub fn render_markdown(
                 .map(|(i, v)| by_signs(i).unwrap_or_else(|| cell(v, true))),
         );
         cells.push(q.spread.map_or("—".into(), |d| sig(d, 2)));
+        cells.push(if by_signs(0).is_some() {
+            "—".into()
+        } else {
+            scatter(&q.values).map_or("—".into(), |x| sig(x, 2))
+        });
         cells.push(verdict_text(q));
         cells.push(match (by_signs(0), q.values[0], q.widened_error) {
             (Some(t), _, _) => t,
@@ -325,5 +357,29 @@ impl Artifact for ConvergenceTable {
             })
             .collect();
         Ok((files, summary))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{scatter, Estimate};
+
+    fn e(value: f64, error: f64) -> Option<Estimate> {
+        Some(Estimate { value, error })
+    }
+
+    #[test]
+    fn the_scatter_of_the_rungs_is_in_units_of_their_errors() {
+        // ±1σ about the mean: χ² = 2 over 1 degree of freedom
+        assert_eq!(scatter(&[e(1.0, 1.0), e(3.0, 1.0)]), Some(2.0));
+        // one trajectory: far tighter than σ
+        let tight = scatter(&[e(0.5, 0.1), e(0.5 + 1e-9, 0.1), e(0.5, 0.1)]).unwrap();
+        assert!(tight < 1e-12, "{tight}");
+        // the weighted mean: a precise rung pulls it, an imprecise one scatters
+        // (m = 0.4: (0.4/1)² + (1.6/2)² = 0.8)
+        let pulled = scatter(&[e(0.0, 1.0), e(2.0, 2.0)]).unwrap();
+        assert!((pulled - 0.8).abs() < 1e-15, "{pulled}");
+        // a missing rung or an error of 0 does not count
+        assert_eq!(scatter(&[e(1.0, 1.0), None, e(2.0, 0.0)]), None);
     }
 }

@@ -16,13 +16,38 @@ use crate::settings::branches::Settings;
 use crate::settings::Quality;
 use crate::text::{at_error, complex, md_table, sig};
 
-fn point_row(v: Variant, pb: &PanelBranches, d: &Detected) -> Vec<String> {
+/// A located value at the digits its ladder's error (1σ) supports: to the
+/// decimal of the error's leading figure; 8 significant figures (the
+/// locator's `1e-8` relative) where the point has no ladder error.
+fn to_its_error(p: f64, error: Option<f64>) -> String {
+    match error.filter(|e| e.is_finite() && *e > 0.0) {
+        Some(e) => {
+            let mut lead = e.log10().floor() as i32;
+            if (e / 10f64.powi(lead)).round() >= 10.0 {
+                lead += 1;
+            }
+            let decimals = (-lead).clamp(0, 15) as usize;
+            format!("{p:.decimals$}")
+        }
+        None => sig(p, 8),
+    }
+}
+
+/// The ladder error (1σ) of point `index` of `pb` under `v`, if it has one.
+fn ladder_error(data: &TableData, v: Variant, pb: &PanelBranches, index: usize) -> Option<f64> {
+    data.ladders
+        .iter()
+        .find(|l| l.variant == v && l.parameter == pb.name && l.index == index)
+        .and_then(|l| l.study.quantities[0].widened_error)
+}
+
+fn point_row(v: Variant, pb: &PanelBranches, d: &Detected, error: Option<f64>) -> Vec<String> {
     let b = &d.point;
     vec![
         v.name().to_string(),
         sym(pb).to_string(),
         sig(d.theta_max, 4),
-        sig(b.p, 8),
+        to_its_error(b.p, error),
         b.kind.name().to_string(),
         b.orbit.period.to_string(),
         complex(&b.critical, 6),
@@ -60,7 +85,7 @@ fn discretisation_markdown(data: &TableData) -> String {
     let ladder = &data.ladders[0].study.ladder;
     let heads: Vec<String> = ladder.iter().map(Integrator::describe).collect();
     let header = format!(
-        "variant | parameter | type | period | value (table) | {} | spread δ / |value| | observed order (RK4) | Richardson error (RK4 h) | DOPRI5 order in rtol | agreement | error (1σ)",
+        "variant | parameter | type | period | value (to its error) | {} | spread δ / |value| | observed order (RK4) | Richardson error (RK4 h) | DOPRI5 order in rtol | agreement | error (1σ)",
         heads.join(" | ")
     );
     let rows: Vec<Vec<String>> = data
@@ -74,7 +99,7 @@ fn discretisation_markdown(data: &TableData) -> String {
                 sym(pb).to_string(),
                 d.point.kind.name().to_string(),
                 d.point.orbit.period.to_string(),
-                sig(d.point.p, 10),
+                to_its_error(d.point.p, q.widened_error),
             ];
             r.extend(q.values.iter().map(|v| rung_value(*v)));
             r.push(q.spread.map_or("—".into(), |x| sig(x / d.point.p.abs(), 2)));
@@ -137,15 +162,15 @@ pub fn render_markdown(
     for c in CITATIONS {
         md += &format!("* {c}\n");
     }
-    md += "\n## Every located point\n\nOne row per orbit: the symmetric twins of the double-well variants (θ → −θ half a period later) appear as two rows at the same value, told apart by the largest maximum of θ on the orbit.\n\n";
+    md += "\n## Every located point\n\nOne row per orbit: the symmetric twins of the double-well variants (θ → −θ half a period later) appear as two rows at the same value, told apart by the largest maximum of θ on the orbit. Each value is given to the decimal of its error's leading figure (the error, 1σ, of its discretisation ladder below), or to 8 significant figures (the locator's 1e-8 relative) where it has no ladder.\n\n";
     let rows: Vec<Vec<String>> = data
         .variants
         .iter()
         .flat_map(|vb| {
             vb.panels.iter().flat_map(move |pb| {
-                pb.detected
-                    .iter()
-                    .map(move |d| point_row(vb.variant, pb, d))
+                pb.detected.iter().enumerate().map(move |(i, d)| {
+                    point_row(vb.variant, pb, d, ladder_error(data, vb.variant, pb, i))
+                })
             })
         })
         .collect();
@@ -331,4 +356,22 @@ fn capitalise(s: &str) -> String {
     c.next().map_or(String::new(), |f| {
         f.to_uppercase().collect::<String>() + c.as_str()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::to_its_error;
+
+    #[test]
+    fn a_located_value_keeps_the_digits_its_error_allows() {
+        // the double-well Kc pitchfork: rungs spread over 1.5e-5
+        assert_eq!(to_its_error(1.461927710, Some(1.5e-5)), "1.46193");
+        assert_eq!(to_its_error(0.8202800939, Some(8.2e-9)), "0.820280094");
+        // an error that rounds up to the next decade
+        assert_eq!(to_its_error(0.123456, Some(9.6e-4)), "0.123");
+        assert_eq!(to_its_error(0.123456, Some(9.4e-4)), "0.1235");
+        // no ladder: the locator's 8 figures
+        assert_eq!(to_its_error(1.461927710, None), "1.4619277");
+        assert_eq!(to_its_error(1.461927710, Some(f64::NAN)), "1.4619277");
+    }
 }
