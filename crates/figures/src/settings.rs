@@ -523,6 +523,16 @@ pub mod planes {
         pub max_record: Option<f64>,
     }
 
+    /// The audit's planes at half the step (the rung of `fig7.robust` on
+    /// the convergence ladder) are computed on every `RUNG_STRIDE`-th
+    /// value of each axis, a quarter of the points, each of which is a
+    /// point of the reported planes: the rung reads the reported planes
+    /// with those points recomputed. On every point the four variants'
+    /// planes at h/2 took about 40 s of the publication run's 82 s audit
+    /// (2026-12-25); a quarter of them samples how the class moves with
+    /// the step, point by point against the same point at h.
+    pub const RUNG_STRIDE: usize = 2;
+
     /// The planes' settings at a quality.
     ///
     /// Publication: 80 × 80 points per plane, transient 300 s, window

@@ -106,26 +106,59 @@ impl Context<'_> {
 
     /// The planes of `v` as the knobs ask: the reported ones
     /// ([`Context::planes`]), or, on the first halving of the convergence
-    /// ladder ([`PLANE_RUNG`], RK4 at `h/2`), the same planes with their
-    /// RK4 step bound halved (`dt/2`: `h = T/⌈2T/dt⌉` at each point's
-    /// forcing period `T`). The other rungs have no planes of their own
-    /// (RK4 at `h/4` would quadruple their cost, and the lane engine is
-    /// RK4 only): they read the reported planes, so a verdict that moves on
-    /// the ladder moved at `h/2`.
+    /// ladder ([`PLANE_RUNG`], RK4 at `h/2`), the same planes with every
+    /// `RUNG_STRIDE`-th value of each axis
+    /// ([`settings::planes::RUNG_STRIDE`], a quarter of the points)
+    /// computed again with the RK4 step bound halved (`dt/2`:
+    /// `h = T/⌈2T/dt⌉` at each point's forcing period `T`); the other
+    /// points stay as reported, so a verdict that moves on this rung moved
+    /// with a recomputed point. The other rungs have no planes of their own
+    /// (RK4 at `h/4` would quadruple the cost, and the lane engine is RK4
+    /// only): they read the reported planes.
     ///
     /// # Errors
     /// As [`Context::planes`].
-    pub fn planes_as(&self, v: Variant, k: &Knobs) -> Result<&[PlaneData], FigureError> {
+    pub fn planes_as(
+        &self,
+        v: Variant,
+        k: &Knobs,
+    ) -> Result<std::borrow::Cow<'_, [PlaneData]>, FigureError> {
+        let reported = self.planes(v)?;
         if k.rung() != Some(PLANE_RUNG) {
-            return self.planes(v);
+            return Ok(std::borrow::Cow::Borrowed(reported));
         }
+        let stride = settings::planes::RUNG_STRIDE;
+        let sub = self.planes_half_step(v)?;
+        Ok(std::borrow::Cow::Owned(
+            reported
+                .iter()
+                .zip(sub)
+                .map(|(r, s)| planes::with_subgrid(r, s, stride))
+                .collect(),
+        ))
+    }
+
+    /// The planes of `v` on every [`settings::planes::RUNG_STRIDE`]-th
+    /// value of each axis with the RK4 step bound halved: the run's, or
+    /// computed here.
+    ///
+    /// # Errors
+    /// As [`planes::compute_subgrid`].
+    pub fn planes_half_step(&self, v: Variant) -> Result<&[PlaneData], FigureError> {
         self.evidence
             .planes_half_step
             .of(v)
             .or(|| {
                 let mut s = settings::planes::settings(self.quality);
                 s.dt /= 2.0;
-                planes::compute(&self.inputs(), v, &s, self.progress, self.cancel)
+                planes::compute_subgrid(
+                    &self.inputs(),
+                    v,
+                    &s,
+                    settings::planes::RUNG_STRIDE,
+                    self.progress,
+                    self.cancel,
+                )
             })
             .map(Vec::as_slice)
     }

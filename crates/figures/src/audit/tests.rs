@@ -208,17 +208,24 @@ fn the_planes_are_re_read_with_the_step_halved_on_their_rung() {
             let on = ctx.planes_as(v, &k).unwrap();
             assert!(k.is_discretised());
             if i != PLANE_RUNG {
-                assert!(std::ptr::eq(on, reported), "rung {i}: the reported planes");
+                assert!(
+                    matches!(on, std::borrow::Cow::Borrowed(x) if std::ptr::eq(x, reported)),
+                    "rung {i}: the reported planes"
+                );
                 continue;
             }
-            // the same grids, computed again at h/2: the same as
-            // `planes::compute` with the step bound halved
+            // every second value of each axis computed again at h/2: the
+            // same as `planes::compute_subgrid` with the step bound halved,
+            // the other points as reported
+            let stride = settings::planes::RUNG_STRIDE;
+            assert_eq!(stride, 2);
             let mut s = settings::planes::settings(Quality::Quick);
             s.dt /= 2.0;
-            let fresh = planes::compute(
+            let fresh = planes::compute_subgrid(
                 &model::Inputs::PAPER,
                 v,
                 &s,
+                stride,
                 &Progress::hidden(),
                 &std::sync::atomic::AtomicBool::new(false),
             )
@@ -226,21 +233,41 @@ fn the_planes_are_re_read_with_the_step_halved_on_their_rung() {
             assert_eq!(on.len(), reported.len());
             for ((a, b), c) in on.iter().zip(reported).zip(&fresh) {
                 assert_eq!(a.grid, b.grid);
-                assert_eq!(a.points, c.points);
+                // 6 values per axis: 0, 2, 4 of each recomputed
+                assert_eq!((c.grid.x.n, c.grid.y.n), (3, 3));
+                let recomputed: Vec<usize> = c
+                    .points
+                    .iter()
+                    .map(|p| {
+                        let (ix, iy) = c.grid.coords(p.index);
+                        a.grid.index(2 * ix, 2 * iy)
+                    })
+                    .collect();
+                for (p, &i) in c.points.iter().zip(&recomputed) {
+                    assert_eq!(a.points[i].evidence, p.evidence);
+                    assert_eq!(a.points[i].index, i);
+                    assert!((a.points[i].x - b.points[i].x).abs() <= 1e-12);
+                }
+                for (i, (p, q)) in a.points.iter().zip(&b.points).enumerate() {
+                    if !recomputed.contains(&i) {
+                        assert_eq!(p, q, "point {i} as reported");
+                    }
+                }
+                // other numbers than the reported step's
+                assert!(recomputed
+                    .iter()
+                    .any(|&i| a.points[i].evidence != b.points[i].evidence));
             }
-            // other numbers than the reported step's
-            assert!(on.iter().zip(reported).any(|(a, b)| a
-                .points
-                .iter()
-                .zip(&b.points)
-                .any(|(p, q)| p.evidence != q.evidence)));
         }
         let csv = store.planes_half_step_csv().unwrap();
         assert!(csv.starts_with("variant,plane,x,y,points,"), "{csv}");
-        assert!(
-            csv.lines().skip(1).all(|l| l.starts_with("double-well,")),
-            "{csv}"
-        );
+        assert!(csv.lines().next().unwrap().ends_with(",same_class_at_h"));
+        for l in csv.lines().skip(1) {
+            assert!(l.starts_with("double-well,"), "{csv}");
+            // of the 9 recomputed points, how many kept their class
+            let same: usize = l.rsplit(',').next().unwrap().parse().unwrap();
+            assert!(same <= 9, "{l}");
+        }
     });
 }
 

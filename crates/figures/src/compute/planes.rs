@@ -262,6 +262,39 @@ pub fn compute(
         .iter()
         .map(|spec| grid_of(spec, s))
         .collect::<Result<_, _>>()?;
+    compute_on(inputs, variant, grids, s, progress, cancel)
+}
+
+/// Both planes of `variant` on every `stride`-th value of each axis of the
+/// grids at resolution `s` ([`subgrid`]): the audit's planes at half the
+/// step, a point of which is a point of the reported planes.
+///
+/// # Errors
+/// As [`compute`]; [`FigureError::Analysis`] for a zero stride.
+pub fn compute_subgrid(
+    inputs: &Inputs,
+    variant: Variant,
+    s: &Settings,
+    stride: usize,
+    progress: &Progress,
+    cancel: &AtomicBool,
+) -> Result<Vec<PlaneData>, FigureError> {
+    let grids: Vec<PlaneGrid> = PLANES
+        .iter()
+        .map(|spec| subgrid(&grid_of(spec, s)?, stride))
+        .collect::<Result<_, _>>()?;
+    compute_on(inputs, variant, grids, s, progress, cancel)
+}
+
+/// The planes [`PLANES`] on `grids` (one per plane, in order).
+fn compute_on(
+    inputs: &Inputs,
+    variant: Variant,
+    grids: Vec<PlaneGrid>,
+    s: &Settings,
+    progress: &Progress,
+    cancel: &AtomicBool,
+) -> Result<Vec<PlaneData>, FigureError> {
     for g in &grids {
         validate_axes(&inputs.params, g)?;
     }
@@ -284,6 +317,57 @@ pub fn compute(
         }
         Ok(out)
     })
+}
+
+/// Every `stride`-th value of each axis of `grid`, from its first: point
+/// `(i, j)` of the subgrid is point `(stride·i, stride·j)` of `grid` (its
+/// values equal up to the rounding of the last digit).
+///
+/// # Errors
+/// [`FigureError::Analysis`] (option `stride`) for a zero stride.
+pub fn subgrid(grid: &PlaneGrid, stride: usize) -> Result<PlaneGrid, FigureError> {
+    if stride == 0 {
+        return Err(analysis::AnalysisError::invalid("stride", 0, ">= 1").into());
+    }
+    let every = |a: &Axis| {
+        let n = (a.n - 1) / stride + 1;
+        Axis::new(&a.name, a.min, a.value((n - 1) * stride), n)
+    };
+    Ok(PlaneGrid {
+        x: every(&grid.x)?,
+        y: every(&grid.y)?,
+    })
+}
+
+/// `reported` with each point of `sub` (a [`subgrid`] of its grid with
+/// `stride`) put in place of the point it coincides with: the plane a
+/// rung reads when it recomputed only the subgrid.
+pub fn with_subgrid(reported: &PlaneData, sub: &PlaneData, stride: usize) -> PlaneData {
+    let mut out = reported.clone();
+    for p in &sub.points {
+        let (ix, iy) = sub.grid.coords(p.index);
+        let i = reported.grid.index(ix * stride, iy * stride);
+        if let Some(q) = out.points.get_mut(i) {
+            *q = PlanePoint { index: i, ..*p };
+        }
+    }
+    out
+}
+
+/// Of the points of `sub` (a [`subgrid`] of `reported`'s grid with
+/// `stride`), how many have the class of the point of `reported` they
+/// coincide with.
+pub fn same_class(reported: &PlaneData, sub: &PlaneData, stride: usize) -> usize {
+    sub.points
+        .iter()
+        .filter(|p| {
+            let (ix, iy) = sub.grid.coords(p.index);
+            reported
+                .points
+                .get(reported.grid.index(ix * stride, iy * stride))
+                .is_some_and(|q| q.class == p.class)
+        })
+        .count()
 }
 
 /// `planes.csv`: one row per plane — its axes, the class counts, the
@@ -335,4 +419,35 @@ fn period_counts(d: &PlaneData) -> String {
         .map(|(n, c)| format!("{n}:{c}"))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(nx: usize, ny: usize) -> PlaneGrid {
+        PlaneGrid {
+            x: Axis::new("f", 0.0, 1.0, nx).unwrap(),
+            y: Axis::new("omega", 0.5, 2.0, ny).unwrap(),
+        }
+    }
+
+    #[test]
+    fn a_subgrid_takes_every_stride_th_value_from_the_first() {
+        // 80 values: 0, 2, …, 78 (the last, 1.0, is not on the subgrid)
+        let g = grid(80, 6);
+        let s = subgrid(&g, 2).unwrap();
+        assert_eq!((s.x.n, s.y.n), (40, 3));
+        for i in 0..40 {
+            assert!((s.x.value(i) - g.x.value(2 * i)).abs() <= 1e-15);
+        }
+        for j in 0..3 {
+            assert!((s.y.value(j) - g.y.value(2 * j)).abs() <= 1e-15);
+        }
+        assert_eq!(s.x.max, g.x.value(78));
+        // stride 1 is the grid; one value stays one value
+        assert_eq!(subgrid(&g, 1).unwrap(), g);
+        assert_eq!(subgrid(&grid(1, 1), 3).unwrap().len(), 1);
+        assert!(subgrid(&g, 0).is_err());
+    }
 }

@@ -62,9 +62,13 @@ pub fn write_evidence(
 
 impl EvidenceStore {
     /// `planes_half_step.csv`: the summary of every plane computed with the
-    /// step bound halved (the columns of [`planes::summary_csv`] after a
-    /// `variant` column), or `None` if none was.
+    /// step bound halved on its subgrid (the columns of
+    /// [`planes::summary_csv`] after a `variant` column), and
+    /// `same_class_at_h`: how many of those points have the class of the
+    /// same point of the reported plane (empty if that plane was not
+    /// computed); or `None` if no plane was computed at half the step.
     pub fn planes_half_step_csv(&self) -> Option<String> {
+        let stride = crate::settings::planes::RUNG_STRIDE;
         let mut out = String::new();
         for v in Variant::ALL {
             if let Some(data) = self.planes_half_step.of(v).get() {
@@ -72,10 +76,16 @@ impl EvidenceStore {
                 let mut lines = text.lines();
                 let head = lines.next().unwrap_or_default();
                 if out.is_empty() {
-                    out = format!("variant,{head}\n");
+                    out = format!("variant,{head},same_class_at_h\n");
                 }
-                for l in lines {
-                    out += &format!("{},{l}\n", v.name());
+                let reported = self.planes.of(v).get();
+                for (l, sub) in lines.zip(data) {
+                    let same = reported
+                        .and_then(|r| r.iter().find(|r| r.spec.id == sub.spec.id))
+                        .map_or(String::new(), |r| {
+                            planes::same_class(r, sub, stride).to_string()
+                        });
+                    out += &format!("{},{l},{same}\n", v.name());
                 }
             }
         }

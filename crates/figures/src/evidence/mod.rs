@@ -64,7 +64,9 @@ pub struct EvidenceStore {
     /// The bifurcation curves over the planes (the `curves` artifact and
     /// the `planes` figure read the same).
     pub curves: PerVariant<VariantCurves>,
-    /// The planes with their RK4 step bound halved (the audit's rung).
+    /// The planes on every
+    /// [`RUNG_STRIDE`](crate::settings::planes::RUNG_STRIDE)-th value of
+    /// each axis with their RK4 step bound halved (the audit's rung).
     pub planes_half_step: PerVariant<Vec<PlaneData>>,
     /// The attractors continued in F with their basin shares (the
     /// `stability` artifact and the audit read the same).
