@@ -63,6 +63,32 @@ fn quick_run_writes_every_file_and_a_manifest() {
     }
     assert!(ids.contains(&("lyapunov".into(), "all".into())), "{ids:?}");
     assert!(ids.iter().any(|(id, _)| id == "audit"), "{ids:?}");
+    // the audit's evidence has its own entry, before its judging: the
+    // planes at half the step and the variants without figures
+    let files_of = |id: &str| -> Vec<String> {
+        artifacts
+            .iter()
+            .find(|a| a["id"] == id)
+            .unwrap_or_else(|| panic!("no {id} entry: {ids:?}"))["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f.as_str().unwrap().to_string())
+            .collect()
+    };
+    let gathered = files_of("audit_evidence");
+    assert!(
+        gathered.iter().any(|f| f.ends_with("evidence/planes_half_step.csv"))
+            && gathered.iter().any(|f| f.ends_with("evidence/hardening/fig8.csv")),
+        "{gathered:?}"
+    );
+    let judged = files_of("audit");
+    assert!(
+        judged.iter().any(|f| f.ends_with("AUDIT.md"))
+            && judged.iter().any(|f| f.ends_with("evidence/fig7_vs_fig8.csv"))
+            && !judged.iter().any(|f| gathered.contains(f)),
+        "{judged:?}"
+    );
     let audit =
         std::fs::read_to_string(out.join("AUDIT.md")).expect("the audit is written to --out");
     assert!(audit.contains("`lyap.spectrum`") && audit.contains("quick resolution"));

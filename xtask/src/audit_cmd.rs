@@ -5,7 +5,7 @@
 
 use figures::{EvidenceStore, Output, Progress};
 
-use crate::audit_step::{write_audit, AuditReport};
+use crate::audit_step::{write_audit, write_audit_evidence, AuditReport};
 use crate::cli::{default_variants, AuditArgs, AUDIT_ID};
 use crate::error::XtaskError;
 use crate::inputs::{check_budget, ledger_for, load_params, quality, thread_pool};
@@ -33,8 +33,12 @@ pub fn run(args: &AuditArgs) -> Result<AuditReport, XtaskError> {
     let evidence = EvidenceStore::new();
     let committed = default_variants();
     pool.install(|| {
-        write_audit(
+        let e = write_audit_evidence(
             params, &ledger, quality, &out, &progress, &evidence, &committed,
-        )
+        )?;
+        let mut r = write_audit(params, &ledger, quality, &out, &progress, &evidence)?;
+        r.files.extend(e.files);
+        r.seconds += e.seconds;
+        Ok(r)
     })
 }

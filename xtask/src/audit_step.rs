@@ -1,8 +1,9 @@
-//! The audit step, of `cargo xtask audit` and at the end of `cargo xtask
-//! figures` alike: evaluate every claim of the ledger (reading the data the
-//! run's figures kept, computing what none did) and write `AUDIT.md`,
-//! `audit.json`, one page per claim (`claims/<id>.md`) and the evidence
-//! files.
+//! The audit's two steps, of `cargo xtask audit` and at the end of `cargo
+//! xtask figures` alike: its evidence (the data the claims read that no
+//! figure of the run kept, computed and written as evidence files), then
+//! its judging (every claim of the ledger evaluated on that data, and
+//! `AUDIT.md`, `audit.json`, one page per claim (`claims/<id>.md`) and the
+//! picture written).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -26,10 +27,60 @@ pub struct AuditReport {
     pub seconds: f64,
 }
 
+/// What the evidence step wrote.
+#[derive(Debug, Clone)]
+pub struct EvidenceReport {
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// Wall time.
+    pub seconds: f64,
+}
+
+/// Compute what the audit reads and no figure of the run kept
+/// ([`audit::gather`]: into `evidence`), and write the evidence files:
+/// `evidence/planes_half_step.csv` and, for every variant not in
+/// `with_figures`, `evidence/<variant>/`.
+///
+/// # Errors
+/// Cancellation and file errors.
+pub fn write_audit_evidence(
+    params: Inputs,
+    ledger: &Ledger,
+    quality: Quality,
+    out: &Path,
+    progress: &Progress,
+    evidence: &EvidenceStore,
+    with_figures: &[Variant],
+) -> Result<EvidenceReport, XtaskError> {
+    let start = Instant::now();
+    let ctx = Context::new(params, ledger, quality, progress, cancel::flag(), evidence);
+    audit::gather(&ctx).map_err(XtaskError::Audit)?;
+    let o = Output::new(out);
+    let mut files = Vec::new();
+    if let Some(csv) = evidence.planes_half_step_csv() {
+        let rel = format!("{}/planes_half_step.csv", figures::evidence::EVIDENCE_DIR);
+        let written = o.write(&rel, csv.as_bytes()).map_err(XtaskError::Audit)?;
+        files.push(o.path(&written));
+    }
+    for v in Variant::ALL {
+        if !with_figures.contains(&v) {
+            for f in
+                figures::evidence::write_evidence(&o, v, evidence).map_err(XtaskError::Audit)?
+            {
+                files.push(o.path(&f));
+            }
+        }
+    }
+    Ok(EvidenceReport {
+        files,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
 /// Evaluate (reading the figures' data kept in `evidence`, computing what
-/// no figure of the run did) and write `AUDIT.md`, `audit.json` and, for
-/// every variant not in `with_figures`, its evidence files
-/// (`evidence/<variant>/`) into `out`.
+/// is not kept: run [`write_audit_evidence`] first so that only judging
+/// is left) and write `AUDIT.md`, `audit.json`, a page per claim, the
+/// picture and `evidence/fig7_vs_fig8.csv` into `out`.
 ///
 /// # Errors
 /// Evaluation and file errors.
@@ -40,7 +91,6 @@ pub fn write_audit(
     out: &Path,
     progress: &Progress,
     evidence: &EvidenceStore,
-    with_figures: &[Variant],
 ) -> Result<AuditReport, XtaskError> {
     let start = Instant::now();
     let ctx = Context::new(params, ledger, quality, progress, cancel::flag(), evidence);
@@ -48,30 +98,9 @@ pub fn write_audit(
     let o = Output::new(out);
     let md = audit::to_markdown(&a);
     let json = serde_json::to_string_pretty(&audit::to_json(&a)).expect("json") + "\n";
-    let mut evidence_files = Vec::new();
-    // one file of the evidence directory, written and listed
-    let mut evidence_file = |name: &str, text: &str| -> Result<(), XtaskError> {
-        let rel = format!("{}/{name}", figures::evidence::EVIDENCE_DIR);
-        let written = o.write(&rel, text.as_bytes()).map_err(XtaskError::Audit)?;
-        evidence_files.push(o.path(&written));
-        Ok(())
-    };
-    evidence_file(
-        "fig7_vs_fig8.csv",
-        &audit::disagreements_csv(&ctx).map_err(XtaskError::Audit)?,
-    )?;
-    if let Some(csv) = evidence.planes_half_step_csv() {
-        evidence_file("planes_half_step.csv", &csv)?;
-    }
-    for v in Variant::ALL {
-        if !with_figures.contains(&v) {
-            for f in
-                figures::evidence::write_evidence(&o, v, evidence).map_err(XtaskError::Audit)?
-            {
-                evidence_files.push(o.path(&f));
-            }
-        }
-    }
+    let rel = format!("{}/fig7_vs_fig8.csv", figures::evidence::EVIDENCE_DIR);
+    let off = audit::disagreements_csv(&ctx).map_err(XtaskError::Audit)?;
+    let off = o.path(&o.write(&rel, off.as_bytes()).map_err(XtaskError::Audit)?);
     let mut files = vec![
         o.path(
             &o.write("AUDIT.md", md.as_bytes())
@@ -94,7 +123,7 @@ pub fn write_audit(
             ),
         );
     }
-    files.extend(evidence_files);
+    files.push(off);
     Ok(AuditReport {
         audit: a,
         files,

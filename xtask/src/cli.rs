@@ -56,6 +56,12 @@ pub fn default_variants() -> Vec<Variant> {
 /// (and the id of its manifest entry).
 pub const AUDIT_ID: &str = "audit";
 
+/// The manifest entry of the audit's evidence, computed just before it
+/// judges whenever the audit runs (not an `--only` id of its own): what
+/// the claims read and no figure of the run computed, so that the audit's
+/// own entry measures judging.
+pub const AUDIT_EVIDENCE_ID: &str = "audit_evidence";
+
 /// Options of `cargo xtask figures`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FiguresArgs {

@@ -58,7 +58,7 @@ impl Manifest {
         }
     }
 
-    /// Order entries by registry position, then variant name.
+    /// Order entries by registry position, then variant name, then id.
     pub fn sort(&mut self) {
         let pos = |id: &str| {
             figures::FIGURES
@@ -66,8 +66,11 @@ impl Manifest {
                 .position(|f| f.id == id)
                 .unwrap_or(usize::MAX)
         };
-        self.artifacts
-            .sort_by(|a, b| (pos(&a.id), &a.variant).cmp(&(pos(&b.id), &b.variant)));
+        // the audit's two entries (its evidence and its judging) are not
+        // figures: by id after them
+        self.artifacts.sort_by(|a, b| {
+            (pos(&a.id), &a.variant, &a.id).cmp(&(pos(&b.id), &b.variant, &b.id))
+        });
     }
 
     /// Pretty JSON with a trailing newline.

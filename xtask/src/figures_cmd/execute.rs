@@ -12,9 +12,9 @@ use figures::{Job, Output, Progress};
 use model::Variant;
 
 use super::plan::Plan;
-use crate::audit_step::write_audit;
+use crate::audit_step::{write_audit, write_audit_evidence};
 use crate::cancel;
-use crate::cli::AUDIT_ID;
+use crate::cli::{AUDIT_EVIDENCE_ID, AUDIT_ID};
 use crate::error::XtaskError;
 use crate::lock::{OutLock, LOCK_NAME};
 use crate::manifest::{workspace_revision, Entry, Manifest};
@@ -159,12 +159,12 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             if cancel.load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(XtaskError::Audit(figures::FigureError::Cancelled));
             }
-            overall.set_message("audit");
+            overall.set_message("audit evidence");
             // the figure variants of this run have their figures (and CSVs)
             // beside the audit; the others get evidence files
             let with_figures: Vec<Variant> = variants.to_vec();
             let before = present_files(out_dir);
-            let r = write_audit(
+            let e = write_audit_evidence(
                 params,
                 ledger,
                 quality,
@@ -173,6 +173,21 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 &evidence,
                 &with_figures,
             )
+            .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
+            record(
+                AUDIT_EVIDENCE_ID,
+                "all".into(),
+                "The audit's evidence: what its claims read and no figure of the run computed",
+                e.files.iter().map(|f| relative(out_dir, f)).collect(),
+                e.seconds,
+                serde_json::Map::new(),
+            )?;
+            if cancel.load(std::sync::atomic::Ordering::SeqCst) {
+                return Err(XtaskError::Audit(figures::FigureError::Cancelled));
+            }
+            overall.set_message("audit");
+            let before = present_files(out_dir);
+            let r = write_audit(params, ledger, quality, audit_dir, &progress, &evidence)
             .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();

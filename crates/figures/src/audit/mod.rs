@@ -30,7 +30,8 @@
 //! (the criteria written once, and the [`Knobs`] that name every
 //! cut-off), `context.rs` (the inputs, the run's evidence store and the
 //! audit's own runs), `rungs.rs` (its data as the knobs ask: reported or
-//! a rung's), one module per group of claims
+//! a rung's), `gather.rs` (the evidence computed before judging), one
+//! module per group of claims
 //! (`equilibrium_claims.rs`, `linearisation_claims.rs`, `dynamics_claims.rs`, `spectrum_claims.rs`,
 //! `sweep_claims.rs` and `fig7_vs_fig8.rs` for Figure 7,
 //! `bifurcation_claims.rs` with `diagram_runs.rs` (Figure 8's panels read
@@ -59,6 +60,7 @@ mod equilibrium_claims;
 mod evaluators;
 mod fig7_vs_fig8;
 mod finding_claims;
+mod gather;
 mod glossary;
 mod hair;
 mod headline;
@@ -82,6 +84,7 @@ pub use context::Context;
 pub use criteria::Knobs;
 pub use evaluators::{coverage, evaluator, Coverage, Evaluator, EVALUATORS};
 pub use fig7_vs_fig8::{disagreements_csv, fig7_vs_fig8, Comparison, Disagreement};
+pub use gather::gather;
 pub use markdown::claim_page_name;
 pub use picture::{write_picture, VerdictGrid};
 pub use render::{claim_page, to_json, to_markdown};
