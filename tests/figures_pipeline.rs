@@ -78,14 +78,23 @@ fn quick_run_writes_every_file_and_a_manifest() {
     };
     let gathered = files_of("audit_evidence");
     assert!(
-        gathered.iter().any(|f| f.ends_with("evidence/planes_half_step.csv"))
-            && gathered.iter().any(|f| f.ends_with("evidence/hardening/fig8.csv")),
+        gathered
+            .iter()
+            .any(|f| f.ends_with("evidence/planes_half_step.csv"))
+            && gathered
+                .iter()
+                .any(|f| f.ends_with("evidence/hardening/fig8.csv"))
+            && gathered
+                .iter()
+                .any(|f| f.ends_with("evidence/printed-on-attractor/fig7b_zeta.csv")),
         "{gathered:?}"
     );
     let judged = files_of("audit");
     assert!(
         judged.iter().any(|f| f.ends_with("AUDIT.md"))
-            && judged.iter().any(|f| f.ends_with("evidence/fig7_vs_fig8.csv"))
+            && judged
+                .iter()
+                .any(|f| f.ends_with("evidence/fig7_vs_fig8.csv"))
             && !judged.iter().any(|f| gathered.contains(f)),
         "{judged:?}"
     );
@@ -356,9 +365,12 @@ fn audit_command_writes_both_files_and_names_bad_input() {
     // claim, the Fig. 7 / Fig. 8
     // disagreements, the planes at half the step (the plane claim's rung),
     // and the evidence of the two variants without committed figures (four
-    // Fig. 7 panels, Fig. 8 and the planes' summary each)
+    // Fig. 7 panels, Fig. 8 and the planes' summary each); no second
+    // reading's evidence, as these parameters leave no bounded attractor
+    // at Table 1 (the quick run at Table 1 has it)
     let claims = a.audit.results.len();
     assert_eq!(a.files.len(), 2 + 2 + claims + 2 + 2 * 6, "{:?}", a.files);
+    assert!(!out.join("evidence/printed-on-attractor").exists());
     assert!(out.join("verdicts.png").is_file() && out.join("verdicts.svg").is_file());
     let pages = std::fs::read_dir(out.join("claims")).unwrap().count();
     assert_eq!(pages, claims, "one page per claim");

@@ -38,8 +38,9 @@ pub struct EvidenceReport {
 
 /// Compute what the audit reads and no figure of the run kept
 /// ([`audit::gather`]: into `evidence`), and write the evidence files:
-/// `evidence/planes_half_step.csv` and, for every variant not in
-/// `with_figures`, `evidence/<variant>/`.
+/// `evidence/planes_half_step.csv`, for every variant not in
+/// `with_figures` `evidence/<variant>/`, and for a variant read a second
+/// time from its attractor point `evidence/<variant>-on-attractor/`.
 ///
 /// # Errors
 /// Cancellation and file errors.
@@ -66,6 +67,16 @@ pub fn write_audit_evidence(
         if !with_figures.contains(&v) {
             for f in
                 figures::evidence::write_evidence(&o, v, evidence).map_err(XtaskError::Audit)?
+            {
+                files.push(o.path(&f));
+            }
+        }
+        // the second reading's sweeps, where there is one
+        let reading = evidence.on_attractor_of(v);
+        if reading.sweeps.of(v).get().is_some() && reading.diagrams.of(v).get().is_some() {
+            let dir = figures::evidence::on_attractor_dir(v);
+            for f in figures::evidence::write_evidence_in(&o, &dir, v, reading)
+                .map_err(XtaskError::Audit)?
             {
                 files.push(o.path(&f));
             }

@@ -68,9 +68,8 @@ impl Manifest {
         };
         // the audit's two entries (its evidence and its judging) are not
         // figures: by id after them
-        self.artifacts.sort_by(|a, b| {
-            (pos(&a.id), &a.variant, &a.id).cmp(&(pos(&b.id), &b.variant, &b.id))
-        });
+        self.artifacts
+            .sort_by(|a, b| (pos(&a.id), &a.variant, &a.id).cmp(&(pos(&b.id), &b.variant, &b.id)));
     }
 
     /// Pretty JSON with a trailing newline.

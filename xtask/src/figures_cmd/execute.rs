@@ -188,7 +188,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             overall.set_message("audit");
             let before = present_files(out_dir);
             let r = write_audit(params, ledger, quality, audit_dir, &progress, &evidence)
-            .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
+                .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();
             summary.insert("most_consistent_variant".into(), best.name().into());

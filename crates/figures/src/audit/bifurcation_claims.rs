@@ -351,9 +351,10 @@ pub fn low_kc_cycle(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
                 return Ok(Finding::of(
                     v,
                     Verdict::NotReproduced,
-                    "no cycle from the stated initial condition",
+                    format!("no cycle from {}", ctx.start_name()),
                     format!(
-                        "no period-1 orbit reached from the stated initial condition at Kc = {} ({}); other period-1 orbits there: {}",
+                        "no period-1 orbit reached from {} at Kc = {} ({}); other period-1 orbits there: {}",
+                        ctx.start_name(),
                         sig(pb.seeds.first().map_or(pb.range.0 + pb.grid_step, |s| s.value), 3),
                         pb.seed_failures.join("; "),
                         if others.is_empty() { "none".into() } else { others.join(", ") }

@@ -241,7 +241,7 @@ impl<'a> Context<'a> {
         })
     }
 
-    /// Every located bifurcation point of every variant on the
+    /// Every located bifurcation point of every judged variant on the
     /// discretisation ladder (the `bifurcations` table's), else computed
     /// here from the branches.
     ///
@@ -251,8 +251,7 @@ impl<'a> Context<'a> {
         self.evidence
             .point_ladders
             .or(|| {
-                let variants = Variant::ALL
-                    .iter()
+                let variants = (self.judged.iter())
                     .map(|&v| self.branches(v).cloned())
                     .collect::<Result<Vec<_>, _>>()?;
                 let ctl = analysis::Control {

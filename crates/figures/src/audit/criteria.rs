@@ -260,14 +260,15 @@ pub fn switch_times(t: &[f64], theta: impl Iterator<Item = f64>, th_e: f64, from
     times
 }
 
-/// The escape rule for a sweep whose every one of `n` values escapes.
-pub fn all_escape(v: Variant, n: usize, what: &str) -> Finding {
+/// The escape rule for a sweep whose every one of `n` values escapes
+/// from `start` (e.g. "the stated initial condition").
+pub fn all_escape(v: Variant, n: usize, what: &str, start: &str) -> Finding {
     Finding::of(
         v,
         Verdict::NotReproduced,
         "every value escapes",
         format!(
-            "all {n} values of {what} escape from the stated initial condition: the bounded motion the claim describes does not exist"
+            "all {n} values of {what} escape from {start}: the bounded motion the claim describes does not exist"
         ),
     )
 }

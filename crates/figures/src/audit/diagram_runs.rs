@@ -87,6 +87,7 @@ pub(super) fn per_panel<J: Into<Judged>>(
                     v,
                     p.values.len(),
                     &format!("{sym}, in every sweep kind"),
+                    ctx.start_name(),
                 ));
             }
             let j: Judged = f(p).into();

@@ -28,9 +28,9 @@ pub(super) fn glossary() -> String {
 * **Verdicts**: *reproduced* (the computation agrees within the printed tolerance, or the rule passes); *not \
   reproduced*; *inconsistent* (the paper's own statements disagree); *not applicable* (the claim's premise, e.g. \
   chaotic motion, is absent for the variant); *not checkable* (nothing to compute).\n\
-* **On its attractor**: a claim judged on a run from the stated initial condition that escapes is read again, by \
-  the same rule, from a point of a bounded attractor the variant has at Table 1 (from the printed equations' basin \
-  map, `tables/basins.md`). Counted as *fails only from the stated initial condition* when it holds there, as *not \
+* **On its attractor**: a claim judged on a run from the stated initial condition that escapes (at Table 1, or on a \
+  sweep through Table 1 from it) is read again, by the same rule, from a point of a bounded attractor the variant \
+  has at Table 1 (from the printed equations' basin map, `tables/basins.md`), its sweeps started from that point. Counted as *fails only from the stated initial condition* when it holds there, as *not \
   reproduced* when it fails there too; each count of the summary means one of these things only.\n\
 * **Fragile**: the verdict changes under one of the moves of rule *Fragile*; counted apart from the robust \
   verdicts. **Robust**: not fragile.\n\

@@ -68,8 +68,8 @@ pub(super) fn bottom_line(a: &Audit) -> String {
         "their stated initial condition escapes, and they have no bounded attractor at Table 1 to read the claims on".to_string()
     } else {
         format!(
-            "their stated initial condition escapes, and of the {} claims judged on that run and read again on the bounded \
-             attractor they have at Table 1, {} hold there{}",
+            "their stated initial condition escapes, and of the {} claims judged on runs from it (at Table 1, or on sweeps \
+             through it) and read again from the bounded attractor they have at Table 1, {} hold there{}",
             reread.len(),
             held.len(),
             if held.is_empty() {

@@ -95,7 +95,6 @@ pub use verdict::{verdict_if, Finding, Findings, Tally, Verdict};
 use model::Variant;
 
 use crate::error::FigureError;
-use crate::evidence::EvidenceStore;
 use crate::ledger::Claim;
 use sensitivity::{evaluate_one, reread};
 
@@ -115,24 +114,58 @@ pub fn run(ctx: &Context<'_>) -> Result<Audit, FigureError> {
     evaluate(ctx, &ctx.ledger.claims)
 }
 
+/// The claims judged on sweeps from the initial condition (Figure 7's,
+/// Figure 8's, the planes, the branches continued from Figure 8's
+/// diagrams): each sweep's range holds Table 1's value, so where a
+/// variant's stated run escapes at Table 1 the sweep rests on that
+/// escaping start too, and its findings are read again from the attractor
+/// point like the claims on the Table 1 run itself.
+pub const SWEPT: &[&str] = &[
+    "fig4.low_damping",
+    "fig7a.F_onset",
+    "fig7b.zeta_collapse",
+    "fig7c.Kc_rise_fall",
+    "fig7c.excessive_coupling",
+    "fig7d.omega_s_competition",
+    "fig7.robust",
+    "fig8.small_periodic",
+    "fig8a.period_doubling",
+    "fig8a.dense_cloud",
+    "fig8c.low_Kc_cycle",
+    "fig8c.high_Kc_chaos",
+    "fig8b.windows",
+    "fig8d.cs_onset",
+    "fig8.matches_lyapunov",
+    "concl.period_doubling",
+];
+
 /// Read again, on the variant's bounded attractor, every finding that
-/// rests on an escaping stated run ([`Finding::start_escaped`]), if any
-/// does. Where no attractor point can be computed (e.g. the basin map
+/// rests on an escaping stated run ([`Finding::start_escaped`], and every
+/// finding of a [`SWEPT`] claim for a variant whose stated run escapes at
+/// Table 1), if any does. Where no attractor point can be computed (e.g. the basin map
 /// fails for the parameters), the finding keeps its verdict and its reason
 /// says why it was not read again.
 ///
 /// # Errors
 /// Cancellation; an evaluator's error in a reading.
 fn read_on_attractors(ctx: &Context<'_>, results: &mut [ClaimResult]) -> Result<(), FigureError> {
+    for r in results
+        .iter_mut()
+        .filter(|r| SWEPT.contains(&r.claim.id.as_str()))
+    {
+        for f in &mut r.findings {
+            if f.variant
+                .is_some_and(|v| ctx.long_run(v).outcome.escape().is_some())
+            {
+                f.start_escaped = true;
+            }
+        }
+    }
     let escaped = |r: &ClaimResult| r.findings.iter().any(|f| f.start_escaped);
     if !results.iter().any(escaped) {
         return Ok(());
     }
-    let stores: Vec<EvidenceStore> = Variant::ALL
-        .iter()
-        .map(|_| EvidenceStore::default())
-        .collect();
-    let readings = match attractor_readings(ctx, &stores) {
+    let readings = match attractor_readings(ctx) {
         Ok(r) => r,
         Err(FigureError::Cancelled) => return Err(FigureError::Cancelled),
         Err(e) => {
@@ -155,14 +188,15 @@ fn read_on_attractors(ctx: &Context<'_>, results: &mut [ClaimResult]) -> Result<
 }
 
 /// The reading on the attractor of every variant that has one
-/// ([`Context::on_attractor`]), each with its own evidence store.
-fn attractor_readings<'b>(
+/// ([`Context::on_attractor`]), each with its own evidence store
+/// ([`crate::evidence::EvidenceStore::on_attractor_of`]: filled by [`gather`] where the
+/// audit's evidence step ran).
+pub(super) fn attractor_readings<'b>(
     ctx: &'b Context<'_>,
-    stores: &'b [EvidenceStore],
 ) -> Result<Vec<Context<'b>>, FigureError> {
     let mut out = Vec::new();
-    for (&v, store) in Variant::ALL.iter().zip(stores) {
-        out.extend(ctx.on_attractor(v, store)?);
+    for &v in ctx.variants() {
+        out.extend(ctx.on_attractor(v, ctx.evidence.on_attractor_of(v))?);
     }
     Ok(out)
 }

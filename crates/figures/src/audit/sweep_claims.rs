@@ -74,7 +74,12 @@ fn per_panel<J: Into<Judged>>(
             let p = sweep_panel(&sweeps, field);
             let l = lambda1(p, t, k);
             if l.iter().all(Option::is_none) {
-                return Ok(criteria::all_escape(v, l.len(), p.panel.symbol));
+                return Ok(criteria::all_escape(
+                    v,
+                    l.len(),
+                    p.panel.symbol,
+                    ctx.start_name(),
+                ));
             }
             let j: Judged = f(v, p, &l)?.into();
             let one = if k.is_nominal() {

@@ -410,3 +410,16 @@ fn a_finding_on_an_escaping_run_counts_by_its_reading_on_the_attractor() {
         "{md}"
     );
 }
+
+/// Every claim judged on sweeps is a claim of the ledger with an
+/// evaluator (a misspelt id would never be read again), and none of them
+/// is a claim the Table 1 run alone decides.
+#[test]
+fn the_swept_claims_are_claims_of_the_ledger() {
+    for id in super::SWEPT {
+        assert!(super::evaluator(id).is_some(), "{id}: no evaluator");
+    }
+    for id in ["fig4.chaotic", "lyap.spectrum", "finding.escape_threshold"] {
+        assert!(!super::SWEPT.contains(&id), "{id}");
+    }
+}

@@ -1,7 +1,9 @@
 //! The evidence files of a variant without committed figures:
 //! `evidence/<variant>/` with Figure 7's and Figure 8's data in the
-//! figures' own CSV formats, and the planes' summary; and the summary of
-//! the planes the audit computed with the step halved.
+//! figures' own CSV formats, and the planes' summary; the same for the
+//! audit's second reading of a variant from its attractor point
+//! (`evidence/<variant>-on-attractor/`); and the summary of the planes
+//! the audit computed with the step halved.
 
 use model::Variant;
 
@@ -27,11 +29,32 @@ pub fn write_evidence(
     v: Variant,
     store: &EvidenceStore,
 ) -> Result<Vec<String>, FigureError> {
+    write_evidence_in(out, v.name(), v, store)
+}
+
+/// The directory name of the evidence of `v`'s second reading, from a
+/// point of its bounded Table 1 attractor: `<variant>-on-attractor`.
+pub fn on_attractor_dir(v: Variant) -> String {
+    format!("{}-on-attractor", v.name())
+}
+
+/// As [`write_evidence`], into `evidence/<name>/`: e.g. the data of `v`'s
+/// second reading (kept in [`EvidenceStore::on_attractor_of`]) into
+/// [`on_attractor_dir`].
+///
+/// # Errors
+/// As [`write_evidence`].
+pub fn write_evidence_in(
+    out: &Output,
+    name: &str,
+    v: Variant,
+    store: &EvidenceStore,
+) -> Result<Vec<String>, FigureError> {
     let missing = |what: &str| FigureError::Audit {
         what: what.into(),
         message: format!("no data kept for `{}`", v.name()),
     };
-    let dir = format!("{EVIDENCE_DIR}/{}", v.name());
+    let dir = format!("{EVIDENCE_DIR}/{name}");
     let mut files = Vec::new();
     let fig7 = store
         .sweeps

@@ -30,6 +30,14 @@ impl<T> Kept<T> {
         self.0.get()
     }
 
+    /// The value, or the default kept.
+    pub fn or_default(&self) -> &T
+    where
+        T: Default,
+    {
+        self.0.get_or_init(T::default)
+    }
+
     /// The value, or `f()` kept (an error of `f` keeps nothing).
     ///
     /// # Errors

@@ -20,7 +20,7 @@
 mod files;
 mod kept;
 
-pub use files::{write_evidence, EVIDENCE_DIR};
+pub use files::{on_attractor_dir, write_evidence, write_evidence_in, EVIDENCE_DIR};
 pub use kept::{Kept, PerVariant};
 
 use model::Variant;
@@ -74,12 +74,23 @@ pub struct EvidenceStore {
     /// The tangency of the saddle's manifolds (the `stability` artifact and
     /// the audit read the same).
     pub tangency: PerVariant<Located>,
+    /// The evidence of the audit's second reading of a variant, from a
+    /// point of its bounded Table 1 attractor (its own runs, sweeps and
+    /// planes, from that point): filled by the audit's evidence step,
+    /// read by its judging.
+    pub on_attractor: PerVariant<Box<EvidenceStore>>,
 }
 
 impl EvidenceStore {
     /// An empty store.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// The (initially empty) store of the second reading of `v`
+    /// ([`EvidenceStore::on_attractor`]).
+    pub fn on_attractor_of(&self, v: Variant) -> &EvidenceStore {
+        self.on_attractor.of(v).or_default()
     }
 
     /// Whether Figure 7 and Figure 8 of `v` were kept by figures of this

@@ -164,6 +164,11 @@ fn findings_are_complete_and_explained() {
         on_attractor("fig6.divergence"),
         (Verdict::NotReproduced, Tally::NotReproduced)
     );
+    // the claims judged on sweeps through Table 1 from the stated start are
+    // read again from the attractor point too (their own sweeps from it)
+    for id in audit::SWEPT {
+        on_attractor(id);
+    }
     for r in &a.results {
         for f in &r.findings {
             assert_eq!(

@@ -78,8 +78,9 @@ pub const PANELS: [&str; 4] = ["f", "omega", "k_c", "c_s"];
 /// Where a seed orbit was found from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SeedSource {
-    /// The end state of the run from the stated initial condition after
-    /// Figure 8's fresh transient.
+    /// The end state of the run from the sweep's initial condition (the
+    /// stated one, or the audit's attractor point in its second reading)
+    /// after Figure 8's fresh transient.
     Initial,
     /// An equilibrium of the unforced system.
     Equilibrium(model::EquilibriumName),
@@ -89,7 +90,7 @@ impl SeedSource {
     /// As the caption and the table say it.
     pub fn describe(self) -> String {
         match self {
-            SeedSource::Initial => "the stated initial condition after the transient".into(),
+            SeedSource::Initial => "the initial condition after the transient".into(),
             SeedSource::Equilibrium(n) => format!("the equilibrium {}", n.label()),
         }
     }
