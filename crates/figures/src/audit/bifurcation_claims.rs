@@ -9,7 +9,6 @@
 //! switching. The orbit diagram's section periods are quoted beside them.
 
 use analysis::{AttractorClass, LabelRun};
-use model::Variant;
 
 use super::context::Context;
 use super::criteria::Knobs;
@@ -62,7 +61,7 @@ fn panel_doublings(p: &Panel) -> Vec<(&'static str, usize, f64, f64)> {
 /// of period 1 in at least `min_panels` panels.
 pub fn small_periodic(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let needed = k.count("min_panels", 3);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let panels = ctx.bifurcation(v)?;
@@ -187,7 +186,7 @@ pub fn period_doubling(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings 
     let window = k.cutoff("onset_window", 0.05);
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let min = k.count("min_doublings", 2).max(1);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let pb = ctx
@@ -249,7 +248,7 @@ pub fn period_doubling(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings 
 pub fn cascades(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let min = k.count("min_doublings", 2).max(1);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let b = ctx.branches(v)?;
@@ -327,7 +326,7 @@ pub fn dense_cloud(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 pub fn low_kc_cycle(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let margin = k.cutoff("unit_margin", UNIT_MARGIN);
     let share = k.cutoff("min_stable_share", 0.05);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let pb = ctx

@@ -6,7 +6,6 @@
 //! (`fig8d.cs_onset`) share.
 
 use analysis::{label_runs, AttractorClass, CertifiedOrbit, LabelRun};
-use model::Variant;
 
 use super::context::Context;
 use super::criteria::{self, class_rule, decided_runs, onset, ClassRun, Knobs};
@@ -73,7 +72,7 @@ pub(super) fn per_panel<J: Into<Judged>>(
     name: &str,
     f: impl Fn(&Panel) -> J,
 ) -> Findings {
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let p = panel(ctx.bifurcation(v)?, name);

@@ -104,7 +104,7 @@ pub fn fig6_initial_condition(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Fi
 /// `eq.q_psi_zero`: every equilibrium the generic finder locates.
 pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let zero_tol = k.cutoff("zero_tol", 1e-12);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let found = ctx.newton_equilibria(v)?;
@@ -133,7 +133,8 @@ pub fn q_psi_zero(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 
 /// `eq.origin`.
 pub fn origin(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
-    Ok(Variant::ALL
+    Ok(ctx
+        .variants()
         .iter()
         .map(|&v| {
             let f = unforced(ctx, v).rhs(0.0, &[0.0; 4]);
@@ -181,7 +182,7 @@ pub fn eq2_conditions(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let zero_tol = k.cutoff("zero_tol", 1e-12);
     let p = ctx.params;
     let sols = eq2_solutions(&p);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
@@ -224,7 +225,7 @@ pub fn eq2_conditions(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 /// `eq.two_symmetric`.
 pub fn two_symmetric(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let zero_tol = k.cutoff("zero_tol", 1e-12);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
@@ -257,7 +258,7 @@ pub fn two_symmetric(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 
 /// `eq.phi_opposite_sign`.
 pub fn phi_opposite_sign(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
@@ -288,7 +289,7 @@ pub fn phi_opposite_sign(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
 pub fn e_pm(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     let (printed, tol) = ctx.ledger.vector::<4>(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;

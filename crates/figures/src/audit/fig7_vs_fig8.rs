@@ -106,7 +106,7 @@ pub fn fig7_vs_fig8(ctx: &Context<'_>, v: Variant, k: &Knobs) -> Result<Comparis
 /// the sign of λ1 in Figure 7 and the class in Figure 8 agree.
 pub fn matches_lyapunov(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let needed = k.cutoff("agree_fraction", 0.8);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let cmp = fig7_vs_fig8(ctx, v, k)?;

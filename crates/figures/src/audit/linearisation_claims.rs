@@ -39,7 +39,7 @@ fn printed_jacobian_formula(p: &Params, x: &[f64; 4]) -> [[f64; 4]; 4] {
 pub fn jacobian_formula(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let jacobian_tol = k.cutoff("jacobian_tol", 1e-12);
     let p = ctx.params.unforced();
-    Ok(Variant::ALL
+    Ok(ctx.variants()
         .iter()
         .map(|&v| {
             let sys = FuelSlosh::new(&p, v);
@@ -120,6 +120,9 @@ pub fn j_e_plus(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
             ));
         }
     }
+    // the paper's own finding compares every variant; the per-variant ones
+    // are the judged variants'
+    out.retain(|f| f.variant.is_none_or(|v| ctx.variants().contains(&v)));
     Ok(out)
 }
 
@@ -134,7 +137,7 @@ fn eig_text(ev: &[Complex]) -> String {
 pub fn eigenvalues_e_plus(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     let (reported, tol) = ctx.ledger.complex(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
@@ -193,7 +196,7 @@ pub fn j_vs_eigenvalues(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
 
 /// `eq.stable_foci`.
 pub fn stable_foci(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let ve = ctx.equilibria_of(v)?;
@@ -254,6 +257,7 @@ pub fn uncoupled(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     Ok(check
         .uncoupled
         .iter()
+        .filter(|r| ctx.variants().contains(&r.variant))
         .map(|r| {
             if let Some(why) = &r.not_finite {
                 return Finding::of(
@@ -288,7 +292,8 @@ pub fn uncoupled(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
 pub fn divergence_closed_form(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findings {
     let p = ctx.params;
     let closed = -2.0 * p.zeta * p.omega_n - p.c_s;
-    Ok(Variant::ALL
+    Ok(ctx
+        .variants()
         .iter()
         .map(|&v| {
             let sys = FuelSlosh::new(&p, v);
@@ -325,7 +330,8 @@ pub fn divergence_closed_form(ctx: &Context<'_>, _: &Claim, _k: &Knobs) -> Findi
 pub fn divergence_value(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     let (reported, tol) = ctx.ledger.scalar(&claim.id)?;
     let tol = k.cutoff("tolerance", tol);
-    Ok(Variant::ALL
+    Ok(ctx
+        .variants()
         .iter()
         .map(|&v| {
             let d = divergence(&FuelSlosh::new(&ctx.params, v), 0.0, &[0.0; 4]);

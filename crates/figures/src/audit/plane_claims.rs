@@ -4,7 +4,6 @@
 //! slices through it.
 
 use analysis::PlanePoint;
-use model::Variant;
 
 use super::context::Context;
 use super::criteria::{class_rule, Knobs};
@@ -46,7 +45,7 @@ pub fn robust(ctx: &Context<'_>, claim: &Claim, k: &Knobs) -> Findings {
     // the former evaluation on the four Fig. 7 slices, shown beside the
     // planes' verdict (it does not decide it)
     let slices = super::sweep_claims::robust(ctx, claim, k)?;
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let planes = ctx.planes_as(v, k)?;

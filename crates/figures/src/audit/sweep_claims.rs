@@ -67,7 +67,7 @@ fn per_panel<J: Into<Judged>>(
     f: impl Fn(Variant, &PanelResult, &Lambdas) -> Result<J, FigureError>,
 ) -> Findings {
     let t = ctx.sweep_settings().1.averaging;
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let sweeps = ctx.lyapunov_sweeps_as(v, k)?;
@@ -323,7 +323,7 @@ pub fn omega_s_competition(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings 
 pub fn robust(ctx: &Context<'_>, _: &Claim, k: &Knobs) -> Findings {
     let t = ctx.sweep_settings().1.averaging;
     let share = k.cutoff("positive_share", 0.5);
-    Variant::ALL
+    ctx.variants()
         .iter()
         .map(|&v| {
             let panels = ctx.lyapunov_sweeps_as(v, k)?;

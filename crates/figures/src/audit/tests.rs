@@ -423,3 +423,48 @@ fn the_swept_claims_are_claims_of_the_ledger() {
         assert!(!super::SWEPT.contains(&id), "{id}");
     }
 }
+
+/// A context that judges one variant (as a reading on an attractor does)
+/// gives findings for that variant alone: an evaluator that iterated every
+/// variant would compute the others' sweeps from the reading's start, and
+/// throw them away (it cost the publication audit 90 s).
+#[test]
+fn a_context_for_one_variant_judges_that_variant_alone() {
+    let ledger = Ledger::parse(include_str!("../../../../paper/claims.json")).unwrap();
+    let (progress, cancel) = (
+        Progress::hidden(),
+        std::sync::atomic::AtomicBool::new(false),
+    );
+    let store = EvidenceStore::new();
+    let mut ctx = Context::new(
+        model::Inputs::PAPER,
+        &ledger,
+        Quality::Quick,
+        &progress,
+        &cancel,
+        &store,
+    );
+    ctx.judged = vec![Variant::Hardening];
+    let mut others = Vec::new();
+    for claim in &ledger.claims {
+        let ev = evaluator(&claim.id).unwrap();
+        let found = (ev.evaluate)(&ctx, claim, &Knobs::nominal()).unwrap();
+        if found
+            .iter()
+            .any(|f| f.variant.is_some_and(|v| v != Variant::Hardening))
+        {
+            others.push(claim.id.clone());
+        }
+    }
+    assert_eq!(others, Vec::<String>::new(), "findings for other variants");
+    // nothing of another variant was computed
+    for v in [
+        Variant::Printed,
+        Variant::DoubleWell,
+        Variant::DoubleWellEq2,
+    ] {
+        assert!(store.sweeps.of(v).get().is_none(), "{v:?}");
+        assert!(store.diagrams.of(v).get().is_none(), "{v:?}");
+        assert!(store.planes.of(v).get().is_none(), "{v:?}");
+    }
+}
