@@ -5,7 +5,7 @@
 
 use figures::{EvidenceStore, Output, Progress};
 
-use crate::audit_step::{write_audit, write_audit_evidence, AuditReport};
+use crate::audit_step::{write_audit, write_audit_evidence, AuditInputs, AuditReport};
 use crate::cli::{default_variants, AuditArgs, AUDIT_ID};
 use crate::error::XtaskError;
 use crate::inputs::{check_budget, ledger_for, load_params, quality, thread_pool};
@@ -33,10 +33,16 @@ pub fn run(args: &AuditArgs) -> Result<AuditReport, XtaskError> {
     let evidence = EvidenceStore::new();
     let committed = default_variants();
     pool.install(|| {
-        let e = write_audit_evidence(
-            params, &ledger, quality, &out, &progress, &evidence, &committed,
-        )?;
-        let mut r = write_audit(params, &ledger, quality, &out, &progress, &evidence)?;
+        let inputs = AuditInputs {
+            params,
+            ledger: &ledger,
+            quality,
+            out: &out,
+            progress: &progress,
+            evidence: &evidence,
+        };
+        let e = write_audit_evidence(&inputs, &committed)?;
+        let mut r = write_audit(&inputs)?;
         r.files.extend(e.files);
         r.seconds += e.seconds;
         Ok(r)

@@ -27,6 +27,39 @@ pub struct AuditReport {
     pub seconds: f64,
 }
 
+/// What both steps of the audit read: the inputs, the ledger, the
+/// resolution, the output directory, the progress bars and the run's
+/// evidence store.
+#[derive(Debug, Clone, Copy)]
+pub struct AuditInputs<'a> {
+    /// Parameters and the initial condition.
+    pub params: Inputs,
+    /// The claims.
+    pub ledger: &'a Ledger,
+    /// Quick or publication.
+    pub quality: Quality,
+    /// The audit's output directory.
+    pub out: &'a Path,
+    /// Progress bars.
+    pub progress: &'a Progress,
+    /// The data the run's figures kept, and the audit's own.
+    pub evidence: &'a EvidenceStore,
+}
+
+impl AuditInputs<'_> {
+    /// The audit's context on these inputs.
+    fn context(&self) -> Context<'_> {
+        Context::new(
+            self.params,
+            self.ledger,
+            self.quality,
+            self.progress,
+            cancel::flag(),
+            self.evidence,
+        )
+    }
+}
+
 /// What the evidence step wrote.
 #[derive(Debug, Clone)]
 pub struct EvidenceReport {
@@ -45,18 +78,12 @@ pub struct EvidenceReport {
 /// # Errors
 /// Cancellation and file errors.
 pub fn write_audit_evidence(
-    params: Inputs,
-    ledger: &Ledger,
-    quality: Quality,
-    out: &Path,
-    progress: &Progress,
-    evidence: &EvidenceStore,
+    inputs: &AuditInputs<'_>,
     with_figures: &[Variant],
 ) -> Result<EvidenceReport, XtaskError> {
     let start = Instant::now();
-    let ctx = Context::new(params, ledger, quality, progress, cancel::flag(), evidence);
-    audit::gather(&ctx).map_err(XtaskError::Audit)?;
-    let o = Output::new(out);
+    audit::gather(&inputs.context()).map_err(XtaskError::Audit)?;
+    let (o, evidence) = (Output::new(inputs.out), inputs.evidence);
     let mut files = Vec::new();
     if let Some(csv) = evidence.planes_half_step_csv() {
         let rel = format!("{}/planes_half_step.csv", figures::evidence::EVIDENCE_DIR);
@@ -95,18 +122,11 @@ pub fn write_audit_evidence(
 ///
 /// # Errors
 /// Evaluation and file errors.
-pub fn write_audit(
-    params: Inputs,
-    ledger: &Ledger,
-    quality: Quality,
-    out: &Path,
-    progress: &Progress,
-    evidence: &EvidenceStore,
-) -> Result<AuditReport, XtaskError> {
+pub fn write_audit(inputs: &AuditInputs<'_>) -> Result<AuditReport, XtaskError> {
     let start = Instant::now();
-    let ctx = Context::new(params, ledger, quality, progress, cancel::flag(), evidence);
+    let ctx = inputs.context();
     let a = audit::run(&ctx).map_err(XtaskError::Audit)?;
-    let o = Output::new(out);
+    let o = Output::new(inputs.out);
     let md = audit::to_markdown(&a);
     let json = serde_json::to_string_pretty(&audit::to_json(&a)).expect("json") + "\n";
     let rel = format!("{}/fig7_vs_fig8.csv", figures::evidence::EVIDENCE_DIR);

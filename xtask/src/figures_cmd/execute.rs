@@ -12,7 +12,7 @@ use figures::{Job, Output, Progress};
 use model::Variant;
 
 use super::plan::Plan;
-use crate::audit_step::{write_audit, write_audit_evidence};
+use crate::audit_step::{write_audit, write_audit_evidence, AuditInputs};
 use crate::cancel;
 use crate::cli::{AUDIT_EVIDENCE_ID, AUDIT_ID};
 use crate::error::XtaskError;
@@ -164,16 +164,16 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             // beside the audit; the others get evidence files
             let with_figures: Vec<Variant> = variants.to_vec();
             let before = present_files(out_dir);
-            let e = write_audit_evidence(
+            let inputs = AuditInputs {
                 params,
                 ledger,
                 quality,
-                audit_dir,
-                &progress,
-                &evidence,
-                &with_figures,
-            )
-            .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
+                out: audit_dir,
+                progress: &progress,
+                evidence: &evidence,
+            };
+            let e = write_audit_evidence(&inputs, &with_figures)
+                .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
             record(
                 AUDIT_EVIDENCE_ID,
                 "all".into(),
@@ -187,7 +187,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             }
             overall.set_message("audit");
             let before = present_files(out_dir);
-            let r = write_audit(params, ledger, quality, audit_dir, &progress, &evidence)
+            let r = write_audit(&inputs)
                 .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
             let (best, n) = r.audit.most_consistent();
             let mut summary = serde_json::Map::new();

@@ -40,20 +40,30 @@ fn with_quick_context<R>(f: impl FnOnce(&Context<'_>) -> R) -> R {
 
 /// As [`with_quick_context`], with the context's evidence store.
 fn with_quick_context_and_store<R>(f: impl FnOnce(&Context<'_>, &EvidenceStore) -> R) -> R {
-    let ledger = Ledger::default();
+    with_context(&Ledger::default(), &Variant::ALL, f)
+}
+
+/// `f` on a quick audit context at the paper's inputs with `ledger`,
+/// judging `judged`, and its (fresh) evidence store.
+fn with_context<R>(
+    ledger: &Ledger,
+    judged: &[Variant],
+    f: impl FnOnce(&Context<'_>, &EvidenceStore) -> R,
+) -> R {
     let (progress, cancel) = (
         Progress::hidden(),
         std::sync::atomic::AtomicBool::new(false),
     );
     let store = EvidenceStore::new();
-    let ctx = Context::new(
+    let mut ctx = Context::new(
         model::Inputs::PAPER,
-        &ledger,
+        ledger,
         Quality::Quick,
         &progress,
         &cancel,
         &store,
     );
+    ctx.judged = judged.to_vec();
     f(&ctx, &store)
 }
 
@@ -431,40 +441,28 @@ fn the_swept_claims_are_claims_of_the_ledger() {
 #[test]
 fn a_context_for_one_variant_judges_that_variant_alone() {
     let ledger = Ledger::parse(include_str!("../../../../paper/claims.json")).unwrap();
-    let (progress, cancel) = (
-        Progress::hidden(),
-        std::sync::atomic::AtomicBool::new(false),
-    );
-    let store = EvidenceStore::new();
-    let mut ctx = Context::new(
-        model::Inputs::PAPER,
-        &ledger,
-        Quality::Quick,
-        &progress,
-        &cancel,
-        &store,
-    );
-    ctx.judged = vec![Variant::Hardening];
-    let mut others = Vec::new();
-    for claim in &ledger.claims {
-        let ev = evaluator(&claim.id).unwrap();
-        let found = (ev.evaluate)(&ctx, claim, &Knobs::nominal()).unwrap();
-        if found
-            .iter()
-            .any(|f| f.variant.is_some_and(|v| v != Variant::Hardening))
-        {
-            others.push(claim.id.clone());
+    with_context(&ledger, &[Variant::Hardening], |ctx, store| {
+        let mut others = Vec::new();
+        for claim in &ledger.claims {
+            let ev = evaluator(&claim.id).unwrap();
+            let found = (ev.evaluate)(ctx, claim, &Knobs::nominal()).unwrap();
+            if found
+                .iter()
+                .any(|f| f.variant.is_some_and(|v| v != Variant::Hardening))
+            {
+                others.push(claim.id.clone());
+            }
         }
-    }
-    assert_eq!(others, Vec::<String>::new(), "findings for other variants");
-    // nothing of another variant was computed
-    for v in [
-        Variant::Printed,
-        Variant::DoubleWell,
-        Variant::DoubleWellEq2,
-    ] {
-        assert!(store.sweeps.of(v).get().is_none(), "{v:?}");
-        assert!(store.diagrams.of(v).get().is_none(), "{v:?}");
-        assert!(store.planes.of(v).get().is_none(), "{v:?}");
-    }
+        assert_eq!(others, Vec::<String>::new(), "findings for other variants");
+        // nothing of another variant was computed
+        for v in [
+            Variant::Printed,
+            Variant::DoubleWell,
+            Variant::DoubleWellEq2,
+        ] {
+            assert!(store.sweeps.of(v).get().is_none(), "{v:?}");
+            assert!(store.diagrams.of(v).get().is_none(), "{v:?}");
+            assert!(store.planes.of(v).get().is_none(), "{v:?}");
+        }
+    })
 }
