@@ -50,7 +50,7 @@ fn dense_cloud_read_twice(ctx: &Context<'_>, c: &Claim, k: &Knobs) -> Findings {
 fn with_attractors_in_f(ctx: &Context<'_>, found: Findings) -> Findings {
     let mut found = found?;
     let printed = model::Variant::Printed;
-    if ctx.long_run(printed).outcome.escape().is_some() {
+    if ctx.escapes_at_table1(printed) {
         for f in found.iter_mut().filter(|f| f.variant == Some(printed)) {
             f.reason
                 .push_str(&dynamics_claims::in_f_on_attractors(ctx, printed)?);

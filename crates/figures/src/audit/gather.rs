@@ -39,7 +39,8 @@ pub fn gather(ctx: &Context<'_>) -> Result<(), FigureError> {
     kept(ctx, ctx.basins())?;
     match super::attractor_readings(ctx) {
         Ok(readings) => readings.iter().try_for_each(gather),
-        Err(e) => kept(ctx, Err::<(), _>(e)),
+        // as any other error here: the judging meets it and says so
+        Err(e) => kept::<()>(ctx, Err(e)),
     }
 }
 

@@ -142,9 +142,9 @@ pub const SWEPT: &[&str] = &[
 /// Read again, on the variant's bounded attractor, every finding that
 /// rests on an escaping stated run ([`Finding::start_escaped`], and every
 /// finding of a [`SWEPT`] claim for a variant whose stated run escapes at
-/// Table 1), if any does. Where no attractor point can be computed (e.g. the basin map
-/// fails for the parameters), the finding keeps its verdict and its reason
-/// says why it was not read again.
+/// Table 1), if any does. Where no attractor point can be computed (e.g.
+/// the basin map fails for the parameters), the finding keeps its verdict
+/// and its reason says why it was not read again.
 ///
 /// # Errors
 /// Cancellation; an evaluator's error in a reading.
@@ -154,9 +154,7 @@ fn read_on_attractors(ctx: &Context<'_>, results: &mut [ClaimResult]) -> Result<
         .filter(|r| SWEPT.contains(&r.claim.id.as_str()))
     {
         for f in &mut r.findings {
-            if f.variant
-                .is_some_and(|v| ctx.long_run(v).outcome.escape().is_some())
-            {
+            if f.variant.is_some_and(|v| ctx.escapes_at_table1(v)) {
                 f.start_escaped = true;
             }
         }
@@ -231,7 +229,7 @@ pub fn evaluate(ctx: &Context<'_>, claims: &[Claim]) -> Result<Audit, FigureErro
         bounded: Variant::ALL
             .iter()
             .copied()
-            .filter(|&v| ctx.long_run(v).outcome.escape().is_none())
+            .filter(|&v| !ctx.escapes_at_table1(v))
             .collect(),
     })
 }

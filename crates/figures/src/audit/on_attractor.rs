@@ -24,6 +24,13 @@ use crate::evidence::EvidenceStore;
 const ATTRACTOR_POINT: &str = "the attractor point";
 
 impl<'a> Context<'a> {
+    /// Whether `v`'s long run at Table 1 from this context's start (the
+    /// stated initial condition, or the attractor point in a reading)
+    /// escapes.
+    pub fn escapes_at_table1(&self, v: Variant) -> bool {
+        self.long_run(v).outcome.escape().is_some()
+    }
+
     /// A point of `v`'s bounded Table 1 attractor, with a description of
     /// the attractor, when `v`'s run from the stated initial condition
     /// escapes; `None` if it does not, if `v` has no basin map (every
@@ -36,10 +43,7 @@ impl<'a> Context<'a> {
         &self,
         v: Variant,
     ) -> Result<Option<(InitialState, String)>, FigureError> {
-        if self.start.is_some()
-            || v != Variant::Printed
-            || self.long_run(v).outcome.escape().is_none()
-        {
+        if self.start.is_some() || v != Variant::Printed || !self.escapes_at_table1(v) {
             return Ok(None);
         }
         let map = &self.basins()?.table1;

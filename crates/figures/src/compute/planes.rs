@@ -339,14 +339,20 @@ pub fn subgrid(grid: &PlaneGrid, stride: usize) -> Result<PlaneGrid, FigureError
     })
 }
 
+/// The index in `grid` of point `index` of `sub`, a [`subgrid`] of `grid`
+/// with `stride`.
+fn coincident(grid: &PlaneGrid, sub: &PlaneGrid, stride: usize, index: usize) -> usize {
+    let (ix, iy) = sub.coords(index);
+    grid.index(ix * stride, iy * stride)
+}
+
 /// `reported` with each point of `sub` (a [`subgrid`] of its grid with
 /// `stride`) put in place of the point it coincides with: the plane a
 /// rung reads when it recomputed only the subgrid.
 pub fn with_subgrid(reported: &PlaneData, sub: &PlaneData, stride: usize) -> PlaneData {
     let mut out = reported.clone();
     for p in &sub.points {
-        let (ix, iy) = sub.grid.coords(p.index);
-        let i = reported.grid.index(ix * stride, iy * stride);
+        let i = coincident(&reported.grid, &sub.grid, stride, p.index);
         if let Some(q) = out.points.get_mut(i) {
             *q = PlanePoint { index: i, ..*p };
         }
@@ -361,10 +367,9 @@ pub fn same_class(reported: &PlaneData, sub: &PlaneData, stride: usize) -> usize
     sub.points
         .iter()
         .filter(|p| {
-            let (ix, iy) = sub.grid.coords(p.index);
             reported
                 .points
-                .get(reported.grid.index(ix * stride, iy * stride))
+                .get(coincident(&reported.grid, &sub.grid, stride, p.index))
                 .is_some_and(|q| q.class == p.class)
         })
         .count()
