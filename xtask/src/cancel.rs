@@ -1,15 +1,17 @@
 //! Ctrl-C and SIGTERM handling without a dependency: the first SIGINT or
-//! SIGTERM (what `timeout` and CI send) sets a flag that long computations
-//! poll (they then stop and return `Cancelled`, having written nothing
-//! partial, since every write is atomic) and records the signal; a second
-//! one exits at once. The process then exits with 128 + the signal number
+//! SIGTERM (what `timeout` and CI send) sets the process-wide
+//! [`analysis::interrupt_flag`] and records the signal. Every loop polls
+//! it and every integration step looks at it, so the longest single run
+//! stops at its next step (it then returns `Cancelled`, or ends as an
+//! `Interrupted` escape that the atomic output refuses to write: nothing
+//! partial or computed after the signal reaches a file); a second signal
+//! exits at once. The process then exits with 128 + the signal number
 //! (130 after SIGINT, 143 after SIGTERM), whatever the run returned.
 
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
 use analysis::Control;
 
-static CANCELLED: AtomicBool = AtomicBool::new(false);
 static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
 /// SIGINT's number.
@@ -17,9 +19,9 @@ pub const SIGINT: i32 = 2;
 /// SIGTERM's number.
 pub const SIGTERM: i32 = 15;
 
-/// The process-wide cancellation flag.
+/// The process-wide cancellation flag: [`analysis::interrupt_flag`].
 pub fn flag() -> &'static AtomicBool {
-    &CANCELLED
+    analysis::interrupt_flag()
 }
 
 /// The [`Control`] of a computation that only polls [`flag`] (no progress
@@ -44,7 +46,7 @@ pub fn signal() -> Option<i32> {
 /// set.
 pub fn note_signal(signum: i32) -> bool {
     let _ = SIGNAL.compare_exchange(0, signum, Ordering::SeqCst, Ordering::SeqCst);
-    CANCELLED.swap(true, Ordering::SeqCst)
+    flag().swap(true, Ordering::SeqCst)
 }
 
 /// The exit code a cancelled process must end with: 128 + the signal
@@ -89,4 +91,16 @@ mod imp {
 /// temporaries that the next run removes).
 pub fn install_handler() {
     imp::install();
+    // a computation stopped mid-way may end in a panic of code that
+    // assumed it would finish (an `expect` on a result the interrupt
+    // emptied): after a signal that is the stop, not a bug, and exits as
+    // the stop does
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| match exit_code() {
+        Some(code) => {
+            eprintln!("cancelled: nothing partial was written");
+            std::process::exit(code)
+        }
+        None => default(info),
+    }));
 }

@@ -13,6 +13,12 @@ pub struct Manifest {
     pub generated_by: String,
     /// One entry per (id, variant).
     pub artifacts: Vec<Entry>,
+    /// The artifacts (`id/variant`) the run writing this manifest was asked
+    /// for and has not written: while it runs, what is still to come; after
+    /// a stop (a signal, a failure, a `kill -9`), what it did not write.
+    /// Empty (and not written out) once a run finished.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub not_written: Vec<String>,
 }
 
 /// One artifact: a figure for one variant, or a table.
@@ -56,6 +62,14 @@ impl Manifest {
             Some(slot) => *slot = entry,
             None => self.artifacts.push(entry),
         }
+    }
+
+    /// Drop the entry of `(id, variant)`, if any: done before an artifact
+    /// writes its files, so that no entry ever claims a file that another
+    /// run may have half replaced.
+    pub fn forget(&mut self, id: &str, variant: &str) {
+        self.artifacts
+            .retain(|e| !(e.id == id && e.variant == variant));
     }
 
     /// Order entries by registry position, then variant name, then id.
@@ -141,6 +155,7 @@ mod tests {
                 git_revision: "unknown".into(),
                 summary,
             }],
+            not_written: Vec::new(),
         }
     }
 

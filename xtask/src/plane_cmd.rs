@@ -186,7 +186,7 @@ pub fn execute(plan: &PlanePlan) -> Result<PlaneReport, XtaskError> {
     let entry = manifest_entry(plan, &head, &name, &range, seconds, load);
     let json = serde_json::to_string_pretty(&entry).expect("an entry serialises") + "\n";
     figures::Output::new(plan.out.dir())
-        .write(&manifest, json.as_bytes())
+        .write_record(&manifest, json.as_bytes())
         .map_err(failed)?;
     Ok(PlaneReport {
         out: plan.out.path().to_path_buf(),

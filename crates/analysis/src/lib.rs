@@ -66,7 +66,7 @@ pub mod spectrum;
 pub mod sweeps;
 pub mod system;
 
-pub use base::control::{Cancelled, Control};
+pub use base::control::{Cancelled, Control, interrupt_flag, interrupted};
 pub use base::error::AnalysisError;
 pub use base::lane_ops;
 pub use base::qr::{orthonormalise_columns, qr_mgs};

@@ -4,6 +4,16 @@
 //! same extension) and renamed into place, so an interrupted run never
 //! leaves a truncated figure, table or data file: a reader sees the old
 //! file or the new one.
+//!
+//! **The interrupt gate.** Once the process-wide
+//! [`analysis::interrupt_flag`] is set (Ctrl-C, SIGTERM), every
+//! integration in progress ends at its next step as an `Interrupted`
+//! escape, so what is computed after it means nothing: no file is renamed
+//! into place after the flag is set ([`FigureError::Cancelled`], the
+//! temporary removed). The flag is read after the file is filled, so a
+//! file that is renamed was computed entirely before it. Only a record of
+//! what was written (a manifest) passes the gate
+//! ([`Output::write_record`]).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -66,6 +76,29 @@ impl Output {
         rel: &str,
         fill: impl FnOnce(&Path) -> Result<(), FigureError>,
     ) -> Result<String, FigureError> {
+        self.commit(rel, fill, true)
+    }
+
+    /// Write a record of what was written (a manifest) to `rel`
+    /// atomically, even after the process-wide interrupt (see the module
+    /// docs): never for a result.
+    ///
+    /// # Errors
+    /// [`FigureError::Io`] naming the file.
+    pub fn write_record(&self, rel: &str, bytes: &[u8]) -> Result<String, FigureError> {
+        self.commit(
+            rel,
+            |tmp| std::fs::write(tmp, bytes).map_err(io_err(tmp)),
+            false,
+        )
+    }
+
+    fn commit(
+        &self,
+        rel: &str,
+        fill: impl FnOnce(&Path) -> Result<(), FigureError>,
+        gated: bool,
+    ) -> Result<String, FigureError> {
         let dest = self.path(rel);
         let dir = dest.parent().unwrap_or(&self.root).to_path_buf();
         std::fs::create_dir_all(&dir).map_err(io_err(&dir))?;
@@ -75,7 +108,13 @@ impl Output {
             .unwrap_or_default();
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let tmp = dir.join(format!("{TEMP_PREFIX}{}-{n}-{name}", std::process::id()));
-        let result = fill(&tmp).and_then(|()| std::fs::rename(&tmp, &dest).map_err(io_err(&dest)));
+        let result = fill(&tmp).and_then(|()| {
+            // read after the fill: a file renamed was computed before it
+            if gated && analysis::interrupt_flag().load(Ordering::SeqCst) {
+                return Err(FigureError::Cancelled);
+            }
+            std::fs::rename(&tmp, &dest).map_err(io_err(&dest))
+        });
         if result.is_err() {
             let _ = std::fs::remove_file(&tmp);
         }

@@ -76,12 +76,33 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
         .unwrap_or_default();
     manifest.generated_by = "cargo xtask figures".into();
 
+    // what this run is to write, listed as not written until it is (the
+    // manifest then says what a stop left out, whatever stopped it)
+    manifest.not_written = tasks
+        .iter()
+        .map(|(spec, v)| key(spec.id, &variant_name(*v)))
+        .chain(
+            audit
+                .then(|| [AUDIT_EVIDENCE_ID, AUDIT_ID].map(|id| key(id, "all")))
+                .into_iter()
+                .flatten(),
+        )
+        .collect();
+    write_manifest(&out, &manifest)?;
+
     let evidence = figures::EvidenceStore::new();
     let overall = progress.bar(tasks.len() as u64, "figures");
     let mut produced = Vec::new();
+    // before an artifact writes: its old entry goes (no entry claims a file
+    // this run may be replacing)
+    let begin = |manifest: &mut Manifest, id: &str, variant: &str| -> Result<(), XtaskError> {
+        manifest.forget(id, variant);
+        write_manifest(&out, manifest)
+    };
     // print one artifact's line, enter it in the manifest and write the
     // manifest (atomically) at once
-    let mut record = |id: &str,
+    let mut record = |manifest: &mut Manifest,
+                      id: &str,
                       variant: String,
                       reproduces: &str,
                       files: Vec<String>,
@@ -103,17 +124,17 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             git_revision: revision.clone(),
             summary,
         };
+        manifest
+            .not_written
+            .retain(|k| *k != key(id, &entry.variant));
         manifest.upsert(entry.clone());
-        manifest.sort();
-        out.write("manifest.json", manifest.to_json().as_bytes())
-            .map_err(XtaskError::Manifest)?;
+        write_manifest(&out, manifest)?;
         produced.push(entry);
         Ok(())
     };
-    let mut written = false;
     let result = pool.install(|| -> Result<(), XtaskError> {
         for (spec, variant) in tasks {
-            let variant_name = variant.map_or("all".to_string(), |v| v.name().to_string());
+            let variant_name = variant_name(*variant);
             if cancel.load(std::sync::atomic::Ordering::SeqCst) {
                 return Err(XtaskError::figure(
                     spec.id,
@@ -134,6 +155,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 cancel,
                 evidence: &evidence,
             };
+            begin(&mut manifest, spec.id, &variant_name)?;
             let before = present_files(out_dir);
             let start = Instant::now();
             let made = match (spec.run)(&job) {
@@ -145,6 +167,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             };
             let seconds = start.elapsed().as_secs_f64();
             record(
+                &mut manifest,
                 spec.id,
                 variant_name,
                 spec.reproduces,
@@ -152,7 +175,6 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 seconds,
                 made.summary,
             )?;
-            written = true;
             overall.inc(1);
         }
         if *audit {
@@ -163,6 +185,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             // the figure variants of this run have their figures (and CSVs)
             // beside the audit; the others get evidence files
             let with_figures: Vec<Variant> = variants.to_vec();
+            begin(&mut manifest, AUDIT_EVIDENCE_ID, "all")?;
             let before = present_files(out_dir);
             let inputs = AuditInputs {
                 params,
@@ -175,6 +198,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             let e = write_audit_evidence(&inputs, &with_figures)
                 .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
             record(
+                &mut manifest,
                 AUDIT_EVIDENCE_ID,
                 "all".into(),
                 "The audit's evidence: what its claims read and no figure of the run computed",
@@ -186,6 +210,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 return Err(XtaskError::Audit(figures::FigureError::Cancelled));
             }
             overall.set_message("audit");
+            begin(&mut manifest, AUDIT_ID, "all")?;
             let before = present_files(out_dir);
             let r = write_audit(&inputs)
                 .inspect_err(|_| remove_unlisted(out_dir, &before, &produced_manifest(out_dir)))?;
@@ -194,6 +219,7 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
             summary.insert("most_consistent_variant".into(), best.name().into());
             summary.insert("reproduced_by_most_consistent".into(), n.into());
             record(
+                &mut manifest,
                 AUDIT_ID,
                 "all".into(),
                 "Audit: every claim of paper/claims.json under every variant",
@@ -201,22 +227,37 @@ pub fn execute(plan: &Plan) -> Result<FiguresReport, XtaskError> {
                 r.seconds,
                 summary,
             )?;
-            written = true;
         }
         Ok(())
     });
     overall.finish_and_clear();
     result?;
-    if !written {
-        manifest.sort();
-        out.write("manifest.json", manifest.to_json().as_bytes())
-            .map_err(XtaskError::Manifest)?;
-    }
+    manifest.sort();
     Ok(FiguresReport {
         out: out_dir.clone(),
         manifest,
         produced,
     })
+}
+
+/// `id/variant`, as [`Manifest::not_written`] names an artifact.
+fn key(id: &str, variant: &str) -> String {
+    format!("{id}/{variant}")
+}
+
+/// A task's variant as the manifest names it (`all` for none).
+fn variant_name(v: Option<Variant>) -> String {
+    v.map_or("all".to_string(), |v| v.name().to_string())
+}
+
+/// Write `manifest` (sorted) into `out` atomically; a record of what was
+/// written, so it passes the interrupt gate ([`Output::write_record`]).
+fn write_manifest(out: &Output, manifest: &Manifest) -> Result<(), XtaskError> {
+    let mut m = manifest.clone();
+    m.sort();
+    out.write_record("manifest.json", m.to_json().as_bytes())
+        .map(drop)
+        .map_err(XtaskError::Manifest)
 }
 
 /// The manifest as last written into `out_dir` (empty if none).

@@ -1,6 +1,7 @@
 //! Escape detection: every integration in this crate ends early, with a typed
 //! outcome, when the state stops being finite or leaves a ball.
 
+use crate::base::control::interrupted;
 use crate::base::vector::{all_finite, norm_sq};
 use crate::integrate::outcome::{Escape, EscapeReason};
 use crate::integrate::stepper::Stepper;
@@ -30,13 +31,17 @@ impl EscapeBound {
         Self { max_norm }
     }
 
-    /// `None` while `x` is inside the ball and finite, else why not.
+    /// `None` while `x` is inside the ball and finite and the process-wide
+    /// [`interrupt_flag`](crate::interrupt_flag) is clear, else why not
+    /// ([`EscapeReason::Interrupted`] once the flag is set, whatever `x`).
     #[inline(always)]
     pub fn check<const N: usize>(&self, x: &[f64; N]) -> Option<EscapeReason> {
         let n2 = norm_sq(x);
         // `!(a <= b)` is true for NaN as well as for large values.
-        if n2 <= self.max_norm * self.max_norm {
+        if n2 <= self.max_norm * self.max_norm && !interrupted() {
             None
+        } else if interrupted() {
+            Some(EscapeReason::Interrupted)
         } else if all_finite(x) && n2.is_finite() {
             Some(EscapeReason::NormExceeded {
                 norm: n2.sqrt(),

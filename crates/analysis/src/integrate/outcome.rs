@@ -17,6 +17,9 @@ pub enum EscapeReason {
     /// An adaptive integrator needed a step below its minimum: the usual sign
     /// of a finite-time singularity.
     StepUnderflow,
+    /// The process-wide [`interrupt_flag`](crate::interrupt_flag) was set:
+    /// the run was stopped at this step and its result means nothing.
+    Interrupted,
 }
 
 impl std::fmt::Display for EscapeReason {
@@ -27,6 +30,7 @@ impl std::fmt::Display for EscapeReason {
             EscapeReason::StepUnderflow => {
                 write!(f, "step size underflow (finite-time singularity)")
             }
+            EscapeReason::Interrupted => write!(f, "interrupted"),
         }
     }
 }

@@ -173,14 +173,16 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
 
     /// Whether an active lane of `x` is out of bounds: the comparison of
     /// [`EscapeBound::check`] (`norm_sq` of vector.rs, the same sum in the
-    /// same order), on all lanes at once.
+    /// same order), on all lanes at once; `true` too once the process-wide
+    /// [`interrupt_flag`](crate::interrupt_flag) is set (the escape check
+    /// then stops every active lane with `Interrupted`).
     #[inline(always)]
     pub(crate) fn outside(&self, x: &Lanes<N, L>) -> bool {
         let mut n2 = [-0.0; L];
         for xi in x {
             n2 = lane_ops::add(&n2, &lane_ops::mul(xi, xi));
         }
-        let mut out = false;
+        let mut out = crate::interrupted();
         for (n2, m2) in n2.iter().zip(&self.m2) {
             #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN norm counts as outside
             let o = !(*n2 <= *m2);
