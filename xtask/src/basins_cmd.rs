@@ -96,6 +96,29 @@ pub fn plan(args: &BasinsArgs) -> Result<BasinsPlan, XtaskError> {
             ));
         }
     }
+    let opts = figures::settings::basin_options(variant);
+    let t = std::f64::consts::TAU / inputs.params.omega.abs();
+    let runs = shard.map_or(points, |s| s.range(points).len()) as f64;
+    let at = crate::contract::at_omega(
+        inputs.params.omega,
+        &crate::inputs::params_source(args.run.params.as_deref()),
+    );
+    crate::contract::check_resolved("basins", t, opts.dt, &at)?;
+    // a shard holds its own outcomes; the whole map holds every point's
+    crate::contract::check(
+        "basins",
+        &format!(
+            "the map of {} × {} points{} at {at}",
+            args.n,
+            args.n,
+            shard.map_or(String::new(), |s| format!(" (shard {s})"))
+        ),
+        crate::contract::Cost::new(
+            crate::contract::basin_steps(&opts, t, runs, 1.0),
+            runs * crate::contract::BYTES_PER_DRAW,
+        ),
+        "split it with --shard K/N, or a coarser --n, or a larger ω",
+    )?;
     let stem = format!("{}_{}", variant.name(), args.n);
     let out = OutFile::given_or(args.out.as_deref(), "basins", &stem, shard);
     out.check()?;

@@ -76,6 +76,25 @@ pub fn plan(args: &ClassifyArgs) -> Result<ClassifyPlan, XtaskError> {
         &args.windows,
     )?;
     let opts = figures::settings::planes::certify(&settings);
+    let t = std::f64::consts::TAU / inputs.params.omega.abs();
+    let w = crate::contract::PointWindows::of(&settings);
+    let at = crate::contract::at_omega(
+        inputs.params.omega,
+        &(crate::inputs::params_source(args.params.as_deref())
+            + if args.set.is_empty() {
+                ""
+            } else {
+                " and --set"
+            }),
+    );
+    crate::contract::check_resolved("classify", t, settings.dt, &at)?;
+    crate::contract::check_zero_one("classify", &w, t)?;
+    crate::contract::check(
+        "classify",
+        &format!("the run at {at}"),
+        crate::contract::Cost::new(w.steps_at(t), w.bytes_at(t)),
+        "shorter windows (--transient, --record, --max-record), a larger --dt, or a larger ω",
+    )?;
     Ok(ClassifyPlan {
         inputs,
         variant,

@@ -116,8 +116,13 @@ pub fn plan(args: &CurvesArgs) -> Result<CurvesPlan, XtaskError> {
         return Err(XtaskError::input(
             "--y",
             format!(
-                "{}: the curves start at the parameter file's {} = {fixed}, outside [{}, {}]",
-                args.y, fy.name, grid.y.min, grid.y.max
+                "{}: the curves start at {}'s {} = {}, outside [{}, {}]",
+                args.y,
+                crate::inputs::params_source(args.run.params.as_deref()),
+                fy.name,
+                crate::contract::as_written(fixed),
+                grid.y.min,
+                grid.y.max
             ),
         ));
     }

@@ -107,6 +107,14 @@ pub enum XtaskError {
         /// What is wrong.
         message: String,
     },
+    /// The run would exceed its command's work or memory bound
+    /// ([`crate::contract`]): found before any work.
+    Contract {
+        /// The command, e.g. `plane`.
+        command: &'static str,
+        /// The estimate, the bound and how to lower the request.
+        message: String,
+    },
     /// A set of shards that does not merge (missing, duplicated, mismatched).
     Merge(analysis::ShardError),
     /// `--check`: the committed artifacts are not what the code produces.
@@ -172,6 +180,7 @@ impl std::fmt::Display for XtaskError {
                 write!(f, "plane file {}: {message}", path.display())
             }
             XtaskError::Merge(e) => write!(f, "merge: {e}"),
+            XtaskError::Contract { command, message } => write!(f, "{command}: {message}"),
             XtaskError::CheckConflict(opts) => write!(
                 f,
                 "--check regenerates exactly what a plain `cargo xtask figures` writes; \
@@ -227,7 +236,9 @@ impl XtaskError {
     pub fn exit_code(&self) -> i32 {
         match self {
             XtaskError::Usage(e) => e.exit_code(),
-            XtaskError::CheckConflict(_) | XtaskError::PlaneInput { .. } => 2,
+            XtaskError::CheckConflict(_)
+            | XtaskError::PlaneInput { .. }
+            | XtaskError::Contract { .. } => 2,
             _ => 1,
         }
     }

@@ -45,6 +45,7 @@ pub mod check;
 pub mod classify_cmd;
 pub mod cli;
 pub mod compare;
+pub mod contract;
 pub mod curves_cmd;
 pub mod dispatch;
 pub mod error;
@@ -56,6 +57,7 @@ pub mod merge_cmd;
 pub mod outfile;
 pub mod paths;
 pub mod plane_cmd;
+pub mod resources;
 pub mod stability_cmd;
 pub mod stability_file;
 

@@ -4,8 +4,10 @@ use figures::FigureError;
 use xtask::{Report, XtaskError};
 
 fn main() {
+    xtask::resources::start();
     xtask::cancel::install_handler();
     let result = xtask::run(std::env::args_os());
+    xtask::resources::report();
     // a SIGINT or SIGTERM ends the process with 128 + the signal, even if
     // it arrived during the final writes and the run completed
     if let Some(code) = xtask::cancel::exit_code() {

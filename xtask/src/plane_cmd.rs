@@ -23,6 +23,7 @@ use model::{Inputs, Variant};
 
 use crate::cancel;
 use crate::cli::PlaneArgs;
+use crate::contract;
 use crate::error::XtaskError;
 use crate::inputs::{check_budget, load_params, one_variant, quality, shard, thread_pool, windows};
 use crate::manifest::{manifest_name, workspace_revision, Entry};
@@ -65,6 +66,17 @@ pub struct PlanePlan {
 pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let x = Axis::parse(&args.x).map_err(|e| XtaskError::input("--x", e))?;
     let y = Axis::parse(&args.y).map_err(|e| XtaskError::input("--y", e))?;
+    for (axis, flag) in [(&x, "--x"), (&y, "--y")] {
+        if axis.n > MAX_AXIS_VALUES {
+            return Err(XtaskError::input(
+                flag,
+                format!(
+                    "{axis}: {} values, at most {MAX_AXIS_VALUES} per axis",
+                    axis.n
+                ),
+            ));
+        }
+    }
     let shard = shard(args.shard.as_deref())?.unwrap_or(Shard::WHOLE);
     let inputs = load_params(args.run.params.as_deref())?;
     let variant = one_variant(&args.variant)?;
@@ -104,8 +116,9 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let tag = Some(shard).filter(|s| !s.is_whole());
     let out = OutFile::given_or(args.out.as_deref(), "planes", &stem, tag);
     out.check()?;
-    let pool = thread_pool(args.run.threads)?;
     let settings = windows(figures::settings::planes::settings(quality), &args.windows)?;
+    cost(&inputs, &grid, shard, &settings)?;
+    let pool = thread_pool(args.run.threads)?;
     Ok(PlanePlan {
         inputs,
         variant,
@@ -116,6 +129,57 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
         out,
         pool,
     })
+}
+
+/// The most values an axis may have (the steps bound then decides).
+pub const MAX_AXIS_VALUES: usize = 100_000;
+
+/// Check the plane's points against the command's contract
+/// ([`crate::contract`]): each point's steps at the longest forcing period
+/// of the plane, its 0-1 samples at the shortest; the points are streamed
+/// in blocks of [`analysis::BLOCK`] (memory per block, not per plane).
+///
+/// # Errors
+/// [`XtaskError::Contract`].
+pub fn cost(
+    inputs: &Inputs,
+    grid: &PlaneGrid,
+    shard: Shard,
+    settings: &figures::settings::planes::Settings,
+) -> Result<(), XtaskError> {
+    let omegas = [&grid.x, &grid.y]
+        .into_iter()
+        .find(|a| a.name == "omega")
+        .map_or_else(|| vec![inputs.params.omega], |a| vec![a.min, a.max]);
+    let (t_min, t_max) = contract::period_range(omegas);
+    let w = contract::PointWindows::of(settings);
+    contract::check_resolved("plane", t_min, settings.dt, "the plane's largest ω")?;
+    contract::check_zero_one("plane", &w, t_min)?;
+    let points = shard.range(grid.len()).len() as f64;
+    let block = analysis::BLOCK.min(grid.len()) as f64;
+    let steps = points * w.steps_at(t_max).max(w.steps_at(t_min));
+    let bytes = block * (w.bytes_at(t_min) + 256.0);
+    contract::check(
+        "plane",
+        &format!(
+            "the plane of {} × {} points{}",
+            grid.x.n,
+            grid.y.n,
+            shard_text(shard)
+        ),
+        contract::Cost::new(steps, bytes),
+        "split it with --shard K/N (each shard is bounded alone), or ask for fewer points or \
+         shorter windows (--transient, --record, --max-record) or a larger --dt",
+    )
+}
+
+/// ` (shard K/N)`, or nothing for the whole.
+fn shard_text(shard: Shard) -> String {
+    if shard.is_whole() {
+        String::new()
+    } else {
+        format!(" (shard {shard})")
+    }
 }
 
 /// The header of a plane run of `plan` (the git revision of the workspace).

@@ -199,6 +199,35 @@ pub fn plan(args: &StabilityArgs) -> Result<StabilityPlan, XtaskError> {
     figures::settings::basin_options(variant)
         .validate()
         .map_err(|e| XtaskError::input("--variant", e))?;
+    // a run holds one value's draws (of its shard) at a time; the steps
+    // are every value's, at the longest forcing period of the sweep
+    let omegas = if sweep.name == "omega" {
+        vec![sweep.min, sweep.max]
+    } else {
+        vec![inputs.params.omega]
+    };
+    let (t_min, t) = crate::contract::period_range(omegas);
+    let draws = shard.map_or(samples, |s| s.range(samples).len()) as f64;
+    let opts = figures::settings::basin_options(variant);
+    let source = crate::inputs::params_source(args.run.params.as_deref());
+    let at = if sweep.name == "omega" {
+        format!(
+            "ω up to {} (--sweep)",
+            crate::contract::as_written(sweep.min.abs().max(sweep.max.abs()))
+        )
+    } else {
+        crate::contract::at_omega(inputs.params.omega, &source)
+    };
+    crate::contract::check_resolved("stability", t_min, opts.dt, &at)?;
+    crate::contract::check(
+        "stability",
+        &format!("{} values × {draws} draws at {at}", sweep.n),
+        crate::contract::Cost::new(
+            crate::contract::basin_steps(&opts, t, draws * sweep.n as f64, sweep.n as f64),
+            draws * crate::contract::BYTES_PER_DRAW,
+        ),
+        "split the draws with --shard K/N, or fewer values or --samples",
+    )?;
     let stem = format!("{}_{}", variant.name(), sampled.name());
     let out = OutFile::given_or(args.out.as_deref(), "stability", &stem, shard);
     out.check()?;

@@ -30,6 +30,40 @@ use crate::stability_file::is_stability_file;
 /// [`XtaskError::PlaneInput`] for an `--out` that is a directory or one of
 /// the inputs; [`XtaskError::PlaneFile`] for a first file that cannot be
 /// read; then those of the plane or the basin merge.
+/// Every shard is a readable file, and together they fit the contract's
+/// memory bound held three times over ([`crate::contract`]): checked from
+/// their sizes before any is read.
+///
+/// # Errors
+/// [`XtaskError::PlaneFile`] naming a shard that is missing or a
+/// directory; [`XtaskError::Contract`] past the bound.
+fn check_sizes(files: &[std::path::PathBuf]) -> Result<(), XtaskError> {
+    let mut total = 0.0;
+    for f in files {
+        let meta = std::fs::metadata(paths::from_cli(f)).map_err(|e| XtaskError::PlaneFile {
+            path: f.clone(),
+            message: e.to_string(),
+        })?;
+        if meta.is_dir() {
+            return Err(XtaskError::PlaneFile {
+                path: f.clone(),
+                message: "is a directory, not a shard file".into(),
+            });
+        }
+        total += meta.len() as f64;
+    }
+    crate::contract::check(
+        "merge",
+        &format!(
+            "{} shard file(s) of {:.2} GiB",
+            files.len(),
+            total / crate::contract::GIB
+        ),
+        crate::contract::Cost::new(0.0, 3.0 * total),
+        "merge fewer, smaller shards (a plane's shards can be merged by rows of the plane)",
+    )
+}
+
 pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
     let out = OutFile::given(&args.out);
     out.check_not_dir()?;
@@ -41,6 +75,7 @@ pub fn run(args: &MergeArgs) -> Result<MergeReport, XtaskError> {
             ));
         }
     }
+    check_sizes(&args.files)?;
     if let Some(first) = args.files.first() {
         let text =
             std::fs::read_to_string(paths::from_cli(first)).map_err(|e| XtaskError::PlaneFile {

@@ -7,6 +7,7 @@
 mod basin_shards;
 mod classify;
 mod curves;
+mod hostile;
 mod plane_shards;
 mod shards;
 mod signals;

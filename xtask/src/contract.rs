@@ -1,0 +1,384 @@
+//! The contract of every command: for any input it accepts, an upper bound
+//! on its work (RK4 steps integrated) and on its peak memory, computed from
+//! the inputs alone and checked before any work ([`check`]); an input
+//! beyond a bound is refused with the bound, the estimate and how to lower
+//! the request (shards, a coarser grid, shorter windows).
+//!
+//! # Cost model
+//! A step is one RK4 step of the 4-state system; a step that carries
+//! tangent vectors (a Lyapunov exponent, a monodromy matrix) counts once
+//! per vector more, so the bounds hold for the arithmetic, not just the
+//! state. The bounds are worst cases: a point that escapes, is captured or
+//! certified early costs less (most do), never more. They are:
+//! * **a plane or classify point**: the transient and every recording
+//!   window (`--max-record` doubles the window up to its value: at most
+//!   twice it in all), each rounded up to whole forcing periods, at the
+//!   smallest step `T/⌈T/dt⌉ ≤ dt`, times 2 (the λ1 tangent), plus the
+//!   periodic certificate: [`CERTIFICATE_PERIODS`] periods, plus the λ2
+//!   window times 3. The 0-1 test of a point reads at most
+//!   [`MAX_ZERO_ONE_SAMPLES`] samples (its cost grows as their square).
+//! * **a basin point or a stability draw**: its longest run,
+//!   `max_periods` forcing periods, plus the discovery runs once per map;
+//! * **curves, figures, audit**: fixed settings per resolution, bounded by
+//!   the ω rules of [`figures::budget`] (measured: `docs/contracts.md`);
+//! * **merge**: no integration; it holds its shards about three times
+//!   over (their text, the parsed rows, the merged file), so their sizes
+//!   may sum to at most a third of [`MAX_BYTES`].
+//!
+//! Memory is [`BASE_BYTES`] (the binary, the pool's stacks, the model) plus
+//! what the run holds per point, stated per command and measured at the
+//! largest accepted sizes by `cargo xtask bounds` (the test
+//! `bounds::every_command_stays_inside_its_memory_bound` runs it small).
+
+use crate::error::XtaskError;
+
+/// The most RK4 steps one run (a whole map, or one shard) may integrate:
+/// at the slowest rate measured on this 2-core machine
+/// ([`SLOWEST_STEPS_PER_SECOND`]) about 28 hours of worst case; a run the
+/// bound refuses is split with `--shard K/N`.
+pub const MAX_STEPS: f64 = 1e12;
+
+/// The most peak memory a run may need: a third of this machine's 24 GiB.
+pub const MAX_BYTES: f64 = 8.0 * GIB;
+
+/// The most 0-1 samples of one point: its test of 100 frequencies then
+/// costs about 1 s (0.39 ms at 2000 samples, growing as the square).
+pub const MAX_ZERO_ONE_SAMPLES: f64 = 1e5;
+
+/// The memory every run holds whatever its size (binary, thread stacks,
+/// model, buffers): the measured peak RSS of the smallest run of any
+/// command is under 20 MB (`docs/contracts.md`).
+pub const BASE_BYTES: f64 = 64.0 * MIB;
+
+/// The periodic certificate of a point, in forcing periods of the state
+/// and its 4 tangent columns: 2 candidates × 6 Newton steps × 4 damping
+/// trials × a period of at most 64 × 5 columns, plus the 256 periods of
+/// the approach ([`analysis::PeriodicCertifyOptions`] defaults).
+pub const CERTIFICATE_PERIODS: f64 = 2.0 * 6.0 * 4.0 * 64.0 * 5.0 + 256.0;
+
+/// RK4 steps per second, the slowest of this machine's measured runs (a
+/// scalar tangent run on one core); the time bounds in messages use it.
+pub const SLOWEST_STEPS_PER_SECOND: f64 = 1e7;
+
+/// One GiB.
+pub const GIB: f64 = 1024.0 * MIB;
+/// One MiB.
+pub const MIB: f64 = 1024.0 * 1024.0;
+
+/// What a run would cost at most.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cost {
+    /// RK4 steps (tangent vectors counted, see the module docs).
+    pub steps: f64,
+    /// Peak memory in bytes, [`BASE_BYTES`] included.
+    pub bytes: f64,
+}
+
+impl Cost {
+    /// A run holding `bytes` beyond [`BASE_BYTES`] and integrating `steps`.
+    pub fn new(steps: f64, bytes: f64) -> Cost {
+        Cost {
+            steps,
+            bytes: BASE_BYTES + bytes,
+        }
+    }
+
+    /// The worst-case wall time at [`SLOWEST_STEPS_PER_SECOND`], in words.
+    pub fn time_text(&self) -> String {
+        duration(self.steps / SLOWEST_STEPS_PER_SECOND)
+    }
+}
+
+/// `s` seconds as `12 s`, `3.4 min` or `5.6 h` (`5.6e9 h`).
+fn duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else {
+        format!("{} h", g(s / 3600.0))
+    }
+}
+
+/// A value as a reader wrote it: plain for ordinary magnitudes, in
+/// exponent form otherwise (`1e-300`, not 300 zeros).
+pub fn as_written(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The fewest RK4 steps a forcing period must hold for the forcing to be
+/// resolved: a period shorter than 8 steps of `dt` is refused (at
+/// ω = 10³⁰⁰ the step shrank to the period and 600 periods integrated
+/// 10⁻²⁹⁷ s: every point of a basin map was its own attractor).
+pub const MIN_STEPS_PER_PERIOD: f64 = 8.0;
+
+/// Check that forcing period `t` holds [`MIN_STEPS_PER_PERIOD`] steps of
+/// `dt`; `at` names the ω and where it came from.
+///
+/// # Errors
+/// [`XtaskError::Contract`] with the period and the step.
+pub fn check_resolved(command: &'static str, t: f64, dt: f64, at: &str) -> Result<(), XtaskError> {
+    if !(t >= MIN_STEPS_PER_PERIOD * dt) || !t.is_finite() {
+        return Err(XtaskError::Contract {
+            command,
+            message: format!(
+                "{at}: the forcing period 2π/|ω| = {} s {}; RK4 with steps of {} s resolves \
+                 periods of at least {} s (a smaller ω, or a smaller --dt where there is one)",
+                as_written(t),
+                if t.is_finite() {
+                    "is too short"
+                } else {
+                    "is not finite"
+                },
+                as_written(dt),
+                as_written(MIN_STEPS_PER_PERIOD * dt)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// `ω = value (source)`, how the messages name the forcing frequency.
+pub fn at_omega(omega: f64, source: &str) -> String {
+    format!("ω = {} ({source})", as_written(omega))
+}
+
+/// `x` in three significant digits, exponent form when large.
+fn g(x: f64) -> String {
+    if x.abs() < 1e5 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+static CHECKED: std::sync::Mutex<Option<Cost>> = std::sync::Mutex::new(None);
+
+/// The cost last accepted by [`check`] in this process (what
+/// [`crate::resources::report`] writes beside the measured peak).
+pub fn checked() -> Option<Cost> {
+    *CHECKED
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Check `cost` against [`MAX_STEPS`] and [`MAX_BYTES`]; `what` names the
+/// run (`plane 400 × 400`), `lower` says how to ask for less.
+///
+/// # Errors
+/// [`XtaskError::Contract`] with the estimate, the bound and `lower`; also
+/// for an estimate that is not finite (an input no bound covers).
+pub fn check(command: &'static str, what: &str, cost: Cost, lower: &str) -> Result<(), XtaskError> {
+    let refuse = |message: String| Err(XtaskError::Contract { command, message });
+    if !cost.steps.is_finite() {
+        return refuse(format!(
+            "{what} has no finite bound on its work (a forcing period too long for its \
+             windows?): {lower}"
+        ));
+    }
+    if !(cost.steps <= MAX_STEPS) {
+        return refuse(format!(
+            "{what} would integrate up to {} RK4 steps (worst case {} on this machine); \
+             at most {} per run: {lower}",
+            g(cost.steps),
+            cost.time_text(),
+            g(MAX_STEPS)
+        ));
+    }
+    if !(cost.bytes <= MAX_BYTES) {
+        return refuse(format!(
+            "{what} would need up to {:.1} GiB of memory; at most {:.0} GiB per run: {lower}",
+            cost.bytes / GIB,
+            MAX_BYTES / GIB
+        ));
+    }
+    *CHECKED
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(cost);
+    Ok(())
+}
+
+/// The windows of one classified point, as the planes' settings state them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointWindows {
+    /// The transient (seconds, or periods with `periods`).
+    pub transient: f64,
+    /// The recording window, the same unit.
+    pub record: f64,
+    /// The longest window of the doubling, if any.
+    pub max_record: Option<f64>,
+    /// Windows in forcing periods.
+    pub periods: bool,
+    /// The largest step.
+    pub dt: f64,
+    /// The λ2 window (seconds).
+    pub second_exponent: f64,
+}
+
+impl PointWindows {
+    /// The windows of the planes' `settings` and certificate.
+    pub fn of(s: &figures::settings::planes::Settings) -> PointWindows {
+        PointWindows {
+            transient: s.transient,
+            record: s.record,
+            max_record: s.max_record,
+            periods: s.windows == analysis::WindowUnit::Periods,
+            dt: s.dt,
+            second_exponent: figures::settings::planes::certify(s).second_exponent_window,
+        }
+    }
+
+    /// Forcing periods of the transient and every recording window at
+    /// forcing period `t`, each rounded up.
+    fn periods_at(&self, t: f64) -> f64 {
+        let record = self
+            .max_record
+            .map_or(self.record, |m| 2.0 * m.max(self.record));
+        if self.periods {
+            self.transient + record
+        } else {
+            (self.transient / t).ceil() + (record / t).ceil() + 2.0
+        }
+    }
+
+    /// The most RK4 steps of one point at forcing period `t` (see the
+    /// module docs).
+    pub fn steps_at(&self, t: f64) -> f64 {
+        let per_period = (t / self.dt).ceil().max(1.0);
+        let lambda2 = (self.second_exponent / t).ceil() * per_period * 3.0;
+        (2.0 * self.periods_at(t) + CERTIFICATE_PERIODS) * per_period + lambda2
+    }
+
+    /// The 0-1 samples of one point at forcing period `t`: 4 per period
+    /// of the longest recording window.
+    pub fn zero_one_samples_at(&self, t: f64) -> f64 {
+        let record = self.max_record.map_or(self.record, |m| m.max(self.record));
+        let periods = if self.periods {
+            record
+        } else {
+            (record / t).ceil()
+        };
+        4.0 * periods
+    }
+
+    /// Bytes one point holds while it runs: its 0-1 samples and their
+    /// translation sums (3 × 8 bytes each) and the section points of its
+    /// window (32 bytes a period).
+    pub fn bytes_at(&self, t: f64) -> f64 {
+        let samples = self.zero_one_samples_at(t);
+        24.0 * samples + 8.0 * samples + 4096.0
+    }
+}
+
+/// Check one point's 0-1 samples at every forcing period in `[t_min,
+/// t_max]` (the most at the shortest period in seconds windows).
+///
+/// # Errors
+/// [`XtaskError::Contract`] naming `--record` (or `--max-record`).
+pub fn check_zero_one(
+    command: &'static str,
+    w: &PointWindows,
+    t_min: f64,
+) -> Result<(), XtaskError> {
+    let n = w.zero_one_samples_at(t_min);
+    if !(n <= MAX_ZERO_ONE_SAMPLES) {
+        return Err(XtaskError::Contract {
+            command,
+            message: format!(
+                "a point's recording window would give its 0-1 test {} samples (its cost \
+                 grows as their square); at most {}: a shorter --record or --max-record",
+                g(n),
+                g(MAX_ZERO_ONE_SAMPLES)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Bytes a basin point or stability draw may hold: its outcome, and for a
+/// draw no attractor captured its last 200 section points (6.4 kB).
+pub const BYTES_PER_DRAW: f64 = 6.4e3 + 64.0;
+
+/// The most RK4 steps of `runs` basin points or stability draws of the
+/// basin options `o` at forcing period `t` (each its longest run), plus the
+/// attractor discovery once per map or value (`discoveries`).
+pub fn basin_steps(o: &analysis::BasinOptions, t: f64, runs: f64, discoveries: f64) -> f64 {
+    let per_period = (t / o.dt).ceil().max(1.0);
+    let seeds = (o.seeds_per_axis as f64).powi(2) * 4f64.powi(o.discovery_rounds as i32);
+    let discovery = seeds * (o.discovery_periods + o.record_periods) as f64;
+    (runs * o.max_periods as f64 + discoveries * discovery) * per_period
+}
+
+/// The forcing periods `2π/|ω|` of a run at every ω in `omegas`: the
+/// shortest and the longest.
+pub fn period_range(omegas: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    omegas
+        .into_iter()
+        .map(|w| std::f64::consts::TAU / w.abs())
+        .fold((f64::INFINITY, 0.0), |(lo, hi), t| (lo.min(t), hi.max(t)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_past_either_bound_is_refused_saying_the_bound_and_the_way_down() {
+        let ok = Cost::new(1e9, 1e6);
+        check("plane", "p", ok, "use shards").unwrap();
+        let e = check(
+            "plane",
+            "plane 10 × 10",
+            Cost::new(2e12, 0.0),
+            "use --shard K/N",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("plane 10 × 10") && e.contains("2.00e12"), "{e}");
+        assert!(e.contains("1.00e12") && e.contains("--shard"), "{e}");
+        let e = check("basins", "b", Cost::new(1.0, 9.0 * GIB), "coarser --n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("GiB") && e.contains("coarser --n"), "{e}");
+        // an estimate no bound covers is refused, not run
+        assert!(check("plane", "p", Cost::new(f64::NAN, 0.0), "-").is_err());
+        assert!(check("plane", "p", Cost::new(1.0, f64::INFINITY), "-").is_err());
+    }
+
+    #[test]
+    fn a_point_costs_its_windows_in_whole_periods_twice_plus_its_certificate() {
+        // 100 s + 100 s at T = 10 s, dt = 0.1: 10 + 10 + 2 periods of 100
+        // steps, twice (λ1), then the certificate's periods and no λ2
+        let w = PointWindows {
+            transient: 100.0,
+            record: 100.0,
+            max_record: None,
+            periods: false,
+            dt: 0.1,
+            second_exponent: 0.0,
+        };
+        assert_eq!(w.steps_at(10.0), (2.0 * 22.0 + CERTIFICATE_PERIODS) * 100.0);
+        assert_eq!(w.zero_one_samples_at(10.0), 40.0);
+        // doubling up to 400: at most 800 of recording in all
+        let d = PointWindows {
+            max_record: Some(400.0),
+            ..w
+        };
+        assert_eq!(d.steps_at(10.0), (2.0 * 92.0 + CERTIFICATE_PERIODS) * 100.0);
+        assert!(check_zero_one("plane", &w, 10.0).is_ok());
+        let long = PointWindows { record: 1e6, ..w };
+        let e = check_zero_one("plane", &long, 1.0).unwrap_err().to_string();
+        assert!(e.contains("--record") && e.contains("4.00e6"), "{e}");
+    }
+
+    #[test]
+    fn period_range_spans_the_axis() {
+        let (lo, hi) = period_range([1.0, 2.0, -4.0]);
+        assert!((lo - std::f64::consts::TAU / 4.0).abs() < 1e-15);
+        assert!((hi - std::f64::consts::TAU).abs() < 1e-15);
+    }
+}
