@@ -16,7 +16,9 @@
 //!   smallest step `T/⌈T/dt⌉ ≤ dt`, times 2 (the λ1 tangent), plus the
 //!   periodic certificate: [`CERTIFICATE_PERIODS`] periods, plus the λ2
 //!   window times 3. The 0-1 test of a point reads at most
-//!   [`MAX_ZERO_ONE_SAMPLES`] samples (its cost grows as their square).
+//!   [`MAX_ZERO_ONE_SAMPLES`] samples (its cost grows as their square);
+//!   a point holds [`BYTES_PER_SAMPLE`] per sample while it runs, and a
+//!   plane runs `threads × 8` points at once.
 //! * **a basin point or a stability draw**: its longest run,
 //!   `max_periods` forcing periods, plus the discovery runs once per map;
 //! * **curves, figures, audit**: fixed settings per resolution, bounded by
@@ -41,9 +43,17 @@ pub const MAX_STEPS: f64 = 1e12;
 /// The most peak memory a run may need: a third of this machine's 24 GiB.
 pub const MAX_BYTES: f64 = 8.0 * GIB;
 
-/// The most 0-1 samples of one point: its test of 100 frequencies then
-/// costs about 1 s (0.39 ms at 2000 samples, growing as the square).
-pub const MAX_ZERO_ONE_SAMPLES: f64 = 1e5;
+/// The most 0-1 samples of one point (5000 forcing periods of recording):
+/// its test of 100 frequencies then costs about 40 ms (0.39 ms at 2000
+/// samples, growing as the square) and holds about 35 MB
+/// ([`BYTES_PER_SAMPLE`]); 64 points in flight (8 threads × 8 lanes) hold
+/// 2.2 GB.
+pub const MAX_ZERO_ONE_SAMPLES: f64 = 2e4;
+
+/// Bytes a point holds per 0-1 sample while it runs: measured 1.7 kB
+/// (classify, 10⁴ and 2·10⁴ samples: 11.6 and 29.0 MB peak) to 2.3 kB
+/// (a plane's two points at 10⁵), with margin.
+pub const BYTES_PER_SAMPLE: f64 = 3e3;
 
 /// The memory every run holds whatever its size (binary, thread stacks,
 /// model, buffers): the measured peak RSS of the smallest run of any
@@ -265,12 +275,10 @@ impl PointWindows {
         4.0 * periods
     }
 
-    /// Bytes one point holds while it runs: its 0-1 samples and their
-    /// translation sums (3 × 8 bytes each) and the section points of its
-    /// window (32 bytes a period).
+    /// Bytes one point holds while it runs: [`BYTES_PER_SAMPLE`] per 0-1
+    /// sample (the series, its sums and the section) and 4 kB.
     pub fn bytes_at(&self, t: f64) -> f64 {
-        let samples = self.zero_one_samples_at(t);
-        24.0 * samples + 8.0 * samples + 4096.0
+        BYTES_PER_SAMPLE * self.zero_one_samples_at(t) + 4096.0
     }
 }
 
@@ -372,7 +380,10 @@ mod tests {
         assert!(check_zero_one("plane", &w, 10.0).is_ok());
         let long = PointWindows { record: 1e6, ..w };
         let e = check_zero_one("plane", &long, 1.0).unwrap_err().to_string();
-        assert!(e.contains("--record") && e.contains("4.00e6"), "{e}");
+        assert!(
+            e.contains("--record") && e.contains("4.00e6") && e.contains("20000"),
+            "{e}"
+        );
     }
 
     #[test]

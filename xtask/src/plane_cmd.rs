@@ -117,7 +117,7 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let out = OutFile::given_or(args.out.as_deref(), "planes", &stem, tag);
     out.check()?;
     let settings = windows(figures::settings::planes::settings(quality), &args.windows)?;
-    cost(&inputs, &grid, shard, &settings)?;
+    cost(&inputs, &grid, shard, &settings, args.run.threads)?;
     let pool = thread_pool(args.run.threads)?;
     Ok(PlanePlan {
         inputs,
@@ -137,7 +137,7 @@ pub const MAX_AXIS_VALUES: usize = 100_000;
 /// Check the plane's points against the command's contract
 /// ([`crate::contract`]): each point's steps at the longest forcing period
 /// of the plane, its 0-1 samples at the shortest; the points are streamed
-/// in blocks of [`analysis::BLOCK`] (memory per block, not per plane).
+/// (memory for the `threads × LANES` points in flight, not per plane).
 ///
 /// # Errors
 /// [`XtaskError::Contract`].
@@ -146,6 +146,7 @@ pub fn cost(
     grid: &PlaneGrid,
     shard: Shard,
     settings: &figures::settings::planes::Settings,
+    threads: Option<usize>,
 ) -> Result<(), XtaskError> {
     let omegas = [&grid.x, &grid.y]
         .into_iter()
@@ -156,7 +157,11 @@ pub fn cost(
     contract::check_resolved("plane", t_min, settings.dt, "the plane's largest ω")?;
     contract::check_zero_one("plane", &w, t_min)?;
     let points = shard.range(grid.len()).len() as f64;
-    let block = analysis::BLOCK.min(grid.len()) as f64;
+    // the points in flight: a lane group of each worker
+    let threads = threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+    });
+    let block = (threads * analysis::LANES).min(grid.len()) as f64;
     let steps = points * w.steps_at(t_max).max(w.steps_at(t_min));
     let bytes = block * (w.bytes_at(t_min) + 256.0);
     contract::check(

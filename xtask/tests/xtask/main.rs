@@ -5,6 +5,7 @@
 //! stopped by a signal.
 
 mod basin_shards;
+mod bounds;
 mod classify;
 mod curves;
 mod hostile;
