@@ -8,6 +8,8 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 use model::Variant;
 
+use crate::contract;
+
 /// `cargo xtask`.
 #[derive(Debug, Parser)]
 #[command(
@@ -24,20 +26,28 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Regenerate every figure, its data and the tables, then the audit.
+    #[command(after_help = contract::HELP_FIXED)]
     Figures(FiguresArgs),
     /// Evaluate every claim of the paper: paper/AUDIT.md and paper/audit.json.
+    #[command(after_help = contract::HELP_FIXED)]
     Audit(AuditArgs),
     /// One two-parameter plane of λ1, class, period and escape (or one shard of it).
+    #[command(after_help = contract::HELP_PLANE)]
     Plane(PlaneArgs),
     /// Fold, period-doubling and Neimark–Sacker curves in any two parameters, with their codimension-two points.
+    #[command(after_help = contract::HELP_FIXED)]
     Curves(CurvesArgs),
     /// The basin map of one variant on the (θ0, q0) slice (or one shard of it).
+    #[command(after_help = contract::HELP_BASINS)]
     Basins(BasinsArgs),
     /// Attractors continued in a parameter with their basin shares (Monte-Carlo basin stability in a 4-D box or on the (θ0, q0) slice), or one shard of the draws.
+    #[command(after_help = contract::HELP_STABILITY)]
     Stability(StabilityArgs),
     /// Assemble the shards of a plane, a basin map or a stability run into the file of the unsharded run.
+    #[command(after_help = contract::HELP_MERGE)]
     Merge(MergeArgs),
     /// One parameter set's certified class (periodic, chaotic, quasi-periodic, undecided) with its certificate.
+    #[command(after_help = contract::HELP_CLASSIFY)]
     Classify(ClassifyArgs),
 }
 

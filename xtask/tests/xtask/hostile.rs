@@ -363,3 +363,19 @@ fn every_command_refuses_hostile_input_naming_what_is_wrong() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Every command's `--help` states its contract: what it accepts and the
+/// bounds that refuse a run before work.
+#[test]
+fn every_command_help_states_its_contract() {
+    use clap::CommandFactory;
+    let mut cli = xtask::Cli::command();
+    for sub in cli.get_subcommands_mut() {
+        let help = sub.render_help().to_string();
+        assert!(
+            help.contains("Accepts:") && help.contains("Contract:"),
+            "{}: {help}",
+            sub.get_name()
+        );
+    }
+}
