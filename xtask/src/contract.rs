@@ -137,6 +137,11 @@ pub const CERTIFICATE_PERIODS: f64 = 2.0 * 6.0 * 4.0 * 64.0 * 5.0 + 256.0;
 /// scalar tangent run on one core); the time bounds in messages use it.
 pub const SLOWEST_STEPS_PER_SECOND: f64 = 1e7;
 
+/// `x ≤ bound`, false for a NaN on either side (so a NaN is refused).
+fn within(x: f64, bound: f64) -> bool {
+    x <= bound
+}
+
 /// One GiB.
 pub const GIB: f64 = 1024.0 * MIB;
 /// One MiB.
@@ -199,7 +204,7 @@ pub const MIN_STEPS_PER_PERIOD: f64 = 8.0;
 /// # Errors
 /// [`XtaskError::Contract`] with the period and the step.
 pub fn check_resolved(command: &'static str, t: f64, dt: f64, at: &str) -> Result<(), XtaskError> {
-    if !(t >= MIN_STEPS_PER_PERIOD * dt) || !t.is_finite() {
+    if !within(MIN_STEPS_PER_PERIOD * dt, t) || !t.is_finite() {
         return Err(XtaskError::Contract {
             command,
             message: format!(
@@ -257,7 +262,7 @@ pub fn check(command: &'static str, what: &str, cost: Cost, lower: &str) -> Resu
              windows?): {lower}"
         ));
     }
-    if !(cost.steps <= MAX_STEPS) {
+    if !within(cost.steps, MAX_STEPS) {
         return refuse(format!(
             "{what} would integrate up to {} RK4 steps (worst case {} on this machine); \
              at most {} per run: {lower}",
@@ -266,7 +271,7 @@ pub fn check(command: &'static str, what: &str, cost: Cost, lower: &str) -> Resu
             g(MAX_STEPS)
         ));
     }
-    if !(cost.bytes <= MAX_BYTES) {
+    if !within(cost.bytes, MAX_BYTES) {
         return refuse(format!(
             "{what} would need up to {:.1} GiB of memory; at most {:.0} GiB per run: {lower}",
             cost.bytes / GIB,
@@ -360,7 +365,7 @@ pub fn check_zero_one(
     t_min: f64,
 ) -> Result<(), XtaskError> {
     let n = w.zero_one_samples_at(t_min);
-    if !(n <= MAX_ZERO_ONE_SAMPLES) {
+    if !within(n, MAX_ZERO_ONE_SAMPLES) {
         return Err(XtaskError::Contract {
             command,
             message: format!(
