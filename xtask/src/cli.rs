@@ -8,8 +8,6 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 use model::Variant;
 
-use crate::contract;
-
 /// `cargo xtask`.
 #[derive(Debug, Parser)]
 #[command(
@@ -26,28 +24,28 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Regenerate every figure, its data and the tables, then the audit.
-    #[command(after_help = contract::HELP_FIXED)]
+    #[command(after_help = help::HELP_FIXED)]
     Figures(FiguresArgs),
     /// Evaluate every claim of the paper: paper/AUDIT.md and paper/audit.json.
-    #[command(after_help = contract::HELP_FIXED)]
+    #[command(after_help = help::HELP_FIXED)]
     Audit(AuditArgs),
     /// One two-parameter plane of λ1, class, period and escape (or one shard of it).
-    #[command(after_help = contract::HELP_PLANE)]
+    #[command(after_help = help::HELP_PLANE)]
     Plane(PlaneArgs),
     /// Fold, period-doubling and Neimark–Sacker curves in any two parameters, with their codimension-two points.
-    #[command(after_help = contract::HELP_FIXED)]
+    #[command(after_help = help::HELP_FIXED)]
     Curves(CurvesArgs),
     /// The basin map of one variant on the (θ0, q0) slice (or one shard of it).
-    #[command(after_help = contract::HELP_BASINS)]
+    #[command(after_help = help::HELP_BASINS)]
     Basins(BasinsArgs),
     /// Attractors continued in a parameter with their basin shares (Monte-Carlo basin stability in a 4-D box or on the (θ0, q0) slice), or one shard of the draws.
-    #[command(after_help = contract::HELP_STABILITY)]
+    #[command(after_help = help::HELP_STABILITY)]
     Stability(StabilityArgs),
     /// Assemble the shards of a plane, a basin map or a stability run into the file of the unsharded run.
-    #[command(after_help = contract::HELP_MERGE)]
+    #[command(after_help = help::HELP_MERGE)]
     Merge(MergeArgs),
     /// One parameter set's certified class (periodic, chaotic, quasi-periodic, undecided) with its certificate.
-    #[command(after_help = contract::HELP_CLASSIFY)]
+    #[command(after_help = help::HELP_CLASSIFY)]
     Classify(ClassifyArgs),
 }
 
@@ -344,4 +342,76 @@ pub struct MergeArgs {
     /// The merged plane file.
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// What each command's `--help` ends with: what it accepts and the bounds
+/// of [`crate::contract`] (a test there checks the numbers against the
+/// constants the code compares with).
+pub mod help {
+    /// The contract every command's `--help` ends with ([`crate::contract`];
+    /// measured figures in `docs/contracts.md`).
+    macro_rules! common {
+        () => {
+            "Contract: every input is checked before any work; a run is \
+    refused if its worst case passes 1e12 RK4 steps (about 28 h at 1e7 steps/s) or 8 GiB, \
+    or a forcing period holds fewer than 8 steps. Ctrl-C or SIGTERM stops any run within a \
+    second (exit 130 / 143), writing nothing partial. See docs/contracts.md."
+        };
+    }
+
+    /// The contract shared by every command, as `--help` states it.
+    pub const HELP_COMMON: &str = common!();
+
+    pub const HELP_PLANE: &str = concat!(
+        "Accepts: axes of 1 to 100000 values; windows finite and \
+    positive; --dt in (0, 1]; at most 20000 0-1 samples a point (4 per recorded period). \
+    Bounds: steps ≤ points × (2 × windows in periods + 15616 certificate periods) × steps \
+    per period; memory ≤ 64 MiB + threads × 8 points × 3 kB a sample. Past a bound: --shard K/N, \
+    fewer points, shorter windows.",
+        "\n\n",
+        common!()
+    );
+
+    /// `classify`'s contract.
+    pub const HELP_CLASSIFY: &str = concat!(
+        "Accepts: what `plane` accepts for one point. Bounds: one \
+    plane point's steps; memory ≤ 64 MiB + 3 kB a 0-1 sample (measured 29 MB at 20000).",
+        "\n\n",
+        common!()
+    );
+
+    /// `basins`' contract.
+    pub const HELP_BASINS: &str = concat!(
+        "Accepts: --n from 2 to 1000. Bounds: steps ≤ points × \
+    max_periods × steps per period + the discovery; memory ≤ 64 MiB + 6.5 kB a point (measured \
+    84 MB at 1000 × 1000, printed). Past a bound: --shard K/N, a coarser --n.",
+        "\n\n",
+        common!()
+    );
+
+    /// `stability`'s contract.
+    pub const HELP_STABILITY: &str = concat!(
+        "Accepts: at most 1000 values, 10^6 draws a value, 2·10^6 \
+    in all. Bounds: steps ≤ values × draws × max_periods × steps per period; memory ≤ 64 MiB + \
+    6.5 kB a draw of one value. Past a bound: --shard K/N, fewer values or draws.",
+        "\n\n",
+        common!()
+    );
+
+    /// `merge`'s contract.
+    pub const HELP_MERGE: &str = concat!(
+        "Accepts: shard files of one run, readable, no directory; \
+    their sizes sum to at most 2.7 GiB (held three times over, inside 8 GiB). No integration.",
+        "\n\n",
+        common!()
+    );
+
+    /// `figures`, `audit` and `curves`: fixed resolutions.
+    pub const HELP_FIXED: &str = concat!(
+        "Accepts: a parameter file whose ω keeps the forcing period \
+    within the windows (figures::budget). Work and memory are fixed by the resolution: \
+    publication run 3 min 34 s on 2 cores; peak memory in docs/contracts.md.",
+        "\n\n",
+        common!()
+    );
 }

@@ -34,78 +34,14 @@
 
 use crate::error::XtaskError;
 
-/// The contract every command's `--help` ends with (see the module docs;
-/// measured figures in `docs/contracts.md`).
-macro_rules! common {
-    () => {
-        "Contract: every input is checked before any work; a run is \
-refused if its worst case passes 1e12 RK4 steps (about 28 h at 1e7 steps/s) or 8 GiB, \
-or a forcing period holds fewer than 8 steps. Ctrl-C or SIGTERM stops any run within a \
-second (exit 130 / 143), writing nothing partial. See docs/contracts.md."
-    };
-}
-
-/// The contract shared by every command, as `--help` states it.
-pub const HELP_COMMON: &str = common!();
-
-pub const HELP_PLANE: &str = concat!(
-    "Accepts: axes of 1 to 100000 values; windows finite and \
-positive; --dt in (0, 1]; at most 20000 0-1 samples a point (4 per recorded period). \
-Bounds: steps ≤ points × (2 × windows in periods + 15616 certificate periods) × steps \
-per period; memory ≤ 64 MiB + threads × 8 points × 3 kB a sample. Past a bound: --shard K/N, \
-fewer points, shorter windows.",
-    "\n\n",
-    common!()
-);
-
-/// `classify`'s contract.
-pub const HELP_CLASSIFY: &str = concat!(
-    "Accepts: what `plane` accepts for one point. Bounds: one \
-plane point's steps; memory ≤ 64 MiB + 3 kB a 0-1 sample (measured 29 MB at 20000).",
-    "\n\n",
-    common!()
-);
-
-/// `basins`' contract.
-pub const HELP_BASINS: &str = concat!(
-    "Accepts: --n from 2 to 1000. Bounds: steps ≤ points × \
-max_periods × steps per period + the discovery; memory ≤ 64 MiB + 6.5 kB a point (measured \
-84 MB at 1000 × 1000, printed). Past a bound: --shard K/N, a coarser --n.",
-    "\n\n",
-    common!()
-);
-
-/// `stability`'s contract.
-pub const HELP_STABILITY: &str = concat!(
-    "Accepts: at most 1000 values, 10^6 draws a value, 2·10^6 \
-in all. Bounds: steps ≤ values × draws × max_periods × steps per period; memory ≤ 64 MiB + \
-6.5 kB a draw of one value. Past a bound: --shard K/N, fewer values or draws.",
-    "\n\n",
-    common!()
-);
-
-/// `merge`'s contract.
-pub const HELP_MERGE: &str = concat!(
-    "Accepts: shard files of one run, readable, no directory; \
-their sizes sum to at most 2.7 GiB (held three times over, inside 8 GiB). No integration.",
-    "\n\n",
-    common!()
-);
-
-/// `figures`, `audit` and `curves`: fixed resolutions.
-pub const HELP_FIXED: &str = concat!(
-    "Accepts: a parameter file whose ω keeps the forcing period \
-within the windows (figures::budget). Work and memory are fixed by the resolution: \
-publication run 3 min 34 s on 2 cores; peak memory in docs/contracts.md.",
-    "\n\n",
-    common!()
-);
-
 /// The most RK4 steps one run (a whole map, or one shard) may integrate:
 /// at the slowest rate measured on this 2-core machine
 /// ([`SLOWEST_STEPS_PER_SECOND`]) about 28 hours of worst case; a run the
 /// bound refuses is split with `--shard K/N`.
 pub const MAX_STEPS: f64 = 1e12;
+
+/// The most values a `plane` axis may have (the steps bound then decides).
+pub const MAX_AXIS_VALUES: usize = 100_000;
 
 /// The most peak memory a run may need: a third of this machine's 24 GiB.
 pub const MAX_BYTES: f64 = 8.0 * GIB;
@@ -456,6 +392,19 @@ mod tests {
             e.contains("--record") && e.contains("4.00e6") && e.contains("20000"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_help_states_the_bounds_the_code_checks() {
+        use crate::cli::help;
+        assert_eq!(format!("{MAX_STEPS:e}"), "1e12");
+        assert!(help::HELP_COMMON.contains("1e12") && help::HELP_COMMON.contains("8 GiB"));
+        assert_eq!(MAX_BYTES, 8.0 * GIB);
+        assert!(help::HELP_PLANE.contains(&format!("{MAX_ZERO_ONE_SAMPLES}")));
+        assert!(help::HELP_PLANE.contains(&format!("{CERTIFICATE_PERIODS}")));
+        assert!(help::HELP_PLANE.contains(&format!("{}", MAX_AXIS_VALUES)));
+        assert!(help::HELP_BASINS.contains(&format!("{}", crate::basin_file::MAX_N)));
+        assert!(help::HELP_COMMON.contains(&format!("{MIN_STEPS_PER_PERIOD}")));
     }
 
     #[test]

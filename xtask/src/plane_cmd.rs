@@ -67,12 +67,13 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
     let x = Axis::parse(&args.x).map_err(|e| XtaskError::input("--x", e))?;
     let y = Axis::parse(&args.y).map_err(|e| XtaskError::input("--y", e))?;
     for (axis, flag) in [(&x, "--x"), (&y, "--y")] {
-        if axis.n > MAX_AXIS_VALUES {
+        if axis.n > contract::MAX_AXIS_VALUES {
             return Err(XtaskError::input(
                 flag,
                 format!(
-                    "{axis}: {} values, at most {MAX_AXIS_VALUES} per axis",
-                    axis.n
+                    "{axis}: {} values, at most {} per axis",
+                    axis.n,
+                    contract::MAX_AXIS_VALUES
                 ),
             ));
         }
@@ -130,9 +131,6 @@ pub fn plan(args: &PlaneArgs) -> Result<PlanePlan, XtaskError> {
         pool,
     })
 }
-
-/// The most values an axis may have (the steps bound then decides).
-pub const MAX_AXIS_VALUES: usize = 100_000;
 
 /// Check the plane's points against the command's contract
 /// ([`crate::contract`]): each point's steps at the longest forcing period

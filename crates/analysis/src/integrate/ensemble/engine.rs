@@ -182,7 +182,7 @@ impl<const N: usize, const L: usize> LaneCore<N, L> {
         for xi in x {
             n2 = lane_ops::add(&n2, &lane_ops::mul(xi, xi));
         }
-        let mut out = crate::interrupted();
+        let mut out = crate::base::control::interrupted();
         for (n2, m2) in n2.iter().zip(&self.m2) {
             #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN norm counts as outside
             let o = !(*n2 <= *m2);
