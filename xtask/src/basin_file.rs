@@ -26,6 +26,7 @@ use std::io::Write;
 use std::ops::Range;
 
 use analysis::{BasinMap, BasinOutcome, BasinPoint, Shard};
+use figures::csv::HeaderLines;
 use model::Variant;
 
 /// First line of a map file.
@@ -158,27 +159,42 @@ pub fn map_text(head: &BasinHeader, map: &BasinMap<4>) -> String {
     s
 }
 
-fn values(v: &[f64]) -> String {
-    v.iter().map(|x| format!(",{x}")).collect()
-}
-
-/// One shard row.
-pub(crate) fn outcome_row(o: &BasinOutcome<4>) -> String {
+/// The cells of one shard row, each as its text (numbers in Rust's
+/// shortest round-trip form).
+pub(crate) fn outcome_fields(o: &BasinOutcome<4>) -> Vec<String> {
+    let row = |kind: &str, v: &[f64]| -> Vec<String> {
+        std::iter::once(kind.to_string())
+            .chain(v.iter().map(f64::to_string))
+            .collect()
+    };
     match o {
-        BasinOutcome::Captured { id, t } => format!("c,{id},{t}"),
-        BasinOutcome::Escaped { t } => format!("e,{t}"),
+        BasinOutcome::Captured { id, t } => vec!["c".into(), id.to_string(), t.to_string()],
+        BasinOutcome::Escaped { t } => row("e", &[*t]),
         BasinOutcome::Free { tail } => {
             let flat: Vec<f64> = tail.iter().flatten().copied().collect();
-            format!("f{}", values(&flat))
+            row("f", &flat)
         }
-        BasinOutcome::Featured { features } => format!("g{}", values(features)),
-        BasinOutcome::Undecided => "u".to_string(),
+        BasinOutcome::Featured { features } => row("g", features),
+        BasinOutcome::Undecided => row("u", &[]),
     }
 }
 
-/// Parse one shard row.
-pub(crate) fn parse_outcome(line: &str) -> Result<BasinOutcome<4>, String> {
-    let mut parts = line.split(',');
+/// Write the shard rows of `outcomes` through a CSV writer
+/// ([`figures::csv::row_writer`]).
+pub(crate) fn write_outcomes(
+    w: &mut (dyn Write + Send),
+    outcomes: &[BasinOutcome<4>],
+) -> std::io::Result<()> {
+    let mut rows = figures::csv::row_writer(w);
+    for o in outcomes {
+        rows.write_record(outcome_fields(o))?;
+    }
+    rows.flush()
+}
+
+/// Parse the cells of one shard row.
+pub(crate) fn parse_outcome(fields: &csv::StringRecord) -> Result<BasinOutcome<4>, String> {
+    let mut parts = fields.iter();
     let kind = parts.next().unwrap_or("");
     let nums: Vec<f64> = parts
         .map(|p| {
@@ -204,10 +220,11 @@ pub(crate) fn parse_outcome(line: &str) -> Result<BasinOutcome<4>, String> {
         }),
         ("g", 8) => Ok(BasinOutcome::Featured { features: nums }),
         ("u", 0) => Ok(BasinOutcome::Undecided),
-        _ => Err(
-            "expected `c,id,t`, `e,t`, `f,` and section points of four values, `g,` and 8 values, or `u`"
-                .to_string(),
-        ),
+        _ => Err(format!(
+            "{} fields: expected `c,id,t`, `e,t`, `f,` and section points of four values, \
+             `g,` and 8 values, or `u`",
+            fields.len()
+        )),
     }
 }
 
@@ -224,21 +241,23 @@ pub struct ShardFile {
     pub outcomes: Vec<BasinOutcome<4>>,
 }
 
-/// Parse a shard file.
+/// Parse shard file `file` (its name, for the messages) of text `text`:
+/// the `#` header line by line, then the column line and one outcome per
+/// row as CSV ([`figures::csv::read_rows`]; rows of any length, each
+/// checked for its kind).
 ///
 /// # Errors
-/// A message naming the line that is wrong.
-pub fn parse_shard(text: &str) -> Result<ShardFile, String> {
-    let mut lines = text.lines().enumerate();
+/// A message naming the file and the line that is wrong.
+pub fn parse_shard(file: &str, text: &str) -> Result<ShardFile, String> {
+    let mut lines = HeaderLines::new(text);
     match lines.next() {
         Some((_, SHARD_FORMAT)) => {}
-        Some((_, MAP_FORMAT)) => return Err(
-            "a whole basin map, not a shard (write shards with `cargo xtask basins --shard K/N`)"
-                .into(),
-        ),
+        Some((_, MAP_FORMAT)) => return Err(format!(
+            "{file}: a whole basin map, not a shard (write shards with `cargo xtask basins --shard K/N`)"
+        )),
         _ => {
             return Err(format!(
-                "not a basin shard file: its first line is not `{SHARD_FORMAT}`"
+                "{file}: not a basin shard file: its first line is not `{SHARD_FORMAT}`"
             ))
         }
     }
@@ -246,34 +265,42 @@ pub fn parse_shard(text: &str) -> Result<ShardFile, String> {
         let (k, line) = lines.next().unwrap_or((0, ""));
         line.strip_prefix(&format!("# {key}: "))
             .map(str::to_string)
-            .ok_or_else(|| format!("line {}: expected `# {key}: …`, found `{line}`", k + 1))
+            .ok_or_else(|| format!("{file}, line {k}: expected `# {key}: …`, found `{line}`"))
     };
     let variant = value("variant")?;
     let n_text = value("n")?;
     let n = n_text
         .parse::<usize>()
-        .map_err(|_| format!("`# n: {n_text}`: expected a whole number"))?;
+        .map_err(|_| format!("{file}: `# n: {n_text}`: expected a whole number"))?;
     let settings = value("settings")?;
     let inputs = value("inputs")?;
     let git_revision = value("git_revision")?;
-    let shard = Shard::parse(&value("shard")?).map_err(|e| e.to_string())?;
+    let shard = Shard::parse(&value("shard")?).map_err(|e| format!("{file}: {e}"))?;
     let points = value("points")?;
     let range = points
         .split_once("..")
         .and_then(|(a, b)| Some(a.parse::<usize>().ok()?..b.parse::<usize>().ok()?))
-        .ok_or_else(|| format!("`# points: {points}`: expected a..b"))?;
-    match lines.next() {
-        Some((_, SHARD_COLUMNS)) => {}
-        other => {
-            return Err(format!(
-                "expected the column line `{SHARD_COLUMNS}`, found `{}`",
-                other.map_or("", |(_, l)| l)
-            ))
+        .ok_or_else(|| format!("{file}: `# points: {points}`: expected a..b"))?;
+    let (first_line, body) = lines.rest();
+    let mut columns = false;
+    let mut outcomes = Vec::with_capacity(range.len());
+    figures::csv::read_rows(file, body, first_line, true, |r| {
+        if !columns {
+            columns = r.is_columns(SHARD_COLUMNS);
+            return match columns {
+                true => Ok(()),
+                false => Err(format!("expected the column line `{SHARD_COLUMNS}`")),
+            };
         }
+        outcomes.push(parse_outcome(r.fields)?);
+        Ok(())
+    })?;
+    if !columns {
+        return Err(format!(
+            "{file}, line {first_line}: expected the column line `{SHARD_COLUMNS}`, found the end \
+             of the file"
+        ));
     }
-    let outcomes = lines
-        .map(|(k, l)| parse_outcome(l).map_err(|e| format!("line {}: {e}", k + 1)))
-        .collect::<Result<Vec<_>, _>>()?;
     Ok(ShardFile {
         header: BasinHeader {
             variant,
@@ -302,10 +329,7 @@ pub fn write_shard(
 ) -> std::io::Result<()> {
     w.write_all(head.text(SHARD_FORMAT, shard, range).as_bytes())?;
     writeln!(w, "{SHARD_COLUMNS}")?;
-    for o in outcomes {
-        writeln!(w, "{}", outcome_row(o))?;
-    }
-    Ok(())
+    write_outcomes(w, outcomes)
 }
 
 /// Whether `text` is a basin shard or map file (the merge's dispatch).
@@ -316,6 +340,16 @@ pub fn is_basin_file(text: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One shard row read back through CSV, as the shard reader reads it.
+    fn parse_row(line: &str) -> Result<BasinOutcome<4>, String> {
+        let mut out = None;
+        figures::csv::read_rows("row", line, 1, true, |r| {
+            out = Some(parse_outcome(r.fields)?);
+            Ok(())
+        })?;
+        out.ok_or_else(|| "no row".into())
+    }
 
     #[test]
     fn every_outcome_reads_back_bit_for_bit() {
@@ -333,13 +367,18 @@ mod tests {
             },
             BasinOutcome::Undecided,
         ];
+        // the bytes the writer wrote before it went through csv
+        let mut w: Vec<u8> = Vec::new();
+        write_outcomes(&mut w, &outcomes[..2]).unwrap();
+        assert_eq!(w, format!("c,3,{}\ne,{}\n", 0.1 + 0.2, 1e-300).as_bytes());
         for o in &outcomes {
-            let back = parse_outcome(&outcome_row(o)).unwrap();
+            let row = figures::csv::row_text(outcome_fields(o));
+            assert_eq!(row, outcome_fields(o).join(","));
+            let back = parse_row(&row).unwrap();
             assert_eq!(format!("{back:?}"), format!("{o:?}"));
             assert_eq!(&back, o);
         }
         for bad in [
-            "",
             "c,1",
             "c,-1,2",
             "c,1.5,2",
@@ -350,8 +389,9 @@ mod tests {
             "e,a",
             "u,1",
             "g,1,2,3,4,5,6,7,8,9,10,11,12",
+            "e,\"1,5\"",
         ] {
-            assert!(parse_outcome(bad).is_err(), "{bad}");
+            assert!(parse_row(bad).is_err(), "{bad}");
         }
     }
 }

@@ -107,6 +107,9 @@ pub enum XtaskError {
         /// What is wrong.
         message: String,
     },
+    /// A plane file that is not one, or has a bad line: the reader's
+    /// message, naming the file and the line.
+    PlaneFormat(String),
     /// A set of shards that does not merge (missing, duplicated, mismatched).
     Merge(analysis::ShardError),
     /// `--check`: the committed artifacts are not what the code produces.
@@ -171,6 +174,7 @@ impl std::fmt::Display for XtaskError {
             XtaskError::PlaneFile { path, message } => {
                 write!(f, "plane file {}: {message}", path.display())
             }
+            XtaskError::PlaneFormat(message) => write!(f, "plane file {message}"),
             XtaskError::Merge(e) => write!(f, "merge: {e}"),
             XtaskError::CheckConflict(opts) => write!(
                 f,

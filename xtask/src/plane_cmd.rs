@@ -157,6 +157,7 @@ pub fn execute(plan: &PlanePlan) -> Result<PlaneReport, XtaskError> {
             w.write_all(head.text(plan.shard, &range).as_bytes())
                 .map_err(io)?;
             let mut write_error = None;
+            let mut rows = figures::csv::row_writer(&mut *w);
             plan.pool.install(|| {
                 for_each_point(
                     &plan.inputs,
@@ -165,16 +166,16 @@ pub fn execute(plan: &PlanePlan) -> Result<PlaneReport, XtaskError> {
                     range.clone(),
                     &opts,
                     &ctl,
-                    |p| match writeln!(w, "{}", figures::planes::row(&plan.grid, &p)) {
+                    |p| match rows.write_record(figures::planes::row_fields(&plan.grid, &p)) {
                         Ok(()) => ControlFlow::Continue(()),
                         Err(e) => {
-                            write_error = Some(e);
+                            write_error = Some(e.into());
                             ControlFlow::Break(())
                         }
                     },
                 )
             })?;
-            match write_error {
+            match write_error.or_else(|| rows.flush().err()) {
                 Some(e) => Err(io(e)),
                 None => Ok(()),
             }

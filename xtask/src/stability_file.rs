@@ -25,7 +25,11 @@ use std::ops::Range;
 use analysis::{Axis, BasinOutcome, GlobalContinuation, Shard, StateBox};
 use model::{Inputs, Variant};
 
-use crate::basin_file::{first_difference, header_text, outcome_row, parse_outcome, settings_text};
+use figures::csv::{read_rows, HeaderLines};
+
+use crate::basin_file::{
+    first_difference, header_text, parse_outcome, settings_text, write_outcomes,
+};
 use crate::manifest::workspace_revision;
 
 /// The most values of the sweep.
@@ -206,10 +210,7 @@ pub fn write_value(
     outcomes: &[BasinOutcome<4>],
 ) -> std::io::Result<()> {
     writeln!(w, "# value {k}: {value}")?;
-    for o in outcomes {
-        writeln!(w, "{}", outcome_row(o))?;
-    }
-    Ok(())
+    write_outcomes(w, outcomes)
 }
 
 /// A shard file read back.
@@ -227,22 +228,69 @@ pub struct ShardFile {
     pub outcomes: Vec<Vec<BasinOutcome<4>>>,
 }
 
-/// Parse a shard file.
+/// A `# value K: V` line of a shard's body and the rows after it, up to
+/// the next such line.
+struct ValueRows<'a> {
+    /// The value line's number in the file and its text.
+    line: (u64, &'a str),
+    /// The number of the first line of its rows, and their text.
+    rows: (u64, &'a str),
+}
+
+/// The body of a shard file (from its line `first_line`) cut at its
+/// `# value` lines: the text before the first (the column line), then
+/// each value line and its rows.
+fn cut_at_values(first_line: u64, body: &str) -> ((u64, &str), Vec<ValueRows<'_>>) {
+    let mut lines = HeaderLines::new(body);
+    // (value line number, its text, byte where it starts, byte after it)
+    let mut cuts = Vec::new();
+    loop {
+        let at = body.len() - lines.rest().1.len();
+        let Some((n, line)) = lines.next() else { break };
+        if line.starts_with("# value ") {
+            cuts.push((n, line, at, body.len() - lines.rest().1.len()));
+        }
+    }
+    let abs = |n: u64| first_line + n - 1;
+    let head = (
+        first_line,
+        &body[..cuts.first().map_or(body.len(), |c| c.2)],
+    );
+    let values = cuts
+        .iter()
+        .enumerate()
+        .map(|(i, &(n, line, _, after))| {
+            let end = cuts.get(i + 1).map_or(body.len(), |c| c.2);
+            ValueRows {
+                line: (abs(n), line),
+                rows: (abs(n + 1), &body[after..end]),
+            }
+        })
+        .collect();
+    (head, values)
+}
+
+/// Parse shard file `file` (its name, for the messages) of text `text`:
+/// the `#` header line by line, then the column line and, per value, its
+/// `# value K: V` line and one outcome per row as CSV
+/// ([`figures::csv::read_rows`]; rows of any length, each checked for its
+/// kind).
 ///
 /// # Errors
-/// A message naming the line that is wrong.
-pub fn parse_shard(text: &str) -> Result<ShardFile, String> {
-    let mut lines = text.lines().enumerate();
+/// A message naming the file and the line that is wrong.
+pub fn parse_shard(file: &str, text: &str) -> Result<ShardFile, String> {
+    let mut lines = HeaderLines::new(text);
     match lines.next() {
         Some((_, SHARD_FORMAT)) => {}
         Some((_, RESULT_FORMAT)) => {
-            return Err("a whole stability result, not a shard (write shards with \
+            return Err(format!(
+                "{file}: a whole stability result, not a shard (write shards with \
                  `cargo xtask stability --shard K/N`)"
-                .into())
+            ))
         }
         _ => {
             return Err(format!(
-                "not a stability shard file: its first line is not `{SHARD_FORMAT}`"
+                "{file}: not a stability shard file: its first line is not `{SHARD_FORMAT}`"
             ))
         }
     }
@@ -250,7 +298,7 @@ pub fn parse_shard(text: &str) -> Result<ShardFile, String> {
         let (k, line) = lines.next().unwrap_or((0, ""));
         line.strip_prefix(&format!("# {key}: "))
             .map(str::to_string)
-            .ok_or_else(|| format!("line {}: expected `# {key}: …`, found `{line}`", k + 1))
+            .ok_or_else(|| format!("{file}, line {k}: expected `# {key}: …`, found `{line}`"))
     };
     let mut f: Vec<String> = Vec::with_capacity(KEYS.len());
     for key in KEYS {
@@ -258,48 +306,55 @@ pub fn parse_shard(text: &str) -> Result<ShardFile, String> {
     }
     let whole = |key: &str, t: &str| {
         t.parse::<u64>()
-            .map_err(|_| format!("`# {key}: {t}`: expected a whole number"))
+            .map_err(|_| format!("{file}: `# {key}: {t}`: expected a whole number"))
     };
     let samples = whole("samples", &f[4])? as usize;
     let seed = whole("seed", &f[5])?;
-    let shard = Shard::parse(&value("shard")?).map_err(|e| e.to_string())?;
+    let shard = Shard::parse(&value("shard")?).map_err(|e| format!("{file}: {e}"))?;
     let points = value("points")?;
     let range = points
         .split_once("..")
         .and_then(|(a, b)| Some(a.parse::<usize>().ok()?..b.parse::<usize>().ok()?))
-        .ok_or_else(|| format!("`# points: {points}`: expected a..b"))?;
-    match lines.next() {
-        Some((_, SHARD_COLUMNS)) => {}
-        other => {
-            return Err(format!(
-                "expected the column line `{SHARD_COLUMNS}`, found `{}`",
-                other.map_or("", |(_, l)| l)
-            ))
+        .ok_or_else(|| format!("{file}: `# points: {points}`: expected a..b"))?;
+    let (first_line, body) = lines.rest();
+    let ((head_line, head), cuts) = cut_at_values(first_line, body);
+    let mut columns = false;
+    read_rows(file, head, head_line, true, |r| match columns {
+        false if r.is_columns(SHARD_COLUMNS) => {
+            columns = true;
+            Ok(())
         }
+        false => Err(format!("expected the column line `{SHARD_COLUMNS}`")),
+        true => Err("an outcome before `# value 0: …`".into()),
+    })?;
+    if !columns {
+        return Err(format!(
+            "{file}, line {head_line}: expected the column line `{SHARD_COLUMNS}`"
+        ));
     }
     let (mut values, mut outcomes): (Vec<f64>, Vec<Vec<BasinOutcome<4>>>) = (vec![], vec![]);
-    for (k, l) in lines {
-        if let Some(rest) = l.strip_prefix("# value ") {
-            let v = rest
-                .split_once(": ")
-                .filter(|(i, _)| i.parse::<usize>().ok() == Some(values.len()))
-                .and_then(|(_, v)| v.parse::<f64>().ok().filter(|v| v.is_finite()))
-                .ok_or_else(|| {
-                    format!(
-                        "line {}: expected `# value {}: ` and a finite number, found `{l}`",
-                        k + 1,
-                        values.len()
-                    )
-                })?;
-            values.push(v);
-            outcomes.push(Vec::with_capacity(range.len()));
-            continue;
-        }
-        let o = parse_outcome(l).map_err(|e| format!("line {}: {e}", k + 1))?;
-        match outcomes.last_mut() {
-            Some(list) => list.push(o),
-            None => return Err(format!("line {}: an outcome before `# value 0: …`", k + 1)),
-        }
+    for ValueRows {
+        line: (k, l),
+        rows: (rows_line, rows),
+    } in cuts
+    {
+        let v = l["# value ".len()..]
+            .split_once(": ")
+            .filter(|(i, _)| i.parse::<usize>().ok() == Some(values.len()))
+            .and_then(|(_, v)| v.parse::<f64>().ok().filter(|v| v.is_finite()))
+            .ok_or_else(|| {
+                format!(
+                    "{file}, line {k}: expected `# value {}: ` and a finite number, found `{l}`",
+                    values.len()
+                )
+            })?;
+        let mut list = Vec::with_capacity(range.len());
+        read_rows(file, rows, rows_line, true, |r| {
+            list.push(parse_outcome(r.fields)?);
+            Ok(())
+        })?;
+        values.push(v);
+        outcomes.push(list);
     }
     Ok(ShardFile {
         header: StabilityHeader {
@@ -362,7 +417,7 @@ mod tests {
         for (k, o) in outcomes.iter().enumerate() {
             write_value(&mut w, k, k as f64, o).unwrap();
         }
-        let back = parse_shard(std::str::from_utf8(&w).unwrap()).unwrap();
+        let back = parse_shard("s.csv", std::str::from_utf8(&w).unwrap()).unwrap();
         assert_eq!(back.header, head());
         assert_eq!((back.shard, back.range), (shard, 0..2));
         assert_eq!(back.values, [0.0, 1.0]);
@@ -379,8 +434,8 @@ mod tests {
             ),
             (text.replace("# value 0: 0\n", ""), "before `# value 0"),
         ] {
-            let e = parse_shard(&bad).unwrap_err();
-            assert!(e.contains(says), "{e}");
+            let e = parse_shard("s.csv", &bad).unwrap_err();
+            assert!(e.starts_with("s.csv") && e.contains(says), "{e}");
         }
     }
 }

@@ -43,7 +43,11 @@ pub fn merge(args: &MergeArgs, out: &OutFile) -> Result<MergeReport, XtaskError>
     for f in &args.files {
         let path = paths::from_cli(f);
         let text = std::fs::read_to_string(&path).map_err(|e| file_error(f, e.to_string()))?;
-        let sf = parse_shard(&text).map_err(|e| file_error(f, e))?;
+        let sf =
+            parse_shard(&f.display().to_string(), &text).map_err(|e| XtaskError::PlaneInput {
+                option: "merge",
+                message: format!("basin shard file {e}"),
+            })?;
         parts.push(ShardPart {
             label: f.display().to_string(),
             header: sf.header,

@@ -34,8 +34,9 @@ pub struct MergeReport {
 /// manifest.
 ///
 /// # Errors
-/// [`XtaskError::PlaneFile`] for a file that cannot be read or is not a
-/// plane file, [`XtaskError::Merge`] for a bad set (naming the files),
+/// [`XtaskError::PlaneFile`] for a file that cannot be read,
+/// [`XtaskError::PlaneFormat`] for one that is not a plane file (naming
+/// the line), [`XtaskError::Merge`] for a bad set (naming the files),
 /// [`XtaskError::OutDir`] for an `--out` whose directory cannot be written.
 pub fn merge(args: &MergeArgs, out: &OutFile) -> Result<MergeReport, XtaskError> {
     let mut parts: Vec<ShardPart<PlaneHeader, String>> = Vec::new();
@@ -48,7 +49,7 @@ pub fn merge(args: &MergeArgs, out: &OutFile) -> Result<MergeReport, XtaskError>
             message,
         };
         let text = std::fs::read_to_string(&path).map_err(|e| file_err(e.to_string()))?;
-        let pf = parse_file(&text).map_err(file_err)?;
+        let pf = parse_file(&label, &text).map_err(XtaskError::PlaneFormat)?;
         if n.is_none() {
             n = Some(pf.header.grid().map_err(file_err)?.len());
         }

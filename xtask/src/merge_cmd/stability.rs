@@ -27,14 +27,18 @@ fn file_error(path: &Path, message: String) -> XtaskError {
     }
 }
 
-/// The box of a header's `box` text, `min0,…,min3..max0,…,max3`.
+/// The box of a header's `box` text, `min0,…,min3..max0,…,max3` (each
+/// side one CSV row of four numbers).
 fn bounds(text: &str) -> Option<([f64; 4], [f64; 4])> {
     let (a, b) = text.split_once("..")?;
     let four = |t: &str| -> Option<[f64; 4]> {
-        let v: Vec<f64> = t
-            .split(',')
-            .map(|x| x.parse().ok())
-            .collect::<Option<_>>()?;
+        let row = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(t.as_bytes())
+            .into_records()
+            .next()?
+            .ok()?;
+        let v: Vec<f64> = row.iter().map(|x| x.parse().ok()).collect::<Option<_>>()?;
         v.try_into().ok()
     };
     Some((four(a)?, four(b)?))
@@ -57,7 +61,11 @@ pub fn merge(args: &MergeArgs, out: &OutFile) -> Result<MergeReport, XtaskError>
     for f in &args.files {
         let path = paths::from_cli(f);
         let text = std::fs::read_to_string(&path).map_err(|e| file_error(f, e.to_string()))?;
-        let sf = parse_shard(&text).map_err(|e| file_error(f, e))?;
+        let sf =
+            parse_shard(&f.display().to_string(), &text).map_err(|e| XtaskError::PlaneInput {
+                option: "merge",
+                message: format!("stability shard file {e}"),
+            })?;
         match &values {
             None => values = Some((f.display().to_string(), sf.values.clone())),
             Some((first, v)) if *v != sf.values => {

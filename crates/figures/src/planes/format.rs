@@ -27,8 +27,16 @@ fn cell(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| format!("{v:?}"))
 }
 
-/// The row of a point (no newline).
+/// The row of a point (no newline), written through the `csv` crate
+/// ([`crate::csv::row_text`]): the bytes of its [`row_fields`] joined by
+/// commas.
 pub fn row(grid: &PlaneGrid, p: &PlanePoint) -> String {
+    crate::csv::row_text(row_fields(grid, p))
+}
+
+/// The cells of a point's row, in the order of [`COLUMNS`], each as its
+/// text (numbers in their shortest exact form, empty for absent values).
+pub fn row_fields(grid: &PlaneGrid, p: &PlanePoint) -> [String; 23] {
     let (ix, iy) = grid.coords(p.index);
     let e = &p.evidence;
     let undecided = match p.class {
@@ -39,13 +47,16 @@ pub fn row(grid: &PlaneGrid, p: &PlanePoint) -> String {
         analysis::CertifiedClass::Periodic(c) => Some(c),
         _ => None,
     };
-    format!(
-        "{},{ix},{iy},{:?},{:?},{},{},{undecided},{},{},{},{},{},{},{},{},{},{},{},{:?},{:?},{},{}",
-        p.index,
-        p.x,
-        p.y,
-        p.class.name(),
+    let text = |v: &dyn std::fmt::Display| v.to_string();
+    [
+        text(&p.index),
+        text(&ix),
+        text(&iy),
+        format!("{:?}", p.x),
+        format!("{:?}", p.y),
+        p.class.name().to_string(),
         p.class.period().map_or(String::new(), |n| n.to_string()),
+        undecided.to_string(),
         cell(e.lambda1),
         cell(e.sigma),
         cell(e.k),
@@ -57,11 +68,11 @@ pub fn row(grid: &PlaneGrid, p: &PlanePoint) -> String {
         cell(periodic.map(|c| c.max_mu)),
         cell(periodic.map(|c| c.newton_residual)),
         cell(periodic.map(|c| c.implied_lambda1)),
-        p.resolution,
-        e.window,
-        p.rounds,
+        format!("{:?}", p.resolution),
+        format!("{:?}", e.window),
+        text(&p.rounds),
         p.certified.undecided_code().unwrap_or_default(),
-    )
+    ]
 }
 
 /// The settings of a plane run as one line of text (every option that
@@ -203,33 +214,37 @@ pub struct PlaneFile {
     pub rows: Vec<String>,
 }
 
-/// Parse a plane file.
+/// Parse plane file `file` (its name, for the messages) of text `text`:
+/// the header line by line, then the column line and the rows as CSV
+/// ([`crate::csv::read_rows`]: every row as long as the column line).
 ///
 /// # Errors
-/// A message naming the line that is wrong.
-pub fn parse_file(text: &str) -> Result<PlaneFile, String> {
-    let mut lines = text.lines();
-    if lines.next() != Some(FORMAT) {
+/// A message naming the file and the line that is wrong.
+pub fn parse_file(file: &str, text: &str) -> Result<PlaneFile, String> {
+    let mut lines = crate::csv::HeaderLines::new(text);
+    if lines.next().map(|(_, l)| l) != Some(FORMAT) {
         return Err(format!(
-            "not a plane file: its first line is not `{FORMAT}`"
+            "{file}: not a plane file: its first line is not `{FORMAT}`"
         ));
     }
     let mut value = |key: &str| -> Result<String, String> {
-        let line = lines.next().unwrap_or("");
+        let (k, line) = lines.next().unwrap_or((0, ""));
         line.strip_prefix(&format!("# {key}: "))
             .map(str::to_string)
-            .ok_or_else(|| format!("expected the header line `# {key}: …`, found `{line}`"))
+            .ok_or_else(|| {
+                format!("{file}, line {k}: expected the header line `# {key}: …`, found `{line}`")
+            })
     };
     let mut f = [(); 6].map(|_| String::new());
     for (slot, k) in f.iter_mut().zip(KEYS) {
         *slot = value(k)?;
     }
-    let shard = analysis::Shard::parse(&value("shard")?).map_err(|e| e.to_string())?;
+    let shard = analysis::Shard::parse(&value("shard")?).map_err(|e| format!("{file}: {e}"))?;
     let points = value("points")?;
     let range = points
         .split_once("..")
         .and_then(|(a, b)| Some(a.parse::<usize>().ok()?..b.parse::<usize>().ok()?))
-        .ok_or_else(|| format!("`# points: {points}`: expected a..b"))?;
+        .ok_or_else(|| format!("{file}: `# points: {points}`: expected a..b"))?;
     let [variant, x, y, settings, inputs, git_revision] = f;
     let header = PlaneHeader {
         variant,
@@ -239,27 +254,29 @@ pub fn parse_file(text: &str) -> Result<PlaneFile, String> {
         inputs,
         git_revision,
     };
-    match lines.next() {
-        Some(COLUMNS) => {}
-        other => {
-            return Err(format!(
-                "expected the column line, found `{}`",
-                other.unwrap_or("")
-            ))
-        }
-    }
+    let (first_line, body) = lines.rest();
+    let mut columns = false;
     let mut rows = Vec::with_capacity(range.len());
-    for (j, line) in lines.enumerate() {
-        let want = range.start + j;
-        let index = line.split(',').next().and_then(|s| s.parse::<usize>().ok());
-        if index != Some(want) {
-            return Err(format!(
-                "data row {} is not point {want}: `{}`",
-                j + 1,
-                line.chars().take(40).collect::<String>()
-            ));
+    crate::csv::read_rows(file, body, first_line, false, |r| {
+        if !columns {
+            columns = r.is_columns(COLUMNS);
+            return match columns {
+                true => Ok(()),
+                false => Err("expected the column line".into()),
+            };
         }
-        rows.push(line.to_string());
+        let want = range.start + rows.len();
+        let index = r.fields.get(0).and_then(|s| s.parse::<usize>().ok());
+        if index != Some(want) {
+            return Err(format!("not the row of point {want}"));
+        }
+        rows.push(r.text.to_string());
+        Ok(())
+    })?;
+    if !columns {
+        return Err(format!(
+            "{file}, line {first_line}: expected the column line, found the end of the file"
+        ));
     }
     Ok(PlaneFile {
         header,
@@ -284,7 +301,7 @@ mod tests {
             git_revision: "abc".into(),
         };
         let text = h.text(analysis::Shard::WHOLE, &(0..0));
-        let f = parse_file(&text).unwrap();
+        let f = parse_file("p.csv", &text).unwrap();
         assert_eq!(f.header, h);
         let other = PlaneHeader {
             git_revision: "def".into(),
@@ -294,8 +311,8 @@ mod tests {
             h.difference(&other).unwrap(),
             "its git_revision is `def`, not `abc`"
         );
-        assert!(parse_file("nonsense")
+        assert!(parse_file("p.csv", "nonsense")
             .unwrap_err()
-            .contains("not a plane file"));
+            .starts_with("p.csv: not a plane file"));
     }
 }

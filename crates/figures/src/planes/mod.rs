@@ -30,7 +30,9 @@ mod format;
 mod overlay;
 
 pub use curves_page::write_curves_page;
-pub use format::{parse_file, row, settings_text, PlaneFile, PlaneHeader, COLUMNS, FORMAT};
+pub use format::{
+    parse_file, row, row_fields, settings_text, PlaneFile, PlaneHeader, COLUMNS, FORMAT,
+};
 // the plane computation `cargo xtask plane` runs, where it has always been
 pub use crate::compute::planes::{for_each_point, validate_axes, validate_axis, PLANES};
 
@@ -226,14 +228,15 @@ mod tests {
         // every point carries its certificate: a periodic one Newton's
         // residual at rounding level and max |μ| < 1, an undecided one its
         // reason, every one its window's resolution
-        let header: Vec<&str> = COLUMNS.split(',').collect();
-        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-        for line in points.lines().skip(1) {
-            let r: Vec<&str> = line.split(',').collect();
+        let mut rows = ::csv::Reader::from_reader(points.as_bytes());
+        let header = rows.headers().unwrap().clone();
+        let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+        for r in rows.records() {
+            let r = r.unwrap();
             let num = |name: &str| r[col(name)].parse::<f64>().unwrap();
             let c = crate::settings::planes::classify(&s).rule.resolution;
             assert_eq!(num("resolution"), c / num("window"), "{r:?}");
-            match r[col("class")] {
+            match &r[col("class")] {
                 "periodic" => {
                     assert!(
                         num("newton_residual") < 1e-9 && num("max_mu") < 1.0,
@@ -241,7 +244,7 @@ mod tests {
                     )
                 }
                 "undecided" => assert!(!r[col("undecided_because")].is_empty(), "{r:?}"),
-                _ => assert_eq!(r[col("undecided_because")], "", "{r:?}"),
+                _ => assert_eq!(&r[col("undecided_because")], "", "{r:?}"),
             }
         }
         let summary = scratch.read("double-well/planes.csv");
@@ -255,6 +258,13 @@ mod tests {
             .unwrap();
         assert_eq!(kept.len(), 2);
         assert_eq!(kept[0].points.len(), s.nx * s.ny);
+        // written through csv, a row is its cells joined: no cell is quoted
+        for p in &kept[0].points {
+            assert_eq!(
+                row(&kept[0].grid, p),
+                row_fields(&kept[0].grid, p).join(",")
+            );
+        }
         let planes = produced.summary["planes"].as_array().unwrap();
         assert_eq!(planes[0]["points"], 36);
         // the Table 1 point of the (F, ω) plane is the nearest grid point
