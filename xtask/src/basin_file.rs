@@ -394,4 +394,57 @@ mod tests {
             assert!(parse_row(bad).is_err(), "{bad}");
         }
     }
+
+    #[test]
+    fn a_bad_row_of_a_shard_file_is_refused_naming_the_file_and_the_line() {
+        let head = BasinHeader {
+            variant: "printed".into(),
+            n: 2,
+            settings: "S { a: 1, b: 2 }".into(),
+            inputs: r#"{"f":0.4,"omega":1.1}"#.into(),
+            git_revision: "abc".into(),
+        };
+        let outcomes = [
+            BasinOutcome::Captured { id: 0, t: 2.5 },
+            BasinOutcome::Escaped { t: 3.0 },
+            BasinOutcome::Undecided,
+            BasinOutcome::Free {
+                tail: vec![[1.0, 2.0, 3.0, 4.0]],
+            },
+        ];
+        let mut w: Vec<u8> = Vec::new();
+        write_shard(&mut w, &head, Shard::WHOLE, &(0..4), &outcomes).unwrap();
+        let text = String::from_utf8(w).unwrap();
+        // the header's values hold commas and are not CSV; rows from line 10
+        assert_eq!(parse_shard("b.csv", &text).unwrap().outcomes, outcomes);
+        // a quoted cell is one cell, as CSV has it
+        let quoted = text.replace("\ne,3\n", "\n\"e\",\"3\"\n");
+        assert_eq!(parse_shard("b.csv", &quoted).unwrap().outcomes, outcomes);
+        for (bad, says) in [
+            (
+                text.replace("\ne,3\n", "\ne,\"3,5\"\n"),
+                "b.csv, line 11: `3,5` is not a number (the row `e,\"3,5\"`)",
+            ),
+            (
+                text.replace("\nc,0,2.5\n", "\nc,0\n"),
+                "b.csv, line 10: 2 fields: expected `c,id,t`",
+            ),
+            (
+                text[..text.len() - "3,4\n".len() - 1].to_string(),
+                "b.csv, line 13: 3 fields: expected",
+            ),
+            // an unclosed quote takes the rest of the file into its cell
+            (
+                text.replace("\nu\n", "\nu,\"\n"),
+                "b.csv, line 12: `\nf,1,2,3,4\n` is not a number (the row `u,\"\\nf,1,2,3,4`)",
+            ),
+            (
+                text.replace("\noutcome\n", "\noutcomes\n"),
+                "b.csv, line 9: expected the column line `outcome`",
+            ),
+        ] {
+            let e = parse_shard("b.csv", &bad).unwrap_err();
+            assert!(e.starts_with(says), "{e}");
+        }
+    }
 }

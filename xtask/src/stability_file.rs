@@ -433,6 +433,17 @@ mod tests {
                 "first line",
             ),
             (text.replace("# value 0: 0\n", ""), "before `# value 0"),
+            // a quoted cell is one cell: `3,5` is not a number
+            (
+                text.replace("\ne,3\n", "\ne,\"3,5\"\n"),
+                "s.csv, line 16: `3,5` is not a number (the row `e,\"3,5\"`)",
+            ),
+            (text.replace("\nc,0,", "\nc,"), "s.csv, line 15: 2 fields"),
+            // cut short in its last row
+            (
+                text[..text.rfind("\ne,").unwrap() + 2].to_string(),
+                "s.csv, line 19: 1 fields",
+            ),
         ] {
             let e = parse_shard("s.csv", &bad).unwrap_err();
             assert!(e.starts_with("s.csv") && e.contains(says), "{e}");

@@ -150,13 +150,14 @@ impl Row<'_> {
     }
 }
 
-/// At most 60 characters of a row, for a message.
+/// At most 60 characters of a row, for a message (a line end in a quoted
+/// field shown as `\n`).
 fn excerpt(text: &str) -> String {
     let mut s: String = text.chars().take(60).collect();
     if s.len() < text.len() {
         s.push('…');
     }
-    s
+    s.replace('\r', "\\r").replace('\n', "\\n")
 }
 
 /// Read `body`, the part of file `file` that starts on its line

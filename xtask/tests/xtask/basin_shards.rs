@@ -112,6 +112,28 @@ fn every_bad_basin_shard_set_is_refused_naming_the_file() {
         "{e}"
     );
 
+    // a quoted cell holding a comma is one cell (CSV): refused naming the
+    // file and the line, with the row as written
+    let at = text.find("\ne,").unwrap() + 1;
+    let end = at + text[at..].find('\n').unwrap();
+    let line = text[..at].lines().count() + 1;
+    let quoted = d.join("quoted.csv");
+    std::fs::write(&quoted, format!("{}e,\"1,5\"{}", &text[..at], &text[end..])).unwrap();
+    let e = err(&[&f[0], &quoted, &f[2]]);
+    assert!(
+        e.contains(&format!(
+            "quoted.csv, line {line}: `1,5` is not a number (the row `e,\"1,5\"`)"
+        )),
+        "{e}"
+    );
+    // cut short inside its last row (a kind and a comma left)
+    let last = text.trim_end().rfind('\n').unwrap() + 1;
+    let cut = d.join("cut.csv");
+    std::fs::write(&cut, &text[..last + 2]).unwrap();
+    let e = err(&[&f[0], &cut, &f[2]]);
+    let line = text[..last].lines().count() + 1;
+    assert!(e.contains(&format!("cut.csv, line {line}: ")), "{e}");
+
     // a whole map is not a shard
     let whole = d.join("whole.csv");
     basins(&whole, &["--n", "8"]).unwrap();

@@ -311,6 +311,32 @@ mod tests {
             h.difference(&other).unwrap(),
             "its git_revision is `def`, not `abc`"
         );
+        // rows as CSV, each as long as the column line, each its point's
+        let cells = |first: &str| {
+            let mut c = vec![first.to_string(); 1];
+            c.resize(COLUMNS.split(',').count(), String::new());
+            c.join(",")
+        };
+        let rows = format!("{}\n{}\n", cells("\"0\""), cells("1"));
+        let f = parse_file("p.csv", &(text.clone() + &rows)).unwrap();
+        assert_eq!(f.rows, [cells("\"0\""), cells("1")]);
+        for (bad, says) in [
+            (
+                format!("{}\n{}\n", cells("0"), cells("1") + ","),
+                "p.csv, line 12: 24 fields where the first row has 23 (the row `1,,,",
+            ),
+            (
+                format!("{}\n1,", cells("0")),
+                "p.csv, line 12: 2 fields where",
+            ),
+            (
+                format!("{}\n{}\n", cells("0"), cells("2")),
+                "p.csv, line 12: not the row of point 1",
+            ),
+        ] {
+            let e = parse_file("p.csv", &(text.clone() + &bad)).unwrap_err();
+            assert!(e.starts_with(says), "{e}");
+        }
         assert!(parse_file("p.csv", "nonsense")
             .unwrap_err()
             .starts_with("p.csv: not a plane file"));
