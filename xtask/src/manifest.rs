@@ -146,19 +146,39 @@ mod tests {
 
     #[test]
     fn a_manifest_read_back_is_written_with_the_same_text() {
-        // the number an `--only` run moved by one ulp, then a seeded sample
-        // of every magnitude and of raw bit patterns
-        let mut values = vec![0.182_321_667_574_483_98, 0.051_000_000_000_000_004, 1e-300];
-        let mut rng = analysis::SplitMix64::new(14);
-        for _ in 0..2000 {
-            values.push(10f64.powf(rng.uniform(-300.0, 300.0)) * rng.uniform(-1.0, 1.0));
-            let bits = f64::from_bits(rng.next_u64());
-            if bits.is_finite() {
-                values.push(bits);
-            }
+        use proptest::prelude::*;
+        use proptest::test_runner::{Config, RngSeed, TestRunner};
+
+        let round_trips = |values: &[f64]| {
+            let text = with_summary(values).to_json();
+            let again = Manifest::parse(&text).expect("parses").to_json();
+            text == again
+        };
+        // the number an `--only` run moved by one ulp, and others
+        assert!(round_trips(&[
+            0.182_321_667_574_483_98,
+            0.051_000_000_000_000_004,
+            1e-300
+        ]));
+        // then summaries of numbers of every magnitude and of every
+        // finite bit pattern (subnormals, signed zeros)
+        use proptest::num::f64::{NEGATIVE, NORMAL, POSITIVE, SUBNORMAL, ZERO};
+        let number = prop_oneof![
+            (-300.0..300.0f64, -1.0..1.0f64).prop_map(|(e, m)| 10f64.powf(e) * m),
+            POSITIVE | NEGATIVE | NORMAL | SUBNORMAL | ZERO,
+        ];
+        let config = Config {
+            cases: 64,
+            failure_persistence: None,
+            rng_seed: RngSeed::Fixed(14),
+            ..Config::default()
+        };
+        let result = TestRunner::new(config).run(&prop::collection::vec(number, 1..64), |values| {
+            prop_assert!(round_trips(&values), "the text of {values:?} changed");
+            Ok(())
+        });
+        if let Err(e) = result {
+            panic!("{e}");
         }
-        let text = with_summary(&values).to_json();
-        let again = Manifest::parse(&text).expect("parses").to_json();
-        assert!(text == again, "the text changed on a read and a write");
     }
 }
