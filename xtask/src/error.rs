@@ -115,6 +115,9 @@ pub enum XtaskError {
         /// The estimate, the bound and how to lower the request.
         message: String,
     },
+    /// A plane file that is not one, or has a bad line: the reader's
+    /// message, naming the file and the line.
+    PlaneFormat(String),
     /// A set of shards that does not merge (missing, duplicated, mismatched).
     Merge(analysis::ShardError),
     /// `--check`: the committed artifacts are not what the code produces.
@@ -179,6 +182,7 @@ impl std::fmt::Display for XtaskError {
             XtaskError::PlaneFile { path, message } => {
                 write!(f, "plane file {}: {message}", path.display())
             }
+            XtaskError::PlaneFormat(message) => write!(f, "plane file {message}"),
             XtaskError::Merge(e) => write!(f, "merge: {e}"),
             XtaskError::Contract { command, message } => write!(f, "{command}: {message}"),
             XtaskError::CheckConflict(opts) => write!(
