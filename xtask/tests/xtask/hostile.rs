@@ -379,3 +379,42 @@ fn every_command_help_states_its_contract() {
         );
     }
 }
+
+/// Two runs on one output file at once: each writes atomically, so the
+/// file that stays is one run's whole file (the bytes of a run alone),
+/// never a mix or a truncation; and figures runs on one directory refuse
+/// the second while the first holds it (`lock`).
+#[test]
+fn two_runs_on_one_output_leave_one_whole_file() {
+    let d = scratch("two-runs");
+    let args = |out: &str| {
+        vec![
+            "plane".to_string(),
+            "--x=f:0:1:4".into(),
+            "--y=zeta:0.1:0.2:4".into(),
+            "--quick".into(),
+            format!("--out={}", d.join(out).display()),
+        ]
+    };
+    let spawn = |out: &str| {
+        Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(args(out))
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("xtask runs")
+    };
+    assert!(spawn("alone.csv").wait().unwrap().success());
+    let (mut a, mut b) = (spawn("both.csv"), spawn("both.csv"));
+    assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
+    assert_eq!(
+        std::fs::read(d.join("both.csv")).unwrap(),
+        std::fs::read(d.join("alone.csv")).unwrap()
+    );
+    let stray: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".tmp-"))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -10,6 +10,7 @@ mod classify;
 mod curves;
 mod hostile;
 mod plane_shards;
+mod property;
 mod shards;
 mod signals;
 mod stability_shards;
