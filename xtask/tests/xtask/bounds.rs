@@ -191,23 +191,7 @@ fn every_command_stops_within_a_second_of_a_signal() {
 #[test]
 fn a_kill_9_anywhere_leaves_no_truncated_or_stale_claimed_file() {
     let ids = "fig4,fig5,tables";
-    let run = |out: &std::path::Path| {
-        Command::new(env!("CARGO_BIN_EXE_xtask"))
-            .args([
-                "figures",
-                "--quick",
-                "--threads",
-                "2",
-                "--only",
-                ids,
-                "--out",
-            ])
-            .arg(out)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("xtask runs")
-    };
+    let run = |out: &std::path::Path| super::signals::quick_figures(ids, out);
     let reference = scratch("kill9-ref");
     let start = Instant::now();
     assert!(run(&reference).wait().unwrap().success());

@@ -418,3 +418,88 @@ fn two_runs_on_one_output_leave_one_whole_file() {
     assert!(stray.is_empty(), "{stray:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The claims ledger (`paper/claims.json`, which the audit and every
+/// figures run read before any work) mangled the ways a hand edit mangles
+/// it: each is refused naming the file and what is wrong, as the audit
+/// reads it (`load_ledger_from`, then the coverage of its evaluators).
+#[test]
+fn a_hostile_claims_ledger_is_refused_naming_the_file_and_the_claim() {
+    let d = scratch("ledger");
+    let real = std::fs::read_to_string(xtask::paths::claims()).unwrap();
+    let first_claim = {
+        let a = real.find("    {").unwrap();
+        let b = a + real[a..].find("    },\n").unwrap() + "    },\n".len();
+        real[a..b].to_string()
+    };
+    let tolerance = "\"tolerance\": 0.005";
+    assert!(real.contains(tolerance));
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        ("empty", String::new(), &["line 1"]),
+        ("truncated", real[..real.len() / 2].to_string(), &["line"]),
+        ("not an object", "[1, 2]".into(), &["line 1"]),
+        (
+            "claims of a wrong type",
+            r#"{"paper": "p", "source": "s", "claims": 3}"#.into(),
+            &["claims"],
+        ),
+        (
+            "a duplicate id",
+            real.replacen(&first_claim, &format!("{first_claim}{first_claim}"), 1),
+            &["model.schematics"],
+        ),
+        (
+            "a NaN tolerance",
+            real.replacen(tolerance, "\"tolerance\": NaN", 1),
+            &["line"],
+        ),
+        (
+            "an overflowing tolerance",
+            real.replacen(tolerance, "\"tolerance\": 1e999", 1),
+            &["1e999"],
+        ),
+        (
+            "a negative tolerance",
+            real.replacen(tolerance, "\"tolerance\": -0.005", 1),
+            &["-0.005"],
+        ),
+        (
+            "a claim removed",
+            real.replacen(&first_claim, "", 1),
+            &["model.schematics"],
+        ),
+        (
+            "an unknown claim",
+            real.replacen(
+                &first_claim,
+                &format!(
+                    "{first_claim}{}",
+                    first_claim.replace("model.schematics", "model.invented")
+                ),
+                1,
+            ),
+            &["model.invented"],
+        ),
+    ];
+    let n = cases.len();
+    for (what, text, says) in cases {
+        let path = d.join(format!("{}.json", what.replace(' ', "-")));
+        std::fs::write(&path, &text).unwrap();
+        let e = xtask::inputs::load_ledger_from(&path)
+            .and_then(|l| xtask::inputs::check_ledger_coverage(&path, &l))
+            .expect_err(what)
+            .to_string();
+        assert!(e.contains(&*path.to_string_lossy()), "{what}: {e}");
+        for s in says {
+            assert!(e.contains(s), "{what}: no {s:?} in {e}");
+        }
+    }
+    for missing in [d.join("none.json"), d.clone()] {
+        let e = xtask::inputs::load_ledger_from(&missing)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(&*missing.to_string_lossy()), "{e}");
+    }
+    eprintln!("hostile ledgers: {}", n + 2);
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -36,6 +36,26 @@ fn artifact_files(root: &std::path::Path) -> (std::collections::BTreeSet<String>
     (files, tmp)
 }
 
+/// `figures --quick --threads 2 --only ids --out out` as a child, its
+/// output discarded.
+pub fn quick_figures(ids: &str, out: &std::path::Path) -> std::process::Child {
+    std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args([
+            "figures",
+            "--quick",
+            "--threads",
+            "2",
+            "--only",
+            ids,
+            "--out",
+        ])
+        .arg(out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("xtask runs")
+}
+
 /// The longest a run may take to stop after SIGINT or SIGTERM: every long
 /// computation polls the cancel flag at most ~10 ms of work apart.
 const STOP_WITHIN: std::time::Duration = std::time::Duration::from_secs(1);
@@ -52,21 +72,7 @@ fn stop_mid_run(
     after: &str,
 ) -> (std::process::ExitStatus, std::time::Duration) {
     let out = scratch(&format!("sig{signal}-{after}"));
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args([
-            "figures",
-            "--quick",
-            "--threads",
-            "2",
-            "--only",
-            ids,
-            "--out",
-        ])
-        .arg(&out)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("cargo runs");
+    let mut child = quick_figures(ids, &out);
     let manifest = out.join("manifest.json");
     let lists = |id: &str| {
         std::fs::read_to_string(&manifest)
