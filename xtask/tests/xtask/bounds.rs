@@ -118,19 +118,14 @@ fn stopped(d: &std::path::Path, args: &str, signal: &str, code: i32) -> Duration
         .stderr(Stdio::null())
         .spawn()
         .expect("xtask runs");
-    std::thread::sleep(Duration::from_millis(700));
+    // each run takes many seconds unstopped (on an idle host the plane
+    // of 40 × 40 points once ended inside the wait)
+    std::thread::sleep(Duration::from_millis(400));
     assert!(
         child.try_wait().unwrap().is_none(),
         "`{args}` ended before the signal"
     );
-    let sent = Instant::now();
-    let killed = Command::new("kill")
-        .args([&format!("-{signal}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let status = child.wait().unwrap();
-    let took = sent.elapsed();
+    let (status, took) = super::signals::signal_and_wait(&mut child, signal);
     assert_eq!(status.code(), Some(code), "`{args}`: {status}");
     assert!(took <= Duration::from_secs(1), "`{args}`: {took:?}");
     took
@@ -150,7 +145,7 @@ fn every_command_stops_within_a_second_of_a_signal() {
             130,
         ),
         (
-            "plane --variant double-well --x f:0.05:0.2:40 --y zeta:0.1:0.3:40 --out {d}/p.csv",
+            "plane --variant double-well --x f:0.05:0.2:200 --y zeta:0.1:0.3:200 --out {d}/p.csv",
             "TERM",
             143,
         ),
@@ -160,7 +155,7 @@ fn every_command_stops_within_a_second_of_a_signal() {
             130,
         ),
         (
-            "stability --variant double-well --samples 3000 --out {d}/s.csv",
+            "stability --variant double-well --samples 20000 --out {d}/s.csv",
             "TERM",
             143,
         ),

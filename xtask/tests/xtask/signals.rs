@@ -56,6 +56,22 @@ pub fn quick_figures(ids: &str, out: &std::path::Path) -> std::process::Child {
         .expect("xtask runs")
 }
 
+/// Send `signal` (`INT`, `TERM`) to `child` and wait for it: its exit
+/// status and the time from the signal to the exit.
+pub fn signal_and_wait(
+    child: &mut std::process::Child,
+    signal: &str,
+) -> (std::process::ExitStatus, std::time::Duration) {
+    let sent = std::time::Instant::now();
+    let killed = std::process::Command::new("kill")
+        .args([&format!("-{signal}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    (status, sent.elapsed())
+}
+
 /// The longest a run may take to stop after SIGINT or SIGTERM: every long
 /// computation polls the cancel flag at most ~10 ms of work apart.
 const STOP_WITHIN: std::time::Duration = std::time::Duration::from_secs(1);
@@ -93,14 +109,7 @@ fn stop_mid_run(
         assert!(std::time::Instant::now() < deadline, "no `{after}` in time");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let sent = std::time::Instant::now();
-    let killed = std::process::Command::new("kill")
-        .args([&format!("-{signal}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
-    let status = child.wait().unwrap();
-    let took = sent.elapsed();
+    let (status, took) = signal_and_wait(&mut child, signal);
 
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
