@@ -282,25 +282,11 @@ pub fn parse_shard(file: &str, text: &str) -> Result<ShardFile, String> {
         .and_then(|(a, b)| Some(a.parse::<usize>().ok()?..b.parse::<usize>().ok()?))
         .ok_or_else(|| format!("{file}: `# points: {points}`: expected a..b"))?;
     let (first_line, body) = lines.rest();
-    let mut columns = false;
     let mut outcomes = Vec::with_capacity(range.len());
-    figures::csv::read_rows(file, body, first_line, true, |r| {
-        if !columns {
-            columns = r.is_columns(SHARD_COLUMNS);
-            return match columns {
-                true => Ok(()),
-                false => Err(format!("expected the column line `{SHARD_COLUMNS}`")),
-            };
-        }
+    figures::csv::read_table(file, body, first_line, true, SHARD_COLUMNS, |r| {
         outcomes.push(parse_outcome(r.fields)?);
         Ok(())
     })?;
-    if !columns {
-        return Err(format!(
-            "{file}, line {first_line}: expected the column line `{SHARD_COLUMNS}`, found the end \
-             of the file"
-        ));
-    }
     Ok(ShardFile {
         header: BasinHeader {
             variant,

@@ -14,7 +14,7 @@
 //!   window (`--max-record` doubles the window up to its value: at most
 //!   twice it in all), each rounded up to whole forcing periods, at the
 //!   smallest step `T/⌈T/dt⌉ ≤ dt`, times 2 (the λ1 tangent), plus the
-//!   periodic certificate: [`CERTIFICATE_PERIODS`] periods, plus the λ2
+//!   periodic certificate: [`certificate_periods`], plus the λ2
 //!   window times 3. The 0-1 test of a point reads at most
 //!   [`MAX_ZERO_ONE_SAMPLES`] samples (its cost grows as their square);
 //!   a point holds [`BYTES_PER_SAMPLE`] per sample while it runs, and a
@@ -28,9 +28,9 @@
 //!   may sum to at most a third of [`MAX_BYTES`].
 //!
 //! Memory is [`BASE_BYTES`] (the binary, the pool's stacks, the model) plus
-//! what the run holds per point, stated per command and measured at the
-//! largest accepted sizes by `cargo xtask bounds` (the test
-//! `bounds::every_command_stays_inside_its_memory_bound` runs it small).
+//! what the run holds per point, stated per command and measured by the
+//! test `bounds::every_command_stays_inside_its_memory_bound` (the largest
+//! accepted sizes with `XTASK_BOUNDS_FULL=1`).
 
 use crate::error::XtaskError;
 
@@ -63,11 +63,18 @@ pub const BYTES_PER_SAMPLE: f64 = 3e3;
 /// command is under 20 MB (`docs/contracts.md`).
 pub const BASE_BYTES: f64 = 64.0 * MIB;
 
-/// The periodic certificate of a point, in forcing periods of the state
-/// and its 4 tangent columns: 2 candidates × 6 Newton steps × 4 damping
-/// trials × a period of at most 64 × 5 columns, plus the 256 periods of
-/// the approach ([`analysis::PeriodicCertifyOptions`] defaults).
-pub const CERTIFICATE_PERIODS: f64 = 2.0 * 6.0 * 4.0 * 64.0 * 5.0 + 256.0;
+/// Step lengths a damped Newton step of the periodic certificate may try:
+/// 1, ½ and ¼ (down to its `min_damping` of ¼) and one spare.
+pub const DAMPING_TRIALS: f64 = 4.0;
+
+/// The periodic certificate of a point with options `p`, in forcing
+/// periods of the state and its 4 tangent columns: candidates × Newton
+/// steps × [`DAMPING_TRIALS`] × the longest period × 5 columns, plus the
+/// periods of the approach (15 616 for the planes' options).
+pub fn certificate_periods(p: &analysis::PeriodicCertifyOptions) -> f64 {
+    (p.candidates * p.max_iter * p.max_period * 5) as f64 * DAMPING_TRIALS
+        + p.approach_periods as f64
+}
 
 /// RK4 steps per second, the slowest of this machine's measured runs (a
 /// scalar tangent run on one core); the time bounds in messages use it.
@@ -118,15 +125,7 @@ fn duration(s: f64) -> String {
     }
 }
 
-/// A value as a reader wrote it: plain for ordinary magnitudes, in
-/// exponent form otherwise (`1e-300`, not 300 zeros).
-pub fn as_written(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+use figures::budget::as_written;
 
 /// The fewest RK4 steps a forcing period must hold for the forcing to be
 /// resolved: a period shorter than 8 steps of `dt` is refused (at
@@ -174,14 +173,20 @@ fn g(x: f64) -> String {
     }
 }
 
-static CHECKED: std::sync::Mutex<Option<Cost>> = std::sync::Mutex::new(None);
+thread_local! {
+    static CHECKED: std::cell::Cell<Option<Cost>> = const { std::cell::Cell::new(None) };
+}
 
-/// The cost last accepted by [`check`] in this process (what
-/// [`crate::resources::report`] writes beside the measured peak).
+/// The cost [`check`] last accepted on this thread (a command plans on
+/// the thread that runs it; what [`crate::resources::report`] writes
+/// beside the measured peak).
 pub fn checked() -> Option<Cost> {
-    *CHECKED
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
+    CHECKED.with(std::cell::Cell::get)
+}
+
+/// [`checked`], and forget it (so that the next plan is seen alone).
+pub fn take_checked() -> Option<Cost> {
+    CHECKED.with(std::cell::Cell::take)
 }
 
 /// Check `cost` against [`MAX_STEPS`] and [`MAX_BYTES`]; `what` names the
@@ -214,9 +219,7 @@ pub fn check(command: &'static str, what: &str, cost: Cost, lower: &str) -> Resu
             MAX_BYTES / GIB
         ));
     }
-    *CHECKED
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(cost);
+    CHECKED.with(|c| c.set(Some(cost)));
     Ok(())
 }
 
@@ -235,18 +238,25 @@ pub struct PointWindows {
     pub dt: f64,
     /// The λ2 window (seconds).
     pub second_exponent: f64,
+    /// 0-1 samples per recorded forcing period.
+    pub samples_per_period: f64,
+    /// The periodic certificate's periods ([`certificate_periods`]).
+    pub certificate_periods: f64,
 }
 
 impl PointWindows {
     /// The windows of the planes' `settings` and certificate.
     pub fn of(s: &figures::settings::planes::Settings) -> PointWindows {
+        let certify = figures::settings::planes::certify(s);
         PointWindows {
             transient: s.transient,
             record: s.record,
             max_record: s.max_record,
             periods: s.windows == analysis::WindowUnit::Periods,
             dt: s.dt,
-            second_exponent: figures::settings::planes::certify(s).second_exponent_window,
+            second_exponent: certify.second_exponent_window,
+            samples_per_period: certify.classify.samples_per_period as f64,
+            certificate_periods: certificate_periods(&certify.periodic),
         }
     }
 
@@ -268,11 +278,11 @@ impl PointWindows {
     pub fn steps_at(&self, t: f64) -> f64 {
         let per_period = (t / self.dt).ceil().max(1.0);
         let lambda2 = (self.second_exponent / t).ceil() * per_period * 3.0;
-        (2.0 * self.periods_at(t) + CERTIFICATE_PERIODS) * per_period + lambda2
+        (2.0 * self.periods_at(t) + self.certificate_periods) * per_period + lambda2
     }
 
-    /// The 0-1 samples of one point at forcing period `t`: 4 per period
-    /// of the longest recording window.
+    /// The 0-1 samples of one point at forcing period `t`:
+    /// `samples_per_period` per period of the longest recording window.
     pub fn zero_one_samples_at(&self, t: f64) -> f64 {
         let record = self.max_record.map_or(self.record, |m| m.max(self.record));
         let periods = if self.periods {
@@ -280,7 +290,7 @@ impl PointWindows {
         } else {
             (record / t).ceil()
         };
-        4.0 * periods
+        self.samples_per_period * periods
     }
 
     /// Bytes one point holds while it runs: [`BYTES_PER_SAMPLE`] per 0-1
@@ -338,6 +348,15 @@ pub fn period_range(omegas: impl IntoIterator<Item = f64>) -> (f64, f64) {
         .fold((f64::INFINITY, 0.0), |(lo, hi), t| (lo.min(t), hi.max(t)))
 }
 
+/// [`period_range`] of a run over `axes` at forcing frequency `omega`:
+/// every value of an axis named `omega`, else `omega` alone.
+pub fn forcing_periods(axes: &[&analysis::Axis], omega: f64) -> (f64, f64) {
+    match axes.iter().find(|a| a.name == "omega") {
+        Some(a) => period_range(a.values()),
+        None => period_range([omega]),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -376,15 +395,17 @@ mod tests {
             periods: false,
             dt: 0.1,
             second_exponent: 0.0,
+            samples_per_period: 4.0,
+            certificate_periods: 1000.0,
         };
-        assert_eq!(w.steps_at(10.0), (2.0 * 22.0 + CERTIFICATE_PERIODS) * 100.0);
+        assert_eq!(w.steps_at(10.0), (2.0 * 22.0 + 1000.0) * 100.0);
         assert_eq!(w.zero_one_samples_at(10.0), 40.0);
         // doubling up to 400: at most 800 of recording in all
         let d = PointWindows {
             max_record: Some(400.0),
             ..w
         };
-        assert_eq!(d.steps_at(10.0), (2.0 * 92.0 + CERTIFICATE_PERIODS) * 100.0);
+        assert_eq!(d.steps_at(10.0), (2.0 * 92.0 + 1000.0) * 100.0);
         assert!(check_zero_one("plane", &w, 10.0).is_ok());
         let long = PointWindows { record: 1e6, ..w };
         let e = check_zero_one("plane", &long, 1.0).unwrap_err().to_string();
@@ -401,7 +422,15 @@ mod tests {
         assert!(help::HELP_COMMON.contains("1e12") && help::HELP_COMMON.contains("8 GiB"));
         assert_eq!(MAX_BYTES, 8.0 * GIB);
         assert!(help::HELP_PLANE.contains(&format!("{MAX_ZERO_ONE_SAMPLES}")));
-        assert!(help::HELP_PLANE.contains(&format!("{CERTIFICATE_PERIODS}")));
+        let planes = PointWindows::of(&figures::settings::planes::settings(
+            figures::Quality::Publication,
+        ));
+        assert_eq!(planes.certificate_periods, 15_616.0);
+        assert!(help::HELP_PLANE.contains(&format!("{}", planes.certificate_periods)));
+        assert!(help::HELP_PLANE.contains(&format!(
+            "({} per recorded period)",
+            planes.samples_per_period
+        )));
         assert!(help::HELP_PLANE.contains(&format!("{}", MAX_AXIS_VALUES)));
         assert!(help::HELP_BASINS.contains(&format!("{}", crate::basin_file::MAX_N)));
         assert!(help::HELP_COMMON.contains(&format!("{MIN_STEPS_PER_PERIOD}")));
@@ -412,5 +441,12 @@ mod tests {
         let (lo, hi) = period_range([1.0, 2.0, -4.0]);
         assert!((lo - std::f64::consts::TAU / 4.0).abs() < 1e-15);
         assert!((hi - std::f64::consts::TAU).abs() < 1e-15);
+        let omega = analysis::Axis::parse("omega:-4:2:3").unwrap();
+        let f = analysis::Axis::parse("f:0:1:3").unwrap();
+        assert_eq!(
+            forcing_periods(&[&f, &omega], 9.0),
+            period_range([-4.0, -1.0, 2.0])
+        );
+        assert_eq!(forcing_periods(&[&f], 2.0), period_range([2.0]));
     }
 }

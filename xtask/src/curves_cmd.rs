@@ -120,7 +120,7 @@ pub fn plan(args: &CurvesArgs) -> Result<CurvesPlan, XtaskError> {
                 args.y,
                 crate::inputs::params_source(args.run.params.as_deref()),
                 fy.name,
-                crate::contract::as_written(fixed),
+                figures::budget::as_written(fixed),
                 grid.y.min,
                 grid.y.max
             ),

@@ -146,11 +146,7 @@ pub fn cost(
     settings: &figures::settings::planes::Settings,
     threads: Option<usize>,
 ) -> Result<(), XtaskError> {
-    let omegas = [&grid.x, &grid.y]
-        .into_iter()
-        .find(|a| a.name == "omega")
-        .map_or_else(|| vec![inputs.params.omega], |a| vec![a.min, a.max]);
-    let (t_min, t_max) = contract::period_range(omegas);
+    let (t_min, t_max) = contract::forcing_periods(&[&grid.x, &grid.y], inputs.params.omega);
     let w = contract::PointWindows::of(settings);
     contract::check_resolved("plane", t_min, settings.dt, "the plane's largest ω")?;
     contract::check_zero_one("plane", &w, t_min)?;

@@ -1,8 +1,9 @@
 //! What a run used, reported on request: with `XTASK_PEAK_RSS=file` in the
 //! environment, the process writes its peak resident set size (Linux's
 //! `VmHWM`, in kB) and its wall time into `file` as it ends, whatever the
-//! command's outcome; what `cargo xtask bounds` and its test read to
-//! measure each command against its memory bound ([`crate::contract`]).
+//! command's outcome; what the test `bounds::every_command_stays_inside_its_memory_bound`
+//! reads to measure each command against its memory bound
+//! ([`crate::contract`]).
 
 use std::sync::OnceLock;
 use std::time::Instant;
@@ -27,9 +28,10 @@ pub fn peak_rss_bytes() -> Option<f64> {
 }
 
 /// Write the report if [`ENV`] names a file (`{"peak_rss_bytes": …,
-/// "seconds": …, "bound_bytes": …, "bound_steps": …}`, the bounds those
-/// the contract accepted, 0 if it checked none); nothing otherwise, and nothing if it cannot be written
-/// (the report must not change the run's outcome).
+/// "seconds": …, "bound_bytes": …, "bound_steps": …}`, the bounds
+/// the contract accepted, 0 if it checked none); nothing otherwise, and
+/// nothing if it cannot be written (the report must not change the run's
+/// outcome).
 pub fn report() {
     let Some(path) = std::env::var_os(ENV) else {
         return;

@@ -201,19 +201,14 @@ pub fn plan(args: &StabilityArgs) -> Result<StabilityPlan, XtaskError> {
         .map_err(|e| XtaskError::input("--variant", e))?;
     // a run holds one value's draws (of its shard) at a time; the steps
     // are every value's, at the longest forcing period of the sweep
-    let omegas = if sweep.name == "omega" {
-        vec![sweep.min, sweep.max]
-    } else {
-        vec![inputs.params.omega]
-    };
-    let (t_min, t) = crate::contract::period_range(omegas);
+    let (t_min, t) = crate::contract::forcing_periods(&[&sweep], inputs.params.omega);
     let draws = shard.map_or(samples, |s| s.range(samples).len()) as f64;
     let opts = figures::settings::basin_options(variant);
     let source = crate::inputs::params_source(args.run.params.as_deref());
     let at = if sweep.name == "omega" {
         format!(
             "ω up to {} (--sweep)",
-            crate::contract::as_written(sweep.min.abs().max(sweep.max.abs()))
+            figures::budget::as_written(sweep.min.abs().max(sweep.max.abs()))
         )
     } else {
         crate::contract::at_omega(inputs.params.omega, &source)

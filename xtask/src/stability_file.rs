@@ -25,7 +25,7 @@ use std::ops::Range;
 use analysis::{Axis, BasinOutcome, GlobalContinuation, Shard, StateBox};
 use model::{Inputs, Variant};
 
-use figures::csv::{read_rows, HeaderLines};
+use figures::csv::{read_rows, read_table, HeaderLines};
 
 use crate::basin_file::{
     first_difference, header_text, parse_outcome, settings_text, write_outcomes,
@@ -318,20 +318,9 @@ pub fn parse_shard(file: &str, text: &str) -> Result<ShardFile, String> {
         .ok_or_else(|| format!("{file}: `# points: {points}`: expected a..b"))?;
     let (first_line, body) = lines.rest();
     let ((head_line, head), cuts) = cut_at_values(first_line, body);
-    let mut columns = false;
-    read_rows(file, head, head_line, true, |r| match columns {
-        false if r.is_columns(SHARD_COLUMNS) => {
-            columns = true;
-            Ok(())
-        }
-        false => Err(format!("expected the column line `{SHARD_COLUMNS}`")),
-        true => Err("an outcome before `# value 0: …`".into()),
+    read_table(file, head, head_line, true, SHARD_COLUMNS, |_| {
+        Err("an outcome before `# value 0: …`".into())
     })?;
-    if !columns {
-        return Err(format!(
-            "{file}, line {head_line}: expected the column line `{SHARD_COLUMNS}`"
-        ));
-    }
     let (mut values, mut outcomes): (Vec<f64>, Vec<Vec<BasinOutcome<4>>>) = (vec![], vec![]);
     for ValueRows {
         line: (k, l),

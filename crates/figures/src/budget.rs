@@ -117,7 +117,7 @@ fn steps_per_period(omega: f64) -> f64 {
 
 /// A parameter value as a reader wrote it: plain for ordinary magnitudes,
 /// in exponent form otherwise (`1e-15`, not `0.000000000000001`).
-fn as_written(v: f64) -> String {
+pub fn as_written(v: f64) -> String {
     if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
         format!("{v}")
     } else {

@@ -222,9 +222,66 @@ pub fn read_rows(
     }
 }
 
+/// [`read_rows`] of a table whose first row is the column line `columns`:
+/// that row is checked, then every other row goes to `each`.
+///
+/// # Errors
+/// As [`read_rows`]; a first row that is not `columns`, or no row at all:
+/// `FILE, line N: expected the column line `columns``.
+pub fn read_table(
+    file: &str,
+    body: &str,
+    first_line: u64,
+    flexible: bool,
+    columns: &str,
+    mut each: impl FnMut(&Row<'_>) -> Result<(), String>,
+) -> Result<(), String> {
+    let expected = || format!("expected the column line `{columns}`");
+    let mut seen = false;
+    read_rows(file, body, first_line, flexible, |r| {
+        if seen {
+            return each(r);
+        }
+        seen = r.is_columns(columns);
+        if seen {
+            Ok(())
+        } else {
+            Err(expected())
+        }
+    })?;
+    if !seen {
+        return Err(format!(
+            "{file}, line {first_line}: {}, found the end of the file",
+            expected()
+        ));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_table_checks_its_column_line_then_reads_its_rows() {
+        let mut got = Vec::new();
+        read_table("t.csv", "a,b\n1,2\n", 3, false, "a,b", |r| {
+            got.push((r.line, r.text.to_string()));
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(got, [(4, "1,2".to_string())]);
+        let e = read_table("t.csv", "x,y\n", 3, false, "a,b", |_| Ok(())).unwrap_err();
+        assert_eq!(
+            e,
+            "t.csv, line 3: expected the column line `a,b` (the row `x,y`)"
+        );
+        let e = read_table("t.csv", "", 3, false, "a,b", |_| Ok(())).unwrap_err();
+        assert_eq!(
+            e,
+            "t.csv, line 3: expected the column line `a,b`, found the end of the file"
+        );
+    }
 
     #[test]
     fn rows_are_written_as_joined_text_and_read_back_naming_the_line() {

@@ -163,12 +163,13 @@ fn random_command_lines_are_planned_within_the_contract_or_refused_naming_the_op
     ];
     let accepted = std::cell::Cell::new(0u32);
     let result = TestRunner::new(config).run(&line(), |line| {
+        xtask::contract::take_checked();
         let outcome = std::panic::catch_unwind(|| plan(&line));
         prop_assert!(outcome.is_ok(), "{line:?} panicked");
         match outcome.unwrap() {
             Ok(()) => {
                 accepted.set(accepted.get() + 1);
-                let cost = xtask::contract::checked();
+                let cost = xtask::contract::take_checked();
                 prop_assert!(cost.is_some(), "{line:?}: planned without the contract");
                 let c = cost.unwrap();
                 prop_assert!(

@@ -38,10 +38,10 @@ impl EscapeBound {
     pub fn check<const N: usize>(&self, x: &[f64; N]) -> Option<EscapeReason> {
         let n2 = norm_sq(x);
         // `!(a <= b)` is true for NaN as well as for large values.
-        if n2 <= self.max_norm * self.max_norm && !interrupted() {
-            None
-        } else if interrupted() {
+        if interrupted() {
             Some(EscapeReason::Interrupted)
+        } else if n2 <= self.max_norm * self.max_norm {
+            None
         } else if all_finite(x) && n2.is_finite() {
             Some(EscapeReason::NormExceeded {
                 norm: n2.sqrt(),

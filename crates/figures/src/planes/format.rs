@@ -255,16 +255,8 @@ pub fn parse_file(file: &str, text: &str) -> Result<PlaneFile, String> {
         git_revision,
     };
     let (first_line, body) = lines.rest();
-    let mut columns = false;
     let mut rows = Vec::with_capacity(range.len());
-    crate::csv::read_rows(file, body, first_line, false, |r| {
-        if !columns {
-            columns = r.is_columns(COLUMNS);
-            return match columns {
-                true => Ok(()),
-                false => Err("expected the column line".into()),
-            };
-        }
+    crate::csv::read_table(file, body, first_line, false, COLUMNS, |r| {
         let want = range.start + rows.len();
         let index = r.fields.get(0).and_then(|s| s.parse::<usize>().ok());
         if index != Some(want) {
@@ -273,11 +265,6 @@ pub fn parse_file(file: &str, text: &str) -> Result<PlaneFile, String> {
         rows.push(r.text.to_string());
         Ok(())
     })?;
-    if !columns {
-        return Err(format!(
-            "{file}, line {first_line}: expected the column line, found the end of the file"
-        ));
-    }
     Ok(PlaneFile {
         header,
         shard,
